@@ -1,0 +1,153 @@
+# auvpaper: configuration of the reproduction of Fang et al. (2022), Ocean Engineering 262, 112182.
+# Every value is validated against workflow/schemas/config.schema.yaml (by the Snakefile and by
+# auvpaper.config.load_config). Another file given with `snakemake --configfile F` or
+# `auvpaper ... --config F` is deep-merged over this one, so it only needs the keys it changes
+# (see tests/config-ci.yaml). References: ../shared/SPEC.md (§ numbers below) and
+# ../shared/research/dynamics.md §6 ("the sheet").
+
+sim:
+  control_period_s: 0.4      # SPEC §3 / E10: the paper gives none; 0.4 s puts expert returns near ~200
+  physics_step_s: 0.05       # sheet §6.2: dt <= 0.05 s (8 physics steps per control period)
+  integrator: euler          # euler: explicit Euler on (u, v, r), exact exponential actuator lags,
+                             # midpoint heading for the position; rk4: classical RK4 (4x the cost).
+                             # tests/test_dynamics.py checks euler@0.05 s against rk4@0.005 s.
+
+vehicle:                     # Sailfish 210, planar 3-DOF Fossen model (SPEC §3, sheet §6)
+  rho: 1026.0                # kg/m^3, sea water (PVS)
+  mass: 72.0                 # kg, paper §2.3; neutrally buoyant
+  length: 2.3                # m, paper
+  diameter: 0.21             # m, paper
+  izz: 24.0                  # kg m^2, k_z = 0.25 L convention (sheet §6.2)
+  added_mass:                # positive magnitudes: A11 = -X_udot, A22 = -Y_vdot, A66 = -N_rdot
+    surge: 2.0               # kg, Lamb k1*m = 1.3 plus fins (sheet)
+    sway: 75.0               # kg, Lamb k2*m = 69.5 plus ~8 % fins (sheet)
+    yaw: 20.0                # kg m^2, k'*I_spheroid = 17.3 plus fins (sheet)
+  munk_factor: 0.5           # share of the ideal-fluid Munk moment (A22 - A11) u v kept (sheet: 0.5)
+  surge_drag: 7.1            # kg/m, -X_u|u|: Cd 0.40 on frontal area 0.0346 m^2 (sheet)
+  low_speed_damping:         # -(m + A_ii)/T_i * exp(-fade * U) * nu_i, PVS form (sheet)
+    surge_time_s: 20.0
+    sway_time_s: 20.0
+    yaw_time_s: 5.0
+    fade: 3.0                # 1/(m/s); negligible at cruise, keeps the vehicle stable near rest
+  crossflow_cd: 1.1          # hull cross-flow drag, strip theory over +-L/2 with width D (sheet);
+                             # integrated in closed form (the limit of infinitely many strips)
+  hull_lift:
+    coefficient: 1.2         # c_ydbeta, Y = -1/2 rho D^2 c u v (Prestero, sheet)
+    x: -0.55                 # m, centre of pressure, N = x * Y (Prestero -0.24 L, sheet)
+  rudder:                    # the two vertical fins Fin1/Fin3 (mirror-mounted, one command)
+    count: 2
+    area: 0.010              # m^2 each; REMUS/LAUV fins scaled by diameter^2 (sheet)
+    lift_slope: 3.0          # 1/rad (LAUV, ECA allocator, Prestero: 3.0-3.12)
+    x: -1.05                 # m, tail position
+    stall_angle: 0.40        # rad, cap on the local angle of attack (sheet)
+    limit: 0.7853981633974483  # rad, pi/4, paper Eq. 8
+    time_constant_s: 0.1     # first-order servo lag (PVS, ECA A9: 0.1 s)
+    fin1_sign: -1.0          # rudder angle = fin1_sign * Fin1: the tables' "turn left" rows have
+                             # Fin1 < 0 and must turn counter-clockwise (SPEC §3)
+  thruster:
+    k_t: 1.8e-4              # N/(rad/s)^2, thrust = -k_t w|w|, negative w = ahead (UUV Sim Basic, E6)
+    time_constant_s: 0.1     # rotor lag (ECA A9 0.1 s)
+    max_rotor: 510.0         # rad/s, where the steady speed is 5 kn = 2.57 m/s (paper's max speed)
+
+current:                     # bounded Gauss-Markov speed, UUV Simulator form (SPEC §2, sheet §2.4, E7)
+  speed_min: 0.0             # m/s
+  speed_max: 0.3             # m/s, a fifth of cruise: the vehicle keeps control (E7; sheet suggests <= 0.5)
+  initial_speed: [0.0, 0.2]  # m/s, uniform draw per episode
+  mu: 0.02                   # 1/s, reversion rate towards 0 (sheet suggests 0.01-0.05)
+  noise_amp: 0.005           # m/s per reference step, uniform(-0.5, 0.5) increments
+  noise_reference_step_s: 0.002  # UUV Simulator's physics step; noise scaled by sqrt(dt / this)
+                             # the direction is drawn uniformly per episode and held
+
+sensors:                     # rangefinders (SPEC §4, paper §4.2)
+  rays: 600                  # M
+  span: 2.0943951023931953   # rad, S = 2 pi / 3, centred on the heading
+  sectors: 6                 # q; sector 1 is the right-most
+  range: 25.0                # m
+
+world:                       # SPEC §2
+  x_goal: 150.0              # m, end of the route y = 0 (E2)
+  area:                      # task area Omega (E2)
+    x: [0.0, 150.0]
+    y: [-30.0, 30.0]
+  lookahead: 15.0            # m, look-ahead point c ahead of the leader's projection on the route
+  start:                     # E1: the paper swaps them; a follower ahead of its leader fails at once
+    leader: [15.0, 0.0]
+    follower: [1.0, 0.0]
+    heading: 0.0             # rad, both along +x
+    rotor: -300.0            # rad/s; both start at the steady straight speed of this rotor setting
+  time_limit_steps: 450      # control steps (SPEC §3): a truncation, not a termination
+  delay_s: 0.0               # s, communication delay of the leader position to the follower (SPEC §6)
+
+tasks:                       # obstacle layouts (SPEC §2, E8); "obstacles" as [x, y, radius] in m,
+                             # "rings" are circles of equally spaced cylinders with some slots empty
+  original:
+    obstacles: [[66.0, -2.5, 1.5], [80.0, 20.0, 1.5], [118.0, -20.0, 1.5], [132.0, 2.5, 1.5]]
+  continuous:                # every 20 m from x = 40 to 140 on the route, alternating -2.5 / +2.5
+    obstacles: [[40.0, -2.5, 1.5], [60.0, 2.5, 1.5], [80.0, -2.5, 1.5],
+                [100.0, 2.5, 1.5], [120.0, -2.5, 1.5], [140.0, 2.5, 1.5]]
+  dense_closure:             # circle r = 20 m around (85, 0), 32 slots; slot k at angle 2 pi k / 32
+    rings:                   # from +x; slots 31, 0, 1 (x = 105) and 15, 16, 17 (x = 65) left open
+      - centre: [85.0, 0.0]
+        radius: 20.0
+        slots: 32
+        cylinder_radius: 1.5
+        open_slots: [31, 0, 1, 15, 16, 17]
+
+actions:                     # Tables 1 and 2: Fin1 in rad, rotor speed in rad/s (negative = ahead, E6)
+  leader:
+    - {name: turn left 1, fin1: -0.25, rotor: -300.0}
+    - {name: turn left 2, fin1: -0.364, rotor: -300.0}
+    - {name: straight, fin1: 0.0, rotor: -300.0}
+    - {name: turn right 1, fin1: 0.25, rotor: -300.0}
+    - {name: turn right 2, fin1: 0.364, rotor: -300.0}
+  follower:
+    - {name: turn left 1, fin1: -0.25, rotor: -250.0}
+    - {name: turn left 2, fin1: -0.25, rotor: -350.0}
+    - {name: turn left 3, fin1: -0.364, rotor: -250.0}
+    - {name: turn left 4, fin1: -0.364, rotor: -350.0}
+    - {name: straight 1, fin1: 0.0, rotor: -250.0}
+    - {name: straight 2, fin1: 0.0, rotor: -350.0}
+    - {name: turn right 1, fin1: 0.25, rotor: -250.0}
+    - {name: turn right 2, fin1: 0.25, rotor: -350.0}
+    - {name: turn right 3, fin1: 0.364, rotor: -250.0}
+    - {name: turn right 4, fin1: 0.364, rotor: -350.0}
+
+rewards:                     # evaluation rewards, paper §4.3 (SPEC §5)
+  leader:                    # Eq. 15: -|a_L| / heading_divisor + |1 - g_L / route_scale|
+    heading_divisor: 3.14    # as printed
+    route_scale: 30.0
+  follower:                  # Eq. 19: -heading_weight |a_F| / heading_divisor + |1 - |g_F - target| / scale|
+    heading_weight: 3.0
+    heading_divisor: 3.14
+    distance_target: 15.0
+    distance_scale: 10.0
+  obstacle_bands:            # Eq. 16 / 20: reward when lower < d <= upper
+    - {lower: 5.0, upper: 8.0, reward: -2.0}
+    - {lower: 2.0, upper: 5.0, reward: -4.0}
+  failure: -200.0            # Eq. 17 / 21, for the agent's own terminating condition
+
+termination:                 # paper §4.2 (SPEC §5)
+  leader_route_max: 30.0     # m, fail when g_L >= this
+  leader_heading_max: 3.141592653589793  # rad, |a_L| >= pi (E5: kept as printed)
+  follower_distance: [5.0, 25.0]         # m, fail when g_F < 5 or g_F > 25
+  follower_heading_max: 1.0471975511965976  # rad, |a_F| >= pi / 3
+  obstacle_min: 2.0          # m, fail when d <= this
+
+tracking_error:              # Eq. 22: ((g_F - target) / scale)^2 + (a_F / heading_scale)^2
+  distance_target: 15.0
+  distance_scale: 10.0
+  heading_scale: 1.0471975511965976  # pi / 3
+
+observation_scale:           # policies see raw / scale (SPEC §4); HDF5 keeps raw values
+  leader_distance: 30.0      # g_L / 30 (the failure bound)
+  follower_distance: 25.0    # g_F / 25 (the far failure bound)
+  angle: 3.141592653589793   # a / pi
+  sector: 25.0               # d_k / range
+
+calibration:                 # `auvpaper calibrate` and rule calibration
+  duration_s: 120.0          # simulated time per manoeuvre; steady state is reached within ~40 s
+  fit_window_s: 40.0         # the last part of each manoeuvre is averaged for speed, radius
+
+bench:
+  num_envs: [1, 64, 1024, 4096]
+  steps: 200

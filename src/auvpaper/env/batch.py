@@ -1,0 +1,493 @@
+"""Batched leader-follower formation environment: N independent episodes held in arrays.
+
+One ``step`` advances every active row by one control period (``sim.control_period_s``) through
+``sim.substeps`` physics steps, then computes the paper's observations, evaluation rewards and
+terminating conditions (``auvpaper.env.equations``) in one compiled loop.
+
+Finished rows: a row whose episode terminated or was truncated is frozen. Later ``step`` calls
+leave it unchanged and report it with ``active = False``, reward 0 and no new termination, until
+``reset_done()`` starts a new episode in it (with the row's next episode seed). ``reset(seed)``
+restarts every row. Episode ``k`` of row ``i`` after ``reset(seed)`` has the episode seed
+``episode_seed(seed, i, k)``; an episode is a pure function of that seed, of the actions and of
+the config, so it can be replayed in any row of any batch (``reset(episode_seeds=...)``).
+
+Communication delay (SPEC §6): the follower observes the leader's position ``delay_s`` earlier,
+interpolated linearly in a history kept at physics-step resolution; before t = 0 the leader is
+taken to have cruised along its initial velocity. Rewards, terminations and the tracking error
+use the true positions (the world's judgement); only the follower's observation is delayed.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+from dataclasses import dataclass
+
+import numpy as np
+
+from auvpaper._jit import kernel
+from auvpaper.config import Config, ConfigError, load_config
+from auvpaper.env import equations as eq
+from auvpaper.sim import current as gm
+from auvpaper.sim import dynamics as dyn
+from auvpaper.sim.scenarios import task_obstacles
+from auvpaper.sim.sensors import sector_distances
+
+AGENTS = ("leader", "follower")
+LEADER, FOLLOWER = 0, 1
+OBS_SIZE = 8  # [g, a, d_1 ... d_6] for the default six sectors (2 + sectors in general)
+
+EnvParams = namedtuple(
+    "EnvParams",
+    [
+        "dt",
+        "substeps",
+        "integrator",
+        "fin1_sign",
+        "n_rays",
+        "span",
+        "n_sectors",
+        "max_range",
+        "lookahead",
+        "x_goal",
+        "x_min",
+        "x_max",
+        "y_min",
+        "y_max",
+        "time_limit",
+        "delay_steps",
+        "start_lx",
+        "start_ly",
+        "start_fx",
+        "start_fy",
+        "start_heading",
+        "start_rotor",
+        "start_speed",
+    ],
+)
+
+
+@dataclass
+class StepOutput:
+    """What one ``reset`` or ``step`` reports, per row (N) and agent (0 leader, 1 follower).
+
+    Arrays are fresh copies the caller may keep.
+    """
+
+    obs: np.ndarray  # (N, 2, 2+q) raw [g, a, d_1..d_q] (m, rad, m)
+    obs_norm: np.ndarray  # (N, 2, 2+q) obs / observation_scale, what policies see
+    reward: np.ndarray  # (N, 2) evaluation rewards, Eq. 14-21
+    terminated: np.ndarray  # (N,) failure or success this step (for both agents)
+    truncated: np.ndarray  # (N,) time limit this step
+    success: np.ndarray  # (N,) the leader reached x_goal with no failure this step
+    reason: np.ndarray  # (N,) int32 bits of auvpaper.env.equations (why the episode ended)
+    position: np.ndarray  # (N, 2, 2) x, y in m
+    heading: np.ndarray  # (N, 2) psi in rad
+    speed: np.ndarray  # (N, 2) speed through the water in m/s
+    clearance: np.ndarray  # (N, 2) true distance to the nearest obstacle surface, m
+    tracking_error: np.ndarray  # (N,) Eq. 22 from the true positions
+    leader_received: np.ndarray  # (N, 2) leader position the follower observed (delayed)
+    steps: np.ndarray  # (N,) control steps taken in the current episode
+    active: np.ndarray  # (N,) the row was advanced by this call
+    episode_seed: np.ndarray  # (N,) uint64 seed of the row's current episode
+
+    @property
+    def done(self) -> np.ndarray:
+        return self.terminated | self.truncated
+
+    @property
+    def failed(self) -> np.ndarray:
+        """(N, 2) the agent's own terminating condition holds (it received the failure reward)."""
+        lead = (self.reason & eq.LEADER_FAILURES) != 0
+        follow = (self.reason & eq.FOLLOWER_FAILURES) != 0
+        return np.stack([lead, follow], axis=1)
+
+
+@kernel
+def _received_leader(hist, head, i, delay_steps):
+    """Leader position ``delay_steps`` physics steps ago (linear interpolation in the history)."""
+    length = hist.shape[1]
+    k0 = int(math.floor(delay_steps))
+    frac = delay_steps - k0
+    a = (head[i] - k0) % length
+    if frac == 0.0:
+        return hist[i, a, 0], hist[i, a, 1]
+    b = (head[i] - k0 - 1) % length
+    return (
+        (1.0 - frac) * hist[i, a, 0] + frac * hist[i, b, 0],
+        (1.0 - frac) * hist[i, a, 1] + frac * hist[i, b, 1],
+    )
+
+
+@kernel
+def _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear):
+    """Fill row i's observations; return the true (g_F, a_F) of the follower."""
+    lead = veh[i, LEADER]
+    foll = veh[i, FOLLOWER]
+    g, a = eq.leader_observation(lead[dyn.IX], lead[dyn.IY], lead[dyn.IPSI], ep.lookahead)
+    obs[i, LEADER, 0] = g
+    obs[i, LEADER, 1] = a
+    rx, ry = _received_leader(hist, head, i, ep.delay_steps)
+    recv[i, 0] = rx
+    recv[i, 1] = ry
+    g, a = eq.follower_observation(foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI], rx, ry)
+    obs[i, FOLLOWER, 0] = g
+    obs[i, FOLLOWER, 1] = a
+    for agent in range(2):
+        s = veh[i, agent]
+        sector_distances(
+            s[dyn.IX],
+            s[dyn.IY],
+            s[dyn.IPSI],
+            obstacles,
+            ep.n_rays,
+            ep.span,
+            ep.n_sectors,
+            ep.max_range,
+            obs[i, agent, 2:],
+        )
+        best = math.inf
+        for j in range(obstacles.shape[0]):
+            gap = (
+                math.sqrt((obstacles[j, 0] - s[dyn.IX]) ** 2 + (obstacles[j, 1] - s[dyn.IY]) ** 2)
+                - obstacles[j, 2]
+            )
+            best = min(best, gap)
+        clear[i, agent] = best
+    if ep.delay_steps == 0.0:
+        return obs[i, FOLLOWER, 0], obs[i, FOLLOWER, 1]
+    return eq.follower_observation(
+        foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI], lead[dyn.IX], lead[dyn.IY]
+    )
+
+
+@kernel
+def _reset_rows(
+    mask, seeds, veh, cur, rng, hist, head, tstep, done, obstacles, vp, cp, ep, tp,
+    obs, recv, clear, terr,
+):  # fmt: skip
+    for i in range(veh.shape[0]):
+        if not mask[i]:
+            continue
+        rng[i] = seeds[i]
+        gm.reset_current(rng, i, cur, cp)
+        starts = ((ep.start_lx, ep.start_ly), (ep.start_fx, ep.start_fy))
+        for agent in range(2):
+            s = veh[i, agent]
+            s[:] = 0.0
+            s[dyn.IX] = starts[agent][0]
+            s[dyn.IY] = starts[agent][1]
+            s[dyn.IPSI] = ep.start_heading
+            s[dyn.IU] = ep.start_speed
+            s[dyn.IOMEGA] = ep.start_rotor
+        # history: the leader cruised along its initial ground velocity before t = 0
+        vx = ep.start_speed * math.cos(ep.start_heading) + cur[i, 0] * cur[i, 1]
+        vy = ep.start_speed * math.sin(ep.start_heading) + cur[i, 0] * cur[i, 2]
+        length = hist.shape[1]
+        head[i] = length - 1
+        for k in range(length):
+            back = (length - 1 - k) * ep.dt
+            hist[i, k, 0] = ep.start_lx - vx * back
+            hist[i, k, 1] = ep.start_ly - vy * back
+        tstep[i] = 0
+        done[i] = False
+        g_true, a_true = _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear)
+        terr[i] = eq.tracking_error(g_true, a_true, tp)
+
+
+@kernel
+def _step_rows(
+    a_lead, a_foll, table_lead, table_foll, veh, cur, rng, hist, head, tstep, done, obstacles,
+    vp, cp, ep, rp, bands, tp, te,
+    obs, rew, term, trunc, succ, reason, recv, clear, terr, active,
+):  # fmt: skip
+    length = hist.shape[1]
+    for i in range(veh.shape[0]):
+        rew[i, 0] = 0.0
+        rew[i, 1] = 0.0
+        term[i] = False
+        trunc[i] = False
+        succ[i] = False
+        if done[i]:
+            active[i] = False
+            continue
+        active[i] = True
+        rudder_l = ep.fin1_sign * table_lead[a_lead[i], 0]
+        rotor_l = table_lead[a_lead[i], 1]
+        rudder_f = ep.fin1_sign * table_foll[a_foll[i], 0]
+        rotor_f = table_foll[a_foll[i], 1]
+        lead = veh[i, LEADER]
+        foll = veh[i, FOLLOWER]
+        for _ in range(ep.substeps):
+            cx, cy = gm.step_current(rng, i, cur, cp)
+            dyn.advance(lead, rudder_l, rotor_l, cx, cy, vp, ep.integrator)
+            dyn.advance(foll, rudder_f, rotor_f, cx, cy, vp, ep.integrator)
+            h = (head[i] + 1) % length
+            head[i] = h
+            hist[i, h, 0] = lead[dyn.IX]
+            hist[i, h, 1] = lead[dyn.IY]
+        tstep[i] += 1
+        g_f, a_f = _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear)
+        g_l = obs[i, LEADER, 0]
+        a_l = obs[i, LEADER, 1]
+        d_l = obs[i, LEADER, 2]
+        d_f = obs[i, FOLLOWER, 2]
+        for k in range(3, obs.shape[2]):
+            d_l = min(d_l, obs[i, LEADER, k])
+            d_f = min(d_f, obs[i, FOLLOWER, k])
+        code_l = eq.leader_failure(g_l, a_l, d_l, tp)
+        code_f = eq.follower_failure(g_f, a_f, d_f, tp)
+        code = code_l | code_f
+        goal = lead[dyn.IX] >= ep.x_goal
+        lx, ly = lead[dyn.IX], lead[dyn.IY]
+        if (not goal) and (lx < ep.x_min or lx > ep.x_max or ly < ep.y_min or ly > ep.y_max):
+            code |= eq.LEADER_LEFT_AREA
+        fx, fy = foll[dyn.IX], foll[dyn.IY]
+        if fx < ep.x_min or fx > ep.x_max or fy < ep.y_min or fy > ep.y_max:
+            code |= eq.FOLLOWER_LEFT_AREA
+        if code == 0 and goal:
+            code = eq.GOAL
+            succ[i] = True
+        if code != 0:
+            term[i] = True
+        elif tstep[i] >= ep.time_limit:
+            code = eq.TIME_LIMIT
+            trunc[i] = True
+        reason[i] = code
+        done[i] = term[i] or trunc[i]
+        rew[i, 0] = eq.leader_reward(g_l, a_l, d_l, code_l != 0, rp, bands)
+        rew[i, 1] = eq.follower_reward(g_f, a_f, d_f, code_f != 0, rp, bands)
+        terr[i] = eq.tracking_error(g_f, a_f, te)
+
+
+@kernel
+def _next_episode_seeds(mask, base_seed, episode, seeds):
+    for i in range(mask.shape[0]):
+        if mask[i]:
+            episode[i] += 1
+            seeds[i] = gm.episode_seed(base_seed, i, episode[i])
+
+
+@kernel
+def _first_episode_seeds(base_seed, seeds):
+    for i in range(seeds.shape[0]):
+        seeds[i] = gm.episode_seed(base_seed, i, 0)
+
+
+def _action_table(actions) -> np.ndarray:
+    return np.array([[a.fin1, a.rotor] for a in actions], dtype=float)
+
+
+class FormationBatch:
+    """N parallel episodes of one task (see the module docstring for row handling)."""
+
+    def __init__(
+        self,
+        num_envs: int,
+        task: str = "original",
+        config: Config | None = None,
+        delay_s: float | None = None,
+    ) -> None:
+        if int(num_envs) != num_envs or num_envs < 1:
+            raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
+        self.config = config if config is not None else load_config()
+        cfg = self.config
+        self.task = task
+        self.num_envs = int(num_envs)
+        self.obstacles = task_obstacles(cfg, task)
+        delay = cfg.world.delay_s if delay_s is None else float(delay_s)
+        if not (0.0 <= delay <= 10.0) or not math.isfinite(delay):
+            raise ConfigError(f"delay_s must lie in [0, 10] s, got {delay_s!r}")
+        self.delay_s = delay
+        sim = cfg.sim
+        self.vehicle = dyn.vehicle_params(cfg.vehicle, sim.dt)
+        self.current_params = gm.current_params(cfg.current, sim.dt)
+        self.reward_params, self.bands = eq.reward_params(cfg)
+        self.termination_params = eq.termination_params(cfg)
+        self.tracking_params = eq.tracking_params(cfg)
+        w, s = cfg.world, cfg.sensors
+        self.params = EnvParams(
+            dt=sim.dt,
+            substeps=sim.substeps,
+            integrator=dyn.INTEGRATORS[sim.integrator],
+            fin1_sign=cfg.vehicle.fin1_sign,
+            n_rays=s.rays,
+            span=s.span,
+            n_sectors=s.sectors,
+            max_range=s.range,
+            lookahead=w.lookahead,
+            x_goal=w.x_goal,
+            x_min=w.area_x[0],
+            x_max=w.area_x[1],
+            y_min=w.area_y[0],
+            y_max=w.area_y[1],
+            time_limit=w.time_limit_steps,
+            delay_steps=delay / sim.dt,
+            start_lx=w.start_leader[0],
+            start_ly=w.start_leader[1],
+            start_fx=w.start_follower[0],
+            start_fy=w.start_follower[1],
+            start_heading=w.start_heading,
+            start_rotor=w.start_rotor,
+            start_speed=dyn.steady_speed(self.vehicle, w.start_rotor),
+        )
+        self.tables = (_action_table(cfg.leader_actions), _action_table(cfg.follower_actions))
+        self.num_actions = (len(cfg.leader_actions), len(cfg.follower_actions))
+        self.obs_size = 2 + s.sectors
+        o = cfg.observation_scale
+        scale = np.array(
+            [
+                [o.leader_distance, o.angle] + [o.sector] * s.sectors,
+                [o.follower_distance, o.angle] + [o.sector] * s.sectors,
+            ]
+        )
+        self.obs_scale = scale  # (2, 2+q)
+        n = self.num_envs
+        history = int(math.floor(self.params.delay_steps)) + 2
+        self._veh = np.zeros((n, 2, dyn.STATE_SIZE))
+        self._cur = np.zeros((n, 3))
+        self._rng = np.zeros(n, dtype=np.uint64)
+        self._hist = np.zeros((n, history, 2))
+        self._head = np.zeros(n, dtype=np.int64)
+        self._tstep = np.zeros(n, dtype=np.int64)
+        self._done = np.ones(n, dtype=bool)
+        self._obs = np.zeros((n, 2, self.obs_size))
+        self._recv = np.zeros((n, 2))
+        self._clear = np.zeros((n, 2))
+        self._terr = np.zeros(n)
+        self._reason = np.zeros(n, dtype=np.int32)
+        self._base_seed = 0
+        self._episode = np.zeros(n, dtype=np.int64)
+        self._seeds = np.zeros(n, dtype=np.uint64)
+        self._started = False
+
+    # ------------------------------------------------------------------ API
+
+    @property
+    def done(self) -> np.ndarray:
+        """(N,) rows whose episode has ended and waits for ``reset_done``."""
+        return self._done.copy()
+
+    def reset(self, seed: int | None = None, episode_seeds=None) -> StepOutput:
+        """Start a new episode in every row.
+
+        With ``seed`` (default 0), row i's episode k gets ``episode_seed(seed, i, k)``; with
+        ``episode_seeds`` (N,) the rows replay exactly those episodes.
+        """
+        n = self.num_envs
+        if episode_seeds is not None:
+            seeds = np.asarray(episode_seeds)
+            if seeds.shape != (n,) or not np.issubdtype(seeds.dtype, np.integer):
+                raise ValueError(f"episode_seeds must be {n} integers, got shape {seeds.shape}")
+            seeds = seeds.astype(np.uint64)
+        else:
+            base = 0 if seed is None else int(seed)
+            if base < 0:
+                raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+            self._base_seed = base
+            self._episode[:] = 0
+            seeds = np.zeros(n, dtype=np.uint64)
+            _first_episode_seeds(base, seeds)
+        self._seeds[:] = seeds
+        self._reset_mask(np.ones(n, dtype=bool))
+        self._started = True
+        return self._output(np.zeros((n, 2)), np.zeros(n, bool), np.zeros(n, bool),
+                            np.zeros(n, bool), np.ones(n, bool))
+
+    def reset_done(self) -> StepOutput:
+        """Start the next episode in every finished row; other rows are reported unchanged."""
+        self._require_started()
+        mask = self._done.copy()
+        _next_episode_seeds(mask, self._base_seed, self._episode, self._seeds)
+        self._reset_mask(mask)
+        n = self.num_envs
+        return self._output(np.zeros((n, 2)), np.zeros(n, bool), np.zeros(n, bool),
+                            np.zeros(n, bool), mask)
+
+    def step(self, leader_actions, follower_actions) -> StepOutput:
+        """Advance every unfinished row by one control period with the given action indices."""
+        self._require_started()
+        a_l = self._check_actions("leader", leader_actions, self.num_actions[0])
+        a_f = self._check_actions("follower", follower_actions, self.num_actions[1])
+        n = self.num_envs
+        rew = np.zeros((n, 2))
+        term = np.zeros(n, bool)
+        trunc = np.zeros(n, bool)
+        succ = np.zeros(n, bool)
+        active = np.zeros(n, bool)
+        _step_rows(
+            a_l, a_f, self.tables[0], self.tables[1], self._veh, self._cur, self._rng,
+            self._hist, self._head, self._tstep, self._done, self.obstacles,
+            self.vehicle, self.current_params, self.params, self.reward_params, self.bands,
+            self.termination_params, self.tracking_params,
+            self._obs, rew, term, trunc, succ, self._reason, self._recv, self._clear,
+            self._terr, active,
+        )  # fmt: skip
+        return self._output(rew, term, trunc, succ, active)
+
+    def vehicle_states(self) -> np.ndarray:
+        """(N, 2, 8) copy of the vehicle states [x, y, psi, u, v, r, delta, omega]."""
+        return self._veh.copy()
+
+    def current(self) -> np.ndarray:
+        """(N, 2) current velocity (m/s) in the inertial frame."""
+        return self._cur[:, :1] * self._cur[:, 1:]
+
+    # ------------------------------------------------------------------ internals
+
+    def _require_started(self) -> None:
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+
+    def _check_actions(self, agent: str, actions, count: int) -> np.ndarray:
+        arr = np.asarray(actions)
+        if arr.shape == () and self.num_envs == 1:
+            arr = arr.reshape(1)
+        if arr.shape != (self.num_envs,):
+            raise ValueError(
+                f"{agent} actions must have shape ({self.num_envs},), got {arr.shape}"
+            )
+        if not np.issubdtype(arr.dtype, np.integer):
+            if not (np.issubdtype(arr.dtype, np.floating) and np.all(np.mod(arr, 1) == 0)):
+                bad = arr.flat[0] if arr.size else arr
+                raise ValueError(
+                    f"{agent} action must be an integer index into its table, got {bad!r}"
+                )
+        arr = arr.astype(np.int64)
+        bad = (arr < 0) | (arr >= count)
+        if bad.any():
+            raise ValueError(
+                f"{agent} action {int(arr[bad][0])} is out of range: the {agent} has {count} "
+                f"actions (0..{count - 1}, config key actions.{agent})"
+            )
+        return arr
+
+    def _reset_mask(self, mask: np.ndarray) -> None:
+        _reset_rows(
+            mask, self._seeds, self._veh, self._cur, self._rng, self._hist, self._head,
+            self._tstep, self._done, self.obstacles, self.vehicle, self.current_params,
+            self.params, self.tracking_params, self._obs, self._recv, self._clear, self._terr,
+        )  # fmt: skip
+        self._reason[mask] = 0
+
+    def _output(self, rew, term, trunc, succ, active) -> StepOutput:
+        v = self._veh
+        obs = self._obs.copy()
+        return StepOutput(
+            obs=obs,
+            obs_norm=obs / self.obs_scale,
+            reward=rew,
+            terminated=term,
+            truncated=trunc,
+            success=succ,
+            reason=self._reason.copy(),
+            position=v[:, :, dyn.IX : dyn.IY + 1].copy(),
+            heading=v[:, :, dyn.IPSI].copy(),
+            speed=np.hypot(v[:, :, dyn.IU], v[:, :, dyn.IV]),
+            clearance=self._clear.copy(),
+            tracking_error=self._terr.copy(),
+            leader_received=self._recv.copy(),
+            steps=self._tstep.copy(),
+            active=active,
+            episode_seed=self._seeds.copy(),
+        )

@@ -1,0 +1,195 @@
+"""The paper's task equations, each written once (paper §4.2-4.4; SPEC §4-6).
+
+Observation geometry (o_1, o_2), evaluation rewards (Eq. 14-21), the terminating conditions
+(§4.2 and Eq. 17/21) and the tracking error (Eq. 22). They are numba kernels on scalars, fused
+into the batched environment's step and callable from Python (tests, evaluation, plots).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+
+import numpy as np
+
+from auvpaper._jit import kernel
+from auvpaper.config import Config
+
+# Terminating conditions as bits of a reason code (an episode may end for several at once).
+LEADER_ROUTE = 1 << 0  # |g_L| >= 30
+LEADER_HEADING = 1 << 1  # |a_L| >= pi
+LEADER_OBSTACLE = 1 << 2  # d_L <= 2
+FOLLOWER_NEAR = 1 << 3  # g_F < 5
+FOLLOWER_FAR = 1 << 4  # g_F > 25
+FOLLOWER_HEADING = 1 << 5  # |a_F| >= pi/3
+FOLLOWER_OBSTACLE = 1 << 6  # d_F <= 2
+LEADER_LEFT_AREA = 1 << 7  # leader outside Omega (no extra penalty)
+FOLLOWER_LEFT_AREA = 1 << 8  # follower outside Omega (no extra penalty)
+TIME_LIMIT = 1 << 9  # truncation
+GOAL = 1 << 10  # success: the leader reached x_goal with no failure
+LEADER_FAILURES = LEADER_ROUTE | LEADER_HEADING | LEADER_OBSTACLE
+FOLLOWER_FAILURES = FOLLOWER_NEAR | FOLLOWER_FAR | FOLLOWER_HEADING | FOLLOWER_OBSTACLE
+FAILURES = LEADER_FAILURES | FOLLOWER_FAILURES | LEADER_LEFT_AREA | FOLLOWER_LEFT_AREA
+REASON_NAMES = {
+    LEADER_ROUTE: "leader_route",
+    LEADER_HEADING: "leader_heading",
+    LEADER_OBSTACLE: "leader_obstacle",
+    FOLLOWER_NEAR: "follower_near",
+    FOLLOWER_FAR: "follower_far",
+    FOLLOWER_HEADING: "follower_heading",
+    FOLLOWER_OBSTACLE: "follower_obstacle",
+    LEADER_LEFT_AREA: "leader_left_area",
+    FOLLOWER_LEFT_AREA: "follower_left_area",
+    TIME_LIMIT: "time_limit",
+    GOAL: "goal",
+}
+
+RewardParams = namedtuple(
+    "RewardParams",
+    [
+        "leader_heading_divisor",
+        "leader_route_scale",
+        "follower_heading_weight",
+        "follower_heading_divisor",
+        "follower_distance_target",
+        "follower_distance_scale",
+        "failure",
+    ],
+)
+TerminationParams = namedtuple(
+    "TerminationParams",
+    [
+        "leader_route_max",
+        "leader_heading_max",
+        "follower_distance_min",
+        "follower_distance_max",
+        "follower_heading_max",
+        "obstacle_min",
+    ],
+)
+TrackingParams = namedtuple("TrackingParams", ["distance_target", "distance_scale", "heading_scale"])
+
+
+def reward_params(config: Config) -> tuple[RewardParams, np.ndarray]:
+    """Reward coefficients and the (B, 3) obstacle bands [lower, upper, reward]."""
+    r = config.rewards
+    params = RewardParams(
+        r.leader_heading_divisor,
+        r.leader_route_scale,
+        r.follower_heading_weight,
+        r.follower_heading_divisor,
+        r.follower_distance_target,
+        r.follower_distance_scale,
+        r.failure,
+    )
+    return params, np.asarray(r.obstacle_bands, dtype=float).reshape(-1, 3)
+
+
+def termination_params(config: Config) -> TerminationParams:
+    t = config.termination
+    return TerminationParams(
+        t.leader_route_max,
+        t.leader_heading_max,
+        t.follower_distance_min,
+        t.follower_distance_max,
+        t.follower_heading_max,
+        t.obstacle_min,
+    )
+
+
+def tracking_params(config: Config) -> TrackingParams:
+    t = config.tracking_error
+    return TrackingParams(t.distance_target, t.distance_scale, t.heading_scale)
+
+
+@kernel
+def wrap_angle(a):
+    """Wrap an angle to (-pi, pi]."""
+    return a - 2.0 * math.pi * math.ceil((a - math.pi) / (2.0 * math.pi))
+
+
+@kernel
+def leader_observation(x, y, psi, lookahead):
+    """(g_L, a_L) of o_1 (§3.3): distance from the route y = 0 (E4: g_L >= 0) and the angle from
+    the heading to the look-ahead point c, ``lookahead`` m ahead of the projection on the route
+    (positive when c is to the left)."""
+    return abs(y), wrap_angle(math.atan2(-y, lookahead) - psi)
+
+
+@kernel
+def follower_observation(x, y, psi, leader_x, leader_y):
+    """(g_F, a_F) of o_2 (§3.3): distance to the leader and the angle from the follower's heading
+    to the line towards the leader (positive when the leader is to the left)."""
+    dx = leader_x - x
+    dy = leader_y - y
+    return math.sqrt(dx * dx + dy * dy), wrap_angle(math.atan2(dy, dx) - psi)
+
+
+@kernel
+def obstacle_reward(d, bands):
+    """Eq. 16 / Eq. 20: the reward of the band lower < d <= upper that holds d (0 if none)."""
+    for b in range(bands.shape[0]):
+        if bands[b, 0] < d <= bands[b, 1]:
+            return bands[b, 2]
+    return 0.0
+
+
+@kernel
+def leader_failure(g, a, d, t):
+    """The leader's own terminating conditions (§4.2 (1), (2), (5); Eq. 17) as reason bits."""
+    code = 0
+    if abs(g) >= t.leader_route_max:
+        code |= LEADER_ROUTE
+    if abs(a) >= t.leader_heading_max:
+        code |= LEADER_HEADING
+    if d <= t.obstacle_min:
+        code |= LEADER_OBSTACLE
+    return code
+
+
+@kernel
+def follower_failure(g, a, d, t):
+    """The follower's own terminating conditions (§4.2 (3), (4), (5); Eq. 21) as reason bits."""
+    code = 0
+    if g < t.follower_distance_min:
+        code |= FOLLOWER_NEAR
+    if g > t.follower_distance_max:
+        code |= FOLLOWER_FAR
+    if abs(a) >= t.follower_heading_max:
+        code |= FOLLOWER_HEADING
+    if d <= t.obstacle_min:
+        code |= FOLLOWER_OBSTACLE
+    return code
+
+
+@kernel
+def leader_reward(g, a, d, failed, p, bands):
+    """r_L = r_L^c + r_L^a (Eq. 14): Eq. 15 + Eq. 16, plus Eq. 17's penalty if ``failed``."""
+    r = -abs(a) / p.leader_heading_divisor + abs(1.0 - g / p.leader_route_scale)  # Eq. 15
+    r += obstacle_reward(d, bands)  # Eq. 16
+    if failed:
+        r += p.failure  # Eq. 17
+    return r
+
+
+@kernel
+def follower_reward(g, a, d, failed, p, bands):
+    """r_F = r_F^c + r_F^a (Eq. 18): Eq. 19 + Eq. 20, plus Eq. 21's penalty if ``failed``."""
+    r = -abs(a) * p.follower_heading_weight / p.follower_heading_divisor + abs(
+        1.0 - abs(g - p.follower_distance_target) / p.follower_distance_scale
+    )  # Eq. 19
+    r += obstacle_reward(d, bands)  # Eq. 20
+    if failed:
+        r += p.failure  # Eq. 21
+    return r
+
+
+@kernel
+def tracking_error(g, a, p):
+    """Eq. 22: e_t = ((g_F - 15) / 10)^2 + (a_F / (pi/3))^2 (scalars or arrays)."""
+    return ((g - p.distance_target) / p.distance_scale) ** 2 + (a / p.heading_scale) ** 2
+
+
+def reason_names(code: int) -> list[str]:
+    """Human-readable names of the bits set in a reason code."""
+    return [name for bit, name in REASON_NAMES.items() if code & bit]

@@ -1,0 +1,103 @@
+"""Rangefinder sectors (SPEC §4): M rays over a span S centred on the heading, q sectors.
+
+Ray i points at psi - S/2 + i S/(M-1); sector k (0-based) holds rays k M/q ... (k+1) M/q - 1, so
+sector 0 is the right-most. A sector reads the shortest hit of its rays on any circular obstacle,
+the range when nothing is hit, and 0 when the vehicle is inside an obstacle.
+
+``sector_distances`` is the analytic form used by the environment: along a ray the hit distance
+on a circle grows with the ray's angle from the circle's bearing, so each sector's minimum is at
+its ray closest to that bearing. ``sector_distances_bruteforce`` casts all M rays; a property test
+checks the two agree to 1e-9 m.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from auvpaper._jit import kernel
+
+
+@kernel
+def _ray_hit(dist2, radius, phi):
+    """Distance along a ray at angle ``phi`` from the bearing of a circle whose centre lies at
+    squared distance ``dist2``; inf when the ray misses."""
+    dist = math.sqrt(dist2)
+    proj = dist * math.cos(phi)
+    disc = radius * radius - dist2 * math.sin(phi) ** 2
+    if disc < 0.0 or proj <= 0.0:
+        return math.inf
+    return proj - math.sqrt(disc)
+
+
+@kernel
+def sector_distances(px, py, psi, obstacles, n_rays, span, n_sectors, max_range, out):
+    """Write the ``n_sectors`` sector distances of a vehicle at (px, py, psi) into ``out``.
+
+    ``obstacles`` is (K, 3) of [x, y, radius].
+    """
+    for k in range(n_sectors):
+        out[k] = max_range
+    per_sector = n_rays // n_sectors
+    step = span / (n_rays - 1)
+    half = 0.5 * span
+    for j in range(obstacles.shape[0]):
+        dx = obstacles[j, 0] - px
+        dy = obstacles[j, 1] - py
+        radius = obstacles[j, 2]
+        dist2 = dx * dx + dy * dy
+        if dist2 <= radius * radius:
+            for k in range(n_sectors):
+                out[k] = 0.0
+            return
+        dist = math.sqrt(dist2)
+        if dist - radius > max_range:
+            continue
+        # bearing of the centre relative to the first (right-most) ray, in ray-index units
+        rel = math.atan2(dy, dx) - psi + half
+        rel = rel - 2.0 * math.pi * math.floor((rel + math.pi - half) / (2.0 * math.pi))
+        width = math.asin(radius / dist)
+        lo = int(math.floor((rel - width) / step)) - 1
+        hi = int(math.ceil((rel + width) / step)) + 1
+        if hi < 0 or lo > n_rays - 1:
+            continue
+        lo = max(lo, 0)
+        hi = min(hi, n_rays - 1)
+        centre = int(round(rel / step))
+        for k in range(lo // per_sector, hi // per_sector + 1):
+            first = k * per_sector
+            last = first + per_sector - 1
+            i = min(max(centre, first), last)
+            t = _ray_hit(dist2, radius, i * step - rel)
+            if t <= max_range and t < out[k]:
+                out[k] = t
+
+
+def sector_distances_bruteforce(
+    px: float,
+    py: float,
+    psi: float,
+    obstacles: np.ndarray,
+    n_rays: int,
+    span: float,
+    n_sectors: int,
+    max_range: float,
+) -> np.ndarray:
+    """Reference: cast every ray against every circle (NumPy), then take each sector's minimum."""
+    obstacles = np.asarray(obstacles, dtype=float).reshape(-1, 3)
+    if len(obstacles) and np.any(
+        np.hypot(obstacles[:, 0] - px, obstacles[:, 1] - py) <= obstacles[:, 2]
+    ):
+        return np.zeros(n_sectors)
+    theta = psi - span / 2 + np.arange(n_rays) * (span / (n_rays - 1))  # (M,)
+    ray = np.stack([np.cos(theta), np.sin(theta)], axis=1)  # (M, 2)
+    rel = obstacles[:, :2] - np.array([px, py])  # (K, 2)
+    proj = ray @ rel.T  # (M, K) distance along the ray to the foot of the centre
+    dist2 = np.sum(rel**2, axis=1)  # (K,)
+    disc = proj**2 - (dist2 - obstacles[:, 2] ** 2)
+    with np.errstate(invalid="ignore"):
+        hit = np.where((disc >= 0) & (proj > 0), proj - np.sqrt(np.maximum(disc, 0)), np.inf)
+    per_ray = hit.min(axis=1) if hit.shape[1] else np.full(n_rays, np.inf)
+    per_ray = np.where(per_ray <= max_range, per_ray, max_range)
+    return per_ray.reshape(n_sectors, -1).min(axis=1)

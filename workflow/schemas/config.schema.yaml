@@ -1,0 +1,271 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >-
+  auvpaper configuration (config.yaml). Every key is required in the merged configuration; an
+  override file (snakemake --configfile, auvpaper --config) only lists the keys it changes.
+type: object
+additionalProperties: false
+required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
+           tracking_error, observation_scale, calibration, bench]
+
+$defs:
+  positive: {type: number, exclusiveMinimum: 0}
+  nonneg: {type: number, minimum: 0}
+  pair:
+    type: array
+    items: {type: number}
+    minItems: 2
+    maxItems: 2
+  action:
+    type: object
+    additionalProperties: false
+    required: [name, fin1, rotor]
+    properties:
+      name: {type: string, minLength: 1}
+      fin1: {type: number, minimum: -0.7853981633974483, maximum: 0.7853981633974483,
+             description: "Fin1 angle in rad; |Fin1| <= pi/4 (Eq. 8)"}
+      rotor: {type: number, minimum: -510, maximum: 510,
+              description: "rotor speed in rad/s; negative = ahead"}
+  action_table:
+    type: array
+    minItems: 1
+    items: {$ref: "#/$defs/action"}
+  obstacle:
+    type: array
+    description: "[x, y, radius] in m"
+    items: {type: number}
+    minItems: 3
+    maxItems: 3
+  ring:
+    type: object
+    additionalProperties: false
+    required: [centre, radius, slots, cylinder_radius, open_slots]
+    properties:
+      centre: {$ref: "#/$defs/pair"}
+      radius: {$ref: "#/$defs/positive"}
+      slots: {type: integer, minimum: 1}
+      cylinder_radius: {$ref: "#/$defs/positive"}
+      open_slots: {type: array, items: {type: integer, minimum: 0}, uniqueItems: true}
+  task:
+    type: object
+    additionalProperties: false
+    properties:
+      obstacles: {type: array, items: {$ref: "#/$defs/obstacle"}}
+      rings: {type: array, items: {$ref: "#/$defs/ring"}}
+  band:
+    type: object
+    additionalProperties: false
+    required: [lower, upper, reward]
+    properties:
+      lower: {$ref: "#/$defs/nonneg"}
+      upper: {$ref: "#/$defs/nonneg"}
+      reward: {type: number}
+
+properties:
+  sim:
+    type: object
+    additionalProperties: false
+    required: [control_period_s, physics_step_s, integrator]
+    properties:
+      control_period_s: {type: number, exclusiveMinimum: 0, maximum: 5}
+      physics_step_s: {type: number, exclusiveMinimum: 0, maximum: 0.05,
+                       description: "fixed physics step, <= 0.05 s (SPEC §3)"}
+      integrator: {enum: [euler, rk4]}
+
+  vehicle:
+    type: object
+    additionalProperties: false
+    required: [rho, mass, length, diameter, izz, added_mass, munk_factor, surge_drag,
+               low_speed_damping, crossflow_cd, hull_lift, rudder, thruster]
+    properties:
+      rho: {$ref: "#/$defs/positive"}
+      mass: {$ref: "#/$defs/positive"}
+      length: {$ref: "#/$defs/positive"}
+      diameter: {$ref: "#/$defs/positive"}
+      izz: {$ref: "#/$defs/positive"}
+      added_mass:
+        type: object
+        additionalProperties: false
+        required: [surge, sway, yaw]
+        properties:
+          surge: {$ref: "#/$defs/nonneg"}
+          sway: {$ref: "#/$defs/nonneg"}
+          yaw: {$ref: "#/$defs/nonneg"}
+      munk_factor: {type: number, minimum: 0, maximum: 1}
+      surge_drag: {$ref: "#/$defs/positive"}
+      low_speed_damping:
+        type: object
+        additionalProperties: false
+        required: [surge_time_s, sway_time_s, yaw_time_s, fade]
+        properties:
+          surge_time_s: {$ref: "#/$defs/positive"}
+          sway_time_s: {$ref: "#/$defs/positive"}
+          yaw_time_s: {$ref: "#/$defs/positive"}
+          fade: {$ref: "#/$defs/nonneg"}
+      crossflow_cd: {$ref: "#/$defs/nonneg"}
+      hull_lift:
+        type: object
+        additionalProperties: false
+        required: [coefficient, x]
+        properties:
+          coefficient: {$ref: "#/$defs/nonneg"}
+          x: {type: number}
+      rudder:
+        type: object
+        additionalProperties: false
+        required: [count, area, lift_slope, x, stall_angle, limit, time_constant_s, fin1_sign]
+        properties:
+          count: {type: integer, minimum: 1}
+          area: {$ref: "#/$defs/positive"}
+          lift_slope: {$ref: "#/$defs/positive"}
+          x: {type: number, exclusiveMaximum: 0, description: "behind the centre of gravity"}
+          stall_angle: {type: number, exclusiveMinimum: 0, maximum: 1.5707963267948966}
+          limit: {type: number, exclusiveMinimum: 0, maximum: 0.7853981633974483}
+          time_constant_s: {$ref: "#/$defs/positive"}
+          fin1_sign: {enum: [-1, 1, -1.0, 1.0]}
+      thruster:
+        type: object
+        additionalProperties: false
+        required: [k_t, time_constant_s, max_rotor]
+        properties:
+          k_t: {$ref: "#/$defs/positive"}
+          time_constant_s: {$ref: "#/$defs/positive"}
+          max_rotor: {$ref: "#/$defs/positive"}
+
+  current:
+    type: object
+    additionalProperties: false
+    required: [speed_min, speed_max, initial_speed, mu, noise_amp, noise_reference_step_s]
+    properties:
+      speed_min: {$ref: "#/$defs/nonneg"}
+      speed_max: {type: number, minimum: 0, maximum: 2.0,
+                  description: "m/s; above ~2 m/s the vehicle (cruise 1.5 m/s) loses control"}
+      initial_speed:
+        type: array
+        items: {$ref: "#/$defs/nonneg"}
+        minItems: 2
+        maxItems: 2
+      mu: {type: number, minimum: 0, maximum: 1}
+      noise_amp: {type: number, minimum: 0, maximum: 1}
+      noise_reference_step_s: {$ref: "#/$defs/positive"}
+
+  sensors:
+    type: object
+    additionalProperties: false
+    required: [rays, span, sectors, range]
+    properties:
+      rays: {type: integer, minimum: 2}
+      span: {type: number, exclusiveMinimum: 0, maximum: 3.141592653589793,
+             description: "rad, total field of view centred on the heading (<= pi)"}
+      sectors: {type: integer, minimum: 1}
+      range: {$ref: "#/$defs/positive"}
+
+  world:
+    type: object
+    additionalProperties: false
+    required: [x_goal, area, lookahead, start, time_limit_steps, delay_s]
+    properties:
+      x_goal: {type: number}
+      area:
+        type: object
+        additionalProperties: false
+        required: [x, y]
+        properties:
+          x: {$ref: "#/$defs/pair"}
+          y: {$ref: "#/$defs/pair"}
+      lookahead: {$ref: "#/$defs/positive"}
+      start:
+        type: object
+        additionalProperties: false
+        required: [leader, follower, heading, rotor]
+        properties:
+          leader: {$ref: "#/$defs/pair"}
+          follower: {$ref: "#/$defs/pair"}
+          heading: {type: number}
+          rotor: {type: number, minimum: -510, maximum: 510}
+      time_limit_steps: {type: integer, minimum: 1}
+      delay_s: {type: number, minimum: 0, maximum: 10}
+
+  tasks:
+    type: object
+    minProperties: 1
+    additionalProperties: {$ref: "#/$defs/task"}
+    propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+
+  actions:
+    type: object
+    additionalProperties: false
+    required: [leader, follower]
+    properties:
+      leader: {$ref: "#/$defs/action_table"}
+      follower: {$ref: "#/$defs/action_table"}
+
+  rewards:
+    type: object
+    additionalProperties: false
+    required: [leader, follower, obstacle_bands, failure]
+    properties:
+      leader:
+        type: object
+        additionalProperties: false
+        required: [heading_divisor, route_scale]
+        properties:
+          heading_divisor: {$ref: "#/$defs/positive"}
+          route_scale: {$ref: "#/$defs/positive"}
+      follower:
+        type: object
+        additionalProperties: false
+        required: [heading_weight, heading_divisor, distance_target, distance_scale]
+        properties:
+          heading_weight: {type: number}
+          heading_divisor: {$ref: "#/$defs/positive"}
+          distance_target: {$ref: "#/$defs/positive"}
+          distance_scale: {$ref: "#/$defs/positive"}
+      obstacle_bands: {type: array, items: {$ref: "#/$defs/band"}}
+      failure: {type: number}
+
+  termination:
+    type: object
+    additionalProperties: false
+    required: [leader_route_max, leader_heading_max, follower_distance, follower_heading_max,
+               obstacle_min]
+    properties:
+      leader_route_max: {$ref: "#/$defs/positive"}
+      leader_heading_max: {type: number, exclusiveMinimum: 0, maximum: 3.141592653589793}
+      follower_distance: {$ref: "#/$defs/pair"}
+      follower_heading_max: {type: number, exclusiveMinimum: 0, maximum: 3.141592653589793}
+      obstacle_min: {$ref: "#/$defs/nonneg"}
+
+  tracking_error:
+    type: object
+    additionalProperties: false
+    required: [distance_target, distance_scale, heading_scale]
+    properties:
+      distance_target: {$ref: "#/$defs/positive"}
+      distance_scale: {$ref: "#/$defs/positive"}
+      heading_scale: {$ref: "#/$defs/positive"}
+
+  observation_scale:
+    type: object
+    additionalProperties: false
+    required: [leader_distance, follower_distance, angle, sector]
+    properties:
+      leader_distance: {$ref: "#/$defs/positive"}
+      follower_distance: {$ref: "#/$defs/positive"}
+      angle: {$ref: "#/$defs/positive"}
+      sector: {$ref: "#/$defs/positive"}
+
+  calibration:
+    type: object
+    additionalProperties: false
+    required: [duration_s, fit_window_s]
+    properties:
+      duration_s: {type: number, minimum: 10}
+      fit_window_s: {$ref: "#/$defs/positive"}
+
+  bench:
+    type: object
+    additionalProperties: false
+    required: [num_envs, steps]
+    properties:
+      num_envs: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+      steps: {type: integer, minimum: 1}
