@@ -1,0 +1,6 @@
+"""The leader-follower formation environment: batched core and PettingZoo view."""
+
+from auvpaper.env.batch import AGENTS, FormationBatch, StepOutput
+from auvpaper.env.pettingzoo_env import FormationParallelEnv, parallel_env
+
+__all__ = ["AGENTS", "FormationBatch", "FormationParallelEnv", "StepOutput", "parallel_env"]

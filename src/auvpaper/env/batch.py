@@ -135,7 +135,7 @@ def _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear):
     obs[i, FOLLOWER, 1] = a
     for agent in range(2):
         s = veh[i, agent]
-        sector_distances(
+        clear[i, agent] = sector_distances(
             s[dyn.IX],
             s[dyn.IY],
             s[dyn.IPSI],
@@ -146,14 +146,6 @@ def _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear):
             ep.max_range,
             obs[i, agent, 2:],
         )
-        best = math.inf
-        for j in range(obstacles.shape[0]):
-            gap = (
-                math.sqrt((obstacles[j, 0] - s[dyn.IX]) ** 2 + (obstacles[j, 1] - s[dyn.IY]) ** 2)
-                - obstacles[j, 2]
-            )
-            best = min(best, gap)
-        clear[i, agent] = best
     if ep.delay_steps == 0.0:
         return obs[i, FOLLOWER, 0], obs[i, FOLLOWER, 1]
     return eq.follower_observation(
@@ -394,10 +386,16 @@ class FormationBatch:
         return self._output(np.zeros((n, 2)), np.zeros(n, bool), np.zeros(n, bool),
                             np.zeros(n, bool), np.ones(n, bool))
 
-    def reset_done(self) -> StepOutput:
-        """Start the next episode in every finished row; other rows are reported unchanged."""
+    def reset_done(self, rows=None) -> StepOutput:
+        """Start the next episode in every finished row (or in the rows of the boolean ``rows``
+        mask, finished or not); other rows are reported unchanged."""
         self._require_started()
-        mask = self._done.copy()
+        if rows is None:
+            mask = self._done.copy()
+        else:
+            mask = np.asarray(rows, dtype=bool)
+            if mask.shape != (self.num_envs,):
+                raise ValueError(f"rows must be a ({self.num_envs},) mask, got {mask.shape}")
         _next_episode_seeds(mask, self._base_seed, self._episode, self._seeds)
         self._reset_mask(mask)
         n = self.num_envs

@@ -91,39 +91,25 @@ def vehicle_params(v: VehicleConfig, dt: float) -> VehicleParams:
 
 
 @kernel
-def _sq_antiderivative(v, r, x):
-    """Antiderivative of (v + r x)^2."""
-    return v * v * x + v * r * x * x + r * r * x * x * x / 3.0
-
-
-@kernel
-def _xsq_antiderivative(v, r, x):
-    """Antiderivative of x (v + r x)^2."""
-    return 0.5 * v * v * x * x + 2.0 * v * r * x * x * x / 3.0 + 0.25 * r * r * x**4
-
-
-@kernel
 def crossflow_integrals(v: float, r: float, h: float) -> tuple[float, float]:
-    """Closed-form strip integrals I0 = int s|s| dx and I1 = int x s|s| dx over [-h, h], s = v + r x.
+    """Closed-form strip integrals over the hull x in [-h, h] with s = v + r x:
 
-    The cross-flow force is Y = -k I0 and its moment N = -k I1 (sheet §6.2, strip theory in the
-    limit of infinitely many strips). Split at the zero of s where it lies inside the hull.
+        I0 = int s|s| dx,  I1 = int x s|s| dx.
+
+    The cross-flow force is Y = -k I0 and its moment N = -k I1 (sheet §6.2: strip theory in the
+    limit of infinitely many strips). Where s keeps one sign, s|s| = sign * s^2 integrates to
+    sign (2 v^2 h + 2 r^2 h^3 / 3) and sign (4 v r h^3 / 3); where s changes sign at
+    x0 = -v/r inside the hull, the integral splits there, which gives the second pair.
     """
-    if r != 0.0:
-        x0 = -v / r
-    else:
-        x0 = 2.0 * h + 1.0
-    if -h < x0 < h:
-        sign = 1.0 if v - r * h > 0.0 else -1.0
-        return (
-            sign * (2.0 * _sq_antiderivative(v, r, x0) - _sq_antiderivative(v, r, -h)
-                    - _sq_antiderivative(v, r, h)),
-            sign * (2.0 * _xsq_antiderivative(v, r, x0) - _xsq_antiderivative(v, r, -h)
-                    - _xsq_antiderivative(v, r, h)),
-        )
-    sign = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else (1.0 if r > 0.0 else -1.0))
-    h3 = h * h * h
-    return (sign * (2.0 * v * v * h + 2.0 * r * r * h3 / 3.0), sign * (4.0 * v * r * h3 / 3.0))
+    if abs(v) >= abs(r) * h:  # no sign change inside the hull
+        sign = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+        h3 = h * h * h
+        return sign * (2.0 * v * v * h + 2.0 * r * r * h3 / 3.0), sign * (4.0 * v * r * h3 / 3.0)
+    sign = 1.0 if r < 0.0 else -1.0  # sign of s at x = -h
+    h2 = h * h
+    i0 = sign * (-2.0 * v * v * v / (3.0 * r) - 2.0 * v * r * h2)
+    i1 = sign * (v**4 / (6.0 * r * r) - v * v * h2 - 0.5 * r * r * h2 * h2)
+    return i0, i1
 
 
 @kernel

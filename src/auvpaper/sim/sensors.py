@@ -33,7 +33,8 @@ def _ray_hit(dist2, radius, phi):
 
 @kernel
 def sector_distances(px, py, psi, obstacles, n_rays, span, n_sectors, max_range, out):
-    """Write the ``n_sectors`` sector distances of a vehicle at (px, py, psi) into ``out``.
+    """Write the ``n_sectors`` sector distances of a vehicle at (px, py, psi) into ``out``; return
+    the true clearance (distance from the vehicle to the nearest obstacle surface, m).
 
     ``obstacles`` is (K, 3) of [x, y, radius].
     """
@@ -42,22 +43,28 @@ def sector_distances(px, py, psi, obstacles, n_rays, span, n_sectors, max_range,
     per_sector = n_rays // n_sectors
     step = span / (n_rays - 1)
     half = 0.5 * span
+    cos_psi, sin_psi = math.cos(psi), math.sin(psi)
+    clearance = math.inf
+    inside = False
     for j in range(obstacles.shape[0]):
         dx = obstacles[j, 0] - px
         dy = obstacles[j, 1] - py
         radius = obstacles[j, 2]
         dist2 = dx * dx + dy * dy
-        if dist2 <= radius * radius:
-            for k in range(n_sectors):
-                out[k] = 0.0
-            return
         dist = math.sqrt(dist2)
-        if dist - radius > max_range:
+        clearance = min(clearance, dist - radius)
+        if dist <= radius:
+            inside = True
             continue
-        # bearing of the centre relative to the first (right-most) ray, in ray-index units
+        if inside or dist - radius > max_range:
+            continue
+        # entirely behind the vehicle: no ray of a span <= pi can reach it
+        if dx * cos_psi + dy * sin_psi < -radius:
+            continue
+        # bearing of the centre from the first (right-most) ray, wrapped to [half-pi, half+pi)
         rel = math.atan2(dy, dx) - psi + half
         rel = rel - 2.0 * math.pi * math.floor((rel + math.pi - half) / (2.0 * math.pi))
-        width = math.asin(radius / dist)
+        width = 0.5 * math.pi * radius / dist  # >= asin(radius / dist): a safe angular bound
         lo = int(math.floor((rel - width) / step)) - 1
         hi = int(math.ceil((rel + width) / step)) + 1
         if hi < 0 or lo > n_rays - 1:
@@ -72,6 +79,10 @@ def sector_distances(px, py, psi, obstacles, n_rays, span, n_sectors, max_range,
             t = _ray_hit(dist2, radius, i * step - rel)
             if t <= max_range and t < out[k]:
                 out[k] = t
+    if inside:
+        for k in range(n_sectors):
+            out[k] = 0.0
+    return clearance
 
 
 def sector_distances_bruteforce(

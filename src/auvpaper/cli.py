@@ -1,0 +1,81 @@
+"""The ``auvpaper`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+from auvpaper.config import ConfigError, load_config
+
+
+def _cmd_calibrate(args: argparse.Namespace) -> int:
+    from auvpaper.sim.calibration import calibrate
+
+    cal = calibrate(load_config(args.config))
+    if args.json:
+        print(json.dumps(cal.to_json()))
+        return 0
+    print("steady straight speed")
+    for s in cal.straight:
+        print(f"  rotor {s.rotor:7.1f} rad/s: {s.speed:.3f} m/s (90 % after {s.time_to_90pct_s:.1f} s)")
+    print("steady turns")
+    for t in cal.turns:
+        print(
+            f"  Fin1 {t.fin1:+.3f} rad, rotor {t.rotor:7.1f}: radius {t.radius_m:5.2f} m, "
+            f"speed {t.speed:.3f} m/s (-{t.speed_drop_pct:.1f} %), turns {t.direction}"
+        )
+    return 0
+
+
+def _cmd_bench_env(args: argparse.Namespace) -> int:
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+    from auvpaper.bench import bench_env
+
+    cfg = load_config(args.config)
+    sizes = [args.num_envs] if args.num_envs else list(cfg.bench["num_envs"])
+    steps = args.steps or int(cfg.bench["steps"])
+    results = [bench_env(cfg, n, steps, task=args.task) for n in sizes]
+    if args.json:
+        print(json.dumps(results[0] if len(results) == 1 else results))
+        return 0
+    print(f"{'num_envs':>9} {'agent-steps/s':>14} {'ms/step':>9}  (task {args.task}, one thread)")
+    for r in results:
+        print(f"{r['num_envs']:>9} {r['agent_steps_per_s']:>14,.0f} "
+              f"{1e3 * r['seconds'] / r['steps']:>9.3f}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="auvpaper", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    cal = sub.add_parser("calibrate", help="steady speeds and turning circles of the vehicle")
+    cal.add_argument("--config", help="YAML file merged over the default config.yaml")
+    cal.add_argument("--json", action="store_true", help="print one JSON object")
+    cal.set_defaults(func=_cmd_calibrate)
+
+    bench = sub.add_parser("bench", help="throughput benchmarks")
+    bench_sub = bench.add_subparsers(dest="target", required=True)
+    env = bench_sub.add_parser("env", help="agent-steps per second of the batched environment")
+    env.add_argument("--num-envs", type=int, help="parallel episodes (default: bench.num_envs)")
+    env.add_argument("--steps", type=int, help="control steps to time (default: bench.steps)")
+    env.add_argument("--task", default="original")
+    env.add_argument("--config", help="YAML file merged over the default config.yaml")
+    env.add_argument("--json", action="store_true", help="print JSON")
+    env.set_defaults(func=_cmd_bench_env)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (ConfigError, ValueError) as exc:
+        print(f"auvpaper: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,139 @@
+"""PettingZoo ParallelEnv view of one row of the batched formation environment.
+
+Agents "leader" and "follower"; actions are indices into the paper's Table 1 / Table 2
+(``config.actions``); observations are the normalised vectors [g, a, d_1..d_6] / scale that the
+policies see. ``infos[agent]`` holds the raw values and the vehicle's pose. All dynamics,
+observations and rewards come from ``FormationBatch``; this class only reshapes them.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from auvpaper.config import Config
+from auvpaper.env import equations as eq
+from auvpaper.env.batch import AGENTS, FormationBatch, StepOutput
+
+
+class FormationParallelEnv(ParallelEnv):
+    """Leader-follower formation task with obstacles (Fang et al. 2022, §4.2)."""
+
+    metadata = {"name": "auvpaper_formation_v0", "render_modes": [], "is_parallelizable": True}
+
+    def __init__(
+        self,
+        task: str = "original",
+        delay_s: float = 0.0,
+        config: Config | None = None,
+        render_mode: str | None = None,
+    ) -> None:
+        if render_mode is not None:
+            raise ValueError(
+                f"render_mode {render_mode!r} is not supported (only None); draw episodes with "
+                "auvpaper.plots from the positions in infos"
+            )
+        self.render_mode = render_mode
+        self._batch = FormationBatch(1, task=task, config=config, delay_s=delay_s)
+        self.config = self._batch.config
+        self.task = task
+        self.delay_s = self._batch.delay_s
+        self.obstacles = self._batch.obstacles.copy()  # (K, 3): x, y, radius in m
+        self.possible_agents = list(AGENTS)
+        self.agents: list[str] = []
+        q = self._batch.obs_size - 2
+        low = np.array([0.0, -1.0] + [0.0] * q, dtype=np.float32)
+        high = np.array([10.0, 1.0] + [1.0] * q, dtype=np.float32)
+        self._observation_spaces = {
+            a: spaces.Box(low=low, high=high, dtype=np.float32) for a in AGENTS
+        }
+        self._action_spaces = {
+            a: spaces.Discrete(n) for a, n in zip(AGENTS, self._batch.num_actions, strict=True)
+        }
+        self._seeded = False
+        self._last: StepOutput | None = None
+
+    def observation_space(self, agent: str) -> spaces.Box:
+        return self._observation_spaces[agent]
+
+    def action_space(self, agent: str) -> spaces.Discrete:
+        return self._action_spaces[agent]
+
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        if seed is not None:
+            out = self._batch.reset(seed=seed)
+        elif not self._seeded:
+            entropy = np.random.SeedSequence().entropy % (2**63)
+            out = self._batch.reset(seed=int(entropy))
+        else:
+            out = self._batch.reset_done(rows=np.ones(1, dtype=bool))
+        self._seeded = True
+        self._last = out
+        self.agents = list(AGENTS)
+        return self._observations(out), self._infos(out)
+
+    def step(self, actions: dict[str, Any]):
+        if not self.agents:
+            raise RuntimeError("the episode is over: call reset() before step()")
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise ValueError(f"step() needs an action for every agent; missing {missing}")
+        out = self._batch.step(
+            np.array([actions["leader"]]).reshape(1), np.array([actions["follower"]]).reshape(1)
+        )
+        self._last = out
+        obs = self._observations(out)
+        rewards = {a: float(out.reward[0, k]) for k, a in enumerate(AGENTS)}
+        terminations = {a: bool(out.terminated[0]) for a in AGENTS}
+        truncations = {a: bool(out.truncated[0]) for a in AGENTS}
+        infos = self._infos(out)
+        if out.done[0]:
+            self.agents = []
+        return obs, rewards, terminations, truncations, infos
+
+    def state(self) -> np.ndarray:
+        """Both agents' normalised observations, concatenated (leader first)."""
+        if self._last is None:
+            raise RuntimeError("call reset() first")
+        return self._last.obs_norm[0].reshape(-1).astype(np.float32)
+
+    def render(self) -> None:
+        return None
+
+    def close(self) -> None:
+        return None
+
+    def _observations(self, out: StepOutput) -> dict[str, np.ndarray]:
+        return {a: out.obs_norm[0, k].astype(np.float32) for k, a in enumerate(AGENTS)}
+
+    def _infos(self, out: StepOutput) -> dict[str, dict[str, Any]]:
+        reasons = eq.reason_names(int(out.reason[0]))
+        infos = {}
+        for k, a in enumerate(AGENTS):
+            infos[a] = {
+                "position": out.position[0, k].copy(),
+                "heading": float(out.heading[0, k]),
+                "g": float(out.obs[0, k, 0]),
+                "a": float(out.obs[0, k, 1]),
+                "d": out.obs[0, k, 2:].copy(),
+                "clearance": float(out.clearance[0, k]),
+                "success": bool(out.success[0]),
+                "reasons": reasons,
+                "tracking_error": float(out.tracking_error[0]),
+                "step": int(out.steps[0]),
+                "episode_seed": int(out.episode_seed[0]),
+            }
+        return infos
+
+
+def parallel_env(
+    task: str = "original",
+    delay_s: float = 0.0,
+    config: Config | None = None,
+    render_mode: str | None = None,
+) -> FormationParallelEnv:
+    """The formation task as a PettingZoo ParallelEnv (see FormationParallelEnv)."""
+    return FormationParallelEnv(task=task, delay_s=delay_s, config=config, render_mode=render_mode)

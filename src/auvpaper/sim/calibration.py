@@ -1,0 +1,122 @@
+"""Vehicle calibration: steady straight speeds and steady turning circles of the action tables.
+
+Each manoeuvre starts at the steady straight speed of its rotor setting, holds one command for
+``calibration.duration_s`` with no current, and averages the last ``calibration.fit_window_s``.
+The turning radius is the steady speed over the steady yaw rate, R = U / |r|.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from auvpaper.config import Config
+from auvpaper.sim import dynamics as dyn
+
+
+@dataclass(frozen=True)
+class StraightRun:
+    rotor: float  # rad/s (negative = ahead)
+    speed: float  # steady speed, m/s
+    time_to_90pct_s: float  # from rest to 90 % of the steady speed
+
+
+@dataclass(frozen=True)
+class TurnRun:
+    fin1: float  # commanded Fin1, rad (table convention)
+    rudder: float  # model rudder angle = fin1_sign * Fin1, rad (+ turns counter-clockwise)
+    rotor: float
+    radius_m: float
+    speed: float  # steady in-turn speed, m/s
+    yaw_rate: float  # steady yaw rate, rad/s (+ counter-clockwise)
+    speed_drop_pct: float  # in-turn speed below the straight speed at this rotor
+    direction: str  # "left" (counter-clockwise) or "right"
+
+
+@dataclass(frozen=True)
+class Calibration:
+    straight: list[StraightRun]
+    turns: list[TurnRun]
+    trajectories: dict[tuple[float, float], np.ndarray]  # (fin1, rotor) -> (K, 2) x, y
+
+    def to_json(self) -> dict:
+        """``speed``: rotor -> m/s; ``turn``: one record per (rudder, rotor)."""
+        return {
+            "speed": {_rotor_key(s.rotor): s.speed for s in self.straight},
+            "turn": [
+                {k: v for k, v in asdict(t).items() if k != "fin1"} | {"fin1": t.fin1}
+                for t in self.turns
+            ],
+        }
+
+    def rows(self) -> list[dict]:
+        """Flat table rows (one per manoeuvre) for ``results/calibration/vehicle.csv``."""
+        out = []
+        for s in self.straight:
+            out.append({"manoeuvre": "straight", "fin1": 0.0, "rudder": 0.0, "rotor": s.rotor,
+                        "speed": s.speed, "radius_m": math.inf, "yaw_rate": 0.0,
+                        "speed_drop_pct": 0.0, "direction": "straight",
+                        "time_to_90pct_s": s.time_to_90pct_s})
+        for t in self.turns:
+            out.append({"manoeuvre": "turn", "fin1": t.fin1, "rudder": t.rudder,
+                        "rotor": t.rotor, "speed": t.speed, "radius_m": t.radius_m,
+                        "yaw_rate": t.yaw_rate, "speed_drop_pct": t.speed_drop_pct,
+                        "direction": t.direction, "time_to_90pct_s": math.nan})
+        return out
+
+
+def _rotor_key(rotor: float) -> str:
+    return str(int(rotor)) if float(rotor).is_integer() else repr(float(rotor))
+
+
+def _run(config: Config, s0: np.ndarray, rudder: float, rotor: float) -> np.ndarray:
+    sim = config.sim
+    p = dyn.vehicle_params(config.vehicle, sim.dt)
+    steps = int(round(config.calibration["duration_s"] / sim.dt))
+    return dyn.simulate(
+        s0, np.array([rudder]), np.array([rotor]), steps, p, dyn.INTEGRATORS[sim.integrator],
+        0.0, 0.0,
+    )
+
+
+def calibrate(config: Config) -> Calibration:
+    """Measure every rotor setting and every (Fin1, rotor) turn of the two action tables."""
+    sim = config.sim
+    p = dyn.vehicle_params(config.vehicle, sim.dt)
+    window = max(1, int(round(config.calibration["fit_window_s"] / sim.dt)))
+    actions = list(config.leader_actions) + list(config.follower_actions)
+    rotors = sorted({a.rotor for a in actions}, key=abs)
+    straight, base_speed = [], {}
+    for rotor in rotors:
+        traj = _run(config, dyn.initial_state(0, 0, 0, 0.0, 0.0), 0.0, rotor)
+        u = traj[:, dyn.IU]
+        steady = float(u[-window:].mean())
+        reach = np.flatnonzero(u >= 0.9 * steady)
+        straight.append(StraightRun(rotor, steady, float(reach[0] * sim.dt) if reach.size else math.nan))
+        base_speed[rotor] = steady
+    turns, trajectories = [], {}
+    combos = sorted({(a.fin1, a.rotor) for a in actions if a.fin1 != 0.0},
+                    key=lambda c: (abs(c[1]), c[0]))
+    for fin1, rotor in combos:
+        rudder = config.vehicle.fin1_sign * fin1
+        s0 = dyn.initial_state(0, 0, 0, dyn.steady_speed(p, rotor), rotor)
+        traj = _run(config, s0, rudder, rotor)
+        tail = traj[-window:]
+        speed = float(np.hypot(tail[:, dyn.IU], tail[:, dyn.IV]).mean())
+        yaw = float(tail[:, dyn.IR].mean())
+        turns.append(
+            TurnRun(
+                fin1=fin1,
+                rudder=rudder,
+                rotor=rotor,
+                radius_m=speed / abs(yaw) if yaw != 0 else math.inf,
+                speed=speed,
+                yaw_rate=yaw,
+                speed_drop_pct=100.0 * (1.0 - speed / base_speed[rotor]),
+                direction="left" if yaw > 0 else "right",
+            )
+        )
+        trajectories[(fin1, rotor)] = traj[:, dyn.IX : dyn.IY + 1].copy()
+    return Calibration(straight, turns, trajectories)
