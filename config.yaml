@@ -8,9 +8,10 @@
 sim:
   control_period_s: 0.4      # SPEC §3 / E10: the paper gives none; 0.4 s puts expert returns near ~200
   physics_step_s: 0.05       # sheet §6.2: dt <= 0.05 s (8 physics steps per control period)
-  integrator: euler          # euler: explicit Euler on (u, v, r), exact exponential actuator lags,
-                             # midpoint heading for the position; rk4: classical RK4 (4x the cost).
-                             # tests/test_dynamics.py checks euler@0.05 s against rk4@0.005 s.
+  integrator: midpoint       # midpoint: 2nd-order Runge-Kutta on (u, v, r), exact exponential
+                             # actuator lags (forces see their mean over the step); euler: one
+                             # evaluation (misses the 5 cm target below by ~6x); rk4: 4 evaluations.
+                             # tests/test_dynamics.py checks midpoint@0.05 s against rk4@0.005 s.
 
 vehicle:                     # Sailfish 210, planar 3-DOF Fossen model (SPEC §3, sheet §6)
   rho: 1026.0                # kg/m^3, sea water (PVS)
@@ -25,9 +26,9 @@ vehicle:                     # Sailfish 210, planar 3-DOF Fossen model (SPEC §3
   munk_factor: 0.5           # share of the ideal-fluid Munk moment (A22 - A11) u v kept (sheet: 0.5)
   surge_drag: 7.1            # kg/m, -X_u|u|: Cd 0.40 on frontal area 0.0346 m^2 (sheet)
   low_speed_damping:         # -(m + A_ii)/T_i * exp(-fade * U) * nu_i, PVS form (sheet)
-    surge_time_s: 20.0
-    sway_time_s: 20.0
-    yaw_time_s: 5.0
+    surge_time_s: 20.0       # s, PVS T_surge (sheet)
+    sway_time_s: 20.0        # s, PVS T_sway (sheet)
+    yaw_time_s: 5.0          # s, PVS old T_yaw (sheet)
     fade: 3.0                # 1/(m/s); negligible at cruise, keeps the vehicle stable near rest
   crossflow_cd: 1.1          # hull cross-flow drag, strip theory over +-L/2 with width D (sheet);
                              # integrated in closed form (the limit of infinitely many strips)
@@ -35,7 +36,7 @@ vehicle:                     # Sailfish 210, planar 3-DOF Fossen model (SPEC §3
     coefficient: 1.2         # c_ydbeta, Y = -1/2 rho D^2 c u v (Prestero, sheet)
     x: -0.55                 # m, centre of pressure, N = x * Y (Prestero -0.24 L, sheet)
   rudder:                    # the two vertical fins Fin1/Fin3 (mirror-mounted, one command)
-    count: 2
+    count: 2                 # two vertical rudders (paper §2.3)
     area: 0.010              # m^2 each; REMUS/LAUV fins scaled by diameter^2 (sheet)
     lift_slope: 3.0          # 1/rad (LAUV, ECA allocator, Prestero: 3.0-3.12)
     x: -1.05                 # m, tail position

@@ -42,3 +42,5 @@ def _cache_dir() -> Path:
 numba.config.CACHE_DIR = str(_cache_dir())
 
 kernel = njit(cache=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+# the same, but compiled as a separate function (for code kept out of the hot loop)
+kernel_call = njit(cache=True, error_model="numpy", fastmath=FASTMATH)

@@ -32,3 +32,30 @@ def write_text(path: str | os.PathLike, text: str) -> None:
     """Atomically write a text file."""
     with atomic_path(path) as tmp:
         tmp.write_text(text)
+
+
+@contextlib.contextmanager
+def redirect_output(log_path: str | os.PathLike | None) -> Iterator[None]:
+    """Send stdout, stderr and ``logging`` to ``log_path`` (a rule's log); no-op for None."""
+    import logging
+
+    if log_path is None:
+        yield
+        return
+    Path(log_path).parent.mkdir(parents=True, exist_ok=True)
+    with open(log_path, "w", buffering=1) as log:
+        handler = logging.StreamHandler(log)
+        handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s"))
+        root = logging.getLogger()
+        root.addHandler(handler)
+        root.setLevel(logging.INFO)
+        with contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
+            try:
+                yield
+            except BaseException:
+                import traceback
+
+                traceback.print_exc(file=log)
+                raise
+            finally:
+                root.removeHandler(handler)

@@ -69,7 +69,7 @@ properties:
       control_period_s: {type: number, exclusiveMinimum: 0, maximum: 5}
       physics_step_s: {type: number, exclusiveMinimum: 0, maximum: 0.05,
                        description: "fixed physics step, <= 0.05 s (SPEC §3)"}
-      integrator: {enum: [euler, rk4]}
+      integrator: {enum: [euler, midpoint, rk4]}
 
   vehicle:
     type: object

@@ -14,6 +14,7 @@ import numpy as np
 
 from auvpaper._jit import kernel
 from auvpaper.config import Config
+from auvpaper.sim.fastmath import atan2
 
 # Terminating conditions as bits of a reason code (an episode may end for several at once).
 LEADER_ROUTE = 1 << 0  # |g_L| >= 30
@@ -113,7 +114,7 @@ def leader_observation(x, y, psi, lookahead):
     """(g_L, a_L) of o_1 (§3.3): distance from the route y = 0 (E4: g_L >= 0) and the angle from
     the heading to the look-ahead point c, ``lookahead`` m ahead of the projection on the route
     (positive when c is to the left)."""
-    return abs(y), wrap_angle(math.atan2(-y, lookahead) - psi)
+    return abs(y), wrap_angle(atan2(-y, lookahead) - psi)
 
 
 @kernel
@@ -122,7 +123,7 @@ def follower_observation(x, y, psi, leader_x, leader_y):
     to the line towards the leader (positive when the leader is to the left)."""
     dx = leader_x - x
     dy = leader_y - y
-    return math.sqrt(dx * dx + dy * dy), wrap_angle(math.atan2(dy, dx) - psi)
+    return math.sqrt(dx * dx + dy * dy), wrap_angle(atan2(dy, dx) - psi)
 
 
 @kernel

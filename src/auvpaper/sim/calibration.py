@@ -120,3 +120,13 @@ def calibrate(config: Config) -> Calibration:
         )
         trajectories[(fin1, rotor)] = traj[:, dyn.IX : dyn.IY + 1].copy()
     return Calibration(straight, turns, trajectories)
+
+
+def write_table(cal: Calibration, path) -> None:
+    """Write the calibration rows as CSV (atomically)."""
+    import pandas as pd
+
+    from auvpaper.io import atomic_path
+
+    with atomic_path(path) as tmp:
+        pd.DataFrame(cal.rows()).to_csv(tmp, index=False, float_format="%.6g")

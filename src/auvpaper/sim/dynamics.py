@@ -21,13 +21,14 @@ from collections import namedtuple
 
 import numpy as np
 
-from auvpaper._jit import kernel
+from auvpaper._jit import kernel, kernel_call
 from auvpaper.config import VehicleConfig
+from auvpaper.sim.fastmath import atan2
 
 IX, IY, IPSI, IU, IV, IR, IDELTA, IOMEGA = range(8)
 STATE_SIZE = 8
-EULER, RK4 = 0, 1
-INTEGRATORS = {"euler": EULER, "rk4": RK4}
+EULER, MIDPOINT, RK4 = 0, 1, 2
+INTEGRATORS = {"euler": EULER, "midpoint": MIDPOINT, "rk4": RK4}
 
 VehicleParams = namedtuple(
     "VehicleParams",
@@ -56,6 +57,8 @@ VehicleParams = namedtuple(
         "dt",  # physics step, s
         "rudder_decay",  # exp(-dt / rudder_tau): exact first-order lag over one step
         "rotor_decay",  # exp(-dt / rotor_tau)
+        "rudder_mean",  # mean over one step of the lag's remaining gap: tau/dt (1 - decay)
+        "rotor_mean",
     ],
 )
 
@@ -87,6 +90,8 @@ def vehicle_params(v: VehicleConfig, dt: float) -> VehicleParams:
         dt=dt,
         rudder_decay=math.exp(-dt / v.rudder_time_constant_s),
         rotor_decay=math.exp(-dt / v.rotor_time_constant_s),
+        rudder_mean=v.rudder_time_constant_s / dt * (1 - math.exp(-dt / v.rudder_time_constant_s)),
+        rotor_mean=v.rotor_time_constant_s / dt * (1 - math.exp(-dt / v.rotor_time_constant_s)),
     )
 
 
@@ -128,7 +133,7 @@ def accelerations(u, v, r, delta, omega, p):
     uf2 = u * u + wy * wy
     if uf2 > 1e-12:
         uf = math.sqrt(uf2)
-        alpha = delta + math.atan2(wy, u)
+        alpha = delta + atan2(wy, u)
         if alpha > p.stall:
             alpha = p.stall
         elif alpha < -p.stall:
@@ -170,6 +175,30 @@ def _derivative(s, rudder_cmd, rotor_cmd, cx, cy, p, out):
     out[IOMEGA] = (rotor_cmd - s[IOMEGA]) / p.rotor_tau
 
 
+@kernel_call
+def _advance_rk4(s, rudder_cmd, rotor_cmd, cx, cy, p):
+    """Classical RK4 over the whole 8-state (actuator lags included); the reference integrator.
+    Not inlined, so its scratch arrays stay out of the environment's hot loop."""
+    dt = p.dt
+    k1 = np.empty(STATE_SIZE)
+    k2 = np.empty(STATE_SIZE)
+    k3 = np.empty(STATE_SIZE)
+    k4 = np.empty(STATE_SIZE)
+    tmp = np.empty(STATE_SIZE)
+    _derivative(s, rudder_cmd, rotor_cmd, cx, cy, p, k1)
+    for j in range(STATE_SIZE):
+        tmp[j] = s[j] + 0.5 * dt * k1[j]
+    _derivative(tmp, rudder_cmd, rotor_cmd, cx, cy, p, k2)
+    for j in range(STATE_SIZE):
+        tmp[j] = s[j] + 0.5 * dt * k2[j]
+    _derivative(tmp, rudder_cmd, rotor_cmd, cx, cy, p, k3)
+    for j in range(STATE_SIZE):
+        tmp[j] = s[j] + dt * k3[j]
+    _derivative(tmp, rudder_cmd, rotor_cmd, cx, cy, p, k4)
+    for j in range(STATE_SIZE):
+        s[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+
+
 @kernel
 def advance(s, rudder_cmd, rotor_cmd, cx, cy, p, integrator):
     """Advance one vehicle state ``s`` (8,) in place by one physics step ``p.dt``.
@@ -180,48 +209,41 @@ def advance(s, rudder_cmd, rotor_cmd, cx, cy, p, integrator):
     rudder_cmd = clamp(rudder_cmd, p.rudder_limit)
     rotor_cmd = clamp(rotor_cmd, p.rotor_limit)
     dt = p.dt
-    if integrator == EULER:
-        du, dv, dr = accelerations(s[IU], s[IV], s[IR], s[IDELTA], s[IOMEGA], p)
-        u = s[IU] + dt * du
-        v = s[IV] + dt * dv
-        r = s[IR] + dt * dr
-        psi_mid = s[IPSI] + 0.5 * dt * r
+    if integrator != RK4:
+        # actuators: exact first-order lags; the forces see their mean over the step
+        delta = rudder_cmd + (s[IDELTA] - rudder_cmd) * p.rudder_mean
+        omega = rotor_cmd + (s[IOMEGA] - rotor_cmd) * p.rotor_mean
+        u0, v0, r0 = s[IU], s[IV], s[IR]
+        du, dv, dr = accelerations(u0, v0, r0, delta, omega, p)
+        if integrator == MIDPOINT:
+            um, vm = u0 + 0.5 * dt * du, v0 + 0.5 * dt * dv
+            du, dv, dr = accelerations(um, vm, r0 + 0.5 * dt * dr, delta, omega, p)
+        u = u0 + dt * du
+        v = v0 + dt * dv
+        r = r0 + dt * dr
+        if integrator == EULER:
+            um, vm = u, v
+        yaw = 0.5 * (r0 + r)
+        psi_mid = s[IPSI] + 0.5 * dt * yaw
         c, sn = math.cos(psi_mid), math.sin(psi_mid)
-        s[IX] += dt * (u * c - v * sn + cx)
-        s[IY] += dt * (u * sn + v * c + cy)
-        s[IPSI] += dt * r
+        s[IX] += dt * (um * c - vm * sn + cx)
+        s[IY] += dt * (um * sn + vm * c + cy)
+        s[IPSI] += dt * yaw
         s[IU] = u
         s[IV] = v
         s[IR] = r
-        # first-order actuator lags, exact over the step (stable at any dt)
         s[IDELTA] = rudder_cmd + (s[IDELTA] - rudder_cmd) * p.rudder_decay
         s[IOMEGA] = rotor_cmd + (s[IOMEGA] - rotor_cmd) * p.rotor_decay
     else:
-        k1 = np.empty(STATE_SIZE)
-        k2 = np.empty(STATE_SIZE)
-        k3 = np.empty(STATE_SIZE)
-        k4 = np.empty(STATE_SIZE)
-        tmp = np.empty(STATE_SIZE)
-        _derivative(s, rudder_cmd, rotor_cmd, cx, cy, p, k1)
-        for j in range(STATE_SIZE):
-            tmp[j] = s[j] + 0.5 * dt * k1[j]
-        _derivative(tmp, rudder_cmd, rotor_cmd, cx, cy, p, k2)
-        for j in range(STATE_SIZE):
-            tmp[j] = s[j] + 0.5 * dt * k2[j]
-        _derivative(tmp, rudder_cmd, rotor_cmd, cx, cy, p, k3)
-        for j in range(STATE_SIZE):
-            tmp[j] = s[j] + dt * k3[j]
-        _derivative(tmp, rudder_cmd, rotor_cmd, cx, cy, p, k4)
-        for j in range(STATE_SIZE):
-            s[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        _advance_rk4(s, rudder_cmd, rotor_cmd, cx, cy, p)
 
 
 @kernel
 def simulate(s0, rudder_cmds, rotor_cmds, hold_steps, p, integrator, cx, cy):
     """Run one vehicle from ``s0`` through a command sequence; return the states (K+1, 8).
 
-    Command k is held for ``hold_steps`` physics steps of ``p.dt``; row j of the result is the state after j
-    physics steps. Used by calibration and tests (the environment has its own fused loop).
+    Command k is held for ``hold_steps`` physics steps of ``p.dt``; row j of the result is the
+    state after j physics steps. Used by calibration and tests (the environment has its own fused loop).
     """
     n = rudder_cmds.shape[0] * hold_steps
     out = np.empty((n + 1, STATE_SIZE))

@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from auvpaper._jit import kernel
+from auvpaper.sim.fastmath import atan2
 
 
 @kernel
@@ -62,7 +63,7 @@ def sector_distances(px, py, psi, obstacles, n_rays, span, n_sectors, max_range,
         if dx * cos_psi + dy * sin_psi < -radius:
             continue
         # bearing of the centre from the first (right-most) ray, wrapped to [half-pi, half+pi)
-        rel = math.atan2(dy, dx) - psi + half
+        rel = atan2(dy, dx) - psi + half
         rel = rel - 2.0 * math.pi * math.floor((rel + math.pi - half) / (2.0 * math.pi))
         width = 0.5 * math.pi * radius / dist  # >= asin(radius / dist): a safe angular bound
         lo = int(math.floor((rel - width) / step)) - 1

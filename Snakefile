@@ -1,0 +1,27 @@
+# auvpaper: reproduction of Fang et al. (2022) as a Snakemake pipeline.
+# Run everything:   snakemake --cores 2
+# Reduced CI run:   snakemake --cores 2 --configfile tests/config-ci.yaml
+# All logic lives in the installed package `auvpaper`; rules call thin scripts.
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/sim.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        FINAL_OUTPUTS,

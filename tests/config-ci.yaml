@@ -1,0 +1,8 @@
+# Reduced configuration for CI: merged over config.yaml (snakemake --configfile, auvpaper --config).
+# It changes sizes only: shorter calibration manoeuvres and smaller benchmarks.
+calibration:
+  duration_s: 60.0
+  fit_window_s: 20.0
+bench:
+  num_envs: [1, 64]
+  steps: 20

@@ -1,0 +1,16 @@
+# Helpers shared by the rule files. The configuration is validated twice on purpose: against the
+# JSON schema (Snakemake's validate, in the Snakefile) and by the package's loader, which adds the
+# cross-field checks and builds the dataclasses every script uses.
+
+from auvpaper.config import from_dict
+
+CONFIG = from_dict(config, source="snakemake config (config.yaml + --configfile)")
+TASKS = list(config["tasks"])
+
+
+# Every artifact the pipeline produces so far (rule all).
+FINAL_OUTPUTS = [
+    "results/calibration/vehicle.csv",
+    "figures/vehicle_calibration.png",
+    "figures/scenarios.png",
+]

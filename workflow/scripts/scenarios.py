@@ -1,0 +1,10 @@
+"""Rule scenarios: the task layouts to scale -> figure."""
+
+from auvpaper.config import from_dict
+from auvpaper.io import redirect_output
+from auvpaper.plots.scenarios import plot_scenarios
+
+with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
+    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
+    plot_scenarios(config, list(snakemake.params.tasks), snakemake.output.figure)  # noqa: F821
+    print("drew", list(snakemake.params.tasks))  # noqa: F821
