@@ -19,7 +19,8 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
         return 0
     print("steady straight speed")
     for s in cal.straight:
-        print(f"  rotor {s.rotor:7.1f} rad/s: {s.speed:.3f} m/s (90 % after {s.time_to_90pct_s:.1f} s)")
+        print(f"  rotor {s.rotor:7.1f} rad/s: {s.speed:.3f} m/s "
+              f"(90 % after {s.time_to_90pct_s:.1f} s)")
     print("steady turns")
     for t in cal.turns:
         print(

@@ -275,7 +275,8 @@ def _check_cross_fields(d: dict[str, Any], source: str) -> None:
         fail("current.speed_min", c["speed_min"], "above current.speed_max")
     a, b = c["initial_speed"]
     if not (c["speed_min"] <= a <= b <= c["speed_max"]):
-        fail("current.initial_speed", [a, b], "must be an ordered range inside speed_min..speed_max")
+        fail("current.initial_speed", [a, b],
+             "must be an ordered range inside speed_min..speed_max")
     for i, band in enumerate(d["rewards"]["obstacle_bands"]):
         if not band["lower"] < band["upper"]:
             fail(f"rewards.obstacle_bands.{i}", band, "lower must be below upper")
@@ -378,7 +379,9 @@ def from_dict(data: dict[str, Any], source: str = "config") -> Config:
             follower_heading_divisor=r["follower"]["heading_divisor"],
             follower_distance_target=r["follower"]["distance_target"],
             follower_distance_scale=r["follower"]["distance_scale"],
-            obstacle_bands=tuple((b["lower"], b["upper"], b["reward"]) for b in r["obstacle_bands"]),
+            obstacle_bands=tuple(
+                (b["lower"], b["upper"], b["reward"]) for b in r["obstacle_bands"]
+            ),
             failure=r["failure"],
         ),
         termination=TerminationConfig(

@@ -68,7 +68,9 @@ TerminationParams = namedtuple(
         "obstacle_min",
     ],
 )
-TrackingParams = namedtuple("TrackingParams", ["distance_target", "distance_scale", "heading_scale"])
+TrackingParams = namedtuple(
+    "TrackingParams", ["distance_target", "distance_scale", "heading_scale"]
+)
 
 
 def reward_params(config: Config) -> tuple[RewardParams, np.ndarray]:
@@ -106,7 +108,12 @@ def tracking_params(config: Config) -> TrackingParams:
 @kernel
 def wrap_angle(a):
     """Wrap an angle to (-pi, pi]."""
-    return a - 2.0 * math.pi * math.ceil((a - math.pi) / (2.0 * math.pi))
+    w = a - 2.0 * math.pi * math.ceil((a - math.pi) / (2.0 * math.pi))
+    if w <= -math.pi:  # the division may round just above -1 at odd multiples of pi
+        w += 2.0 * math.pi
+    elif w > math.pi:
+        w -= 2.0 * math.pi
+    return w
 
 
 @kernel

@@ -94,7 +94,8 @@ def calibrate(config: Config) -> Calibration:
         u = traj[:, dyn.IU]
         steady = float(u[-window:].mean())
         reach = np.flatnonzero(u >= 0.9 * steady)
-        straight.append(StraightRun(rotor, steady, float(reach[0] * sim.dt) if reach.size else math.nan))
+        reached = float(reach[0] * sim.dt) if reach.size else math.nan
+        straight.append(StraightRun(rotor, steady, reached))
         base_speed[rotor] = steady
     turns, trajectories = [], {}
     combos = sorted({(a.fin1, a.rotor) for a in actions if a.fin1 != 0.0},

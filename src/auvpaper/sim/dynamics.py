@@ -106,15 +106,17 @@ def crossflow_integrals(v: float, r: float, h: float) -> tuple[float, float]:
     sign (2 v^2 h + 2 r^2 h^3 / 3) and sign (4 v r h^3 / 3); where s changes sign at
     x0 = -v/r inside the hull, the integral splits there, which gives the second pair.
     """
-    if abs(v) >= abs(r) * h:  # no sign change inside the hull
-        sign = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
-        h3 = h * h * h
-        return sign * (2.0 * v * v * h + 2.0 * r * r * h3 / 3.0), sign * (4.0 * v * r * h3 / 3.0)
-    sign = 1.0 if r < 0.0 else -1.0  # sign of s at x = -h
     h2 = h * h
-    i0 = sign * (-2.0 * v * v * v / (3.0 * r) - 2.0 * v * r * h2)
-    i1 = sign * (v**4 / (6.0 * r * r) - v * v * h2 - 0.5 * r * r * h2 * h2)
-    return i0, i1
+    sign_v = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+    whole0 = sign_v * (2.0 * v * v * h + 2.0 * r * r * h2 * h / 3.0)
+    whole1 = sign_v * (4.0 * v * r * h2 * h / 3.0)
+    sign_tail = 1.0 if r < 0.0 else -1.0  # sign of s at x = -h when s changes sign
+    q = v / r if r != 0.0 else 0.0  # = -x0
+    split0 = sign_tail * (-2.0 * v * v * q / 3.0 - 2.0 * v * r * h2)
+    split1 = sign_tail * (v * v * q * q / 6.0 - v * v * h2 - 0.5 * r * r * h2 * h2)
+    # both forms are computed and one selected: the sign change is unpredictable in the hot loop
+    one_sign = abs(v) >= abs(r) * h
+    return (whole0 if one_sign else split0), (whole1 if one_sign else split1)
 
 
 @kernel
@@ -131,18 +133,13 @@ def accelerations(u, v, r, delta, omega, p):
     # rudders: lift perpendicular to the local inflow (u, v + x_r r) at the tail
     wy = v + p.rudder_x * r
     uf2 = u * u + wy * wy
-    if uf2 > 1e-12:
-        uf = math.sqrt(uf2)
-        alpha = delta + atan2(wy, u)
-        if alpha > p.stall:
-            alpha = p.stall
-        elif alpha < -p.stall:
-            alpha = -p.stall
-        lift = p.fin * alpha * uf2
-        fy = -lift * u / uf
-        x_force += lift * wy / uf
-        y_force += fy
-        n_moment += p.rudder_x * fy
+    alpha = min(max(delta + atan2(wy, u), -p.stall), p.stall)
+    # lift L = fin alpha U_f^2 along (wy, -u) / U_f, so the components carry one U_f
+    lift_uf = p.fin * alpha * math.sqrt(uf2)
+    fy = -lift_uf * u
+    x_force += lift_uf * wy
+    y_force += fy
+    n_moment += p.rudder_x * fy
     # thruster: negative rotor speed pushes ahead
     x_force += -p.thrust_k * omega * abs(omega)
     # rigid-body + added-mass Coriolis terms and the (partial) Munk moment
@@ -243,7 +240,8 @@ def simulate(s0, rudder_cmds, rotor_cmds, hold_steps, p, integrator, cx, cy):
     """Run one vehicle from ``s0`` through a command sequence; return the states (K+1, 8).
 
     Command k is held for ``hold_steps`` physics steps of ``p.dt``; row j of the result is the
-    state after j physics steps. Used by calibration and tests (the environment has its own fused loop).
+    state after j physics steps. Used by calibration and tests (the environment fuses its own
+    loop).
     """
     n = rudder_cmds.shape[0] * hold_steps
     out = np.empty((n + 1, STATE_SIZE))
@@ -272,7 +270,7 @@ def steady_speed(p: VehicleParams, rotor: float) -> float:
 
 
 def initial_state(x: float, y: float, psi: float, speed: float, rotor: float) -> np.ndarray:
-    """A vehicle at (x, y) heading psi, moving ahead at ``speed`` with rudder 0 and the rotor set."""
+    """A vehicle at (x, y) heading psi moving ahead at ``speed``, rudder 0, rotor at ``rotor``."""
     s = np.zeros(STATE_SIZE)
     s[IX], s[IY], s[IPSI], s[IU], s[IOMEGA] = x, y, psi, speed, rotor
     return s

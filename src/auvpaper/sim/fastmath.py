@@ -22,28 +22,22 @@ _MOREBITS = 6.123233995736765886130e-17
 
 
 @kernel
-def atan_unit(t):
-    """atan(t) for 0 <= t <= 1."""
-    if t <= 0.66:
-        base, x, extra = 0.0, t, 0.0
-    else:
-        base, x, extra = 0.25 * math.pi, (t - 1.0) / (t + 1.0), 0.5 * _MOREBITS
-    z = x * x
+def atan2(y, x):
+    """atan2(y, x) in [-pi, pi] (atan2(0, 0) = 0), written with selects rather than branches:
+    the environment's inputs change sign unpredictably, so branches would be mispredicted."""
+    ax = abs(x)
+    ay = abs(y)
+    lo = min(ax, ay)
+    hi = max(ax, ay)
+    t = lo / hi if hi > 0.0 else 0.0  # in [0, 1]
+    big = t > 0.66
+    xr = (t - 1.0) / (t + 1.0) if big else t  # |xr| <= 0.66
+    base = 0.25 * math.pi if big else 0.0
+    extra = 0.5 * _MOREBITS if big else 0.0
+    z = xr * xr
     num = (((_P0 * z + _P1) * z + _P2) * z + _P3) * z + _P4
     den = ((((z + _Q0) * z + _Q1) * z + _Q2) * z + _Q3) * z + _Q4
-    return base + (x * z * num / den + x + extra)
-
-
-@kernel
-def atan2(y, x):
-    """atan2(y, x) in [-pi, pi] (atan2(0, 0) = 0)."""
-    ax, ay = abs(x), abs(y)
-    if ax >= ay:
-        if ax == 0.0:
-            return 0.0
-        a = atan_unit(ay / ax)
-    else:
-        a = 0.5 * math.pi - atan_unit(ax / ay)
-    if x < 0.0:
-        a = math.pi - a
+    a = base + (xr * z * num / den + xr + extra)  # atan(t)
+    a = 0.5 * math.pi - a if ay > ax else a
+    a = math.pi - a if x < 0.0 else a
     return -a if y < 0.0 else a

@@ -1,0 +1,48 @@
+"""The auvpaper command line."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+from conftest import CI_CONFIG
+
+from auvpaper.cli import main
+
+
+def run(*args):
+    proc = subprocess.run([sys.executable, "-m", "auvpaper.cli", *args], capture_output=True,
+                          text=True, timeout=600)
+    return proc
+
+
+def test_calibrate_json():
+    proc = run("calibrate", "--config", str(CI_CONFIG), "--json")
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert set(data) == {"speed", "turn"}
+    assert set(data["speed"]) == {"-250", "-300", "-350"}
+    assert 1.4 < data["speed"]["-300"] < 1.6
+    assert len(data["turn"]) == 12
+    assert {"rudder", "rotor", "radius_m", "speed"} <= set(data["turn"][0])
+
+
+def test_bench_env_json():
+    proc = run("bench", "env", "--num-envs", "8", "--steps", "5", "--json")
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert data["num_envs"] == 8 and data["agent_steps_per_s"] > 0
+
+
+def test_bad_config_is_a_clear_error(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("vehicle: {mass: -1}\n")
+    assert main(["calibrate", "--config", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "vehicle.mass" in err and "-1" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("argv", [["bench"], ["nonsense"]])
+def test_usage_errors(argv):
+    with pytest.raises(SystemExit):
+        main(argv)

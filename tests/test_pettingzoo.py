@@ -1,0 +1,59 @@
+"""The PettingZoo ParallelEnv view: conformance and the documented infos."""
+
+import numpy as np
+import pytest
+from pettingzoo.test import parallel_api_test, parallel_seed_test
+
+from auvpaper.env import FormationBatch, parallel_env
+
+
+@pytest.mark.parametrize("task", ["original", "dense_closure"])
+def test_parallel_api(task):
+    parallel_api_test(parallel_env(task=task), num_cycles=1000)
+
+
+def test_parallel_seed():
+    parallel_seed_test(lambda: parallel_env(task="original", delay_s=0.6), num_cycles=500)
+
+
+def test_spaces_infos_and_obstacles():
+    env = parallel_env(task="original")
+    assert env.possible_agents == ["leader", "follower"]
+    assert env.action_space("leader").n == 5 and env.action_space("follower").n == 10
+    assert env.observation_space("leader") is env.observation_space("leader")
+    np.testing.assert_allclose(env.obstacles[:, 2], 1.5)
+    assert env.obstacles.shape == (4, 3)
+    obs, infos = env.reset(seed=3)
+    assert obs["follower"].shape == (8,) and obs["follower"].dtype == np.float32
+    for key in ("position", "heading", "g", "a", "d", "success"):
+        assert key in infos["leader"] and key in infos["follower"]
+    assert infos["follower"]["g"] == pytest.approx(14.0)
+    assert infos["follower"]["d"].shape == (6,)
+    np.testing.assert_allclose(infos["leader"]["position"], [15.0, 0.0])
+
+
+def test_view_matches_the_batched_core():
+    """One row of FormationBatch and the PettingZoo view give the same episode."""
+    env = parallel_env()
+    core = FormationBatch(1)
+    env.reset(seed=9)
+    core.reset(seed=9)
+    rng = np.random.default_rng(0)
+    while env.agents:
+        a = {"leader": int(rng.integers(5)), "follower": int(rng.integers(10))}
+        obs, rewards, term, trunc, infos = env.step(a)
+        out = core.step([a["leader"]], [a["follower"]])
+        np.testing.assert_array_equal(obs["leader"], out.obs_norm[0, 0].astype(np.float32))
+        assert rewards["follower"] == out.reward[0, 1]
+        assert term["leader"] == out.terminated[0] and trunc["leader"] == out.truncated[0]
+
+
+def test_errors():
+    env = parallel_env()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="missing \\['follower'\\]"):
+        env.step({"leader": 0})
+    with pytest.raises(ValueError, match="follower action 12 is out of range"):
+        env.step({"leader": 0, "follower": 12})
+    with pytest.raises(ValueError, match="render_mode 'human'"):
+        parallel_env(render_mode="human")

@@ -1,0 +1,61 @@
+"""The Snakemake workflow: lint, dry runs of the full and CI configs, and a real CI-config run."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import ROOT
+
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+# We install with pip, not conda or containers, so this one lint finding stays by design.
+ALLOWED_LINTS = {"Specify a conda environment or container for each rule."}
+
+
+def snakemake(*args, cwd=ROOT, timeout=600):
+    return subprocess.run([*SNAKEMAKE, *args], cwd=cwd, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def test_lint_reports_only_the_software_environment_finding():
+    # snakemake 9.27's CLI ignores `--lint json`, so the text report is parsed
+    proc = snakemake("--lint")
+    text = proc.stdout + proc.stderr
+    titles = {line.strip()[2:].rstrip(":") for line in text.splitlines()
+              if line.startswith("    * ")}
+    assert "Lints for snakefile" not in text, text
+    assert titles <= ALLOWED_LINTS, titles - ALLOWED_LINTS
+
+
+@pytest.mark.parametrize("configfile", [None, "tests/config-ci.yaml"])
+def test_dry_run(configfile):
+    args = ["-n", "--cores", "2"] + (["--configfile", configfile] if configfile else [])
+    proc = snakemake(*args)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "calibration" in proc.stdout and "scenarios" in proc.stdout
+
+
+def test_bad_config_fails_the_dry_run_with_the_key(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("vehicle: {mass: heavy}\n")
+    proc = snakemake("-n", "--cores", "1", "--configfile", str(bad))
+    assert proc.returncode != 0
+    text = proc.stdout + proc.stderr
+    assert "mass" in text and "heavy" in text
+
+
+def test_ci_config_runs_the_pipeline(tmp_path):
+    for item in ("Snakefile", "config.yaml", "workflow", "tests/config-ci.yaml"):
+        src = ROOT / item
+        dst = tmp_path / item
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, dst)
+    proc = snakemake("--cores", "2", "--configfile", "tests/config-ci.yaml", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    for out in ("results/calibration/vehicle.csv", "figures/vehicle_calibration.png",
+                "figures/scenarios.png", "logs/calibration.log"):
+        assert (tmp_path / out).stat().st_size > 0, out
+    table = (tmp_path / "results/calibration/vehicle.csv").read_text()
+    assert table.startswith("manoeuvre,") and table.count("\n") == 16
+    assert not list(Path(tmp_path).rglob(".*.tmp*"))
