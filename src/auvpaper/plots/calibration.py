@@ -45,17 +45,13 @@ def plot_calibration(cal: Calibration, path: str | os.PathLike) -> None:
         label = f"|rudder| {key:.3f} rad, rotor {abs(t.rotor):.0f}: R = {t.radius_m:.1f} m"
         ax_turn.plot(xy[:, 0], xy[:, 1], color=colours[key], ls=styles.get(abs(t.rotor), "-"),
                      lw=1.2, label=label if t.direction == "left" else None)
-    ax_turn.plot(0, 0, "k>", ms=8)
-    ax_turn.annotate("start\n(heading +x)", (0, 0), textcoords="offset points", xytext=(-10, 0),
-                     ha="right", va="center", fontsize=8)
-    ax_turn.text(0.02, 0.97, "turn left (Fin1 < 0): counter-clockwise", transform=ax_turn.transAxes,
-                 va="top", fontsize=8)
-    ax_turn.text(0.02, 0.03, "turn right (Fin1 > 0): clockwise", transform=ax_turn.transAxes,
-                 va="bottom", fontsize=8)
+    ax_turn.plot(0, 0, "k>", ms=8, ls="none", label="start at (0, 0), heading +x")
     ax_turn.set_aspect("equal")
     ax_turn.set_xlabel("x (m)")
     ax_turn.set_ylabel("y (m)")
-    ax_turn.set_title("(b) steady turning circles (no current)")
+    ax_turn.set_title("(b) steady turning circles (no current)\n"
+                      "upper: turn left (Fin1 < 0), counter-clockwise; lower: turn right",
+                      fontsize=10)
     ax_turn.legend(loc="center left", bbox_to_anchor=(1.02, 0.5), fontsize=8)
-    fig.suptitle("Sailfish 210 planar model: calibration of the action tables")
+    fig.suptitle("Sailfish 210 planar model: calibration of the action tables", y=1.04)
     save_figure(fig, path)
