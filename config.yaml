@@ -152,3 +152,60 @@ calibration:                 # `auvpaper calibrate` and rule calibration
 bench:
   num_envs: [1, 64, 1024, 4096]
   steps: 200
+
+# ----------------------------------------------------------------------------- learning
+# The paper fixes gamma, lambda, clip and the update schedule (§4.2); everything else (E9) is
+# chosen here, with the reason beside it.
+ppo:                         # named PPO settings; a run picks one by name
+  paper:                     # the paper's IPPO (§4.2): the IPPO baseline and MAGAIL use these
+    gamma: 0.99              # paper
+    gae_lambda: 1.0          # paper
+    clip: 0.05               # paper
+    updates_per_episode: 9   # paper: 9 policy/value updates per episode of experience
+    minibatch_size: 128      # paper: 128 pairs per update
+    learning_rate: 3.0e-4    # Adam default of CleanRL / SB3 (not given in the paper)
+    adam_eps: 1.0e-5         # CleanRL / SB3 PPO
+    value_coef: 0.5          # c1 of Eq. 13 (CleanRL / SB3)
+    entropy_coef: 0.01       # c2 of Eq. 13 (CleanRL; keeps early exploration)
+    max_grad_norm: 0.5       # per network (each actor, each critic), CleanRL / SB3 value
+    normalize_advantages: true  # per minibatch (CleanRL)
+    anneal_lr: false         # keep the learning rate constant (the paper states no schedule)
+  expert:                    # common PPO settings (SPEC §7): the experts use these
+    gamma: 0.99
+    gae_lambda: 0.95         # CleanRL / SB3 default; lambda 1.0 gives high-variance advantages
+    clip: 0.2                # CleanRL / SB3 default; the paper's 0.05 learns slowly (SPEC §7)
+    updates_per_episode: 9
+    minibatch_size: 128
+    learning_rate: 3.0e-4
+    adam_eps: 1.0e-5
+    value_coef: 0.5
+    entropy_coef: 0.01
+    max_grad_norm: 0.5
+    normalize_advantages: true
+    anneal_lr: true          # linear decay to 0 over the budget (CleanRL default): sharper policies
+
+networks:
+  hidden: [64, 64]           # two hidden layers of 64 (CleanRL / SB3 MlpPolicy); the task is small
+  activation: relu           # torch.tanh is ~5x slower than NumPy's on this CPU build; ReLU is fast
+
+training:
+  num_envs: 16               # parallel episodes per rollout (SPEC §7 prototype: 16)
+  rollout_steps: 32          # control steps per rollout; 16 x 32 = 512 pairs, ~2 episodes
+  device: auto               # auto: CUDA when present, else CPU
+  log_every_s: 15.0          # progress line period in a rule's log
+
+experts:                     # SPEC §7: IPPO on the evaluation rewards, original task
+  ppo: expert                # which ppo settings
+  seed: 0
+  episodes: 6000             # training budget in finished episodes
+  checkpoint_every: 250      # episodes between policy snapshots (candidates for selection)
+  select_episodes: 100       # episodes per candidate when measuring returns
+  select_seed: 500           # rollout seed of the selection episodes (not the training episodes)
+  greedy: false              # actions sampled from the policy (false) or its arg-max (true)
+  targets:                   # mean returns to select (leader, follower), SPEC §7
+    optimal: [200.0, 200.0]
+    suboptimal: [180.0, 150.0]
+
+demos:
+  episodes: 100              # demonstration episodes per file
+  seed: 1000                 # first episode seed of the demonstration rollouts

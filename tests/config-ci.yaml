@@ -6,3 +6,13 @@ calibration:
 bench:
   num_envs: [1, 64]
   steps: 20
+training:
+  num_envs: 4
+  rollout_steps: 16
+  log_every_s: 5.0
+experts:
+  episodes: 40
+  checkpoint_every: 10
+  select_episodes: 4
+demos:
+  episodes: 3

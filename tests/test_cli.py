@@ -5,9 +5,9 @@ import subprocess
 import sys
 
 import pytest
-from conftest import CI_CONFIG
 
 from auvpaper.cli import main
+from conftest import CI_CONFIG
 
 
 def run(*args):

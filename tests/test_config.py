@@ -2,10 +2,10 @@
 
 import pytest
 import yaml
-from conftest import CI_CONFIG, ROOT
 
 from auvpaper.config import ConfigError, load_config
 from auvpaper.env import FormationBatch, parallel_env
+from conftest import CI_CONFIG, ROOT
 
 
 def write(tmp_path, data, name="c.yaml"):

@@ -4,11 +4,11 @@ import math
 
 import numpy as np
 import pytest
-from conftest import CALM
 
 from auvpaper.config import deep_merge, load_config
 from auvpaper.env import FormationBatch
 from auvpaper.env import equations as eq
+from conftest import CALM
 
 LEFT1, LEFT2, STRAIGHT, RIGHT1, RIGHT2 = range(5)  # leader, Table 1
 F_LEFT4, F_SLOW, F_FAST, F_RIGHT4 = 3, 4, 5, 9  # follower, Table 2

@@ -5,7 +5,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
+
+from auvpaper.data import load_demos
 from conftest import ROOT
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -54,8 +57,15 @@ def test_ci_config_runs_the_pipeline(tmp_path):
     proc = snakemake("--cores", "2", "--configfile", "tests/config-ci.yaml", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr[-3000:]
     for out in ("results/calibration/vehicle.csv", "figures/vehicle_calibration.png",
-                "figures/scenarios.png", "logs/calibration.log"):
+                "figures/scenarios.png", "logs/calibration.log",
+                "results/experts/train/curve.csv", "results/experts/selection.csv",
+                "results/demos/optimal.h5", "results/demos/suboptimal.h5",
+                "benchmarks/train_expert.tsv"):
         assert (tmp_path / out).stat().st_size > 0, out
     table = (tmp_path / "results/calibration/vehicle.csv").read_text()
     assert table.startswith("manoeuvre,") and table.count("\n") == 16
     assert not list(Path(tmp_path).rglob(".*.tmp*"))
+    selection = pd.read_csv(tmp_path / "results/experts/selection.csv")
+    assert set(selection.selection) == {"optimal", "suboptimal"}
+    demos = load_demos(tmp_path / "results/demos/suboptimal.h5")
+    assert demos.attrs["selection"] == "suboptimal" and len(demos.lengths) == 3

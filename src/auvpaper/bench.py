@@ -50,3 +50,32 @@ def bench_env(
         "env_steps_per_s": agent_steps / 2 / seconds,
         "threads": 1,
     }
+
+
+def bench_train(config: Config, episodes: int = 1000, ppo: str = "paper", seed: int = 0) -> dict:
+    """Time IPPO training from scratch for ``episodes`` episodes on one thread.
+
+    Episodes are short early in training, so episodes/s depends on the budget; env steps/s and
+    the mean episode length are reported beside it.
+    """
+    import tempfile
+
+    from auvpaper.rl.train import RunSpec, train
+
+    spec = RunSpec(run="bench", seed=seed, ppo=config.ppo_settings(ppo), episodes=episodes,
+                   checkpoint_every=episodes + 1)
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.perf_counter()
+        curve = train(config, spec, tmp, threads=1)
+        seconds = time.perf_counter() - start
+    steps = int(curve["length"].sum())
+    return {
+        "episodes": episodes,
+        "ppo": ppo,
+        "seconds": seconds,
+        "episodes_per_s": episodes / seconds,
+        "env_steps_per_s": steps / seconds,
+        "mean_length": steps / episodes,
+        "num_envs": config.training.num_envs,
+        "threads": 1,
+    }

@@ -48,6 +48,36 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_train(args: argparse.Namespace) -> int:
+    from auvpaper.bench import bench_train
+
+    result = bench_train(load_config(args.config), episodes=args.episodes, ppo=args.ppo)
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f"{result['episodes']} training episodes ({result['ppo']} PPO settings, one thread): "
+          f"{result['episodes_per_s']:.1f} episodes/s, {result['env_steps_per_s']:,.0f} "
+          f"env steps/s, mean episode length {result['mean_length']:.0f} steps")
+    return 0
+
+
+def _cmd_demos_inspect(args: argparse.Namespace) -> int:
+    from auvpaper.data.demos import inspect
+
+    info = inspect(args.file)
+    if args.json:
+        print(json.dumps(info))
+        return 0
+    print(f"{info['file']}: {info['episodes']} episodes, {info['steps']} steps, "
+          f"success rate {info['success_rate']:.2f}")
+    for agent, a in info["agents"].items():
+        print(f"  {agent:8s} return {a['mean_return']:7.1f} +- {a['std_return']:5.1f}, "
+              f"obstacle detected in {100 * a['obstacle_share']:.1f} % of pairs")
+    for key, value in info["attrs"].items():
+        print(f"  {key}: {value}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="auvpaper", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -66,6 +96,19 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--config", help="YAML file merged over the default config.yaml")
     env.add_argument("--json", action="store_true", help="print JSON")
     env.set_defaults(func=_cmd_bench_env)
+    trn = bench_sub.add_parser("train", help="IPPO training throughput (episodes/s)")
+    trn.add_argument("--episodes", type=int, default=1000, help="training episodes to time")
+    trn.add_argument("--ppo", default="paper", help="named PPO settings (config key ppo)")
+    trn.add_argument("--config", help="YAML file merged over the default config.yaml")
+    trn.add_argument("--json", action="store_true", help="print one JSON object")
+    trn.set_defaults(func=_cmd_bench_train)
+
+    demos = sub.add_parser("demos", help="demonstration files")
+    demos_sub = demos.add_subparsers(dest="action", required=True)
+    ins = demos_sub.add_parser("inspect", help="summary of a demonstration file")
+    ins.add_argument("file")
+    ins.add_argument("--json", action="store_true", help="print one JSON object")
+    ins.set_defaults(func=_cmd_demos_inspect)
     return parser
 
 
@@ -73,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (ConfigError, ValueError) as exc:
+    except (ConfigError, ValueError, OSError) as exc:
         print(f"auvpaper: error: {exc}", file=sys.stderr)
         return 2
 

@@ -161,6 +161,58 @@ class ObservationScale:
 
 
 @dataclass(frozen=True)
+class PPOSettings:
+    """One named set of PPO settings (config key ppo.<name>); Eq. 13 and the update schedule."""
+
+    name: str
+    gamma: float
+    gae_lambda: float
+    clip: float
+    updates_per_episode: int
+    minibatch_size: int
+    learning_rate: float
+    adam_eps: float
+    value_coef: float
+    entropy_coef: float
+    max_grad_norm: float
+    normalize_advantages: bool
+    anneal_lr: bool
+
+
+@dataclass(frozen=True)
+class NetworkConfig:
+    hidden: tuple[int, ...]
+    activation: str
+
+
+@dataclass(frozen=True)
+class TrainingConfig:
+    num_envs: int
+    rollout_steps: int
+    device: str
+    log_every_s: float
+
+
+@dataclass(frozen=True)
+class ExpertConfig:
+    ppo: str
+    seed: int
+    episodes: int
+    checkpoint_every: int
+    select_episodes: int
+    select_seed: int
+    greedy: bool
+    optimal: tuple[float, float]
+    suboptimal: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class DemoConfig:
+    episodes: int
+    seed: int
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole validated configuration; ``raw`` keeps the merged dict (for provenance)."""
 
@@ -178,8 +230,21 @@ class Config:
     observation_scale: ObservationScale
     calibration: dict[str, float]
     bench: dict[str, Any]
+    ppo: dict[str, PPOSettings]
+    networks: NetworkConfig
+    training: TrainingConfig
+    experts: ExpertConfig
+    demos: DemoConfig
     raw: dict[str, Any]
     source: str
+
+    def ppo_settings(self, name: str) -> PPOSettings:
+        if name not in self.ppo:
+            raise ConfigError(
+                f"unknown PPO settings {name!r} (config key ppo in {self.source}); "
+                f"known: {', '.join(sorted(self.ppo))}"
+            )
+        return self.ppo[name]
 
     def actions(self, agent: str) -> tuple[Action, ...]:
         if agent == "leader":
@@ -290,6 +355,8 @@ def _check_cross_fields(d: dict[str, Any], source: str) -> None:
         for j, obs in enumerate(task.get("obstacles", [])):
             if obs[2] <= 0:
                 fail(f"tasks.{name}.obstacles.{j}", obs, "radius must be positive")
+    if d["experts"]["ppo"] not in d["ppo"]:
+        fail("experts.ppo", d["experts"]["ppo"], f"not a key of ppo ({', '.join(d['ppo'])})")
     if d["world"]["x_goal"] <= d["world"]["start"]["leader"][0]:
         fail("world.x_goal", d["world"]["x_goal"], "must lie ahead of the leader's start")
 
@@ -396,6 +463,21 @@ def from_dict(data: dict[str, Any], source: str = "config") -> Config:
         observation_scale=ObservationScale(**data["observation_scale"]),
         calibration=dict(data["calibration"]),
         bench=dict(data["bench"]),
+        ppo={name: PPOSettings(name=name, **p) for name, p in data["ppo"].items()},
+        networks=NetworkConfig(tuple(data["networks"]["hidden"]), data["networks"]["activation"]),
+        training=TrainingConfig(**data["training"]),
+        experts=ExpertConfig(
+            ppo=data["experts"]["ppo"],
+            seed=data["experts"]["seed"],
+            episodes=data["experts"]["episodes"],
+            checkpoint_every=data["experts"]["checkpoint_every"],
+            select_episodes=data["experts"]["select_episodes"],
+            select_seed=data["experts"]["select_seed"],
+            greedy=data["experts"]["greedy"],
+            optimal=tuple(data["experts"]["targets"]["optimal"]),
+            suboptimal=tuple(data["experts"]["targets"]["suboptimal"]),
+        ),
+        demos=DemoConfig(**data["demos"]),
         raw=data,
         source=source,
     )

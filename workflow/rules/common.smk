@@ -13,4 +13,7 @@ FINAL_OUTPUTS = [
     "results/calibration/vehicle.csv",
     "figures/vehicle_calibration.png",
     "figures/scenarios.png",
+    "results/experts/selection.csv",
+    "results/demos/optimal.h5",
+    "results/demos/suboptimal.h5",
 ]

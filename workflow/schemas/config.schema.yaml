@@ -5,7 +5,8 @@ description: >-
 type: object
 additionalProperties: false
 required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
-           tracking_error, observation_scale, calibration, bench]
+           tracking_error, observation_scale, calibration, bench, ppo, networks, training,
+           experts, demos]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -51,6 +52,31 @@ $defs:
     properties:
       obstacles: {type: array, items: {$ref: "#/$defs/obstacle"}}
       rings: {type: array, items: {$ref: "#/$defs/ring"}}
+  ppo_settings:
+    type: object
+    additionalProperties: false
+    required: [gamma, gae_lambda, clip, updates_per_episode, minibatch_size, learning_rate,
+               adam_eps, value_coef, entropy_coef, max_grad_norm, normalize_advantages,
+               anneal_lr]
+    properties:
+      gamma: {type: number, minimum: 0, maximum: 1}
+      gae_lambda: {type: number, minimum: 0, maximum: 1}
+      clip: {type: number, exclusiveMinimum: 0, maximum: 1}
+      updates_per_episode: {type: integer, minimum: 1}
+      minibatch_size: {type: integer, minimum: 1}
+      learning_rate: {type: number, exclusiveMinimum: 0, maximum: 1}
+      adam_eps: {type: number, exclusiveMinimum: 0}
+      value_coef: {type: number, minimum: 0}
+      entropy_coef: {type: number, minimum: 0}
+      max_grad_norm: {type: number, exclusiveMinimum: 0}
+      normalize_advantages: {type: boolean}
+      anneal_lr: {type: boolean, description: "linear learning-rate decay to 0 over the budget"}
+  return_pair:
+    type: array
+    description: "(leader, follower) mean returns"
+    items: {type: number}
+    minItems: 2
+    maxItems: 2
   band:
     type: object
     additionalProperties: false
@@ -269,3 +295,56 @@ properties:
     properties:
       num_envs: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
       steps: {type: integer, minimum: 1}
+
+  ppo:
+    type: object
+    minProperties: 1
+    additionalProperties: {$ref: "#/$defs/ppo_settings"}
+    propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+
+  networks:
+    type: object
+    additionalProperties: false
+    required: [hidden, activation]
+    properties:
+      hidden: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+      activation: {enum: [relu, tanh]}
+
+  training:
+    type: object
+    additionalProperties: false
+    required: [num_envs, rollout_steps, device, log_every_s]
+    properties:
+      num_envs: {type: integer, minimum: 1}
+      rollout_steps: {type: integer, minimum: 1}
+      device: {type: string, pattern: "^(auto|cpu|cuda(:[0-9]+)?)$"}
+      log_every_s: {$ref: "#/$defs/positive"}
+
+  experts:
+    type: object
+    additionalProperties: false
+    required: [ppo, seed, episodes, checkpoint_every, select_episodes, select_seed, greedy,
+               targets]
+    properties:
+      ppo: {type: string, description: "a key of ppo"}
+      seed: {type: integer, minimum: 0}
+      episodes: {type: integer, minimum: 1}
+      checkpoint_every: {type: integer, minimum: 1}
+      select_episodes: {type: integer, minimum: 1}
+      select_seed: {type: integer, minimum: 0}
+      greedy: {type: boolean}
+      targets:
+        type: object
+        additionalProperties: false
+        required: [optimal, suboptimal]
+        properties:
+          optimal: {$ref: "#/$defs/return_pair"}
+          suboptimal: {$ref: "#/$defs/return_pair"}
+
+  demos:
+    type: object
+    additionalProperties: false
+    required: [episodes, seed]
+    properties:
+      episodes: {type: integer, minimum: 1}
+      seed: {type: integer, minimum: 0}

@@ -386,9 +386,10 @@ class FormationBatch:
         return self._output(np.zeros((n, 2)), np.zeros(n, bool), np.zeros(n, bool),
                             np.zeros(n, bool), np.ones(n, bool))
 
-    def reset_done(self, rows=None) -> StepOutput:
+    def reset_done(self, rows=None, episode_seeds=None) -> StepOutput:
         """Start the next episode in every finished row (or in the rows of the boolean ``rows``
-        mask, finished or not); other rows are reported unchanged."""
+        mask, finished or not); other rows are reported unchanged. With ``episode_seeds`` (N,)
+        the restarted rows take those seeds instead of their next derived ones."""
         self._require_started()
         if rows is None:
             mask = self._done.copy()
@@ -396,7 +397,13 @@ class FormationBatch:
             mask = np.asarray(rows, dtype=bool)
             if mask.shape != (self.num_envs,):
                 raise ValueError(f"rows must be a ({self.num_envs},) mask, got {mask.shape}")
-        _next_episode_seeds(mask, self._base_seed, self._episode, self._seeds)
+        if episode_seeds is None:
+            _next_episode_seeds(mask, self._base_seed, self._episode, self._seeds)
+        else:
+            seeds = np.asarray(episode_seeds)
+            if seeds.shape != (self.num_envs,):
+                raise ValueError(f"episode_seeds must have shape ({self.num_envs},)")
+            self._seeds[mask] = seeds[mask].astype(np.uint64)
         self._reset_mask(mask)
         n = self.num_envs
         return self._output(np.zeros((n, 2)), np.zeros(n, bool), np.zeros(n, bool),
@@ -430,6 +437,28 @@ class FormationBatch:
     def current(self) -> np.ndarray:
         """(N, 2) current velocity (m/s) in the inertial frame."""
         return self._cur[:, :1] * self._cur[:, 1:]
+
+    _STATE_ARRAYS = ("_veh", "_cur", "_rng", "_hist", "_head", "_tstep", "_done", "_obs",
+                     "_recv", "_clear", "_terr", "_reason", "_episode", "_seeds")
+
+    def get_state(self) -> dict:
+        """Everything needed to continue these episodes exactly (for resumable training)."""
+        state = {name: getattr(self, name).copy() for name in self._STATE_ARRAYS}
+        state["_base_seed"] = self._base_seed
+        state["_started"] = self._started
+        return state
+
+    def set_state(self, state: dict) -> None:
+        """Restore a ``get_state`` snapshot taken from an environment of the same shape."""
+        for name in self._STATE_ARRAYS:
+            current = getattr(self, name)
+            value = np.asarray(state[name]).astype(current.dtype)
+            if value.shape != current.shape:
+                raise ValueError(f"environment state {name} has shape {value.shape}, "
+                                 f"expected {current.shape}")
+            current[...] = value
+        self._base_seed = int(state["_base_seed"])
+        self._started = bool(state["_started"])
 
     # ------------------------------------------------------------------ internals
 

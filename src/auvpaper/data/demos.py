@@ -1,0 +1,229 @@
+"""Demonstration files (HDF5, Minari-shaped, two agents): write, validate, read, inspect.
+
+Layout (``FORMAT`` version ``FORMAT_VERSION``):
+
+    /                      attrs: format, format_version, agents, observation_spaces,
+                           action_spaces (JSON), total_episodes, total_steps, mean_returns,
+                           std_returns, success_rate, config_sha256, seed, git_commit,
+                           package_version, plus caller metadata (e.g. selection, checkpoints)
+    /config                the resolved configuration (JSON text)
+    /episode_{i}           attrs: id, seed, total_steps, success, returns (leader, follower)
+        observations/{agent}       (T+1, 2+q) raw [g, a, d_1..d_q]
+        actions/{agent}            (T,) int, index into the agent's action table
+        rewards/{agent}            (T,) evaluation rewards
+        terminations/{agent}       (T,) bool
+        truncations/{agent}        (T,) bool
+        positions/{agent}          (T+1, 2) x, y in m
+        headings/{agent}           (T+1,) rad
+        obstacle_detected/{agent}  (T,) bool: some sector of o_t reads < range
+
+Per-step arrays are gzip-compressed with the shuffle filter. A file is written to a temporary
+name and renamed when complete.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+
+from auvpaper import __version__
+from auvpaper.config import Config
+from auvpaper.io import atomic_path
+
+FORMAT = "auvpaper-demonstrations"
+FORMAT_VERSION = 1
+AGENTS = ("leader", "follower")
+PER_STEP = ("observations", "actions", "rewards", "terminations", "truncations", "positions",
+            "headings", "obstacle_detected")
+
+
+class DemoFileError(ValueError):
+    """A demonstration file is missing, corrupt, of another format or lacks a dataset."""
+
+
+def git_commit() -> str:
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                              timeout=10, cwd=Path(__file__).parent).stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: int,
+                metadata: dict[str, Any] | None = None) -> None:
+    """Write rolled-out episodes (``auvpaper.eval.rollout.Episode`` with traces) to ``path``."""
+    rng = config.sensors.range
+    returns = np.array([e.returns for e in episodes]).reshape(-1, 2)
+    with atomic_path(path) as tmp, h5py.File(tmp, "w", track_order=True) as f:
+        f.attrs["format"] = FORMAT
+        f.attrs["format_version"] = FORMAT_VERSION
+        f.attrs["agents"] = list(AGENTS)
+        obs_size = 2 + config.sensors.sectors
+        f.attrs["observation_spaces"] = json.dumps(
+            {a: {"type": "Box", "shape": [obs_size], "fields": ["g", "a"] + [
+                f"d{k + 1}" for k in range(config.sensors.sectors)], "raw": True}
+             for a in AGENTS})
+        f.attrs["action_spaces"] = json.dumps(
+            {a: {"type": "Discrete", "n": len(config.actions(a)),
+                 "names": [x.name for x in config.actions(a)]} for a in AGENTS})
+        f.attrs["total_episodes"] = len(episodes)
+        f.attrs["total_steps"] = int(sum(e.length for e in episodes))
+        f.attrs["mean_returns"] = returns.mean(axis=0)
+        f.attrs["std_returns"] = returns.std(axis=0)
+        f.attrs["success_rate"] = float(np.mean([e.success for e in episodes]))
+        f.attrs["config_sha256"] = config.sha256()
+        f.attrs["seed"] = int(seed)
+        f.attrs["git_commit"] = git_commit()
+        f.attrs["package_version"] = __version__
+        for key, value in (metadata or {}).items():
+            f.attrs[key] = value
+        f.create_dataset("config", data=json.dumps(config.raw, sort_keys=True))
+        for e in episodes:
+            g = f.create_group(f"episode_{e.index}")
+            g.attrs["id"] = e.index
+            g.attrs["seed"] = np.uint64(e.seed)
+            g.attrs["total_steps"] = e.length
+            g.attrs["success"] = e.success
+            g.attrs["returns"] = e.returns
+            g.attrs["reasons"] = ",".join(e.reasons)
+            t = e.trace
+            for k, agent in enumerate(AGENTS):
+                obs = t["obs"][k]
+                data = {
+                    "observations": obs,
+                    "actions": t["actions"][k],
+                    "rewards": t["rewards"][k],
+                    "terminations": t["terminations"],
+                    "truncations": t["truncations"],
+                    "positions": t["position"][k],
+                    "headings": t["heading"][k],
+                    "obstacle_detected": (obs[:-1, 2:] < rng).any(axis=1),
+                }
+                for name, arr in data.items():
+                    kwargs = {"compression": "gzip", "shuffle": True} if arr.size > 64 else {}
+                    g.create_dataset(f"{name}/{agent}", data=arr, **kwargs)
+
+
+@dataclass
+class Demonstrations:
+    """Demonstration pairs per agent, flattened over episodes (raw observations)."""
+
+    path: Path
+    obs: dict[str, np.ndarray]  # agent -> (M, 2+q), the o_t of each (o_t, a_t) pair
+    actions: dict[str, np.ndarray]  # agent -> (M,)
+    rewards: dict[str, np.ndarray]  # agent -> (M,)
+    obstacle_detected: dict[str, np.ndarray]  # agent -> (M,) bool
+    episode: np.ndarray  # (M,) episode id of each pair
+    returns: np.ndarray  # (E, 2)
+    success: np.ndarray  # (E,)
+    lengths: np.ndarray  # (E,)
+    attrs: dict[str, Any]
+
+
+def _plain(value: Any) -> Any:
+    """HDF5 attribute values as plain Python (lists, ints, floats, str)."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, bytes):
+        return value.decode()
+    return value
+
+
+def _open(path: Path) -> h5py.File:
+    if not path.exists():
+        raise DemoFileError(f"demonstration file {path} does not exist")
+    try:
+        return h5py.File(path, "r")
+    except OSError as exc:
+        raise DemoFileError(f"demonstration file {path} is not a readable HDF5 file "
+                            f"(truncated or corrupt?): {exc}") from None
+
+
+def load_demos(path: str | os.PathLike) -> Demonstrations:
+    """Read and validate a demonstration file; errors name the file and the HDF5 path."""
+    path = Path(path)
+    with _open(path) as f:
+        fmt = f.attrs.get("format")
+        if fmt != FORMAT:
+            raise DemoFileError(f"{path}: attribute /format is {fmt!r}, expected {FORMAT!r}")
+        version = _plain(f.attrs.get("format_version"))
+        if version != FORMAT_VERSION:
+            raise DemoFileError(f"{path}: attribute /format_version is {version!r}; this "
+                                f"package reads version {FORMAT_VERSION}")
+        names = sorted((k for k in f if k.startswith("episode_")), key=lambda k: int(k[8:]))
+        if not names:
+            raise DemoFileError(f"{path}: no /episode_* groups")
+        cols: dict[str, dict[str, list]] = {n: {a: [] for a in AGENTS}
+                                            for n in ("obs", "actions", "rewards", "det")}
+        ep_ids, returns, success, lengths = [], [], [], []
+        for name in names:
+            g = f[name]
+            arrays = {}
+            for key in PER_STEP:
+                for agent in AGENTS:
+                    hpath = f"/{name}/{key}/{agent}"
+                    if hpath not in f:
+                        raise DemoFileError(f"{path}: missing dataset {hpath}")
+                    try:
+                        arrays[key, agent] = f[hpath][()]
+                    except OSError as exc:
+                        raise DemoFileError(f"{path}: dataset {hpath} cannot be read "
+                                            f"(corrupt?): {exc}") from None
+            steps = len(arrays["actions", "leader"])
+            for agent in AGENTS:
+                obs = arrays["observations", agent]
+                if obs.shape[0] != steps + 1:
+                    raise DemoFileError(f"{path}: /{name}/observations/{agent} has "
+                                        f"{obs.shape[0]} rows, expected {steps + 1} (T+1)")
+                cols["obs"][agent].append(obs[:-1])
+                cols["actions"][agent].append(arrays["actions", agent])
+                cols["rewards"][agent].append(arrays["rewards", agent])
+                cols["det"][agent].append(arrays["obstacle_detected", agent])
+            ep_ids.append(np.full(steps, int(g.attrs["id"])))
+            returns.append(np.asarray(g.attrs["returns"], dtype=float))
+            success.append(bool(g.attrs["success"]))
+            lengths.append(steps)
+        attrs = {k: _plain(v) for k, v in f.attrs.items()}
+    return Demonstrations(
+        path=path,
+        obs={a: np.concatenate(cols["obs"][a]) for a in AGENTS},
+        actions={a: np.concatenate(cols["actions"][a]).astype(np.int64) for a in AGENTS},
+        rewards={a: np.concatenate(cols["rewards"][a]) for a in AGENTS},
+        obstacle_detected={a: np.concatenate(cols["det"][a]).astype(bool) for a in AGENTS},
+        episode=np.concatenate(ep_ids),
+        returns=np.array(returns),
+        success=np.array(success),
+        lengths=np.array(lengths),
+        attrs=attrs,
+    )
+
+
+def inspect(path: str | os.PathLike) -> dict:
+    """Summary of a demonstration file (what ``auvpaper demos inspect`` prints)."""
+    d = load_demos(path)
+    return {
+        "file": str(d.path),
+        "episodes": len(d.lengths),
+        "steps": int(d.lengths.sum()),
+        "agents": {
+            a: {
+                "mean_return": float(d.returns[:, k].mean()),
+                "std_return": float(d.returns[:, k].std()),
+                "obstacle_share": float(d.obstacle_detected[a].mean()),
+            }
+            for k, a in enumerate(AGENTS)
+        },
+        "success_rate": float(d.success.mean()),
+        "attrs": {k: v for k, v in d.attrs.items() if k in (
+            "selection", "seed", "config_sha256", "git_commit", "package_version",
+            "leader_checkpoint_episode", "follower_checkpoint_episode", "greedy")},
+    }

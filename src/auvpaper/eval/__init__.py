@@ -1,0 +1,1 @@
+"""Rolling out saved policies and measuring them."""

@@ -1,0 +1,154 @@
+"""Expert selection (SPEC §7): pick optimal and sub-optimal policies among the training snapshots.
+
+Each snapshot is measured per agent, with the other agent running the final expert, by its mean
+evaluation return over ``experts.select_episodes`` episodes. The optimal expert of an agent is its
+snapshot with the highest return; the sub-optimal candidates are the three snapshots closest to
+the sub-optimal target, and the pair of them whose joint rollout comes closest to the targets
+(in units of the target) is chosen. ``selection.csv`` records the joint returns of both choices.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from auvpaper.config import Config
+from auvpaper.eval.rollout import rollout, summarise
+from auvpaper.io import atomic_path
+from auvpaper.rl import checkpoint as ckpt
+from auvpaper.rl.networks import ActorCritic, combine_agents
+
+log = logging.getLogger(__name__)
+AGENTS = ("leader", "follower")
+SELECTION_COLUMNS = ["selection", "agent", "checkpoint_episode", "mean_return", "std_return",
+                     "success_rate", "target", "alone_return", "episodes", "greedy"]
+
+
+@dataclass(frozen=True)
+class Choice:
+    selection: str  # "optimal" or "suboptimal"
+    leader_episode: int
+    follower_episode: int
+
+
+def _model(config: Config, state: dict) -> ActorCritic:
+    obs_size = 2 + config.sensors.sectors
+    model = ActorCritic.from_config(config, obs_size,
+                                    (len(config.leader_actions), len(config.follower_actions)))
+    model.load_state_dict(state)
+    return model
+
+
+def pair_model(config: Config, snapshots: dict[int, dict], leader_episode: int,
+               follower_episode: int) -> ActorCritic:
+    """The leader of one snapshot with the follower of another."""
+    state = combine_agents([snapshots[leader_episode], snapshots[follower_episode]], [0, 1])
+    return _model(config, state)
+
+
+def load_snapshots(path: str | Path) -> dict[int, dict]:
+    data = ckpt.load(path, required=("snapshots",))
+    return {int(s["episode"]): s["model"] for s in data["snapshots"]}
+
+
+def evaluate_pair(config: Config, snapshots, leader_episode, follower_episode, seed) -> dict:
+    model = pair_model(config, snapshots, leader_episode, follower_episode)
+    e = config.experts
+    return summarise(rollout(config, model, e.select_episodes, seed, e.greedy))
+
+
+def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path,
+           candidates_csv: str | Path) -> dict[str, Choice]:
+    """Measure every snapshot, choose the experts, write both tables; return the choices."""
+    e = config.experts
+    snaps = load_snapshots(snapshots_path)
+    final = max(snaps)
+    seed = e.select_seed
+    rows = []
+    for episode in sorted(snaps):
+        for k, agent in enumerate(AGENTS):
+            pair = (episode, final) if k == 0 else (final, episode)
+            s = evaluate_pair(config, snaps, *pair, seed)
+            rows.append({"agent": agent, "checkpoint_episode": episode,
+                         "mean_return": s["mean_return"][k], "std_return": s["std_return"][k],
+                         "success_rate": s["success_rate"]})
+            log.info("snapshot %d %s: %.1f (success %.2f)", episode, agent,
+                     s["mean_return"][k], s["success_rate"])
+    cand = pd.DataFrame(rows)
+    with atomic_path(candidates_csv) as tmp:
+        cand.to_csv(tmp, index=False, float_format="%.6g")
+
+    def alone(agent, episode):
+        m = cand[(cand.agent == agent) & (cand.checkpoint_episode == episode)]
+        return float(m.mean_return.iloc[0])
+
+    best = {a: int(cand[cand.agent == a].sort_values("mean_return").iloc[-1].checkpoint_episode)
+            for a in AGENTS}
+    choices = {"optimal": Choice("optimal", best["leader"], best["follower"])}
+    target = np.asarray(e.suboptimal)
+    near = {}
+    for k, a in enumerate(AGENTS):
+        c = cand[cand.agent == a].assign(gap=lambda d, k=k: (d.mean_return - target[k]).abs())
+        near[a] = [int(x) for x in c.sort_values("gap").checkpoint_episode.head(3)]
+    best_gap, best_pair, joint = np.inf, None, {}
+    for lead_ep, foll_ep in itertools.product(near["leader"], near["follower"]):
+        s = evaluate_pair(config, snaps, lead_ep, foll_ep, seed)
+        gap = float(np.sum(np.abs(s["mean_return"] - target) / np.abs(target)))
+        joint[lead_ep, foll_ep] = s
+        if gap < best_gap:
+            best_gap, best_pair = gap, (lead_ep, foll_ep)
+    choices["suboptimal"] = Choice("suboptimal", *best_pair)
+    joint[best["leader"], best["follower"]] = evaluate_pair(
+        config, snaps, best["leader"], best["follower"], seed)
+
+    out = []
+    for name, choice in choices.items():
+        s = joint[choice.leader_episode, choice.follower_episode]
+        targets = e.optimal if name == "optimal" else e.suboptimal
+        for k, a in enumerate(AGENTS):
+            ep = choice.leader_episode if k == 0 else choice.follower_episode
+            out.append({"selection": name, "agent": a, "checkpoint_episode": ep,
+                        "mean_return": s["mean_return"][k], "std_return": s["std_return"][k],
+                        "success_rate": s["success_rate"], "target": targets[k],
+                        "alone_return": alone(a, ep), "episodes": s["episodes"],
+                        "greedy": e.greedy})
+    with atomic_path(selection_csv) as tmp:
+        pd.DataFrame(out, columns=SELECTION_COLUMNS).to_csv(tmp, index=False, float_format="%.6g")
+    return choices
+
+
+def read_selection(path: str | Path) -> dict[str, Choice]:
+    """The choices recorded in ``selection.csv``."""
+    table = pd.read_csv(path)
+    missing = set(SELECTION_COLUMNS) - set(table.columns)
+    if missing:
+        raise ValueError(f"{path} lacks columns {sorted(missing)}")
+    out = {}
+    for name, g in table.groupby("selection"):
+        eps = dict(zip(g.agent, g.checkpoint_episode, strict=True))
+        out[name] = Choice(name, int(eps["leader"]), int(eps["follower"]))
+    return out
+
+
+def export(config: Config, snapshots_path: str | Path, choice: Choice, path: str | Path) -> dict:
+    """Roll out a chosen pair for ``demos.episodes`` episodes and write the HDF5 file."""
+    from auvpaper.data.demos import write_demos
+
+    snaps = load_snapshots(snapshots_path)
+    model = pair_model(config, snaps, choice.leader_episode, choice.follower_episode)
+    episodes = rollout(config, model, config.demos.episodes, config.demos.seed,
+                       config.experts.greedy, record=True)
+    summary = summarise(episodes)
+    write_demos(path, episodes, config, seed=config.demos.seed, metadata={
+        "selection": choice.selection,
+        "leader_checkpoint_episode": choice.leader_episode,
+        "follower_checkpoint_episode": choice.follower_episode,
+        "greedy": config.experts.greedy,
+        "source": str(snapshots_path),
+    })
+    return summary

@@ -1,0 +1,127 @@
+"""Per-AUV networks, evaluated for both AUVs in one batched call.
+
+Each AUV has its own actor (categorical policy over its action table) and its own critic, both on
+its own local observation only (decentralised training and execution, paper §3.1). The two
+AUVs' parameters are stored stacked along a leading "agent" axis and applied with batched matrix
+products, so one call serves both; no parameter or gradient is shared between the agents.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import nn
+
+from auvpaper.config import Config
+
+ACTIVATIONS = {"relu": torch.relu, "tanh": torch.tanh}
+MASKED_LOGIT = -1e9  # logits of actions an agent does not have (the leader has 5 of 10)
+
+
+def resolve_device(name: str) -> torch.device:
+    """``auto``: CUDA when available, else CPU."""
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    return torch.device(name)
+
+
+class BatchedMLP(nn.Module):
+    """``n`` independent MLPs with the same layer sizes: (n, B, in) -> (n, B, out).
+
+    Orthogonal initialisation (hidden gain sqrt 2, output gain ``out_gains[i]`` for model i),
+    zero biases (CleanRL's PPO details).
+    """
+
+    def __init__(self, sizes: list[int], activation: str, out_gains: list[float]) -> None:
+        super().__init__()
+        n = len(out_gains)
+        self.weights = nn.ParameterList()
+        self.biases = nn.ParameterList()
+        for k, (fan_in, fan_out) in enumerate(zip(sizes[:-1], sizes[1:], strict=True)):
+            last = k == len(sizes) - 2
+            w = torch.empty(n, fan_in, fan_out)
+            for i in range(n):
+                nn.init.orthogonal_(w[i].T, gain=out_gains[i] if last else math.sqrt(2.0))
+            self.weights.append(nn.Parameter(w))
+            self.biases.append(nn.Parameter(torch.zeros(n, 1, fan_out)))
+        self.activation = ACTIVATIONS[activation]
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        last = len(self.weights) - 1
+        for k, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
+            x = torch.baddbmm(b, x, w)
+            if k < last:
+                x = self.activation(x)
+        return x
+
+
+class ActorCritic(nn.Module):
+    """Actors and critics of both AUVs (agent 0 leader, 1 follower).
+
+    The 2A networks (A actors, then A critics; same hidden sizes) run as one batched MLP whose
+    output is as wide as the largest action table; a critic uses its first output.
+    """
+
+    def __init__(self, obs_size: int, num_actions: tuple[int, ...], hidden: tuple[int, ...],
+                 activation: str) -> None:
+        super().__init__()
+        n = len(num_actions)
+        width = max(num_actions)
+        self.num_agents = n
+        self.num_actions = tuple(num_actions)
+        self.nets = BatchedMLP([obs_size, *hidden, width], activation,
+                               out_gains=[0.01] * n + [1.0] * n)
+        mask = torch.zeros(n, 1, width)
+        for i, k in enumerate(num_actions):
+            mask[i, 0, k:] = MASKED_LOGIT
+        self.register_buffer("logit_mask", mask)
+
+    @classmethod
+    def from_config(cls, config: Config, obs_size: int, num_actions: tuple[int, ...]):
+        return cls(obs_size, num_actions, config.networks.hidden, config.networks.activation)
+
+    def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Log-probabilities (A, B, width) and values (A, B) for observations (A, B, obs)."""
+        out = self.nets(obs.repeat(2, 1, 1))
+        n = self.num_agents
+        logp = torch.log_softmax(out[:n] + self.logit_mask, dim=-1)
+        return logp, out[n:, :, 0]
+
+    def log_probs(self, obs: torch.Tensor) -> torch.Tensor:
+        """(A, B, width) log-probabilities; actions an agent lacks get ~ -1e9."""
+        return self.forward(obs)[0]
+
+    def value(self, obs: torch.Tensor) -> torch.Tensor:
+        """(A, B) state values."""
+        return self.forward(obs)[1]
+
+    @torch.no_grad()
+    def act(self, obs: torch.Tensor, greedy: bool = False, generator=None):
+        """Actions (A, B) and their log-probabilities (A, B) for observations (A, B, obs)."""
+        logp = self.log_probs(obs)
+        if greedy:
+            actions = logp.argmax(dim=-1)
+        else:
+            a, b, w = logp.shape
+            actions = torch.multinomial(logp.exp().reshape(a * b, w), 1, generator=generator)
+            actions = actions.reshape(a, b)
+        return actions, logp.gather(-1, actions.unsqueeze(-1)).squeeze(-1)
+
+    def agent_rows(self, agent: int) -> list[int]:
+        """Rows of the stacked parameters that belong to ``agent`` (its actor and critic)."""
+        return [agent, self.num_agents + agent]
+
+
+def combine_agents(states: list[dict], agent_of: list[int]) -> dict:
+    """A state dict whose agent k comes from ``states[agent_of[k]]`` (e.g. a leader snapshot with
+    the final follower). Parameters are stacked as (actors..., critics...)."""
+    n = len(agent_of)
+    out = {}
+    for key, ref in states[0].items():
+        out[key] = ref.clone()
+        per_agent = ref.shape[0] // n  # 2 for network parameters, 1 for the logit mask
+        for k, src in enumerate(agent_of):
+            for j in range(per_agent):
+                out[key][j * n + k] = states[src][key][j * n + k]
+    return out

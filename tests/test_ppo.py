@@ -1,0 +1,121 @@
+"""PPO correctness: GAE by hand (with a truncation and a termination) and a solved small problem."""
+
+import numpy as np
+import pytest
+import torch
+
+from auvpaper.config import PPOSettings
+from auvpaper.rl import ppo
+from auvpaper.rl.networks import ActorCritic, combine_agents
+
+G, L = 0.9, 0.8
+
+
+def test_gae_with_termination():
+    r = np.array([1.0, 2.0, 3.0])
+    v = np.array([0.5, 0.4, 0.3])
+    nv = np.array([0.4, 0.3, 0.9])  # nv[2] is ignored: the episode terminated at t = 2
+    term = np.array([0.0, 0.0, 1.0])
+    adv = ppo.gae(r, v, nv, term, term, G, L)
+    d2 = 3.0 - 0.3
+    d1 = 2.0 + G * 0.3 - 0.4
+    d0 = 1.0 + G * 0.4 - 0.5
+    a2 = d2
+    a1 = d1 + G * L * a2
+    a0 = d0 + G * L * a1
+    np.testing.assert_allclose(adv, [a0, a1, a2])
+
+
+def test_gae_with_truncation_bootstraps_and_cuts():
+    """Truncated at t = 1: bootstrap from V(final obs) = 0.7 and do not run into the next
+    episode; the new episode at t = 2 bootstraps from the rollout's last next value."""
+    r = np.array([1.0, 2.0, 3.0])
+    v = np.array([0.5, 0.4, 0.3])
+    nv = np.array([0.4, 0.7, 0.9])
+    term = np.zeros(3)
+    ended = np.array([0.0, 1.0, 0.0])
+    adv = ppo.gae(r, v, nv, term, ended, G, L)
+    a2 = 3.0 + G * 0.9 - 0.3
+    a1 = 2.0 + G * 0.7 - 0.4  # nothing from t = 2
+    a0 = (1.0 + G * 0.4 - 0.5) + G * L * a1
+    np.testing.assert_allclose(adv, [a0, a1, a2])
+
+
+def test_gae_broadcasts_over_agents_and_envs():
+    r = np.ones((4, 2, 3))
+    v = np.zeros((4, 2, 3))
+    adv = ppo.gae(r, v, v, np.zeros((4, 1, 3)), np.zeros((4, 1, 3)), 1.0, 1.0)
+    np.testing.assert_allclose(adv[:, 0, 0], [4, 3, 2, 1])
+
+
+SETTINGS = PPOSettings(name="test", gamma=0.99, gae_lambda=0.95, clip=0.2, updates_per_episode=4,
+                       minibatch_size=128, learning_rate=3e-3, adam_eps=1e-5, value_coef=0.5,
+                       entropy_coef=0.0, max_grad_norm=0.5, normalize_advantages=True,
+                       anneal_lr=False)
+
+
+def test_ppo_solves_a_contextual_bandit():
+    """One-step episodes: reward 1 for the action that the sign pattern of the observation
+    names, else 0; the optimum is 1 per episode for both agents."""
+    torch.manual_seed(0)
+    gen = torch.Generator().manual_seed(0)
+    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(32,), activation="relu")
+    opt = ppo.make_optimizer(model, SETTINGS)
+
+    def best(obs):  # (A, B, 3) -> (A, B): 2 sign bits of the first two features
+        return (obs[..., 0] > 0).long() * 2 + (obs[..., 1] > 0).long()
+
+    for _ in range(60):
+        obs = torch.randn(2, 256, 3)
+        actions, logp = model.act(obs)
+        reward = (actions == best(obs)).float().numpy()
+        with torch.no_grad():
+            values = model.value(obs).numpy()
+        ones = np.ones_like(reward)
+        adv = ppo.gae(reward, values, values, ones, ones, SETTINGS.gamma, SETTINGS.gae_lambda)
+        batch = ppo.Batch(obs, actions, logp, torch.as_tensor(adv, dtype=torch.float32),
+                          torch.as_tensor(adv + values, dtype=torch.float32))
+        ppo.update(model, opt, batch, SETTINGS, 8, gen)
+    test = torch.randn(2, 2000, 3)
+    greedy, _ = model.act(test, greedy=True)
+    accuracy = (greedy == best(test)).float().mean(1)
+    assert (accuracy > 0.95).all(), accuracy
+    assert greedy[0].max() < 4  # the leader never picks an action it does not have
+
+
+def test_agents_do_not_share_parameters():
+    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16,), activation="relu")
+    other = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16,), activation="relu")
+    mixed = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16,), activation="relu")
+    mixed.load_state_dict(combine_agents([model.state_dict(), other.state_dict()], [0, 1]))
+    obs = torch.randn(2, 5, 3)
+    lp_m, v_m = model(obs)
+    lp_o, v_o = other(obs)
+    lp_x, v_x = mixed(obs)
+    torch.testing.assert_close(lp_x[0], lp_m[0])
+    torch.testing.assert_close(lp_x[1], lp_o[1])
+    torch.testing.assert_close(v_x, torch.stack([v_m[0], v_o[1]]))
+
+
+@pytest.mark.parametrize("agent", [0, 1])
+def test_an_agents_loss_moves_only_its_own_parameters(agent):
+    torch.manual_seed(1)
+    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16,), activation="relu")
+    before = {k: v.clone() for k, v in model.state_dict().items()}
+    obs = torch.randn(2, 64, 3)
+    actions, logp = model.act(obs)
+    adv = torch.zeros(2, 64)
+    adv[agent] = torch.randn(64)
+    returns = model.value(obs).detach()
+    returns[agent] += 1.0
+    settings = PPOSettings(**{**SETTINGS.__dict__, "normalize_advantages": False})
+    ppo.update(model, ppo.make_optimizer(model, settings),
+               ppo.Batch(obs, actions, logp, adv, returns), settings, 3,
+               torch.Generator().manual_seed(0))
+    other = 1 - agent
+    for key, value in model.state_dict().items():
+        if key == "logit_mask":
+            continue
+        rows = [other, 2 + other]
+        torch.testing.assert_close(value[rows], before[key][rows])
+        assert not torch.equal(value[[agent, 2 + agent]], before[key][[agent, 2 + agent]])

@@ -1,0 +1,70 @@
+"""The IPPO training loop: curve format, outputs, threads and exact resume."""
+
+import pandas as pd
+import pytest
+import torch
+
+from auvpaper.config import load_config
+from auvpaper.rl import checkpoint as ckpt
+from auvpaper.rl.train import CURVE_COLUMNS, RunSpec, load_model, train
+from conftest import CI_CONFIG
+
+
+@pytest.fixture(scope="module")
+def ci_config():
+    return load_config(CI_CONFIG)
+
+
+def spec(config, episodes=30, every=10):
+    return RunSpec(run="t", seed=3, ppo=config.ppo_settings("expert"), episodes=episodes,
+                   checkpoint_every=every)
+
+
+def test_curve_and_outputs(ci_config, tmp_path):
+    curve = train(ci_config, spec(ci_config), tmp_path, threads=1)
+    assert list(curve.columns) == CURVE_COLUMNS
+    assert curve.episode.tolist() == list(range(1, 31))
+    assert (curve.env_steps.diff().dropna() >= 0).all()
+    assert pd.read_csv(tmp_path / "curve.csv").shape == curve.shape
+    assert torch.get_num_threads() == 1
+    snaps = ckpt.load(tmp_path / "snapshots.pt", required=("snapshots", "meta"))
+    assert [s["episode"] for s in snaps["snapshots"]] == [10, 20, 30]
+    model = load_model(ci_config, tmp_path / "final.pt")
+    assert model.num_actions == (5, 10)
+    assert not (tmp_path / "resume.pt").exists()
+
+
+def test_interrupted_run_resumes_to_the_same_curve(ci_config, tmp_path):
+    whole = train(ci_config, spec(ci_config, 40), tmp_path / "a", threads=1)
+    with pytest.raises(KeyboardInterrupt):
+        train(ci_config, spec(ci_config, 40), tmp_path / "b", threads=1,
+              interrupt_after_snapshots=2)
+    assert (tmp_path / "b" / "resume.pt").exists()
+    resumed = train(ci_config, spec(ci_config, 40), tmp_path / "b", threads=1)
+    cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
+    pd.testing.assert_frame_equal(whole[cols], resumed[cols])
+    a = ckpt.load(tmp_path / "a" / "final.pt")["model"]
+    b = ckpt.load(tmp_path / "b" / "final.pt")["model"]
+    for key in a:
+        torch.testing.assert_close(a[key], b[key], rtol=0, atol=0)
+
+
+def test_resume_state_of_another_run_is_refused(ci_config, tmp_path):
+    with pytest.raises(KeyboardInterrupt):
+        train(ci_config, spec(ci_config, 30), tmp_path, interrupt_after_snapshots=1)
+    other = RunSpec(run="other", seed=3, ppo=ci_config.ppo_settings("expert"), episodes=30,
+                    checkpoint_every=10)
+    with pytest.raises(ckpt.CheckpointError, match="belongs to run 't'"):
+        train(ci_config, other, tmp_path)
+
+
+def test_bad_checkpoints_are_named(ci_config, tmp_path):
+    with pytest.raises(ckpt.CheckpointError, match="does not exist"):
+        load_model(ci_config, tmp_path / "none.pt")
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"not a checkpoint")
+    with pytest.raises(ckpt.CheckpointError, match="cannot be read"):
+        load_model(ci_config, bad)
+    ckpt.save(tmp_path / "empty.pt", {"meta": {}})
+    with pytest.raises(ckpt.CheckpointError, match="lacks model"):
+        load_model(ci_config, tmp_path / "empty.pt")
