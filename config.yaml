@@ -197,7 +197,7 @@ training:
 experts:                     # SPEC §7: IPPO on the evaluation rewards, original task
   ppo: expert                # which ppo settings
   seed: 0
-  episodes: 6000             # training budget in finished episodes
+  episodes: 8000             # training budget in finished episodes (~4 min on one core here)
   checkpoint_every: 250      # episodes between policy snapshots (candidates for selection)
   select_episodes: 100       # episodes per candidate when measuring returns
   select_seed: 500           # rollout seed of the selection episodes (not the training episodes)
