@@ -76,7 +76,7 @@ class _Progress:
         self.last = -1e9
 
     def __call__(self, done: int, wall: float, recent: np.ndarray, force: bool = False) -> None:
-        if not force and wall - self.last < (0.5 if self.tty else self.every_s):
+        if done == 0 or (not force and wall - self.last < (0.5 if self.tty else self.every_s)):
             return
         self.last = wall
         mean = recent.mean(axis=0) if len(recent) else np.full(3, np.nan)
@@ -85,8 +85,7 @@ class _Progress:
         if self.tty:
             print("\r" + line, end="\n" if force else "", file=sys.stderr, flush=True)
         else:
-            log.info(line)
-            print(line, flush=True)
+            print(line, file=sys.stderr, flush=True)
 
 
 def _paths(out_dir: Path) -> dict[str, Path]:

@@ -1,0 +1,101 @@
+"""MAGAIL's per-AUV discriminators (paper §3.2, Algorithm 1; SPEC §7 and E3).
+
+D_i(o, a) is the probability that a pair (normalised observation, one-hot action) comes from the
+expert. Both AUVs' discriminators are separate networks evaluated in one batched call. They are
+trained with Adam on binary cross-entropy (expert 1, policy 0), and the policy's reward is
+
+    r = -log(1 - D) = softplus(logit)        (Eq. 11 with E3's labels)
+
+which is finite for every logit and increasing in D.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from auvpaper.data.demos import AGENTS, DemoFileError, Demonstrations
+from auvpaper.rl.networks import BatchedMLP
+
+
+def gail_reward(logits: torch.Tensor) -> torch.Tensor:
+    """-log(1 - sigmoid(logit)) in a stable form: softplus(logit) (>= 0, finite)."""
+    return F.softplus(logits)
+
+
+class Discriminators(nn.Module):
+    """One discriminator per agent on (obs, one-hot action): obs (A, B, o), actions (A, B) ->
+    logits (A, B)."""
+
+    def __init__(self, obs_size: int, num_actions: tuple[int, ...], hidden: tuple[int, ...],
+                 activation: str = "relu") -> None:
+        super().__init__()
+        self.num_actions = tuple(num_actions)
+        self.width = max(num_actions)
+        self.net = BatchedMLP([obs_size + self.width, *hidden, 1], activation,
+                              out_gains=[1.0] * len(num_actions))
+
+    def forward(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        onehot = F.one_hot(actions, self.width).to(obs.dtype)
+        return self.net(torch.cat([obs, onehot], dim=-1)).squeeze(-1)
+
+    def loss(self, expert_obs, expert_actions, policy_obs, policy_actions):
+        """Binary cross-entropy per agent (expert labelled 1, policy 0) and the accuracies."""
+        le = self(expert_obs, expert_actions)
+        lp = self(policy_obs, policy_actions)
+        loss = (F.binary_cross_entropy_with_logits(le, torch.ones_like(le), reduction="none")
+                .mean(1)
+                + F.binary_cross_entropy_with_logits(lp, torch.zeros_like(lp), reduction="none")
+                .mean(1))
+        with torch.no_grad():
+            acc_expert = (le > 0).float().mean(1)
+            acc_policy = (lp < 0).float().mean(1)
+        return loss, acc_expert, acc_policy
+
+
+class ExpertSampler:
+    """Draws expert pairs for the discriminator batches, per agent.
+
+    ``balanced`` (the paper's method, §3.2): equal numbers from the pairs where an obstacle is
+    detected (some sector < range) and from those where none is; ``uniform``: original MAGAIL.
+    """
+
+    def __init__(self, demos: Demonstrations, obs_scale: np.ndarray, mode: str,
+                 generator: torch.Generator) -> None:
+        if mode not in ("balanced", "uniform"):
+            raise ValueError(f"expert sampling must be 'balanced' or 'uniform', got {mode!r}")
+        self.mode = mode
+        self.generator = generator
+        self.obs, self.actions, self.groups = [], [], []
+        for k, agent in enumerate(AGENTS):
+            obs = torch.as_tensor(demos.obs[agent] / obs_scale[k], dtype=torch.float32)
+            self.obs.append(obs)
+            self.actions.append(torch.as_tensor(demos.actions[agent]))
+            detected = torch.as_tensor(demos.obstacle_detected[agent])
+            groups = (torch.nonzero(detected).squeeze(1), torch.nonzero(~detected).squeeze(1))
+            if mode == "balanced":
+                for name, g in zip(("obstacle-detected", "no-obstacle"), groups, strict=True):
+                    if len(g) == 0:
+                        raise DemoFileError(
+                            f"{demos.path}: the {agent}'s demonstrations have no {name} pairs, "
+                            "so balanced expert sampling is impossible (use uniform)")
+            self.groups.append(groups)
+
+    def sample(self, size: int) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """(A, size, obs) observations, (A, size) actions and (A, size) obstacle flags."""
+        obs, actions, flags = [], [], []
+        for k in range(len(self.obs)):
+            if self.mode == "uniform":
+                idx = torch.randint(len(self.obs[k]), (size,), generator=self.generator)
+            else:
+                half = size // 2
+                parts = []
+                for g, count in zip(self.groups[k], (half, size - half), strict=True):
+                    parts.append(g[torch.randint(len(g), (count,), generator=self.generator)])
+                idx = torch.cat(parts)
+            obs.append(self.obs[k][idx])
+            actions.append(self.actions[k][idx])
+            flags.append(torch.isin(idx, self.groups[k][0]))
+        return torch.stack(obs), torch.stack(actions), torch.stack(flags)
