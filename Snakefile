@@ -20,6 +20,7 @@ report: "workflow/report/workflow.rst"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/sim.smk"
 include: "workflow/rules/experts.smk"
+include: "workflow/rules/train.smk"
 
 
 rule all:

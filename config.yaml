@@ -209,3 +209,30 @@ experts:                     # SPEC §7: IPPO on the evaluation rewards, origina
 demos:
   episodes: 100              # demonstration episodes per file
   seed: 1000                 # first episode seed of the demonstration rollouts
+
+magail:                      # Algorithm 1 (SPEC §7)
+  discriminator:
+    hidden: [128, 128]       # the original MAGAIL code's 2 x 128 (ReLU)
+    learning_rate: 3.0e-4    # Adam (the paper names Adam, not its settings)
+    adam_betas: [0.9, 0.999] # Adam defaults
+    updates_per_episode: 3   # paper: 3 discriminator updates per episode
+    batch_size: 256          # paper: 256 policy pairs and 256 expert pairs per update
+
+methods:                     # the training runs of Fig 8 and beyond; kind: ippo | magail | bc
+  magail_optimal: {kind: magail, demos: optimal, sampling: balanced, ppo: paper}
+  magail_suboptimal: {kind: magail, demos: suboptimal, sampling: balanced, ppo: paper}
+  magail_uniform: {kind: magail, demos: optimal, sampling: uniform, ppo: paper}  # ablation, C11
+  ippo: {kind: ippo, ppo: paper}            # the paper's baseline
+  ippo_tuned: {kind: ippo, ppo: expert}     # the experts' settings: a strong baseline
+  bc: {kind: bc, demos: optimal}            # behaviour cloning, the simplest imitation baseline
+
+runs:
+  seeds: [1, 2, 3]           # three seeds per method (SPEC §8); the experts use experts.seed
+  episodes: 3000             # training budget per run in episodes (IPPO and MAGAIL alike)
+  checkpoint_every: 1000     # episodes between snapshots (and resume points)
+
+bc:
+  epochs: 30                 # passes over the demonstrations
+  minibatch_size: 256
+  learning_rate: 1.0e-3      # Adam; BC is a supervised problem and converges in seconds
+  eval_episodes: 20          # evaluation episodes after each epoch (its learning curve)

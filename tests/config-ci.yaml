@@ -11,8 +11,15 @@ training:
   rollout_steps: 16
   log_every_s: 5.0
 experts:
-  episodes: 40
+  episodes: 60
   checkpoint_every: 10
   select_episodes: 4
 demos:
-  episodes: 3
+  episodes: 16  # enough that some pairs see an obstacle (balanced sampling needs both groups)
+runs:
+  seeds: [1]
+  episodes: 12
+  checkpoint_every: 6
+bc:
+  epochs: 2
+  eval_episodes: 2

@@ -60,7 +60,8 @@ def test_ci_config_runs_the_pipeline(tmp_path):
                 "figures/scenarios.png", "logs/calibration.log",
                 "results/experts/train/curve.csv", "results/experts/selection.csv",
                 "results/demos/optimal.h5", "results/demos/suboptimal.h5",
-                "benchmarks/train_expert.tsv"):
+                "benchmarks/train_expert.tsv", "results/runs/magail_optimal/seed1/curve.csv",
+                "results/runs/bc/seed1/final.pt", "results/summary/training.csv"):
         assert (tmp_path / out).stat().st_size > 0, out
     table = (tmp_path / "results/calibration/vehicle.csv").read_text()
     assert table.startswith("manoeuvre,") and table.count("\n") == 16
@@ -68,4 +69,6 @@ def test_ci_config_runs_the_pipeline(tmp_path):
     selection = pd.read_csv(tmp_path / "results/experts/selection.csv")
     assert set(selection.selection) == {"optimal", "suboptimal"}
     demos = load_demos(tmp_path / "results/demos/suboptimal.h5")
-    assert demos.attrs["selection"] == "suboptimal" and len(demos.lengths) == 3
+    assert demos.attrs["selection"] == "suboptimal" and len(demos.lengths) == 16
+    summary = pd.read_csv(tmp_path / "results/summary/training.csv")
+    assert len(summary) == 2 * 6  # (method, seed, agent) rows: 6 methods, 1 seed in CI

@@ -355,6 +355,14 @@ def _check_cross_fields(d: dict[str, Any], source: str) -> None:
         for j, obs in enumerate(task.get("obstacles", [])):
             if obs[2] <= 0:
                 fail(f"tasks.{name}.obstacles.{j}", obs, "radius must be positive")
+    for name, method in d["methods"].items():
+        kind = method["kind"]
+        need = {"ippo": ("ppo",), "magail": ("ppo", "demos", "sampling"), "bc": ("demos",)}[kind]
+        for key in need:
+            if key not in method:
+                fail(f"methods.{name}", method, f"a {kind} method needs '{key}'")
+        if "ppo" in method and method["ppo"] not in d["ppo"]:
+            fail(f"methods.{name}.ppo", method["ppo"], f"not a key of ppo ({', '.join(d['ppo'])})")
     if d["experts"]["ppo"] not in d["ppo"]:
         fail("experts.ppo", d["experts"]["ppo"], f"not a key of ppo ({', '.join(d['ppo'])})")
     if d["world"]["x_goal"] <= d["world"]["start"]["leader"][0]:

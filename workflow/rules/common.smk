@@ -1,11 +1,13 @@
-# Helpers shared by the rule files. The configuration is validated twice on purpose: against the
-# JSON schema (Snakemake's validate, in the Snakefile) and by the package's loader, which adds the
-# cross-field checks and builds the dataclasses every script uses.
+# Helpers shared by all the workflow files. The configuration is validated twice on purpose
+# (against the JSON schema by Snakemake's validate in the Snakefile, and by the package's loader,
+# which adds the cross-field checks and builds the dataclasses every script uses).
 
 from auvpaper.config import from_dict
 
 CONFIG = from_dict(config, source="snakemake config (config.yaml + --configfile)")
 TASKS = list(config["tasks"])
+METHODS = list(config["methods"])
+SEEDS = list(config["runs"]["seeds"])
 
 
 # Every artifact the pipeline produces so far (rule all).
@@ -16,4 +18,11 @@ FINAL_OUTPUTS = [
     "results/experts/selection.csv",
     "results/demos/optimal.h5",
     "results/demos/suboptimal.h5",
+    "results/summary/training.csv",
 ]
+
+
+def demos_for(wildcards):
+    """The demonstration file a method learns from (none for IPPO)."""
+    demos = config["methods"][wildcards.method].get("demos")
+    return [f"results/demos/{demos}.h5"] if demos else []

@@ -6,7 +6,7 @@ type: object
 additionalProperties: false
 required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
-           experts, demos]
+           experts, demos, magail, methods, runs, bc]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -71,6 +71,15 @@ $defs:
       max_grad_norm: {type: number, exclusiveMinimum: 0}
       normalize_advantages: {type: boolean}
       anneal_lr: {type: boolean, description: "linear learning-rate decay to 0 over the budget"}
+  method:
+    type: object
+    additionalProperties: false
+    required: [kind]
+    properties:
+      kind: {enum: [ippo, magail, bc]}
+      ppo: {type: string, description: "a key of ppo (ippo and magail)"}
+      demos: {enum: [optimal, suboptimal]}
+      sampling: {enum: [balanced, uniform]}
   return_pair:
     type: array
     description: "(leader, follower) mean returns"
@@ -348,3 +357,48 @@ properties:
     properties:
       episodes: {type: integer, minimum: 1}
       seed: {type: integer, minimum: 0}
+
+  magail:
+    type: object
+    additionalProperties: false
+    required: [discriminator]
+    properties:
+      discriminator:
+        type: object
+        additionalProperties: false
+        required: [hidden, learning_rate, adam_betas, updates_per_episode, batch_size]
+        properties:
+          hidden: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+          learning_rate: {type: number, exclusiveMinimum: 0, maximum: 1}
+          adam_betas:
+            type: array
+            items: {type: number, minimum: 0, exclusiveMaximum: 1}
+            minItems: 2
+            maxItems: 2
+          updates_per_episode: {type: integer, minimum: 1}
+          batch_size: {type: integer, minimum: 2}
+
+  methods:
+    type: object
+    minProperties: 1
+    additionalProperties: {$ref: "#/$defs/method"}
+    propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+
+  runs:
+    type: object
+    additionalProperties: false
+    required: [seeds, episodes, checkpoint_every]
+    properties:
+      seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
+      episodes: {type: integer, minimum: 1}
+      checkpoint_every: {type: integer, minimum: 1}
+
+  bc:
+    type: object
+    additionalProperties: false
+    required: [epochs, minibatch_size, learning_rate, eval_episodes]
+    properties:
+      epochs: {type: integer, minimum: 1}
+      minibatch_size: {type: integer, minimum: 1}
+      learning_rate: {type: number, exclusiveMinimum: 0, maximum: 1}
+      eval_episodes: {type: integer, minimum: 1}

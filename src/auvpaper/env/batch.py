@@ -266,6 +266,13 @@ def _first_episode_seeds(base_seed, seeds):
         seeds[i] = gm.episode_seed(base_seed, i, 0)
 
 
+def observation_scale(config: Config) -> np.ndarray:
+    """(2, 2+q) divisors that normalise the raw observations (what the policies see)."""
+    o, q = config.observation_scale, config.sensors.sectors
+    return np.array([[o.leader_distance, o.angle] + [o.sector] * q,
+                     [o.follower_distance, o.angle] + [o.sector] * q])
+
+
 def _action_table(actions) -> np.ndarray:
     return np.array([[a.fin1, a.rotor] for a in actions], dtype=float)
 
@@ -326,14 +333,7 @@ class FormationBatch:
         self.tables = (_action_table(cfg.leader_actions), _action_table(cfg.follower_actions))
         self.num_actions = (len(cfg.leader_actions), len(cfg.follower_actions))
         self.obs_size = 2 + s.sectors
-        o = cfg.observation_scale
-        scale = np.array(
-            [
-                [o.leader_distance, o.angle] + [o.sector] * s.sectors,
-                [o.follower_distance, o.angle] + [o.sector] * s.sectors,
-            ]
-        )
-        self.obs_scale = scale  # (2, 2+q)
+        self.obs_scale = observation_scale(cfg)  # (2, 2+q)
         n = self.num_envs
         history = int(math.floor(self.params.delay_steps)) + 2
         self._veh = np.zeros((n, 2, dyn.STATE_SIZE))

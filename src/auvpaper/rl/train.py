@@ -49,21 +49,36 @@ class RunSpec:
     task: str = "original"
 
 
+@dataclass
+class Rollout:
+    """One rollout as a reward hook sees it: both agents' pairs flattened over (T, N)."""
+
+    obs: torch.Tensor  # (A, T*N, obs) normalised observations o_t
+    actions: torch.Tensor  # (A, T*N) actions a_t
+    env_rewards: torch.Tensor  # (A, T*N) evaluation rewards
+    ended: np.ndarray  # (T, N) the episode ended at step t
+    episodes: int  # episodes that finished in this rollout
+    steps: int  # T
+    num_envs: int  # N
+
+
 class RewardHook:
     """Where the training rewards come from. The default: the environment's evaluation rewards.
 
-    MAGAIL overrides ``rewards`` with the discriminator's; ``state``/``load_state`` let a hook
-    take part in resume.
+    MAGAIL overrides ``rewards`` with the discriminator's (and trains the discriminator there);
+    ``state``/``load_state`` let a hook take part in resume; ``write`` saves its outputs.
     """
 
-    def rewards(self, batch_obs: torch.Tensor, batch_actions: torch.Tensor,
-                env_rewards: torch.Tensor) -> torch.Tensor:
-        return env_rewards
+    def rewards(self, rollout: Rollout) -> torch.Tensor:
+        return rollout.env_rewards
 
     def state(self) -> dict:
         return {}
 
     def load_state(self, state: dict) -> None:
+        return None
+
+    def write(self, out_dir: Path) -> None:
         return None
 
 
@@ -193,8 +208,9 @@ def train(
             values = model.value(flat).reshape(2, steps, n).cpu().numpy()
             next_values = model.value(flat_next).reshape(2, steps, n).cpu().numpy()
         acts = torch.as_tensor(act_buf, device=device).permute(2, 0, 1).reshape(2, -1)
-        rewards = hook.rewards(flat, acts, torch.as_tensor(rew_buf, dtype=torch.float32)
-                               .permute(2, 0, 1).reshape(2, -1).to(device))
+        env_rewards = torch.as_tensor(rew_buf, dtype=torch.float32).permute(2, 0, 1)
+        rewards = hook.rewards(Rollout(flat, acts, env_rewards.reshape(2, -1).to(device),
+                                       end_buf.copy(), finished, steps, n))
         rewards = rewards.reshape(2, steps, n).cpu().numpy()
         adv = ppo.gae(rewards.transpose(1, 0, 2), values.transpose(1, 0, 2),
                       next_values.transpose(1, 0, 2), term_buf[:, None, :], end_buf[:, None, :],
@@ -254,6 +270,7 @@ def train(
                               "model": final_state}]
     ckpt.save(paths["snapshots"], {"meta": meta, "snapshots": snapshots})
     ckpt.save(paths["final"], {"meta": meta, "model": final_state})
+    hook.write(out_dir)
     with atomic_path(paths["curve"]) as tmp:
         frame.to_csv(tmp, index=False, float_format="%.6g")
     paths["resume"].unlink(missing_ok=True)

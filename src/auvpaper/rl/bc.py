@@ -1,0 +1,88 @@
+"""Behaviour cloning: each AUV's actor fitted by cross-entropy to its expert's actions.
+
+The simplest imitation baseline the paper names. After every epoch the policy is rolled out for
+``bc.eval_episodes`` episodes; those evaluation-reward returns form its learning curve, in the
+same format as the RL runs (one row per episode).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import torch
+
+from auvpaper import __version__
+from auvpaper.config import Config
+from auvpaper.data.demos import AGENTS, Demonstrations
+from auvpaper.env.batch import observation_scale
+from auvpaper.eval.rollout import rollout
+from auvpaper.io import atomic_path
+from auvpaper.rl import checkpoint as ckpt
+from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.train import CURVE_COLUMNS
+
+
+def fit_epoch(model: ActorCritic, optimizer, obs: torch.Tensor, actions: torch.Tensor,
+              batch: int, generator: torch.Generator) -> float:
+    """One pass over the pairs (A, M, o) / (A, M) in shuffled minibatches; mean loss."""
+    a, m = actions.shape
+    order = torch.randperm(m, generator=generator)
+    rows = torch.arange(a).unsqueeze(1)
+    total = 0.0
+    for start in range(0, m, batch):
+        idx = order[start:start + batch].unsqueeze(0).expand(a, -1)
+        logp = model.log_probs(obs[rows, idx])
+        loss = -logp.gather(-1, actions[rows, idx].unsqueeze(-1)).mean(dim=(1, 2)).sum()
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        optimizer.step()
+        total += loss.item() * idx.shape[1]
+    return total / m
+
+
+def accuracy(model: ActorCritic, obs: torch.Tensor, actions: torch.Tensor) -> np.ndarray:
+    with torch.no_grad():
+        return (model.log_probs(obs).argmax(-1) == actions).float().mean(1).numpy()
+
+
+def demo_tensors(config: Config, demos: Demonstrations) -> tuple[torch.Tensor, torch.Tensor]:
+    scale = observation_scale(config)
+    obs = torch.stack([torch.as_tensor(demos.obs[a] / scale[k], dtype=torch.float32)
+                       for k, a in enumerate(AGENTS)])
+    actions = torch.stack([torch.as_tensor(demos.actions[a]) for a in AGENTS])
+    return obs, actions
+
+
+def train_bc(config: Config, demos: Demonstrations, seed: int, out_dir: str | Path,
+             run: str = "bc", threads: int = 1) -> pd.DataFrame:
+    """Fit, evaluate after each epoch, write ``curve.csv`` and ``final.pt``; return the curve."""
+    torch.set_num_threads(threads)
+    torch.manual_seed(seed)
+    b = config.raw["bc"]
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    obs, actions = demo_tensors(config, demos)
+    model = ActorCritic.from_config(config, obs.shape[-1], (len(config.leader_actions),
+                                                            len(config.follower_actions)))
+    # the critics get no gradient from the cross-entropy, so Adam leaves them as initialised
+    optimizer = torch.optim.Adam(model.parameters(), lr=b["learning_rate"])
+    generator = torch.Generator().manual_seed(seed)
+    rows, start, env_steps = [], time.perf_counter(), 0
+    for epoch in range(b["epochs"]):
+        fit_epoch(model, optimizer, obs, actions, b["minibatch_size"], generator)
+        episodes = rollout(config, model, b["eval_episodes"], seed * 1000 + epoch, greedy=False)
+        for e in episodes:
+            env_steps += e.length
+            rows.append([run, seed, len(rows) + 1, env_steps, time.perf_counter() - start,
+                         e.returns[0], e.returns[1], e.length, e.success])
+    frame = pd.DataFrame(rows, columns=CURVE_COLUMNS)
+    meta = {"run": run, "seed": seed, "episodes": len(frame), "package_version": __version__,
+            "config_sha256": config.sha256(),
+            "train_accuracy": accuracy(model, obs, actions).tolist()}
+    ckpt.save(out_dir / "final.pt", {"meta": meta, "model": model.state_dict()})
+    with atomic_path(out_dir / "curve.csv") as tmp:
+        frame.to_csv(tmp, index=False, float_format="%.6g")
+    return frame

@@ -1,0 +1,96 @@
+"""MAGAIL pieces: the discriminator, its reward, the balanced sampler; BC on a tiny demo set."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from auvpaper.data.demos import DemoFileError, Demonstrations
+from auvpaper.rl.bc import accuracy, fit_epoch
+from auvpaper.rl.discriminator import Discriminators, ExpertSampler, gail_reward
+from auvpaper.rl.networks import ActorCritic
+
+SCALE = np.ones((2, 8))
+
+
+def fake_demos(n=400, detected_share=0.2, seed=0):
+    rng = np.random.default_rng(seed)
+    obs, actions, det = {}, {}, {}
+    for k, agent in enumerate(("leader", "follower")):
+        o = rng.uniform(0, 1, (n, 8))
+        o[:, 2] = rng.uniform(0.3, 1.0, n)  # sector 3: nothing near ...
+        flag = np.arange(n) < int(detected_share * n)
+        o[flag, 2] = 0.2  # a sector reads less than the range
+        obs[agent], det[agent] = o, flag
+        actions[agent] = (o[:, 0] * (5 if k == 0 else 10)).astype(np.int64)
+    return Demonstrations(path=Path("fake.h5"), obs=obs, actions=actions,
+                          rewards={a: np.zeros(n) for a in obs}, obstacle_detected=det,
+                          episode=np.zeros(n, int), returns=np.zeros((1, 2)),
+                          success=np.ones(1, bool), lengths=np.array([n]), attrs={})
+
+
+def test_reward_is_finite_and_monotone_in_d():
+    logits = torch.tensor([-1e4, -50.0, -1.0, 0.0, 1.0, 50.0, 1e4])
+    r = gail_reward(logits)
+    assert torch.isfinite(r).all() and (r >= 0).all()
+    assert (r[1:] >= r[:-1]).all() and (r[2:] > r[1:-1]).all()
+    d = torch.sigmoid(torch.tensor([-1.0, 0.0, 2.0]))
+    torch.testing.assert_close(gail_reward(torch.tensor([-1.0, 0.0, 2.0])), -torch.log(1 - d))
+
+
+def test_discriminator_separates_two_pair_sets():
+    torch.manual_seed(0)
+    disc = Discriminators(8, (5, 10), (64, 64))
+    opt = torch.optim.Adam(disc.parameters(), lr=1e-3)
+    gen = torch.Generator().manual_seed(0)
+
+    def batch(expert):
+        obs = torch.rand(2, 256, 8, generator=gen)
+        obs[..., 0] += 0.5 if expert else -0.5  # distinguishable by one feature
+        actions = torch.randint(0, 5, (2, 256), generator=gen)
+        return obs, actions
+
+    for _ in range(300):
+        loss, acc_e, acc_p = disc.loss(*batch(True), *batch(False))
+        opt.zero_grad()
+        loss.sum().backward()
+        opt.step()
+    _, acc_e, acc_p = disc.loss(*batch(True), *batch(False))
+    assert (acc_e > 0.95).all() and (acc_p > 0.95).all()
+    with torch.no_grad():
+        r_expert = gail_reward(disc(*batch(True))).mean()
+        r_policy = gail_reward(disc(*batch(False))).mean()
+    assert r_expert > 5 * r_policy
+
+
+def test_balanced_sampler_gives_equal_group_counts():
+    demos = fake_demos(detected_share=0.1)
+    sampler = ExpertSampler(demos, SCALE, "balanced", torch.Generator().manual_seed(1))
+    obs, actions, flags = sampler.sample(256)
+    assert obs.shape == (2, 256, 8) and actions.shape == (2, 256)
+    assert (flags.sum(1) == 128).all()  # half obstacle-detected although only 10 % are
+    assert torch.equal(flags, obs[..., 2] < 0.25)
+    uniform = ExpertSampler(demos, SCALE, "uniform", torch.Generator().manual_seed(1))
+    _, _, uflags = uniform.sample(2000)
+    assert 0.05 < uflags.float().mean() < 0.15
+
+
+def test_empty_group_names_the_file():
+    with pytest.raises(DemoFileError, match="fake.h5.*no obstacle-detected pairs"):
+        ExpertSampler(fake_demos(detected_share=0.0), SCALE, "balanced", torch.Generator())
+    ExpertSampler(fake_demos(detected_share=0.0), SCALE, "uniform", torch.Generator())
+
+
+def test_bc_reaches_near_perfect_accuracy_on_a_tiny_deterministic_set():
+    torch.manual_seed(0)
+    demos = fake_demos(n=300)
+    obs = torch.stack([torch.as_tensor(demos.obs[a], dtype=torch.float32)
+                       for a in ("leader", "follower")])
+    actions = torch.stack([torch.as_tensor(demos.actions[a]) for a in ("leader", "follower")])
+    model = ActorCritic(8, (5, 10), (64, 64), "relu")
+    opt = torch.optim.Adam(model.parameters(), lr=3e-3)
+    gen = torch.Generator().manual_seed(0)
+    for _ in range(300):
+        fit_epoch(model, opt, obs, actions, 64, gen)
+    assert (accuracy(model, obs, actions) > 0.97).all()
