@@ -33,10 +33,15 @@ def test_lint_reports_only_the_software_environment_finding():
 
 @pytest.mark.parametrize("configfile", [None, "tests/config-ci.yaml"])
 def test_dry_run(configfile):
-    args = ["-n", "--cores", "2"] + (["--configfile", configfile] if configfile else [])
+    # --forceall: the whole DAG, whatever outputs the working tree already holds
+    args = ["-n", "--forceall", "--cores", "2"]
+    args += ["--configfile", configfile] if configfile else []
     proc = snakemake(*args)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    assert "calibration" in proc.stdout and "scenarios" in proc.stdout
+    for rule in ("calibration", "scenarios", "train_expert", "select_experts", "export_demos",
+                 "train_run", "training_summary"):
+        assert rule in proc.stdout, rule
+    assert proc.stdout.count("rule train_run:") == (18 if configfile is None else 6)
 
 
 def test_bad_config_fails_the_dry_run_with_the_key(tmp_path):
