@@ -21,6 +21,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/sim.smk"
 include: "workflow/rules/experts.smk"
 include: "workflow/rules/train.smk"
+include: "workflow/rules/evaluate.smk"
 
 
 rule all:

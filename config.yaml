@@ -236,3 +236,9 @@ bc:
   minibatch_size: 256
   learning_rate: 1.0e-3      # Adam; BC is a supervised problem and converges in seconds
   eval_episodes: 20          # evaluation episodes after each epoch (its learning curve)
+
+evaluation:                  # final policies on the three tasks (SPEC §8, Table 3)
+  episodes: 100              # paper: 100 episodes per task per algorithm
+  seed: 2000                 # rollout seed: the same episodes (currents) for every method
+  greedy: false              # actions sampled from the policies (written into every output)
+  tasks: [original, continuous, dense_closure]

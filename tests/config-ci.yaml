@@ -23,3 +23,5 @@ runs:
 bc:
   epochs: 2
   eval_episodes: 2
+evaluation:
+  episodes: 3

@@ -39,7 +39,8 @@ def test_dry_run(configfile):
     proc = snakemake(*args)
     assert proc.returncode == 0, proc.stderr[-3000:]
     for rule in ("calibration", "scenarios", "train_expert", "select_experts", "export_demos",
-                 "train_run", "training_summary"):
+                 "train_run", "training_summary", "evaluate_run", "evaluate_expert",
+                 "evaluation_summary"):
         assert rule in proc.stdout, rule
     assert proc.stdout.count("rule train_run:") == (18 if configfile is None else 6)
 
@@ -66,7 +67,8 @@ def test_ci_config_runs_the_pipeline(tmp_path):
                 "results/experts/train/curve.csv", "results/experts/selection.csv",
                 "results/demos/optimal.h5", "results/demos/suboptimal.h5",
                 "benchmarks/train_expert.tsv", "results/runs/magail_optimal/seed1/curve.csv",
-                "results/runs/bc/seed1/final.pt", "results/summary/training.csv"):
+                "results/runs/bc/seed1/final.pt", "results/summary/training.csv",
+                "results/eval/expert/dense_closure.h5", "results/eval/summary.csv"):
         assert (tmp_path / out).stat().st_size > 0, out
     table = (tmp_path / "results/calibration/vehicle.csv").read_text()
     assert table.startswith("manoeuvre,") and table.count("\n") == 16
@@ -77,3 +79,5 @@ def test_ci_config_runs_the_pipeline(tmp_path):
     assert demos.attrs["selection"] == "suboptimal" and len(demos.lengths) == 16
     summary = pd.read_csv(tmp_path / "results/summary/training.csv")
     assert len(summary) == 2 * 6  # (method, seed, agent) rows: 6 methods, 1 seed in CI
+    evaluation = pd.read_csv(tmp_path / "results/eval/summary.csv")
+    assert len(evaluation) == (6 + 1) * 3  # (6 runs + the expert) x 3 tasks

@@ -355,6 +355,9 @@ def _check_cross_fields(d: dict[str, Any], source: str) -> None:
         for j, obs in enumerate(task.get("obstacles", [])):
             if obs[2] <= 0:
                 fail(f"tasks.{name}.obstacles.{j}", obs, "radius must be positive")
+    for task in d["evaluation"]["tasks"]:
+        if task not in d["tasks"]:
+            fail("evaluation.tasks", task, f"not a key of tasks ({', '.join(d['tasks'])})")
     for name, method in d["methods"].items():
         kind = method["kind"]
         need = {"ippo": ("ppo",), "magail": ("ppo", "demos", "sampling"), "bc": ("demos",)}[kind]

@@ -8,6 +8,7 @@ CONFIG = from_dict(config, source="snakemake config (config.yaml + --configfile)
 TASKS = list(config["tasks"])
 METHODS = list(config["methods"])
 SEEDS = list(config["runs"]["seeds"])
+EVAL_TASKS = list(config["evaluation"]["tasks"])
 
 
 # Every artifact the pipeline produces so far (rule all).
@@ -19,6 +20,7 @@ FINAL_OUTPUTS = [
     "results/demos/optimal.h5",
     "results/demos/suboptimal.h5",
     "results/summary/training.csv",
+    "results/eval/summary.csv",
 ]
 
 

@@ -6,7 +6,7 @@ type: object
 additionalProperties: false
 required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
-           experts, demos, magail, methods, runs, bc]
+           experts, demos, magail, methods, runs, bc, evaluation]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -402,3 +402,13 @@ properties:
       minibatch_size: {type: integer, minimum: 1}
       learning_rate: {type: number, exclusiveMinimum: 0, maximum: 1}
       eval_episodes: {type: integer, minimum: 1}
+
+  evaluation:
+    type: object
+    additionalProperties: false
+    required: [episodes, seed, greedy, tasks]
+    properties:
+      episodes: {type: integer, minimum: 1}
+      seed: {type: integer, minimum: 0}
+      greedy: {type: boolean}
+      tasks: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}

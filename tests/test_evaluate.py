@@ -1,0 +1,61 @@
+"""Evaluation metrics on hand-made traces, and one real evaluation on the CI config."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from auvpaper.config import load_config
+from auvpaper.data import load_demos
+from auvpaper.eval.evaluate import METRIC_COLUMNS, episode_metrics, evaluate, path_length
+from auvpaper.eval.rollout import Episode
+from auvpaper.rl.networks import ActorCritic
+from conftest import CI_CONFIG
+
+
+def test_path_length():
+    assert path_length(np.array([[0, 0], [3, 4], [3, 10]])) == pytest.approx(11.0)
+    assert path_length(np.zeros((1, 2))) == 0.0
+
+
+def test_episode_metrics_by_hand():
+    t = 4
+    obs = np.full((2, t + 1, 8), 25.0)
+    obs[0, :, 0] = [0, 1, 2, 1, 0]  # g_L
+    obs[0, :, 1] = [0, 0.1, -0.1, 0.1, -0.1]  # a_L
+    obs[1, :, 0] = [14, 15, 17, 13, 15]  # g_F
+    obs[1, :, 1] = 0.0
+    obs[0, 2, 5] = 6.0  # the leader sees an obstacle at 6 m after step 2
+    obs[1, 0, 4] = 1.0  # at reset (not after a step): ignored
+    pos = np.zeros((2, t + 1, 2))
+    pos[:, :, 0] = np.arange(t + 1) * 0.5
+    e = Episode(index=0, seed=1, success=True, reasons=["goal"], returns=np.array([3.0, 2.0]),
+                length=t, trace={"obs": obs, "position": pos})
+    m = episode_metrics(e, 15.0)
+    assert m["path_length_leader"] == pytest.approx(2.0)
+    assert m["min_obstacle_distance_leader"] == 6.0
+    assert m["min_obstacle_distance_follower"] == 25.0
+    assert m["mean_follower_distance_error"] == pytest.approx((0 + 2 + 2 + 0) / 4)
+    assert m["heading_spread_leader"] == pytest.approx(0.1)
+    assert m["heading_spread_follower"] == 0.0
+    assert m["success"] == 1.0 and m["return_follower"] == 2.0
+
+
+def test_evaluate_writes_traces_and_metrics(tmp_path):
+    config = load_config(CI_CONFIG)
+    torch.manual_seed(0)
+    model = ActorCritic.from_config(config, 8, (5, 10))
+    traces = {task: tmp_path / f"{task}.h5" for task in ("original", "dense_closure")}
+    frame = evaluate(config, model, "untrained", 1, traces, tmp_path / "m.csv")
+    assert list(frame.columns) == METRIC_COLUMNS and len(frame) == 2
+    assert pd.read_csv(tmp_path / "m.csv").task.tolist() == ["original", "dense_closure"]
+    d = load_demos(traces["dense_closure"])
+    assert d.attrs["kind"] == "evaluation" and d.attrs["task"] == "dense_closure"
+    assert d.attrs["greedy"] is False or d.attrs["greedy"] == 0
+    assert len(d.lengths) == config.raw["evaluation"]["episodes"]
+    # the same episode seeds for every task: episode j has the same current everywhere
+    o = load_demos(traces["original"])
+    assert o.attrs["seed"] == d.attrs["seed"]
+    assert not math.isnan(frame.path_length_leader.iloc[0])

@@ -1,0 +1,64 @@
+# Evaluation of every final policy (and the optimal expert) on the tasks of evaluation.tasks.
+
+
+rule evaluate_run:
+    input:
+        final="results/runs/{method}/seed{seed}/final.pt",
+    output:
+        metrics="results/eval/{method}/seed{seed}/metrics.csv",
+        traces=expand("results/eval/{{method}}/seed{{seed}}/{task}.h5", task=EVAL_TASKS),
+    params:
+        evaluation=config["evaluation"],
+        tasks=EVAL_TASKS,
+    wildcard_constraints:
+        method="|".join(METHODS),
+        seed=r"\d+",
+    log:
+        "logs/eval/{method}_seed{seed}.log",
+    benchmark:
+        "benchmarks/eval/{method}_seed{seed}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    script:
+        "../scripts/evaluate_run.py"
+
+
+rule evaluate_expert:
+    input:
+        snapshots="results/experts/train/snapshots.pt",
+        selection="results/experts/selection.csv",
+    output:
+        metrics="results/eval/expert/metrics.csv",
+        traces=expand("results/eval/expert/{task}.h5", task=EVAL_TASKS),
+    params:
+        evaluation=config["evaluation"],
+        tasks=EVAL_TASKS,
+    log:
+        "logs/eval/expert.log",
+    benchmark:
+        "benchmarks/eval/expert.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    script:
+        "../scripts/evaluate_expert.py"
+
+
+rule evaluation_summary:
+    input:
+        runs=expand("results/eval/{method}/seed{seed}/metrics.csv", method=METHODS, seed=SEEDS),
+        expert="results/eval/expert/metrics.csv",
+    output:
+        summary="results/eval/summary.csv",
+    log:
+        "logs/evaluation_summary.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/evaluation_summary.py"

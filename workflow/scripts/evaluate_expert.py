@@ -1,0 +1,19 @@
+"""Rule evaluate_expert: the optimal expert pair on every evaluation task."""
+
+import torch
+
+from auvpaper.config import from_dict
+from auvpaper.eval.evaluate import evaluate
+from auvpaper.io import redirect_output
+from auvpaper.rl.experts import load_snapshots, pair_model, read_selection
+
+with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
+    torch.set_num_threads(snakemake.threads)  # noqa: F821
+    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
+    choice = read_selection(snakemake.input.selection)["optimal"]  # noqa: F821
+    model = pair_model(config, load_snapshots(snakemake.input.snapshots),  # noqa: F821
+                       choice.leader_episode, choice.follower_episode)
+    traces = dict(zip(snakemake.params.tasks, snakemake.output.traces, strict=True))  # noqa: F821
+    print(evaluate(config, model, "expert", None, traces, snakemake.output.metrics, {  # noqa: F821
+        "leader_checkpoint_episode": choice.leader_episode,
+        "follower_checkpoint_episode": choice.follower_episode}))
