@@ -22,6 +22,7 @@ include: "workflow/rules/sim.smk"
 include: "workflow/rules/experts.smk"
 include: "workflow/rules/train.smk"
 include: "workflow/rules/evaluate.smk"
+include: "workflow/rules/figures.smk"
 
 
 rule all:

@@ -40,7 +40,7 @@ def test_dry_run(configfile):
     assert proc.returncode == 0, proc.stderr[-3000:]
     for rule in ("calibration", "scenarios", "train_expert", "select_experts", "export_demos",
                  "train_run", "training_summary", "evaluate_run", "evaluate_expert",
-                 "evaluation_summary"):
+                 "evaluation_summary", "fig08", "table3"):
         assert rule in proc.stdout, rule
     assert proc.stdout.count("rule train_run:") == (18 if configfile is None else 6)
 
@@ -68,7 +68,8 @@ def test_ci_config_runs_the_pipeline(tmp_path):
                 "results/demos/optimal.h5", "results/demos/suboptimal.h5",
                 "benchmarks/train_expert.tsv", "results/runs/magail_optimal/seed1/curve.csv",
                 "results/runs/bc/seed1/final.pt", "results/summary/training.csv",
-                "results/eval/expert/dense_closure.h5", "results/eval/summary.csv"):
+                "results/eval/expert/dense_closure.h5", "results/eval/summary.csv",
+                "figures/fig08.png", "figures/fig08_extra.pdf", "results/table3.md"):
         assert (tmp_path / out).stat().st_size > 0, out
     table = (tmp_path / "results/calibration/vehicle.csv").read_text()
     assert table.startswith("manoeuvre,") and table.count("\n") == 16

@@ -21,6 +21,9 @@ FINAL_OUTPUTS = [
     "results/demos/suboptimal.h5",
     "results/summary/training.csv",
     "results/eval/summary.csv",
+    "figures/fig08.png",
+    "figures/fig08_extra.png",
+    "results/table3.csv",
 ]
 
 

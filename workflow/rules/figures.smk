@@ -1,0 +1,44 @@
+# Figures and tables of the paper, drawn from the pipeline's files only.
+
+
+rule fig08:
+    input:
+        curves=expand("results/runs/{method}/seed{seed}/curve.csv", method=METHODS, seed=SEEDS),
+        selection="results/experts/selection.csv",
+    output:
+        png=report("figures/fig08.png", caption="../report/fig08.rst", category="Figures"),
+        pdf="figures/fig08.pdf",
+        extra_png=report("figures/fig08_extra.png", caption="../report/fig08_extra.rst",
+                         category="Figures"),
+        extra_pdf="figures/fig08_extra.pdf",
+    params:
+        methods=METHODS,
+        seeds=SEEDS,
+    log:
+        "logs/fig08.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig08.py"
+
+
+rule table3:
+    input:
+        evaluation="results/eval/summary.csv",
+    output:
+        csv=report("results/table3.csv", caption="../report/table3.rst", category="Tables"),
+        md="results/table3.md",
+    params:
+        tasks=EVAL_TASKS,
+    log:
+        "logs/table3.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/table3.py"
