@@ -242,3 +242,9 @@ evaluation:                  # final policies on the three tasks (SPEC §8, Tabl
   seed: 2000                 # rollout seed: the same episodes (currents) for every method
   greedy: false              # actions sampled from the policies (written into every output)
   tasks: [original, continuous, dense_closure]
+
+delay_sweep:                 # SPEC §6, Fig 14: MAGAIL-optimal policies with delayed leader positions
+  delays: [0.0, 0.2, 0.6, 1.0]  # s, the paper's
+  episodes: 100              # per delay and seed
+  seed: 3000                 # rollout seed: the same episodes at every delay
+  method: magail_optimal

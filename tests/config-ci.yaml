@@ -25,3 +25,5 @@ bc:
   eval_episodes: 2
 evaluation:
   episodes: 3
+delay_sweep:
+  episodes: 2

@@ -38,6 +38,7 @@ def test_episode_metrics_by_hand():
     assert m["min_obstacle_distance_leader"] == 6.0
     assert m["min_obstacle_distance_follower"] == 25.0
     assert m["mean_follower_distance_error"] == pytest.approx((0 + 2 + 2 + 0) / 4)
+    assert m["mean_route_distance_leader"] == pytest.approx((1 + 2 + 1 + 0) / 4)
     assert m["heading_spread_leader"] == pytest.approx(0.1)
     assert m["heading_spread_follower"] == 0.0
     assert m["success"] == 1.0 and m["return_follower"] == 2.0

@@ -355,6 +355,8 @@ def _check_cross_fields(d: dict[str, Any], source: str) -> None:
         for j, obs in enumerate(task.get("obstacles", [])):
             if obs[2] <= 0:
                 fail(f"tasks.{name}.obstacles.{j}", obs, "radius must be positive")
+    if d["delay_sweep"]["method"] not in d["methods"]:
+        fail("delay_sweep.method", d["delay_sweep"]["method"], "not a key of methods")
     for task in d["evaluation"]["tasks"]:
         if task not in d["tasks"]:
             fail("evaluation.tasks", task, f"not a key of tasks ({', '.join(d['tasks'])})")

@@ -24,6 +24,7 @@ FINAL_OUTPUTS = [
     "figures/fig08.png",
     "figures/fig08_extra.png",
     "results/table3.csv",
+    "figures/fig14.png",
 ]
 
 

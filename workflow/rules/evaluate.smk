@@ -62,3 +62,27 @@ rule evaluation_summary:
         runtime=5,
     script:
         "../scripts/evaluation_summary.py"
+
+
+rule delay_sweep:
+    input:
+        finals=expand("results/runs/{method}/seed{seed}/final.pt",
+                      method=config["delay_sweep"]["method"], seed=SEEDS),
+    output:
+        episodes="results/delay/episodes.csv",
+        steps="results/delay/steps.csv",
+        example="results/delay/example.csv",
+    params:
+        delay_sweep=config["delay_sweep"],
+        seeds=SEEDS,
+        greedy=config["evaluation"]["greedy"],
+    log:
+        "logs/delay_sweep.log",
+    benchmark:
+        "benchmarks/delay_sweep.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    script:
+        "../scripts/delay_sweep.py"

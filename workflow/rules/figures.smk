@@ -42,3 +42,22 @@ rule table3:
         runtime=5,
     script:
         "../scripts/table3.py"
+
+
+rule fig14:
+    input:
+        episodes="results/delay/episodes.csv",
+        steps="results/delay/steps.csv",
+        example="results/delay/example.csv",
+    output:
+        png=report("figures/fig14.png", caption="../report/fig14.rst", category="Figures"),
+        pdf="figures/fig14.pdf",
+    log:
+        "logs/fig14.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig14.py"

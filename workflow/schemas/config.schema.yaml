@@ -6,7 +6,7 @@ type: object
 additionalProperties: false
 required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
-           experts, demos, magail, methods, runs, bc, evaluation]
+           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -412,3 +412,13 @@ properties:
       seed: {type: integer, minimum: 0}
       greedy: {type: boolean}
       tasks: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+
+  delay_sweep:
+    type: object
+    additionalProperties: false
+    required: [delays, episodes, seed, method]
+    properties:
+      delays: {type: array, minItems: 1, items: {type: number, minimum: 0, maximum: 10}}
+      episodes: {type: integer, minimum: 1}
+      seed: {type: integer, minimum: 0}
+      method: {type: string, description: "a key of methods"}

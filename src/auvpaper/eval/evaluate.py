@@ -22,7 +22,8 @@ from auvpaper.rl.networks import ActorCritic
 METRIC_COLUMNS = ["method", "seed", "task", "greedy", "episodes", "success_rate",
                   "return_leader", "return_follower", "path_length_leader",
                   "path_length_follower", "min_obstacle_distance_leader",
-                  "min_obstacle_distance_follower", "mean_follower_distance_error",
+                  "min_obstacle_distance_follower", "mean_route_distance_leader",
+                  "mean_follower_distance_error",
                   "heading_spread_leader", "heading_spread_follower"]
 
 
@@ -32,8 +33,8 @@ def path_length(position: np.ndarray) -> float:
 
 
 def episode_metrics(e: Episode, distance_target: float) -> dict[str, float]:
-    """Metrics of one traced episode: path lengths, closest sensed obstacle, |g_F - 15| mean and
-    the spread (standard deviation) of each agent's heading deviation a."""
+    """Metrics of one traced episode: path lengths, closest sensed obstacle, mean g_L, mean
+    |g_F - 15| and the spread (standard deviation) of each agent's heading deviation a."""
     t = e.trace
     obs = t["obs"]  # (2, T+1, 2+q)
     d = obs[:, 1:, 2:].min(axis=2)  # sensed obstacle distance after each step
@@ -45,6 +46,7 @@ def episode_metrics(e: Episode, distance_target: float) -> dict[str, float]:
         "path_length_follower": path_length(t["position"][1]),
         "min_obstacle_distance_leader": float(d[0].min()) if d.shape[1] else np.nan,
         "min_obstacle_distance_follower": float(d[1].min()) if d.shape[1] else np.nan,
+        "mean_route_distance_leader": float(obs[0, 1:, 0].mean()),
         "mean_follower_distance_error": float(np.abs(obs[1, 1:, 0] - distance_target).mean()),
         "heading_spread_leader": float(obs[0, 1:, 1].std()),
         "heading_spread_follower": float(obs[1, 1:, 1].std()),
