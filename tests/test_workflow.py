@@ -40,7 +40,7 @@ def test_dry_run(configfile):
     assert proc.returncode == 0, proc.stderr[-3000:]
     for rule in ("calibration", "scenarios", "train_expert", "select_experts", "export_demos",
                  "train_run", "training_summary", "evaluate_run", "evaluate_expert",
-                 "evaluation_summary", "fig08", "table3"):
+                 "evaluation_summary", "fig08", "table3", "delay_sweep", "fig14", "claims"):
         assert rule in proc.stdout, rule
     assert proc.stdout.count("rule train_run:") == (18 if configfile is None else 6)
 
@@ -69,7 +69,8 @@ def test_ci_config_runs_the_pipeline(tmp_path):
                 "benchmarks/train_expert.tsv", "results/runs/magail_optimal/seed1/curve.csv",
                 "results/runs/bc/seed1/final.pt", "results/summary/training.csv",
                 "results/eval/expert/dense_closure.h5", "results/eval/summary.csv",
-                "figures/fig08.png", "figures/fig08_extra.pdf", "results/table3.md"):
+                "figures/fig08.png", "figures/fig08_extra.pdf", "results/table3.md",
+                "figures/fig14.pdf", "results/delay/episodes.csv", "results/claims.md"):
         assert (tmp_path / out).stat().st_size > 0, out
     table = (tmp_path / "results/calibration/vehicle.csv").read_text()
     assert table.startswith("manoeuvre,") and table.count("\n") == 16
@@ -82,3 +83,6 @@ def test_ci_config_runs_the_pipeline(tmp_path):
     assert len(summary) == 2 * 6  # (method, seed, agent) rows: 6 methods, 1 seed in CI
     evaluation = pd.read_csv(tmp_path / "results/eval/summary.csv")
     assert len(evaluation) == (6 + 1) * 3  # (6 runs + the expert) x 3 tasks
+    claims = pd.read_csv(tmp_path / "results/claims.csv")
+    assert claims.claim.tolist() == [f"C{i}" for i in range(1, 12)]
+    assert set(claims.verdict) <= {"supported", "not supported", "inconclusive"}

@@ -25,6 +25,7 @@ FINAL_OUTPUTS = [
     "figures/fig08_extra.png",
     "results/table3.csv",
     "figures/fig14.png",
+    "results/claims.csv",
 ]
 
 

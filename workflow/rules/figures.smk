@@ -61,3 +61,24 @@ rule fig14:
         runtime=5,
     script:
         "../scripts/fig14.py"
+
+
+rule claims:
+    input:
+        training="results/summary/training.csv",
+        evaluation="results/eval/summary.csv",
+        delays="results/delay/episodes.csv",
+        selection="results/experts/selection.csv",
+        table3="results/table3.csv",
+    output:
+        csv=report("results/claims.csv", caption="../report/claims.rst", category="Tables"),
+        md="results/claims.md",
+    log:
+        "logs/claims.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/claims.py"
