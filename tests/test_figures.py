@@ -52,3 +52,43 @@ def test_table3(tmp_path):
     write_table3(t, tmp_path / "t.csv", tmp_path / "t.md")
     md = (tmp_path / "t.md").read_text()
     assert "| dense_closure | IPPO | 57.5 % | 55-60 % | 200 | 43 % |" in md
+
+
+def test_episode_figures(tmp_path):
+    import torch
+
+    from auvpaper.config import load_config
+    from auvpaper.data import write_demos
+    from auvpaper.eval.rollout import rollout
+    from auvpaper.plots.episodes import episode_trace, plot_time_series, plot_trajectories
+    from auvpaper.rl.networks import ActorCritic
+
+    config = load_config()
+    torch.manual_seed(0)
+    model = ActorCritic.from_config(config, 8, (5, 10))
+    eps = rollout(config, model, 2, 5, False, task="dense_closure", record=True)
+    path = tmp_path / "t.h5"
+    write_demos(path, eps, config, seed=5)
+    tr = episode_trace(path)
+    assert tr["leader"]["obs"].shape[1] == 8
+    np.testing.assert_array_equal(tr["follower"]["position"], eps[0].trace["position"][1])
+    plot_time_series({"magail_optimal": tr, "ippo": tr}, 0.4, tmp_path / "ts.png", "Dense")
+    plot_trajectories(config, [("dense_closure", {"magail_optimal": tr})], tmp_path / "xy.pdf")
+    assert (tmp_path / "ts.png").stat().st_size > 10_000
+    assert (tmp_path / "xy.pdf").stat().st_size > 5_000
+
+
+def test_benchmark_tables(tmp_path):
+    from auvpaper.bench import benchmark_tables
+
+    header = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+    for name, s in (("train_run/ippo_seed1", 10.0), ("train_run/ippo_seed2", 14.0),
+                    ("calibration", 2.0)):
+        p = tmp_path / "benchmarks" / f"{name}.tsv"
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(header + f"{s}\t0:00:{int(s):02d}\t100\t0\t0\t0\t0\t0\t90\t{s}\n")
+    jobs, rules = benchmark_tables(tmp_path / "benchmarks", tmp_path / "j.csv", tmp_path / "r.csv")
+    assert jobs.job.tolist()[0] == "train_run/ippo_seed2"
+    r = rules.set_index("rule")
+    assert r.loc["train_run", "jobs"] == 2 and r.loc["train_run", "total_wall_s"] == 24.0
+    assert r.loc["calibration", "peak_rss_mb"] == 100

@@ -40,7 +40,8 @@ def test_dry_run(configfile):
     assert proc.returncode == 0, proc.stderr[-3000:]
     for rule in ("calibration", "scenarios", "train_expert", "select_experts", "export_demos",
                  "train_run", "training_summary", "evaluate_run", "evaluate_expert",
-                 "evaluation_summary", "fig08", "table3", "delay_sweep", "fig14", "claims"):
+                 "evaluation_summary", "fig08", "table3", "delay_sweep", "fig14", "claims",
+                 "fig_episodes", "benchmarks_table"):
         assert rule in proc.stdout, rule
     assert proc.stdout.count("rule train_run:") == (18 if configfile is None else 6)
 
@@ -70,7 +71,8 @@ def test_ci_config_runs_the_pipeline(tmp_path):
                 "results/runs/bc/seed1/final.pt", "results/summary/training.csv",
                 "results/eval/expert/dense_closure.h5", "results/eval/summary.csv",
                 "figures/fig08.png", "figures/fig08_extra.pdf", "results/table3.md",
-                "figures/fig14.pdf", "results/delay/episodes.csv", "results/claims.md"):
+                "figures/fig14.pdf", "results/delay/episodes.csv", "results/claims.md",
+                "figures/fig09.png", "figures/fig13.pdf", "results/benchmarks_per_rule.csv"):
         assert (tmp_path / out).stat().st_size > 0, out
     table = (tmp_path / "results/calibration/vehicle.csv").read_text()
     assert table.startswith("manoeuvre,") and table.count("\n") == 16
@@ -86,3 +88,9 @@ def test_ci_config_runs_the_pipeline(tmp_path):
     claims = pd.read_csv(tmp_path / "results/claims.csv")
     assert claims.claim.tolist() == [f"C{i}" for i in range(1, 12)]
     assert set(claims.verdict) <= {"supported", "not supported", "inconclusive"}
+    rules = pd.read_csv(tmp_path / "results/benchmarks_per_rule.csv")
+    assert {"train_run", "train_expert", "evaluate_run"} <= set(rules.rule)
+    report = snakemake("--report", "report.html", "--configfile", "tests/config-ci.yaml",
+                       cwd=tmp_path)
+    assert report.returncode == 0, report.stderr[-2000:]
+    assert (tmp_path / "report.html").stat().st_size > 100_000

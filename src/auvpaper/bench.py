@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import os
 import time
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from auvpaper.config import Config
 from auvpaper.env.batch import FormationBatch
@@ -79,3 +82,43 @@ def bench_train(config: Config, episodes: int = 1000, ppo: str = "paper", seed: 
         "num_envs": config.training.num_envs,
         "threads": 1,
     }
+
+
+# ----------------------------------------------------------------------------- Snakemake benchmarks
+def collect(root: str | os.PathLike = "benchmarks") -> pd.DataFrame:
+    """One row per benchmark file: job (path without suffix), rule (first part), wall_s,
+    max_rss_mb, cpu_s; sorted by wall time."""
+    root = Path(root)
+    rows = []
+    for path in sorted(root.rglob("*.tsv")):
+        t = pd.read_csv(path, sep="\t")
+        job = path.relative_to(root).with_suffix("").as_posix()
+        rule = job.split("/")[0] if "/" in job else job
+        rows.append({"job": job, "rule": rule, "wall_s": float(t["s"].iloc[0]),
+                     "max_rss_mb": float(t["max_rss"].iloc[0]),
+                     "cpu_s": float(t["cpu_time"].iloc[0])})
+    frame = pd.DataFrame(rows, columns=["job", "rule", "wall_s", "max_rss_mb", "cpu_s"])
+    return frame.sort_values("wall_s", ascending=False, ignore_index=True)
+
+
+def per_rule(jobs: pd.DataFrame) -> pd.DataFrame:
+    """Jobs, total and largest wall time, and peak memory per rule."""
+    g = jobs.groupby("rule").agg(jobs=("job", "count"), total_wall_s=("wall_s", "sum"),
+                                 max_wall_s=("wall_s", "max"), peak_rss_mb=("max_rss_mb", "max"))
+    return g.sort_values("total_wall_s", ascending=False).reset_index()
+
+
+def benchmark_tables(root, jobs_csv, rules_csv):
+    """Write the per-job and per-rule tables (atomically); return both frames.
+
+    The rule of a job is its folder under ``root`` (``benchmarks/{rule}/{wildcards}.tsv``) or
+    the file's name for rules without wildcards.
+    """
+    from auvpaper.io import atomic_path
+
+    jobs = collect(root)
+    rules = per_rule(jobs)
+    for frame, path in ((jobs, jobs_csv), (rules, rules_csv)):
+        with atomic_path(path) as tmp:
+            frame.to_csv(tmp, index=False, float_format="%.6g")
+    return jobs, rules

@@ -26,6 +26,9 @@ FINAL_OUTPUTS = [
     "results/table3.csv",
     "figures/fig14.png",
     "results/claims.csv",
+    "figures/fig09.png",
+    "figures/fig12.png",
+    "results/benchmarks.csv",
 ]
 
 

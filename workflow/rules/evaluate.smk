@@ -16,7 +16,7 @@ rule evaluate_run:
     log:
         "logs/eval/{method}_seed{seed}.log",
     benchmark:
-        "benchmarks/eval/{method}_seed{seed}.tsv"
+        "benchmarks/evaluate_run/{method}_seed{seed}.tsv"
     threads: 1
     resources:
         mem_mb=2000,
@@ -38,7 +38,7 @@ rule evaluate_expert:
     log:
         "logs/eval/expert.log",
     benchmark:
-        "benchmarks/eval/expert.tsv"
+        "benchmarks/evaluate_expert.tsv"
     threads: 1
     resources:
         mem_mb=2000,

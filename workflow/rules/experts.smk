@@ -62,7 +62,7 @@ rule export_demos:
     log:
         "logs/export_demos_{selection}.log",
     benchmark:
-        "benchmarks/export_demos_{selection}.tsv"
+        "benchmarks/export_demos/{selection}.tsv"
     threads: 1
     resources:
         mem_mb=2000,

@@ -82,3 +82,50 @@ rule claims:
         runtime=5,
     script:
         "../scripts/claims.py"
+
+
+rule fig_episodes:
+    input:
+        traces=expand("results/eval/{method}/seed{seed}/{task}.h5",
+                      method=["magail_optimal", "ippo"], seed=SEEDS[0], task=EVAL_TASKS),
+        expert=expand("results/eval/expert/{task}.h5", task=EVAL_TASKS),
+    output:
+        fig09=report("figures/fig09.png", caption="../report/fig09.rst", category="Figures"),
+        fig09_pdf="figures/fig09.pdf",
+        fig10=report("figures/fig10.png", caption="../report/fig10.rst", category="Figures"),
+        fig10_pdf="figures/fig10.pdf",
+        fig11=report("figures/fig11.png", caption="../report/fig11.rst", category="Figures"),
+        fig11_pdf="figures/fig11.pdf",
+        fig12=report("figures/fig12.png", caption="../report/fig12.rst", category="Figures"),
+        fig12_pdf="figures/fig12.pdf",
+        fig13=report("figures/fig13.png", caption="../report/fig13.rst", category="Figures"),
+        fig13_pdf="figures/fig13.pdf",
+    params:
+        seed=SEEDS[0],
+        tasks=EVAL_TASKS,
+    log:
+        "logs/fig_episodes.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_episodes.py"
+
+
+rule benchmarks_table:
+    input:
+        [f for f in FINAL_OUTPUTS if f != "results/benchmarks.csv"],
+    output:
+        jobs="results/benchmarks.csv",
+        rules="results/benchmarks_per_rule.csv",
+    log:
+        "logs/benchmarks_table.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/benchmarks_table.py"

@@ -21,7 +21,7 @@ rule train_run:
     log:
         "logs/train/{method}_seed{seed}.log",
     benchmark:
-        "benchmarks/train/{method}_seed{seed}.tsv"
+        "benchmarks/train_run/{method}_seed{seed}.tsv"
     threads: 1
     resources:
         mem_mb=2000,
