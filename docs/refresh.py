@@ -72,6 +72,9 @@ def training_block() -> str:
                          f"{e.mean():.0f} ({e.notna().sum()} of {len(e)} reached)"
                          if e.notna().any() else "never")
         lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append("BC's episodes are its evaluation episodes (`bc.eval_episodes` after each epoch), "
+                 "not training episodes.")
     return "\n".join(lines)
 
 
