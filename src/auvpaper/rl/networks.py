@@ -108,9 +108,6 @@ class ActorCritic(nn.Module):
             actions = actions.reshape(a, b)
         return actions, logp.gather(-1, actions.unsqueeze(-1)).squeeze(-1)
 
-    def agent_rows(self, agent: int) -> list[int]:
-        """Rows of the stacked parameters that belong to ``agent`` (its actor and critic)."""
-        return [agent, self.num_agents + agent]
 
 
 def combine_agents(states: list[dict], agent_of: list[int]) -> dict:
