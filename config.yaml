@@ -201,6 +201,7 @@ experts:                     # SPEC §7: IPPO on the evaluation rewards, origina
   checkpoint_every: 250      # episodes between policy snapshots (candidates for selection)
   select_episodes: 100       # episodes per candidate when measuring returns
   select_seed: 500           # rollout seed of the selection episodes (not the training episodes)
+  pair_candidates: 3         # best snapshots per agent whose pairs are rolled out jointly (3 x 3)
   greedy: false              # actions sampled from the policy (false) or its arg-max (true)
   targets:                   # mean returns to select (leader, follower), SPEC §7
     optimal: [200.0, 200.0]

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from pettingzoo.test import parallel_api_test, parallel_seed_test
 
+from auvpaper.config import load_config
 from auvpaper.env import FormationBatch, parallel_env
 
 
@@ -57,3 +58,23 @@ def test_errors():
         env.step({"leader": 0, "follower": 12})
     with pytest.raises(ValueError, match="render_mode 'human'"):
         parallel_env(render_mode="human")
+
+
+@pytest.mark.parametrize("angle_scale", [np.pi, np.pi / 3])
+def test_observations_stay_inside_the_declared_box(angle_scale):
+    """The Box follows observation_scale: with angles / (pi/3) the angle bound is 3, not 1."""
+    config = load_config(overrides={"observation_scale": {"angle": float(angle_scale)}})
+    env = parallel_env(config=config)
+    box = env.observation_space("follower")
+    assert box.high[1] == pytest.approx(np.pi / angle_scale)
+    rng = np.random.default_rng(0)
+    seen = np.zeros(2)  # largest |angle| in rad of leader, follower
+    for episode in range(20):
+        obs, _ = env.reset(seed=episode)
+        while env.agents:
+            assert all(env.observation_space(a).contains(o) for a, o in obs.items())
+            seen = np.maximum(seen, [abs(float(obs[a][1])) * angle_scale for a in obs])
+            obs, *_ = env.step({a: int(rng.integers(env.action_space(a).n)) for a in env.agents})
+    # random steering swings the leader's angle past pi/3 (outside a [-1, 1] box when scaled by
+    # pi/3) and the follower's to its failure bound pi/3
+    assert seen[0] > np.pi / 3 and seen[1] > 1.0

@@ -94,3 +94,14 @@ def test_ci_config_runs_the_pipeline(tmp_path):
                        cwd=tmp_path)
     assert report.returncode == 0, report.stderr[-2000:]
     assert (tmp_path / "report.html").stat().st_size > 100_000
+    # editing an environment section of the config reruns everything that rolls the env out
+    up_to_date = snakemake("-n", "--cores", "2", "--configfile", "tests/config-ci.yaml",
+                           cwd=tmp_path)
+    assert up_to_date.returncode == 0 and "rule train_expert:" not in up_to_date.stdout
+    (tmp_path / "angle.yaml").write_text("observation_scale: {angle: 1.0}\n")
+    changed = snakemake("-n", "--cores", "2", "--configfile", "tests/config-ci.yaml", "angle.yaml",
+                        cwd=tmp_path)
+    assert changed.returncode == 0, changed.stderr[-2000:]
+    for rule in ("train_expert", "select_experts", "export_demos", "train_run", "evaluate_run",
+                 "delay_sweep"):
+        assert f"rule {rule}:" in changed.stdout, rule

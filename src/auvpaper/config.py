@@ -201,6 +201,7 @@ class ExpertConfig:
     checkpoint_every: int
     select_episodes: int
     select_seed: int
+    pair_candidates: int
     greedy: bool
     optimal: tuple[float, float]
     suboptimal: tuple[float, float]
@@ -486,6 +487,7 @@ def from_dict(data: dict[str, Any], source: str = "config") -> Config:
             checkpoint_every=data["experts"]["checkpoint_every"],
             select_episodes=data["experts"]["select_episodes"],
             select_seed=data["experts"]["select_seed"],
+            pair_candidates=data["experts"]["pair_candidates"],
             greedy=data["experts"]["greedy"],
             optimal=tuple(data["experts"]["targets"]["optimal"]),
             suboptimal=tuple(data["experts"]["targets"]["suboptimal"]),

@@ -10,6 +10,15 @@ METHODS = list(config["methods"])
 SEEDS = list(config["runs"]["seeds"])
 EVAL_TASKS = list(config["evaluation"]["tasks"])
 
+# The config sections that define the environment (vehicle, world, tasks, rewards, what the
+# policies see). Every rule that rolls the environment out takes them as params, so editing one
+# of them in config.yaml reruns it (Snakemake's params rerun trigger).
+ENVIRONMENT = {
+    key: config[key]
+    for key in ("sim", "vehicle", "current", "sensors", "world", "tasks", "actions", "rewards",
+                "termination", "tracking_error", "observation_scale")
+}
+
 
 # Every artifact the pipeline produces so far (rule all).
 FINAL_OUTPUTS = [

@@ -10,6 +10,7 @@ rule evaluate_run:
     params:
         evaluation=config["evaluation"],
         tasks=EVAL_TASKS,
+        environment=ENVIRONMENT,
     wildcard_constraints:
         method="|".join(METHODS),
         seed=r"\d+",
@@ -35,6 +36,7 @@ rule evaluate_expert:
     params:
         evaluation=config["evaluation"],
         tasks=EVAL_TASKS,
+        environment=ENVIRONMENT,
     log:
         "logs/eval/expert.log",
     benchmark:
@@ -76,6 +78,7 @@ rule delay_sweep:
         delay_sweep=config["delay_sweep"],
         seeds=SEEDS,
         greedy=config["evaluation"]["greedy"],
+        environment=ENVIRONMENT,
     log:
         "logs/delay_sweep.log",
     benchmark:

@@ -13,9 +13,7 @@ rule train_expert:
         ppo=config["ppo"][config["experts"]["ppo"]],
         training=config["training"],
         networks=config["networks"],
-        world=config["world"],
-        vehicle=config["vehicle"],
-        rewards=config["rewards"],
+        environment=ENVIRONMENT,
     log:
         "logs/train_expert.log",
     benchmark:
@@ -36,6 +34,7 @@ rule select_experts:
         candidates="results/experts/candidates.csv",
     params:
         experts=config["experts"],
+        environment=ENVIRONMENT,
     log:
         "logs/select_experts.log",
     benchmark:
@@ -57,6 +56,7 @@ rule export_demos:
     params:
         demos=config["demos"],
         greedy=config["experts"]["greedy"],
+        environment=ENVIRONMENT,
     wildcard_constraints:
         selection="optimal|suboptimal",
     log:

@@ -15,6 +15,8 @@ rule train_run:
         bc=config["bc"],
         training=config["training"],
         networks=config["networks"],
+        ppo=config["ppo"],
+        environment=ENVIRONMENT,
     wildcard_constraints:
         method="|".join(METHODS),
         seed=r"\d+",

@@ -332,8 +332,8 @@ properties:
   experts:
     type: object
     additionalProperties: false
-    required: [ppo, seed, episodes, checkpoint_every, select_episodes, select_seed, greedy,
-               targets]
+    required: [ppo, seed, episodes, checkpoint_every, select_episodes, select_seed,
+               pair_candidates, greedy, targets]
     properties:
       ppo: {type: string, description: "a key of ppo"}
       seed: {type: integer, minimum: 0}
@@ -341,6 +341,7 @@ properties:
       checkpoint_every: {type: integer, minimum: 1}
       select_episodes: {type: integer, minimum: 1}
       select_seed: {type: integer, minimum: 0}
+      pair_candidates: {type: integer, minimum: 1}
       greedy: {type: boolean}
       targets:
         type: object

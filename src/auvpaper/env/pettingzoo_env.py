@@ -19,6 +19,19 @@ from auvpaper.env import equations as eq
 from auvpaper.env.batch import AGENTS, FormationBatch, StepOutput
 
 
+def _observation_box(config: Config, scale: np.ndarray) -> spaces.Box:
+    """Bounds of one agent's normalised observation: raw bounds / ``observation_scale``.
+
+    Distances are bounded by 250 m (beyond the task area, which an AUV leaves by at most one
+    step before the episode ends), angles by pi (wrapped), sectors by the sensor range.
+    """
+    q = config.sensors.sectors
+    raw_low = np.array([0.0, -np.pi] + [0.0] * q)
+    raw_high = np.array([250.0, np.pi] + [config.sensors.range] * q)
+    return spaces.Box(low=(raw_low / scale).astype(np.float32),
+                      high=(raw_high / scale).astype(np.float32), dtype=np.float32)
+
+
 class FormationParallelEnv(ParallelEnv):
     """Leader-follower formation task with obstacles (Fang et al. 2022, §4.2)."""
 
@@ -44,11 +57,9 @@ class FormationParallelEnv(ParallelEnv):
         self.obstacles = self._batch.obstacles.copy()  # (K, 3): x, y, radius in m
         self.possible_agents = list(AGENTS)
         self.agents: list[str] = []
-        q = self._batch.obs_size - 2
-        low = np.array([0.0, -1.0] + [0.0] * q, dtype=np.float32)
-        high = np.array([10.0, 1.0] + [1.0] * q, dtype=np.float32)
         self._observation_spaces = {
-            a: spaces.Box(low=low, high=high, dtype=np.float32) for a in AGENTS
+            a: _observation_box(self.config, self._batch.obs_scale[k])
+            for k, a in enumerate(AGENTS)
         }
         self._action_spaces = {
             a: spaces.Discrete(n) for a, n in zip(AGENTS, self._batch.num_actions, strict=True)

@@ -1,10 +1,13 @@
 """Expert selection (SPEC §7): pick optimal and sub-optimal policies among the training snapshots.
 
 Each snapshot is measured per agent, with the other agent running the final expert, by its mean
-evaluation return over ``experts.select_episodes`` episodes. The optimal expert of an agent is its
-snapshot with the highest return; the sub-optimal candidates are the three snapshots closest to
-the sub-optimal target, and the pair of them whose joint rollout comes closest to the targets
-(in units of the target) is chosen. ``selection.csv`` records the joint returns of both choices.
+evaluation return over ``experts.select_episodes`` episodes. For each selection the
+``experts.pair_candidates`` best snapshots of each agent (highest return for the optimal one,
+closest to the target for the sub-optimal one) are paired every way, each pair is rolled out
+jointly, and the pair with the smallest miss is chosen: the summed shortfall below the optimal
+targets, or the summed distance from the sub-optimal targets, in units of the target. Pairing
+matters because a leader and a follower from different snapshots were not trained together.
+``selection.csv`` records the joint returns of both choices.
 """
 
 from __future__ import annotations
@@ -62,6 +65,40 @@ def evaluate_pair(config: Config, snapshots, leader_episode, follower_episode, s
     return summarise(rollout(config, model, e.select_episodes, seed, e.greedy))
 
 
+def rank_candidates(table: pd.DataFrame, selection: str, target: float) -> list[int]:
+    """One agent's snapshot episodes, best first: highest return, or nearest the target."""
+    if selection == "optimal":
+        order = table.sort_values(["mean_return", "checkpoint_episode"], ascending=[False, False])
+    else:
+        order = table.assign(gap=(table.mean_return - target).abs()).sort_values(
+            ["gap", "checkpoint_episode"], ascending=[True, False])
+    return [int(x) for x in order.checkpoint_episode]
+
+
+def miss(returns: np.ndarray, targets, selection: str) -> float:
+    """How far a pair's joint returns are from the targets, in units of the target."""
+    targets = np.asarray(targets, dtype=float)
+    off = targets - np.asarray(returns, dtype=float)
+    if selection == "optimal":
+        off = np.maximum(off, 0.0)  # beating the optimal target is not a miss
+    return float(np.sum(np.abs(off) / np.abs(targets)))
+
+
+def choose_pair(ranked: dict[str, list[int]], evaluate, targets, selection: str,
+                candidates: int) -> tuple[int, int]:
+    """The (leader, follower) pair among the top ``candidates`` of each agent with the least miss.
+
+    ``evaluate(pair)`` rolls the pair out jointly and returns its (leader, follower) mean returns.
+    Ties go to the first pair in rank order.
+    """
+    best, best_pair = np.inf, None
+    for pair in itertools.product(ranked["leader"][:candidates], ranked["follower"][:candidates]):
+        m = miss(evaluate(pair), targets, selection)
+        if m < best:
+            best, best_pair = m, pair
+    return best_pair
+
+
 def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path,
            candidates_csv: str | Path) -> dict[str, Choice]:
     """Measure every snapshot, choose the experts, write both tables; return the choices."""
@@ -87,24 +124,20 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
         m = cand[(cand.agent == agent) & (cand.checkpoint_episode == episode)]
         return float(m.mean_return.iloc[0])
 
-    best = {a: int(cand[cand.agent == a].sort_values("mean_return").iloc[-1].checkpoint_episode)
-            for a in AGENTS}
-    choices = {"optimal": Choice("optimal", best["leader"], best["follower"])}
-    target = np.asarray(e.suboptimal)
-    near = {}
-    for k, a in enumerate(AGENTS):
-        c = cand[cand.agent == a].assign(gap=lambda d, k=k: (d.mean_return - target[k]).abs())
-        near[a] = [int(x) for x in c.sort_values("gap").checkpoint_episode.head(3)]
-    best_gap, best_pair, joint = np.inf, None, {}
-    for lead_ep, foll_ep in itertools.product(near["leader"], near["follower"]):
-        s = evaluate_pair(config, snaps, lead_ep, foll_ep, seed)
-        gap = float(np.sum(np.abs(s["mean_return"] - target) / np.abs(target)))
-        joint[lead_ep, foll_ep] = s
-        if gap < best_gap:
-            best_gap, best_pair = gap, (lead_ep, foll_ep)
-    choices["suboptimal"] = Choice("suboptimal", *best_pair)
-    joint[best["leader"], best["follower"]] = evaluate_pair(
-        config, snaps, best["leader"], best["follower"], seed)
+    joint = {}
+
+    def evaluate(pair: tuple[int, int]) -> np.ndarray:
+        joint[pair] = evaluate_pair(config, snaps, *pair, seed)
+        return np.asarray(joint[pair]["mean_return"], dtype=float)
+
+    choices = {}
+    for name in ("optimal", "suboptimal"):
+        ranked = {a: rank_candidates(cand[cand.agent == a], name, getattr(e, name)[k])
+                  for k, a in enumerate(AGENTS)}
+        pair = choose_pair(ranked, evaluate, getattr(e, name), name, e.pair_candidates)
+        choices[name] = Choice(name, *pair)
+        log.info("%s pair: leader %d, follower %d -> %s", name, *pair,
+                 np.round(joint[pair]["mean_return"], 1))
 
     out = []
     for name, choice in choices.items():
