@@ -142,7 +142,9 @@ tracking_error:              # Eq. 22: ((g_F - target) / scale)^2 + (a_F / headi
 observation_scale:           # policies see raw / scale (SPEC §4); HDF5 keeps raw values
   leader_distance: 30.0      # g_L / 30 (the failure bound)
   follower_distance: 25.0    # g_F / 25 (the far failure bound)
-  angle: 3.141592653589793   # a / pi
+  angle: 1.0471975511965976  # a / (pi/3), the follower's failure bound. SPEC §4 says a / pi; with it
+                             # the follower expert plateaued at 178-186 (< 190, issue 3). README,
+                             # "Deviations from SPEC"
   sector: 25.0               # d_k / range
 
 calibration:                 # `auvpaper calibrate` and rule calibration
@@ -179,7 +181,7 @@ ppo:                         # named PPO settings; a run picks one by name
     learning_rate: 3.0e-4
     adam_eps: 1.0e-5
     value_coef: 0.5
-    entropy_coef: 0.01
+    entropy_coef: 0.001      # 0.01 keeps the follower's steering noisy (heading term of Eq. 19)
     max_grad_norm: 0.5
     normalize_advantages: true
     anneal_lr: true          # linear decay to 0 over the budget (CleanRL default): sharper policies
@@ -197,9 +199,10 @@ training:
 experts:                     # SPEC §7: IPPO on the evaluation rewards, original task
   ppo: expert                # which ppo settings
   seed: 0
-  episodes: 8000             # training budget in finished episodes (~4 min on one core here)
+  episodes: 20000            # training budget in finished episodes (~9 min on one core here); the
+                             # follower passes 190 after ~15k (10k: 189 at best)
   checkpoint_every: 250      # episodes between policy snapshots (candidates for selection)
-  select_episodes: 100       # episodes per candidate when measuring returns
+  select_episodes: 200       # episodes per candidate (s.e. of a mean ~1.1; ~1 min for all)
   select_seed: 500           # rollout seed of the selection episodes (not the training episodes)
   pair_candidates: 3         # best snapshots per agent whose pairs are rolled out jointly (3 x 3)
   greedy: false              # actions sampled from the policy (false) or its arg-max (true)

@@ -28,7 +28,8 @@ def test_curve_and_outputs(ci_config, tmp_path):
     assert pd.read_csv(tmp_path / "curve.csv").shape == curve.shape
     assert torch.get_num_threads() == 1
     snaps = ckpt.load(tmp_path / "snapshots.pt", required=("snapshots", "meta"))
-    assert [s["episode"] for s in snaps["snapshots"]] == [10, 20, 30]
+    # a snapshot at the end of the first rollout that reaches each multiple of checkpoint_every
+    assert [s["episode"] // 10 for s in snaps["snapshots"]] == [1, 2, 3]
     model = load_model(ci_config, tmp_path / "final.pt")
     assert model.num_actions == (5, 10)
     assert not (tmp_path / "resume.pt").exists()
