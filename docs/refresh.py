@@ -33,11 +33,17 @@ def block(readme: str, name: str, text: str) -> str:
 
 def experts_block() -> str:
     sel = pd.read_csv(ROOT / "results/experts/selection.csv")
-    lines = ["| selection | agent | snapshot (episode) | mean return | success | target |",
-             "|---|---|---:|---:|---:|---:|"]
+    trained = len(pd.read_csv(ROOT / "results/experts/train/curve.csv"))
+    mode = "greedy" if sel.greedy.iloc[0] else "sampled"
+    lines = [f"`train_expert`: {trained:,} episodes. `results/experts/selection.csv` (joint "
+             f"rollouts of the chosen pairs, {sel.episodes.iloc[0]} episodes each, actions "
+             f"{mode}):", "",
+             "| selection | agent | snapshot (episode) | mean return | s.e. | success | target |",
+             "|---|---|---:|---:|---:|---:|---:|"]
     for r in sel.itertuples():
+        se = r.std_return / r.episodes ** 0.5
         lines.append(f"| {r.selection} | {r.agent} | {r.checkpoint_episode} | "
-                     f"{r.mean_return:.1f} | {r.success_rate:.2f} | {r.target:.0f} |")
+                     f"{r.mean_return:.1f} | {se:.1f} | {r.success_rate:.2f} | {r.target:.0f} |")
     demo = []
     for name in ("optimal", "suboptimal"):
         out = subprocess.run([sys.executable, "-m", "auvpaper.cli", "demos", "inspect",
@@ -46,10 +52,10 @@ def experts_block() -> str:
         info = json.loads(out)
         a = info["agents"]
         demo.append(f"{name} {a['leader']['mean_return']:.1f} / {a['follower']['mean_return']:.1f}"
-                    f", success {info['success_rate']:.2f}")
+                    f", success {info['success_rate']:.2f} ({info['episodes']} episodes)")
     lines.append("")
-    lines.append("Demonstration files (100 other episodes each, `auvpaper demos inspect`): "
-                 + "; ".join(demo) + ".")
+    lines.append("Demonstration files (other episodes than the selection's, `auvpaper demos "
+                 "inspect`): " + "; ".join(demo) + ".")
     return "\n".join(lines)
 
 

@@ -103,3 +103,15 @@ def test_markdown_has_every_claim():
     for i in range(1, 12):
         assert f"| C{i} |" in md
     assert md.count("**supported**") == 11
+
+
+def test_runs_that_never_reach_90_percent_are_named_not_shown_as_a_number():
+    train, *rest = scenario(paper_like=True)
+    sub = train.method == "magail_suboptimal"
+    train.loc[sub, "episodes_to_90pct"] = float("nan")
+    train.loc[sub & (train.agent == "leader") & (train.seed == 1), "episodes_to_90pct"] = 700.0
+    c3 = claims_table(train, *rest).set_index("claim").loc["C3", "ours"]
+    assert "follower: episodes to 90 %: never (> 3000)" in c3
+    # seeds 2 and 3 count as 3001: mean (700 + 3001 + 3001) / 3
+    assert "leader: episodes to 90 %: 2234 (2 of 3 seeds never; counted as budget + 1)" in c3
+    assert "3001" not in c3

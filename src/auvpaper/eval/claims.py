@@ -58,6 +58,16 @@ def _episodes_to_90(training: pd.DataFrame, method: str, agent: str) -> np.ndarr
     return np.where(t.episodes_to_90pct.isna(), t.episodes + 1, t.episodes_to_90pct).astype(float)
 
 
+def _episodes_text(training: pd.DataFrame, method: str, agent: str) -> str:
+    """Mean episodes to 90 % as text, naming the seeds that never got there (no bare budget+1)."""
+    t = training[(training.method == method) & (training.agent == agent)]
+    never = int(t.episodes_to_90pct.isna().sum())
+    if never == len(t):
+        return f"never (> {int(t.episodes.max())})"
+    mean = f"{_episodes_to_90(training, method, agent).mean():.0f}"
+    return mean + (f" ({never} of {len(t)} seeds never; counted as budget + 1)" if never else "")
+
+
 def _final(training: pd.DataFrame, method: str, agent: str) -> np.ndarray:
     t = training[(training.method == method) & (training.agent == agent)]
     return t.final_return.to_numpy(dtype=float)
@@ -82,7 +92,8 @@ def learning_claim(training, claim, agent, statement, paper, demos="magail_optim
         verdict = SUPPORTED if final.sign == 0 else NOT_SUPPORTED
     else:
         verdict = combine([speed.sign, final.sign])
-    ours = (f"episodes to 90 %: {speed.mean_a:.0f} vs IPPO {speed.mean_b:.0f}; final return: "
+    ours = (f"episodes to 90 %: {_episodes_text(training, demos, agent)} vs IPPO "
+            f"{_episodes_text(training, 'ippo', agent)}; final return: "
             f"{final.mean_a:.1f} vs IPPO {final.mean_b:.1f}")
     spread = (f"s.d. episodes {speed.sd_a:.0f} / {speed.sd_b:.0f}; final {final.sd_a:.1f} / "
               f"{final.sd_b:.1f}")
@@ -212,7 +223,8 @@ def claims_table(training: pd.DataFrame, evaluation: pd.DataFrame, delays: pd.Da
         c = compare(_episodes_to_90(training, "magail_optimal", agent),
                     _episodes_to_90(training, "magail_uniform", agent), larger_is_better=False)
         signs.append(c.sign)
-        parts.append(f"{agent}: balanced {c.mean_a:.0f} vs uniform {c.mean_b:.0f} episodes")
+        parts.append(f"{agent}: balanced {_episodes_text(training, 'magail_optimal', agent)} vs "
+                     f"uniform {_episodes_text(training, 'magail_uniform', agent)} episodes")
         spreads.append(f"{agent} s.d. {c.sd_a:.0f} / {c.sd_b:.0f}")
     rows.append(["C11", "Balanced expert sampling learns faster than uniform sampling (original "
                  "MAGAIL) (§3.2).", "episodes until 90 % of the optimal expert, per seed",
