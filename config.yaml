@@ -142,9 +142,8 @@ tracking_error:              # Eq. 22: ((g_F - target) / scale)^2 + (a_F / headi
 observation_scale:           # policies see raw / scale (SPEC §4); HDF5 keeps raw values
   leader_distance: 30.0      # g_L / 30 (the failure bound)
   follower_distance: 25.0    # g_F / 25 (the far failure bound)
-  angle: 1.0471975511965976  # a / (pi/3), the follower's failure bound. SPEC §4 says a / pi; with it
-                             # the follower expert plateaued at 178-186 (< 190, issue 3). README,
-                             # "Deviations from SPEC"
+  angle: 3.141592653589793   # a / pi (SPEC §4). pi/3 (the follower's failure bound) was tried
+                             # for the follower expert: same returns (README, "Experts, as measured")
   sector: 25.0               # d_k / range
 
 calibration:                 # `auvpaper calibrate` and rule calibration
@@ -200,7 +199,7 @@ experts:                     # SPEC §7: IPPO on the evaluation rewards, origina
   ppo: expert                # which ppo settings
   seed: 0
   episodes: 20000            # training budget in finished episodes (~9 min on one core here); the
-                             # follower passes 190 after ~15k (10k: 189 at best)
+                             # follower passes 190 after ~11-19k (a 10k run: 189 at best)
   checkpoint_every: 250      # episodes between policy snapshots (candidates for selection)
   select_episodes: 200       # episodes per candidate (s.e. of a mean ~1.1; ~1 min for all)
   select_seed: 500           # rollout seed of the selection episodes (not the training episodes)

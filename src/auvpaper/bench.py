@@ -59,12 +59,16 @@ def bench_train(config: Config, episodes: int = 1000, ppo: str = "paper", seed: 
     """Time IPPO training from scratch for ``episodes`` episodes on one thread.
 
     Episodes are short early in training, so episodes/s depends on the budget; env steps/s and
-    the mean episode length are reported beside it.
+    the mean episode length are reported beside it. Kernel compilation is excluded, as in
+    ``bench_env`` (a cold numba cache would otherwise cost ~15 s of a ~25 s run).
     """
     import tempfile
 
     from auvpaper.rl.train import RunSpec, train
 
+    warm = FormationBatch(1, config=config)
+    warm.reset(seed=seed)
+    warm.step(np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64))  # compile or load kernels
     spec = RunSpec(run="bench", seed=seed, ppo=config.ppo_settings(ppo), episodes=episodes,
                    checkpoint_every=episodes + 1)
     with tempfile.TemporaryDirectory() as tmp:
