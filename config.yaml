@@ -199,7 +199,7 @@ experts:                     # SPEC §7: IPPO on the evaluation rewards, origina
   ppo: expert                # which ppo settings
   seed: 0
   episodes: 20000            # training budget in finished episodes (~9 min on one core here); the
-                             # follower passes 190 after ~11-19k (a 10k run: 189 at best)
+                             # best follower snapshots at ~12-19k (a 10k run: 189 at best)
   checkpoint_every: 250      # episodes between policy snapshots (candidates for selection)
   select_episodes: 200       # episodes per candidate (s.e. of a mean ~1.1; ~1 min for all)
   select_seed: 500           # rollout seed of the selection episodes (not the training episodes)
