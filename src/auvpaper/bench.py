@@ -13,6 +13,14 @@ from auvpaper.config import Config
 from auvpaper.env.batch import FormationBatch
 
 
+def _warm_up(env: FormationBatch) -> None:
+    """Compile or load every kernel (one step and a reset of all rows) so timing excludes it."""
+    zeros = np.zeros(env.num_envs, dtype=np.int64)
+    env.reset(seed=0)
+    env.step(zeros, zeros)
+    env.reset_done(rows=np.ones(env.num_envs, dtype=bool))
+
+
 def bench_env(
     config: Config, num_envs: int, steps: int, task: str = "original", seed: int = 0
 ) -> dict:
@@ -27,9 +35,7 @@ def bench_env(
     rng = np.random.default_rng(seed)
     lead = rng.integers(0, env.num_actions[0], size=(steps, num_envs))
     follow = rng.integers(0, env.num_actions[1], size=(steps, num_envs))
-    env.reset(seed=seed)
-    env.step(lead[0], follow[0])  # compile or load every kernel before timing
-    env.reset_done(rows=np.ones(num_envs, dtype=bool))
+    _warm_up(env)
     env.reset(seed=seed)
     agent_steps = 0
     episodes = 0
@@ -66,9 +72,7 @@ def bench_train(config: Config, episodes: int = 1000, ppo: str = "paper", seed: 
 
     from auvpaper.rl.train import RunSpec, train
 
-    warm = FormationBatch(1, config=config)
-    warm.reset(seed=seed)
-    warm.step(np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64))  # compile or load kernels
+    _warm_up(FormationBatch(1, config=config))
     spec = RunSpec(run="bench", seed=seed, ppo=config.ppo_settings(ppo), episodes=episodes,
                    checkpoint_every=episodes + 1)
     with tempfile.TemporaryDirectory() as tmp:
