@@ -1,0 +1,27 @@
+"""The study's layout: which expert replicate an imitation run learns from, and where files live.
+
+Each imitation run (MAGAIL, BC) of seed ``s`` learns from expert replicate
+``expert_seeds[s % len(expert_seeds)]`` (round-robin over the seeds: with seeds 1-10 and three
+replicates, every half of the seeds sees every replicate). IPPO runs use no expert.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+
+def expert_of(seed: int, expert_seeds: Sequence[int]) -> int:
+    """The expert replicate (an ``experts.seeds`` value) that run ``seed`` imitates."""
+    if not expert_seeds:
+        raise ValueError("experts.seeds is empty: no expert replicate to assign")
+    return int(expert_seeds[seed % len(expert_seeds)])
+
+
+def expert_dir(replicate: int) -> str:
+    """Folder of one expert replicate's training and selection outputs."""
+    return f"results/experts/e{replicate}"
+
+
+def demos_path(replicate: int, selection: str) -> str:
+    """Demonstration file of one replicate (``selection``: optimal | suboptimal)."""
+    return f"results/demos/e{replicate}/{selection}.h5"
