@@ -75,7 +75,7 @@ def test_ppo_solves_a_contextual_bandit():
         adv = ppo.gae(reward, values, values, ones, ones, SETTINGS.gamma, SETTINGS.gae_lambda)
         batch = ppo.Batch(obs, actions, logp, torch.as_tensor(adv, dtype=torch.float32),
                           torch.as_tensor(adv + values, dtype=torch.float32))
-        ppo.update(model, opt, batch, SETTINGS, 8, gen)
+        ppo.update(model, opt, batch, SETTINGS, [8], [gen])
     test = torch.randn(2, 2000, 3)
     greedy, _ = model.act(test, greedy=True)
     accuracy = (greedy == best(test)).float().mean(1)
@@ -110,8 +110,8 @@ def test_an_agents_loss_moves_only_its_own_parameters(agent):
     returns[agent] += 1.0
     settings = PPOSettings(**{**SETTINGS.__dict__, "normalize_advantages": False})
     ppo.update(model, ppo.make_optimizer(model, settings),
-               ppo.Batch(obs, actions, logp, adv, returns), settings, 3,
-               torch.Generator().manual_seed(0))
+               ppo.Batch(obs, actions, logp, adv, returns), settings, [3],
+               [torch.Generator().manual_seed(0)])
     other = 1 - agent
     for key, value in model.state_dict().items():
         if key == "logit_mask":
@@ -119,3 +119,43 @@ def test_an_agents_loss_moves_only_its_own_parameters(agent):
         rows = [other, 2 + other]
         torch.testing.assert_close(value[rows], before[key][rows])
         assert not torch.equal(value[[agent, 2 + agent]], before[key][[agent, 2 + agent]])
+
+
+def test_a_masked_run_keeps_its_parameters_and_optimiser_state():
+    """Two stacked runs; run 1 makes 2 steps, run 0 makes 5: run 1 is masked for the last 3, so
+    its parameters, moments and step count are those after its own 2 steps."""
+    from auvpaper.rl.networks import run_state
+
+    torch.manual_seed(2)
+    model = ActorCritic(obs_size=3, num_actions=(4, 8) * 2, hidden=(16,), activation="relu")
+    opt = ppo.make_optimizer(model, SETTINGS, runs=2)
+    obs = torch.randn(4, 64, 3)
+    actions, logp = model.act(obs)
+    batch = ppo.Batch(obs, actions, logp, torch.randn(4, 64), torch.randn(4, 64))
+    gens = [torch.Generator().manual_seed(0), torch.Generator().manual_seed(1)]
+    ppo.update(model, opt, batch, SETTINGS, [3, 2], gens)
+    after_two = run_state(model.state_dict(), 2, 1)
+    moments = opt.run_state(1)
+    stats = ppo.update(model, opt, batch, SETTINGS, [2, 0], gens)
+    assert opt.steps == [5, 2]
+    for key, value in run_state(model.state_dict(), 2, 1).items():
+        assert torch.equal(value, after_two[key]), key
+    for a, b in zip(opt.run_state(1)["exp_avg"] + opt.run_state(1)["exp_avg_sq"],
+                    moments["exp_avg"] + moments["exp_avg_sq"], strict=True):
+        assert torch.equal(a, b)
+    assert torch.isnan(stats[2:]).all() and not torch.isnan(stats[:2]).any()
+
+
+def test_inverse_cdf_sampling_follows_the_policy():
+    torch.manual_seed(3)
+    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16,), activation="relu")
+    obs = torch.randn(2, 1, 3).expand(2, 20000, 3)
+    u = torch.rand(2, 20000, generator=torch.Generator().manual_seed(0))
+    actions, logp = model.sample(obs, u)
+    probs = model.log_probs(obs[:, :1]).exp()[:, 0]
+    for agent, k in ((0, 4), (1, 8)):
+        freq = torch.bincount(actions[agent], minlength=8).float() / 20000
+        torch.testing.assert_close(freq, probs[agent], atol=0.02, rtol=0)
+        assert actions[agent].max() < k
+    edge = model.sample(obs[:, :1], torch.full((2, 1), 1.0 - 1e-7))[0]
+    assert edge.tolist() == [[3], [7]]  # a draw near 1 never leaves the action table

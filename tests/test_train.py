@@ -6,7 +6,7 @@ import torch
 
 from auvpaper.config import load_config
 from auvpaper.rl import checkpoint as ckpt
-from auvpaper.rl.train import CURVE_COLUMNS, RunSpec, load_model, train
+from auvpaper.rl.train import CURVE_COLUMNS, RunSpec, load_model, train, train_group
 from conftest import CI_CONFIG
 
 
@@ -15,9 +15,65 @@ def ci_config():
     return load_config(CI_CONFIG)
 
 
-def spec(config, episodes=30, every=10):
-    return RunSpec(run="t", seed=3, ppo=config.ppo_settings("expert"), episodes=episodes,
+def spec(config, episodes=30, every=10, seed=3):
+    return RunSpec(run="t", seed=seed, ppo=config.ppo_settings("expert"), episodes=episodes,
                    checkpoint_every=every)
+
+
+def assert_same_run(a_dir, b_dir):
+    """The same curve (wall_s aside), diagnostics and final policy, bit for bit."""
+    cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
+    pd.testing.assert_frame_equal(pd.read_csv(a_dir / "curve.csv")[cols],
+                                  pd.read_csv(b_dir / "curve.csv")[cols])
+    pd.testing.assert_frame_equal(pd.read_csv(a_dir / "diagnostics.csv"),
+                                  pd.read_csv(b_dir / "diagnostics.csv"))
+    a = ckpt.load(a_dir / "final.pt")["model"]
+    b = ckpt.load(b_dir / "final.pt")["model"]
+    for key in a:
+        assert torch.equal(a[key], b[key]), key
+
+
+@pytest.fixture(scope="module")
+def group_config():
+    """16 envs x 32 steps (the paper-sized rollout) but small networks: fast, and every
+    tensor has the shapes the default study has."""
+    return load_config(CI_CONFIG, overrides={"training": {"num_envs": 16, "rollout_steps": 32},
+                                             "networks": {"hidden": [16, 16]}})
+
+
+def test_a_run_is_the_same_alone_and_in_any_group(group_config, tmp_path):
+    def group(seeds, name):
+        dirs = [tmp_path / name / f"seed{s}" for s in seeds]
+        train_group(group_config, [spec(group_config, 120, 60, seed=s) for s in seeds], dirs)
+        return dirs[seeds.index(2)]
+
+    alone = group([2], "alone")
+    assert_same_run(alone, group([1, 2, 3], "g123"))
+    assert_same_run(alone, group([2, 5], "g25"))
+
+
+def test_an_interrupted_group_resumes_to_the_same_runs(group_config, tmp_path):
+    seeds = [1, 2]
+    specs = [spec(group_config, 90, 30, seed=s) for s in seeds]
+    whole = [tmp_path / "a" / f"seed{s}" for s in seeds]
+    train_group(group_config, specs, whole)
+    cut = [tmp_path / "b" / f"seed{s}" for s in seeds]
+    with pytest.raises(KeyboardInterrupt):
+        train_group(group_config, specs, cut, interrupt_after_snapshots=3)
+    assert any((d / "resume.pt").exists() for d in cut)
+    train_group(group_config, specs, cut)
+    for a, b in zip(whole, cut, strict=True):
+        assert_same_run(a, b)
+        assert not (b / "resume.pt").exists()
+
+
+def test_a_group_needs_one_method_and_distinct_seeds(ci_config, tmp_path):
+    with pytest.raises(ValueError, match="seeds of one group must differ"):
+        train_group(ci_config, [spec(ci_config), spec(ci_config)], [tmp_path / "a", tmp_path / "b"])
+    other = RunSpec(run="u", seed=4, ppo=ci_config.ppo_settings("expert"), episodes=30,
+                    checkpoint_every=10)
+    with pytest.raises(ValueError, match="must share method"):
+        train_group(ci_config, [spec(ci_config), other], [tmp_path / "a", tmp_path / "b"])
 
 
 def test_curve_and_outputs(ci_config, tmp_path):

@@ -10,6 +10,8 @@ leave it unchanged and report it with ``active = False``, reward 0 and no new te
 restarts every row. Episode ``k`` of row ``i`` after ``reset(seed)`` has the episode seed
 ``episode_seed(seed, i, k)``; an episode is a pure function of that seed, of the actions and of
 the config, so it can be replayed in any row of any batch (``reset(episode_seeds=...)``).
+``reset(seed=[s_0, ..., s_{K-1}])`` splits the rows into K equal blocks, block j seeded as if it
+were a batch of its own reset with ``s_j``: that is how independent training runs share a batch.
 
 Communication delay (SPEC §6): the follower observes the leader's position ``delay_s`` earlier,
 interpolated linearly in a history kept at physics-step resolution; before t = 0 the leader is
@@ -253,17 +255,17 @@ def _step_rows(
 
 
 @kernel
-def _next_episode_seeds(mask, base_seed, episode, seeds):
+def _next_episode_seeds(mask, row_base, row_local, episode, seeds):
     for i in range(mask.shape[0]):
         if mask[i]:
             episode[i] += 1
-            seeds[i] = gm.episode_seed(base_seed, i, episode[i])
+            seeds[i] = gm.episode_seed(row_base[i], row_local[i], episode[i])
 
 
 @kernel
-def _first_episode_seeds(base_seed, seeds):
+def _first_episode_seeds(row_base, row_local, seeds):
     for i in range(seeds.shape[0]):
-        seeds[i] = gm.episode_seed(base_seed, i, 0)
+        seeds[i] = gm.episode_seed(row_base[i], row_local[i], 0)
 
 
 def observation_scale(config: Config) -> np.ndarray:
@@ -348,7 +350,8 @@ class FormationBatch:
         self._clear = np.zeros((n, 2))
         self._terr = np.zeros(n)
         self._reason = np.zeros(n, dtype=np.int32)
-        self._base_seed = 0
+        self._row_base = np.zeros(n, dtype=np.uint64)  # base seed of each row's block
+        self._row_local = np.arange(n, dtype=np.int64)  # index of the row within its block
         self._episode = np.zeros(n, dtype=np.int64)
         self._seeds = np.zeros(n, dtype=np.uint64)
         self._started = False
@@ -360,10 +363,11 @@ class FormationBatch:
         """(N,) rows whose episode has ended and waits for ``reset_done``."""
         return self._done.copy()
 
-    def reset(self, seed: int | None = None, episode_seeds=None) -> StepOutput:
+    def reset(self, seed: int | list[int] | None = None, episode_seeds=None) -> StepOutput:
         """Start a new episode in every row.
 
-        With ``seed`` (default 0), row i's episode k gets ``episode_seed(seed, i, k)``; with
+        With ``seed`` (default 0), row i's episode k gets ``episode_seed(seed, i, k)``; with a
+        list of K seeds, row i = j * (N / K) + r gets ``episode_seed(seed[j], r, k)``; with
         ``episode_seeds`` (N,) the rows replay exactly those episodes.
         """
         n = self.num_envs
@@ -373,13 +377,16 @@ class FormationBatch:
                 raise ValueError(f"episode_seeds must be {n} integers, got shape {seeds.shape}")
             seeds = seeds.astype(np.uint64)
         else:
-            base = 0 if seed is None else int(seed)
-            if base < 0:
-                raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
-            self._base_seed = base
+            bases = [0] if seed is None else (list(seed) if np.ndim(seed) else [seed])
+            if any(int(b) != b or b < 0 for b in bases) or n % len(bases):
+                raise ValueError(f"seed must be a non-negative integer or a list of them that "
+                                 f"divides the {n} rows into equal blocks, got {seed!r}")
+            block = n // len(bases)
+            self._row_base[:] = np.repeat(np.array(bases, dtype=np.uint64), block)
+            self._row_local[:] = np.tile(np.arange(block), len(bases))
             self._episode[:] = 0
             seeds = np.zeros(n, dtype=np.uint64)
-            _first_episode_seeds(base, seeds)
+            _first_episode_seeds(self._row_base, self._row_local, seeds)
         self._seeds[:] = seeds
         self._reset_mask(np.ones(n, dtype=bool))
         self._started = True
@@ -398,7 +405,7 @@ class FormationBatch:
             if mask.shape != (self.num_envs,):
                 raise ValueError(f"rows must be a ({self.num_envs},) mask, got {mask.shape}")
         if episode_seeds is None:
-            _next_episode_seeds(mask, self._base_seed, self._episode, self._seeds)
+            _next_episode_seeds(mask, self._row_base, self._row_local, self._episode, self._seeds)
         else:
             seeds = np.asarray(episode_seeds)
             if seeds.shape != (self.num_envs,):
@@ -439,25 +446,27 @@ class FormationBatch:
         return self._cur[:, :1] * self._cur[:, 1:]
 
     _STATE_ARRAYS = ("_veh", "_cur", "_rng", "_hist", "_head", "_tstep", "_done", "_obs",
-                     "_recv", "_clear", "_terr", "_reason", "_episode", "_seeds")
+                     "_recv", "_clear", "_terr", "_reason", "_episode", "_seeds", "_row_base",
+                     "_row_local")
 
-    def get_state(self) -> dict:
-        """Everything needed to continue these episodes exactly (for resumable training)."""
-        state = {name: getattr(self, name).copy() for name in self._STATE_ARRAYS}
-        state["_base_seed"] = self._base_seed
+    def get_state(self, rows: slice | None = None) -> dict:
+        """Everything needed to continue these episodes exactly (for resumable training); with
+        ``rows``, only those rows (one training run's block of a shared batch)."""
+        rows = slice(None) if rows is None else rows
+        state = {name: getattr(self, name)[rows].copy() for name in self._STATE_ARRAYS}
         state["_started"] = self._started
         return state
 
-    def set_state(self, state: dict) -> None:
-        """Restore a ``get_state`` snapshot taken from an environment of the same shape."""
+    def set_state(self, state: dict, rows: slice | None = None) -> None:
+        """Restore a ``get_state`` snapshot into the same rows of an environment of this kind."""
+        rows = slice(None) if rows is None else rows
         for name in self._STATE_ARRAYS:
-            current = getattr(self, name)
+            current = getattr(self, name)[rows]
             value = np.asarray(state[name]).astype(current.dtype)
             if value.shape != current.shape:
                 raise ValueError(f"environment state {name} has shape {value.shape}, "
                                  f"expected {current.shape}")
             current[...] = value
-        self._base_seed = int(state["_base_seed"])
         self._started = bool(state["_started"])
 
     # ------------------------------------------------------------------ internals

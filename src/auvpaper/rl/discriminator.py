@@ -30,12 +30,12 @@ class Discriminators(nn.Module):
     logits (A, B)."""
 
     def __init__(self, obs_size: int, num_actions: tuple[int, ...], hidden: tuple[int, ...],
-                 activation: str = "relu") -> None:
+                 activation: str = "relu", generator: torch.Generator | None = None) -> None:
         super().__init__()
         self.num_actions = tuple(num_actions)
         self.width = max(num_actions)
         self.net = BatchedMLP([obs_size + self.width, *hidden, 1], activation,
-                              out_gains=[1.0] * len(num_actions))
+                              out_gains=[1.0] * len(num_actions), generator=generator)
 
     def forward(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         onehot = F.one_hot(actions, self.width).to(obs.dtype)

@@ -1,7 +1,7 @@
 """MAGAIL (paper Algorithm 1): IPPO on the discriminators' rewards instead of the task's.
 
 Per episode of experience (so per rollout: ``updates_per_episode`` x episodes finished in it),
-each AUV's discriminator takes ``updates_per_episode`` Adam steps on ``batch_size`` policy pairs
+for each run of a group (stacked like the policies, see ``auvpaper.rl.train``), each AUV's discriminator takes ``updates_per_episode`` Adam steps on ``batch_size`` policy pairs
 from the rollout and ``batch_size`` expert pairs (balanced or uniform sampling); then the rollout's
 pairs are scored with r = -log(1 - D) and the same PPO as the experts updates the policies. The
 evaluation rewards are never used for training: they are only logged, beside the diagnostics
@@ -25,6 +25,8 @@ from auvpaper.env.batch import observation_scale
 from auvpaper.io import atomic_path
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.discriminator import Discriminators, ExpertSampler, gail_reward
+from auvpaper.rl.networks import run_state, stack_runs
+from auvpaper.rl.optim import StackedAdam
 from auvpaper.rl.train import RewardHook, Rollout
 
 DIAGNOSTIC_COLUMNS = ["update", "episodes", "agent", "loss", "accuracy_expert",
@@ -46,66 +48,108 @@ def discriminator_settings(config: Config) -> DiscriminatorSettings:
                                  d["updates_per_episode"], d["batch_size"])
 
 
-class MagailHook(RewardHook):
-    """Trains the discriminators on each rollout and returns their rewards."""
+DISCRIMINATOR_SEED_OFFSET = 7919  # a run's discriminators draw from Generator(seed + this): a
+# stream of their own, apart from the policy's Generator(seed) (any fixed offset would do)
 
-    def __init__(self, config: Config, demos: Demonstrations, sampling: str, seed: int,
-                 num_envs: int) -> None:
+
+class MagailHook(RewardHook):
+    """Trains each run's discriminators on its rollout pairs and returns their rewards.
+
+    The discriminators of the K runs of a group are stacked like their policies; run j samples
+    its expert pairs from its own demonstrations ``demos[j]`` with its own generator.
+    """
+
+    def __init__(self, config: Config, demos: list[Demonstrations], sampling: str,
+                 seeds: list[int], num_envs: int) -> None:
+        if len(demos) != len(seeds):
+            raise ValueError(f"{len(seeds)} MAGAIL runs but {len(demos)} demonstration sets")
         self.settings = discriminator_settings(config)
+        self.runs = len(seeds)
+        self.seeds = list(seeds)
         obs_size = 2 + config.sensors.sectors
         num_actions = (len(config.leader_actions), len(config.follower_actions))
-        torch.manual_seed(seed + 7919)  # the discriminators' own initial weights
-        self.disc = Discriminators(obs_size, num_actions, self.settings.hidden)
-        self.opt = torch.optim.Adam(self.disc.parameters(), lr=self.settings.learning_rate,
-                                    betas=self.settings.adam_betas)
-        self.generator = torch.Generator().manual_seed(seed + 104729)
+        self.generators = [torch.Generator().manual_seed(s + DISCRIMINATOR_SEED_OFFSET)
+                           for s in seeds]
+        singles = [Discriminators(obs_size, num_actions, self.settings.hidden,
+                                  generator=g).state_dict() for g in self.generators]
+        self.disc = Discriminators(obs_size, num_actions * self.runs, self.settings.hidden)
+        self.disc.load_state_dict(stack_runs(singles))
+        self.opt = StackedAdam(self.disc.parameters(), self.runs, self.settings.learning_rate,
+                               betas=self.settings.adam_betas, eps=1e-8)  # torch's Adam default
         scale = observation_scale(config)
-        self.sampler = ExpertSampler(demos, scale, sampling, self.generator)
-        self.running = np.zeros((num_envs, 2, 2))  # (N, agent, [D return, eval return])
-        self.finished: list[list[float]] = []  # per episode [d_L, e_L, d_F, e_F]
-        self.rows: list[list[float]] = []
-        self.updates = 0
+        self.samplers = [ExpertSampler(d, scale, sampling, g)
+                         for d, g in zip(demos, self.generators, strict=True)]
+        self.obs_size = obs_size
+        self.num_envs = num_envs
+        self.running = np.zeros((self.runs, num_envs, 2, 2))  # (K, N, agent, [D, eval return])
+        self.finished: list[list[list[float]]] = [[] for _ in seeds]  # per run, [d_L, e_L, d_F, e_F]
+        self.rows: list[list[list]] = [[] for _ in seeds]
+        self.updates = [0] * self.runs
 
     def rewards(self, rollout: Rollout) -> torch.Tensor:
         s = self.settings
-        a, m = rollout.actions.shape
-        stats = torch.zeros(3, a)
-        count = s.updates_per_episode * max(1, rollout.episodes)
-        for _ in range(count):
-            idx = torch.randint(m, (a, s.batch_size), generator=self.generator)
-            rows = torch.arange(a).unsqueeze(1)
-            expert_obs, expert_actions, _ = self.sampler.sample(s.batch_size)
-            loss, acc_e, acc_p = self.disc.loss(expert_obs, expert_actions,
+        ka, m = rollout.actions.shape
+        a_n = ka // self.runs
+        rows = torch.arange(ka).unsqueeze(1)
+        counts = [s.updates_per_episode * max(1, e) if t else 0
+                  for e, t in zip(rollout.episodes, rollout.training, strict=True)]
+        stats = torch.zeros(3, ka)
+        idle_idx = torch.zeros(a_n, s.batch_size, dtype=torch.long)
+        idle_obs = torch.zeros(a_n, s.batch_size, self.obs_size)
+        for u in range(max(counts, default=0)):
+            active = [u < c for c in counts]
+            weight = torch.tensor(active, dtype=torch.float32).repeat_interleave(a_n)
+            idx, e_obs, e_act = [], [], []
+            for j, on in enumerate(active):
+                if on:
+                    idx.append(torch.randint(m, (a_n, s.batch_size), generator=self.generators[j]))
+                    o, a, _ = self.samplers[j].sample(s.batch_size)
+                else:
+                    idx.append(idle_idx)
+                    o, a = idle_obs, idle_idx
+                e_obs.append(o)
+                e_act.append(a)
+            idx = torch.cat(idx)
+            loss, acc_e, acc_p = self.disc.loss(torch.cat(e_obs), torch.cat(e_act),
                                                 rollout.obs[rows, idx], rollout.actions[rows, idx])
-            self.opt.zero_grad(set_to_none=True)
-            loss.sum().backward()
-            self.opt.step()
-            stats += torch.stack([loss.detach(), acc_e, acc_p])
-        stats /= count
-        self.updates += count
+            self.opt.zero_grad()
+            (loss * weight).sum().backward()
+            self.opt.step(active)
+            stats += torch.stack([loss.detach(), acc_e, acc_p]) * weight
+        stats /= torch.tensor(counts, dtype=torch.float32).repeat_interleave(a_n)
         with torch.no_grad():
             reward = gail_reward(self.disc(rollout.obs, rollout.actions))
-        self._track_returns(reward, rollout)
-        corr = self._correlation()
-        for k, agent in enumerate(("leader", "follower")):
-            self.rows.append([self.updates, len(self.finished), agent, float(stats[0, k]),
-                              float(stats[1, k]), float(stats[2, k]), float(reward[k].mean()),
-                              corr[k]])
+        for j in range(self.runs):
+            if not rollout.training[j]:
+                continue
+            self.updates[j] += counts[j]
+            self._track_returns(j, reward[j * a_n:(j + 1) * a_n],
+                                rollout.env_rewards[j * a_n:(j + 1) * a_n],
+                                rollout.ended[:, j * self.num_envs:(j + 1) * self.num_envs],
+                                rollout.steps)
+            corr = self._correlation(j)
+            for k, agent in enumerate(("leader", "follower")):
+                r = j * a_n + k
+                self.rows[j].append([self.updates[j], len(self.finished[j]), agent,
+                                     float(stats[0, r]), float(stats[1, r]), float(stats[2, r]),
+                                     float(reward[r].mean()), corr[k]])
         return reward
 
-    def _track_returns(self, reward: torch.Tensor, rollout: Rollout) -> None:
-        t_steps, n = rollout.steps, rollout.num_envs
+    def _track_returns(self, j: int, reward, env_rewards, ended: np.ndarray,
+                       t_steps: int) -> None:
+        n = self.num_envs
         d = reward.reshape(2, t_steps, n).cpu().numpy()
-        e = rollout.env_rewards.reshape(2, t_steps, n).cpu().numpy()
+        e = env_rewards.reshape(2, t_steps, n).cpu().numpy()
+        running = self.running[j]
         for t in range(t_steps):
-            self.running[:, :, 0] += d[:, t].T
-            self.running[:, :, 1] += e[:, t].T
-            for i in np.flatnonzero(rollout.ended[t]):
-                self.finished.append(self.running[i].reshape(-1).tolist())
-                self.running[i] = 0.0
+            running[:, :, 0] += d[:, t].T
+            running[:, :, 1] += e[:, t].T
+            for i in np.flatnonzero(ended[t]):
+                self.finished[j].append(running[i].reshape(-1).tolist())
+                running[i] = 0.0
 
-    def _correlation(self) -> list[float]:
-        recent = np.array(self.finished[-100:])
+    def _correlation(self, j: int) -> list[float]:
+        recent = np.array(self.finished[j][-100:])
         if len(recent) < 3:
             return [float("nan"), float("nan")]
         out = []
@@ -115,28 +159,33 @@ class MagailHook(RewardHook):
             out.append(float(np.corrcoef(x, y)[0, 1]) if ok else float("nan"))
         return out
 
-    def state(self) -> dict:
-        return {"disc": self.disc.state_dict(), "opt": self.opt.state_dict(),
-                "generator": self.generator.get_state(),
-                "running": torch.from_numpy(self.running.copy()),
-                "finished": torch.tensor(self.finished, dtype=torch.float64).reshape(-1, 4),
-                "rows": [r[:2] + [r[2] == "leader"] + r[3:] for r in self.rows],
-                "updates": self.updates}
+    def run_state(self, run: int) -> dict:
+        return {"disc": run_state(self.disc.state_dict(), self.runs, run),
+                "opt": self.opt.run_state(run),
+                "generator": self.generators[run].get_state(),
+                "running": torch.from_numpy(self.running[run].copy()),
+                "finished": torch.tensor(self.finished[run], dtype=torch.float64).reshape(-1, 4),
+                "rows": [r[:2] + [r[2] == "leader"] + r[3:] for r in self.rows[run]],
+                "updates": self.updates[run]}
 
-    def load_state(self, state: dict) -> None:
+    def load_run_state(self, run: int, state: dict) -> None:
         if not state:
             return
-        self.disc.load_state_dict(state["disc"])
-        self.opt.load_state_dict(state["opt"])
-        self.generator.set_state(state["generator"])
-        self.running = state["running"].numpy().copy()
-        self.finished = state["finished"].tolist()
-        self.rows = [r[:2] + ["leader" if r[2] else "follower"] + r[3:] for r in state["rows"]]
-        self.updates = int(state["updates"])
+        group = self.disc.state_dict()
+        self.disc.load_state_dict(stack_runs([state["disc"] if i == run else
+                                              run_state(group, self.runs, i)
+                                              for i in range(self.runs)]))
+        self.opt.load_run_state(run, state["opt"])
+        self.generators[run].set_state(state["generator"])
+        self.running[run] = state["running"].numpy()
+        self.finished[run] = state["finished"].tolist()
+        self.rows[run] = [r[:2] + ["leader" if r[2] else "follower"] + r[3:]
+                          for r in state["rows"]]
+        self.updates[run] = int(state["updates"])
 
-    def write(self, out_dir: Path) -> None:
+    def write(self, run: int, out_dir: Path) -> None:
         with atomic_path(Path(out_dir) / "discriminator.csv") as tmp:
-            pd.DataFrame(self.rows, columns=DIAGNOSTIC_COLUMNS).to_csv(
+            pd.DataFrame(self.rows[run], columns=DIAGNOSTIC_COLUMNS).to_csv(
                 tmp, index=False, float_format="%.6g")
-        ckpt.save(Path(out_dir) / "discriminator.pt", {"discriminator": self.disc.state_dict()})
-
+        ckpt.save(Path(out_dir) / "discriminator.pt",
+                  {"discriminator": run_state(self.disc.state_dict(), self.runs, run)})

@@ -33,7 +33,8 @@ class BatchedMLP(nn.Module):
     zero biases (CleanRL's PPO details).
     """
 
-    def __init__(self, sizes: list[int], activation: str, out_gains: list[float]) -> None:
+    def __init__(self, sizes: list[int], activation: str, out_gains: list[float],
+                 generator: torch.Generator | None = None) -> None:
         super().__init__()
         n = len(out_gains)
         self.weights = nn.ParameterList()
@@ -42,7 +43,8 @@ class BatchedMLP(nn.Module):
             last = k == len(sizes) - 2
             w = torch.empty(n, fan_in, fan_out)
             for i in range(n):
-                nn.init.orthogonal_(w[i].T, gain=out_gains[i] if last else math.sqrt(2.0))
+                nn.init.orthogonal_(w[i].T, gain=out_gains[i] if last else math.sqrt(2.0),
+                                    generator=generator)
             self.weights.append(nn.Parameter(w))
             self.biases.append(nn.Parameter(torch.zeros(n, 1, fan_out)))
         self.activation = ACTIVATIONS[activation]
@@ -64,22 +66,26 @@ class ActorCritic(nn.Module):
     """
 
     def __init__(self, obs_size: int, num_actions: tuple[int, ...], hidden: tuple[int, ...],
-                 activation: str) -> None:
+                 activation: str, generator: torch.Generator | None = None) -> None:
         super().__init__()
         n = len(num_actions)
         width = max(num_actions)
         self.num_agents = n
         self.num_actions = tuple(num_actions)
         self.nets = BatchedMLP([obs_size, *hidden, width], activation,
-                               out_gains=[0.01] * n + [1.0] * n)
+                               out_gains=[0.01] * n + [1.0] * n, generator=generator)
+        self.register_buffer("last_action", torch.tensor(num_actions).reshape(n, 1) - 1,
+                             persistent=False)
         mask = torch.zeros(n, 1, width)
         for i, k in enumerate(num_actions):
             mask[i, 0, k:] = MASKED_LOGIT
         self.register_buffer("logit_mask", mask)
 
     @classmethod
-    def from_config(cls, config: Config, obs_size: int, num_actions: tuple[int, ...]):
-        return cls(obs_size, num_actions, config.networks.hidden, config.networks.activation)
+    def from_config(cls, config: Config, obs_size: int, num_actions: tuple[int, ...],
+                    generator: torch.Generator | None = None):
+        return cls(obs_size, num_actions, config.networks.hidden, config.networks.activation,
+                   generator)
 
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Log-probabilities (A, B, width) and values (A, B) for observations (A, B, obs)."""
@@ -108,6 +114,42 @@ class ActorCritic(nn.Module):
             actions = actions.reshape(a, b)
         return actions, logp.gather(-1, actions.unsqueeze(-1)).squeeze(-1)
 
+    @torch.no_grad()
+    def sample(self, obs: torch.Tensor, uniform: torch.Tensor):
+        """Actions (A, B) by inverse CDF from ``uniform`` draws (A, B) in [0, 1), and their
+        log-probabilities: each agent's draw is its own, so a run's actions do not depend on
+        which other runs share the batch (torch.multinomial takes one generator per call)."""
+        logp = self.log_probs(obs)
+        cdf = logp.exp().cumsum(-1)
+        actions = (cdf <= uniform.unsqueeze(-1)).sum(-1)
+        actions = torch.minimum(actions, self.last_action)  # rounding: cdf[-1] may be < 1
+        return actions, logp.gather(-1, actions.unsqueeze(-1)).squeeze(-1)
+
+
+
+def run_rows(leading: int, runs: int, run: int, agents: int = 2) -> torch.Tensor:
+    """Rows of run ``run`` in a stacked tensor of ``runs`` runs: the leading axis is laid out
+    (block, run, agent) with ``leading // (runs * agents)`` blocks (actors, critics, ...)."""
+    blocks = leading // (runs * agents)
+    base = torch.arange(blocks).unsqueeze(1) * runs * agents + run * agents
+    return (base + torch.arange(agents)).reshape(-1)
+
+
+def run_state(state: dict, runs: int, run: int) -> dict:
+    """One run's state dict (the single-run layout) cut from a stacked group's."""
+    return {k: v[run_rows(v.shape[0], runs, run)].detach().clone() for k, v in state.items()}
+
+
+def stack_runs(states: list[dict]) -> dict:
+    """A group's state dict from single-run state dicts (inverse of ``run_state``)."""
+    runs = len(states)
+    out = {}
+    for key, ref in states[0].items():
+        value = ref.new_empty((ref.shape[0] * runs, *ref.shape[1:]))
+        for j, s in enumerate(states):
+            value[run_rows(value.shape[0], runs, j)] = s[key]
+        out[key] = value
+    return out
 
 
 def combine_agents(states: list[dict], agent_of: list[int]) -> dict:

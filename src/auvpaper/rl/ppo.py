@@ -3,7 +3,8 @@
 Advantages by GAE over a rollout of T steps of N episodes for A agents; a time-limit truncation
 bootstraps from the critic's value of the final observation, a termination (failure or goal)
 does not. The update is the clipped surrogate + c1 value loss - c2 entropy, on minibatches drawn
-per agent, with Adam; gradients are clipped per network.
+per agent, with Adam; gradients are clipped per network. Everything is written for K independent
+runs stacked on the leading axis (K = 1 for a run on its own).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import torch
 
 from auvpaper.config import PPOSettings
 from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.optim import StackedAdam
 
 
 def gae(rewards, values, next_values, terminated, ended, gamma: float, lam: float) -> np.ndarray:
@@ -46,37 +48,55 @@ class Batch:
     returns: torch.Tensor
 
 
-def make_optimizer(model: ActorCritic, settings: PPOSettings) -> torch.optim.Adam:
-    """Adam over both agents' parameters (element-wise, so the same as one Adam per agent);
-    the fused kernel is ~15 % faster per update here."""
-    return torch.optim.Adam(model.parameters(), lr=settings.learning_rate, eps=settings.adam_eps,
-                            fused=True)
+STAT_NAMES = ("policy_loss", "value_loss", "entropy", "clip_fraction", "approx_kl",
+              "actor_grad_norm", "critic_grad_norm")
+
+
+def make_optimizer(model: ActorCritic, settings: PPOSettings, runs: int = 1) -> StackedAdam:
+    """Adam over the stacked actor-critics of ``runs`` runs (element-wise: one Adam per run and
+    agent, each with its own step count and learning rate)."""
+    return StackedAdam(model.parameters(), runs, settings.learning_rate, eps=settings.adam_eps,
+                       agents=model.num_agents // runs)
 
 
 def _clip_per_network(model: ActorCritic, max_norm: float) -> torch.Tensor:
     """Scale each network's gradient (every agent's actor and critic on its own) to norm
-    <= max_norm. Parameters are stacked (actors..., critics...) along the first axis.
+    <= max_norm; return the norms before clipping, (networks,) laid out (actors..., critics...).
 
     Clipping the actor and the critic apart keeps the critic's large early gradients (returns
     of ~200) from shrinking the actor's step.
     """
     grads = [p.grad for p in model.parameters() if p.grad is not None]
-    norm = torch.stack([g.pow(2).reshape(g.shape[0], -1).sum(1) for g in grads]).sum(0).sqrt()
-    scale = (max_norm / (norm + 1e-6)).clamp(max=1.0)  # (2A,)
+    square = grads[0].pow(2).reshape(grads[0].shape[0], -1).sum(1)
+    for g in grads[1:]:  # added one by one: a reduction over a stacked axis may change its
+        square = square + g.pow(2).reshape(g.shape[0], -1).sum(1)  # order with the batch shape
+    norm = square.sqrt()
+    scale = (max_norm / (norm + 1e-6)).clamp(max=1.0)
     for g in grads:
         g.mul_(scale.reshape(-1, *([1] * (g.dim() - 1))))
     return norm
 
 
-def update(model: ActorCritic, optimizer: torch.optim.Optimizer, batch: Batch,
-           settings: PPOSettings, num_updates: int, generator: torch.Generator) -> dict:
-    """``num_updates`` minibatch steps of Eq. 13 on ``batch``; returns mean diagnostics."""
-    a, m = batch.actions.shape
+def update(model: ActorCritic, optimizer: StackedAdam, batch: Batch, settings: PPOSettings,
+           num_updates: list[int], generators: list[torch.Generator]) -> torch.Tensor:
+    """Minibatch steps of Eq. 13 for K runs at once: run j makes ``num_updates[j]`` steps, each
+    on ``minibatch_size`` pairs per agent drawn with its own ``generators[j]``; a run past its
+    count is masked (no gradient, no optimiser step). Returns (K*A, len(STAT_NAMES)) diagnostics,
+    each the mean over that run's steps (NaN for a run that made none)."""
+    ka, m = batch.actions.shape
+    runs = len(num_updates)
+    agents = ka // runs
     size = min(settings.minibatch_size, m)
-    rows = torch.arange(a).unsqueeze(1)
-    stats = torch.zeros(6)
-    for _ in range(num_updates):
-        idx = torch.rand(a, m, generator=generator).argsort(dim=1)[:, :size]  # (A, size)
+    rows = torch.arange(ka).unsqueeze(1)
+    stats = torch.zeros(ka, len(STAT_NAMES))
+    idle = torch.zeros(agents, m)
+    for u in range(max(num_updates, default=0)):
+        active = [u < n for n in num_updates]
+        weight = torch.tensor(active, dtype=torch.float32).repeat_interleave(agents)  # (K*A,)
+        draws = [torch.rand(agents, m, generator=g) if a else idle
+                 for g, a in zip(generators, active, strict=True)]
+        idx = torch.cat(draws).argsort(dim=1, stable=True)[:, :size]  # (K*A, size); ties
+        # (likely among 512 float32 draws) in a fixed order whatever the batch shape
         obs = batch.obs[rows, idx]
         act = batch.actions[rows, idx]
         adv = batch.advantages[rows, idx]
@@ -88,20 +108,19 @@ def update(model: ActorCritic, optimizer: torch.optim.Optimizer, batch: Batch,
         logp = logp_all.gather(-1, act.unsqueeze(-1)).squeeze(-1)
         ratio = (logp - old).exp()
         surrogate = torch.min(ratio * adv, ratio.clamp(1 - settings.clip, 1 + settings.clip) * adv)
-        policy_loss = -surrogate.mean(1)  # (A,)
+        policy_loss = -surrogate.mean(1)  # (K*A,)
         value_loss = 0.5 * (value - ret).pow(2).mean(1)
         entropy = -(logp_all.exp() * logp_all).sum(-1).mean(1)
-        loss = (policy_loss + settings.value_coef * value_loss
-                - settings.entropy_coef * entropy).sum()  # agents are independent terms
-        optimizer.zero_grad(set_to_none=True)
-        loss.backward()
+        loss = policy_loss + settings.value_coef * value_loss - settings.entropy_coef * entropy
+        optimizer.zero_grad()
+        (loss * weight).sum().backward()  # runs and agents are independent terms
         grad_norm = _clip_per_network(model, settings.max_grad_norm)
-        optimizer.step()
+        optimizer.step(active)
         with torch.no_grad():
-            clipped = ((ratio - 1).abs() > settings.clip).float().mean()
-            approx_kl = ((ratio - 1) - (logp - old)).mean()
-            stats += torch.stack([policy_loss.mean(), value_loss.mean(), entropy.mean(),
-                                  clipped, approx_kl, grad_norm.mean()]).detach()
-    stats /= max(num_updates, 1)
-    keys = ("policy_loss", "value_loss", "entropy", "clip_fraction", "approx_kl", "grad_norm")
-    return dict(zip(keys, stats.tolist(), strict=True))
+            clipped = ((ratio - 1).abs() > settings.clip).float().mean(1)
+            approx_kl = ((ratio - 1) - (logp - old)).mean(1)
+            step = torch.stack([policy_loss, value_loss, entropy, clipped, approx_kl,
+                                grad_norm[:ka], grad_norm[ka:]], dim=1)
+            stats += step.detach() * weight.unsqueeze(1)
+    counts = torch.tensor(num_updates, dtype=torch.float32).repeat_interleave(agents)
+    return stats / counts.unsqueeze(1)  # 0/0 = NaN where a run made no step

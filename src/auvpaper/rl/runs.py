@@ -1,4 +1,5 @@
-"""One training run of a named method (config key ``methods``) and seed."""
+"""Training runs of a named method (config key ``methods``): one seed, or a group of seeds in
+one process (``auvpaper.rl.train.train_group``), each run with its own outputs."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from auvpaper.config import Config, ConfigError
 from auvpaper.data.demos import load_demos
 from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook
-from auvpaper.rl.train import RunSpec, train
+from auvpaper.rl.train import RunSpec, train_group
 
 
 def method_spec(config: Config, method: str) -> dict:
@@ -21,18 +22,33 @@ def method_spec(config: Config, method: str) -> dict:
     return methods[method]
 
 
+def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str | Path],
+              demos_paths: list[str | Path | None] | None = None,
+              threads: int = 1) -> list[pd.DataFrame]:
+    """Train ``method`` with every seed of ``seeds`` (run j's outputs in ``out_dirs[j]``, its
+    demonstrations, for MAGAIL and BC, in ``demos_paths[j]``)."""
+    m = method_spec(config, method)
+    demos_paths = demos_paths or [None] * len(seeds)
+    if len(demos_paths) != len(seeds) or len(out_dirs) != len(seeds):
+        raise ValueError(f"{len(seeds)} seeds need as many output folders and demonstration "
+                         f"files, got {len(out_dirs)} and {len(demos_paths)}")
+    if m["kind"] in ("magail", "bc") and any(p is None for p in demos_paths):
+        raise ConfigError(f"method {method!r} (kind {m['kind']}) needs demonstrations")
+    if m["kind"] == "bc":  # supervised and cheap: the seeds one after the other
+        return [train_bc(config, load_demos(p), s, d, run=method, threads=threads)
+                for s, d, p in zip(seeds, out_dirs, demos_paths, strict=True)]
+    runs = config.raw["runs"]
+    specs = [RunSpec(run=method, seed=s, ppo=config.ppo_settings(m["ppo"]),
+                     episodes=runs["episodes"], checkpoint_every=runs["checkpoint_every"])
+             for s in seeds]
+    hook = None
+    if m["kind"] == "magail":
+        hook = MagailHook(config, [load_demos(p) for p in demos_paths], m["sampling"],
+                          list(seeds), config.training.num_envs)
+    return train_group(config, specs, out_dirs, threads=threads, hook=hook)
+
+
 def run_method(config: Config, method: str, seed: int, out_dir: str | Path,
                demos_path: str | Path | None = None, threads: int = 1) -> pd.DataFrame:
     """Train ``method`` with ``seed``; outputs in ``out_dir`` (curve.csv, final.pt, ...)."""
-    m = method_spec(config, method)
-    runs = config.raw["runs"]
-    if m["kind"] == "bc":
-        return train_bc(config, load_demos(demos_path), seed, out_dir, run=method,
-                        threads=threads)
-    spec = RunSpec(run=method, seed=seed, ppo=config.ppo_settings(m["ppo"]),
-                   episodes=runs["episodes"], checkpoint_every=runs["checkpoint_every"])
-    hook = None
-    if m["kind"] == "magail":
-        hook = MagailHook(config, load_demos(demos_path), m["sampling"], seed,
-                          config.training.num_envs)
-    return train(config, spec, out_dir, threads=threads, hook=hook)
+    return run_group(config, method, [seed], [out_dir], [demos_path], threads)[0]

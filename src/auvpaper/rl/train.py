@@ -1,14 +1,23 @@
-"""IPPO training on the batched environment, with a learning curve, snapshots and resume.
+"""IPPO training of K independent runs at once, with learning curves, snapshots and resume.
+
+A *group* trains the runs of one method (same PPO settings, budget and task) with different
+seeds in one process: their networks are stacked on the leading axis of every matrix product
+and their environments are blocks of rows of one ``FormationBatch`` (K x ``training.num_envs``).
+Nothing is shared between runs: each has its own initial weights, Adam state, learning-rate
+schedule, update count, budget, snapshots and random stream (a ``torch.Generator`` seeded with the
+run's seed; never torch's global RNG). So a run is a pure function of (config, method, seed): it
+gives the same ``curve.csv`` (wall_s aside) and ``final.pt`` alone or in any group.
 
 The update schedule is stated per episode of experience, so it means the same for any number of
-parallel environments: after each rollout of ``rollout_steps`` x ``num_envs`` pairs, PPO makes
-``updates_per_episode`` x (episodes finished in the rollout, at least 1) minibatch updates.
+parallel environments: after each rollout of ``rollout_steps`` x ``num_envs`` pairs, each run makes
+``updates_per_episode`` x (its episodes finished in the rollout, at least 1) minibatch updates.
 
-Outputs in ``out_dir``: ``curve.csv`` (one row per finished training episode, evaluation-reward
-returns), ``final.pt`` (the final actor-critic), ``snapshots.pt`` (the policy every
-``checkpoint_every`` episodes). ``resume.pt`` holds the whole training state at the last
-snapshot; a run that finds it continues from there and ends with the same curve as an
-uninterrupted run (wall_s aside); it is deleted when the run completes.
+Outputs per run in its ``out_dir``: ``curve.csv`` (one row per finished training episode,
+evaluation-reward returns), ``diagnostics.csv`` (PPO diagnostics per rollout and agent),
+``final.pt`` (the final actor-critic), ``snapshots.pt`` (the policy every ``checkpoint_every``
+episodes). ``resume.pt`` holds the run's whole state at its last snapshot; a run that finds it
+continues from there, in whatever group, and ends as an uninterrupted run would; it is deleted
+when the run completes.
 """
 
 from __future__ import annotations
@@ -16,7 +25,7 @@ from __future__ import annotations
 import logging
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -29,12 +38,14 @@ from auvpaper.env.batch import FormationBatch
 from auvpaper.io import atomic_path
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import ppo
-from auvpaper.rl.networks import ActorCritic, resolve_device
+from auvpaper.rl.networks import ActorCritic, resolve_device, run_state, stack_runs
 
 log = logging.getLogger(__name__)
 
+AGENTS = ("leader", "follower")
 CURVE_COLUMNS = ["run", "seed", "episode", "env_steps", "wall_s", "return_leader",
                  "return_follower", "length", "success"]
+DIAGNOSTIC_COLUMNS = ["run", "seed", "episodes", "updates", "agent", *ppo.STAT_NAMES]
 
 
 @dataclass(frozen=True)
@@ -51,35 +62,58 @@ class RunSpec:
 
 @dataclass
 class Rollout:
-    """One rollout as a reward hook sees it: both agents' pairs flattened over (T, N)."""
+    """One rollout of a group as a reward hook sees it: pairs flattened over (T, N) per run."""
 
-    obs: torch.Tensor  # (A, T*N, obs) normalised observations o_t
-    actions: torch.Tensor  # (A, T*N) actions a_t
-    env_rewards: torch.Tensor  # (A, T*N) evaluation rewards
-    ended: np.ndarray  # (T, N) the episode ended at step t
-    episodes: int  # episodes that finished in this rollout
+    obs: torch.Tensor  # (K*A, T*N, obs) normalised observations o_t, rows (run, agent)
+    actions: torch.Tensor  # (K*A, T*N) actions a_t
+    env_rewards: torch.Tensor  # (K*A, T*N) evaluation rewards
+    ended: np.ndarray  # (T, K*N) the episode ended at step t
+    episodes: list[int]  # per run: episodes that finished in this rollout
+    training: list[bool]  # per run: still training (a finished run takes no more updates)
     steps: int  # T
-    num_envs: int  # N
+    num_envs: int  # N, per run
 
 
 class RewardHook:
     """Where the training rewards come from. The default: the environment's evaluation rewards.
 
-    MAGAIL overrides ``rewards`` with the discriminator's (and trains the discriminator there);
-    ``state``/``load_state`` let a hook take part in resume; ``write`` saves its outputs.
+    MAGAIL overrides ``rewards`` with the discriminators' (and trains them there);
+    ``run_state``/``load_run_state`` let a hook take part in each run's resume; ``write`` saves a
+    run's outputs when it completes.
     """
 
     def rewards(self, rollout: Rollout) -> torch.Tensor:
         return rollout.env_rewards
 
-    def state(self) -> dict:
+    def run_state(self, run: int) -> dict:
         return {}
 
-    def load_state(self, state: dict) -> None:
+    def load_run_state(self, run: int, state: dict) -> None:
         return None
 
-    def write(self, out_dir: Path) -> None:
+    def write(self, run: int, out_dir: Path) -> None:
         return None
+
+
+@dataclass
+class _Run:
+    """The per-run bookkeeping of a group (the tensors live stacked in the group)."""
+
+    spec: RunSpec
+    out_dir: Path
+    generator: torch.Generator
+    curve: list[list[float]] = field(default_factory=list)
+    diagnostics: list[list] = field(default_factory=list)
+    snapshots: list[dict] = field(default_factory=list)
+    env_steps: int = 0
+    elapsed_before: float = 0.0
+    training: bool = True
+
+    @property
+    def paths(self) -> dict[str, Path]:
+        return {k: self.out_dir / f for k, f in (
+            ("curve", "curve.csv"), ("diagnostics", "diagnostics.csv"), ("final", "final.pt"),
+            ("snapshots", "snapshots.pt"), ("resume", "resume.pt"))}
 
 
 class _Progress:
@@ -96,192 +130,277 @@ class _Progress:
         self.last = wall
         mean = recent.mean(axis=0) if len(recent) else np.full(3, np.nan)
         line = (f"{self.name}: {done}/{self.total} episodes, {done / max(wall, 1e-9):.1f} ep/s, "
-                f"last 100: leader {mean[0]:.1f}, follower {mean[1]:.1f}, success {mean[2]:.2f}")
+                f"last 100 per run: leader {mean[0]:.1f}, follower {mean[1]:.1f}, "
+                f"success {mean[2]:.2f}")
         if self.tty:
             print("\r" + line, end="\n" if force else "", file=sys.stderr, flush=True)
         else:
             print(line, file=sys.stderr, flush=True)
 
 
-def _paths(out_dir: Path) -> dict[str, Path]:
-    return {k: out_dir / f for k, f in (("curve", "curve.csv"), ("final", "final.pt"),
-                                          ("snapshots", "snapshots.pt"), ("resume", "resume.pt"))}
+def policy_meta(config: Config, obs_size: int) -> dict:
+    """What a policy network saw and chose from: checked when a checkpoint is loaded."""
+    scale = config.observation_scale
+    return {"obs_size": obs_size,
+            "observation_scale": [scale.leader_distance, scale.follower_distance, scale.angle,
+                                  scale.sector],
+            "actions": {agent: [[a.fin1, a.rotor] for a in config.actions(agent)]
+                        for agent in AGENTS}}
 
 
-def train(
+def _check_group(specs: list[RunSpec], out_dirs: list) -> None:
+    if not specs:
+        raise ValueError("a training group needs at least one run")
+    if len(out_dirs) != len(specs):
+        raise ValueError(f"{len(specs)} runs but {len(out_dirs)} output folders")
+    first = specs[0]
+    for s in specs[1:]:
+        if (s.run, s.ppo, s.episodes, s.checkpoint_every, s.task) != (
+                first.run, first.ppo, first.episodes, first.checkpoint_every, first.task):
+            raise ValueError(f"runs of one group must share method, PPO settings, budget and "
+                             f"task: {s.run!r} seed {s.seed} differs from {first.run!r}")
+    seeds = [s.seed for s in specs]
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f"seeds of one group must differ, got {seeds}")
+
+
+def train_group(
     config: Config,
-    spec: RunSpec,
-    out_dir: str | Path,
+    specs: list[RunSpec],
+    out_dirs: list[str | Path],
     threads: int = 1,
     hook: RewardHook | None = None,
     interrupt_after_snapshots: int | None = None,
-) -> pd.DataFrame:
-    """Train both AUVs with IPPO; return the learning curve (also written to ``curve.csv``).
-
-    ``interrupt_after_snapshots`` stops the run (raising KeyboardInterrupt) after that many
-    snapshots in this call: the resume test uses it.
-    """
+) -> list[pd.DataFrame]:
+    """Train K runs of one method at once; return their learning curves (also written to each
+    run's ``curve.csv``). ``interrupt_after_snapshots`` stops the group (KeyboardInterrupt) after
+    that many snapshots in this call, over all runs: the resume tests use it."""
+    _check_group(specs, out_dirs)
     torch.set_num_threads(threads)
     hook = hook or RewardHook()
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    paths = _paths(out_dir)
-    settings = spec.ppo
-    tr = config.training
+    settings, tr = specs[0].ppo, config.training
     device = resolve_device(tr.device)
-    n, steps = tr.num_envs, tr.rollout_steps
+    k_runs, n, steps, a_n = len(specs), tr.num_envs, tr.rollout_steps, len(AGENTS)
+    runs = [_Run(s, Path(d), torch.Generator().manual_seed(s.seed))
+            for s, d in zip(specs, out_dirs, strict=True)]
+    env = FormationBatch(k_runs * n, task=specs[0].task, config=config)
+    num_actions = env.num_actions
+    singles = [ActorCritic.from_config(config, env.obs_size, num_actions, r.generator).state_dict()
+               for r in runs]
+    model = ActorCritic.from_config(config, env.obs_size, num_actions * k_runs)
+    model.load_state_dict(stack_runs(singles))
+    model.to(device)
+    optimizer = ppo.make_optimizer(model, settings, runs=k_runs)
+    obs_now = env.reset(seed=[s.seed for s in specs]).obs_norm  # (K*N, A, obs)
+    running = np.zeros((k_runs * n, a_n))
+    meta_policy = policy_meta(config, env.obs_size)
 
-    torch.manual_seed(spec.seed)
-    generator = torch.Generator().manual_seed(spec.seed)
-    env = FormationBatch(n, task=spec.task, config=config)
-    model = ActorCritic.from_config(config, env.obs_size, env.num_actions).to(device)
-    optimizer = ppo.make_optimizer(model, settings)
-    out = env.reset(seed=spec.seed)
-    obs_now = out.obs_norm
-    running = np.zeros((n, 2))
-    curve: list[list[float]] = []
-    snapshots: list[dict] = []
-    env_steps = 0
-    elapsed_before = 0.0
-    if paths["resume"].exists():
-        state = ckpt.load(paths["resume"], required=("model", "optimizer", "env", "run"))
-        if state["run"] != spec.run or state["seed"] != spec.seed:
-            raise ckpt.CheckpointError(f"{paths['resume']} belongs to run {state['run']!r} "
-                                       f"seed {state['seed']}, not {spec.run!r} seed {spec.seed}")
-        model.load_state_dict(state["model"])
-        optimizer.load_state_dict(state["optimizer"])
-        generator.set_state(state["generator"])
-        torch.set_rng_state(state["torch_rng"])
-        env.set_state(ckpt.from_storable(state["env"]))
-        obs_now = state["obs_now"].numpy().copy()
-        running = state["running"].numpy().copy()
-        curve = state["curve"].tolist()
-        snapshots = state["snapshots"]
-        env_steps = int(state["env_steps"])
-        elapsed_before = float(state["elapsed"])
-        hook.load_state(state.get("hook", {}))
-        log.info("%s: resumed at %d episodes from %s", spec.run, len(curve), paths["resume"])
+    for j, r in enumerate(runs):
+        r.out_dir.mkdir(parents=True, exist_ok=True)
+        if r.paths["resume"].exists():
+            rows = slice(j * n, (j + 1) * n)
+            state = ckpt.load(r.paths["resume"], required=("model", "optimizer", "env", "run"))
+            if state["run"] != r.spec.run or state["seed"] != r.spec.seed:
+                raise ckpt.CheckpointError(
+                    f"{r.paths['resume']} belongs to run {state['run']!r} seed {state['seed']}, "
+                    f"not {r.spec.run!r} seed {r.spec.seed}")
+            group_state = model.state_dict()
+            merged = stack_runs([state["model"] if i == j else run_state(group_state, k_runs, i)
+                                 for i in range(k_runs)])
+            model.load_state_dict(merged)
+            optimizer.load_run_state(j, state["optimizer"])
+            r.generator.set_state(state["generator"])
+            env.set_state(ckpt.from_storable(state["env"]), rows=rows)
+            obs_now[rows] = state["obs_now"].numpy()
+            running[rows] = state["running"].numpy()
+            r.curve = state["curve"].tolist()
+            r.diagnostics = state["diagnostics"]
+            r.snapshots = state["snapshots"]
+            r.env_steps = int(state["env_steps"])
+            r.elapsed_before = float(state["elapsed"])
+            hook.load_run_state(j, state.get("hook", {}))
+            log.info("%s seed %d: resumed at %d episodes", r.spec.run, r.spec.seed, len(r.curve))
 
-    progress = _Progress(spec.episodes, tr.log_every_s, spec.run)
-    start = time.perf_counter() - elapsed_before
+    budget = specs[0].episodes
+    seeds_text = ",".join(str(s.seed) for s in specs)
+    progress = _Progress(budget * k_runs, tr.log_every_s, f"{specs[0].run} seeds {seeds_text}")
+    start = time.perf_counter()
     snapshots_this_call = 0
-    obs_buf = np.zeros((steps, n, 2, env.obs_size), dtype=np.float32)
+    obs_buf = np.zeros((steps, k_runs * n, a_n, env.obs_size), dtype=np.float32)
     next_buf = np.zeros_like(obs_buf)
-    act_buf = np.zeros((steps, n, 2), dtype=np.int64)
-    logp_buf = np.zeros((steps, n, 2), dtype=np.float32)
-    rew_buf = np.zeros((steps, n, 2))
-    term_buf = np.zeros((steps, n))
-    end_buf = np.zeros((steps, n))
+    act_buf = np.zeros((steps, k_runs * n, a_n), dtype=np.int64)
+    logp_buf = np.zeros((steps, k_runs * n, a_n), dtype=np.float32)
+    rew_buf = np.zeros((steps, k_runs * n, a_n))
+    term_buf = np.zeros((steps, k_runs * n))
+    end_buf = np.zeros((steps, k_runs * n))
+    idle = torch.zeros(a_n, n)
+    frames: dict[int, pd.DataFrame] = {}
 
-    while len(curve) < spec.episodes:
-        finished = 0
+    def stacked(buf: np.ndarray) -> torch.Tensor:
+        """(T, K*N, A, ...) -> (K*A, T*N, ...), rows (run, agent)."""
+        t = torch.as_tensor(buf).reshape(steps, k_runs, n, a_n, *buf.shape[3:])
+        t = t.permute(1, 3, 0, 2, *range(4, t.dim()))
+        return t.reshape(k_runs * a_n, steps * n, *buf.shape[3:]).to(device)
+
+    while any(r.training for r in runs):
+        finished = [0] * k_runs
         for t in range(steps):
-            obs_t = torch.as_tensor(obs_now, dtype=torch.float32, device=device).transpose(0, 1)
-            actions, logp = model.act(obs_t, generator=None)
-            actions_np = actions.cpu().numpy()
+            uniform = torch.cat([torch.rand(a_n, n, generator=r.generator) if r.training else idle
+                                 for r in runs])  # (K*A, N)
+            obs_t = torch.as_tensor(obs_now, dtype=torch.float32).reshape(
+                k_runs, n, a_n, -1).transpose(1, 2).reshape(k_runs * a_n, n, -1)
+            actions, logp = model.sample(obs_t.to(device), uniform.to(device))
+            actions_np = actions.cpu().numpy().reshape(k_runs, a_n, n).transpose(1, 0, 2)
+            actions_np = actions_np.reshape(a_n, k_runs * n)
             out = env.step(actions_np[0], actions_np[1])
             obs_buf[t] = obs_now
             next_buf[t] = out.obs_norm  # final observation for rows that just ended
             act_buf[t] = actions_np.T
-            logp_buf[t] = logp.cpu().numpy().T
+            logp_buf[t] = logp.cpu().numpy().reshape(k_runs, a_n, n).transpose(0, 2, 1).reshape(
+                k_runs * n, a_n)
             rew_buf[t] = out.reward
             term_buf[t] = out.terminated
             end_buf[t] = out.done
             running += out.reward
-            env_steps += n
+            for r in runs:
+                r.env_steps += n if r.training else 0
             if out.done.any():
-                wall = time.perf_counter() - start
+                now = time.perf_counter() - start
                 for i in np.flatnonzero(out.done):
-                    curve.append([len(curve) + 1, env_steps, wall, running[i, 0], running[i, 1],
-                                  int(out.steps[i]), bool(out.success[i])])
+                    j = i // n
+                    r = runs[j]
+                    if r.training:
+                        r.curve.append([len(r.curve) + 1, r.env_steps, now + r.elapsed_before,
+                                        running[i, 0], running[i, 1], int(out.steps[i]),
+                                        bool(out.success[i])])
+                        finished[j] += 1
                     running[i] = 0.0
-                    finished += 1
                 obs_now = env.reset_done().obs_norm
             else:
                 obs_now = out.obs_norm
-        # ---- advantages (both agents at once: tensors (A, T*N, ...))
+        # ---- advantages, all runs and agents at once: tensors (K*A, T*N, ...)
+        flat, flat_next = stacked(obs_buf), stacked(next_buf)
         with torch.no_grad():
-            flat = torch.as_tensor(obs_buf, device=device).permute(2, 0, 1, 3).reshape(
-                2, steps * n, -1)
-            flat_next = torch.as_tensor(next_buf, device=device).permute(2, 0, 1, 3).reshape(
-                2, steps * n, -1)
-            values = model.value(flat).reshape(2, steps, n).cpu().numpy()
-            next_values = model.value(flat_next).reshape(2, steps, n).cpu().numpy()
-        acts = torch.as_tensor(act_buf, device=device).permute(2, 0, 1).reshape(2, -1)
-        env_rewards = torch.as_tensor(rew_buf, dtype=torch.float32).permute(2, 0, 1)
-        rewards = hook.rewards(Rollout(flat, acts, env_rewards.reshape(2, -1).to(device),
-                                       end_buf.copy(), finished, steps, n))
-        rewards = rewards.reshape(2, steps, n).cpu().numpy()
-        adv = ppo.gae(rewards.transpose(1, 0, 2), values.transpose(1, 0, 2),
-                      next_values.transpose(1, 0, 2), term_buf[:, None, :], end_buf[:, None, :],
-                      settings.gamma, settings.gae_lambda).transpose(1, 0, 2)  # (A, T, N)
+            values = model.value(flat).reshape(k_runs, a_n, steps, n).cpu().numpy()
+            next_values = model.value(flat_next).reshape(k_runs, a_n, steps, n).cpu().numpy()
+        acts = stacked(act_buf)
+        env_rewards = stacked(rew_buf.astype(np.float32))
+        training = [r.training for r in runs]
+        rewards = hook.rewards(Rollout(flat, acts, env_rewards, end_buf.copy(), finished,
+                                       training, steps, n))
+        rewards = rewards.reshape(k_runs, a_n, steps, n).cpu().numpy()
+        per_t = (2, 0, 1, 3)  # (K, A, T, N) -> (T, K, A, N)
+        ends = (term_buf.reshape(steps, k_runs, 1, n), end_buf.reshape(steps, k_runs, 1, n))
+        adv = ppo.gae(rewards.transpose(per_t), values.transpose(per_t),
+                      next_values.transpose(per_t), *ends, settings.gamma,
+                      settings.gae_lambda).transpose(1, 2, 0, 3)  # (K, A, T, N)
         batch = ppo.Batch(
             obs=flat,
             actions=acts,
-            logp=torch.as_tensor(logp_buf, device=device).permute(2, 0, 1).reshape(2, -1),
-            advantages=torch.as_tensor(adv.reshape(2, -1), dtype=torch.float32, device=device),
-            returns=torch.as_tensor((adv + values).reshape(2, -1), dtype=torch.float32,
-                                    device=device),
+            logp=stacked(logp_buf),
+            advantages=torch.as_tensor(adv.reshape(k_runs * a_n, -1), dtype=torch.float32,
+                                       device=device),
+            returns=torch.as_tensor((adv + values).reshape(k_runs * a_n, -1),
+                                    dtype=torch.float32, device=device),
         )
-        if settings.anneal_lr:
-            for group in optimizer.param_groups:
-                group["lr"] = settings.learning_rate * max(0.0, 1.0 - len(curve) / spec.episodes)
-        ppo.update(model, optimizer, batch, settings,
-                   settings.updates_per_episode * max(1, finished), generator)
+        for j, r in enumerate(runs):
+            if settings.anneal_lr:
+                optimizer.lr[j] = settings.learning_rate * max(0.0, 1.0 - len(r.curve) / budget)
+        counts = [settings.updates_per_episode * max(1, f) if r.training else 0
+                  for f, r in zip(finished, runs, strict=True)]
+        stats = ppo.update(model, optimizer, batch, settings, counts,
+                           [r.generator for r in runs]).numpy()
         wall = time.perf_counter() - start
-        recent = np.array([row[3:5] + [row[6]] for row in curve[-100:]], dtype=float)
-        progress(min(len(curve), spec.episodes), wall, recent)
-        # ---- snapshots and the resume state at every checkpoint_every boundary
-        due = min(len(curve), spec.episodes) // spec.checkpoint_every
-        if due > len(snapshots) and len(curve) < spec.episodes:
-            snapshots.append({"episode": len(curve), "env_steps": env_steps,
-                              "model": {k: v.detach().cpu().clone()
-                                        for k, v in model.state_dict().items()}})
-            ckpt.save(paths["resume"], {
-                "run": spec.run, "seed": spec.seed, "model": model.state_dict(),
-                "optimizer": optimizer.state_dict(), "generator": generator.get_state(),
-                "torch_rng": torch.get_rng_state(), "env": ckpt.to_storable(env.get_state()),
-                "obs_now": torch.from_numpy(obs_now.copy()),
-                "running": torch.from_numpy(running.copy()),
-                "curve": torch.tensor(curve, dtype=torch.float64), "snapshots": snapshots,
-                "env_steps": env_steps, "elapsed": wall, "hook": hook.state(),
-            })
-            snapshots_this_call += 1
-            if interrupt_after_snapshots is not None and \
-                    snapshots_this_call >= interrupt_after_snapshots:
-                raise KeyboardInterrupt(f"{spec.run}: stopped after {snapshots_this_call} "
-                                        "snapshots (test hook)")
+        for j, r in enumerate(runs):
+            if not r.training:
+                continue
+            for a, agent in enumerate(AGENTS):
+                r.diagnostics.append([r.spec.run, r.spec.seed, len(r.curve), counts[j], agent,
+                                      *stats[j * a_n + a].tolist()])
+            # ---- snapshots and the resume state at every checkpoint_every boundary
+            due = min(len(r.curve), budget) // r.spec.checkpoint_every
+            if due > len(r.snapshots) and len(r.curve) < budget:
+                rows = slice(j * n, (j + 1) * n)
+                model_j = run_state(model.state_dict(), k_runs, j)
+                r.snapshots.append({"episode": len(r.curve), "env_steps": r.env_steps,
+                                    "model": {k: v.cpu() for k, v in model_j.items()}})
+                ckpt.save(r.paths["resume"], {
+                    "run": r.spec.run, "seed": r.spec.seed, "model": model_j,
+                    "optimizer": optimizer.run_state(j), "generator": r.generator.get_state(),
+                    "env": ckpt.to_storable(env.get_state(rows=rows)),
+                    "obs_now": torch.from_numpy(obs_now[rows].copy()),
+                    "running": torch.from_numpy(running[rows].copy()),
+                    "curve": torch.tensor(r.curve, dtype=torch.float64),
+                    "diagnostics": r.diagnostics, "snapshots": r.snapshots,
+                    "env_steps": r.env_steps, "elapsed": wall + r.elapsed_before,
+                    "hook": hook.run_state(j),
+                })
+                snapshots_this_call += 1
+            if len(r.curve) >= budget:
+                frames[j] = _finish(config, r, run_state(model.state_dict(), k_runs, j),
+                                    wall + r.elapsed_before, meta_policy)
+                hook.write(j, r.out_dir)
+                r.paths["resume"].unlink(missing_ok=True)
+                r.training = False
+        recent = np.array([row[3:5] + [row[6]] for r in runs for row in r.curve[-100:]],
+                          dtype=float)
+        progress(sum(min(len(r.curve), budget) for r in runs), wall, recent,
+                 force=not any(r.training for r in runs))
+        if interrupt_after_snapshots is not None and \
+                snapshots_this_call >= interrupt_after_snapshots:
+            raise KeyboardInterrupt(f"stopped after {snapshots_this_call} snapshots (test hook)")
+    return [frames[j] for j in range(k_runs)]
 
-    curve = curve[: spec.episodes]
-    wall = time.perf_counter() - start
-    progress(len(curve), wall, np.array([r[3:5] + [r[6]] for r in curve[-100:]]), force=True)
+
+def _finish(config: Config, r: _Run, final_state: dict, wall: float,
+            meta_policy: dict) -> pd.DataFrame:
+    """Write one completed run's curve, diagnostics, snapshots and final policy."""
+    curve = r.curve[: r.spec.episodes]
     frame = pd.DataFrame(curve, columns=CURVE_COLUMNS[2:])
-    frame.insert(0, "seed", spec.seed)
-    frame.insert(0, "run", spec.run)
-    frame["episode"] = frame["episode"].astype(int)
-    frame["env_steps"] = frame["env_steps"].astype(int)
-    frame["length"] = frame["length"].astype(int)
-    frame["success"] = frame["success"].astype(bool)
-    meta = {"run": spec.run, "seed": spec.seed, "task": spec.task, "ppo": spec.ppo.name,
-            "episodes": len(frame), "env_steps": env_steps, "wall_s": wall,
-            "package_version": __version__, "config_sha256": config.sha256()}
-    final_state = {k: v.detach().cpu() for k, v in model.state_dict().items()}
-    snapshots = snapshots + [{"episode": len(frame), "env_steps": env_steps,
-                              "model": final_state}]
-    ckpt.save(paths["snapshots"], {"meta": meta, "snapshots": snapshots})
-    ckpt.save(paths["final"], {"meta": meta, "model": final_state})
-    hook.write(out_dir)
-    with atomic_path(paths["curve"]) as tmp:
+    frame.insert(0, "seed", r.spec.seed)
+    frame.insert(0, "run", r.spec.run)
+    for column, kind in (("episode", int), ("env_steps", int), ("length", int),
+                         ("success", bool)):
+        frame[column] = frame[column].astype(kind)
+    meta = {"run": r.spec.run, "seed": r.spec.seed, "task": r.spec.task, "ppo": r.spec.ppo.name,
+            "episodes": len(frame), "env_steps": r.env_steps, "wall_s": wall,
+            "package_version": __version__, "config_sha256": config.sha256(),
+            "policy": meta_policy}
+    final_state = {k: v.cpu() for k, v in final_state.items()}
+    snapshots = r.snapshots + [{"episode": len(frame), "env_steps": r.env_steps,
+                                "model": final_state}]
+    ckpt.save(r.paths["snapshots"], {"meta": meta, "snapshots": snapshots})
+    ckpt.save(r.paths["final"], {"meta": meta, "model": final_state})
+    with atomic_path(r.paths["diagnostics"]) as tmp:
+        pd.DataFrame(r.diagnostics, columns=DIAGNOSTIC_COLUMNS).to_csv(
+            tmp, index=False, float_format="%.6g")
+    with atomic_path(r.paths["curve"]) as tmp:
         frame.to_csv(tmp, index=False, float_format="%.6g")
-    paths["resume"].unlink(missing_ok=True)
     return frame
+
+
+def train(config: Config, spec: RunSpec, out_dir: str | Path, threads: int = 1,
+          hook: RewardHook | None = None,
+          interrupt_after_snapshots: int | None = None) -> pd.DataFrame:
+    """One run on its own: a group of one."""
+    return train_group(config, [spec], [out_dir], threads, hook, interrupt_after_snapshots)[0]
 
 
 def load_model(config: Config, path: str | Path, key: str = "model",
                device: str = "cpu") -> ActorCritic:
-    """An ActorCritic from a checkpoint's state dict (``final.pt``)."""
+    """An ActorCritic from a checkpoint's state dict (``final.pt``). A checkpoint that records
+    what its network saw (observation size and scale, action tables) must match the config."""
     data = ckpt.load(path, required=(key,))
     env_obs = 2 + config.sensors.sectors
+    recorded = data.get("meta", {}).get("policy")
+    if recorded is not None:
+        expected = policy_meta(config, env_obs)
+        for name in ("obs_size", "observation_scale", "actions"):
+            if recorded[name] != expected[name]:
+                raise ckpt.CheckpointError(
+                    f"checkpoint {path} was trained with {name} = {recorded[name]!r}, but the "
+                    f"config gives {expected[name]!r} (config keys observation_scale, sensors, "
+                    "actions): the policy would see or act on something else")
     num_actions = (len(config.leader_actions), len(config.follower_actions))
     model = ActorCritic.from_config(config, env_obs, num_actions)
     try:
@@ -290,4 +409,3 @@ def load_model(config: Config, path: str | Path, key: str = "model",
         raise ckpt.CheckpointError(f"checkpoint {path} does not fit the configured networks "
                                    f"(config key networks): {exc}") from None
     return model.to(device)
-
