@@ -197,7 +197,7 @@ training:
 
 experts:                     # SPEC §7: IPPO on the evaluation rewards, original task
   ppo: expert                # which ppo settings
-  seed: 0
+  seeds: [0]                 # training seeds of the expert replicates (one expert pair each)
   episodes: 20000            # training budget in finished episodes (~9 min on one core here); the
                              # best follower snapshots at ~12-19k (a 10k run: 189 at best)
   checkpoint_every: 250      # episodes between policy snapshots (candidates for selection)
@@ -230,9 +230,10 @@ methods:                     # the training runs of Fig 8 and beyond; kind: ippo
   bc: {kind: bc, demos: optimal}            # behaviour cloning, the simplest imitation baseline
 
 runs:
-  seeds: [1, 2, 3]           # three seeds per method (SPEC §8); the experts use experts.seed
+  seeds: [1, 2, 3]           # three seeds per method (SPEC §8); the experts use experts.seeds
   episodes: 3000             # training budget per run in episodes (IPPO and MAGAIL alike)
   checkpoint_every: 1000     # episodes between snapshots (and resume points)
+  seeds_per_job: 0           # seeds trained together in one job (a seed batch); 0: all in one
 
 bc:
   epochs: 30                 # passes over the demonstrations

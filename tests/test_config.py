@@ -1,9 +1,13 @@
 """Config loading, merging and the errors a user sees for bad input."""
 
+import copy
+import math
+import re
+
 import pytest
 import yaml
 
-from auvpaper.config import ConfigError, load_config
+from auvpaper.config import ConfigError, check_value, load_config
 from auvpaper.env import FormationBatch, parallel_env
 from conftest import CI_CONFIG, ROOT
 
@@ -18,16 +22,16 @@ def test_default_and_ci_configs_load():
     cfg = load_config()
     assert cfg.sim.substeps == 8 and cfg.sim.dt == pytest.approx(0.05)
     assert set(cfg.tasks) == {"original", "continuous", "dense_closure"}
-    assert len(cfg.leader_actions) == 5 and len(cfg.follower_actions) == 10
+    assert len(cfg.actions.leader) == 5 and len(cfg.actions.follower) == 10
     ci = load_config(CI_CONFIG)
     assert ci.vehicle == cfg.vehicle  # the CI config changes sizes only
-    assert ci.calibration["duration_s"] < cfg.calibration["duration_s"]
+    assert ci.calibration.duration_s < cfg.calibration.duration_s
 
 
 def test_override_file_is_deep_merged(tmp_path):
     cfg = load_config(write(tmp_path, {"vehicle": {"rudder": {"area": 0.012}}}))
-    assert cfg.vehicle.rudder_area == 0.012
-    assert cfg.vehicle.rudder_lift_slope == 3.0  # the sibling keys survive
+    assert cfg.vehicle.rudder.area == 0.012
+    assert cfg.vehicle.rudder.lift_slope == 3.0  # the sibling keys survive
 
 
 @pytest.mark.parametrize(
@@ -73,10 +77,13 @@ def test_missing_and_malformed_files(tmp_path):
 
 
 def test_unknown_task_name_lists_known_ones(config):
-    with pytest.raises(ConfigError, match="unknown task 'maze'.*continuous, dense_closure"):
+    with pytest.raises(ConfigError, match="unknown name 'maze' under config key tasks.*"
+                                          "continuous, dense_closure"):
         FormationBatch(2, task="maze", config=config)
-    with pytest.raises(ConfigError, match="unknown task 'maze'"):
+    with pytest.raises(ConfigError, match="unknown name 'maze' under config key tasks"):
         parallel_env(task="maze")
+    with pytest.raises(ConfigError, match="unknown name 'fast' under config key ppo.*expert"):
+        config.ppo["fast"]
 
 
 @pytest.mark.parametrize(
@@ -107,3 +114,103 @@ def test_every_config_value_has_a_comment_or_section():
     for line in vehicle:
         if ":" in line and not line.rstrip().endswith(":"):
             assert "#" in line, f"undocumented vehicle coefficient: {line.strip()}"
+
+
+def _leaf_paths(data, path=()):
+    """Every (path, value) of a scalar in a nested config dict."""
+    if isinstance(data, dict):
+        for k, v in data.items():
+            yield from _leaf_paths(v, (*path, k))
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            yield from _leaf_paths(v, (*path, i))
+    else:
+        yield path, data
+
+
+def _first_number(section):
+    """The first numeric key of a section (or its first key, for sections of names only)."""
+    raw = yaml.safe_load((ROOT / "config.yaml").read_text())
+    leaves = list(_leaf_paths(raw[section], (section,)))
+    numbers = [p for p, v in leaves if isinstance(v, int | float) and not isinstance(v, bool)]
+    return (numbers or [leaves[0][0]])[0]
+
+
+SECTIONS = [s for s in yaml.safe_load((ROOT / "config.yaml").read_text())]
+
+
+def _nested(path, value):
+    """An override dict that sets ``path`` (list indices replace the whole list)."""
+    raw = yaml.safe_load((ROOT / "config.yaml").read_text())
+    top = path[0]
+    section = copy.deepcopy(raw[top])
+    node = section
+    for p in path[1:-1]:
+        node = node[p]
+    node[path[-1]] = value
+    return {top: section}
+
+
+@pytest.mark.parametrize("section", SECTIONS)
+@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
+def test_non_finite_number_in_every_section_is_named(tmp_path, section, value):
+    """NaN / inf anywhere (even where the schema has no bound) is an error naming the key."""
+    path = _first_number(section)
+    cfg_path = tmp_path / "c.yaml"
+    cfg_path.write_text(yaml.safe_dump(_nested(path, value)))
+    key = ".".join(map(str, path))
+    with pytest.raises(ConfigError, match=rf"{re.escape(str(cfg_path))}: config key "
+                                          rf"{re.escape(key)}: bad value .*not a finite number"):
+        load_config(cfg_path)
+
+
+@pytest.mark.parametrize("text, key", [
+    ("sim:\n  physics_step_s: .nan\n", "sim.physics_step_s"),  # was: cannot convert NaN to int
+    ("vehicle:\n  mass: .inf\n", "vehicle.mass"),  # was: NaN radii from auvpaper calibrate
+    ("rewards:\n  failure: .nan\n", "rewards.failure"),  # was: a torch error in sampling
+    ("rewards:\n  obstacle_bands: [{lower: 5.0, upper: .inf, reward: -2.0}]\n",
+     "rewards.obstacle_bands.0.upper"),
+])
+def test_user_found_non_finite_values(tmp_path, text, key):
+    path = tmp_path / "user.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=rf"config key {re.escape(key)}: bad value "
+                                          r"(nan|inf).*not a finite number"):
+        load_config(path)
+
+
+def test_typed_sections_mirror_the_yaml(config):
+    """Every key of config.yaml is the same attribute path of the Config (one to one)."""
+    raw = yaml.safe_load((ROOT / "config.yaml").read_text())
+
+    def walk(node, obj, path):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                child = obj[k] if isinstance(obj, dict) else getattr(obj, k)
+                walk(v, child, f"{path}.{k}")
+        elif isinstance(node, list):
+            assert isinstance(obj, tuple) and len(obj) == len(node), path
+            for i, (v, o) in enumerate(zip(node, obj, strict=True)):
+                walk(v, o, f"{path}.{i}")
+        else:
+            assert obj == node, path
+
+    walk(raw, config, "config")
+    assert config.vehicle.thruster.k_t == raw["vehicle"]["thruster"]["k_t"]
+    assert config.methods["bc"].name == "bc" and config.methods["bc"].ppo is None
+    assert config.ppo["expert"].name == "expert"
+
+
+def test_seed_groups_follow_seeds_per_job():
+    cfg = load_config(overrides={"runs": {"seeds": [1, 2, 3, 4, 5], "seeds_per_job": 2}})
+    assert cfg.runs.seed_groups() == ((1, 2), (3, 4), (5,))
+    assert load_config().runs.seed_groups() == ((1, 2, 3),)  # 0: all seeds in one job
+
+
+def test_one_value_checked_against_its_schema_entry():
+    check_value("world.delay_s", 0.6, "test")
+    with pytest.raises(ConfigError, match=r"delay_s argument: config key world.delay_s: "
+                                          r"bad value 11.0"):
+        check_value("world.delay_s", 11.0, "delay_s argument")
+    with pytest.raises(ConfigError, match="world.delay_s: bad value nan"):
+        check_value("world.delay_s", math.nan, "delay_s argument")

@@ -55,7 +55,7 @@ def test_evaluate_writes_traces_and_metrics(tmp_path):
     d = load_demos(traces["dense_closure"])
     assert d.attrs["kind"] == "evaluation" and d.attrs["task"] == "dense_closure"
     assert d.attrs["greedy"] is False or d.attrs["greedy"] == 0
-    assert len(d.lengths) == config.raw["evaluation"]["episodes"]
+    assert len(d.lengths) == config.evaluation.episodes
     # the same episode seeds for every task: episode j has the same current everywhere
     o = load_demos(traces["original"])
     assert o.attrs["seed"] == d.attrs["seed"]

@@ -16,7 +16,7 @@ def ci_config():
 
 
 def spec(config, episodes=30, every=10):
-    return RunSpec(run="t", seed=3, ppo=config.ppo_settings("expert"), episodes=episodes,
+    return RunSpec(run="t", seed=3, ppo=config.ppo["expert"], episodes=episodes,
                    checkpoint_every=every)
 
 
@@ -53,7 +53,7 @@ def test_interrupted_run_resumes_to_the_same_curve(ci_config, tmp_path):
 def test_resume_state_of_another_run_is_refused(ci_config, tmp_path):
     with pytest.raises(KeyboardInterrupt):
         train(ci_config, spec(ci_config, 30), tmp_path, interrupt_after_snapshots=1)
-    other = RunSpec(run="other", seed=3, ppo=ci_config.ppo_settings("expert"), episodes=30,
+    other = RunSpec(run="other", seed=3, ppo=ci_config.ppo["expert"], episodes=30,
                     checkpoint_every=10)
     with pytest.raises(ckpt.CheckpointError, match="belongs to run 't'"):
         train(ci_config, other, tmp_path)

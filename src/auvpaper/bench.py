@@ -73,7 +73,7 @@ def bench_train(config: Config, episodes: int = 1000, ppo: str = "paper", seed: 
     from auvpaper.rl.train import RunSpec, train
 
     _warm_up(FormationBatch(1, config=config))
-    spec = RunSpec(run="bench", seed=seed, ppo=config.ppo_settings(ppo), episodes=episodes,
+    spec = RunSpec(run="bench", seed=seed, ppo=config.ppo[ppo], episodes=episodes,
                    checkpoint_every=episodes + 1)
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()

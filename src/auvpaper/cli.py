@@ -35,8 +35,8 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
     from auvpaper.bench import bench_env
 
     cfg = load_config(args.config)
-    sizes = [args.num_envs] if args.num_envs else list(cfg.bench["num_envs"])
-    steps = args.steps or int(cfg.bench["steps"])
+    sizes = [args.num_envs] if args.num_envs else list(cfg.bench.num_envs)
+    steps = args.steps or cfg.bench.steps
     results = [bench_env(cfg, n, steps, task=args.task) for n in sizes]
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results))

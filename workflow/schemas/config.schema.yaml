@@ -11,6 +11,13 @@ required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termi
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
+  delay:
+    type: number
+    minimum: 0
+    maximum: 10
+    description: >-
+      s, communication delay of the leader position to the follower (SPEC §6); the 10 s bound
+      (25 control periods) is far beyond the paper's 1 s and bounds the position history
   pair:
     type: array
     items: {type: number}
@@ -218,7 +225,7 @@ properties:
           heading: {type: number}
           rotor: {type: number, minimum: -510, maximum: 510}
       time_limit_steps: {type: integer, minimum: 1}
-      delay_s: {type: number, minimum: 0, maximum: 10}
+      delay_s: {$ref: "#/$defs/delay"}
 
   tasks:
     type: object
@@ -332,11 +339,16 @@ properties:
   experts:
     type: object
     additionalProperties: false
-    required: [ppo, seed, episodes, checkpoint_every, select_episodes, select_seed,
+    required: [ppo, seeds, episodes, checkpoint_every, select_episodes, select_seed,
                pair_candidates, greedy, targets]
     properties:
       ppo: {type: string, description: "a key of ppo"}
-      seed: {type: integer, minimum: 0}
+      seeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        description: "training seeds of the expert replicates (one expert pair per seed)"
       episodes: {type: integer, minimum: 1}
       checkpoint_every: {type: integer, minimum: 1}
       select_episodes: {type: integer, minimum: 1}
@@ -388,11 +400,15 @@ properties:
   runs:
     type: object
     additionalProperties: false
-    required: [seeds, episodes, checkpoint_every]
+    required: [seeds, episodes, checkpoint_every, seeds_per_job]
     properties:
       seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
       episodes: {type: integer, minimum: 1}
       checkpoint_every: {type: integer, minimum: 1}
+      seeds_per_job:
+        type: integer
+        minimum: 0
+        description: "seeds trained together in one job (a seed batch); 0: all seeds in one job"
 
   bc:
     type: object
@@ -419,7 +435,7 @@ properties:
     additionalProperties: false
     required: [delays, episodes, seed, method]
     properties:
-      delays: {type: array, minItems: 1, items: {type: number, minimum: 0, maximum: 10}}
+      delays: {type: array, minItems: 1, items: {$ref: "#/$defs/delay"}}
       episodes: {type: integer, minimum: 1}
       seed: {type: integer, minimum: 0}
       method: {type: string, description: "a key of methods"}

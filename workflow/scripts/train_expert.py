@@ -9,7 +9,7 @@ from auvpaper.rl.train import RunSpec, train
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
     e = config.experts
-    spec = RunSpec(run="expert", seed=e.seed, ppo=config.ppo_settings(e.ppo),
+    spec = RunSpec(run="expert", seed=e.seeds[0], ppo=config.ppo[e.ppo],
                    episodes=e.episodes, checkpoint_every=e.checkpoint_every)
     curve = train(config, spec, Path(snakemake.output.curve).parent,  # noqa: F821
                   threads=snakemake.threads)  # noqa: F821

@@ -71,8 +71,8 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
                 f"d{k + 1}" for k in range(config.sensors.sectors)], "raw": True}
              for a in AGENTS})
         f.attrs["action_spaces"] = json.dumps(
-            {a: {"type": "Discrete", "n": len(config.actions(a)),
-                 "names": [x.name for x in config.actions(a)]} for a in AGENTS})
+            {a: {"type": "Discrete", "n": len(getattr(config.actions, a)),
+                 "names": [x.name for x in getattr(config.actions, a)]} for a in AGENTS})
         f.attrs["total_episodes"] = len(episodes)
         f.attrs["total_steps"] = int(sum(e.length for e in episodes))
         f.attrs["mean_returns"] = returns.mean(axis=0)
@@ -84,7 +84,7 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
         f.attrs["package_version"] = __version__
         for key, value in (metadata or {}).items():
             f.attrs[key] = value
-        f.create_dataset("config", data=json.dumps(config.raw, sort_keys=True))
+        f.create_dataset("config", data=config.to_json())
         for e in episodes:
             g = f.create_group(f"episode_{e.index}")
             g.attrs["id"] = e.index

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from auvpaper._jit import kernel
-from auvpaper.config import Config, ConfigError, load_config
+from auvpaper.config import Config, check_value, load_config
 from auvpaper.env import equations as eq
 from auvpaper.sim import current as gm
 from auvpaper.sim import dynamics as dyn
@@ -294,9 +294,9 @@ class FormationBatch:
         self.task = task
         self.num_envs = int(num_envs)
         self.obstacles = task_obstacles(cfg, task)
-        delay = cfg.world.delay_s if delay_s is None else float(delay_s)
-        if not (0.0 <= delay <= 10.0) or not math.isfinite(delay):
-            raise ConfigError(f"delay_s must lie in [0, 10] s, got {delay_s!r}")
+        if delay_s is not None:  # an argument overriding world.delay_s obeys its schema entry
+            check_value("world.delay_s", delay_s, "delay_s argument")
+        delay = float(cfg.world.delay_s if delay_s is None else delay_s)
         self.delay_s = delay
         sim = cfg.sim
         self.vehicle = dyn.vehicle_params(cfg.vehicle, sim.dt)
@@ -309,29 +309,29 @@ class FormationBatch:
             dt=sim.dt,
             substeps=sim.substeps,
             integrator=dyn.INTEGRATORS[sim.integrator],
-            fin1_sign=cfg.vehicle.fin1_sign,
+            fin1_sign=cfg.vehicle.rudder.fin1_sign,
             n_rays=s.rays,
             span=s.span,
             n_sectors=s.sectors,
             max_range=s.range,
             lookahead=w.lookahead,
             x_goal=w.x_goal,
-            x_min=w.area_x[0],
-            x_max=w.area_x[1],
-            y_min=w.area_y[0],
-            y_max=w.area_y[1],
+            x_min=w.area.x[0],
+            x_max=w.area.x[1],
+            y_min=w.area.y[0],
+            y_max=w.area.y[1],
             time_limit=w.time_limit_steps,
             delay_steps=delay / sim.dt,
-            start_lx=w.start_leader[0],
-            start_ly=w.start_leader[1],
-            start_fx=w.start_follower[0],
-            start_fy=w.start_follower[1],
-            start_heading=w.start_heading,
-            start_rotor=w.start_rotor,
-            start_speed=dyn.steady_speed(self.vehicle, w.start_rotor),
+            start_lx=w.start.leader[0],
+            start_ly=w.start.leader[1],
+            start_fx=w.start.follower[0],
+            start_fy=w.start.follower[1],
+            start_heading=w.start.heading,
+            start_rotor=w.start.rotor,
+            start_speed=dyn.steady_speed(self.vehicle, w.start.rotor),
         )
-        self.tables = (_action_table(cfg.leader_actions), _action_table(cfg.follower_actions))
-        self.num_actions = (len(cfg.leader_actions), len(cfg.follower_actions))
+        self.tables = (_action_table(cfg.actions.leader), _action_table(cfg.actions.follower))
+        self.num_actions = (len(cfg.actions.leader), len(cfg.actions.follower))
         self.obs_size = 2 + s.sectors
         self.obs_scale = observation_scale(cfg)  # (2, 2+q)
         n = self.num_envs

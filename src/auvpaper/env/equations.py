@@ -77,15 +77,16 @@ def reward_params(config: Config) -> tuple[RewardParams, np.ndarray]:
     """Reward coefficients and the (B, 3) obstacle bands [lower, upper, reward]."""
     r = config.rewards
     params = RewardParams(
-        r.leader_heading_divisor,
-        r.leader_route_scale,
-        r.follower_heading_weight,
-        r.follower_heading_divisor,
-        r.follower_distance_target,
-        r.follower_distance_scale,
+        r.leader.heading_divisor,
+        r.leader.route_scale,
+        r.follower.heading_weight,
+        r.follower.heading_divisor,
+        r.follower.distance_target,
+        r.follower.distance_scale,
         r.failure,
     )
-    return params, np.asarray(r.obstacle_bands, dtype=float).reshape(-1, 3)
+    bands = [(b.lower, b.upper, b.reward) for b in r.obstacle_bands]
+    return params, np.asarray(bands, dtype=float).reshape(-1, 3)
 
 
 def termination_params(config: Config) -> TerminationParams:
@@ -93,8 +94,8 @@ def termination_params(config: Config) -> TerminationParams:
     return TerminationParams(
         t.leader_route_max,
         t.leader_heading_max,
-        t.follower_distance_min,
-        t.follower_distance_max,
+        t.follower_distance[0],
+        t.follower_distance[1],
         t.follower_heading_max,
         t.obstacle_min,
     )

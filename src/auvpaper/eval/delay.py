@@ -21,15 +21,15 @@ from auvpaper.rl.networks import ActorCritic
 
 
 def delay_sweep(config: Config, models: dict[int, ActorCritic], out_dir: str | Path) -> dict:
-    d = config.raw["delay_sweep"]
-    greedy = config.raw["evaluation"]["greedy"]
+    d = config.delay_sweep
+    greedy = config.evaluation.greedy
     period = config.sim.control_period_s
     episode_rows, step_rows, example_rows = [], [], []
     first_seed = min(models)
-    for delay in d["delays"]:
+    for delay in d.delays:
         series = []
         for seed, model in sorted(models.items()):
-            for e in rollout(config, model, d["episodes"], d["seed"], greedy, delay_s=delay,
+            for e in rollout(config, model, d.episodes, d.seed, greedy, delay_s=delay,
                              record=True):
                 err = e.trace["tracking_error"]
                 series.append(err)

@@ -56,11 +56,11 @@ def episode_metrics(e: Episode, distance_target: float) -> dict[str, float]:
 def summarise_task(episodes: list[Episode], config: Config, method: str, seed: int | None,
                    task: str) -> dict:
     """One metrics row: means over the episodes (success rate = share of successes)."""
-    rows = pd.DataFrame([episode_metrics(e, config.rewards.follower_distance_target)
+    rows = pd.DataFrame([episode_metrics(e, config.rewards.follower.distance_target)
                          for e in episodes])
     means = rows.mean()
     return {
-        "method": method, "seed": seed, "task": task, "greedy": config.raw["evaluation"]["greedy"],
+        "method": method, "seed": seed, "task": task, "greedy": config.evaluation.greedy,
         "episodes": len(episodes), "success_rate": means["success"],
         **{k: means[k] for k in METRIC_COLUMNS[6:]},
     }
@@ -71,14 +71,14 @@ def evaluate(config: Config, model: ActorCritic, method: str, seed: int | None,
              metadata: dict | None = None) -> pd.DataFrame:
     """Roll out ``model`` on every task of ``traces`` (task -> HDF5 path); write the traces and
     one metrics row per task."""
-    ev = config.raw["evaluation"]
+    ev = config.evaluation
     rows = []
     for task, path in traces.items():
-        episodes = rollout(config, model, ev["episodes"], ev["seed"], ev["greedy"], task=task,
+        episodes = rollout(config, model, ev.episodes, ev.seed, ev.greedy, task=task,
                            record=True)
-        write_demos(path, episodes, config, seed=ev["seed"], metadata={
+        write_demos(path, episodes, config, seed=ev.seed, metadata={
             "kind": "evaluation", "method": method, "run_seed": -1 if seed is None else seed,
-            "task": task, "greedy": ev["greedy"], **(metadata or {})})
+            "task": task, "greedy": ev.greedy, **(metadata or {})})
         rows.append(summarise_task(episodes, config, method, seed, task))
     frame = pd.DataFrame(rows, columns=METRIC_COLUMNS)
     with atomic_path(metrics_csv) as tmp:

@@ -61,19 +61,19 @@ def train_bc(config: Config, demos: Demonstrations, seed: int, out_dir: str | Pa
     """Fit, evaluate after each epoch, write ``curve.csv`` and ``final.pt``; return the curve."""
     torch.set_num_threads(threads)
     torch.manual_seed(seed)
-    b = config.raw["bc"]
+    b = config.bc
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     obs, actions = demo_tensors(config, demos)
-    model = ActorCritic.from_config(config, obs.shape[-1], (len(config.leader_actions),
-                                                            len(config.follower_actions)))
+    model = ActorCritic.from_config(config, obs.shape[-1], (len(config.actions.leader),
+                                                            len(config.actions.follower)))
     # the critics get no gradient from the cross-entropy, so Adam leaves them as initialised
-    optimizer = torch.optim.Adam(model.parameters(), lr=b["learning_rate"])
+    optimizer = torch.optim.Adam(model.parameters(), lr=b.learning_rate)
     generator = torch.Generator().manual_seed(seed)
     rows, start, env_steps = [], time.perf_counter(), 0
-    for epoch in range(b["epochs"]):
-        fit_epoch(model, optimizer, obs, actions, b["minibatch_size"], generator)
-        episodes = rollout(config, model, b["eval_episodes"], seed * 1000 + epoch, greedy=False)
+    for epoch in range(b.epochs):
+        fit_epoch(model, optimizer, obs, actions, b.minibatch_size, generator)
+        episodes = rollout(config, model, b.eval_episodes, seed * 1000 + epoch, greedy=False)
         for e in episodes:
             env_steps += e.length
             rows.append([run, seed, len(rows) + 1, env_steps, time.perf_counter() - start,

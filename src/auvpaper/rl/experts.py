@@ -42,7 +42,7 @@ class Choice:
 def _model(config: Config, state: dict) -> ActorCritic:
     obs_size = 2 + config.sensors.sectors
     model = ActorCritic.from_config(config, obs_size,
-                                    (len(config.leader_actions), len(config.follower_actions)))
+                                    (len(config.actions.leader), len(config.actions.follower)))
     model.load_state_dict(state)
     return model
 
@@ -132,9 +132,9 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
 
     choices = {}
     for name in ("optimal", "suboptimal"):
-        ranked = {a: rank_candidates(cand[cand.agent == a], name, getattr(e, name)[k])
+        ranked = {a: rank_candidates(cand[cand.agent == a], name, getattr(e.targets, name)[k])
                   for k, a in enumerate(AGENTS)}
-        pair = choose_pair(ranked, evaluate, getattr(e, name), name, e.pair_candidates)
+        pair = choose_pair(ranked, evaluate, getattr(e.targets, name), name, e.pair_candidates)
         choices[name] = Choice(name, *pair)
         log.info("%s pair: leader %d, follower %d -> %s", name, *pair,
                  np.round(joint[pair]["mean_return"], 1))
@@ -142,7 +142,7 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
     out = []
     for name, choice in choices.items():
         s = joint[choice.leader_episode, choice.follower_episode]
-        targets = e.optimal if name == "optimal" else e.suboptimal
+        targets = getattr(e.targets, name)
         for k, a in enumerate(AGENTS):
             ep = choice.leader_episode if k == 0 else choice.follower_episode
             out.append({"selection": name, "agent": a, "checkpoint_episode": ep,

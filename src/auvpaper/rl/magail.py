@@ -41,9 +41,9 @@ class DiscriminatorSettings:
 
 
 def discriminator_settings(config: Config) -> DiscriminatorSettings:
-    d = config.raw["magail"]["discriminator"]
-    return DiscriminatorSettings(tuple(d["hidden"]), d["learning_rate"], tuple(d["adam_betas"]),
-                                 d["updates_per_episode"], d["batch_size"])
+    d = config.magail.discriminator
+    return DiscriminatorSettings(d.hidden, d.learning_rate, d.adam_betas, d.updates_per_episode,
+                                 d.batch_size)
 
 
 class MagailHook(RewardHook):
@@ -53,7 +53,7 @@ class MagailHook(RewardHook):
                  num_envs: int) -> None:
         self.settings = discriminator_settings(config)
         obs_size = 2 + config.sensors.sectors
-        num_actions = (len(config.leader_actions), len(config.follower_actions))
+        num_actions = (len(config.actions.leader), len(config.actions.follower))
         torch.manual_seed(seed + 7919)  # the discriminators' own initial weights
         self.disc = Discriminators(obs_size, num_actions, self.settings.hidden)
         self.opt = torch.optim.Adam(self.disc.parameters(), lr=self.settings.learning_rate,

@@ -282,7 +282,7 @@ def load_model(config: Config, path: str | Path, key: str = "model",
     """An ActorCritic from a checkpoint's state dict (``final.pt``)."""
     data = ckpt.load(path, required=(key,))
     env_obs = 2 + config.sensors.sectors
-    num_actions = (len(config.leader_actions), len(config.follower_actions))
+    num_actions = (len(config.actions.leader), len(config.actions.follower))
     model = ActorCritic.from_config(config, env_obs, num_actions)
     try:
         model.load_state_dict(data[key])

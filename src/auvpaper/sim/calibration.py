@@ -74,7 +74,7 @@ def _rotor_key(rotor: float) -> str:
 def _run(config: Config, s0: np.ndarray, rudder: float, rotor: float) -> np.ndarray:
     sim = config.sim
     p = dyn.vehicle_params(config.vehicle, sim.dt)
-    steps = int(round(config.calibration["duration_s"] / sim.dt))
+    steps = int(round(config.calibration.duration_s / sim.dt))
     return dyn.simulate(
         s0, np.array([rudder]), np.array([rotor]), steps, p, dyn.INTEGRATORS[sim.integrator],
         0.0, 0.0,
@@ -85,8 +85,8 @@ def calibrate(config: Config) -> Calibration:
     """Measure every rotor setting and every (Fin1, rotor) turn of the two action tables."""
     sim = config.sim
     p = dyn.vehicle_params(config.vehicle, sim.dt)
-    window = max(1, int(round(config.calibration["fit_window_s"] / sim.dt)))
-    actions = list(config.leader_actions) + list(config.follower_actions)
+    window = max(1, int(round(config.calibration.fit_window_s / sim.dt)))
+    actions = list(config.actions.leader) + list(config.actions.follower)
     rotors = sorted({a.rotor for a in actions}, key=abs)
     straight, base_speed = [], {}
     for rotor in rotors:
@@ -101,7 +101,7 @@ def calibrate(config: Config) -> Calibration:
     combos = sorted({(a.fin1, a.rotor) for a in actions if a.fin1 != 0.0},
                     key=lambda c: (abs(c[1]), c[0]))
     for fin1, rotor in combos:
-        rudder = config.vehicle.fin1_sign * fin1
+        rudder = config.vehicle.rudder.fin1_sign * fin1
         s0 = dyn.initial_state(0, 0, 0, dyn.steady_speed(p, rotor), rotor)
         traj = _run(config, s0, rudder, rotor)
         tail = traj[-window:]

@@ -1,0 +1,401 @@
+"""The dataclasses of the configuration, one per section of config.yaml (same names, same nesting).
+
+``auvpaper.config`` builds them from the validated YAML; see its docstring for the rules.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+
+class ConfigError(ValueError):
+    """A configuration value is missing, of the wrong type, out of range or unknown."""
+
+
+class Named(dict):
+    """A config section of named entries; an unknown name is an error listing the known ones."""
+
+    def __init__(self, items: dict, key: str, source: str) -> None:
+        super().__init__(items)
+        self.key, self.source = key, source
+
+    def __missing__(self, name: str):
+        raise ConfigError(f"unknown name {name!r} under config key {self.key} (in {self.source});"
+                          f" known: {', '.join(sorted(self))}")
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    control_period_s: float
+    physics_step_s: float
+    integrator: str
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control period (the physics step is shortened to divide it)."""
+        return max(1, math.ceil(self.control_period_s / self.physics_step_s - 1e-9))
+
+    @property
+    def dt(self) -> float:
+        """The physics step actually used: control period / substeps (<= physics_step_s)."""
+        return self.control_period_s / self.substeps
+
+
+@dataclass(frozen=True)
+class AddedMass:
+    surge: float
+    sway: float
+    yaw: float
+
+
+@dataclass(frozen=True)
+class LowSpeedDamping:
+    surge_time_s: float
+    sway_time_s: float
+    yaw_time_s: float
+    fade: float
+
+
+@dataclass(frozen=True)
+class HullLift:
+    coefficient: float
+    x: float
+
+
+@dataclass(frozen=True)
+class Rudder:
+    count: int
+    area: float
+    lift_slope: float
+    x: float
+    stall_angle: float
+    limit: float
+    time_constant_s: float
+    fin1_sign: float
+
+
+@dataclass(frozen=True)
+class Thruster:
+    k_t: float
+    time_constant_s: float
+    max_rotor: float
+
+
+@dataclass(frozen=True)
+class VehicleConfig:
+    rho: float
+    mass: float
+    length: float
+    diameter: float
+    izz: float
+    added_mass: AddedMass
+    munk_factor: float
+    surge_drag: float
+    low_speed_damping: LowSpeedDamping
+    crossflow_cd: float
+    hull_lift: HullLift
+    rudder: Rudder
+    thruster: Thruster
+
+
+@dataclass(frozen=True)
+class CurrentConfig:
+    speed_min: float
+    speed_max: float
+    initial_speed: tuple[float, float]
+    mu: float
+    noise_amp: float
+    noise_reference_step_s: float
+
+
+@dataclass(frozen=True)
+class SensorConfig:
+    rays: int
+    span: float
+    sectors: int
+    range: float
+
+
+@dataclass(frozen=True)
+class Area:
+    x: tuple[float, float]
+    y: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class Start:
+    leader: tuple[float, float]
+    follower: tuple[float, float]
+    heading: float
+    rotor: float
+
+
+@dataclass(frozen=True)
+class WorldConfig:
+    x_goal: float
+    area: Area
+    lookahead: float
+    start: Start
+    time_limit_steps: int
+    delay_s: float
+
+
+@dataclass(frozen=True)
+class Ring:
+    centre: tuple[float, float]
+    radius: float
+    slots: int
+    cylinder_radius: float
+    open_slots: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    name: str
+    obstacles: tuple[tuple[float, float, float], ...] = ()  # [x, y, radius] in m
+    rings: tuple[Ring, ...] = ()
+
+
+@dataclass(frozen=True)
+class Action:
+    name: str
+    fin1: float
+    rotor: float
+
+
+@dataclass(frozen=True)
+class Actions:
+    leader: tuple[Action, ...]
+    follower: tuple[Action, ...]
+
+
+@dataclass(frozen=True)
+class LeaderRewards:
+    heading_divisor: float
+    route_scale: float
+
+
+@dataclass(frozen=True)
+class FollowerRewards:
+    heading_weight: float
+    heading_divisor: float
+    distance_target: float
+    distance_scale: float
+
+
+@dataclass(frozen=True)
+class ObstacleBand:
+    lower: float
+    upper: float
+    reward: float
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    leader: LeaderRewards
+    follower: FollowerRewards
+    obstacle_bands: tuple[ObstacleBand, ...]
+    failure: float
+
+
+@dataclass(frozen=True)
+class TerminationConfig:
+    leader_route_max: float
+    leader_heading_max: float
+    follower_distance: tuple[float, float]  # (min, max)
+    follower_heading_max: float
+    obstacle_min: float
+
+
+@dataclass(frozen=True)
+class TrackingErrorConfig:
+    distance_target: float
+    distance_scale: float
+    heading_scale: float
+
+
+@dataclass(frozen=True)
+class ObservationScale:
+    leader_distance: float
+    follower_distance: float
+    angle: float
+    sector: float
+
+
+@dataclass(frozen=True)
+class CalibrationConfig:
+    duration_s: float
+    fit_window_s: float
+
+
+@dataclass(frozen=True)
+class BenchConfig:
+    num_envs: tuple[int, ...]
+    steps: int
+
+
+@dataclass(frozen=True)
+class PPOSettings:
+    """One named set of PPO settings (config key ppo.<name>); Eq. 13 and the update schedule."""
+
+    name: str
+    gamma: float
+    gae_lambda: float
+    clip: float
+    updates_per_episode: int
+    minibatch_size: int
+    learning_rate: float
+    adam_eps: float
+    value_coef: float
+    entropy_coef: float
+    max_grad_norm: float
+    normalize_advantages: bool
+    anneal_lr: bool
+
+
+@dataclass(frozen=True)
+class NetworkConfig:
+    hidden: tuple[int, ...]
+    activation: str
+
+
+@dataclass(frozen=True)
+class TrainingConfig:
+    num_envs: int
+    rollout_steps: int
+    device: str
+    log_every_s: float
+
+
+@dataclass(frozen=True)
+class Targets:
+    optimal: tuple[float, float]  # (leader, follower) mean returns
+    suboptimal: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class ExpertConfig:
+    ppo: str
+    seeds: tuple[int, ...]
+    episodes: int
+    checkpoint_every: int
+    select_episodes: int
+    select_seed: int
+    pair_candidates: int
+    greedy: bool
+    targets: Targets
+
+
+@dataclass(frozen=True)
+class DemoConfig:
+    episodes: int
+    seed: int
+
+
+@dataclass(frozen=True)
+class DiscriminatorConfig:
+    hidden: tuple[int, ...]
+    learning_rate: float
+    adam_betas: tuple[float, float]
+    updates_per_episode: int
+    batch_size: int
+
+
+@dataclass(frozen=True)
+class MagailConfig:
+    discriminator: DiscriminatorConfig
+
+
+@dataclass(frozen=True)
+class MethodConfig:
+    name: str
+    kind: str  # ippo | magail | bc
+    ppo: str | None = None
+    demos: str | None = None
+    sampling: str | None = None
+
+
+@dataclass(frozen=True)
+class RunsConfig:
+    seeds: tuple[int, ...]
+    episodes: int
+    checkpoint_every: int
+    seeds_per_job: int  # 0: every seed in one job
+
+    def seed_groups(self) -> tuple[tuple[int, ...], ...]:
+        """``seeds`` split into jobs of ``seeds_per_job`` (one job when it is 0)."""
+        n = self.seeds_per_job or len(self.seeds)
+        return tuple(self.seeds[i:i + n] for i in range(0, len(self.seeds), n))
+
+
+@dataclass(frozen=True)
+class BCConfig:
+    epochs: int
+    minibatch_size: int
+    learning_rate: float
+    eval_episodes: int
+
+
+@dataclass(frozen=True)
+class EvaluationConfig:
+    episodes: int
+    seed: int
+    greedy: bool
+    tasks: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class DelaySweepConfig:
+    delays: tuple[float, ...]
+    episodes: int
+    seed: int
+    method: str
+
+
+@dataclass(frozen=True)
+class Config:
+    """The whole validated configuration, one field per top-level section of config.yaml."""
+
+    sim: SimConfig
+    vehicle: VehicleConfig
+    current: CurrentConfig
+    sensors: SensorConfig
+    world: WorldConfig
+    tasks: dict[str, TaskConfig]
+    actions: Actions
+    rewards: RewardConfig
+    termination: TerminationConfig
+    tracking_error: TrackingErrorConfig
+    observation_scale: ObservationScale
+    calibration: CalibrationConfig
+    bench: BenchConfig
+    ppo: dict[str, PPOSettings]
+    networks: NetworkConfig
+    training: TrainingConfig
+    experts: ExpertConfig
+    demos: DemoConfig
+    magail: MagailConfig
+    methods: dict[str, MethodConfig]
+    runs: RunsConfig
+    bc: BCConfig
+    evaluation: EvaluationConfig
+    delay_sweep: DelaySweepConfig
+    source: str = "config"
+    merged: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    def to_json(self) -> str:
+        """The merged configuration as JSON (sorted keys), for provenance in output files."""
+        return json.dumps(self.merged, sort_keys=True)
+
+    def sha256(self) -> str:
+        """Hash of the merged configuration, for provenance in output files."""
+        text = json.dumps(self.merged, sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+__all__ = [name for name, obj in dict(globals()).items()
+           if isinstance(obj, type) and obj.__module__ == __name__]
