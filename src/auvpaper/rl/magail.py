@@ -43,9 +43,9 @@ class DiscriminatorSettings:
 
 
 def discriminator_settings(config: Config) -> DiscriminatorSettings:
-    d = config.raw["magail"]["discriminator"]
-    return DiscriminatorSettings(tuple(d["hidden"]), d["learning_rate"], tuple(d["adam_betas"]),
-                                 d["updates_per_episode"], d["batch_size"])
+    d = config.magail.discriminator
+    return DiscriminatorSettings(d.hidden, d.learning_rate, d.adam_betas, d.updates_per_episode,
+                                 d.batch_size)
 
 
 DISCRIMINATOR_SEED_OFFSET = 7919  # a run's discriminators draw from Generator(seed + this): a
@@ -67,7 +67,7 @@ class MagailHook(RewardHook):
         self.runs = len(seeds)
         self.seeds = list(seeds)
         obs_size = 2 + config.sensors.sectors
-        num_actions = (len(config.leader_actions), len(config.follower_actions))
+        num_actions = (len(config.actions.leader), len(config.actions.follower))
         self.generators = [torch.Generator().manual_seed(s + DISCRIMINATOR_SEED_OFFSET)
                            for s in seeds]
         singles = [Discriminators(obs_size, num_actions, self.settings.hidden,

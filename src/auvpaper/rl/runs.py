@@ -7,15 +7,15 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvpaper.config import Config, ConfigError
+from auvpaper.config import Config, ConfigError, MethodConfig
 from auvpaper.data.demos import load_demos
 from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook
 from auvpaper.rl.train import RunSpec, train_group
 
 
-def method_spec(config: Config, method: str) -> dict:
-    methods = config.raw["methods"]
+def method_spec(config: Config, method: str) -> MethodConfig:
+    methods = config.methods
     if method not in methods:
         raise ConfigError(f"unknown method {method!r} (config key methods); known: "
                           f"{', '.join(methods)}")
@@ -32,18 +32,18 @@ def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str 
     if len(demos_paths) != len(seeds) or len(out_dirs) != len(seeds):
         raise ValueError(f"{len(seeds)} seeds need as many output folders and demonstration "
                          f"files, got {len(out_dirs)} and {len(demos_paths)}")
-    if m["kind"] in ("magail", "bc") and any(p is None for p in demos_paths):
+    if m.kind in ("magail", "bc") and any(p is None for p in demos_paths):
         raise ConfigError(f"method {method!r} (kind {m['kind']}) needs demonstrations")
-    if m["kind"] == "bc":  # supervised and cheap: the seeds one after the other
+    if m.kind == "bc":  # supervised and cheap: the seeds one after the other
         return [train_bc(config, load_demos(p), s, d, run=method, threads=threads)
                 for s, d, p in zip(seeds, out_dirs, demos_paths, strict=True)]
-    runs = config.raw["runs"]
-    specs = [RunSpec(run=method, seed=s, ppo=config.ppo_settings(m["ppo"]),
-                     episodes=runs["episodes"], checkpoint_every=runs["checkpoint_every"])
+    runs = config.runs
+    specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo],
+                     episodes=runs.episodes, checkpoint_every=runs.checkpoint_every)
              for s in seeds]
     hook = None
-    if m["kind"] == "magail":
-        hook = MagailHook(config, [load_demos(p) for p in demos_paths], m["sampling"],
+    if m.kind == "magail":
+        hook = MagailHook(config, [load_demos(p) for p in demos_paths], m.sampling,
                           list(seeds), config.training.num_envs)
     return train_group(config, specs, out_dirs, threads=threads, hook=hook)
 

@@ -144,7 +144,7 @@ def policy_meta(config: Config, obs_size: int) -> dict:
     return {"obs_size": obs_size,
             "observation_scale": [scale.leader_distance, scale.follower_distance, scale.angle,
                                   scale.sector],
-            "actions": {agent: [[a.fin1, a.rotor] for a in config.actions(agent)]
+            "actions": {agent: [[a.fin1, a.rotor] for a in getattr(config.actions, agent)]
                         for agent in AGENTS}}
 
 
@@ -401,7 +401,7 @@ def load_model(config: Config, path: str | Path, key: str = "model",
                     f"checkpoint {path} was trained with {name} = {recorded[name]!r}, but the "
                     f"config gives {expected[name]!r} (config keys observation_scale, sensors, "
                     "actions): the policy would see or act on something else")
-    num_actions = (len(config.leader_actions), len(config.follower_actions))
+    num_actions = (len(config.actions.leader), len(config.actions.follower))
     model = ActorCritic.from_config(config, env_obs, num_actions)
     try:
         model.load_state_dict(data[key])
