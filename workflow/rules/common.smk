@@ -3,12 +3,32 @@
 # which adds the cross-field checks and builds the dataclasses every script uses).
 
 from auvpaper.config import from_dict
+from auvpaper.study import demos_path, expert_dir, expert_of
 
 CONFIG = from_dict(config, source="snakemake config (config.yaml + --configfile)")
 TASKS = list(config["tasks"])
 METHODS = list(config["methods"])
 SEEDS = list(config["runs"]["seeds"])
 EVAL_TASKS = list(config["evaluation"]["tasks"])
+EXPERT_SEEDS = list(config["experts"]["seeds"])
+
+
+def seed_groups(seeds):
+    """``seeds`` split into training jobs of ``runs.seeds_per_job`` (0: all in one job)."""
+    n = config["runs"]["seeds_per_job"] or len(seeds)
+    return [list(seeds[i:i + n]) for i in range(0, len(seeds), n)]
+
+
+def group_label(seeds):
+    """Name of a training job's seed group, e.g. seeds1-10 or seeds3."""
+    return f"seeds{seeds[0]}" + (f"-{seeds[-1]}" if len(seeds) > 1 else "")
+
+
+def run_demos(method, seed):
+    """The demonstration file run (method, seed) learns from, or None (IPPO): the optimal or
+    sub-optimal file of expert replicate ``expert_of(seed, experts.seeds)``."""
+    demos = config["methods"][method].get("demos")
+    return demos_path(expert_of(seed, EXPERT_SEEDS), demos) if demos else None
 
 # The config sections that define the environment (vehicle, world, tasks, rewards, what the
 # policies see). Every rule that rolls the environment out takes them as params, so editing one
@@ -25,9 +45,8 @@ FINAL_OUTPUTS = [
     "results/calibration/vehicle.csv",
     "figures/vehicle_calibration.png",
     "figures/scenarios.png",
-    "results/experts/selection.csv",
-    "results/demos/optimal.h5",
-    "results/demos/suboptimal.h5",
+    *[f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS],
+    *[demos_path(k, s) for k in EXPERT_SEEDS for s in ("optimal", "suboptimal")],
     "results/summary/training.csv",
     "results/eval/summary.csv",
     "figures/fig08.png",
@@ -39,9 +58,3 @@ FINAL_OUTPUTS = [
     "figures/fig12.png",
     "results/benchmarks.csv",
 ]
-
-
-def demos_for(wildcards):
-    """The demonstration file a method learns from (none for IPPO)."""
-    demos = config["methods"][wildcards.method].get("demos")
-    return [f"results/demos/{demos}.h5"] if demos else []

@@ -10,6 +10,7 @@ rule evaluate_run:
     params:
         evaluation=config["evaluation"],
         tasks=EVAL_TASKS,
+        networks=config["networks"],
         environment=ENVIRONMENT,
     wildcard_constraints:
         method="|".join(METHODS),
@@ -28,19 +29,22 @@ rule evaluate_run:
 
 rule evaluate_expert:
     input:
-        snapshots="results/experts/train/snapshots.pt",
-        selection="results/experts/selection.csv",
+        snapshots="results/experts/e{replicate}/train/snapshots.pt",
+        selection="results/experts/e{replicate}/selection.csv",
     output:
-        metrics="results/eval/expert/metrics.csv",
-        traces=expand("results/eval/expert/{task}.h5", task=EVAL_TASKS),
+        metrics="results/eval/expert/e{replicate}/metrics.csv",
+        traces=expand("results/eval/expert/e{{replicate}}/{task}.h5", task=EVAL_TASKS),
     params:
         evaluation=config["evaluation"],
         tasks=EVAL_TASKS,
+        networks=config["networks"],
         environment=ENVIRONMENT,
+    wildcard_constraints:
+        replicate=r"\d+",
     log:
-        "logs/eval/expert.log",
+        "logs/eval/expert_e{replicate}.log",
     benchmark:
-        "benchmarks/evaluate_expert.tsv"
+        "benchmarks/evaluate_expert/e{replicate}.tsv"
     threads: 1
     resources:
         mem_mb=2000,
@@ -52,9 +56,12 @@ rule evaluate_expert:
 rule evaluation_summary:
     input:
         runs=expand("results/eval/{method}/seed{seed}/metrics.csv", method=METHODS, seed=SEEDS),
-        expert="results/eval/expert/metrics.csv",
+        experts=expand("results/eval/expert/e{replicate}/metrics.csv", replicate=EXPERT_SEEDS),
     output:
         summary="results/eval/summary.csv",
+    params:
+        methods=config["methods"],
+        expert_seeds=EXPERT_SEEDS,
     log:
         "logs/evaluation_summary.log",
     localrule: True

@@ -1,44 +1,55 @@
-# Experts (SPEC §7): IPPO on the evaluation rewards, selection of optimal and sub-optimal
-# policies among the snapshots, and their demonstrations in HDF5.
+# Experts (SPEC §7): IPPO on the evaluation rewards, one independent replicate per experts.seeds
+# value (results/experts/e{k}/...), selection of optimal and sub-optimal policies among each
+# replicate's snapshots, and their demonstrations in HDF5 (results/demos/e{k}/...). The
+# replicates train as seed groups (runs.seeds_per_job), like the method runs.
 
+EXPERT_TRAINING = {key: config["experts"][key] for key in ("ppo", "episodes", "checkpoint_every")}
 
-rule train_expert:
-    output:
-        curve="results/experts/train/curve.csv",
-        final="results/experts/train/final.pt",
-        snapshots="results/experts/train/snapshots.pt",
-    params:
-        # the config sections the result depends on (a change reruns the rule)
-        experts=config["experts"],
-        ppo=config["ppo"][config["experts"]["ppo"]],
-        training=config["training"],
-        networks=config["networks"],
-        environment=ENVIRONMENT,
-    log:
-        "logs/train_expert.log",
-    benchmark:
-        "benchmarks/train_expert.tsv"
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=60,
-    script:
-        "../scripts/train_expert.py"
+for _seeds in seed_groups(EXPERT_SEEDS):
+
+    rule:
+        name:
+            f"train_expert_{group_label(_seeds)}"
+        output:
+            curves=[f"{expert_dir(k)}/train/curve.csv" for k in _seeds],
+            finals=[f"{expert_dir(k)}/train/final.pt" for k in _seeds],
+            snapshots=[f"{expert_dir(k)}/train/snapshots.pt" for k in _seeds],
+        params:
+            # exactly the config the result depends on (a change reruns the rule)
+            seeds=_seeds,
+            experts=EXPERT_TRAINING,
+            ppo=config["ppo"][config["experts"]["ppo"]],
+            training=config["training"],
+            networks=config["networks"],
+            environment=ENVIRONMENT,
+        log:
+            f"logs/train_expert/{group_label(_seeds)}.log",
+        benchmark:
+            f"benchmarks/train_expert/{group_label(_seeds)}.tsv"
+        threads: 1
+        resources:
+            mem_mb=1000 + 200 * len(_seeds),
+            runtime=15 + 10 * len(_seeds),
+        script:
+            "../scripts/train_expert.py"
 
 
 rule select_experts:
     input:
-        snapshots="results/experts/train/snapshots.pt",
+        snapshots="results/experts/e{replicate}/train/snapshots.pt",
     output:
-        selection="results/experts/selection.csv",
-        candidates="results/experts/candidates.csv",
+        selection="results/experts/e{replicate}/selection.csv",
+        candidates="results/experts/e{replicate}/candidates.csv",
     params:
-        experts=config["experts"],
+        experts={k: v for k, v in config["experts"].items() if k not in EXPERT_TRAINING},
+        networks=config["networks"],
         environment=ENVIRONMENT,
+    wildcard_constraints:
+        replicate=r"\d+",
     log:
-        "logs/select_experts.log",
+        "logs/select_experts/e{replicate}.log",
     benchmark:
-        "benchmarks/select_experts.tsv"
+        "benchmarks/select_experts/e{replicate}.tsv"
     threads: 1
     resources:
         mem_mb=2000,
@@ -49,20 +60,22 @@ rule select_experts:
 
 rule export_demos:
     input:
-        snapshots="results/experts/train/snapshots.pt",
-        selection="results/experts/selection.csv",
+        snapshots="results/experts/e{replicate}/train/snapshots.pt",
+        selection="results/experts/e{replicate}/selection.csv",
     output:
-        demos="results/demos/{selection}.h5",
+        demos="results/demos/e{replicate}/{selection}.h5",
     params:
         demos=config["demos"],
         greedy=config["experts"]["greedy"],
+        networks=config["networks"],
         environment=ENVIRONMENT,
     wildcard_constraints:
+        replicate=r"\d+",
         selection="optimal|suboptimal",
     log:
-        "logs/export_demos_{selection}.log",
+        "logs/export_demos/e{replicate}_{selection}.log",
     benchmark:
-        "benchmarks/export_demos/{selection}.tsv"
+        "benchmarks/export_demos/e{replicate}_{selection}.tsv"
     threads: 1
     resources:
         mem_mb=2000,

@@ -1,46 +1,66 @@
 # Training runs of every method (config key methods) over the seeds (runs.seeds), and the
-# training summary. MAGAIL and BC read the demonstrations named by their method.
+# training summary. Each job trains a group of seeds of one method in one process
+# (runs.seeds_per_job; 0: all seeds of a method in one job); every run keeps its own outputs in
+# results/runs/{method}/seed{s}/ and is bit-identical whatever group it was trained in, so
+# runs.seeds_per_job is not a rerun trigger. MAGAIL and BC runs read the demonstrations of
+# their expert replicate (auvpaper.study.expert_of).
+
+RUN_BUDGET = {key: config["runs"][key] for key in ("episodes", "checkpoint_every")}
 
 
-rule train_run:
-    input:
-        demos=demos_for,
-    output:
-        curve="results/runs/{method}/seed{seed}/curve.csv",
-        final="results/runs/{method}/seed{seed}/final.pt",
-    params:
-        method=lambda wildcards: config["methods"][wildcards.method],
-        runs=config["runs"],
-        magail=config["magail"],
-        bc=config["bc"],
-        training=config["training"],
-        networks=config["networks"],
-        ppo=config["ppo"],
-        environment=ENVIRONMENT,
-    wildcard_constraints:
-        method="|".join(METHODS),
-        seed=r"\d+",
-    log:
-        "logs/train/{method}_seed{seed}.log",
-    benchmark:
-        "benchmarks/train_run/{method}_seed{seed}.tsv"
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=60,
-    script:
-        "../scripts/train_run.py"
+def method_params(method):
+    """The config sections a run of ``method`` reads, by its kind (the rerun triggers)."""
+    m = config["methods"][method]
+    out = {"method": m, "training": config["training"], "networks": config["networks"],
+           "environment": ENVIRONMENT}
+    if m["kind"] in ("ippo", "magail"):
+        out["runs"] = RUN_BUDGET
+        out["ppo"] = config["ppo"][m["ppo"]]
+    if m["kind"] == "magail":
+        out["magail"] = config["magail"]
+    if m["kind"] == "bc":
+        out["bc"] = config["bc"]
+    return out
+
+
+for _method in METHODS:
+    for _seeds in seed_groups(SEEDS):
+        _demos = [run_demos(_method, s) for s in _seeds]
+
+        rule:
+            name:
+                f"train_{_method}_{group_label(_seeds)}"
+            input:
+                demos=[d for d in _demos if d],
+            output:
+                curves=[f"results/runs/{_method}/seed{s}/curve.csv" for s in _seeds],
+                finals=[f"results/runs/{_method}/seed{s}/final.pt" for s in _seeds],
+            params:
+                name=_method,
+                seeds=_seeds,
+                **method_params(_method),
+            log:
+                f"logs/train/{_method}_{group_label(_seeds)}.log",
+            benchmark:
+                f"benchmarks/train/{_method}_{group_label(_seeds)}.tsv"
+            threads: 1
+            resources:
+                mem_mb=1000 + 200 * len(_seeds),
+                runtime=10 + 5 * len(_seeds),
+            script:
+                "../scripts/train_run.py"
 
 
 rule training_summary:
     input:
         curves=expand("results/runs/{method}/seed{seed}/curve.csv", method=METHODS, seed=SEEDS),
-        selection="results/experts/selection.csv",
+        selections=[f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS],
     output:
         summary="results/summary/training.csv",
     params:
-        methods=METHODS,
+        methods=config["methods"],
         seeds=SEEDS,
+        expert_seeds=EXPERT_SEEDS,
     log:
         "logs/training_summary.log",
     localrule: True

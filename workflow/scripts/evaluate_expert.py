@@ -14,6 +14,7 @@ with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     model = pair_model(config, load_snapshots(snakemake.input.snapshots),  # noqa: F821
                        choice.leader_episode, choice.follower_episode)
     traces = dict(zip(snakemake.params.tasks, snakemake.output.traces, strict=True))  # noqa: F821
-    print(evaluate(config, model, "expert", None, traces, snakemake.output.metrics, {  # noqa: F821
+    replicate = int(snakemake.wildcards.replicate)  # noqa: F821
+    print(evaluate(config, model, "expert", replicate, traces, snakemake.output.metrics, {  # noqa: F821
         "leader_checkpoint_episode": choice.leader_episode,
         "follower_checkpoint_episode": choice.follower_episode}))

@@ -1,16 +1,20 @@
-"""Rule train_expert: IPPO on the evaluation rewards (original task), with snapshots."""
+"""Rules train_expert_*: IPPO on the evaluation rewards (original task) for a group of expert
+replicates (params.seeds), trained together; replicate k's outputs beside output.curves[k]."""
 
 from pathlib import Path
 
 from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
-from auvpaper.rl.train import RunSpec, train
+from auvpaper.rl.train import RunSpec, train_group
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
     e = config.experts
-    spec = RunSpec(run="expert", seed=e.seeds[0], ppo=config.ppo[e.ppo],
-                   episodes=e.episodes, checkpoint_every=e.checkpoint_every)
-    curve = train(config, spec, Path(snakemake.output.curve).parent,  # noqa: F821
-                  threads=snakemake.threads)  # noqa: F821
-    print(curve.tail(100)[["return_leader", "return_follower", "success"]].mean())
+    seeds = list(snakemake.params.seeds)  # noqa: F821
+    specs = [RunSpec(run="expert", seed=s, ppo=config.ppo[e.ppo], episodes=e.episodes,
+                     checkpoint_every=e.checkpoint_every) for s in seeds]
+    out_dirs = [Path(c).parent for c in snakemake.output.curves]  # noqa: F821
+    curves = train_group(config, specs, out_dirs, threads=snakemake.threads)  # noqa: F821
+    for s, curve in zip(seeds, curves, strict=True):
+        print(f"expert seed {s}, last 100 episodes:")
+        print(curve.tail(100)[["return_leader", "return_follower", "success"]].mean())

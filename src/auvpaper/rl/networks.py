@@ -15,7 +15,7 @@ from torch import nn
 
 from auvpaper.config import Config
 
-ACTIVATIONS = {"relu": torch.relu, "tanh": torch.tanh}
+ACTIVATIONS = {"relu": torch.relu_, "tanh": torch.tanh_}  # in place on a fresh product
 MASKED_LOGIT = -1e9  # logits of actions an agent does not have (the leader has 5 of 10)
 
 

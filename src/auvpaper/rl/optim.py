@@ -7,80 +7,93 @@ this time is masked: its parameters and moments stay exactly as they were.
 
 from __future__ import annotations
 
-import math
-
 import torch
+from torch.optim.adam import adam
 
 from auvpaper.rl.networks import run_rows
 
 
+def _chunks(leading: int, runs: int, run: int, agents: int) -> list[slice]:
+    """The contiguous row ranges of run ``run`` on a leading axis laid out (block, run, agent)."""
+    blocks = leading // (runs * agents)
+    return [slice(b * runs * agents + run * agents, b * runs * agents + (run + 1) * agents)
+            for b in range(blocks)]
+
+
 class StackedAdam:
-    """Adam (Kingma & Ba; torch.optim.Adam's update) over parameters laid out (block, run, agent)
-    on their leading axis, with per-run step counts, learning rates and a per-step run mask."""
+    """Adam over parameters laid out (block, run, agent) on their leading axis, with per-run step
+    counts, learning rates and a per-step run mask.
+
+    Each run's rows are a few contiguous slices of every parameter, so a step is torch's fused
+    Adam kernel on the active runs' slices (views), each slice with its run's step count: the
+    arithmetic of ``torch.optim.Adam(fused=True)`` for each run on its own.
+    """
 
     def __init__(self, params, runs: int, lr: float, betas: tuple[float, float] = (0.9, 0.999),
                  eps: float = 1e-8, agents: int = 2) -> None:
         self.params = [p for p in params if p.requires_grad]
         self.runs, self.agents = runs, agents
-        self.betas, self.eps = betas, eps
+        self.betas, self.eps = tuple(betas), eps
         self.lr = [float(lr)] * runs  # per run; annealing sets these
-        self.steps = [0] * runs
         self.exp_avg = [torch.zeros_like(p) for p in self.params]
         self.exp_avg_sq = [torch.zeros_like(p) for p in self.params]
-        # run index of every leading row, per distinct leading size
-        self._run_of: dict[int, torch.Tensor] = {}
-        for p in self.params:
-            n = p.shape[0]
-            if n not in self._run_of:
-                run_of = torch.empty(n, dtype=torch.long)
-                for j in range(runs):
-                    run_of[run_rows(n, runs, j, agents)] = j
-                self._run_of[n] = run_of
+        self._slices = [[_chunks(p.shape[0], runs, j, agents) for p in self.params]
+                        for j in range(runs)]
+        self._state_views = [(self._views(j, [p.data for p in self.params]),
+                              self._views(j, self.exp_avg), self._views(j, self.exp_avg_sq))
+                             for j in range(runs)]
+        # one step-count tensor per (run, slice): the fused kernel reads one per tensor
+        self._step_tensors = [[torch.zeros((), dtype=torch.float32)
+                               for chunks in self._slices[j] for _ in chunks]
+                              for j in range(runs)]
+
+    @property
+    def steps(self) -> list[int]:
+        return [int(t[0].item()) if t else 0 for t in self._step_tensors]
 
     def zero_grad(self) -> None:
         for p in self.params:
             p.grad = None
 
+    def _views(self, run: int, tensors: list[torch.Tensor]) -> list[torch.Tensor]:
+        return [t[c] for t, chunks in zip(tensors, self._slices[run], strict=True)
+                for c in chunks]
+
     @torch.no_grad()
     def step(self, active: list[bool] | None = None) -> None:
-        """One Adam step for every run with ``active[j]`` (default: all)."""
+        """One Adam step for every run with ``active[j]`` (default: all); the others' parameters,
+        moments and step counts are left exactly as they are."""
         active = [True] * self.runs if active is None else list(active)
-        b1, b2 = self.betas
+        grads = [p.grad if p.grad is not None else torch.zeros_like(p) for p in self.params]
+        by_lr: dict[float, list[int]] = {}
         for j in range(self.runs):
             if active[j]:
-                self.steps[j] += 1
-        # per-run scalars in float64, as torch.optim.Adam computes them for one run
-        step_size = [self.lr[j] / (1 - b1 ** max(self.steps[j], 1)) for j in range(self.runs)]
-        bc2_sqrt = [math.sqrt(1 - b2 ** max(self.steps[j], 1)) for j in range(self.runs)]
-        mask_all = all(active)
-        for p, m, v in zip(self.params, self.exp_avg, self.exp_avg_sq, strict=True):
-            g = p.grad if p.grad is not None else torch.zeros_like(p)
-            run_of = self._run_of[p.shape[0]]
-            shape = (-1,) + (1,) * (p.dim() - 1)
-            size = torch.tensor(step_size, dtype=p.dtype)[run_of].reshape(shape)
-            bc2 = torch.tensor(bc2_sqrt, dtype=p.dtype)[run_of].reshape(shape)
-            m_new = m * b1 + g * (1 - b1)
-            v_new = v * b2 + g * g * (1 - b2)
-            p_new = p - size * (m_new / (v_new.sqrt() / bc2 + self.eps))
-            if mask_all:
-                m.copy_(m_new), v.copy_(v_new), p.copy_(p_new)
-            else:
-                keep = torch.tensor(active)[run_of].reshape(shape)
-                m.copy_(torch.where(keep, m_new, m))
-                v.copy_(torch.where(keep, v_new, v))
-                p.copy_(torch.where(keep, p_new, p))
+                by_lr.setdefault(self.lr[j], []).append(j)
+        for lr, runs in by_lr.items():
+            lists = ([], [], [], [], [])
+            for j in runs:
+                params, exp_avg, exp_avg_sq = self._state_views[j]
+                lists[0].extend(params)
+                lists[1].extend(self._views(j, grads))
+                lists[2].extend(exp_avg)
+                lists[3].extend(exp_avg_sq)
+                lists[4].extend(self._step_tensors[j])
+            adam(lists[0], lists[1], lists[2], lists[3], [], lists[4], fused=True,
+                 amsgrad=False, beta1=self.betas[0], beta2=self.betas[1], lr=lr,
+                 weight_decay=0.0, eps=self.eps, maximize=False)
 
     # ------------------------------------------------------------------ one run's slice
 
     def run_state(self, run: int) -> dict:
-        """Run ``run``'s moments and step count (for its resume file)."""
+        """Run ``run``'s moments, step count and learning rate (for its resume file)."""
         rows = [run_rows(p.shape[0], self.runs, run, self.agents) for p in self.params]
         return {"step": self.steps[run], "lr": self.lr[run],
                 "exp_avg": [m[r].clone() for m, r in zip(self.exp_avg, rows, strict=True)],
                 "exp_avg_sq": [v[r].clone() for v, r in zip(self.exp_avg_sq, rows, strict=True)]}
 
     def load_run_state(self, run: int, state: dict) -> None:
-        self.steps[run] = int(state["step"])
+        for t in self._step_tensors[run]:
+            t.fill_(float(state["step"]))
         self.lr[run] = float(state["lr"])
         for k, p in enumerate(self.params):
             rows = run_rows(p.shape[0], self.runs, run, self.agents)
