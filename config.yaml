@@ -251,3 +251,29 @@ delay_sweep:                 # SPEC §6, Fig 14: MAGAIL-optimal policies with de
   episodes: 100              # per delay and seed
   seed: 3000                 # rollout seed: the same episodes at every delay
   method: magail_optimal
+
+roles:                       # which methods (keys of methods) the claims, Table 3 and figures compare
+  imitation_optimal: magail_optimal      # "MAGAIL" of the paper (Fig 8-14, Table 3)
+  imitation_suboptimal: magail_suboptimal  # Fig 8, C3, C4
+  baseline: ippo                         # the paper's IPPO
+  ablation: magail_uniform               # C11: original MAGAIL's uniform expert sampling
+  strong_baseline: ippo_tuned            # extra Fig 8: IPPO with the experts' settings
+  cloning: bc                            # extra Fig 8: behaviour cloning
+
+claims:                      # thresholds of the claims table (SPEC §11) and its intervals
+  success_rate: 0.95         # C5, C10 "completes the task": at most 1 failure in 20, the paper's
+                             # 96 % dense-closure rate being its lowest "success"
+  follower_distance_error_m: 2.0  # C5 "keeps about 15 m": mean |g_F - 15| below 2 m, the width
+                             # of the follower reward's near band (|1 - g_F/15| < 0.13)
+  table3_points: 0.10        # C8: a cell agrees within 10 points, twice the binomial s.e. of a
+                             # 100-episode rate near 50 % (5 points), the paper's precision
+  above_expert: 0.05         # C4 "not far above its expert": at most 5 % above the demonstrating
+                             # expert's return, about 2 s.e. of the experts' selection spread
+  comparable_margin: 0.05    # C3 "comparable": normalised final returns within 5 % of the
+                             # expert's return, the same tolerance as above_expert
+  statistic: iqm             # judged aggregate over seeds: iqm (Agarwal et al. 2021; robust to
+                             # one outlying seed) or mean; Table 3 cells always use the mean
+  bootstrap:
+    resamples: 10000         # percentile bootstrap resamples (CI bounds move < 0.5 % of width)
+    seed: 0                  # seeded: the same tables give the same intervals
+    confidence: 0.95

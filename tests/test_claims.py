@@ -1,117 +1,211 @@
-"""The claims rules on synthetic tables whose verdicts are known."""
+"""The claims rules on synthetic tables whose verdicts are known (tests/synthetic.py: 10 seeds,
+3 expert replicates): every verdict path (supported, not supported, inconclusive, unstable,
+expert-dependent) and the replication columns."""
 
+import numpy as np
 import pandas as pd
+import pytest
+import synthetic as syn
+import yaml
 
+from auvpaper.config import load_config
 from auvpaper.eval.claims import (
+    CLAIM_COLUMNS,
     INCONCLUSIVE,
     NOT_SUPPORTED,
     SUPPORTED,
+    Study,
+    Thresholds,
     claims_markdown,
-    claims_table,
-    compare,
+    claims_tables,
+    halves,
+    thresholds_from_config,
 )
+from auvpaper.eval.stats import Bootstrap, iqm
+from auvpaper.roles import roles_from_config
 
-METHODS = ("magail_optimal", "magail_suboptimal", "magail_uniform", "ippo")
-
-
-def training(final, speed):
-    """final/speed: method -> (leader, follower) per-seed means; seeds jitter by ±1 / ±10."""
-    rows = []
-    for m in METHODS:
-        for k, agent in enumerate(("leader", "follower")):
-            for j, seed in enumerate((1, 2, 3)):
-                rows.append({"method": m, "seed": seed, "agent": agent,
-                             "final_return": final[m][k] + (j - 1),
-                             "expert_return": 200.0,
-                             "episodes_to_90pct": speed[m][k] + 10 * (j - 1),
-                             "episodes": 3000})
-    return pd.DataFrame(rows)
+FAST = Thresholds(0.95, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=1000))
 
 
-def evaluation(values):
-    """values: (method, task) -> dict of metric means; seeds jitter slightly."""
-    rows = []
-    for (m, task), v in values.items():
-        for j, seed in enumerate((1, 2, 3)):
-            rows.append({"method": m, "seed": seed, "task": task, "episodes": 100,
-                         **{k: x + 0.001 * (j - 1) for k, x in v.items()}})
-    return pd.DataFrame(rows)
+def study(tables, thresholds=FAST) -> Study:
+    training, evaluation, delays, selections = tables
+    return Study(training, evaluation, delays, selections, syn.ROLES, syn.DEMOS,
+                 "magail_optimal", thresholds)
 
 
-SELECTION = pd.DataFrame({"selection": ["optimal"] * 2 + ["suboptimal"] * 2,
-                          "agent": ["leader", "follower"] * 2,
-                          "mean_return": [200.0, 190.0, 180.0, 155.0]})
+def verdicts(table: pd.DataFrame) -> dict[str, str]:
+    return dict(zip(table.claim, table.verdict, strict=True))
 
 
-def metrics(success, path, dmin, route, gerr, spread):
-    return {"success_rate": success, "path_length_leader": path,
-            "min_obstacle_distance_leader": dmin, "mean_route_distance_leader": route,
-            "mean_follower_distance_error": gerr, "heading_spread_follower": spread}
+@pytest.fixture(scope="module")
+def paper_like():
+    return claims_tables(study(syn.scenario(paper_like=True)))
 
 
-def scenario(paper_like: bool):
-    good, bad = (190.0, 180.0), (170.0, 160.0)
-    final = {"magail_optimal": good, "magail_suboptimal": (178.0, 150.0),
-             "magail_uniform": good, "ippo": bad if paper_like else (195.0, 185.0)}
-    speed = {"magail_optimal": (500, 500), "magail_suboptimal": (600, 900),
-             "magail_uniform": (900, 900) if paper_like else (500, 500),
-             "ippo": (1500, 1500) if paper_like else (400, 400)}
-    if paper_like:
-        final["magail_suboptimal"] = (178.0, 160.0)  # follower comparable to IPPO
-    ev = {}
-    for task in ("original", "continuous", "dense_closure"):
-        ev["magail_optimal", task] = metrics(1.0, 140.0, 6.0, 2.0, 1.0, 0.20)
-        ev["ippo", task] = metrics(1.0 if paper_like else 0.9, 150.0 if paper_like else 130.0,
-                                   8.0, 4.0, 1.0, 0.10 if paper_like else 0.30)
-    errors = [0.05, 0.06, 0.07, 0.08] if paper_like else [0.05, 0.04, 0.06, 0.05]
-    delays = pd.DataFrame([{"delay_s": d, "seed": 1, "episode": e, "success": True,
-                            "mean_tracking_error": err}
-                           for d, err in zip((0, .2, .6, 1), errors, strict=True)
-                           for e in range(3)])
-    tasks = ["original"] * 2 + ["continuous"] * 2 + ["dense_closure"] * 2
-    table3 = pd.DataFrame({"task": tasks,
-                           "algorithm": ["MAGAIL", "IPPO"] * 3,
-                           "success_rate": [1, 1, 1, 1, .95, .45] if paper_like
-                           else [1, .9, 1, .9, .95, .85],
-                           "paper_success_rate": [1, 1, 1, 1, .96, .43]})
-    return training(final, speed), evaluation(ev), delays, SELECTION, table3
-
-
-def test_paper_like_results_support_every_claim():
-    table = claims_table(*scenario(paper_like=True))
+def test_paper_like_results_support_every_claim_stably(paper_like):
+    table, parts = paper_like
+    assert table.columns.tolist() == CLAIM_COLUMNS
     assert table.claim.tolist() == [f"C{i}" for i in range(1, 12)]
     assert (table.verdict == SUPPORTED).all(), table[["claim", "verdict"]]
+    assert table.stable.all() and table.replicates_agree.all()
+    assert (table.detectable == "").all()  # nothing open
+    assert table.verdict_first_half.eq(SUPPORTED).all()
+    assert table.first_half.iloc[0] == "1 2 3 4 5" and table.second_half.iloc[0] == "6 7 8 9 10"
+    assert set(parts.subset) == {"all", "first_half", "second_half", "e0", "e1", "e2"}
+    # replicate e1 holds the seeds s with s % 3 == 1 of the imitation methods
+    e1 = parts[(parts.subset == "e1") & (parts.claim == "C1")].iloc[0]
+    assert e1.n_a == 4 and e1.n_b == 10  # seeds 1, 4, 7, 10 vs every IPPO seed
+
+
+def test_parts_carry_the_per_seed_values_estimates_and_ci(paper_like):
+    _, parts = paper_like
+    p = parts[(parts.subset == "all") & (parts.claim == "C1")].iloc[0]  # leader AUC
+    a = np.array(p.values_a.split(), dtype=float)
+    b = np.array(p.values_b.split(), dtype=float)
+    assert len(a) == len(b) == 10
+    assert p.point == pytest.approx(iqm(a) - iqm(b)) == pytest.approx(0.3)
+    assert p.mean_a == pytest.approx(a.mean())
+    assert p.low < p.point < p.high and p.low > 0
+    assert p.p_improvement == 1.0 and p.result == 1  # every MAGAIL seed above every IPPO seed
 
 
 def test_contrary_results_are_not_supported():
-    v = dict(zip(*claims_table(*scenario(paper_like=False))[["claim", "verdict"]].T.values,
-                 strict=True))
-    for claim in ("C1", "C2", "C6", "C7", "C8", "C9", "C10"):
+    table, _ = claims_tables(study(syn.scenario(paper_like=False)))
+    v = verdicts(table)
+    for claim in ("C1", "C2", "C5", "C6", "C7", "C8", "C9", "C10"):
         assert v[claim] == NOT_SUPPORTED, claim
-    assert v["C11"] == INCONCLUSIVE  # equal speeds: no clear difference either way
+    assert v["C11"] == INCONCLUSIVE  # equal AUCs: no difference either way
+    c11 = table.set_index("claim").loc["C11"]
+    assert "+-" in c11.detectable and c11.stable
 
 
-def test_compare_rule():
-    assert compare([10, 11, 12], [1, 2, 3]).sign == 1
-    assert compare([10, 11, 12], [1, 2, 3], larger_is_better=False).sign == -1
-    assert compare([10, 20, 30], [12, 18, 31]).sign == 0
-    assert compare([5.0], [4.0]).sign == 1
+def test_overlapping_methods_are_inconclusive_with_a_detectable_difference():
+    training, evaluation, delays, sel = syn.scenario(paper_like=True)
+    auc = {m: (0.5, 0.5) for m in syn.METHODS}
+    final = {m: (0.9, 0.9) for m in syn.METHODS}
+    table, parts = claims_tables(study((syn.training(final, auc, spread=0.2), evaluation,
+                                        delays, sel)))
+    c1 = table.set_index("claim").loc["C1"]
+    assert c1.verdict == INCONCLUSIVE
+    whole = parts[(parts.subset == "all") & (parts.claim == "C1")]
+    half_width = (whole.high - whole.low) / 2
+    assert (half_width > 0.05).all()  # spread 0.2 over 10 seeds cannot resolve small effects
+    assert f"leader normalised AUC: +-{half_width.iloc[0]:.3g}" in c1.detectable
 
 
-def test_markdown_has_every_claim():
-    md = claims_markdown(claims_table(*scenario(paper_like=True)))
+def test_a_claim_carried_by_half_the_seeds_is_unstable():
+    """First half far ahead, second half slightly behind: supported on all seeds (mean), but
+    the second half's estimate lies on the other side."""
+    tables = list(syn.scenario(paper_like=True))
+    final = {m: (0.8, 0.8) for m in syn.METHODS}
+    auc = {m: (0.5, 0.5) for m in syn.METHODS}
+    boost = {}
+    for seed in syn.SEEDS:
+        boost["magail_optimal", seed] = 0.3 if seed <= 5 else -0.02
+    tables[0] = syn.training(final, auc, spread=0.001, per_seed=boost)
+    mean_stat = Thresholds(0.95, 2.0, 0.10, 0.05, 0.05, statistic="mean",
+                           bootstrap=Bootstrap(resamples=1000))
+    table, _ = claims_tables(study(tables, mean_stat))
+    c1 = table.set_index("claim").loc["C1"]
+    assert c1.verdict == SUPPORTED
+    assert c1.verdict_first_half == SUPPORTED and c1.verdict_second_half == NOT_SUPPORTED
+    assert not c1.stable
+    assert "**no**" in claims_markdown(table, mean_stat)
+
+
+def test_a_claim_that_rests_on_one_expert_replicate_is_flagged():
+    tables = list(syn.scenario(paper_like=True))
+    final = {m: (0.8, 0.8) for m in syn.METHODS}
+    auc = {m: (0.5, 0.5) for m in syn.METHODS}
+    boost = {("magail_optimal", s): 0.2 for s in syn.SEEDS
+             if syn.replicate("magail_optimal", s) != 2}
+    tables[0] = syn.training(final, auc, spread=0.001, per_seed=boost)
+    table, _ = claims_tables(study(tables))
+    c1 = table.set_index("claim").loc["C1"]
+    assert not c1.replicates_agree
+    assert c1.replicates.startswith("e0: +0.2 (supported); e1: +0.2 (supported); e2: -")
+
+
+def test_thresholds_fail_when_their_ci_lies_beyond_them():
+    training, evaluation, delays, sel = syn.scenario(paper_like=True)
+    low = evaluation.copy()
+    low.loc[(low.method == "ippo") & (low.task == "original"), "success_rate"] = 0.80
+    v = verdicts(claims_tables(study((training, low, delays, sel)))[0])
+    assert v["C5"] == NOT_SUPPORTED and v["C8"] == NOT_SUPPORTED
+    strict = Thresholds(0.995, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=1000))
+    v = verdicts(claims_tables(study((training, evaluation, delays, sel), strict))[0])
+    assert v["C5"] == NOT_SUPPORTED  # 0.99 with a tight CI is below 0.995
+
+
+def test_delay_claim_uses_the_slope_over_seeds():
+    training, evaluation, delays, sel = syn.scenario(paper_like=True)
+    _, parts = claims_tables(study((training, evaluation, delays, sel)))
+    slope = parts[(parts.subset == "all") & (parts.claim == "C10")].iloc[0]
+    assert slope.point == pytest.approx(0.03 / 1.0 * (1.0 / 1.0), rel=0.35)  # 0.05->0.08 in 1 s
+    flat = delays.copy()
+    flat["mean_tracking_error"] = 0.05 + 0.01 * (flat.seed % 2 - 0.5)  # no trend, seed noise
+    v = verdicts(claims_tables(study((training, evaluation, flat, sel)))[0])
+    assert v["C10"] == INCONCLUSIVE
+
+
+def test_one_seed_gives_no_interval_and_no_verdict():
+    table, _ = claims_tables(study(syn.scenario(paper_like=True, seeds=[1])))
+    assert (table.verdict == INCONCLUSIVE).all()
+
+
+def test_halves_split_the_sorted_seeds():
+    assert halves([3, 1, 2]) == ([1, 2], [3])
+    assert halves(list(range(10, 0, -1))) == ([1, 2, 3, 4, 5], [6, 7, 8, 9, 10])
+
+
+def test_expert_column_of_the_evaluation_must_match_the_training_summary():
+    training, evaluation, delays, sel = syn.scenario(paper_like=True)
+    bad = evaluation.copy()
+    bad.loc[bad.method == "magail_optimal", "expert"] = 9
+    with pytest.raises(ValueError, match="magail_optimal seed 1 names expert replicate 9"):
+        study((training, bad, delays, sel))
+    # today's evaluation summary has no expert column: it is taken from the training summary
+    s = study((training, evaluation.drop(columns=["expert"]), delays, sel))
+    assert s.subset(replicate=1).evaluation.query("method == 'magail_optimal'").seed.nunique() == 4
+
+
+def test_thresholds_come_from_config():
+    config = load_config()
+    th = thresholds_from_config(config.raw["claims"])
+    assert th.success_rate == 0.95 and th.follower_distance_error_m == 2.0
+    assert th.table3_points == 0.10 and th.above_expert == 0.05
+    assert th.bootstrap.resamples == config.raw["claims"]["bootstrap"]["resamples"]
+    roles = roles_from_config(config.raw["roles"], config.raw["methods"])
+    assert roles.baseline in config.raw["methods"]
+
+
+def test_roles_name_the_bad_key():
+    roles = yaml.safe_load("{imitation_optimal: magail_optimal, imitation_suboptimal: "
+                           "magail_suboptimal, baseline: ipo, ablation: magail_uniform}")
+    with pytest.raises(ValueError, match="roles.baseline: unknown method 'ipo'"):
+        roles_from_config(roles, syn.METHODS)
+    roles["baseline"] = "bc"
+    with pytest.raises(ValueError, match="roles.baseline: method 'bc' is of kind 'bc'"):
+        roles_from_config(roles, syn.METHODS)
+    del roles["ablation"]
+    with pytest.raises(ValueError, match="roles.ablation is missing"):
+        roles_from_config(roles, syn.METHODS)
+
+
+def test_markdown_has_every_claim_and_the_replication_table(paper_like):
+    md = claims_markdown(paper_like[0], FAST)
     for i in range(1, 12):
         assert f"| C{i} |" in md
     assert md.count("**supported**") == 11
+    assert "Replication check: seeds 1 2 3 4 5 6 7 8 9 10" in md
+    assert "1000 resamples" in md
 
 
 def test_runs_that_never_reach_90_percent_are_named_not_shown_as_a_number():
-    train, *rest = scenario(paper_like=True)
-    sub = train.method == "magail_suboptimal"
-    train.loc[sub, "episodes_to_90pct"] = float("nan")
-    train.loc[sub & (train.agent == "leader") & (train.seed == 1), "episodes_to_90pct"] = 700.0
-    c3 = claims_table(train, *rest).set_index("claim").loc["C3", "ours"]
-    assert "follower: episodes to 90 %: never (> 3000)" in c3
-    # seeds 2 and 3 count as 3001: mean (700 + 3001 + 3001) / 3
-    assert "leader: episodes to 90 %: 2234 (2 of 3 seeds never; counted as budget + 1)" in c3
-    assert "3001" not in c3
+    training, *rest = syn.scenario(paper_like=True)
+    sub = training.method == "magail_suboptimal"
+    training.loc[sub, "episodes_to_90pct"] = float("nan")
+    training.loc[sub & (training.agent == "leader") & (training.seed == 1),
+                 "episodes_to_90pct"] = 700.0
+    c3 = claims_tables(study((training, *rest)))[0].set_index("claim").loc["C3", "ours"]
+    assert "leader magail_suboptimal iqm 3001 (9 of 10 seeds never; counted as budget + 1)" in c3

@@ -1,5 +1,14 @@
 # Figures and tables of the paper, drawn from the pipeline's files only.
 
+from auvpaper.study import expert_dir
+
+# Expert replicates and their selection tables. With the replicate layout (experts.seeds):
+# results/experts/e{k}/selection.csv; until it lands, today's single expert (experts.seed,
+# results/experts/selection.csv). The lead replaces these two lines by common.smk's names.
+_REPLICATES = list(config["experts"].get("seeds", [config["experts"]["seed"]]))
+_SELECTIONS = ([f"{expert_dir(k)}/selection.csv" for k in _REPLICATES]
+               if "seeds" in config["experts"] else ["results/experts/selection.csv"])
+
 
 rule fig08:
     input:
@@ -68,11 +77,17 @@ rule claims:
         training="results/summary/training.csv",
         evaluation="results/eval/summary.csv",
         delays="results/delay/episodes.csv",
-        selection="results/experts/selection.csv",
-        table3="results/table3.csv",
+        selections=_SELECTIONS,
     output:
         csv=report("results/claims.csv", caption="../report/claims.rst", category="Tables"),
         md="results/claims.md",
+        parts="results/claims_parts.csv",
+    params:
+        roles=config["roles"],
+        methods=config["methods"],
+        claims=config["claims"],
+        expert_seeds=_REPLICATES,
+        delay_method=config["delay_sweep"]["method"],
     log:
         "logs/claims.log",
     localrule: True

@@ -6,7 +6,7 @@ type: object
 additionalProperties: false
 required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
-           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep]
+           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, roles, claims]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -423,3 +423,37 @@ properties:
       episodes: {type: integer, minimum: 1}
       seed: {type: integer, minimum: 0}
       method: {type: string, description: "a key of methods"}
+
+  roles:
+    type: object
+    description: "which methods (keys of methods) the claims and figures compare"
+    additionalProperties: false
+    required: [imitation_optimal, imitation_suboptimal, baseline, ablation]
+    properties:
+      imitation_optimal: {type: string}
+      imitation_suboptimal: {type: string}
+      baseline: {type: string}
+      ablation: {type: string}
+      strong_baseline: {type: [string, "null"]}
+      cloning: {type: [string, "null"]}
+
+  claims:
+    type: object
+    additionalProperties: false
+    required: [success_rate, follower_distance_error_m, table3_points, above_expert,
+               comparable_margin, statistic, bootstrap]
+    properties:
+      success_rate: {type: number, minimum: 0, maximum: 1}
+      follower_distance_error_m: {$ref: "#/$defs/positive"}
+      table3_points: {type: number, exclusiveMinimum: 0, maximum: 1}
+      above_expert: {$ref: "#/$defs/nonneg"}
+      comparable_margin: {$ref: "#/$defs/positive"}
+      statistic: {enum: [iqm, mean]}
+      bootstrap:
+        type: object
+        additionalProperties: false
+        required: [resamples, seed, confidence]
+        properties:
+          resamples: {type: integer, minimum: 100}
+          seed: {type: integer, minimum: 0}
+          confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}

@@ -1,15 +1,31 @@
-"""Rule claims: the paper's claims C1-C11 with our statistics and a computed verdict."""
+"""Rule claims: the paper's claims C1-C11 with intervals, verdicts and the replication check.
+
+Inputs: ``training`` (results/summary/training.csv), ``evaluation`` (results/eval/summary.csv),
+``delays`` (results/delay/episodes.csv), ``selections`` (every expert replicate's
+selection.csv, in ``params.expert_seeds`` order). Params: ``roles``, ``methods``, ``claims``
+(config sections), ``expert_seeds`` (experts.seeds), ``delay_method`` (delay_sweep.method).
+Outputs: ``csv`` (one row per claim), ``md``, ``parts`` (one row per claim part and subset).
+"""
 
 import pandas as pd
 
-from auvpaper.eval.claims import claims_markdown, claims_table
+from auvpaper.eval.claims import Study, claims_markdown, claims_tables, thresholds_from_config
 from auvpaper.io import atomic_path, redirect_output, write_text
+from auvpaper.roles import roles_from_config
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    i = snakemake.input  # noqa: F821
-    table = claims_table(*(pd.read_csv(p) for p in (i.training, i.evaluation, i.delays,
-                                                     i.selection, i.table3)))
-    with atomic_path(snakemake.output.csv) as tmp:  # noqa: F821
-        table.to_csv(tmp, index=False)
-    write_text(snakemake.output.md, claims_markdown(table))  # noqa: F821
-    print(table[["claim", "verdict"]])
+    i, p, out = snakemake.input, snakemake.params, snakemake.output  # noqa: F821
+    roles = roles_from_config(dict(p.roles), dict(p.methods), source="snakemake config")
+    thresholds = thresholds_from_config(p.claims)
+    selections = {int(k): pd.read_csv(f)
+                  for k, f in zip(p.expert_seeds, i.selections, strict=True)}
+    demos = {m: v["demos"] for m, v in p.methods.items() if v.get("demos")}
+    study = Study(pd.read_csv(i.training), pd.read_csv(i.evaluation), pd.read_csv(i.delays),
+                  selections, roles, demos, p.delay_method, thresholds)
+    table, parts = claims_tables(study)
+    for frame, path in ((table, out.csv), (parts, out.parts)):
+        with atomic_path(path) as tmp:
+            frame.to_csv(tmp, index=False, float_format="%.6g")
+    write_text(out.md, claims_markdown(table, thresholds))
+    print(table[["claim", "verdict", "verdict_first_half", "verdict_second_half", "stable",
+                 "replicates_agree"]])

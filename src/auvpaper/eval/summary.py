@@ -1,13 +1,24 @@
 """Training summary (``results/summary/training.csv``): one row per (method, seed, agent).
 
-``final_return``: mean evaluation-reward return over the last 10 % of the run's episodes;
-``expert_return``: the optimal expert's return for that agent (``selection.csv``);
-``episodes_to_90pct``: the first episode at which the mean over the trailing ``window`` episodes
-reaches 90 % of the expert's return (empty if never).
+- ``expert``: the expert replicate (an ``experts.seeds`` value) the run learned from; empty for
+  IPPO, which learns from no expert.
+- ``final_return``: mean evaluation-reward return over the last 10 % of the run's episodes
+  (:func:`final_mean`, the one definition of "end of training" used by the summary, Fig 8 and
+  the claims).
+- ``expert_return``: the optimal expert's return for that agent from the run's own replicate's
+  ``selection.csv``; for IPPO runs (no replicate) the mean over the replicates.
+- ``normalised_final``: ``final_return / expert_return`` (as the ``imitation`` benchmark
+  normalises by the expert).
+- ``auc_normalised``: the normalised area under the learning curve over the budget: the mean
+  over all the run's episodes of ``return / expert_return`` (1 = at the expert from the first
+  episode). It does not depend on a threshold, unlike ``episodes_to_90pct``.
+- ``episodes_to_90pct``: the first episode at which the mean over the trailing ``window``
+  episodes reaches 90 % of ``expert_return`` (empty if never).
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -15,9 +26,23 @@ import pandas as pd
 
 from auvpaper.io import atomic_path
 
-SUMMARY_COLUMNS = ["method", "seed", "agent", "final_return", "expert_return",
-                   "episodes_to_90pct", "episodes"]
+SUMMARY_COLUMNS = ["method", "seed", "agent", "expert", "final_return", "expert_return",
+                   "normalised_final", "auc_normalised", "episodes_to_90pct", "episodes"]
 AGENT_COLUMNS = {"leader": "return_leader", "follower": "return_follower"}
+FINAL_FRACTION = 0.1  # "final" = the last 10 % of a run's episodes
+
+
+def final_count(n: int) -> int:
+    """How many of ``n`` episodes make the last 10 % of training (at least one)."""
+    return max(1, int(np.ceil(FINAL_FRACTION * n)))
+
+
+def final_mean(returns) -> float:
+    """Mean of the last 10 % of a run's per-episode values."""
+    r = np.asarray(returns, dtype=float)
+    if r.size == 0:
+        raise ValueError("a learning curve without episodes has no final return")
+    return float(r[-final_count(r.size):].mean())
 
 
 def episodes_to_fraction(returns: np.ndarray, target: float, window: int) -> float:
@@ -30,17 +55,21 @@ def episodes_to_fraction(returns: np.ndarray, target: float, window: int) -> flo
 
 
 def summarise_run(curve: pd.DataFrame, method: str, expert: dict[str, float],
-                  window: int = 100) -> list[dict]:
+                  replicate: int | None, window: int = 100) -> list[dict]:
+    """Rows of one run; ``expert`` holds the agents' optimal expert returns to normalise by."""
     rows = []
     n = len(curve)
-    last = max(1, int(np.ceil(0.1 * n)))
     seed = int(curve["seed"].iloc[0])
     for agent, col in AGENT_COLUMNS.items():
-        r = curve[col].to_numpy()
+        r = curve[col].to_numpy(dtype=float)
+        final = final_mean(r)
         rows.append({
             "method": method, "seed": seed, "agent": agent,
-            "final_return": float(r[-last:].mean()),
+            "expert": pd.NA if replicate is None else int(replicate),
+            "final_return": final,
             "expert_return": expert[agent],
+            "normalised_final": final / expert[agent],
+            "auc_normalised": float(np.mean(r / expert[agent])),
             "episodes_to_90pct": episodes_to_fraction(r, 0.9 * expert[agent], min(window, n)),
             "episodes": n,
         })
@@ -48,19 +77,34 @@ def summarise_run(curve: pd.DataFrame, method: str, expert: dict[str, float],
 
 
 def expert_returns(selection_csv: str | Path) -> dict[str, float]:
+    """Optimal expert return per agent of one replicate's ``selection.csv``."""
     table = pd.read_csv(selection_csv)
     opt = table[table.selection == "optimal"]
+    if set(opt.agent) != set(AGENT_COLUMNS):
+        raise ValueError(f"{selection_csv}: needs one optimal row per agent {list(AGENT_COLUMNS)}")
     return dict(zip(opt.agent, opt.mean_return.astype(float), strict=True))
 
 
-def write_summary(curves: dict[tuple[str, int], str | Path], selection_csv: str | Path,
+def write_summary(curves: Mapping[tuple[str, int], str | Path],
+                  selections: Mapping[int, str | Path],
+                  expert_of: Mapping[tuple[str, int], int | None],
                   path: str | Path) -> pd.DataFrame:
-    """``curves`` maps (method, seed) to a curve.csv."""
-    expert = expert_returns(selection_csv)
+    """``curves``: (method, seed) -> curve.csv; ``selections``: replicate -> selection.csv;
+    ``expert_of``: (method, seed) -> the replicate the run learned from (None: no expert)."""
+    experts = {k: expert_returns(p) for k, p in selections.items()}
+    if not experts:
+        raise ValueError("no expert selection given: the summary normalises by the experts")
+    pooled = {a: float(np.mean([e[a] for e in experts.values()])) for a in AGENT_COLUMNS}
     rows = []
-    for (method, _seed), curve_path in sorted(curves.items()):
-        rows += summarise_run(pd.read_csv(curve_path), method, expert)
+    for key, curve_path in sorted(curves.items()):
+        replicate = expert_of[key]
+        if replicate is not None and replicate not in experts:
+            raise ValueError(f"run {key} learned from expert replicate {replicate}, which has no "
+                             f"selection.csv (replicates: {sorted(experts)})")
+        expert = pooled if replicate is None else experts[replicate]
+        rows += summarise_run(pd.read_csv(curve_path), key[0], expert, replicate)
     frame = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
+    frame["expert"] = frame["expert"].astype("Int64")
     with atomic_path(path) as tmp:
         frame.to_csv(tmp, index=False, float_format="%.6g")
     return frame

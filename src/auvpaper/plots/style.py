@@ -16,6 +16,31 @@ from auvpaper.io import atomic_path  # noqa: E402
 LEADER_COLOUR = "#1f4e9c"
 FOLLOWER_COLOUR = "#d1495b"
 OBSTACLE_COLOUR = "#555555"
+EXPERT_COLOUR = "#c0392b"
+
+# The one label and colour of each method in every figure and table (config ``methods`` keys;
+# "expert" is the selected expert pair). A method not listed is drawn under its own name.
+METHOD_STYLES = {
+    "magail_optimal": ("MAGAIL, optimal demos", "#1f77b4"),
+    "magail_suboptimal": ("MAGAIL, sub-optimal demos", "#2ca02c"),
+    "magail_uniform": ("MAGAIL, optimal demos, uniform sampling", "#9467bd"),
+    "ippo": ("IPPO", "#ff7f0e"),
+    "ippo_tuned": ("IPPO, experts' PPO settings", "#8c564b"),
+    "bc": ("BC", "#7f7f7f"),
+    "expert": ("expert", EXPERT_COLOUR),
+}
+_SPARE_COLOURS = ("#17becf", "#bcbd22", "#e377c2", "#393b79", "#637939")
+
+
+def method_label(method: str) -> str:
+    return METHOD_STYLES.get(method, (method, None))[0]
+
+
+def method_colour(method: str) -> str:
+    """The method's colour; unlisted methods get a spare colour fixed by their name."""
+    if method in METHOD_STYLES:
+        return METHOD_STYLES[method][1]
+    return _SPARE_COLOURS[sum(map(ord, method)) % len(_SPARE_COLOURS)]
 
 
 def apply_style() -> None:
