@@ -2,9 +2,23 @@
 
 import numpy as np
 import pandas as pd
+import pytest
+import synthetic as syn
 
+from auvpaper.eval.stats import Bootstrap
+from auvpaper.eval.summary import final_count, final_mean, write_summary
 from auvpaper.plots.learning_curves import plot_learning_curves, smoothed
+from auvpaper.plots.scores import plot_scores
+from auvpaper.plots.style import METHOD_STYLES, method_colour, method_label
 from auvpaper.plots.tables import PAPER_TABLE3, table3, write_table3
+
+FAST = Bootstrap(resamples=500)
+
+
+@pytest.fixture(scope="module")
+def study_files(tmp_path_factory):
+    """Synthetic curves, selections and summaries: 10 seeds x 3 expert replicates."""
+    return syn.write_files(tmp_path_factory.mktemp("study"))
 
 
 def fake_curve(method, seed, n=120, level=100.0):
@@ -16,11 +30,6 @@ def fake_curve(method, seed, n=120, level=100.0):
                          "length": 200, "success": True})
 
 
-SELECTION = pd.DataFrame({"selection": ["optimal", "optimal", "suboptimal", "suboptimal"],
-                          "agent": ["leader", "follower"] * 2,
-                          "mean_return": [198.0, 178.0, 180.0, 150.0]})
-
-
 def test_smoothed_is_a_trailing_mean():
     c = fake_curve("ippo", 1, n=20)
     s = smoothed({("ippo", 1): c}, window=5, every=1)
@@ -28,13 +37,66 @@ def test_smoothed_is_a_trailing_mean():
     np.testing.assert_allclose(lead[4], c.return_leader[:5].mean())
 
 
-def test_learning_curve_figure(tmp_path):
-    curves = {(m, s): fake_curve(m, s) for m in ("magail_optimal", "ippo", "bc")
-              for s in (1, 2)}
+def test_final_is_the_last_tenth_of_training():
+    assert final_count(3000) == 300 and final_count(5) == 1 and final_count(11) == 2
+    assert final_mean(np.r_[np.zeros(90), np.ones(10)]) == 1.0
+    with pytest.raises(ValueError, match="without episodes"):
+        final_mean([])
+
+
+def test_training_summary_normalises_by_the_runs_own_expert(tmp_path):
+    curves, selections = {}, {}
+    for k in (0, 1):
+        sel = syn.selection(0)
+        sel["mean_return"] = [200.0, 100.0, 150.0, 80.0] if k == 0 else [100.0, 50.0, 90, 40]
+        selections[k] = tmp_path / f"sel{k}.csv"
+        sel.to_csv(selections[k], index=False)
+    for m in ("magail_optimal", "ippo"):
+        for seed in (1, 2):
+            c = fake_curve(m, seed, n=100)
+            c["return_leader"] = np.r_[np.zeros(90), np.full(10, 90.0)]
+            curves[m, seed] = tmp_path / f"{m}{seed}.csv"
+            c.to_csv(curves[m, seed], index=False)
+    experts = {(m, s): (s % 2 if m != "ippo" else None) for m, s in curves}
+    t = write_summary(curves, selections, experts, tmp_path / "training.csv")
+    lead = t[t.agent == "leader"].set_index(["method", "seed"])
+    assert lead.loc[("magail_optimal", 2), "expert"] == 0
+    assert lead.loc[("magail_optimal", 2), "normalised_final"] == pytest.approx(90 / 200)
+    assert lead.loc[("magail_optimal", 1), "normalised_final"] == pytest.approx(90 / 100)
+    assert lead.loc[("magail_optimal", 1), "auc_normalised"] == pytest.approx(9 / 100)
+    assert pd.isna(lead.loc[("ippo", 1), "expert"])
+    assert lead.loc[("ippo", 1), "expert_return"] == 150.0  # IPPO: mean over the replicates
+    assert pd.isna(lead.loc[("magail_optimal", 1), "episodes_to_90pct"])  # trailing mean: 9
+    back = pd.read_csv(tmp_path / "training.csv")
+    assert back.expert.dropna().tolist() == [1, 1, 0, 0]
+    with pytest.raises(ValueError, match="replicate 5, which has no selection.csv"):
+        write_summary(curves, selections, {**experts, ("ippo", 1): 5}, tmp_path / "x.csv")
+
+
+def test_one_label_and_colour_per_method():
+    labels = [v[0] for v in METHOD_STYLES.values()]
+    colours = [v[1] for v in METHOD_STYLES.values()]
+    assert len(set(labels)) == len(labels) and len(set(colours)) == len(colours)
+    assert method_label("my_method") == "my_method"
+    assert method_colour("my_method") == method_colour("my_method")
+
+
+def test_learning_curve_figures(study_files, tmp_path):
+    curves = {k: pd.read_csv(p) for k, p in study_files["curves"].items()}
+    selections = {k: pd.read_csv(p) for k, p in study_files["selections"].items()}
     for name in ("f.png", "f.pdf"):
-        plot_learning_curves(curves, SELECTION, ["magail_optimal", "ippo"], tmp_path / name,
-                             window=10, lines={"bc": curves[("bc", 1)]})
+        plot_learning_curves(curves, selections, syn.ROLES.paper_methods(), tmp_path / name,
+                             settings=FAST)
         assert (tmp_path / name).stat().st_size > 10_000
+    plot_learning_curves(curves, selections, syn.ROLES.extra_methods(), tmp_path / "x.png",
+                         finals=["bc"], per_seed=True, settings=FAST)
+    assert (tmp_path / "x.png").stat().st_size > 10_000
+
+
+def test_scores_figure(study_files, tmp_path):
+    training = pd.read_csv(study_files["training"])
+    plot_scores(training, syn.ROLES, list(syn.METHODS), tmp_path / "s.png", FAST)
+    assert (tmp_path / "s.png").stat().st_size > 10_000
 
 
 def test_table3(tmp_path):
@@ -44,14 +106,15 @@ def test_table3(tmp_path):
             for task in ("original", "dense_closure"):
                 rows.append({"method": method, "seed": seed, "task": task, "episodes": 100,
                              "success_rate": rate + 0.05 * seed, "greedy": False})
-    t = table3(pd.DataFrame(rows), ["original", "dense_closure"])
+    t = table3(pd.DataFrame(rows), ["original", "dense_closure"], syn.ROLES, FAST)
     assert len(t) == 4 and set(t.algorithm) == {"MAGAIL", "IPPO"}
     r = t[(t.task == "dense_closure") & (t.algorithm == "IPPO")].iloc[0]
-    assert r.success_rate == 0.575 and r.episodes == 200
+    assert r.success_rate == pytest.approx(0.575) and r.episodes == 200
+    assert r.success_rate_low == pytest.approx(0.55) and r.success_rate_high == pytest.approx(0.6)
     assert r.paper_success_rate == PAPER_TABLE3[("dense_closure", "IPPO")] == 0.43
     write_table3(t, tmp_path / "t.csv", tmp_path / "t.md")
     md = (tmp_path / "t.md").read_text()
-    assert "| dense_closure | IPPO | 57.5 % | 55-60 % | 200 | 43 % |" in md
+    assert "| dense_closure | IPPO | 57.5 % | 55.0-60.0 % | 55-60 % | 200 | 43 % |" in md
 
 
 def test_episode_figures(tmp_path):

@@ -13,7 +13,7 @@ _SELECTIONS = ([f"{expert_dir(k)}/selection.csv" for k in _REPLICATES]
 rule fig08:
     input:
         curves=expand("results/runs/{method}/seed{seed}/curve.csv", method=METHODS, seed=SEEDS),
-        selection="results/experts/selection.csv",
+        selections=_SELECTIONS,
     output:
         png=report("figures/fig08.png", caption="../report/fig08.rst", category="Figures"),
         pdf="figures/fig08.pdf",
@@ -23,6 +23,9 @@ rule fig08:
     params:
         methods=METHODS,
         seeds=SEEDS,
+        roles=config["roles"],
+        method_settings=config["methods"],
+        claims=config["claims"],
     log:
         "logs/fig08.log",
     localrule: True
@@ -34,6 +37,27 @@ rule fig08:
         "../scripts/fig08.py"
 
 
+rule scores:
+    input:
+        training="results/summary/training.csv",
+    output:
+        png=report("figures/scores.png", caption="../report/scores.rst", category="Figures"),
+        pdf="figures/scores.pdf",
+    params:
+        roles=config["roles"],
+        methods=config["methods"],
+        claims=config["claims"],
+    log:
+        "logs/scores.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/scores.py"
+
+
 rule table3:
     input:
         evaluation="results/eval/summary.csv",
@@ -42,6 +66,9 @@ rule table3:
         md="results/table3.md",
     params:
         tasks=EVAL_TASKS,
+        roles=config["roles"],
+        methods=config["methods"],
+        claims=config["claims"],
     log:
         "logs/table3.log",
     localrule: True
@@ -61,6 +88,8 @@ rule fig14:
     output:
         png=report("figures/fig14.png", caption="../report/fig14.rst", category="Figures"),
         pdf="figures/fig14.pdf",
+    params:
+        method=config["delay_sweep"]["method"],
     log:
         "logs/fig14.log",
     localrule: True
@@ -101,8 +130,11 @@ rule claims:
 
 rule fig_episodes:
     input:
-        traces=expand("results/eval/{method}/seed{seed}/{task}.h5",
-                      method=["magail_optimal", "ippo"], seed=SEEDS[0], task=EVAL_TASKS),
+        imitation=expand("results/eval/{method}/seed{seed}/{task}.h5",
+                         method=config["roles"]["imitation_optimal"], seed=SEEDS[0],
+                         task=EVAL_TASKS),
+        baseline=expand("results/eval/{method}/seed{seed}/{task}.h5",
+                        method=config["roles"]["baseline"], seed=SEEDS[0], task=EVAL_TASKS),
         expert=expand("results/eval/expert/{task}.h5", task=EVAL_TASKS),
     output:
         fig09=report("figures/fig09.png", caption="../report/fig09.rst", category="Figures"),
@@ -116,8 +148,10 @@ rule fig_episodes:
         fig13=report("figures/fig13.png", caption="../report/fig13.rst", category="Figures"),
         fig13_pdf="figures/fig13.pdf",
     params:
-        seed=SEEDS[0],
         tasks=EVAL_TASKS,
+        roles=config["roles"],
+        methods=config["methods"],
+        environment=ENVIRONMENT,
     log:
         "logs/fig_episodes.log",
     localrule: True

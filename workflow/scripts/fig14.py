@@ -1,4 +1,8 @@
-"""Rule fig14: tracking error over time per communication delay."""
+"""Rule fig14: tracking error over time per communication delay.
+
+Inputs: ``example``, ``steps``, ``episodes`` (results/delay/*.csv). Param: ``method``
+(delay_sweep.method, for the title).
+"""
 
 import pandas as pd
 
@@ -9,4 +13,4 @@ with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     i = snakemake.input  # noqa: F821
     frames = [pd.read_csv(p) for p in (i.example, i.steps, i.episodes)]
     for path in snakemake.output:  # noqa: F821
-        plot_delay(*frames, path)
+        plot_delay(*frames, path, snakemake.params.method)  # noqa: F821

@@ -1,22 +1,30 @@
 """Rule fig_episodes: Fig 9-13 from one evaluation episode per method (the documented rule:
-episode 0 of the evaluation rollouts, first seed; the expert on the same episode)."""
+episode 0 of the evaluation rollouts, first seed; the expert on the same episode).
+
+Inputs: ``imitation`` and ``baseline`` (the evaluation traces of roles.imitation_optimal and
+roles.baseline, first seed, one per task in ``params.tasks`` order), ``expert`` (the expert's
+traces, same order). Params: ``tasks``, ``roles``, ``methods`` (config methods); the
+environment sections come from the config (for the obstacles drawn in Fig 10 and 12).
+"""
 
 from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.plots.episodes import episode_trace, plot_time_series, plot_trajectories
+from auvpaper.roles import roles_from_config
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
-    seed = snakemake.params.seed  # noqa: F821
+    p, i, out = snakemake.params, snakemake.input, snakemake.output  # noqa: F821
+    roles = roles_from_config(dict(p.roles), dict(p.methods), source="snakemake config")
     period = config.sim.control_period_s
-    out = snakemake.output  # noqa: F821
+    files = {name: dict(zip(p.tasks, i[key], strict=True))
+             for name, key in ((roles.imitation_optimal, "imitation"),
+                               (roles.baseline, "baseline"), ("expert", "expert"))}
 
     def traces(task, methods):
-        return {m: episode_trace(f"results/eval/expert/{task}.h5" if m == "expert"
-                                 else f"results/eval/{m}/seed{seed}/{task}.h5")
-                for m in methods}
+        return {m: episode_trace(files[m][task]) for m in methods}
 
-    both = ("magail_optimal", "ippo")
+    both = (roles.imitation_optimal, roles.baseline)
     for ext in ("", "_pdf"):
         plot_time_series(traces("original", both + ("expert",)), period, out["fig09" + ext],
                          "Original task")

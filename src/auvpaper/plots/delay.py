@@ -7,11 +7,12 @@ import os
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from auvpaper.plots.style import apply_style, save_figure
+from auvpaper.plots.style import apply_style, method_label, save_figure
 
 
 def plot_delay(example: pd.DataFrame, steps: pd.DataFrame, episodes: pd.DataFrame,
-               path: str | os.PathLike) -> None:
+               path: str | os.PathLike, method: str) -> None:
+    """(a) one episode and (b) every episode's e_t over time per delay, for ``method``."""
     apply_style()
     fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True)
     colours = plt.get_cmap("viridis")
@@ -31,6 +32,7 @@ def plot_delay(example: pd.DataFrame, steps: pd.DataFrame, episodes: pd.DataFram
         ax.set_xlabel("time (s)")
         ax.legend(fontsize=8)
     ax_a.set_ylabel("tracking error e_t (Eq. 22)")
-    fig.suptitle("Follower tracking error with communication delay (MAGAIL Optimal)", y=1.02)
+    fig.suptitle(f"Follower tracking error with communication delay ({method_label(method)})",
+                 y=1.02)
     fig.tight_layout()
     save_figure(fig, path)

@@ -2,7 +2,8 @@
 
 Episode rule (documented, the same for every method): episode 0 of the evaluation rollouts
 (``evaluation.seed``, so every method faces the same current) of the first seed in
-``runs.seeds``; the expert is the optimal expert pair on the same episode.
+``runs.seeds``; the expert is the optimal expert pair (of the replicate that seed's imitation
+run learned from) on the same episode.
 """
 
 from __future__ import annotations
@@ -16,10 +17,8 @@ import numpy as np
 from auvpaper.config import Config
 from auvpaper.data.demos import AGENTS, load_demos
 from auvpaper.plots.scenarios import TASK_TITLES, draw_world
-from auvpaper.plots.style import apply_style, save_figure
+from auvpaper.plots.style import apply_style, method_colour, method_label, save_figure
 
-LABELS = {"magail_optimal": "MAGAIL", "ippo": "IPPO", "expert": "expert demonstration"}
-COLOURS = {"magail_optimal": "#1f77b4", "ippo": "#ff7f0e", "expert": "#2ca02c"}
 EPISODE = 0
 
 
@@ -48,8 +47,8 @@ def plot_time_series(traces: dict[str, dict], period: float, path: str | os.Path
             t = np.arange(len(obs)) * period
             for col in range(3):
                 y = obs[:, col] if col < 2 else obs[:, 2:].min(axis=1)
-                axes[row, col].plot(t, y, color=COLOURS.get(method), lw=1.2,
-                                    label=LABELS.get(method, method))
+                axes[row, col].plot(t, y, color=method_colour(method), lw=1.2,
+                                    label=method_label(method))
         for col in range(3):
             ax = axes[row, col]
             letter = "abcdef"[3 * row + col]
@@ -74,8 +73,8 @@ def plot_trajectories(config: Config, panels: list[tuple[str, dict[str, dict]]],
         for method, tr in traces.items():
             for agent, ls in (("leader", "-"), ("follower", "--")):
                 xy = tr[agent]["position"]
-                ax.plot(xy[:, 0], xy[:, 1], color=COLOURS.get(method), ls=ls, lw=1.3,
-                        label=f"{LABELS.get(method, method)} {agent}")
+                ax.plot(xy[:, 0], xy[:, 1], color=method_colour(method), ls=ls, lw=1.3,
+                        label=f"{method_label(method)} {agent}")
         ax.set_title(TASK_TITLES.get(task, task))
         ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8)
     fig.tight_layout()

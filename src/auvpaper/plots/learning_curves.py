@@ -1,8 +1,9 @@
 """Fig 8: evaluation-reward return per training episode, leader and follower panels.
 
 Each seed's curve is smoothed with a trailing mean over ``window`` episodes; the line is the
-mean over seeds and the band its 95 % bootstrap confidence interval (seaborn, fixed bootstrap
-seed). Red lines mark the optimal and sub-optimal experts' returns (``selection.csv``).
+mean over seeds and the band its 95 % bootstrap CI over seeds (:func:`auvpaper.eval.stats.band`,
+seeded). ``per_seed`` adds each seed's smoothed curve as a thin line. Red lines mark every expert
+replicate's optimal (solid) and sub-optimal (dotted) return (their ``selection.csv``).
 """
 
 from __future__ import annotations
@@ -10,24 +11,21 @@ from __future__ import annotations
 import os
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
-import seaborn as sns
 
-from auvpaper.plots.style import apply_style, save_figure
+from auvpaper.eval.stats import Bootstrap, band
+from auvpaper.eval.summary import final_mean
+from auvpaper.plots.style import (
+    EXPERT_COLOUR,
+    apply_style,
+    method_colour,
+    method_label,
+    save_figure,
+)
 
-LABELS = {
-    "magail_optimal": "MAGAIL Optimal",
-    "magail_suboptimal": "MAGAIL Suboptimal",
-    "ippo": "IPPO",
-    "magail_uniform": "MAGAIL Optimal, uniform sampling",
-    "ippo_tuned": "IPPO, experts' PPO settings",
-    "bc": "BC",
-}
-COLOURS = {
-    "magail_optimal": "#1f77b4", "magail_suboptimal": "#2ca02c", "ippo": "#ff7f0e",
-    "magail_uniform": "#9467bd", "ippo_tuned": "#8c564b", "bc": "#7f7f7f",
-}
 AGENT_COLUMNS = (("leader", "return_leader"), ("follower", "return_follower"))
+Y_LIMITS = (-220, 230)  # returns lie in about [-200, 210] (failure penalty -200, experts ~205)
 
 
 def smoothed(curves: dict[tuple[str, int], pd.DataFrame], window: int, every: int) -> pd.DataFrame:
@@ -42,37 +40,62 @@ def smoothed(curves: dict[tuple[str, int], pd.DataFrame], window: int, every: in
     return pd.concat(parts, ignore_index=True)
 
 
-def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame], selection: pd.DataFrame,
-                         methods: list[str], path: str | os.PathLike, window: int = 50,
-                         every: int = 10, lines: dict[str, pd.DataFrame] | None = None,
-                         title: str | None = None) -> None:
-    """Draw the methods' curves (and, from ``lines``, methods shown by their final return)."""
+def seed_matrix(data: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+    """(episodes, (seeds, episodes) returns) on the episodes every seed reached."""
+    wide = data.pivot_table(index="seed", columns="episode", values="return").dropna(axis=1)
+    return wide.columns.to_numpy(), wide.to_numpy()
+
+
+def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
+                         selections: dict[int, pd.DataFrame], methods: list[str],
+                         path: str | os.PathLike, window: int = 50, every: int = 10,
+                         finals: list[str] | None = None, title: str | None = None,
+                         per_seed: bool = False, settings: Bootstrap | None = None) -> None:
+    """Draw ``methods``' curves; ``finals`` are methods shown only by their final return (the
+    mean over seeds of the last 10 % of training, a dashed line: BC's curve is per epoch)."""
     apply_style()
+    settings = settings or Bootstrap(resamples=2000)
     data = smoothed({k: v for k, v in curves.items() if k[0] in methods}, window, every)
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.4), sharex=True)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6), sharex=True)
     for ax, (agent, col) in zip(axes, AGENT_COLUMNS, strict=True):
-        sub = data[data.agent == agent]
-        sns.lineplot(data=sub, x="episode", y="return", hue="method", hue_order=methods,
-                     palette=COLOURS, errorbar=("ci", 95), n_boot=1000, seed=0, ax=ax,
-                     legend=False)
-        for method, frame in (lines or {}).items():
-            ax.axhline(frame[col].mean(), color=COLOURS.get(method, "k"), ls="--", lw=1.2)
-        for name, ls in (("optimal", "-"), ("suboptimal", ":")):
-            value = selection[(selection.selection == name) & (selection.agent == agent)]
-            ax.axhline(float(value.mean_return.iloc[0]), color="#c0392b", ls=ls, lw=1.3)
+        for method in methods:
+            sub = data[(data.agent == agent) & (data.method == method)]
+            if sub.empty:
+                continue
+            x, m = seed_matrix(sub)
+            mean, low, high = band(m, settings)
+            colour = method_colour(method)
+            if per_seed:
+                for row in m:
+                    ax.plot(x, row, color=colour, lw=0.5, alpha=0.35)
+            else:
+                ax.fill_between(x, low, high, color=colour, alpha=0.2, lw=0)
+            ax.plot(x, mean, color=colour, lw=1.8)
+        for method in finals or []:
+            values = [final_mean(c[col]) for (m, _), c in curves.items() if m == method]
+            ax.axhline(np.mean(values), color=method_colour(method), ls="--", lw=1.2)
+        for _, sel in sorted(selections.items()):
+            for name, ls in (("optimal", "-"), ("suboptimal", ":")):
+                value = sel[(sel.selection == name) & (sel.agent == agent)]
+                ax.axhline(float(value.mean_return.iloc[0]), color=EXPERT_COLOUR, ls=ls, lw=0.9,
+                           alpha=0.8)
         ax.set_title(f"({'a' if agent == 'leader' else 'b'}) {agent} AUV")
         ax.set_xlabel("training episode")
         ax.set_ylabel(f"return per episode (trailing mean of {window})")
-        ax.set_ylim(-220, 230)
-    handles = [plt.Line2D([], [], color=COLOURS[m], lw=2, label=LABELS.get(m, m)) for m in methods]
-    handles += [plt.Line2D([], [], color=COLOURS.get(m, "k"), ls="--",
-                           label=f"{LABELS.get(m, m)} (final return)") for m in (lines or {})]
-    handles += [plt.Line2D([], [], color="#c0392b", ls="-", label="expert, optimal"),
-                plt.Line2D([], [], color="#c0392b", ls=":", label="expert, sub-optimal")]
+        ax.set_ylim(*Y_LIMITS)
+    n_rep = len(selections)
+    handles = [plt.Line2D([], [], color=method_colour(m), lw=2, label=method_label(m))
+               for m in methods]
+    handles += [plt.Line2D([], [], color=method_colour(m), ls="--",
+                           label=f"{method_label(m)} (final return)") for m in finals or []]
+    handles += [plt.Line2D([], [], color=EXPERT_COLOUR, ls="-",
+                           label=f"expert, optimal ({n_rep} replicate{'s' * (n_rep > 1)})"),
+                plt.Line2D([], [], color=EXPERT_COLOUR, ls=":", label="expert, sub-optimal")]
     fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 4), frameon=False,
-               bbox_to_anchor=(0.5, -0.08))
-    seeds = sorted({s for (_, s) in curves})
-    fig.suptitle(title or f"Evaluation-reward return during training (mean of seeds {seeds}, "
-                 "95 % CI)", y=1.02)
+               bbox_to_anchor=(0.5, -0.1))
+    seeds = sorted({s for (m, s) in curves if m in methods})
+    what = "thin lines: each seed" if per_seed else "band: 95 % bootstrap CI over seeds"
+    fig.suptitle(title or "Evaluation-reward return during training", y=1.04)
+    fig.text(0.5, 0.975, f"mean of {len(seeds)} seeds ({what})", ha="center", fontsize=9)
     fig.tight_layout()
     save_figure(fig, path)
