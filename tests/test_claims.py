@@ -151,6 +151,18 @@ def test_delay_claim_uses_the_slope_over_seeds():
 def test_one_seed_gives_no_interval_and_no_verdict():
     table, _ = claims_tables(study(syn.scenario(paper_like=True, seeds=[1])))
     assert (table.verdict == INCONCLUSIVE).all()
+    assert not table.stable.any()  # the second half has no seed: nothing replicates
+
+
+def test_parts_do_not_depend_on_what_a_subset_holds():
+    """A half without delay episodes or evaluation rows still has every part (as NaN)."""
+    training, evaluation, delays, sel = syn.scenario(paper_like=True, seeds=[1, 2])
+    evaluation.loc[evaluation.method == "expert", "seed"] = np.nan  # today's expert rows
+    delays = delays[delays.seed == 1]
+    table, parts = claims_tables(study((training, evaluation, delays, sel)))
+    c10 = parts[parts.claim == "C10"]
+    assert c10.groupby("subset").size().nunique() == 1  # 1 slope + 4 delays in every subset
+    assert not table.set_index("claim").loc["C10", "stable"]
 
 
 def test_halves_split_the_sorted_seeds():

@@ -47,6 +47,7 @@ PART_COLUMNS = ["subset", "claim", "part", "unit", "method_a", "method_b", "n_a"
                 "p_improvement", "p_low", "p_high", "result", "values_a", "values_b"]
 AGENTS = ("leader", "follower")
 EXPERT_METHOD = "expert"  # evaluation rows of the experts themselves
+TASK_ORDER = ("original", "continuous", "dense_closure")
 
 
 @dataclass(frozen=True)
@@ -115,9 +116,11 @@ def combine(results: list[int]) -> str:
 
 def contradicts(whole: list[Part], sub: list[Part]) -> bool:
     """Does ``sub`` (a half, a replicate) contradict ``whole``: a CI on the other side of a
-    part's region from the whole's point estimate, or a point estimate on the other side?"""
+    part's region from the whole's point estimate, or a point estimate on the other side?
+    A subset without values for a part (no seed left) cannot confirm it and counts as
+    contradicting."""
     for w, s in zip(whole, sub, strict=True):
-        if s.side != w.side or s.result == -w.side:
+        if not np.isfinite(s.value.point) or s.side != w.side or s.result == -w.side:
             return True
     return False
 
@@ -137,6 +140,9 @@ class Study:
     thresholds: Thresholds
 
     def __post_init__(self):
+        # what the claims' parts range over is fixed by the whole study, not by a subset
+        self.tasks = [t for t in TASK_ORDER if t in set(self.evaluation.task)]
+        self.delay_values = sorted(float(d) for d in self.delays.delay_s.unique())
         experts = self.training[["method", "seed", "expert"]].drop_duplicates(["method", "seed"])
         self.evaluation = _with_expert(self.evaluation, experts, "evaluation summary")
         d = self.delays.assign(method=self.delay_method)
@@ -351,8 +357,7 @@ def _lower_eval(s: Study, task: str, column: str, label: str, a: str, b: str) ->
 
 def _c8(s: Study) -> list[Part]:
     th, parts = s.thresholds, []
-    for task in sorted(s.evaluation.task.unique(), key=["original", "continuous",
-                                                        "dense_closure"].index):
+    for task in s.tasks:
         for role in ("imitation_optimal", "baseline"):
             m = getattr(s.roles, role)
             paper = paper_rate(task, role)
@@ -369,7 +374,7 @@ def _c10(s: Study) -> list[Part]:
     m, th = s.delay_method, s.thresholds
     parts = [threshold(s, "slope of mean e_t against delay", "1/s", m, _delay_slopes(s),
                        lower=0.0)]
-    for delay in sorted(s.delays.delay_s.unique()):
+    for delay in s.delay_values:
         parts.append(threshold(s, f"success rate at {delay:g} s delay", "", m,
                                _delay_success(s, delay), lower=th.success_rate))
     return parts
