@@ -51,6 +51,7 @@ FINAL_OUTPUTS = [
     "results/eval/summary.csv",
     "figures/fig08.png",
     "figures/fig08_extra.png",
+    "figures/scores.png",
     "results/table3.csv",
     "figures/fig14.png",
     "results/claims.csv",

@@ -1,13 +1,8 @@
 # Figures and tables of the paper, drawn from the pipeline's files only.
 
-from auvpaper.study import expert_dir
-
-# Expert replicates and their selection tables. With the replicate layout (experts.seeds):
-# results/experts/e{k}/selection.csv; until it lands, today's single expert (experts.seed,
-# results/experts/selection.csv). The lead replaces these two lines by common.smk's names.
-_REPLICATES = list(config["experts"].get("seeds", [config["experts"]["seed"]]))
-_SELECTIONS = ([f"{expert_dir(k)}/selection.csv" for k in _REPLICATES]
-               if "seeds" in config["experts"] else ["results/experts/selection.csv"])
+# The expert replicates' selection tables (results/experts/e{k}/selection.csv, experts.seeds).
+_REPLICATES = EXPERT_SEEDS
+_SELECTIONS = [f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS]
 
 
 rule fig08:
@@ -135,7 +130,9 @@ rule fig_episodes:
                          task=EVAL_TASKS),
         baseline=expand("results/eval/{method}/seed{seed}/{task}.h5",
                         method=config["roles"]["baseline"], seed=SEEDS[0], task=EVAL_TASKS),
-        expert=expand("results/eval/expert/{task}.h5", task=EVAL_TASKS),
+        # the expert replicate the first seed's imitation run learnt from, on the same episode
+        expert=expand("results/eval/expert/e{replicate}/{task}.h5", task=EVAL_TASKS,
+                      replicate=expert_of(SEEDS[0], EXPERT_SEEDS)),
     output:
         fig09=report("figures/fig09.png", caption="../report/fig09.rst", category="Figures"),
         fig09_pdf="figures/fig09.pdf",

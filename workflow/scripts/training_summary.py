@@ -9,9 +9,6 @@ Inputs and params the rule gives:
   an expert: magail and bc do, ippo does not), ``params.seeds``: ``runs.seeds``,
   ``params.expert_seeds``: ``experts.seeds``.
 A run's replicate is ``auvpaper.study.expert_of(seed, expert_seeds)``.
-
-Until the replicate layout lands, a rule that gives the single ``input.selection`` (today's
-results/experts/selection.csv) and no ``expert_seeds`` is read as one replicate, ``experts.seed``.
 """
 
 from auvpaper.eval.summary import write_summary
@@ -22,13 +19,9 @@ IMITATION_KINDS = ("magail", "bc")
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     p, i = snakemake.params, snakemake.input  # noqa: F821
-    if p.get("expert_seeds") is not None:
-        expert_seeds = list(p.expert_seeds)
-        selections = dict(zip(expert_seeds, i.selections, strict=True))
-    else:  # today's single-expert layout
-        expert_seeds = [int(snakemake.config["experts"]["seed"])]  # noqa: F821
-        selections = {expert_seeds[0]: i.selection}
-    methods = p.methods if isinstance(p.methods, dict) else snakemake.config["methods"]  # noqa: F821
+    expert_seeds = list(p.expert_seeds)
+    selections = dict(zip(expert_seeds, i.selections, strict=True))
+    methods = p.methods
     keys = [(m, s) for m in p.methods for s in p.seeds]
     curves = dict(zip(keys, i.curves, strict=True))
     replicate = {(m, s): expert_of(s, expert_seeds) if methods[m]["kind"] in IMITATION_KINDS

@@ -57,6 +57,15 @@ class BatchedMLP(nn.Module):
                 x = self.activation(x)
         return x
 
+    def forward_t(self, x: torch.Tensor) -> torch.Tensor:
+        """The same as ``forward`` but the output transposed: (n, B, in) -> (n, out, B). Small
+        outputs (the 10 logits) then lie along the batch, where softmax-like reductions over
+        them vectorise (log_softmax over a last axis of 10 is ~10x slower here)."""
+        for w, b in zip(self.weights[:-1], self.biases[:-1], strict=True):
+            x = self.activation(torch.baddbmm(b, x, w))
+        w, b = self.weights[-1], self.biases[-1]
+        return torch.baddbmm(b.transpose(1, 2), w.transpose(1, 2), x.transpose(1, 2))
+
 
 class ActorCritic(nn.Module):
     """Actors and critics of both AUVs (agent 0 leader, 1 follower).
@@ -87,12 +96,18 @@ class ActorCritic(nn.Module):
         return cls(obs_size, num_actions, config.networks.hidden, config.networks.activation,
                    generator)
 
+    def forward_t(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Log-probabilities transposed, (A, width, B), and values (A, B) for observations
+        (A, B, obs): the layout the PPO update and sampling use (see ``BatchedMLP.forward_t``)."""
+        out = self.nets.forward_t(obs.repeat(2, 1, 1))
+        n = self.num_agents
+        logp = torch.log_softmax(out[:n] + self.logit_mask.transpose(1, 2), dim=1)
+        return logp, out[n:, 0, :]
+
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Log-probabilities (A, B, width) and values (A, B) for observations (A, B, obs)."""
-        out = self.nets(obs.repeat(2, 1, 1))
-        n = self.num_agents
-        logp = torch.log_softmax(out[:n] + self.logit_mask, dim=-1)
-        return logp, out[n:, :, 0]
+        logp, value = self.forward_t(obs)
+        return logp.transpose(1, 2), value
 
     def log_probs(self, obs: torch.Tensor) -> torch.Tensor:
         """(A, B, width) log-probabilities; actions an agent lacks get ~ -1e9."""
@@ -119,11 +134,11 @@ class ActorCritic(nn.Module):
         """Actions (A, B) by inverse CDF from ``uniform`` draws (A, B) in [0, 1), and their
         log-probabilities: each agent's draw is its own, so a run's actions do not depend on
         which other runs share the batch (torch.multinomial takes one generator per call)."""
-        logp = self.log_probs(obs)
-        cdf = logp.exp().cumsum(-1)
-        actions = (cdf <= uniform.unsqueeze(-1)).sum(-1)
+        logp = self.forward_t(obs)[0]  # (A, width, B)
+        cdf = logp.exp().cumsum(1)
+        actions = (cdf <= uniform.unsqueeze(1)).sum(1)
         actions = torch.minimum(actions, self.last_action)  # rounding: cdf[-1] may be < 1
-        return actions, logp.gather(-1, actions.unsqueeze(-1)).squeeze(-1)
+        return actions, logp.gather(1, actions.unsqueeze(1)).squeeze(1)
 
 
 

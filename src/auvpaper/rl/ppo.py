@@ -104,13 +104,13 @@ def update(model: ActorCritic, optimizer: StackedAdam, batch: Batch, settings: P
         old = batch.logp[rows, idx]
         if settings.normalize_advantages:
             adv = (adv - adv.mean(1, keepdim=True)) / (adv.std(1, keepdim=True) + 1e-8)
-        logp_all, value = model(obs)
-        logp = logp_all.gather(-1, act.unsqueeze(-1)).squeeze(-1)
+        logp_all, value = model.forward_t(obs)  # (K*A, width, size), (K*A, size)
+        logp = logp_all.gather(1, act.unsqueeze(1)).squeeze(1)
         ratio = (logp - old).exp()
         surrogate = torch.min(ratio * adv, ratio.clamp(1 - settings.clip, 1 + settings.clip) * adv)
         policy_loss = -surrogate.mean(1)  # (K*A,)
         value_loss = 0.5 * (value - ret).pow(2).mean(1)
-        entropy = -(logp_all.exp() * logp_all).sum(-1).mean(1)
+        entropy = -(logp_all.exp() * logp_all).sum(1).mean(1)
         loss = policy_loss + settings.value_coef * value_loss - settings.entropy_coef * entropy
         optimizer.zero_grad()
         (loss * weight).sum().backward()  # runs and agents are independent terms
