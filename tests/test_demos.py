@@ -11,8 +11,8 @@ import torch
 
 from auvpaper.config import load_config
 from auvpaper.data import DemoFileError, inspect, load_demos, write_demos
-from auvpaper.eval.rollout import rollout
 from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.rollout import rollout
 from conftest import CI_CONFIG
 
 

@@ -10,8 +10,8 @@ import torch
 from auvpaper.config import load_config
 from auvpaper.data import load_demos
 from auvpaper.eval.evaluate import METRIC_COLUMNS, episode_metrics, evaluate, path_length
-from auvpaper.eval.rollout import Episode
 from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.rollout import Episode
 from conftest import CI_CONFIG
 
 
@@ -60,3 +60,26 @@ def test_evaluate_writes_traces_and_metrics(tmp_path):
     o = load_demos(traces["original"])
     assert o.attrs["seed"] == d.attrs["seed"]
     assert not math.isnan(frame.path_length_leader.iloc[0])
+
+
+def test_delay_sweep_writes_the_paths_it_is_given(tmp_path, ci_config_for_delay):
+    """The rule's outputs name the files (any names); a missing table is an error naming it."""
+    from auvpaper.eval.delay import TABLES, delay_sweep
+
+    config = ci_config_for_delay
+    torch.manual_seed(0)
+    model = ActorCritic.from_config(config, 2 + config.sensors.sectors,
+                                    (len(config.actions.leader), len(config.actions.follower)))
+    outputs = {name: tmp_path / f"any_{name}_name.csv" for name in TABLES}
+    frames = delay_sweep(config, {1: model}, outputs)
+    for name in TABLES:
+        assert pd.read_csv(outputs[name]).shape == frames[name].shape
+    assert sorted(frames["episodes"].delay_s.unique()) == [0.0, 0.6]
+    with pytest.raises(ValueError, match=r"missing \['example'\]"):
+        delay_sweep(config, {1: model}, {k: v for k, v in outputs.items() if k != "example"})
+
+
+@pytest.fixture
+def ci_config_for_delay():
+    return load_config(CI_CONFIG, overrides={"delay_sweep": {"delays": [0.0, 0.6],
+                                                             "episodes": 1}})

@@ -59,9 +59,9 @@ def test_episode_figures(tmp_path):
 
     from auvpaper.config import load_config
     from auvpaper.data import write_demos
-    from auvpaper.eval.rollout import rollout
     from auvpaper.plots.episodes import episode_trace, plot_time_series, plot_trajectories
     from auvpaper.rl.networks import ActorCritic
+    from auvpaper.rl.rollout import rollout
 
     config = load_config()
     torch.manual_seed(0)

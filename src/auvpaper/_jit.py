@@ -8,7 +8,9 @@
   the sensors use.
 - ``cache=True`` keeps compiled code between processes. Numba only checks the file of the cached
   function itself, not the kernels inlined into it from other files, so the cache lives in a
-  folder named by a hash of all of this package's kernel sources: any edit starts a fresh cache.
+  folder named by a hash of the kernels' sources: this file and every module of the package that
+  imports it (the simulator's and the environment's kernel files). Editing one of them starts a
+  fresh cache; editing anything else (a plot label, the training loop) keeps the compiled code.
 """
 
 from __future__ import annotations
@@ -24,10 +26,17 @@ FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 _PACKAGE = Path(__file__).resolve().parent
 
 
-def _source_hash() -> str:
+def kernel_files(package: Path = _PACKAGE) -> list[Path]:
+    """This file and the package's modules that import it (those that define kernels)."""
+    return sorted(p for p in package.rglob("*.py")
+                  if p.relative_to(package) == Path("_jit.py")
+                  or "auvpaper._jit import" in p.read_text())
+
+
+def _source_hash(package: Path = _PACKAGE) -> str:
     digest = hashlib.sha256(numba.__version__.encode())
-    for path in sorted(_PACKAGE.rglob("*.py")):
-        digest.update(path.relative_to(_PACKAGE).as_posix().encode())
+    for path in kernel_files(package):
+        digest.update(path.relative_to(package).as_posix().encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 

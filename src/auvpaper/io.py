@@ -37,6 +37,13 @@ def write_text(path: str | os.PathLike, text: str) -> None:
         tmp.write_text(text)
 
 
+def write_csv(frame, path: str | os.PathLike, **kw) -> None:
+    """Atomically write a pandas DataFrame as CSV: no index, floats to 6 significant digits
+    (the project's tables); ``kw`` overrides or extends ``DataFrame.to_csv``'s arguments."""
+    with atomic_path(path) as tmp:
+        frame.to_csv(tmp, **{"index": False, "float_format": "%.6g", **kw})
+
+
 @contextlib.contextmanager
 def redirect_output(log_path: str | os.PathLike | None) -> Iterator[None]:
     """Send stdout, stderr and ``logging`` to ``log_path`` (a rule's log); no-op for None."""

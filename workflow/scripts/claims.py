@@ -3,13 +3,12 @@
 import pandas as pd
 
 from auvpaper.eval.claims import claims_markdown, claims_table
-from auvpaper.io import atomic_path, redirect_output, write_text
+from auvpaper.io import redirect_output, write_csv, write_text
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     i = snakemake.input  # noqa: F821
     table = claims_table(*(pd.read_csv(p) for p in (i.training, i.evaluation, i.delays,
                                                      i.selection, i.table3)))
-    with atomic_path(snakemake.output.csv) as tmp:  # noqa: F821
-        table.to_csv(tmp, index=False)
+    write_csv(table, snakemake.output.csv, float_format=None)  # noqa: F821
     write_text(snakemake.output.md, claims_markdown(table))  # noqa: F821
     print(table[["claim", "verdict"]])

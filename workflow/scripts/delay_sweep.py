@@ -1,11 +1,9 @@
 """Rule delay_sweep: MAGAIL-optimal final policies with delayed leader positions."""
 
-from pathlib import Path
-
 import torch
 
 from auvpaper.config import from_dict
-from auvpaper.eval.delay import delay_sweep
+from auvpaper.eval.delay import TABLES, delay_sweep
 from auvpaper.io import redirect_output
 from auvpaper.rl.train import load_model
 
@@ -14,5 +12,6 @@ with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
     models = {s: load_model(config, f) for s, f in zip(snakemake.params.seeds,  # noqa: F821
                                                         snakemake.input.finals, strict=True)}  # noqa: F821
-    frames = delay_sweep(config, models, Path(snakemake.output.episodes).parent)  # noqa: F821
+    outputs = {name: getattr(snakemake.output, name) for name in TABLES}  # noqa: F821
+    frames = delay_sweep(config, models, outputs)
     print(frames["episodes"].groupby("delay_s")[["success", "mean_tracking_error"]].mean())

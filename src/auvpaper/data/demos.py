@@ -58,7 +58,7 @@ def git_commit() -> str:
 
 def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: int,
                 metadata: dict[str, Any] | None = None) -> None:
-    """Write rolled-out episodes (``auvpaper.eval.rollout.Episode`` with traces) to ``path``."""
+    """Write rolled-out episodes (``auvpaper.rl.rollout.Episode`` with traces) to ``path``."""
     rng = config.sensors.range
     returns = np.array([e.returns for e in episodes]).reshape(-1, 2)
     with atomic_path(path) as tmp, h5py.File(tmp, "w", track_order=True) as f:

@@ -28,6 +28,7 @@ import numpy as np
 from auvpaper._jit import kernel
 from auvpaper.config import Config, check_value, load_config
 from auvpaper.env import equations as eq
+from auvpaper.env.equations import observation_scale
 from auvpaper.sim import current as gm
 from auvpaper.sim import dynamics as dyn
 from auvpaper.sim.scenarios import task_obstacles
@@ -266,13 +267,6 @@ def _first_episode_seeds(base_seed, seeds):
         seeds[i] = gm.episode_seed(base_seed, i, 0)
 
 
-def observation_scale(config: Config) -> np.ndarray:
-    """(2, 2+q) divisors that normalise the raw observations (what the policies see)."""
-    o, q = config.observation_scale, config.sensors.sectors
-    return np.array([[o.leader_distance, o.angle] + [o.sector] * q,
-                     [o.follower_distance, o.angle] + [o.sector] * q])
-
-
 def _action_table(actions) -> np.ndarray:
     return np.array([[a.fin1, a.rotor] for a in actions], dtype=float)
 
@@ -502,7 +496,7 @@ class FormationBatch:
         obs = self._obs.copy()
         return StepOutput(
             obs=obs,
-            obs_norm=obs / self.obs_scale,
+            obs_norm=eq.normalise(obs, self.obs_scale),
             reward=rew,
             terminated=term,
             truncated=trunc,

@@ -72,6 +72,28 @@ TrackingParams = namedtuple(
     "TrackingParams", ["distance_target", "distance_scale", "heading_scale"]
 )
 
+# Upper bound of the observed distances g_L, g_F in m (the observation space's Box): the task area
+# (150 m x 60 m by default, diagonal 162 m) plus the one control step an AUV may travel outside it
+# before the episode ends, plus the leader's extrapolated history before t = 0 under a delay.
+OBSERVED_DISTANCE_MAX = 250.0
+
+
+def observation_scale(config: Config) -> np.ndarray:
+    """(2, 2+q) divisors of the raw observations [g, a, d_1..d_q] (leader row, follower row)."""
+    o, q = config.observation_scale, config.sensors.sectors
+    return np.array([[o.leader_distance, o.angle] + [o.sector] * q,
+                     [o.follower_distance, o.angle] + [o.sector] * q])
+
+
+def normalise(obs: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """What the policies see (SPEC §4): raw observations / ``observation_scale``.
+
+    ``obs`` (..., 2, 2+q) with ``scale`` from ``observation_scale``, or one agent's (..., 2+q)
+    with that agent's row of it. The environment, the discriminators' expert pairs and BC's
+    demonstrations all normalise here.
+    """
+    return obs / scale
+
 
 def reward_params(config: Config) -> tuple[RewardParams, np.ndarray]:
     """Reward coefficients and the (B, 3) obstacle bands [lower, upper, reward]."""

@@ -22,14 +22,14 @@ from auvpaper.env.batch import AGENTS, FormationBatch, StepOutput
 def _observation_box(config: Config, scale: np.ndarray) -> spaces.Box:
     """Bounds of one agent's normalised observation: raw bounds / ``observation_scale``.
 
-    Distances are bounded by 250 m (beyond the task area, which an AUV leaves by at most one
-    step before the episode ends), angles by pi (wrapped), sectors by the sensor range.
+    Distances are bounded by ``equations.OBSERVED_DISTANCE_MAX`` (see its reason), angles by pi
+    (wrapped), sectors by the sensor range.
     """
     q = config.sensors.sectors
     raw_low = np.array([0.0, -np.pi] + [0.0] * q)
-    raw_high = np.array([250.0, np.pi] + [config.sensors.range] * q)
-    return spaces.Box(low=(raw_low / scale).astype(np.float32),
-                      high=(raw_high / scale).astype(np.float32), dtype=np.float32)
+    raw_high = np.array([eq.OBSERVED_DISTANCE_MAX, np.pi] + [config.sensors.range] * q)
+    return spaces.Box(low=eq.normalise(raw_low, scale).astype(np.float32),
+                      high=eq.normalise(raw_high, scale).astype(np.float32), dtype=np.float32)
 
 
 class FormationParallelEnv(ParallelEnv):

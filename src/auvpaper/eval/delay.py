@@ -2,25 +2,36 @@
 
 For each delay, the same episodes (``delay_sweep.seed``) are run with each seed's final policy.
 The tracking error e_t (Eq. 22, from the true positions) is recorded at every control step.
-Outputs: one row per episode (``episodes.csv``) and the per-step mean and quartiles over all
-episodes and seeds (``steps.csv``), plus the per-step series of the documented example episode
-(episode 0 of the first seed) in ``example.csv``.
+Three tables (``TABLES``), written to the paths the caller gives (a rule's outputs): one row per
+episode (``episodes``), the per-step mean and quartiles over all episodes and seeds (``steps``),
+and the per-step series of the documented example episode (episode 0 of the first seed,
+``example``).
 """
 
 from __future__ import annotations
 
-from pathlib import Path
+import os
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
 
 from auvpaper.config import Config
-from auvpaper.eval.rollout import rollout
-from auvpaper.io import atomic_path
+from auvpaper.io import write_csv
 from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.rollout import rollout
+
+TABLES = ("episodes", "steps", "example")
 
 
-def delay_sweep(config: Config, models: dict[int, ActorCritic], out_dir: str | Path) -> dict:
+def delay_sweep(config: Config, models: dict[int, ActorCritic],
+                outputs: Mapping[str, str | os.PathLike]) -> dict:
+    """Run the sweep with each seed's final policy; write ``outputs[name]`` for every name of
+    ``TABLES`` and return the tables by name."""
+    missing = [name for name in TABLES if name not in outputs]
+    if missing:
+        raise ValueError(f"delay_sweep needs an output path for each of {TABLES}; missing "
+                         f"{missing}")
     d = config.delay_sweep
     greedy = config.evaluation.greedy
     period = config.sim.control_period_s
@@ -49,10 +60,8 @@ def delay_sweep(config: Config, models: dict[int, ActorCritic], out_dir: str | P
             step_rows.append({"delay_s": delay, "step": k, "time_s": k * period,
                               "mean": col.mean(), "q25": np.quantile(col, 0.25),
                               "q75": np.quantile(col, 0.75), "episodes": len(col)})
-    out = Path(out_dir)
-    frames = {"episodes": pd.DataFrame(episode_rows), "steps": pd.DataFrame(step_rows),
-              "example": pd.DataFrame(example_rows)}
+    frames = dict(zip(TABLES, map(pd.DataFrame, (episode_rows, step_rows, example_rows)),
+                      strict=True))
     for name, frame in frames.items():
-        with atomic_path(out / f"{name}.csv") as tmp:
-            frame.to_csv(tmp, index=False, float_format="%.6g")
+        write_csv(frame, outputs[name])
     return frames

@@ -15,9 +15,9 @@ import pandas as pd
 
 from auvpaper.config import Config
 from auvpaper.data.demos import write_demos
-from auvpaper.eval.rollout import Episode, rollout
-from auvpaper.io import atomic_path
+from auvpaper.io import write_csv
 from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.rollout import Episode, rollout
 
 METRIC_COLUMNS = ["method", "seed", "task", "greedy", "episodes", "success_rate",
                   "return_leader", "return_follower", "path_length_leader",
@@ -81,6 +81,5 @@ def evaluate(config: Config, model: ActorCritic, method: str, seed: int | None,
             "task": task, "greedy": ev.greedy, **(metadata or {})})
         rows.append(summarise_task(episodes, config, method, seed, task))
     frame = pd.DataFrame(rows, columns=METRIC_COLUMNS)
-    with atomic_path(metrics_csv) as tmp:
-        frame.to_csv(tmp, index=False, float_format="%.6g")
+    write_csv(frame, metrics_csv)
     return frame

@@ -17,11 +17,11 @@ import torch
 from auvpaper import __version__
 from auvpaper.config import Config
 from auvpaper.data.demos import AGENTS, Demonstrations
-from auvpaper.env.batch import observation_scale
-from auvpaper.eval.rollout import rollout
+from auvpaper.env.equations import normalise, observation_scale
 from auvpaper.io import atomic_path
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.rollout import rollout
 from auvpaper.rl.train import CURVE_COLUMNS
 
 
@@ -50,7 +50,7 @@ def accuracy(model: ActorCritic, obs: torch.Tensor, actions: torch.Tensor) -> np
 
 def demo_tensors(config: Config, demos: Demonstrations) -> tuple[torch.Tensor, torch.Tensor]:
     scale = observation_scale(config)
-    obs = torch.stack([torch.as_tensor(demos.obs[a] / scale[k], dtype=torch.float32)
+    obs = torch.stack([torch.as_tensor(normalise(demos.obs[a], scale[k]), dtype=torch.float32)
                        for k, a in enumerate(AGENTS)])
     actions = torch.stack([torch.as_tensor(demos.actions[a]) for a in AGENTS])
     return obs, actions

@@ -17,6 +17,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from auvpaper.data.demos import AGENTS, DemoFileError, Demonstrations
+from auvpaper.env.equations import normalise
 from auvpaper.rl.networks import BatchedMLP
 
 
@@ -70,7 +71,7 @@ class ExpertSampler:
         self.generator = generator
         self.obs, self.actions, self.groups = [], [], []
         for k, agent in enumerate(AGENTS):
-            obs = torch.as_tensor(demos.obs[agent] / obs_scale[k], dtype=torch.float32)
+            obs = torch.as_tensor(normalise(demos.obs[agent], obs_scale[k]), dtype=torch.float32)
             self.obs.append(obs)
             self.actions.append(torch.as_tensor(demos.actions[agent]))
             detected = torch.as_tensor(demos.obstacle_detected[agent])

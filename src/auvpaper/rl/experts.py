@@ -21,10 +21,10 @@ import numpy as np
 import pandas as pd
 
 from auvpaper.config import Config
-from auvpaper.eval.rollout import rollout, summarise
-from auvpaper.io import atomic_path
+from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic, combine_agents
+from auvpaper.rl.rollout import rollout, summarise
 
 log = logging.getLogger(__name__)
 AGENTS = ("leader", "follower")
@@ -117,8 +117,7 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
             log.info("snapshot %d %s: %.1f (success %.2f)", episode, agent,
                      s["mean_return"][k], s["success_rate"])
     cand = pd.DataFrame(rows)
-    with atomic_path(candidates_csv) as tmp:
-        cand.to_csv(tmp, index=False, float_format="%.6g")
+    write_csv(cand, candidates_csv)
 
     def alone(agent, episode):
         m = cand[(cand.agent == agent) & (cand.checkpoint_episode == episode)]
@@ -150,8 +149,7 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
                         "success_rate": s["success_rate"], "target": targets[k],
                         "alone_return": alone(a, ep), "episodes": s["episodes"],
                         "greedy": e.greedy})
-    with atomic_path(selection_csv) as tmp:
-        pd.DataFrame(out, columns=SELECTION_COLUMNS).to_csv(tmp, index=False, float_format="%.6g")
+    write_csv(pd.DataFrame(out, columns=SELECTION_COLUMNS), selection_csv)
     return choices
 
 

@@ -127,7 +127,6 @@ def write_table(cal: Calibration, path) -> None:
     """Write the calibration rows as CSV (atomically)."""
     import pandas as pd
 
-    from auvpaper.io import atomic_path
+    from auvpaper.io import write_csv
 
-    with atomic_path(path) as tmp:
-        pd.DataFrame(cal.rows()).to_csv(tmp, index=False, float_format="%.6g")
+    write_csv(pd.DataFrame(cal.rows()), path)

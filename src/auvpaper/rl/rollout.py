@@ -1,5 +1,8 @@
 """Roll out a pair of policies on the batched environment for a set of episodes.
 
+A learner utility (expert selection, BC's learning curve) that evaluation also uses; it lives in
+``rl`` so that ``rl`` never imports ``eval``.
+
 Episode j of a rollout with seed s has the episode seed ``episode_seed(s, j, 0)``, whatever the
 batch size, so every method can be evaluated on the same episodes. Actions are sampled from the
 policy or taken greedily (arg-max); which one is an argument and is recorded by callers.
