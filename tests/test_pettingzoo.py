@@ -6,6 +6,7 @@ from pettingzoo.test import parallel_api_test, parallel_seed_test
 
 from auvpaper.config import load_config
 from auvpaper.env import FormationBatch, parallel_env
+from auvpaper.env import equations as eq
 
 
 @pytest.mark.parametrize("task", ["original", "dense_closure"])
@@ -78,3 +79,64 @@ def test_observations_stay_inside_the_declared_box(angle_scale):
     # random steering swings the leader's angle past pi/3 (outside a [-1, 1] box when scaled by
     # pi/3) and the follower's to its failure bound pi/3
     assert seen[0] > np.pi / 3 and seen[1] > 1.0
+
+
+@pytest.mark.parametrize("task", ["original", "continuous", "dense_closure"])
+def test_every_info_value_becomes_a_tensor(task):
+    """Standard clients (TorchRL, BenchMARL) turn every info value into a tensor."""
+    torch = pytest.importorskip("torch")
+    env = parallel_env(task=task, delay_s=0.6)
+    rng = np.random.default_rng(1)
+    reasons = set()
+    for episode in range(3):
+        _, infos = env.reset(seed=episode)
+        shapes = {a: {k: torch.as_tensor(v).shape for k, v in i.items()} for a, i in infos.items()}
+        while env.agents:
+            actions = {a: int(rng.integers(env.action_space(a).n)) for a in env.agents}
+            *_, infos = env.step(actions)
+            for agent, info in infos.items():
+                for key, value in info.items():
+                    t = torch.as_tensor(value)  # raises for strings, lists, ints >= 2**63
+                    assert t.shape == shapes[agent][key], (agent, key)  # fixed shape
+        reasons.add(infos["leader"]["reason"])
+        assert infos["leader"]["reason"] != 0  # the last step says why the episode ended
+        assert eq.reason_names(infos["leader"]["reason"])
+    assert all(set(eq.reason_names(r)) <= set(env.reason_names.values()) for r in reasons)
+    assert isinstance(env.episode_seed, int) and env.episode_seed >= 0
+
+
+def test_episode_seed_attribute_replays_the_episode():
+    env = parallel_env()
+    env.reset(seed=5)
+    env.reset()  # the next episode of the row: its seed is only an attribute
+    core = FormationBatch(1)
+    out = core.reset(episode_seeds=np.array([env.episode_seed], dtype=np.uint64))
+    np.testing.assert_array_equal(env.state(), out.obs_norm[0].reshape(-1).astype(np.float32))
+
+
+def test_action_for_an_unknown_agent_is_named():
+    env = parallel_env()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"agents that do not exist: \['follower2'\]"):
+        env.step({"leader": 0, "follower": 0, "follower2": 1})
+
+
+def test_config_delay_is_used_unless_delay_s_is_passed():
+    config = load_config(overrides={"world": {"delay_s": 0.6}})
+    assert parallel_env(config=config).delay_s == 0.6
+    assert parallel_env(config=config, delay_s=0.0).delay_s == 0.0
+    assert parallel_env().delay_s == 0.0
+    with pytest.raises(ValueError, match="world.delay_s: bad value 11"):
+        parallel_env(delay_s=11)
+
+
+def test_torchrl_pettingzoo_wrapper_runs_a_few_steps():
+    """TorchRL's wrapper (what BenchMARL users use) resets and steps our env (optional)."""
+    pytest.importorskip("torchrl")
+    from torchrl.envs.libs.pettingzoo import PettingZooWrapper
+
+    env = PettingZooWrapper(env=parallel_env(), categorical_actions=True, seed=0)
+    td = env.rollout(5)
+    assert td.batch_size[0] == 5
+    assert td["leader", "info", "reason"].shape == (5, 1)  # (steps, agents in the group)
+    assert td["follower", "info", "position"].shape == (5, 1, 2)

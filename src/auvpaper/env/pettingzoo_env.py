@@ -2,8 +2,13 @@
 
 Agents "leader" and "follower"; actions are indices into the paper's Table 1 / Table 2
 (``config.actions``); observations are the normalised vectors [g, a, d_1..d_6] / scale that the
-policies see. ``infos[agent]`` holds the raw values and the vehicle's pose. All dynamics,
-observations and rewards come from ``FormationBatch``; this class only reshapes them.
+policies see. ``infos[agent]`` holds the raw values and the vehicle's pose, every value a number
+or a fixed-shape float array (so standard clients, e.g. TorchRL's PettingZooWrapper, can turn
+them into tensors): ``reason`` is the bit mask of why the episode ended (0 while it runs; the
+bits' names are ``FormationParallelEnv.reason_names``, i.e. ``equations.REASON_NAMES``). The
+episode's 64-bit seed, which may exceed a signed 64-bit integer, is the attribute
+``episode_seed``. All dynamics, observations and rewards come from ``FormationBatch``; this
+class only reshapes them.
 """
 
 from __future__ import annotations
@@ -36,11 +41,12 @@ class FormationParallelEnv(ParallelEnv):
     """Leader-follower formation task with obstacles (Fang et al. 2022, §4.2)."""
 
     metadata = {"name": "auvpaper_formation_v0", "render_modes": [], "is_parallelizable": True}
+    reason_names = eq.REASON_NAMES  # bit -> name of infos' "reason" (eq.reason_names decodes)
 
     def __init__(
         self,
         task: str = "original",
-        delay_s: float = 0.0,
+        delay_s: float | None = None,
         config: Config | None = None,
         render_mode: str | None = None,
     ) -> None:
@@ -66,6 +72,7 @@ class FormationParallelEnv(ParallelEnv):
         }
         self._seeded = False
         self._last: StepOutput | None = None
+        self.episode_seed: int | None = None  # seed of the current episode (replayable)
 
     def observation_space(self, agent: str) -> spaces.Box:
         return self._observation_spaces[agent]
@@ -83,6 +90,7 @@ class FormationParallelEnv(ParallelEnv):
             out = self._batch.reset_done(rows=np.ones(1, dtype=bool))
         self._seeded = True
         self._last = out
+        self.episode_seed = int(out.episode_seed[0])
         self.agents = list(AGENTS)
         return self._observations(out), self._infos(out)
 
@@ -92,6 +100,10 @@ class FormationParallelEnv(ParallelEnv):
         missing = [a for a in self.agents if a not in actions]
         if missing:
             raise ValueError(f"step() needs an action for every agent; missing {missing}")
+        unknown = [a for a in actions if a not in self.agents]
+        if unknown:
+            raise ValueError(f"step() got actions for agents that do not exist: {unknown} "
+                             f"(agents: {self.agents})")
         out = self._batch.step(
             np.array([actions["leader"]]).reshape(1), np.array([actions["follower"]]).reshape(1)
         )
@@ -121,7 +133,6 @@ class FormationParallelEnv(ParallelEnv):
         return {a: out.obs_norm[0, k].astype(np.float32) for k, a in enumerate(AGENTS)}
 
     def _infos(self, out: StepOutput) -> dict[str, dict[str, Any]]:
-        reasons = eq.reason_names(int(out.reason[0]))
         infos = {}
         for k, a in enumerate(AGENTS):
             infos[a] = {
@@ -132,19 +143,19 @@ class FormationParallelEnv(ParallelEnv):
                 "d": out.obs[0, k, 2:].copy(),
                 "clearance": float(out.clearance[0, k]),
                 "success": bool(out.success[0]),
-                "reasons": reasons,
+                "reason": int(out.reason[0]),  # bits of reason_names
                 "tracking_error": float(out.tracking_error[0]),
                 "step": int(out.steps[0]),
-                "episode_seed": int(out.episode_seed[0]),
             }
         return infos
 
 
 def parallel_env(
     task: str = "original",
-    delay_s: float = 0.0,
+    delay_s: float | None = None,
     config: Config | None = None,
     render_mode: str | None = None,
 ) -> FormationParallelEnv:
-    """The formation task as a PettingZoo ParallelEnv (see FormationParallelEnv)."""
+    """The formation task as a PettingZoo ParallelEnv (see FormationParallelEnv); ``delay_s``
+    defaults to the config's ``world.delay_s``."""
     return FormationParallelEnv(task=task, delay_s=delay_s, config=config, render_mode=render_mode)
