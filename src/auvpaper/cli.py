@@ -78,13 +78,18 @@ def _cmd_demos_inspect(args: argparse.Namespace) -> int:
     return 0
 
 
+def _config_and_json(parser: argparse.ArgumentParser, json_help: str = "print one JSON object"):
+    """The options every config-reading command has: ``--config`` and ``--json``."""
+    parser.add_argument("--config", help="YAML file merged over the default config.yaml")
+    parser.add_argument("--json", action="store_true", help=json_help)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="auvpaper", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 
     cal = sub.add_parser("calibrate", help="steady speeds and turning circles of the vehicle")
-    cal.add_argument("--config", help="YAML file merged over the default config.yaml")
-    cal.add_argument("--json", action="store_true", help="print one JSON object")
+    _config_and_json(cal)
     cal.set_defaults(func=_cmd_calibrate)
 
     bench = sub.add_parser("bench", help="throughput benchmarks")
@@ -93,14 +98,12 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--num-envs", type=int, help="parallel episodes (default: bench.num_envs)")
     env.add_argument("--steps", type=int, help="control steps to time (default: bench.steps)")
     env.add_argument("--task", default="original")
-    env.add_argument("--config", help="YAML file merged over the default config.yaml")
-    env.add_argument("--json", action="store_true", help="print JSON")
+    _config_and_json(env, "print JSON")
     env.set_defaults(func=_cmd_bench_env)
     trn = bench_sub.add_parser("train", help="IPPO training throughput (episodes/s)")
     trn.add_argument("--episodes", type=int, default=1000, help="training episodes to time")
     trn.add_argument("--ppo", default="paper", help="named PPO settings (config key ppo)")
-    trn.add_argument("--config", help="YAML file merged over the default config.yaml")
-    trn.add_argument("--json", action="store_true", help="print one JSON object")
+    _config_and_json(trn)
     trn.set_defaults(func=_cmd_bench_train)
 
     demos = sub.add_parser("demos", help="demonstration files")
