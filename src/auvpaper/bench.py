@@ -61,34 +61,76 @@ def bench_env(
     }
 
 
-def bench_train(config: Config, episodes: int = 1000, ppo: str = "paper", seed: int = 0) -> dict:
-    """Time IPPO training from scratch for ``episodes`` episodes on one thread.
+def _bench_demos(config: Config, pairs: int = 4096, seed: int = 0):
+    """Demonstrations for a MAGAIL benchmark: random-policy pairs from the environment. Their
+    quality does not matter for throughput; the obstacle flag alternates so both of balanced
+    sampling's groups exist."""
+    from auvpaper.data.demos import AGENTS, Demonstrations
 
-    Episodes are short early in training, so episodes/s depends on the budget; env steps/s and
-    the mean episode length are reported beside it. Kernel compilation is excluded, as in
-    ``bench_env`` (a cold numba cache would otherwise cost ~15 s of a ~25 s run).
+    env = FormationBatch(16, config=config)
+    rng = np.random.default_rng(seed)
+    out = env.reset(seed=seed)
+    obs = []
+    while sum(len(o) for o in obs) < pairs:
+        obs.append(out.obs)
+        out = env.step(rng.integers(0, env.num_actions[0], 16),
+                       rng.integers(0, env.num_actions[1], 16))
+        if out.done.any():
+            out = env.reset_done()
+    flat = np.concatenate(obs)[:pairs]  # (M, A, obs)
+    m = len(flat)
+    return Demonstrations(
+        path=Path("<benchmark demonstrations>"),
+        obs={a: flat[:, k] for k, a in enumerate(AGENTS)},
+        actions={a: rng.integers(0, env.num_actions[k], m) for k, a in enumerate(AGENTS)},
+        rewards={a: np.zeros(m) for a in AGENTS},
+        obstacle_detected={a: np.arange(m) % 2 == 0 for a in AGENTS},
+        episode=np.zeros(m, dtype=int), returns=np.zeros((1, 2)), success=np.zeros(1, bool),
+        lengths=np.array([m]), attrs={})
+
+
+def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: int = 300,
+                threads: int = 1) -> dict:
+    """Aggregate training throughput of ``seeds`` runs of ``method`` trained as one group
+    (``auvpaper.rl.train.train_group``), ``episodes`` episodes each, from scratch.
+
+    Episodes are short early in training, so episodes/s depends on the budget: compare group
+    sizes at the same budget, in one run. Kernel compilation is excluded, as in ``bench_env``.
     """
     import tempfile
 
-    from auvpaper.rl.train import RunSpec, train
+    from auvpaper.rl.magail import MagailHook
+    from auvpaper.rl.train import RunSpec, train_group
 
+    m = config.methods[method]
+    if m.kind not in ("ippo", "magail"):
+        raise ValueError(f"bench train times IPPO and MAGAIL methods; {method!r} is {m.kind}")
     _warm_up(FormationBatch(1, config=config))
-    spec = RunSpec(run="bench", seed=seed, ppo=config.ppo[ppo], episodes=episodes,
-                   checkpoint_every=episodes + 1)
+    run_seeds = list(range(1, seeds + 1))
+    specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo], episodes=episodes,
+                     checkpoint_every=episodes + 1) for s in run_seeds]
+    hook = None
+    if m.kind == "magail":
+        demos = _bench_demos(config)
+        hook = MagailHook(config, [demos] * seeds, m.sampling, run_seeds,
+                          config.training.num_envs)
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
-        curve = train(config, spec, tmp, threads=1)
+        curves = train_group(config, specs, [Path(tmp) / f"seed{s}" for s in run_seeds],
+                             threads=threads, hook=hook)
         seconds = time.perf_counter() - start
-    steps = int(curve["length"].sum())
+    steps = int(sum(c["length"].sum() for c in curves))
+    total = episodes * seeds
     return {
-        "episodes": episodes,
-        "ppo": ppo,
+        "seeds": seeds,
+        "method": method,
+        "episodes_per_run": episodes,
         "seconds": seconds,
-        "episodes_per_s": episodes / seconds,
+        "episodes_per_s": total / seconds,
         "env_steps_per_s": steps / seconds,
-        "mean_length": steps / episodes,
-        "num_envs": config.training.num_envs,
-        "threads": 1,
+        "mean_length": steps / total,
+        "num_envs_per_run": config.training.num_envs,
+        "threads": threads,
     }
 
 
@@ -122,11 +164,10 @@ def benchmark_tables(root, jobs_csv, rules_csv):
     The rule of a job is its folder under ``root`` (``benchmarks/{rule}/{wildcards}.tsv``) or
     the file's name for rules without wildcards.
     """
-    from auvpaper.io import atomic_path
+    from auvpaper.io import write_csv
 
     jobs = collect(root)
     rules = per_rule(jobs)
     for frame, path in ((jobs, jobs_csv), (rules, rules_csv)):
-        with atomic_path(path) as tmp:
-            frame.to_csv(tmp, index=False, float_format="%.6g")
+        write_csv(frame, path)
     return jobs, rules

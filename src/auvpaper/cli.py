@@ -51,13 +51,20 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
 def _cmd_bench_train(args: argparse.Namespace) -> int:
     from auvpaper.bench import bench_train
 
-    result = bench_train(load_config(args.config), episodes=args.episodes, ppo=args.ppo)
+    cfg = load_config(args.config)
+    results = [bench_train(cfg, seeds=k, method=args.method, episodes=args.episodes,
+                           threads=args.threads) for k in args.seeds]
     if args.json:
-        print(json.dumps(result))
+        print(json.dumps(results[0] if len(results) == 1 else results))
         return 0
-    print(f"{result['episodes']} training episodes ({result['ppo']} PPO settings, one thread): "
-          f"{result['episodes_per_s']:.1f} episodes/s, {result['env_steps_per_s']:,.0f} "
-          f"env steps/s, mean episode length {result['mean_length']:.0f} steps")
+    base = results[0]["episodes_per_s"] / results[0]["seeds"]
+    print(f"{args.method}, {args.episodes} episodes per run, {args.threads} thread(s); "
+          "aggregate over the runs of one group:")
+    print(f"{'seeds':>6} {'episodes/s':>11} {'per run':>8} {'vs K=1 run':>11}")
+    for r in results:
+        per_run = r["episodes_per_s"] / r["seeds"]
+        print(f"{r['seeds']:>6} {r['episodes_per_s']:>11.1f} {per_run:>8.1f} "
+              f"{r['episodes_per_s'] / base:>10.2f}x")
     return 0
 
 
@@ -78,13 +85,18 @@ def _cmd_demos_inspect(args: argparse.Namespace) -> int:
     return 0
 
 
+def _config_and_json(parser: argparse.ArgumentParser, json_help: str = "print one JSON object"):
+    """The options every config-reading command has: ``--config`` and ``--json``."""
+    parser.add_argument("--config", help="YAML file merged over the default config.yaml")
+    parser.add_argument("--json", action="store_true", help=json_help)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="auvpaper", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 
     cal = sub.add_parser("calibrate", help="steady speeds and turning circles of the vehicle")
-    cal.add_argument("--config", help="YAML file merged over the default config.yaml")
-    cal.add_argument("--json", action="store_true", help="print one JSON object")
+    _config_and_json(cal)
     cal.set_defaults(func=_cmd_calibrate)
 
     bench = sub.add_parser("bench", help="throughput benchmarks")
@@ -93,14 +105,17 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--num-envs", type=int, help="parallel episodes (default: bench.num_envs)")
     env.add_argument("--steps", type=int, help="control steps to time (default: bench.steps)")
     env.add_argument("--task", default="original")
-    env.add_argument("--config", help="YAML file merged over the default config.yaml")
-    env.add_argument("--json", action="store_true", help="print JSON")
+    _config_and_json(env, "print JSON")
     env.set_defaults(func=_cmd_bench_env)
-    trn = bench_sub.add_parser("train", help="IPPO training throughput (episodes/s)")
-    trn.add_argument("--episodes", type=int, default=1000, help="training episodes to time")
-    trn.add_argument("--ppo", default="paper", help="named PPO settings (config key ppo)")
-    trn.add_argument("--config", help="YAML file merged over the default config.yaml")
-    trn.add_argument("--json", action="store_true", help="print one JSON object")
+    trn = bench_sub.add_parser("train", help="training throughput of a group of seeds "
+                               "(aggregate episodes/s)")
+    trn.add_argument("--seeds", type=int, nargs="+", default=[1],
+                     help="group sizes K to time, e.g. 1 3 10 30 (the first is the reference)")
+    trn.add_argument("--method", default="ippo", help="an ippo or magail method (config key "
+                     "methods)")
+    trn.add_argument("--episodes", type=int, default=300, help="training episodes per run")
+    trn.add_argument("--threads", type=int, default=1, help="torch threads")
+    _config_and_json(trn)
     trn.set_defaults(func=_cmd_bench_train)
 
     demos = sub.add_parser("demos", help="demonstration files")

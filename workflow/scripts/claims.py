@@ -10,7 +10,7 @@ Outputs: ``csv`` (one row per claim), ``md``, ``parts`` (one row per claim part 
 import pandas as pd
 
 from auvpaper.eval.claims import Study, claims_markdown, claims_tables, thresholds_from_config
-from auvpaper.io import atomic_path, redirect_output, write_text
+from auvpaper.io import redirect_output, write_csv, write_text
 from auvpaper.roles import roles_from_config
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
@@ -24,8 +24,7 @@ with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
                   selections, roles, demos, p.delay_method, thresholds)
     table, parts = claims_tables(study)
     for frame, path in ((table, out.csv), (parts, out.parts)):
-        with atomic_path(path) as tmp:
-            frame.to_csv(tmp, index=False, float_format="%.6g")
+        write_csv(frame, path)
     write_text(out.md, claims_markdown(table, thresholds))
     print(table[["claim", "verdict", "verdict_first_half", "verdict_second_half", "stable",
                  "replicates_agree"]])

@@ -5,7 +5,7 @@ IPPO, which has none); the experts' own rows have method ``expert`` and seed = r
 
 import pandas as pd
 
-from auvpaper.io import atomic_path, redirect_output
+from auvpaper.io import redirect_output, write_csv
 from auvpaper.study import expert_of
 
 IMITATION_KINDS = ("magail", "bc")
@@ -22,6 +22,5 @@ with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
         return expert_of(int(row.seed), p.expert_seeds) if kind in IMITATION_KINDS else None
 
     frame["expert"] = pd.array([replicate(r) for r in frame.itertuples()], dtype="Int64")
-    with atomic_path(snakemake.output.summary) as tmp:  # noqa: F821
-        frame.to_csv(tmp, index=False, float_format="%.6g")
+    write_csv(frame, snakemake.output.summary)  # noqa: F821
     print(frame.groupby(["method", "task"])["success_rate"].mean())

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.io import atomic_path
+from auvpaper.io import write_csv
 
 SUMMARY_COLUMNS = ["method", "seed", "agent", "expert", "final_return", "expert_return",
                    "normalised_final", "auc_normalised", "episodes_to_90pct", "episodes"]
@@ -105,6 +105,5 @@ def write_summary(curves: Mapping[tuple[str, int], str | Path],
         rows += summarise_run(pd.read_csv(curve_path), key[0], expert, replicate)
     frame = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
     frame["expert"] = frame["expert"].astype("Int64")
-    with atomic_path(path) as tmp:
-        frame.to_csv(tmp, index=False, float_format="%.6g")
+    write_csv(frame, path)
     return frame

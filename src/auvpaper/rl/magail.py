@@ -1,8 +1,8 @@
 """MAGAIL (paper Algorithm 1): IPPO on the discriminators' rewards instead of the task's.
 
 Per episode of experience (so per rollout: ``updates_per_episode`` x episodes finished in it),
-for each run of a group (stacked like the policies, see ``auvpaper.rl.train``), each AUV's discriminator takes ``updates_per_episode`` Adam steps on ``batch_size`` policy pairs
-from the rollout and ``batch_size`` expert pairs (balanced or uniform sampling); then the rollout's
+for each run of a group (stacked like the policies, see ``auvpaper.rl.train``), each AUV's
+discriminator takes ``updates_per_episode`` Adam steps on ``batch_size`` policy pairs from the rollout and ``batch_size`` expert pairs (balanced or uniform sampling); then the rollout's
 pairs are scored with r = -log(1 - D) and the same PPO as the experts updates the policies. The
 evaluation rewards are never used for training: they are only logged, beside the diagnostics
 (``discriminator.csv``: loss, accuracy on expert and on policy pairs, mean reward, and the
@@ -21,8 +21,8 @@ import torch
 
 from auvpaper.config import Config
 from auvpaper.data.demos import Demonstrations
-from auvpaper.env.batch import observation_scale
-from auvpaper.io import atomic_path
+from auvpaper.env.equations import observation_scale
+from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.discriminator import Discriminators, ExpertSampler, gail_reward
 from auvpaper.rl.networks import run_state, stack_runs
@@ -82,7 +82,8 @@ class MagailHook(RewardHook):
         self.obs_size = obs_size
         self.num_envs = num_envs
         self.running = np.zeros((self.runs, num_envs, 2, 2))  # (K, N, agent, [D, eval return])
-        self.finished: list[list[list[float]]] = [[] for _ in seeds]  # per run, [d_L, e_L, d_F, e_F]
+        # per run, one row per finished episode: [d_L, e_L, d_F, e_F]
+        self.finished: list[list[list[float]]] = [[] for _ in seeds]
         self.rows: list[list[list]] = [[] for _ in seeds]
         self.updates = [0] * self.runs
 
@@ -184,8 +185,7 @@ class MagailHook(RewardHook):
         self.updates[run] = int(state["updates"])
 
     def write(self, run: int, out_dir: Path) -> None:
-        with atomic_path(Path(out_dir) / "discriminator.csv") as tmp:
-            pd.DataFrame(self.rows[run], columns=DIAGNOSTIC_COLUMNS).to_csv(
-                tmp, index=False, float_format="%.6g")
+        write_csv(pd.DataFrame(self.rows[run], columns=DIAGNOSTIC_COLUMNS),
+                  Path(out_dir) / "discriminator.csv")
         ckpt.save(Path(out_dir) / "discriminator.pt",
                   {"discriminator": run_state(self.disc.state_dict(), self.runs, run)})

@@ -35,7 +35,7 @@ import torch
 from auvpaper import __version__
 from auvpaper.config import Config, PPOSettings
 from auvpaper.env.batch import FormationBatch
-from auvpaper.io import atomic_path
+from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import ppo
 from auvpaper.rl.networks import ActorCritic, resolve_device, run_state, stack_runs
@@ -371,11 +371,8 @@ def _finish(config: Config, r: _Run, final_state: dict, wall: float,
                                 "model": final_state}]
     ckpt.save(r.paths["snapshots"], {"meta": meta, "snapshots": snapshots})
     ckpt.save(r.paths["final"], {"meta": meta, "model": final_state})
-    with atomic_path(r.paths["diagnostics"]) as tmp:
-        pd.DataFrame(r.diagnostics, columns=DIAGNOSTIC_COLUMNS).to_csv(
-            tmp, index=False, float_format="%.6g")
-    with atomic_path(r.paths["curve"]) as tmp:
-        frame.to_csv(tmp, index=False, float_format="%.6g")
+    write_csv(pd.DataFrame(r.diagnostics, columns=DIAGNOSTIC_COLUMNS), r.paths["diagnostics"])
+    write_csv(frame, r.paths["curve"])
     return frame
 
 
