@@ -2,8 +2,9 @@
 
 Per episode of experience (so per rollout: ``updates_per_episode`` x episodes finished in it),
 for each run of a group (stacked like the policies, see ``auvpaper.rl.train``), each AUV's
-discriminator takes ``updates_per_episode`` Adam steps on ``batch_size`` policy pairs from the rollout and ``batch_size`` expert pairs (balanced or uniform sampling); then the rollout's
-pairs are scored with r = -log(1 - D) and the same PPO as the experts updates the policies. The
+discriminator takes ``updates_per_episode`` Adam steps on ``batch_size`` policy pairs from the
+rollout and ``batch_size`` expert pairs (balanced or uniform sampling); then the rollout's pairs
+are scored with r = -log(1 - D) and the same PPO as the experts updates the policies. The
 evaluation rewards are never used for training: they are only logged, beside the diagnostics
 (``discriminator.csv``: loss, accuracy on expert and on policy pairs, mean reward, and the
 correlation of discriminator-reward returns with evaluation-reward returns over the last 100
