@@ -94,3 +94,35 @@ def test_bc_reaches_near_perfect_accuracy_on_a_tiny_deterministic_set():
     for _ in range(300):
         fit_epoch(model, opt, obs, actions, 64, gen)
     assert (accuracy(model, obs, actions) > 0.97).all()
+
+
+def test_a_magail_run_is_the_same_alone_and_in_a_group(tmp_path):
+    """Seed 2 alone and beside seed 5 (which learns from other demonstrations): the same curve,
+    discriminator diagnostics and final policy, bit for bit."""
+    import pandas as pd
+
+    from auvpaper.config import load_config
+    from auvpaper.rl.magail import MagailHook
+    from auvpaper.rl.train import RunSpec, train_group
+    from conftest import CI_CONFIG
+
+    cfg = load_config(CI_CONFIG, overrides={"training": {"num_envs": 8, "rollout_steps": 16},
+                                            "networks": {"hidden": [16, 16]},
+                                            "magail": {"discriminator": {"hidden": [16, 16]}}})
+    demos = {2: fake_demos(seed=0), 5: fake_demos(seed=1)}
+
+    def group(seeds, name):
+        dirs = [tmp_path / name / f"seed{s}" for s in seeds]
+        hook = MagailHook(cfg, [demos[s] for s in seeds], "balanced", seeds, 8)
+        specs = [RunSpec("magail", s, cfg.ppo["paper"], 40, 100) for s in seeds]
+        train_group(cfg, specs, dirs, hook=hook)
+        return dirs[seeds.index(2)]
+
+    a, b = group([2], "alone"), group([5, 2], "pair")
+    for name in ("curve.csv", "discriminator.csv"):
+        x, y = pd.read_csv(a / name), pd.read_csv(b / name)
+        cols = [c for c in x.columns if c != "wall_s"]
+        pd.testing.assert_frame_equal(x[cols], y[cols])
+    for name, key in (("final.pt", "model"), ("discriminator.pt", "discriminator")):
+        x, y = torch.load(a / name)[key], torch.load(b / name)[key]
+        assert all(torch.equal(x[k], y[k]) for k in x)

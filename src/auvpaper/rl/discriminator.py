@@ -38,14 +38,18 @@ class Discriminators(nn.Module):
         self.net = BatchedMLP([obs_size + self.width, *hidden, 1], activation,
                               out_gains=[1.0] * len(num_actions), generator=generator)
 
-    def forward(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+    def forward(self, obs: torch.Tensor, actions: torch.Tensor,
+                rows: torch.Tensor | None = None) -> torch.Tensor:
+        """Logits (A, B); with ``rows``, only those discriminators (obs (len(rows), B, o))."""
         onehot = F.one_hot(actions, self.width).to(obs.dtype)
-        return self.net(torch.cat([obs, onehot], dim=-1)).squeeze(-1)
+        return self.net(torch.cat([obs, onehot], dim=-1), rows).squeeze(-1)
 
-    def loss(self, expert_obs, expert_actions, policy_obs, policy_actions):
+    def loss(self, expert_obs, expert_actions, policy_obs, policy_actions, rows=None):
         """Binary cross-entropy per agent (expert labelled 1, policy 0) and the accuracies."""
-        le = self(expert_obs, expert_actions)
-        lp = self(policy_obs, policy_actions)
+        b = expert_obs.shape[1]  # both halves through the networks in one batched call
+        logits = self(torch.cat([expert_obs, policy_obs], 1),
+                      torch.cat([expert_actions, policy_actions], 1), rows)
+        le, lp = logits[:, :b], logits[:, b:]
         loss = (F.binary_cross_entropy_with_logits(le, torch.ones_like(le), reduction="none")
                 .mean(1)
                 + F.binary_cross_entropy_with_logits(lp, torch.zeros_like(lp), reduction="none")
@@ -84,9 +88,10 @@ class ExpertSampler:
                             "so balanced expert sampling is impossible (use uniform)")
             self.groups.append(groups)
 
-    def sample(self, size: int) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """(A, size, obs) observations, (A, size) actions and (A, size) obstacle flags."""
-        obs, actions, flags = [], [], []
+    def sample(self, size: int, flags: bool = True):
+        """(A, size, obs) observations, (A, size) actions and, with ``flags``, (A, size)
+        obstacle flags (training does without them: they cost ~4 % of a MAGAIL run)."""
+        obs, actions, detected = [], [], []
         for k in range(len(self.obs)):
             if self.mode == "uniform":
                 idx = torch.randint(len(self.obs[k]), (size,), generator=self.generator)
@@ -98,5 +103,8 @@ class ExpertSampler:
                 idx = torch.cat(parts)
             obs.append(self.obs[k][idx])
             actions.append(self.actions[k][idx])
-            flags.append(torch.isin(idx, self.groups[k][0]))
-        return torch.stack(obs), torch.stack(actions), torch.stack(flags)
+            if flags:
+                detected.append(torch.isin(idx, self.groups[k][0]))
+        if not flags:
+            return torch.stack(obs), torch.stack(actions)
+        return torch.stack(obs), torch.stack(actions), torch.stack(detected)

@@ -96,28 +96,27 @@ class MagailHook(RewardHook):
         counts = [s.updates_per_episode * max(1, e) if t else 0
                   for e, t in zip(rollout.episodes, rollout.training, strict=True)]
         stats = torch.zeros(3, ka)
-        idle_idx = torch.zeros(a_n, s.batch_size, dtype=torch.long)
-        idle_obs = torch.zeros(a_n, s.batch_size, self.obs_size)
         for u in range(max(counts, default=0)):
             active = [u < c for c in counts]
-            weight = torch.tensor(active, dtype=torch.float32).repeat_interleave(a_n)
+            on = [j for j in range(self.runs) if active[j]]
+            # only the active runs' discriminators run (a run past its count makes no step)
+            sel = None if len(on) == self.runs else torch.tensor(
+                [j * a_n + a for j in on for a in range(a_n)])
             idx, e_obs, e_act = [], [], []
-            for j, on in enumerate(active):
-                if on:
-                    idx.append(torch.randint(m, (a_n, s.batch_size), generator=self.generators[j]))
-                    o, a, _ = self.samplers[j].sample(s.batch_size)
-                else:
-                    idx.append(idle_idx)
-                    o, a = idle_obs, idle_idx
+            for j in on:
+                idx.append(torch.randint(m, (a_n, s.batch_size), generator=self.generators[j]))
+                o, a = self.samplers[j].sample(s.batch_size, flags=False)
                 e_obs.append(o)
                 e_act.append(a)
+            rows = (torch.arange(ka) if sel is None else sel).unsqueeze(1)
             idx = torch.cat(idx)
             loss, acc_e, acc_p = self.disc.loss(torch.cat(e_obs), torch.cat(e_act),
-                                                rollout.obs[rows, idx], rollout.actions[rows, idx])
+                                                rollout.obs[rows, idx], rollout.actions[rows, idx],
+                                                sel)
             self.opt.zero_grad()
-            (loss * weight).sum().backward()
+            loss.sum().backward()
             self.opt.step(active)
-            stats += torch.stack([loss.detach(), acc_e, acc_p]) * weight
+            stats[:, rows.squeeze(1)] += torch.stack([loss.detach(), acc_e, acc_p])
         stats /= torch.tensor(counts, dtype=torch.float32).repeat_interleave(a_n)
         with torch.no_grad():
             reward = gail_reward(self.disc(rollout.obs, rollout.actions))

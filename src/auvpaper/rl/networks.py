@@ -49,22 +49,26 @@ class BatchedMLP(nn.Module):
             self.biases.append(nn.Parameter(torch.zeros(n, 1, fan_out)))
         self.activation = ACTIVATIONS[activation]
 
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
+    def forward(self, x: torch.Tensor, rows: torch.Tensor | None = None) -> torch.Tensor:
+        """(n, B, in) -> (n, B, out); with ``rows``, only those models: (len(rows), B, in) ->
+        (len(rows), B, out), gradients flowing back into those rows of the parameters."""
         last = len(self.weights) - 1
         for k, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
+            if rows is not None:
+                w, b = w.index_select(0, rows), b.index_select(0, rows)
             x = torch.baddbmm(b, x, w)
             if k < last:
                 x = self.activation(x)
         return x
 
-    def forward_t(self, x: torch.Tensor) -> torch.Tensor:
+    def forward_t(self, x: torch.Tensor, rows: torch.Tensor | None = None) -> torch.Tensor:
         """The same as ``forward`` but the output transposed: (n, B, in) -> (n, out, B). Small
         outputs (the 10 logits) then lie along the batch, where softmax-like reductions over
         them vectorise (log_softmax over a last axis of 10 is ~10x slower here)."""
-        for w, b in zip(self.weights[:-1], self.biases[:-1], strict=True):
-            x = self.activation(torch.baddbmm(b, x, w))
-        w, b = self.weights[-1], self.biases[-1]
-        return torch.baddbmm(b.transpose(1, 2), w.transpose(1, 2), x.transpose(1, 2))
+        # the product in the usual layout, then one small copy: a transposed product would hand
+        # the hidden layers a transposed (strided) gradient, and ReLU's backward on strided
+        # memory costs more than all the matrix products here
+        return self.forward(x, rows).transpose(1, 2).contiguous()
 
 
 class ActorCritic(nn.Module):
@@ -96,13 +100,19 @@ class ActorCritic(nn.Module):
         return cls(obs_size, num_actions, config.networks.hidden, config.networks.activation,
                    generator)
 
-    def forward_t(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def forward_t(self, obs: torch.Tensor, agents: torch.Tensor | None = None
+                  ) -> tuple[torch.Tensor, torch.Tensor]:
         """Log-probabilities transposed, (A, width, B), and values (A, B) for observations
-        (A, B, obs): the layout the PPO update and sampling use (see ``BatchedMLP.forward_t``)."""
-        out = self.nets.forward_t(obs.repeat(2, 1, 1))
+        (A, B, obs): the layout the PPO update and sampling use (see ``BatchedMLP.forward_t``).
+        With ``agents`` (indices into the A agents), only those agents' networks run: obs is
+        then (len(agents), B, obs); the PPO update skips runs that make no step this way."""
         n = self.num_agents
-        logp = torch.log_softmax(out[:n] + self.logit_mask.transpose(1, 2), dim=1)
-        return logp, out[n:, 0, :]
+        rows = None if agents is None else torch.cat([agents, agents + n])
+        mask = self.logit_mask if agents is None else self.logit_mask.index_select(0, agents)
+        out = self.nets.forward_t(obs.repeat(2, 1, 1), rows)
+        k = obs.shape[0]
+        logp = torch.log_softmax(out[:k] + mask.transpose(1, 2), dim=1)
+        return logp, out[k:, 0, :]
 
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Log-probabilities (A, B, width) and values (A, B) for observations (A, B, obs)."""

@@ -87,16 +87,17 @@ def update(model: ActorCritic, optimizer: StackedAdam, batch: Batch, settings: P
     runs = len(num_updates)
     agents = ka // runs
     size = min(settings.minibatch_size, m)
-    rows = torch.arange(ka).unsqueeze(1)
     stats = torch.zeros(ka, len(STAT_NAMES))
-    idle = torch.zeros(agents, m)
     for u in range(max(num_updates, default=0)):
         active = [u < n for n in num_updates]
-        weight = torch.tensor(active, dtype=torch.float32).repeat_interleave(agents)  # (K*A,)
-        draws = [torch.rand(agents, m, generator=g) if a else idle
-                 for g, a in zip(generators, active, strict=True)]
-        idx = torch.cat(draws).argsort(dim=1, stable=True)[:, :size]  # (K*A, size); ties
-        # (likely among 512 float32 draws) in a fixed order whatever the batch shape
+        on = [j for j in range(runs) if active[j]]
+        # the active runs' (run, agent) rows; a run past its count is not computed at all
+        sel = None if len(on) == runs else torch.tensor(
+            [j * agents + a for j in on for a in range(agents)])
+        draws = torch.cat([torch.rand(agents, m, generator=generators[j]) for j in on])
+        idx = draws.argsort(dim=1, stable=True)[:, :size]  # (rows, size); ties (likely among
+        # 512 float32 draws) in a fixed order whatever the batch shape
+        rows = (torch.arange(ka) if sel is None else sel).unsqueeze(1)
         obs = batch.obs[rows, idx]
         act = batch.actions[rows, idx]
         adv = batch.advantages[rows, idx]
@@ -104,23 +105,24 @@ def update(model: ActorCritic, optimizer: StackedAdam, batch: Batch, settings: P
         old = batch.logp[rows, idx]
         if settings.normalize_advantages:
             adv = (adv - adv.mean(1, keepdim=True)) / (adv.std(1, keepdim=True) + 1e-8)
-        logp_all, value = model.forward_t(obs)  # (K*A, width, size), (K*A, size)
+        logp_all, value = model.forward_t(obs, sel)  # (rows, width, size), (rows, size)
         logp = logp_all.gather(1, act.unsqueeze(1)).squeeze(1)
         ratio = (logp - old).exp()
         surrogate = torch.min(ratio * adv, ratio.clamp(1 - settings.clip, 1 + settings.clip) * adv)
-        policy_loss = -surrogate.mean(1)  # (K*A,)
+        policy_loss = -surrogate.mean(1)  # (rows,)
         value_loss = 0.5 * (value - ret).pow(2).mean(1)
         entropy = -(logp_all.exp() * logp_all).sum(1).mean(1)
         loss = policy_loss + settings.value_coef * value_loss - settings.entropy_coef * entropy
         optimizer.zero_grad()
-        (loss * weight).sum().backward()  # runs and agents are independent terms
+        loss.sum().backward()  # runs and agents are independent terms
         grad_norm = _clip_per_network(model, settings.max_grad_norm)
         optimizer.step(active)
         with torch.no_grad():
             clipped = ((ratio - 1).abs() > settings.clip).float().mean(1)
             approx_kl = ((ratio - 1) - (logp - old)).mean(1)
+            net_rows = rows.squeeze(1)
             step = torch.stack([policy_loss, value_loss, entropy, clipped, approx_kl,
-                                grad_norm[:ka], grad_norm[ka:]], dim=1)
-            stats += step.detach() * weight.unsqueeze(1)
+                                grad_norm[net_rows], grad_norm[ka + net_rows]], dim=1)
+            stats[net_rows] += step.detach()
     counts = torch.tensor(num_updates, dtype=torch.float32).repeat_interleave(agents)
     return stats / counts.unsqueeze(1)  # 0/0 = NaN where a run made no step
