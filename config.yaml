@@ -197,7 +197,10 @@ training:
 
 experts:                     # SPEC §7: IPPO on the evaluation rewards, original task
   ppo: expert                # which ppo settings
-  seeds: [0]                 # training seeds of the expert replicates (one expert pair each)
+  seeds: [0, 1, 2]           # three independent expert replicates (SPEC §8), each with its own
+                             # demonstrations; imitation run s learns from seeds[s % 3]
+  seeds_per_job: 2           # replicates trained together per job: {0, 1} and {2} run side by
+                             # side on a 2-core laptop (the experts are the critical path)
   episodes: 20000            # training budget in finished episodes (~9 min on one core here); the
                              # best follower snapshots at ~12-19k (a 10k run: 189 at best)
   checkpoint_every: 250      # episodes between policy snapshots (candidates for selection)
@@ -230,7 +233,7 @@ methods:                     # the training runs of Fig 8 and beyond; kind: ippo
   bc: {kind: bc, demos: optimal}            # behaviour cloning, the simplest imitation baseline
 
 runs:
-  seeds: [1, 2, 3]           # three seeds per method (SPEC §8); the experts use experts.seeds
+  seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]  # ten seeds per method (SPEC §8; the paper: three)
   episodes: 3000             # training budget per run in episodes (IPPO and MAGAIL alike)
   checkpoint_every: 1000     # episodes between snapshots (and resume points)
   seeds_per_job: 0           # seeds trained together in one job (a seed batch); 0: all in one

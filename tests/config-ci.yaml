@@ -11,13 +11,14 @@ training:
   rollout_steps: 16
   log_every_s: 5.0
 experts:
+  seeds: [0, 1]  # two replicates, trained as one group: every replicate code path
   episodes: 60
   checkpoint_every: 10
   select_episodes: 4
 demos:
   episodes: 16  # enough that some pairs see an obstacle (balanced sampling needs both groups)
 runs:
-  seeds: [1]
+  seeds: [1, 2]  # two seeds: a group per method, halves of one seed each, interval code paths
   episodes: 12
   checkpoint_every: 6
 bc:

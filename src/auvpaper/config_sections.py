@@ -281,6 +281,7 @@ class Targets:
 class ExpertConfig:
     ppo: str
     seeds: tuple[int, ...]
+    seeds_per_job: int  # 0: every replicate in one job
     episodes: int
     checkpoint_every: int
     select_episodes: int

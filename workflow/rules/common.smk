@@ -13,9 +13,10 @@ EVAL_TASKS = list(config["evaluation"]["tasks"])
 EXPERT_SEEDS = list(config["experts"]["seeds"])
 
 
-def seed_groups(seeds):
-    """``seeds`` split into training jobs of ``runs.seeds_per_job`` (0: all in one job)."""
-    n = config["runs"]["seeds_per_job"] or len(seeds)
+def seed_groups(seeds, per_job=None):
+    """``seeds`` split into training jobs of ``per_job`` (default ``runs.seeds_per_job``; 0:
+    all in one job)."""
+    n = (config["runs"]["seeds_per_job"] if per_job is None else per_job) or len(seeds)
     return [list(seeds[i:i + n]) for i in range(0, len(seeds), n)]
 
 

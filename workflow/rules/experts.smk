@@ -5,7 +5,7 @@
 
 EXPERT_TRAINING = {key: config["experts"][key] for key in ("ppo", "episodes", "checkpoint_every")}
 
-for _seeds in seed_groups(EXPERT_SEEDS):
+for _seeds in seed_groups(EXPERT_SEEDS, config["experts"]["seeds_per_job"]):
 
     rule:
         name:
@@ -27,6 +27,7 @@ for _seeds in seed_groups(EXPERT_SEEDS):
         benchmark:
             f"benchmarks/train_expert/{group_label(_seeds)}.tsv"
         threads: 1
+        priority: 10  # the experts are the critical path (MAGAIL and BC wait for them)
         resources:
             mem_mb=1000 + 200 * len(_seeds),
             runtime=15 + 10 * len(_seeds),
@@ -51,6 +52,7 @@ rule select_experts:
     benchmark:
         "benchmarks/select_experts/e{replicate}.tsv"
     threads: 1
+    priority: 10
     resources:
         mem_mb=2000,
         runtime=30,
@@ -77,6 +79,7 @@ rule export_demos:
     benchmark:
         "benchmarks/export_demos/e{replicate}_{selection}.tsv"
     threads: 1
+    priority: 10
     resources:
         mem_mb=2000,
         runtime=30,

@@ -339,8 +339,8 @@ properties:
   experts:
     type: object
     additionalProperties: false
-    required: [ppo, seeds, episodes, checkpoint_every, select_episodes, select_seed,
-               pair_candidates, greedy, targets]
+    required: [ppo, seeds, seeds_per_job, episodes, checkpoint_every, select_episodes,
+               select_seed, pair_candidates, greedy, targets]
     properties:
       ppo: {type: string, description: "a key of ppo"}
       seeds:
@@ -349,6 +349,10 @@ properties:
         uniqueItems: true
         items: {type: integer, minimum: 0}
         description: "training seeds of the expert replicates (one expert pair per seed)"
+      seeds_per_job:
+        type: integer
+        minimum: 0
+        description: "expert replicates trained together in one job; 0: all in one job"
       episodes: {type: integer, minimum: 1}
       checkpoint_every: {type: integer, minimum: 1}
       select_episodes: {type: integer, minimum: 1}
