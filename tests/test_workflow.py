@@ -1,6 +1,5 @@
 """The Snakemake workflow: lint, dry runs of the full and CI configs, and a real CI-config run."""
 
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -55,14 +54,8 @@ def test_bad_config_fails_the_dry_run_with_the_key(tmp_path):
     assert "mass" in text and "heavy" in text
 
 
-def test_ci_config_runs_the_pipeline(tmp_path):
-    for item in ("Snakefile", "config.yaml", "workflow", "tests/config-ci.yaml"):
-        src = ROOT / item
-        dst = tmp_path / item
-        dst.parent.mkdir(parents=True, exist_ok=True)
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, dst)
-    proc = snakemake("--cores", "2", "--configfile", "tests/config-ci.yaml", cwd=tmp_path)
-    assert proc.returncode == 0, proc.stderr[-3000:]
+def test_ci_config_runs_the_pipeline(ci_run):
+    tmp_path = ci_run  # `snakemake --cores 2 --configfile tests/config-ci.yaml` in a fresh copy
     for out in ("results/calibration/vehicle.csv", "figures/vehicle_calibration.png",
                 "figures/scenarios.png", "logs/calibration.log",
                 "results/experts/train/curve.csv", "results/experts/selection.csv",

@@ -78,6 +78,19 @@ def _cmd_demos_inspect(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_resume(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from auvpaper.resume import StillRunning, resume
+
+    extra = args.snakemake_args[1:] if args.snakemake_args[:1] == ["--"] else args.snakemake_args
+    try:
+        return resume(Path(args.directory), extra, cores=args.cores)
+    except StillRunning as exc:
+        print(f"auvpaper resume: {exc}", file=sys.stderr)
+        return 3
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="auvpaper", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -109,6 +122,17 @@ def build_parser() -> argparse.ArgumentParser:
     ins.add_argument("file")
     ins.add_argument("--json", action="store_true", help="print one JSON object")
     ins.set_defaults(func=_cmd_demos_inspect)
+
+    res = sub.add_parser(
+        "resume", help="rerun the pipeline after a crash (unlock, rerun incomplete jobs)",
+        description="After a hard kill: check that no Snakemake process or Slurm job of the old "
+        "run is still at work here, remove the stale lock and temporary files, rerun with "
+        "--rerun-incomplete. Arguments after -- go to snakemake (e.g. --configfile F).")
+    res.add_argument("--cores", default="2", help="snakemake --cores (default 2)")
+    res.add_argument("--directory", default=".", help="the pipeline's folder (default: here)")
+    res.add_argument("snakemake_args", nargs=argparse.REMAINDER,
+                     help="-- then arguments for snakemake")
+    res.set_defaults(func=_cmd_resume)
     return parser
 
 

@@ -20,8 +20,9 @@ rule evaluate_run:
         "benchmarks/evaluate_run/{method}_seed{seed}.tsv"
     threads: 1
     resources:
-        mem_mb=2000,
-        runtime=20,
+        # measured: 442 MB peak, 4-12 s
+        mem_mb=1000,
+        runtime=5,
     script:
         "../scripts/evaluate_run.py"
 
@@ -43,8 +44,9 @@ rule evaluate_expert:
         "benchmarks/evaluate_expert.tsv"
     threads: 1
     resources:
-        mem_mb=2000,
-        runtime=20,
+        # measured: 440 MB peak, 5-15 s
+        mem_mb=1000,
+        runtime=5,
     script:
         "../scripts/evaluate_expert.py"
 
@@ -85,7 +87,8 @@ rule delay_sweep:
         "benchmarks/delay_sweep.tsv"
     threads: 1
     resources:
-        mem_mb=2000,
-        runtime=20,
+        # measured: 419 MB peak, 7 s
+        mem_mb=1000,
+        runtime=5,
     script:
         "../scripts/delay_sweep.py"

@@ -21,8 +21,9 @@ rule calibration:
         "benchmarks/calibration.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=10,
+        # measured: 298 MB peak, 6-14 s (README "On a cluster")
+        mem_mb=600,
+        runtime=5,
     script:
         "../scripts/calibration.py"
 
@@ -42,7 +43,8 @@ rule scenarios:
         "logs/scenarios.log",
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=10,
+        # measured: 130 MB peak, 2 s
+        mem_mb=500,
+        runtime=5,
     script:
         "../scripts/scenarios.py"

@@ -1,0 +1,60 @@
+# Cluster profile: run the pipeline's jobs through Slurm (snakemake-executor-plugin-slurm, the
+# `cluster` extra: pip install -e '.[cluster]'):
+#   snakemake --profile profiles/slurm [--configfile F]
+# from a login node, in a clone on a file system the compute nodes share, with the package
+# installed in an environment they see. profiles/default/ applies too (rerun-incomplete,
+# rerun triggers, failed logs). Every rule declares its own threads, mem_mb and runtime (measured,
+# README "On a cluster"); this file holds only what is about the cluster.
+
+executor: slurm
+jobs: 50                      # Slurm jobs queued or running at once
+keep-going: true              # a failed job does not stop the independent ones
+retries: 1                    # one resubmission (node failures, a job killed by its time limit)
+latency-wait: 60              # seconds to wait for an output to show up on the shared file system
+max-status-checks-per-second: 1
+
+# Account and partition are your cluster's, not the workflow's: put them here (a copy of this
+# profile), or pass `--default-resources slurm_account=ACCOUNT slurm_partition=PARTITION` (which
+# replaces this list as a whole; it holds only these two). Empty: the plugin tries the account of
+# your last job and the cluster's default partition.
+default-resources:
+  slurm_account: ""
+  slurm_partition: ""
+
+# Many evaluation-sized jobs (5-10 s each, README "On a cluster") would flood the scheduler one
+# Slurm job each: group them. `groups` names the group of each rule; `group-components` bundles
+# that many independent jobs of a group into one Slurm job, which runs them with the CPUs it asks
+# for (the group's largest layer, limited by `cores` below).
+groups:
+  evaluate_run: evaluation
+  evaluate_expert: evaluation
+  delay_sweep: evaluation
+  export_demos: demos
+  calibration: simulator
+  scenarios: simulator
+group-components:
+  evaluation: 7
+  demos: 2
+  simulator: 2
+# CPUs one group job asks for: its jobs run one after another (7 evaluations: about a minute),
+# so a group never waits for a whole free node.
+cores: 1
+
+# Resources of the expert rules, measured at full size (README "On a cluster"), until their rule
+# files declare them (workflow/rules/experts.smk asks 2000 MB and 30-60 min today). Every other
+# rule's threads, mem_mb and runtime are in its rule. To give a rule more (a slower cluster, a
+# larger config) add it here, e.g. `train_run: {runtime: 30}`; threads likewise with set-threads.
+set-resources:
+  train_expert:
+    mem_mb: 1000
+    runtime: 20
+  select_experts:
+    mem_mb: 1000
+    runtime: 5
+  export_demos:
+    mem_mb: 1000
+    runtime: 5
+
+# Plugin options (--slurm-*).
+slurm-init-seconds-before-status-checks: 20
+slurm-keep-successful-logs: false
