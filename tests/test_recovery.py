@@ -14,7 +14,7 @@ import numpy as np
 from auvpaper.resume import ATOMIC_TMP, stale_temporary_files
 from conftest import SNAKEMAKE, assert_same_results, copy_pipeline, result_tables, run_snakemake
 
-CONFIG = ["--configfile", "tests/config-ci.yaml"]
+CONFIG = ["--configfile", "tests/config-ci.yaml"]  # last: --configfile takes every word after it
 # A slice of the pipeline with every kind of step (expert training and selection, demonstrations,
 # MAGAIL and BC training, evaluation): 8 jobs, about a minute here.
 TABLES = ["results/experts/selection.csv", "results/experts/candidates.csv",
@@ -23,7 +23,8 @@ TABLES = ["results/experts/selection.csv", "results/experts/candidates.csv",
           "results/runs/bc/seed1/curve.csv", "results/eval/magail_optimal/seed1/metrics.csv",
           "results/eval/bc/seed1/metrics.csv"]
 DEMOS = ["results/demos/optimal.h5", "results/demos/suboptimal.h5"]
-TARGETS = TABLES + DEMOS
+# discriminator.csv is written beside curve.csv but is not a declared output of train_run
+TARGETS = [t for t in TABLES if not t.endswith("discriminator.csv")] + DEMOS
 
 
 def datasets(path) -> dict[str, np.ndarray]:
@@ -56,7 +57,7 @@ def test_a_run_killed_at_a_random_point_resumes_with_one_command(tmp_path, ci_ru
     log_path = tmp_path / "killed.log"
     kill_after = rng.randint(1, 5)  # finished jobs (of 8) before the kill
     with open(log_path, "w") as log:
-        proc = subprocess.Popen([*SNAKEMAKE, "--cores", "2", *CONFIG, *TARGETS], cwd=work,
+        proc = subprocess.Popen([*SNAKEMAKE, "--cores", "2", *TARGETS, *CONFIG], cwd=work,
                                 stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.monotonic() + 600
         while finished_jobs(log_path) < kill_after and proc.poll() is None:
@@ -68,12 +69,12 @@ def test_a_run_killed_at_a_random_point_resumes_with_one_command(tmp_path, ci_ru
         proc.wait()
     where = f"seed {seed}, killed after {finished_jobs(log_path)} jobs"
 
-    # what a user meets after the crash
-    plain = run_snakemake("-n", "--cores", "2", *CONFIG, *TARGETS, cwd=work)
+    # what a user meets after the crash (a dry run does not lock, so a real one)
+    plain = run_snakemake("--cores", "2", *TARGETS, *CONFIG, cwd=work)
     assert plain.returncode != 0 and "cannot be locked" in plain.stdout + plain.stderr, where
 
-    resumed = subprocess.run([sys.executable, "-m", "auvpaper.cli", "resume", "--", *CONFIG,
-                              *TARGETS], cwd=work, capture_output=True, text=True, timeout=900)
+    resumed = subprocess.run([sys.executable, "-m", "auvpaper.cli", "resume", "--", *TARGETS,
+                              *CONFIG], cwd=work, capture_output=True, text=True, timeout=900)
     assert resumed.returncode == 0, f"{where}\n{resumed.stderr[-3000:]}"
 
     assert_same_results(result_tables(work, only=TABLES), result_tables(ci_run, only=TABLES))
@@ -83,8 +84,8 @@ def test_a_run_killed_at_a_random_point_resumes_with_one_command(tmp_path, ci_ru
         for name in ours:
             assert np.array_equal(ours[name], reference[name]), f"{where}: {demo}/{name}"
     assert stale_temporary_files(work) == [], where
-    assert not any((work / ".snakemake/incomplete").iterdir()), where
-    assert not any((work / ".snakemake/locks").iterdir()), where
+    assert not list((work / ".snakemake/incomplete").glob("*")), where
+    assert not list((work / ".snakemake/locks").glob("*")), where
 
 
 def test_resume_refuses_while_snakemake_still_runs_here(tmp_path):

@@ -9,7 +9,7 @@
 executor: slurm
 jobs: 50                      # Slurm jobs queued or running at once
 keep-going: true              # a failed job does not stop the independent ones
-retries: 1                    # one resubmission (node failures, a job killed by its time limit)
+retries: 1                    # one resubmission of a failed job (a node failure, preemption)
 latency-wait: 60              # seconds to wait for an output to show up on the shared file system
 max-status-checks-per-second: 1
 
@@ -37,7 +37,7 @@ group-components:
   demos: 2
   simulator: 2
 # CPUs one group job asks for: its jobs run one after another (7 evaluations: about a minute),
-# so a group never waits for a whole free node.
+# so a group job starts wherever one CPU is free.
 cores: 1
 
 # Resources of the expert rules, measured at full size (README "On a cluster"), until their rule
