@@ -1,6 +1,5 @@
 """The Snakemake workflow: lint, dry runs of the full and CI configs, and a real CI-config run."""
 
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -38,12 +37,25 @@ def test_dry_run(configfile):
     args += ["--configfile", configfile] if configfile else []
     proc = snakemake(*args)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    for rule in ("calibration", "scenarios", "train_expert", "select_experts", "export_demos",
-                 "train_run", "training_summary", "evaluate_run", "evaluate_expert",
-                 "evaluation_summary", "fig08", "table3", "delay_sweep", "fig14", "claims",
-                 "fig_episodes", "benchmarks_table"):
-        assert rule in proc.stdout, rule
-    assert proc.stdout.count("rule train_run:") == (18 if configfile is None else 6)
+    for rule in ("calibration", "scenarios", "train_expert_seeds0", "select_experts",
+                 "export_demos", "train_magail_optimal_seeds1", "training_summary",
+                 "evaluate_run", "evaluate_expert", "evaluation_summary", "fig08", "scores",
+                 "table3", "delay_sweep", "fig14", "claims", "fig_episodes", "benchmarks_table"):
+        assert f"rule {rule}" in proc.stdout, rule
+    # one training job per method (all seeds in one job); experts {0, 1} and {2} by default
+    assert proc.stdout.count("rule train_") == (6 + 2 if configfile is None else 6 + 1)
+    assert proc.stdout.count("rule evaluate_run:") == (60 if configfile is None else 12)
+    assert proc.stdout.count("rule select_experts:") == (3 if configfile is None else 2)
+
+
+def test_seeds_per_job_splits_the_training_jobs(tmp_path):
+    split = tmp_path / "split.yaml"
+    split.write_text("runs: {seeds_per_job: 4}\nexperts: {seeds_per_job: 1}\n")
+    proc = snakemake("-n", "--forceall", "--cores", "2", "--configfile", str(split))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    for label in ("seeds1-4", "seeds5-8", "seeds9-10"):
+        assert f"rule train_ippo_{label}:" in proc.stdout, label
+    assert all(f"rule train_expert_seeds{k}:" in proc.stdout for k in (0, 1, 2))
 
 
 def test_bad_config_fails_the_dry_run_with_the_key(tmp_path):
@@ -55,41 +67,42 @@ def test_bad_config_fails_the_dry_run_with_the_key(tmp_path):
     assert "mass" in text and "heavy" in text
 
 
-def test_ci_config_runs_the_pipeline(tmp_path):
-    for item in ("Snakefile", "config.yaml", "workflow", "tests/config-ci.yaml"):
-        src = ROOT / item
-        dst = tmp_path / item
-        dst.parent.mkdir(parents=True, exist_ok=True)
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, dst)
-    proc = snakemake("--cores", "2", "--configfile", "tests/config-ci.yaml", cwd=tmp_path)
-    assert proc.returncode == 0, proc.stderr[-3000:]
+def test_ci_config_runs_the_pipeline(ci_run):
+    tmp_path = ci_run  # `snakemake --cores 2 --configfile tests/config-ci.yaml` in a fresh copy
     for out in ("results/calibration/vehicle.csv", "figures/vehicle_calibration.png",
                 "figures/scenarios.png", "logs/calibration.log",
-                "results/experts/train/curve.csv", "results/experts/selection.csv",
-                "results/demos/optimal.h5", "results/demos/suboptimal.h5",
-                "benchmarks/train_expert.tsv", "results/runs/magail_optimal/seed1/curve.csv",
-                "results/runs/bc/seed1/final.pt", "results/summary/training.csv",
-                "results/eval/expert/dense_closure.h5", "results/eval/summary.csv",
-                "figures/fig08.png", "figures/fig08_extra.pdf", "results/table3.md",
-                "figures/fig14.pdf", "results/delay/episodes.csv", "results/claims.md",
-                "figures/fig09.png", "figures/fig13.pdf", "results/benchmarks_per_rule.csv"):
+                "results/experts/e0/train/curve.csv", "results/experts/e1/selection.csv",
+                "results/demos/e0/optimal.h5", "results/demos/e1/suboptimal.h5",
+                "benchmarks/train_expert/seeds0-1.tsv",
+                "results/runs/magail_optimal/seed2/curve.csv",
+                "results/runs/ippo/seed1/diagnostics.csv", "results/runs/bc/seed1/final.pt",
+                "results/summary/training.csv", "results/eval/expert/e1/dense_closure.h5",
+                "results/eval/summary.csv", "figures/fig08.png", "figures/fig08_extra.pdf",
+                "figures/scores.png", "results/table3.md", "figures/fig14.pdf",
+                "results/delay/episodes.csv", "results/claims.md", "figures/fig09.png",
+                "figures/fig13.pdf", "results/benchmarks_per_rule.csv"):
         assert (tmp_path / out).stat().st_size > 0, out
     table = (tmp_path / "results/calibration/vehicle.csv").read_text()
     assert table.startswith("manoeuvre,") and table.count("\n") == 16
     assert not list(Path(tmp_path).rglob(".*.tmp*"))
-    selection = pd.read_csv(tmp_path / "results/experts/selection.csv")
-    assert set(selection.selection) == {"optimal", "suboptimal"}
-    demos = load_demos(tmp_path / "results/demos/suboptimal.h5")
+    for k in (0, 1):
+        selection = pd.read_csv(tmp_path / f"results/experts/e{k}/selection.csv")
+        assert set(selection.selection) == {"optimal", "suboptimal"}
+    demos = load_demos(tmp_path / "results/demos/e1/suboptimal.h5")
     assert demos.attrs["selection"] == "suboptimal" and len(demos.lengths) == 16
     summary = pd.read_csv(tmp_path / "results/summary/training.csv")
-    assert len(summary) == 2 * 6  # (method, seed, agent) rows: 6 methods, 1 seed in CI
+    assert len(summary) == 2 * 2 * 6  # (method, seed, agent) rows: 6 methods, 2 seeds in CI
+    # imitation run s learns from replicate experts.seeds[s % 2]; IPPO from none
+    magail = summary[summary.method == "magail_optimal"].groupby("seed").expert.first()
+    assert magail.to_dict() == {1: 1, 2: 0}
+    assert summary[summary.method == "ippo"].expert.isna().all()
     evaluation = pd.read_csv(tmp_path / "results/eval/summary.csv")
-    assert len(evaluation) == (6 + 1) * 3  # (6 runs + the expert) x 3 tasks
+    assert len(evaluation) == (12 + 2) * 3  # (12 runs + 2 expert replicates) x 3 tasks
     claims = pd.read_csv(tmp_path / "results/claims.csv")
     assert claims.claim.tolist() == [f"C{i}" for i in range(1, 12)]
     assert set(claims.verdict) <= {"supported", "not supported", "inconclusive"}
     rules = pd.read_csv(tmp_path / "results/benchmarks_per_rule.csv")
-    assert {"train_run", "train_expert", "evaluate_run"} <= set(rules.rule)
+    assert {"train", "train_expert", "evaluate_run"} <= set(rules.rule)
     report = snakemake("--report", "report.html", "--configfile", "tests/config-ci.yaml",
                        cwd=tmp_path)
     assert report.returncode == 0, report.stderr[-2000:]
@@ -97,11 +110,52 @@ def test_ci_config_runs_the_pipeline(tmp_path):
     # editing an environment section of the config reruns everything that rolls the env out
     up_to_date = snakemake("-n", "--cores", "2", "--configfile", "tests/config-ci.yaml",
                            cwd=tmp_path)
-    assert up_to_date.returncode == 0 and "rule train_expert:" not in up_to_date.stdout
+    assert up_to_date.returncode == 0 and "rule train_" not in up_to_date.stdout
     (tmp_path / "angle.yaml").write_text("observation_scale: {angle: 1.0}\n")
     changed = snakemake("-n", "--cores", "2", "--configfile", "tests/config-ci.yaml", "angle.yaml",
                         cwd=tmp_path)
     assert changed.returncode == 0, changed.stderr[-2000:]
-    for rule in ("train_expert", "select_experts", "export_demos", "train_run", "evaluate_run",
-                 "delay_sweep"):
+    for rule in ("train_expert_seeds0-1", "select_experts", "export_demos",
+                 "train_ippo_seeds1-2", "evaluate_run", "delay_sweep"):
         assert f"rule {rule}:" in changed.stdout, rule
+
+
+def rules_to_rerun(root: Path, override: str, tmp_path: Path) -> set[str]:
+    """The rules a dry run would run after merging ``override`` (YAML) over the CI config."""
+    path = tmp_path / "override.yaml"
+    path.write_text(override)
+    proc = snakemake("-n", "--cores", "2", "--configfile", "tests/config-ci.yaml", str(path),
+                     cwd=root)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    return {line.split()[1].rstrip(":") for line in proc.stdout.splitlines()
+            if line.startswith(("rule ", "localrule "))} - {"all"}
+
+
+REPORTS = {"training_summary", "evaluation_summary", "fig08", "scores", "table3", "claims",
+           "benchmarks_table"}
+MAGAIL_FIGURES = {"fig_episodes", "fig14"}  # read MAGAIL-optimal's traces and delay sweep
+
+
+@pytest.mark.parametrize("override, expected", [
+    # BC's epochs: the BC runs, their evaluation and what reads them; no other training
+    ("bc: {epochs: 3}\n", {"train_bc_seeds1-2", "evaluate_run"} | REPORTS),
+    # the experts' PPO: the experts, tuned IPPO (same settings) and all that reads demonstrations
+    ("ppo: {expert: {entropy_coef: 0.002}}\n",
+     {"train_expert_seeds0-1", "select_experts", "export_demos", "evaluate_expert",
+      "train_ippo_tuned_seeds1-2", "train_magail_optimal_seeds1-2",
+      "train_magail_suboptimal_seeds1-2", "train_magail_uniform_seeds1-2", "train_bc_seeds1-2",
+      "evaluate_run", "delay_sweep"} | REPORTS | MAGAIL_FIGURES),
+    # the discriminators: the MAGAIL runs only (and what reads them)
+    ("magail: {discriminator: {learning_rate: 0.0002}}\n",
+     {"train_magail_optimal_seeds1-2", "train_magail_suboptimal_seeds1-2",
+      "train_magail_uniform_seeds1-2", "evaluate_run", "delay_sweep"} | REPORTS | MAGAIL_FIGURES),
+    # a claims threshold: the tables and figures that show it, nothing trained or evaluated
+    ("claims: {table3_points: 0.2}\n", {"claims", "table3", "fig08", "scores"}),
+    # how seeds are split into jobs changes no result: nothing reruns
+    ("runs: {seeds_per_job: 1}\n", set()),
+])
+def test_a_config_edit_reruns_exactly_what_reads_it(ci_run, tmp_path, override, expected):
+    rerun = rules_to_rerun(ci_run, override, tmp_path)
+    downstream_only = {"benchmarks_table"}  # reads every output: reruns after any of them
+    assert rerun - downstream_only == expected - downstream_only, (
+        f"unexpected: {sorted(rerun - expected)}; missing: {sorted(expected - rerun)}")

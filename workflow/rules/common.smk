@@ -41,6 +41,24 @@ ENVIRONMENT = {
 }
 
 
+RUN_BUDGET = {key: config["runs"][key] for key in ("episodes", "checkpoint_every")}
+
+
+def method_params(method):
+    """The config sections a run of ``method`` reads, by its kind (the rerun triggers)."""
+    m = config["methods"][method]
+    out = {"method": m, "training": config["training"], "networks": config["networks"],
+           "environment": ENVIRONMENT}
+    if m["kind"] in ("ippo", "magail"):
+        out["runs"] = RUN_BUDGET
+        out["ppo"] = config["ppo"][m["ppo"]]
+    if m["kind"] == "magail":
+        out["magail"] = config["magail"]
+    if m["kind"] == "bc":
+        out["bc"] = config["bc"]
+    return out
+
+
 # Every artifact the pipeline produces so far (rule all).
 FINAL_OUTPUTS = [
     "results/calibration/vehicle.csv",

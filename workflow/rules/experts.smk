@@ -54,8 +54,8 @@ rule select_experts:
     threads: 1
     priority: 10
     resources:
-        mem_mb=2000,
-        runtime=30,
+        mem_mb=1000,
+        runtime=5,
     script:
         "../scripts/select_experts.py"
 
@@ -81,7 +81,7 @@ rule export_demos:
     threads: 1
     priority: 10
     resources:
-        mem_mb=2000,
-        runtime=30,
+        mem_mb=1000,
+        runtime=5,
     script:
         "../scripts/export_demos.py"

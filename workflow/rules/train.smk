@@ -5,24 +5,6 @@
 # runs.seeds_per_job is not a rerun trigger. MAGAIL and BC runs read the demonstrations of
 # their expert replicate (auvpaper.study.expert_of).
 
-RUN_BUDGET = {key: config["runs"][key] for key in ("episodes", "checkpoint_every")}
-
-
-def method_params(method):
-    """The config sections a run of ``method`` reads, by its kind (the rerun triggers)."""
-    m = config["methods"][method]
-    out = {"method": m, "training": config["training"], "networks": config["networks"],
-           "environment": ENVIRONMENT}
-    if m["kind"] in ("ippo", "magail"):
-        out["runs"] = RUN_BUDGET
-        out["ppo"] = config["ppo"][m["ppo"]]
-    if m["kind"] == "magail":
-        out["magail"] = config["magail"]
-    if m["kind"] == "bc":
-        out["bc"] = config["bc"]
-    return out
-
-
 for _method in METHODS:
     for _seeds in seed_groups(SEEDS):
         _demos = [run_demos(_method, s) for s in _seeds]
