@@ -1,6 +1,6 @@
 """Refresh docs/ and the README's generated blocks from a finished pipeline run.
 
-    python docs/refresh.py [--wall "18 min 11 s"]
+    python docs/refresh.py [--wall "18 min 11 s"] [--run PATH]
 
 Copies the figures and tables shown in the README into docs/, and rewrites the README blocks
 between ``<!-- BEGIN name -->`` and ``<!-- END name -->`` from results/ (so no number there is
@@ -21,7 +21,8 @@ from pathlib import Path
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
-FIGURES = ["vehicle_calibration", "scenarios", "fig08", "fig09", "fig10", "fig12", "fig14"]
+FIGURES = ["vehicle_calibration", "scenarios", "fig08", "scores", "fig09", "fig10", "fig12",
+           "fig14"]
 
 
 def block(readme: str, name: str, text: str) -> str:
@@ -31,47 +32,67 @@ def block(readme: str, name: str, text: str) -> str:
     return pattern.sub(lambda m: m.group(1) + text.rstrip() + "\n" + m.group(2), readme)
 
 
-def experts_block() -> str:
-    sel = pd.read_csv(ROOT / "results/experts/selection.csv")
-    trained = len(pd.read_csv(ROOT / "results/experts/train/curve.csv"))
-    mode = "greedy" if sel.greedy.iloc[0] else "sampled"
-    lines = [f"`train_expert`: {trained:,} episodes. `results/experts/selection.csv` (joint "
-             f"rollouts of the chosen pairs, {sel.episodes.iloc[0]} episodes each, actions "
-             f"{mode}):", "",
-             "| selection | agent | snapshot (episode) | mean return | s.e. | success | target |",
-             "|---|---|---:|---:|---:|---:|---:|"]
-    for r in sel.itertuples():
-        se = r.std_return / r.episodes ** 0.5
-        lines.append(f"| {r.selection} | {r.agent} | {r.checkpoint_episode} | "
-                     f"{r.mean_return:.1f} | {se:.1f} | {r.success_rate:.2f} | {r.target:.0f} |")
-    demo = []
+def experts_block(run: Path) -> str:
+    """Every expert replicate's chosen pairs and demonstrations, and their spread."""
+    rows, seen = [], []
+    for folder in sorted((run / "results/experts").glob("e*/selection.csv")):
+        k = int(folder.parent.name[1:])
+        sel = pd.read_csv(folder)
+        trained = len(pd.read_csv(folder.parent / "train/curve.csv"))
+        demos = {}
+        for name in ("optimal", "suboptimal"):
+            out = subprocess.run([sys.executable, "-m", "auvpaper.cli", "demos", "inspect",
+                                  str(run / f"results/demos/e{k}/{name}.h5"), "--json"],
+                                 capture_output=True, text=True, check=True).stdout
+            demos[name] = json.loads(out)
+        for name in ("optimal", "suboptimal"):
+            s = sel[sel.selection == name].set_index("agent")
+            d = demos[name]
+            rows.append(f"| e{k} | {name} | {s.loc['leader', 'checkpoint_episode']} / "
+                        f"{s.loc['follower', 'checkpoint_episode']} | "
+                        f"{s.loc['leader', 'mean_return']:.1f} / "
+                        f"{s.loc['follower', 'mean_return']:.1f} | "
+                        f"{s.loc['leader', 'success_rate']:.2f} | "
+                        f"{d['agents']['leader']['mean_return']:.1f} / "
+                        f"{d['agents']['follower']['mean_return']:.1f} | "
+                        f"{d['success_rate']:.2f} |")
+            seen.append((name, s.loc["leader", "mean_return"], s.loc["follower", "mean_return"]))
+        episodes, mode = sel.episodes.iloc[0], "greedy" if sel.greedy.iloc[0] else "sampled"
+    spread = pd.DataFrame(seen, columns=["selection", "leader", "follower"]).groupby(
+        "selection").agg(["min", "max"])
+    lines = [f"`train_expert_*`: {trained:,} episodes per replicate. Per replicate "
+             f"(`results/experts/e{{k}}/selection.csv`: joint rollouts of the chosen pair, "
+             f"{episodes} episodes, actions {mode}; then the demonstration files, other "
+             "episodes, `auvpaper demos inspect`):", "",
+             "| replicate | selection | snapshots (leader / follower) | return L / F | success "
+             "| demos: return L / F | demos: success |", "|---|---|---|---:|---:|---:|---:|",
+             *rows, ""]
     for name in ("optimal", "suboptimal"):
-        out = subprocess.run([sys.executable, "-m", "auvpaper.cli", "demos", "inspect",
-                              str(ROOT / f"results/demos/{name}.h5"), "--json"],
-                             capture_output=True, text=True, check=True).stdout
-        info = json.loads(out)
-        a = info["agents"]
-        demo.append(f"{name} {a['leader']['mean_return']:.1f} / {a['follower']['mean_return']:.1f}"
-                    f", success {info['success_rate']:.2f} ({info['episodes']} episodes)")
-    lines.append("")
-    lines.append("Demonstration files (other episodes than the selection's, `auvpaper demos "
-                 "inspect`): " + "; ".join(demo) + ".")
+        r = spread.loc[name]
+        lines.append(f"Spread over the replicates, {name}: leader {r['leader', 'min']:.1f} to "
+                     f"{r['leader', 'max']:.1f}, follower {r['follower', 'min']:.1f} to "
+                     f"{r['follower', 'max']:.1f}.")
     return "\n".join(lines)
 
 
-def training_block() -> str:
-    t = pd.read_csv(ROOT / "results/summary/training.csv")
-    expert = t.groupby("agent").expert_return.first()
-    lines = [f"Mean over seeds (± s.d.) of the return over the last 10 % of episodes, and the "
-             f"episodes until the trailing 100-episode mean reached 90 % of the optimal expert's "
-             f"({expert['leader']:.1f} leader, {expert['follower']:.1f} follower):", "",
-             "| method | leader final | follower final | leader: episodes to 90 % | "
-             "follower: episodes to 90 % |", "|---|---:|---:|---:|---:|"]
+def training_block(run: Path) -> str:
+    t = pd.read_csv(run / "results/summary/training.csv")
+    seeds = t.seed.nunique()
+    lines = [f"Mean over {seeds} seeds (± s.d.) of the return over the last 10 % of episodes; "
+             "normalised: by the run's own expert replicate's optimal return (IPPO: by the "
+             "replicates' mean); episodes until the trailing 100-episode mean reached 90 % of "
+             "that expert's return:", "",
+             "| method | leader final | follower final | normalised final L / F | "
+             "normalised AUC L / F | leader: episodes to 90 % | follower: episodes to 90 % |",
+             "|---|---:|---:|---:|---:|---:|---:|"]
     for method, g in t.groupby("method", sort=False):
         cells = []
         for agent in ("leader", "follower"):
             f = g[g.agent == agent].final_return
             cells.append(f"{f.mean():.1f} ± {f.std():.1f}")
+        for column in ("normalised_final", "auc_normalised"):
+            by = g.groupby("agent")[column].mean()
+            cells.append(f"{by['leader']:.3f} / {by['follower']:.3f}")
         for agent in ("leader", "follower"):
             e = g[g.agent == agent].episodes_to_90pct
             cells.append(f"{e.mean():.0f} ± {e.std():.0f}" if e.notna().all() else
@@ -84,18 +105,22 @@ def training_block() -> str:
     return "\n".join(lines)
 
 
-def claims_block() -> str:
-    c = pd.read_csv(ROOT / "results/claims.csv")
+def claims_block(run: Path) -> str:
+    c = pd.read_csv(run / "results/claims.csv")
     parts = []
     for verdict in ("supported", "not supported", "inconclusive"):
         names = ", ".join(c[c.verdict == verdict].claim) or "none"
         parts.append(f"**{verdict}**: {names}")
+    stable = c[c.stable.astype(bool)]
+    differ = c[~c.replicates_agree.astype(bool)]
     return ("Claims (`results/claims.md`, copy [docs/claims.md](docs/claims.md)): "
-            + "; ".join(parts) + ".")
+            + "; ".join(parts) + f". Stable on both halves of the seeds: {len(stable)} of "
+            f"{len(c)} ({', '.join(stable.claim) or 'none'}); verdicts that differ between "
+            f"expert replicates: {', '.join(differ.claim) or 'none'}.")
 
 
-def bench_block(wall: str) -> str:
-    rules = pd.read_csv(ROOT / "results/benchmarks_per_rule.csv")
+def bench_block(run: Path, wall: str) -> str:
+    rules = pd.read_csv(run / "results/benchmarks_per_rule.csv")
     lines = [f"The whole pipeline, `snakemake --cores 2` from a fresh clone on this machine "
              f"(2-core Intel Xeon VM): **{wall}**. Where the time goes "
              "(`results/benchmarks_per_rule.csv`, from the rules' `benchmark:` files; two jobs "
@@ -111,22 +136,25 @@ def bench_block(wall: str) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--wall", help='measured wall time of the run, e.g. "18 min 11 s"')
+    ap.add_argument("--run", type=Path, default=ROOT,
+                    help="the folder the pipeline ran in (a fresh clone; default: here)")
     args = ap.parse_args()
+    run = args.run.resolve()
     docs = ROOT / "docs"
     for name in FIGURES:
-        shutil.copy(ROOT / "figures" / f"{name}.png", docs / f"{name}.png")
+        shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
     for name in ("table3", "claims"):
-        shutil.copy(ROOT / "results" / f"{name}.md", docs / f"{name}.md")
+        shutil.copy(run / "results" / f"{name}.md", docs / f"{name}.md")
     readme = (ROOT / "README.md").read_text()
     wall = args.wall
     if wall is None:
         m = re.search(r"this machine \(2-core Intel Xeon VM\): \*\*(.+?)\*\*", readme)
         wall = m.group(1) if m else "not measured"
-    readme = block(readme, "table3", (ROOT / "results/table3.md").read_text())
-    readme = block(readme, "experts", experts_block())
-    readme = block(readme, "training", training_block())
-    readme = block(readme, "claims", claims_block())
-    readme = block(readme, "bench", bench_block(wall))
+    readme = block(readme, "table3", (run / "results/table3.md").read_text())
+    readme = block(readme, "experts", experts_block(run))
+    readme = block(readme, "training", training_block(run))
+    readme = block(readme, "claims", claims_block(run))
+    readme = block(readme, "bench", bench_block(run, wall))
     (ROOT / "README.md").write_text(readme)
 
 
