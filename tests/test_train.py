@@ -125,3 +125,23 @@ def test_bad_checkpoints_are_named(ci_config, tmp_path):
     ckpt.save(tmp_path / "empty.pt", {"meta": {}})
     with pytest.raises(ckpt.CheckpointError, match="lacks model"):
         load_model(ci_config, tmp_path / "empty.pt")
+
+
+def test_a_checkpoint_under_another_observation_scale_is_refused(ci_config, tmp_path):
+    """final.pt records what the policy saw; another observation_scale or action table in the
+    config is an error naming both values, for final policies and expert snapshots alike."""
+    from auvpaper.config import load_config
+    from auvpaper.rl.experts import load_snapshots
+    from conftest import CI_CONFIG
+
+    train(ci_config, spec(ci_config, 12, 6), tmp_path)
+    assert load_model(ci_config, tmp_path / "final.pt").num_actions == (5, 10)
+    wider = load_config(CI_CONFIG, overrides={"observation_scale": {"angle": 1.0}})
+    with pytest.raises(ckpt.CheckpointError, match=r"observation_scale = \[30\.0, 25\.0, 3\.14"):
+        load_model(wider, tmp_path / "final.pt")
+    with pytest.raises(ckpt.CheckpointError, match="observation_scale"):
+        load_snapshots(tmp_path / "snapshots.pt", wider)
+    turned = load_config(CI_CONFIG, overrides={"actions": {"leader": [
+        {"name": f"a{i}", "fin1": 0.1 * i, "rotor": -300.0} for i in range(5)]}})
+    with pytest.raises(ckpt.CheckpointError, match="actions"):
+        load_model(turned, tmp_path / "final.pt")

@@ -11,7 +11,7 @@ with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     torch.set_num_threads(snakemake.threads)  # noqa: F821
     config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
     choice = read_selection(snakemake.input.selection)["optimal"]  # noqa: F821
-    model = pair_model(config, load_snapshots(snakemake.input.snapshots),  # noqa: F821
+    model = pair_model(config, load_snapshots(snakemake.input.snapshots, config),  # noqa: F821
                        choice.leader_episode, choice.follower_episode)
     traces = dict(zip(snakemake.params.tasks, snakemake.output.traces, strict=True))  # noqa: F821
     replicate = int(snakemake.wildcards.replicate)  # noqa: F821

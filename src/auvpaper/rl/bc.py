@@ -21,8 +21,12 @@ from auvpaper.env.equations import normalise, observation_scale
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.policy import build_policy, policy_meta
 from auvpaper.rl.rollout import rollout
 from auvpaper.rl.train import CURVE_COLUMNS
+
+EVAL_SEED_STRIDE = 1000  # epoch e of seed s is evaluated on rollout seed 1000 s + e: distinct for
+# fewer than 1000 epochs, and apart from other seeds' evaluation episodes
 
 
 def fit_epoch(model: ActorCritic, optimizer, obs: torch.Tensor, actions: torch.Tensor,
@@ -65,15 +69,15 @@ def train_bc(config: Config, demos: Demonstrations, seed: int, out_dir: str | Pa
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     obs, actions = demo_tensors(config, demos)
-    model = ActorCritic.from_config(config, obs.shape[-1], (len(config.actions.leader),
-                                                            len(config.actions.follower)))
+    model = build_policy(config)
     # the critics get no gradient from the cross-entropy, so Adam leaves them as initialised
     optimizer = torch.optim.Adam(model.parameters(), lr=b.learning_rate)
     generator = torch.Generator().manual_seed(seed)
     rows, start, env_steps = [], time.perf_counter(), 0
     for epoch in range(b.epochs):
         fit_epoch(model, optimizer, obs, actions, b.minibatch_size, generator)
-        episodes = rollout(config, model, b.eval_episodes, seed * 1000 + epoch, greedy=False)
+        episodes = rollout(config, model, b.eval_episodes, EVAL_SEED_STRIDE * seed + epoch,
+                           greedy=False)
         for e in episodes:
             env_steps += e.length
             rows.append([run, seed, len(rows) + 1, env_steps, time.perf_counter() - start,
@@ -81,7 +85,8 @@ def train_bc(config: Config, demos: Demonstrations, seed: int, out_dir: str | Pa
     frame = pd.DataFrame(rows, columns=CURVE_COLUMNS)
     meta = {"run": run, "seed": seed, "episodes": len(frame), "package_version": __version__,
             "config_sha256": config.sha256(),
-            "train_accuracy": accuracy(model, obs, actions).tolist()}
+            "train_accuracy": accuracy(model, obs, actions).tolist(),
+            "policy": policy_meta(config)}
     ckpt.save(out_dir / "final.pt", {"meta": meta, "model": model.state_dict()})
     write_csv(frame, out_dir / "curve.csv")
     return frame

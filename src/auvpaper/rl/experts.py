@@ -24,6 +24,7 @@ from auvpaper.config import Config
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic, combine_agents
+from auvpaper.rl.policy import check_policy_meta, policy_from_state
 from auvpaper.rl.rollout import rollout, summarise
 
 log = logging.getLogger(__name__)
@@ -39,23 +40,18 @@ class Choice:
     follower_episode: int
 
 
-def _model(config: Config, state: dict) -> ActorCritic:
-    obs_size = 2 + config.sensors.sectors
-    model = ActorCritic.from_config(config, obs_size,
-                                    (len(config.actions.leader), len(config.actions.follower)))
-    model.load_state_dict(state)
-    return model
-
-
 def pair_model(config: Config, snapshots: dict[int, dict], leader_episode: int,
                follower_episode: int) -> ActorCritic:
     """The leader of one snapshot with the follower of another."""
     state = combine_agents([snapshots[leader_episode], snapshots[follower_episode]], [0, 1])
-    return _model(config, state)
+    return policy_from_state(config, state, f"snapshots {leader_episode}/{follower_episode}")
 
 
-def load_snapshots(path: str | Path) -> dict[int, dict]:
+def load_snapshots(path: str | Path, config: Config | None = None) -> dict[int, dict]:
+    """Snapshot state dicts by training episode; with ``config``, checked against it."""
     data = ckpt.load(path, required=("snapshots",))
+    if config is not None:
+        check_policy_meta(config, data.get("meta", {}), path)
     return {int(s["episode"]): s["model"] for s in data["snapshots"]}
 
 
@@ -103,7 +99,7 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
            candidates_csv: str | Path) -> dict[str, Choice]:
     """Measure every snapshot, choose the experts, write both tables; return the choices."""
     e = config.experts
-    snaps = load_snapshots(snapshots_path)
+    snaps = load_snapshots(snapshots_path, config)
     final = max(snaps)
     seed = e.select_seed
     rows = []
@@ -170,7 +166,7 @@ def export(config: Config, snapshots_path: str | Path, choice: Choice, path: str
     """Roll out a chosen pair for ``demos.episodes`` episodes and write the HDF5 file."""
     from auvpaper.data.demos import write_demos
 
-    snaps = load_snapshots(snapshots_path)
+    snaps = load_snapshots(snapshots_path, config)
     model = pair_model(config, snaps, choice.leader_episode, choice.follower_episode)
     episodes = rollout(config, model, config.demos.episodes, config.demos.seed,
                        config.experts.greedy, record=True)

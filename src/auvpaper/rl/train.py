@@ -38,7 +38,8 @@ from auvpaper.env.batch import FormationBatch
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import ppo
-from auvpaper.rl.networks import ActorCritic, resolve_device, run_state, stack_runs
+from auvpaper.rl.networks import resolve_device, run_state, stack_runs
+from auvpaper.rl.policy import build_policy, load_policy, policy_meta
 
 log = logging.getLogger(__name__)
 
@@ -138,16 +139,6 @@ class _Progress:
             print(line, file=sys.stderr, flush=True)
 
 
-def policy_meta(config: Config, obs_size: int) -> dict:
-    """What a policy network saw and chose from: checked when a checkpoint is loaded."""
-    scale = config.observation_scale
-    return {"obs_size": obs_size,
-            "observation_scale": [scale.leader_distance, scale.follower_distance, scale.angle,
-                                  scale.sector],
-            "actions": {agent: [[a.fin1, a.rotor] for a in getattr(config.actions, agent)]
-                        for agent in AGENTS}}
-
-
 def _check_group(specs: list[RunSpec], out_dirs: list) -> None:
     if not specs:
         raise ValueError("a training group needs at least one run")
@@ -184,16 +175,14 @@ def train_group(
     runs = [_Run(s, Path(d), torch.Generator().manual_seed(s.seed))
             for s, d in zip(specs, out_dirs, strict=True)]
     env = FormationBatch(k_runs * n, task=specs[0].task, config=config)
-    num_actions = env.num_actions
-    singles = [ActorCritic.from_config(config, env.obs_size, num_actions, r.generator).state_dict()
-               for r in runs]
-    model = ActorCritic.from_config(config, env.obs_size, num_actions * k_runs)
+    singles = [build_policy(config, generator=r.generator).state_dict() for r in runs]
+    model = build_policy(config, runs=k_runs)
     model.load_state_dict(stack_runs(singles))
     model.to(device)
     optimizer = ppo.make_optimizer(model, settings, runs=k_runs)
     obs_now = env.reset(seed=[s.seed for s in specs]).obs_norm  # (K*N, A, obs)
     running = np.zeros((k_runs * n, a_n))
-    meta_policy = policy_meta(config, env.obs_size)
+    meta_policy = policy_meta(config)
 
     for j, r in enumerate(runs):
         r.out_dir.mkdir(parents=True, exist_ok=True)
@@ -383,26 +372,4 @@ def train(config: Config, spec: RunSpec, out_dir: str | Path, threads: int = 1,
     return train_group(config, [spec], [out_dir], threads, hook, interrupt_after_snapshots)[0]
 
 
-def load_model(config: Config, path: str | Path, key: str = "model",
-               device: str = "cpu") -> ActorCritic:
-    """An ActorCritic from a checkpoint's state dict (``final.pt``). A checkpoint that records
-    what its network saw (observation size and scale, action tables) must match the config."""
-    data = ckpt.load(path, required=(key,))
-    env_obs = 2 + config.sensors.sectors
-    recorded = data.get("meta", {}).get("policy")
-    if recorded is not None:
-        expected = policy_meta(config, env_obs)
-        for name in ("obs_size", "observation_scale", "actions"):
-            if recorded[name] != expected[name]:
-                raise ckpt.CheckpointError(
-                    f"checkpoint {path} was trained with {name} = {recorded[name]!r}, but the "
-                    f"config gives {expected[name]!r} (config keys observation_scale, sensors, "
-                    "actions): the policy would see or act on something else")
-    num_actions = (len(config.actions.leader), len(config.actions.follower))
-    model = ActorCritic.from_config(config, env_obs, num_actions)
-    try:
-        model.load_state_dict(data[key])
-    except RuntimeError as exc:
-        raise ckpt.CheckpointError(f"checkpoint {path} does not fit the configured networks "
-                                   f"(config key networks): {exc}") from None
-    return model.to(device)
+load_model = load_policy  # the name the scripts and tests use

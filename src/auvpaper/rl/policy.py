@@ -1,0 +1,70 @@
+"""Building and loading the policy networks: the one place that turns a config and a checkpoint
+into an ActorCritic, and checks that the checkpoint was trained on what the config describes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import torch
+
+from auvpaper.config import Config
+from auvpaper.rl import checkpoint as ckpt
+from auvpaper.rl.networks import ActorCritic
+
+AGENTS = ("leader", "follower")
+
+
+def obs_size(config: Config) -> int:
+    """Local observation size: g, a and the q sector distances (SPEC §4)."""
+    return 2 + config.sensors.sectors
+
+
+def build_policy(config: Config, runs: int = 1,
+                 generator: torch.Generator | None = None) -> ActorCritic:
+    """The actor-critics of ``runs`` stacked runs (both AUVs each), freshly initialised."""
+    num_actions = (len(config.actions.leader), len(config.actions.follower))
+    return ActorCritic.from_config(config, obs_size(config), num_actions * runs, generator)
+
+
+def policy_meta(config: Config) -> dict:
+    """What a policy network saw and chose from, recorded in every checkpoint's ``meta``."""
+    scale = config.observation_scale
+    return {"obs_size": obs_size(config),
+            "observation_scale": [scale.leader_distance, scale.follower_distance, scale.angle,
+                                  scale.sector],
+            "actions": {agent: [[a.fin1, a.rotor] for a in getattr(config.actions, agent)]
+                        for agent in AGENTS}}
+
+
+def check_policy_meta(config: Config, meta: dict, path: str | Path) -> None:
+    """A checkpoint trained on another observation scale, size or action table is an error
+    naming both values (the policy would otherwise run silently on the wrong inputs)."""
+    recorded = (meta or {}).get("policy")
+    if recorded is None:
+        return  # checkpoints written before policies were recorded
+    expected = policy_meta(config)
+    for name in ("obs_size", "observation_scale", "actions"):
+        if recorded[name] != expected[name]:
+            raise ckpt.CheckpointError(
+                f"checkpoint {path} was trained with {name} = {recorded[name]!r}, but the "
+                f"config gives {expected[name]!r} (config keys observation_scale, sensors, "
+                "actions): the policy would see or act on something else")
+
+
+def policy_from_state(config: Config, state: dict, path: str | Path) -> ActorCritic:
+    """An ActorCritic holding ``state`` (a single run's state dict read from ``path``)."""
+    model = build_policy(config)
+    try:
+        model.load_state_dict(state)
+    except RuntimeError as exc:
+        raise ckpt.CheckpointError(f"checkpoint {path} does not fit the configured networks "
+                                   f"(config key networks): {exc}") from None
+    return model
+
+
+def load_policy(config: Config, path: str | Path, key: str = "model",
+                device: str = "cpu") -> ActorCritic:
+    """The policy saved in a checkpoint (``final.pt``), checked against the config."""
+    data = ckpt.load(path, required=(key,))
+    check_policy_meta(config, data.get("meta", {}), path)
+    return policy_from_state(config, data[key], path).to(device)
