@@ -46,3 +46,19 @@ def test_bad_config_is_a_clear_error(tmp_path, capsys):
 def test_usage_errors(argv):
     with pytest.raises(SystemExit):
         main(argv)
+
+
+@pytest.mark.parametrize("method", ["ippo", "magail_optimal"])
+def test_bench_train_json_is_an_aggregate_over_the_group(method):
+    proc = run("bench", "train", "--seeds", "2", "--method", method, "--episodes", "4",
+               "--config", str(CI_CONFIG), "--json")
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert data["seeds"] == 2 and data["method"] == method and data["episodes_per_run"] == 4
+    assert data["episodes_per_s"] == pytest.approx(8 / data["seconds"])
+    assert 0 < data["ppo_update_share"] < 1 and data["ppo_update_gflop_per_s"] > 0
+
+
+def test_bench_train_refuses_behaviour_cloning():
+    proc = run("bench", "train", "--method", "bc", "--episodes", "2")
+    assert proc.returncode == 2 and "bc" in proc.stderr and "Traceback" not in proc.stderr

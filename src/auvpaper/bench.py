@@ -99,6 +99,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     """
     import tempfile
 
+    from auvpaper.rl import ppo
     from auvpaper.rl.magail import MagailHook
     from auvpaper.rl.train import RunSpec, train_group
 
@@ -114,11 +115,31 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         demos = _bench_demos(config)
         hook = MagailHook(config, [demos] * seeds, m.sampling, run_seeds,
                           config.training.num_envs)
+    timing = {"seconds": 0.0, "run_updates": 0}
+    update = ppo.update
+
+    def timed_update(model, optimizer, batch, settings, num_updates, generators):
+        t0 = time.perf_counter()
+        out = update(model, optimizer, batch, settings, num_updates, generators)
+        timing["seconds"] += time.perf_counter() - t0
+        timing["run_updates"] += sum(num_updates)
+        return out
+
     with tempfile.TemporaryDirectory() as tmp:
-        start = time.perf_counter()
-        curves = train_group(config, specs, [Path(tmp) / f"seed{s}" for s in run_seeds],
-                             threads=threads, hook=hook)
-        seconds = time.perf_counter() - start
+        ppo.update = timed_update  # the benchmark times the PPO update apart
+        try:
+            start = time.perf_counter()
+            curves = train_group(config, specs, [Path(tmp) / f"seed{s}" for s in run_seeds],
+                                 threads=threads, hook=hook)
+            seconds = time.perf_counter() - start
+        finally:
+            ppo.update = update
+    sizes = [2 + config.sensors.sectors, *config.networks.hidden,
+             max(len(config.actions.leader), len(config.actions.follower))]
+    # forward multiply-adds of the 2 x 2 networks (actor, critic per AUV) on one minibatch;
+    # the backward pass costs about twice the forward
+    flop = 3 * 4 * config.ppo[m.ppo].minibatch_size * sum(
+        2 * a * b for a, b in zip(sizes[:-1], sizes[1:], strict=True))
     steps = int(sum(c["length"].sum() for c in curves))
     total = episodes * seeds
     return {
@@ -131,6 +152,9 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         "mean_length": steps / total,
         "num_envs_per_run": config.training.num_envs,
         "threads": threads,
+        "ppo_update_share": timing["seconds"] / seconds,
+        "ppo_update_gflop_per_s": flop * timing["run_updates"] / timing["seconds"] / 1e9,
+        "ppo_update_ms_per_run_update": 1e3 * timing["seconds"] / timing["run_updates"],
     }
 
 

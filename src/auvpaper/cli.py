@@ -57,14 +57,16 @@ def _cmd_bench_train(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results))
         return 0
-    base = results[0]["episodes_per_s"] / results[0]["seeds"]
+    base = results[0]["episodes_per_s"]
     print(f"{args.method}, {args.episodes} episodes per run, {args.threads} thread(s); "
           "aggregate over the runs of one group:")
-    print(f"{'seeds':>6} {'episodes/s':>11} {'per run':>8} {'vs K=1 run':>11}")
+    print(f"{'seeds':>6} {'episodes/s':>11} {'per run':>8} {'vs first':>9} "
+          f"{'PPO update GFLOP/s':>19} {'update share':>13}")
     for r in results:
         per_run = r["episodes_per_s"] / r["seeds"]
         print(f"{r['seeds']:>6} {r['episodes_per_s']:>11.1f} {per_run:>8.1f} "
-              f"{r['episodes_per_s'] / base:>10.2f}x")
+              f"{r['episodes_per_s'] / base:>8.2f}x {r['ppo_update_gflop_per_s']:>19.1f} "
+              f"{r['ppo_update_share']:>12.0%}")
     return 0
 
 
