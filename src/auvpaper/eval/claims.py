@@ -499,7 +499,7 @@ def _part_rows(subset: str, claim: str, parts: list[Part]) -> list[dict]:
     rows = []
     for p in parts:
         p_imp = p.p or Interval(np.nan, np.nan, np.nan)
-        b = p.b or Estimate(0, np.nan, np.nan, np.nan, np.nan, np.nan)
+        b = p.b or Estimate(point=np.nan, low=np.nan, high=np.nan)
         rows.append({"subset": subset, "claim": claim, "part": p.name, "unit": p.unit,
                      "method_a": p.method_a, "method_b": p.method_b, "n_a": p.a.n, "n_b": b.n,
                      "mean_a": p.a.mean, "iqm_a": p.a.iqm, "mean_b": b.mean, "iqm_b": b.iqm,

@@ -34,22 +34,6 @@ class Bootstrap:
 
 
 @dataclass(frozen=True)
-class Estimate:
-    """One method's values over seeds: mean, IQM, and the CI of ``statistic`` (its ``point``)."""
-
-    n: int
-    mean: float
-    iqm: float
-    point: float
-    low: float
-    high: float
-
-    @property
-    def half_width(self) -> float:
-        return (self.high - self.low) / 2
-
-
-@dataclass(frozen=True)
 class Interval:
     """A point estimate with its confidence interval (a difference, a probability)."""
 
@@ -60,6 +44,15 @@ class Interval:
     @property
     def half_width(self) -> float:
         return (self.high - self.low) / 2
+
+
+@dataclass(frozen=True)
+class Estimate(Interval):
+    """One method's values over seeds: mean, IQM, and the CI of ``statistic`` (its ``point``)."""
+
+    n: int = 0
+    mean: float = float("nan")
+    iqm: float = float("nan")
 
 
 def iqm(values, axis: int = -1):
@@ -98,10 +91,10 @@ def estimate(values, settings: Bootstrap, statistic: str = "iqm") -> Estimate:
     v = finite(values)
     f = statistic_function(statistic)
     if v.size == 0:
-        return Estimate(0, np.nan, np.nan, np.nan, np.nan, np.nan)
+        return Estimate(point=np.nan, low=np.nan, high=np.nan)
     low, high = (np.nan, np.nan) if v.size < 2 else _bootstrap((v,), f, settings)
-    return Estimate(int(v.size), float(v.mean()), float(iqm(v)), float(f(v)), float(low),
-                    float(high))
+    return Estimate(point=float(f(v)), low=float(low), high=float(high), n=int(v.size),
+                    mean=float(v.mean()), iqm=float(iqm(v)))
 
 
 def difference(a, b, settings: Bootstrap, statistic: str = "iqm") -> Interval:

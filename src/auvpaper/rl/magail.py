@@ -13,7 +13,6 @@ episodes, which shows whether D tracks the task).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -34,21 +33,6 @@ DIAGNOSTIC_COLUMNS = ["update", "episodes", "agent", "loss", "accuracy_expert",
                       "accuracy_policy", "mean_reward", "return_correlation"]
 
 
-@dataclass(frozen=True)
-class DiscriminatorSettings:
-    hidden: tuple[int, ...]
-    learning_rate: float
-    adam_betas: tuple[float, float]
-    updates_per_episode: int
-    batch_size: int
-
-
-def discriminator_settings(config: Config) -> DiscriminatorSettings:
-    d = config.magail.discriminator
-    return DiscriminatorSettings(d.hidden, d.learning_rate, d.adam_betas, d.updates_per_episode,
-                                 d.batch_size)
-
-
 DISCRIMINATOR_SEED_OFFSET = 7919  # a run's discriminators draw from Generator(seed + this): a
 # stream of their own, apart from the policy's Generator(seed) (any fixed offset would do)
 
@@ -64,7 +48,7 @@ class MagailHook(RewardHook):
                  seeds: list[int], num_envs: int) -> None:
         if len(demos) != len(seeds):
             raise ValueError(f"{len(seeds)} MAGAIL runs but {len(demos)} demonstration sets")
-        self.settings = discriminator_settings(config)
+        self.settings = config.magail.discriminator  # config key magail.discriminator
         self.runs = len(seeds)
         self.seeds = list(seeds)
         obs_size = 2 + config.sensors.sectors
