@@ -183,12 +183,12 @@ def test_expert_column_of_the_evaluation_must_match_the_training_summary():
 
 def test_thresholds_come_from_config():
     config = load_config()
-    th = thresholds_from_config(config.raw["claims"])
+    th = thresholds_from_config(config.merged["claims"])
     assert th.success_rate == 0.95 and th.follower_distance_error_m == 2.0
     assert th.table3_points == 0.10 and th.above_expert == 0.05
-    assert th.bootstrap.resamples == config.raw["claims"]["bootstrap"]["resamples"]
-    roles = roles_from_config(config.raw["roles"], config.raw["methods"])
-    assert roles.baseline in config.raw["methods"]
+    assert th.bootstrap.resamples == config.merged["claims"]["bootstrap"]["resamples"]
+    roles = roles_from_config(config.merged["roles"], config.merged["methods"])
+    assert roles.baseline in config.merged["methods"]
 
 
 def test_roles_name_the_bad_key():
