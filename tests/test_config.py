@@ -204,7 +204,7 @@ def test_typed_sections_mirror_the_yaml(config):
 def test_seed_groups_follow_seeds_per_job():
     cfg = load_config(overrides={"runs": {"seeds": [1, 2, 3, 4, 5], "seeds_per_job": 2}})
     assert cfg.runs.seed_groups() == ((1, 2), (3, 4), (5,))
-    assert load_config().runs.seed_groups() == ((1, 2, 3),)  # 0: all seeds in one job
+    assert load_config().runs.seed_groups() == (tuple(range(1, 11)),)  # 0: one job
 
 
 def test_one_value_checked_against_its_schema_entry():

@@ -8,7 +8,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 
@@ -320,6 +320,13 @@ class MethodConfig:
     sampling: str | None = None
 
 
+def split_seeds(seeds, per_job: int) -> tuple[tuple[int, ...], ...]:
+    """``seeds`` in consecutive groups of ``per_job`` (0: one group): the training jobs."""
+    seeds = tuple(seeds)
+    n = per_job or len(seeds)
+    return tuple(seeds[i:i + n] for i in range(0, len(seeds), n))
+
+
 @dataclass(frozen=True)
 class RunsConfig:
     seeds: tuple[int, ...]
@@ -329,8 +336,7 @@ class RunsConfig:
 
     def seed_groups(self) -> tuple[tuple[int, ...], ...]:
         """``seeds`` split into jobs of ``seeds_per_job`` (one job when it is 0)."""
-        n = self.seeds_per_job or len(self.seeds)
-        return tuple(self.seeds[i:i + n] for i in range(0, len(self.seeds), n))
+        return split_seeds(self.seeds, self.seeds_per_job)
 
 
 @dataclass(frozen=True)
@@ -347,6 +353,50 @@ class EvaluationConfig:
     seed: int
     greedy: bool
     tasks: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Roles:
+    imitation_optimal: str     # MAGAIL with optimal demonstrations (Fig 8, Table 3, Fig 9-13)
+    imitation_suboptimal: str  # MAGAIL with sub-optimal demonstrations (Fig 8, C3, C4)
+    baseline: str              # the paper's IPPO (Fig 8, Table 3, Fig 9-13)
+    ablation: str              # original MAGAIL with uniform expert sampling (C11)
+    strong_baseline: str | None = None  # IPPO with the experts' settings (extra Fig 8 panel)
+    cloning: str | None = None          # behaviour cloning (extra Fig 8 panel)
+
+    def paper_methods(self) -> list[str]:
+        """Fig 8's paper panels."""
+        return [self.imitation_optimal, self.imitation_suboptimal, self.baseline]
+
+    def extra_methods(self) -> list[str]:
+        """Fig 8's extra figure: the ablation and the baselines beyond the paper."""
+        return [m for m in (self.imitation_optimal, self.ablation, self.strong_baseline)
+                if m is not None]
+
+    def all_methods(self) -> list[str]:
+        return list(dict.fromkeys(m for f in fields(self) if (m := getattr(self, f.name))))
+
+
+@dataclass(frozen=True)
+class Bootstrap:
+    """Settings of every bootstrap (config ``claims.bootstrap``)."""
+
+    resamples: int = 10_000
+    seed: int = 0
+    confidence: float = 0.95
+
+
+@dataclass(frozen=True)
+class Thresholds:
+    """Config ``claims``: the thresholds of the claims and how the intervals are computed."""
+
+    success_rate: float              # C5, C10: "completes the task"
+    follower_distance_error_m: float  # C5: "keeps about 15 m" (mean |g_F - 15|)
+    table3_points: float              # C8: a cell agrees with the paper within this many points
+    above_expert: float               # C4: "not far above its expert" (fraction of its return)
+    comparable_margin: float          # C3: "comparable" normalised final returns
+    statistic: str = "iqm"
+    bootstrap: Bootstrap = field(default_factory=Bootstrap)
 
 
 @dataclass(frozen=True)
@@ -385,6 +435,8 @@ class Config:
     bc: BCConfig
     evaluation: EvaluationConfig
     delay_sweep: DelaySweepConfig
+    roles: Roles
+    claims: Thresholds
     source: str = "config"
     merged: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
@@ -399,4 +451,4 @@ class Config:
 
 
 __all__ = [name for name, obj in dict(globals()).items()
-           if isinstance(obj, type) and obj.__module__ == __name__]
+           if isinstance(obj, type) and obj.__module__ == __name__] + ["split_seeds"]

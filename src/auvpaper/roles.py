@@ -7,8 +7,10 @@ plays each one, so the claims code and the figures never spell a method name.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import fields
 from typing import Any
+
+from auvpaper.config import Roles  # the typed config section (config key roles)
 
 # role -> the method kinds that may play it
 KINDS = {
@@ -20,28 +22,6 @@ KINDS = {
     "cloning": ("bc",),
 }
 OPTIONAL = ("strong_baseline", "cloning")
-
-
-@dataclass(frozen=True)
-class Roles:
-    imitation_optimal: str     # MAGAIL with optimal demonstrations (Fig 8, Table 3, Fig 9-13)
-    imitation_suboptimal: str  # MAGAIL with sub-optimal demonstrations (Fig 8, C3, C4)
-    baseline: str              # the paper's IPPO (Fig 8, Table 3, Fig 9-13)
-    ablation: str              # original MAGAIL with uniform expert sampling (C11)
-    strong_baseline: str | None = None  # IPPO with the experts' settings (extra Fig 8 panel)
-    cloning: str | None = None          # behaviour cloning (extra Fig 8 panel)
-
-    def paper_methods(self) -> list[str]:
-        """Fig 8's paper panels."""
-        return [self.imitation_optimal, self.imitation_suboptimal, self.baseline]
-
-    def extra_methods(self) -> list[str]:
-        """Fig 8's extra figure: the ablation and the baselines beyond the paper."""
-        return [m for m in (self.imitation_optimal, self.ablation, self.strong_baseline)
-                if m is not None]
-
-    def all_methods(self) -> list[str]:
-        return list(dict.fromkeys(m for f in fields(self) if (m := getattr(self, f.name))))
 
 
 def roles_from_config(roles: dict[str, Any], methods: dict[str, Any],

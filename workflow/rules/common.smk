@@ -2,7 +2,7 @@
 # (against the JSON schema by Snakemake's validate in the Snakefile, and by the package's loader,
 # which adds the cross-field checks and builds the dataclasses every script uses).
 
-from auvpaper.config import from_dict
+from auvpaper.config import from_dict, split_seeds
 from auvpaper.study import demos_path, expert_dir, expert_of
 
 CONFIG = from_dict(config, source="snakemake config (config.yaml + --configfile)")
@@ -13,11 +13,9 @@ EVAL_TASKS = list(config["evaluation"]["tasks"])
 EXPERT_SEEDS = list(config["experts"]["seeds"])
 
 
-def seed_groups(seeds, per_job=None):
-    """``seeds`` split into training jobs of ``per_job`` (default ``runs.seeds_per_job``; 0:
-    all in one job)."""
-    n = (config["runs"]["seeds_per_job"] if per_job is None else per_job) or len(seeds)
-    return [list(seeds[i:i + n]) for i in range(0, len(seeds), n)]
+def seed_groups(seeds, per_job):
+    """``seeds`` split into training jobs of ``per_job`` seeds (0: all in one job)."""
+    return [list(g) for g in split_seeds(seeds, per_job)]
 
 
 def group_label(seeds):

@@ -6,7 +6,7 @@
 # their expert replicate (auvpaper.study.expert_of).
 
 for _method in METHODS:
-    for _seeds in seed_groups(SEEDS):
+    for _seeds in seed_groups(SEEDS, config["runs"]["seeds_per_job"]):
         _demos = [run_demos(_method, s) for s in _seeds]
 
         rule:

@@ -25,14 +25,15 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 import pandas as pd
 import scipy.stats
 
-from auvpaper.eval.stats import Bootstrap, Estimate, Interval, difference, estimate
+from auvpaper.config import Bootstrap, Thresholds  # config key claims
+from auvpaper.eval.stats import Estimate, Interval, difference, estimate
 from auvpaper.eval.stats import probability_of_improvement as p_improvement
 from auvpaper.eval.table3 import paper_rate, success_values
 from auvpaper.roles import Roles
@@ -48,19 +49,6 @@ PART_COLUMNS = ["subset", "claim", "part", "unit", "method_a", "method_b", "n_a"
 AGENTS = ("leader", "follower")
 EXPERT_METHOD = "expert"  # evaluation rows of the experts themselves
 TASK_ORDER = ("original", "continuous", "dense_closure")
-
-
-@dataclass(frozen=True)
-class Thresholds:
-    """Config ``claims``: the thresholds of the claims and how the intervals are computed."""
-
-    success_rate: float              # C5, C10: "completes the task"
-    follower_distance_error_m: float  # C5: "keeps about 15 m" (mean |g_F - 15|)
-    table3_points: float              # C8: a cell agrees with the paper within this many points
-    above_expert: float               # C4: "not far above its expert" (fraction of its return)
-    comparable_margin: float          # C3: "comparable" normalised final returns
-    statistic: str = "iqm"
-    bootstrap: Bootstrap = field(default_factory=Bootstrap)
 
 
 def thresholds_from_config(claims: Mapping[str, Any]) -> Thresholds:

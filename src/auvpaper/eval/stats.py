@@ -21,16 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.stats
 
+from auvpaper.config import Bootstrap  # config key claims.bootstrap
+
 STATISTICS = ("iqm", "mean")
-
-
-@dataclass(frozen=True)
-class Bootstrap:
-    """Settings of every bootstrap (config ``claims.bootstrap``)."""
-
-    resamples: int = 10_000
-    seed: int = 0
-    confidence: float = 0.95
 
 
 @dataclass(frozen=True)
