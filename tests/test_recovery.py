@@ -16,15 +16,18 @@ from conftest import SNAKEMAKE, assert_same_results, copy_pipeline, result_table
 
 CONFIG = ["--configfile", "tests/config-ci.yaml"]  # last: --configfile takes every word after it
 # A slice of the pipeline with every kind of step (expert training and selection, demonstrations,
-# MAGAIL and BC training, evaluation): 8 jobs, about a minute here.
-TABLES = ["results/experts/selection.csv", "results/experts/candidates.csv",
-          "results/experts/train/curve.csv", "results/runs/magail_optimal/seed1/curve.csv",
+# MAGAIL and BC training, evaluation): 10 jobs, about a minute here. In the CI config seed 1
+# learns from expert replicate 1 and seed 2 from replicate 0.
+TABLES = ["results/experts/e0/selection.csv", "results/experts/e1/candidates.csv",
+          "results/experts/e1/train/curve.csv", "results/runs/magail_optimal/seed1/curve.csv",
           "results/runs/magail_optimal/seed1/discriminator.csv",
+          "results/runs/magail_optimal/seed2/diagnostics.csv",
           "results/runs/bc/seed1/curve.csv", "results/eval/magail_optimal/seed1/metrics.csv",
           "results/eval/bc/seed1/metrics.csv"]
-DEMOS = ["results/demos/optimal.h5", "results/demos/suboptimal.h5"]
-# discriminator.csv is written beside curve.csv but is not a declared output of train_run
-TARGETS = [t for t in TABLES if not t.endswith("discriminator.csv")] + DEMOS
+DEMOS = ["results/demos/e1/optimal.h5", "results/demos/e1/suboptimal.h5"]
+# discriminator.csv and diagnostics.csv are written beside curve.csv but are not declared
+# outputs of the training rules
+TARGETS = [t for t in TABLES if not t.endswith(("discriminator.csv", "diagnostics.csv"))] + DEMOS
 
 
 def datasets(path) -> dict[str, np.ndarray]:
@@ -55,7 +58,7 @@ def test_a_run_killed_at_a_random_point_resumes_with_one_command(tmp_path, ci_ru
     rng = random.Random(seed)
     work = copy_pipeline(tmp_path / "pipeline")
     log_path = tmp_path / "killed.log"
-    kill_after = rng.randint(1, 5)  # finished jobs (of 8) before the kill
+    kill_after = rng.randint(1, 5)  # finished jobs (of 10) before the kill
     with open(log_path, "w") as log:
         proc = subprocess.Popen([*SNAKEMAKE, "--cores", "2", *TARGETS, *CONFIG], cwd=work,
                                 stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
