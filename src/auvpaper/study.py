@@ -8,6 +8,7 @@ replicates, every half of the seeds sees every replicate). IPPO runs use no expe
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
 
 def expert_of(seed: int, expert_seeds: Sequence[int]) -> int:
@@ -25,3 +26,20 @@ def expert_dir(replicate: int) -> str:
 def demos_path(replicate: int, selection: str) -> str:
     """Demonstration file of one replicate (``selection``: optimal | suboptimal)."""
     return f"results/demos/e{replicate}/{selection}.h5"
+
+
+def run_seed(run_dir: str | Path) -> int:
+    """The seed of a run folder ``results/runs/{method}/seed{s}`` (rules pass seeds this way,
+    not as params, so regrouping seeds into jobs is no rerun trigger)."""
+    name = Path(run_dir).name
+    if not name.startswith("seed") or not name[4:].isdigit():
+        raise ValueError(f"{run_dir}: not a run folder named seed<N>")
+    return int(name[4:])
+
+
+def replicate_of_dir(train_dir: str | Path) -> int:
+    """The replicate k of an expert training folder ``results/experts/e{k}/train``."""
+    name = Path(train_dir).parent.name
+    if not name.startswith("e") or not name[1:].isdigit():
+        raise ValueError(f"{train_dir}: not an expert training folder results/experts/e<k>/train")
+    return int(name[1:])

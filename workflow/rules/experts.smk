@@ -16,7 +16,6 @@ for _seeds in seed_groups(EXPERT_SEEDS, config["experts"]["seeds_per_job"]):
             snapshots=[f"{expert_dir(k)}/train/snapshots.pt" for k in _seeds],
         params:
             # exactly the config the result depends on (a change reruns the rule)
-            seeds=_seeds,
             experts=EXPERT_TRAINING,
             ppo=config["ppo"][config["experts"]["ppo"]],
             training=config["training"],

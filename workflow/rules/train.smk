@@ -7,19 +7,19 @@
 
 for _method in METHODS:
     for _seeds in seed_groups(SEEDS, config["runs"]["seeds_per_job"]):
-        _demos = [run_demos(_method, s) for s in _seeds]
 
         rule:
             name:
                 f"train_{_method}_{group_label(_seeds)}"
             input:
-                demos=[d for d in _demos if d],
+                # the demonstrations of every seed of the method, not only of this group's: the
+                # set is then the same however the seeds are grouped (no rerun on regrouping)
+                demos=sorted({d for s in SEEDS if (d := run_demos(_method, s))}),
             output:
                 curves=[f"results/runs/{_method}/seed{s}/curve.csv" for s in _seeds],
                 finals=[f"results/runs/{_method}/seed{s}/final.pt" for s in _seeds],
             params:
                 name=_method,
-                seeds=_seeds,
                 **method_params(_method),
             log:
                 f"logs/train/{_method}_{group_label(_seeds)}.log",

@@ -1,19 +1,21 @@
 """Rules train_expert_*: IPPO on the evaluation rewards (original task) for a group of expert
-replicates (params.seeds), trained together; replicate k's outputs beside output.curves[k]."""
+replicates, trained together; replicate k's outputs in results/experts/e{k}/train/ (the seed is
+read from that folder, output.curves)."""
 
 from pathlib import Path
 
 from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.rl.train import RunSpec, train_group
+from auvpaper.study import replicate_of_dir
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
     e = config.experts
-    seeds = list(snakemake.params.seeds)  # noqa: F821
+    out_dirs = [Path(c).parent for c in snakemake.output.curves]  # noqa: F821
+    seeds = [replicate_of_dir(d) for d in out_dirs]
     specs = [RunSpec(run="expert", seed=s, ppo=config.ppo[e.ppo], episodes=e.episodes,
                      checkpoint_every=e.checkpoint_every) for s in seeds]
-    out_dirs = [Path(c).parent for c in snakemake.output.curves]  # noqa: F821
     curves = train_group(config, specs, out_dirs, threads=snakemake.threads)  # noqa: F821
     for s, curve in zip(seeds, curves, strict=True):
         print(f"expert seed {s}, last 100 episodes:")

@@ -1,21 +1,30 @@
 """Rules train_{method}_seeds*: one method with a group of seeds, trained together.
 
-params.name: the method; params.seeds: the group's seeds; output.curves[j]: run j's curve.csv
-(its other outputs beside it); input.demos: the demonstration file of each seed, in seed order
-(none for IPPO)."""
+params.name: the method; output.curves[j]: run j's curve.csv in results/runs/{method}/seed{s}/
+(its other outputs beside it; the seed is read from that folder, so regrouping the seeds changes
+no param); input.demos: the demonstration files of the method's seeds (none for IPPO), of
+which seed s uses its expert replicate's (``auvpaper.study.expert_of``)."""
 
 from pathlib import Path
 
 from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.rl.runs import run_group
+from auvpaper.study import demos_path, expert_of, run_seed
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
     p = snakemake.params  # noqa: F821
-    seeds = list(p.seeds)
-    demos = list(snakemake.input.demos) or None  # noqa: F821
     out_dirs = [Path(c).parent for c in snakemake.output.curves]  # noqa: F821
+    seeds = [run_seed(d) for d in out_dirs]
+    demos = None
+    if snakemake.input.demos:  # noqa: F821
+        # each seed's own replicate's file, among the method's (auvpaper.study.expert_of)
+        kind = config.methods[p.name]
+        demos = [demos_path(expert_of(s, config.experts.seeds), kind.demos) for s in seeds]
+        missing = sorted(set(demos) - set(snakemake.input.demos))  # noqa: F821
+        if missing:
+            raise ValueError(f"rule inputs lack the demonstrations {missing}")
     curves = run_group(config, p.name, seeds, out_dirs, demos, threads=snakemake.threads)  # noqa: F821
     for s, curve in zip(seeds, curves, strict=True):
         tail = curve.tail(max(1, len(curve) // 10))[["return_leader", "return_follower"]]
