@@ -70,7 +70,7 @@ def test_ci_config_through_slurm_matches_the_local_run(tmp_path, ci_run):
     assert "group_evaluation" in output
     # same layout and the same numbers as `snakemake --cores 2` on this machine
     assert_same_results(result_tables(work), result_tables(ci_run))
-    assert (work / "results/demos/optimal.h5").stat().st_size > 0
+    assert (work / "results/demos/e0/optimal.h5").stat().st_size > 0
 
 
 FLAKY_WORKFLOW = '''
