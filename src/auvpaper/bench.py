@@ -101,6 +101,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
 
     from auvpaper.rl import ppo
     from auvpaper.rl.magail import MagailHook
+    from auvpaper.rl.policy import obs_size
     from auvpaper.rl.train import RunSpec, train_group
 
     m = config.methods[method]
@@ -134,7 +135,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
             seconds = time.perf_counter() - start
         finally:
             ppo.update = update
-    sizes = [2 + config.sensors.sectors, *config.networks.hidden,
+    sizes = [obs_size(config), *config.networks.hidden,
              max(len(config.actions.leader), len(config.actions.follower))]
     # forward multiply-adds of the 2 x 2 networks (actor, critic per AUV) on one minibatch;
     # the backward pass costs about twice the forward

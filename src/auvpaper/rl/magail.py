@@ -27,6 +27,7 @@ from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.discriminator import Discriminators, ExpertSampler, gail_reward
 from auvpaper.rl.networks import run_state, stack_runs
 from auvpaper.rl.optim import StackedAdam
+from auvpaper.rl.policy import obs_size as policy_obs_size
 from auvpaper.rl.train import RewardHook, Rollout
 
 DIAGNOSTIC_COLUMNS = ["update", "episodes", "agent", "loss", "accuracy_expert",
@@ -51,7 +52,7 @@ class MagailHook(RewardHook):
         self.settings = config.magail.discriminator  # config key magail.discriminator
         self.runs = len(seeds)
         self.seeds = list(seeds)
-        obs_size = 2 + config.sensors.sectors
+        obs_size = policy_obs_size(config)
         num_actions = (len(config.actions.leader), len(config.actions.follower))
         self.generators = [torch.Generator().manual_seed(s + DISCRIMINATOR_SEED_OFFSET)
                            for s in seeds]

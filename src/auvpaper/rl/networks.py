@@ -152,12 +152,19 @@ class ActorCritic(nn.Module):
 
 
 
-def run_rows(leading: int, runs: int, run: int, agents: int = 2) -> torch.Tensor:
-    """Rows of run ``run`` in a stacked tensor of ``runs`` runs: the leading axis is laid out
-    (block, run, agent) with ``leading // (runs * agents)`` blocks (actors, critics, ...)."""
+def run_slices(leading: int, runs: int, run: int, agents: int = 2) -> list[slice]:
+    """The contiguous row ranges of run ``run`` in a stacked tensor of ``runs`` runs: the
+    leading axis is laid out (block, run, agent) with ``leading // (runs * agents)`` blocks
+    (actors, critics, ...)."""
     blocks = leading // (runs * agents)
-    base = torch.arange(blocks).unsqueeze(1) * runs * agents + run * agents
-    return (base + torch.arange(agents)).reshape(-1)
+    return [slice(b * runs * agents + run * agents, b * runs * agents + (run + 1) * agents)
+            for b in range(blocks)]
+
+
+def run_rows(leading: int, runs: int, run: int, agents: int = 2) -> torch.Tensor:
+    """The rows of ``run_slices`` as one index tensor."""
+    return torch.cat([torch.arange(s.start, s.stop)
+                      for s in run_slices(leading, runs, run, agents)])
 
 
 def run_state(state: dict, runs: int, run: int) -> dict:

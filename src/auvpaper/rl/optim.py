@@ -10,14 +10,7 @@ from __future__ import annotations
 import torch
 from torch.optim.adam import adam
 
-from auvpaper.rl.networks import run_rows
-
-
-def _chunks(leading: int, runs: int, run: int, agents: int) -> list[slice]:
-    """The contiguous row ranges of run ``run`` on a leading axis laid out (block, run, agent)."""
-    blocks = leading // (runs * agents)
-    return [slice(b * runs * agents + run * agents, b * runs * agents + (run + 1) * agents)
-            for b in range(blocks)]
+from auvpaper.rl.networks import run_rows, run_slices
 
 
 class StackedAdam:
@@ -37,7 +30,7 @@ class StackedAdam:
         self.lr = [float(lr)] * runs  # per run; annealing sets these
         self.exp_avg = [torch.zeros_like(p) for p in self.params]
         self.exp_avg_sq = [torch.zeros_like(p) for p in self.params]
-        self._slices = [[_chunks(p.shape[0], runs, j, agents) for p in self.params]
+        self._slices = [[run_slices(p.shape[0], runs, j, agents) for p in self.params]
                         for j in range(runs)]
         self._state_views = [(self._views(j, [p.data for p in self.params]),
                               self._views(j, self.exp_avg), self._views(j, self.exp_avg_sq))

@@ -8,10 +8,9 @@ from pathlib import Path
 import torch
 
 from auvpaper.config import Config
+from auvpaper.env.batch import AGENTS
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic
-
-AGENTS = ("leader", "follower")
 
 
 def obs_size(config: Config) -> int:

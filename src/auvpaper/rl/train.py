@@ -34,7 +34,7 @@ import torch
 
 from auvpaper import __version__
 from auvpaper.config import Config, PPOSettings
-from auvpaper.env.batch import FormationBatch
+from auvpaper.env.batch import AGENTS, FormationBatch
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import ppo
@@ -43,7 +43,6 @@ from auvpaper.rl.policy import build_policy, load_policy, policy_meta
 
 log = logging.getLogger(__name__)
 
-AGENTS = ("leader", "follower")
 CURVE_COLUMNS = ["run", "seed", "episode", "env_steps", "wall_s", "return_leader",
                  "return_follower", "length", "success"]
 DIAGNOSTIC_COLUMNS = ["run", "seed", "episodes", "updates", "agent", *ppo.STAT_NAMES]
