@@ -53,3 +53,6 @@ numba.config.CACHE_DIR = str(_cache_dir())
 kernel = njit(cache=True, error_model="numpy", fastmath=FASTMATH, inline="always")
 # the same, but compiled as a separate function (for code kept out of the hot loop)
 kernel_call = njit(cache=True, error_model="numpy", fastmath=FASTMATH)
+# the learner's kernels (auvpaper.rl.kernels): IEEE arithmetic, no fast-math, so that a run's
+# updates are the same bit for bit whatever other runs share the call
+learner_kernel = njit(cache=True, error_model="numpy")

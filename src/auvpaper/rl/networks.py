@@ -48,6 +48,7 @@ class BatchedMLP(nn.Module):
             self.weights.append(nn.Parameter(w))
             self.biases.append(nn.Parameter(torch.zeros(n, 1, fan_out)))
         self.activation = ACTIVATIONS[activation]
+        self.activation_name = activation
 
     def forward(self, x: torch.Tensor, rows: torch.Tensor | None = None) -> torch.Tensor:
         """(n, B, in) -> (n, B, out); with ``rows``, only those models: (len(rows), B, in) ->

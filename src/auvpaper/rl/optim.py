@@ -7,6 +7,7 @@ this time is masked: its parameters and moments stay exactly as they were.
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 from torch.optim.adam import adam
 
@@ -74,6 +75,26 @@ class StackedAdam:
             adam(lists[0], lists[1], lists[2], lists[3], [], lists[4], fused=True,
                  amsgrad=False, beta1=self.betas[0], beta2=self.betas[1], lr=lr,
                  weight_decay=0.0, eps=self.eps, maximize=False)
+
+    # ------------------------------------------------------- the compiled kernels' view
+
+    def arrays(self, mlp) -> tuple[tuple[np.ndarray, ...], ...]:
+        """NumPy views (sharing memory) of a ``BatchedMLP``'s stacked layers and their moments,
+        as ``auvpaper.rl.kernels`` takes them: (weights, biases, m_w, v_w, m_b, v_b)."""
+        index = {id(p): k for k, p in enumerate(self.params)}
+        out = []
+        for tensors in (lambda k: self.params[k].data, lambda k: self.exp_avg[k],
+                        lambda k: self.exp_avg_sq[k]):
+            out.append([tuple(tensors(index[id(p)]).numpy() for p in group)
+                        for group in (mlp.weights, mlp.biases)])
+        (w, b), (mw, mb), (vw, vb) = out
+        return w, b, mw, vw, mb, vb
+
+    def advance(self, counts: list[int]) -> None:
+        """Count ``counts[j]`` steps that run j's parameters took outside ``step``."""
+        for tensors, n in zip(self._step_tensors, counts, strict=True):
+            for t in tensors:
+                t.add_(float(n))
 
     # ------------------------------------------------------------------ one run's slice
 

@@ -15,6 +15,7 @@ import numpy as np
 import torch
 
 from auvpaper.config import PPOSettings
+from auvpaper.rl import kernels
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.optim import StackedAdam
 
@@ -77,12 +78,57 @@ def _clip_per_network(model: ActorCritic, max_norm: float) -> torch.Tensor:
     return norm
 
 
+def minibatch_draws(generators: list[torch.Generator], num_updates: list[int], agents: int,
+                    pairs: int) -> torch.Tensor:
+    """(K*A, max steps, M) uniform draws that pick the minibatches: run j's rows get
+    ``num_updates[j]`` steps' worth from its own generator (the rest stay 0, unused). Step u of
+    a row takes the pairs at its ``minibatch_size`` smallest draws (a stable sort: ties, likely
+    among 512 float32 draws, in a fixed order)."""
+    runs = len(num_updates)
+    draws = torch.zeros(runs * agents, max(num_updates, default=0), pairs)
+    for j, (g, n) in enumerate(zip(generators, num_updates, strict=True)):
+        if n:
+            draws[j * agents:(j + 1) * agents, :n] = torch.rand(
+                n, agents, pairs, generator=g).transpose(0, 1)
+    return draws
+
+
 def update(model: ActorCritic, optimizer: StackedAdam, batch: Batch, settings: PPOSettings,
            num_updates: list[int], generators: list[torch.Generator]) -> torch.Tensor:
     """Minibatch steps of Eq. 13 for K runs at once: run j makes ``num_updates[j]`` steps, each
     on ``minibatch_size`` pairs per agent drawn with its own ``generators[j]``; a run past its
     count is masked (no gradient, no optimiser step). Returns (K*A, len(STAT_NAMES)) diagnostics,
-    each the mean over that run's steps (NaN for a run that made none)."""
+    each the mean over that run's steps (NaN for a run that made none).
+
+    On the CPU the steps run in one compiled call (``kernels.ppo_update``, ~5x faster here);
+    elsewhere in ``update_autograd``, the reference the kernel is tested against.
+    """
+    ka, m = batch.actions.shape
+    draws = minibatch_draws(generators, num_updates, ka // len(num_updates), m)
+    if batch.obs.device.type != "cpu":
+        return update_autograd(model, optimizer, batch, settings, num_updates, draws)
+    agents = ka // len(num_updates)
+    per_row = lambda values: np.repeat(np.asarray(values), agents)  # noqa: E731
+    stats = np.zeros((ka, len(STAT_NAMES)))
+    kernels.ppo_update(
+        *optimizer.arrays(model.nets), per_row(optimizer.steps).astype(np.float64),
+        per_row(optimizer.lr).astype(np.float64), per_row(num_updates).astype(np.int64),
+        draws.numpy(), *(np.ascontiguousarray(t.numpy()) for t in (
+            batch.obs, batch.actions, batch.logp, batch.advantages, batch.returns)),
+        np.ascontiguousarray(model.logit_mask[:, 0, :].numpy()),
+        min(settings.minibatch_size, m), settings.clip, settings.value_coef,
+        settings.entropy_coef, settings.max_grad_norm, settings.normalize_advantages,
+        optimizer.betas[0], optimizer.betas[1], optimizer.eps,
+        kernels.ACTIVATION_CODES[model.nets.activation_name], stats)
+    optimizer.advance(num_updates)
+    counts = torch.tensor(num_updates, dtype=torch.float64).repeat_interleave(agents)
+    return (torch.from_numpy(stats) / counts.unsqueeze(1)).float()  # 0/0 = NaN: no step
+
+
+def update_autograd(model: ActorCritic, optimizer: StackedAdam, batch: Batch,
+                    settings: PPOSettings, num_updates: list[int],
+                    draws: torch.Tensor) -> torch.Tensor:
+    """``update`` with torch autograd (any device), on the minibatches ``draws`` picks."""
     ka, m = batch.actions.shape
     runs = len(num_updates)
     agents = ka // runs
@@ -94,10 +140,9 @@ def update(model: ActorCritic, optimizer: StackedAdam, batch: Batch, settings: P
         # the active runs' (run, agent) rows; a run past its count is not computed at all
         sel = None if len(on) == runs else torch.tensor(
             [j * agents + a for j in on for a in range(agents)])
-        draws = torch.cat([torch.rand(agents, m, generator=generators[j]) for j in on])
-        idx = draws.argsort(dim=1, stable=True)[:, :size]  # (rows, size); ties (likely among
-        # 512 float32 draws) in a fixed order whatever the batch shape
         rows = (torch.arange(ka) if sel is None else sel).unsqueeze(1)
+        idx = draws[rows.squeeze(1), u].argsort(dim=1, stable=True)[:, :size].to(
+            batch.obs.device)
         obs = batch.obs[rows, idx]
         act = batch.actions[rows, idx]
         adv = batch.advantages[rows, idx]

@@ -37,7 +37,7 @@ from auvpaper.config import Config, PPOSettings
 from auvpaper.env.batch import AGENTS, FormationBatch
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
-from auvpaper.rl import ppo
+from auvpaper.rl import kernels, ppo
 from auvpaper.rl.networks import resolve_device, run_state, stack_runs
 from auvpaper.rl.policy import build_policy, load_policy, policy_meta
 
@@ -167,6 +167,7 @@ def train_group(
     that many snapshots in this call, over all runs: the resume tests use it."""
     _check_group(specs, out_dirs)
     torch.set_num_threads(threads)
+    kernels.limit_blas_threads(threads)  # the compiled updates' BLAS, like torch's threads
     hook = hook or RewardHook()
     settings, tr = specs[0].ppo, config.training
     device = resolve_device(tr.device)

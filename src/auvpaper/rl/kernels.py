@@ -1,0 +1,248 @@
+"""Compiled CPU updates of the stacked networks: PPO's Eq. 13 and the discriminators' loss.
+
+A minibatch of 128 pairs through 8-64-64-10 networks is too small for torch's autograd: its
+per-operation overhead, not arithmetic, sets the time (~1-2 ms per update at 7-17 GFLOP/s here).
+These kernels do one whole rollout's updates in one call: for each network row of the stacked
+layout (run, agent), every minibatch step's forward pass, loss gradient, backward pass, gradient
+clipping and Adam step, with the matrix products in BLAS. Each row is computed on its own from
+its own data, so a run's result does not depend on which other runs share the call.
+
+The arithmetic is ``ppo.update_autograd``'s and ``Discriminators.loss``'s (the readable,
+device-generic reference; ``tests/test_kernels.py`` checks the two agree), and Adam is
+``torch.optim.Adam``'s: m = b1 m + (1 - b1) g, v = b2 v + (1 - b2) g^2,
+p -= lr / (1 - b1^t) * m / (sqrt(v) / sqrt(1 - b2^t) + eps).
+
+Parameters are passed as tuples of the stacked layers (n, fan_in, fan_out) and biases
+(n, 1, fan_out): NumPy views of the torch parameters and of the optimiser's moments, updated in
+place. Hidden layers use ReLU or tanh (``ACTIVATION_CODES``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg.cython_blas  # noqa: F401  (numba's np.dot calls this BLAS)
+from threadpoolctl import threadpool_limits
+
+from auvpaper._jit import learner_kernel
+
+ACTIVATION_CODES = {"relu": 0, "tanh": 1}  # networks.activation -> the kernels' code
+
+
+def limit_blas_threads(threads: int):
+    """Use ``threads`` BLAS threads (a job's share of the cores; OpenBLAS would take them all)."""
+    return threadpool_limits(limits=threads, user_api="blas")
+
+
+@learner_kernel
+def _forward(ws, bs, net, x, activation):
+    """Activations of MLP ``net`` on x (B, in): [x, h1, ..., out]; hidden layers ReLU
+    (``activation`` 0) or tanh (1)."""
+    hs = [x]
+    h = x
+    last = len(ws) - 1
+    for k in range(len(ws)):
+        z = np.dot(h, ws[k][net]) + bs[k][net]
+        if k < last:
+            z = np.maximum(z, np.float32(0.0)) if activation == 0 else np.tanh(z)
+        hs.append(z)
+        h = z
+    return hs
+
+
+@learner_kernel
+def _backward(ws, net, hs, g, activation):
+    """Gradients of the weights and biases of MLP ``net`` from dLoss/dOut ``g`` (B, out), given
+    its activations ``hs``; returns (weight grads, bias grads, squared norm)."""
+    gws = []
+    gbs = []
+    for k in range(len(ws) - 1, -1, -1):
+        gws.append(np.dot(hs[k].T, g))
+        gbs.append(g.sum(axis=0))
+        if k > 0:
+            g = np.dot(g, ws[k][net].T)
+            h = hs[k]
+            for i in range(g.shape[0]):  # 2-D loops: ravel() here costs 10x the products
+                for j in range(g.shape[1]):
+                    if activation == 0:
+                        if h[i, j] <= 0.0:
+                            g[i, j] = 0.0
+                    else:
+                        g[i, j] *= np.float32(1.0) - h[i, j] * h[i, j]
+    gws.reverse()
+    gbs.reverse()
+    square = 0.0
+    for k in range(len(gws)):
+        for x in gws[k].ravel():
+            square += float(x) * float(x)
+        for x in gbs[k]:
+            square += float(x) * float(x)
+    return gws, gbs, square
+
+
+@learner_kernel
+def _adam_tensor(p, m, v, grad, scale, step_size, root_bc2, b1, b2, eps):
+    """Adam on one contiguous tensor, in place (float32 arithmetic, as torch's)."""
+    p, m, v, grad = p.ravel(), m.ravel(), v.ravel(), grad.ravel()
+    c1, c2 = np.float32(1.0) - b1, np.float32(1.0) - b2
+    for i in range(p.size):
+        g = grad[i] * scale
+        m[i] = b1 * m[i] + c1 * g
+        v[i] = b2 * v[i] + c2 * g * g
+        p[i] -= step_size * m[i] / (np.sqrt(v[i]) / root_bc2 + eps)
+
+
+@learner_kernel
+def _adam(ws, bs, mw, vw, mb, vb, net, gws, gbs, scale, lr, step, b1, b2, eps):
+    """One Adam step (step count ``step``, already incremented) of MLP ``net`` on its
+    gradients times ``scale``."""
+    step_size = np.float32(lr / (1.0 - b1 ** step))
+    root_bc2 = np.float32(np.sqrt(1.0 - b2 ** step))
+    f1, f2, e, s = np.float32(b1), np.float32(b2), np.float32(eps), np.float32(scale)
+    for k in range(len(ws)):
+        _adam_tensor(ws[k][net], mw[k][net], vw[k][net], gws[k], s, step_size, root_bc2,
+                     f1, f2, e)
+        _adam_tensor(bs[k][net][0], mb[k][net][0], vb[k][net][0], gbs[k], s, step_size,
+                     root_bc2, f1, f2, e)
+
+
+@learner_kernel
+def ppo_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, draws, obs, actions, old_logp,
+               advantages, returns, logit_mask, size, clip, value_coef, entropy_coef,
+               max_grad_norm, normalize, b1, b2, eps, activation, stats):
+    """Every minibatch step of one rollout for the stacked actor-critics.
+
+    Row r < R = counts.size is an actor (agent r % A of run r // A; ``logit_mask[r]`` adds
+    -1e9 to the actions it lacks); its critic is row R + r.
+    Row r makes ``counts[r]`` steps; step u takes the pairs at the ``size`` smallest of
+    ``draws[r, u]`` (a stable sort), Adam step counts ``steps[r] + 1, ...``, learning rate
+    ``lrs[r]``. ``stats[r]`` gets the sums over its steps of: policy loss, value loss, entropy,
+    clip fraction, approx-KL, actor and critic gradient norms before clipping.
+    """
+    rows = counts.size
+    width = logit_mask.shape[1]
+    for r in range(rows):
+        mask = logit_mask[r]
+        for u in range(counts[r]):
+            pick = np.argsort(draws[r, u], kind="mergesort")[:size]
+            x = np.empty((size, obs.shape[2]), dtype=np.float32)
+            adv = np.empty(size, dtype=np.float32)
+            for i in range(size):
+                x[i] = obs[r, pick[i]]
+                adv[i] = advantages[r, pick[i]]
+            if normalize:
+                mean = adv.mean()
+                std = np.sqrt(((adv - mean) ** 2).sum() / np.float32(size - 1))
+                adv = (adv - mean) / (std + np.float32(1e-8))
+            ha = _forward(ws, bs, r, x, activation)
+            hc = _forward(ws, bs, rows + r, x, activation)
+            logits = ha[-1]
+            values = hc[-1]
+            g_actor = np.zeros((size, width), dtype=np.float32)
+            g_critic = np.zeros((size, width), dtype=np.float32)
+            policy_loss = 0.0
+            value_loss = 0.0
+            entropy = 0.0
+            clipped = 0.0
+            approx_kl = 0.0
+            inv = np.float32(1.0 / size)
+            low, high = np.float32(1.0 - clip), np.float32(1.0 + clip)
+            c_ent = np.float32(entropy_coef) * inv
+            p = np.empty(width, dtype=np.float32)
+            logp_all = np.empty(width, dtype=np.float32)
+            for i in range(size):
+                top = np.float32(-np.inf)
+                for k in range(width):
+                    logp_all[k] = logits[i, k] + mask[k]
+                    top = max(top, logp_all[k])
+                total = np.float32(0.0)
+                for k in range(width):
+                    total += np.exp(logp_all[k] - top)
+                lse = top + np.log(total)
+                h_i = np.float32(0.0)
+                for k in range(width):
+                    logp_all[k] -= lse
+                    p[k] = np.exp(logp_all[k])
+                    h_i -= p[k] * logp_all[k]
+                entropy += h_i
+                a = actions[r, pick[i]]
+                log_ratio = logp_all[a] - old_logp[r, pick[i]]
+                ratio = np.exp(log_ratio)
+                clamped = min(max(ratio, low), high)
+                plain, cut = ratio * adv[i], clamped * adv[i]
+                policy_loss -= min(plain, cut)
+                # d(-surrogate)/d logp: the unclipped branch (or a tie) carries the gradient
+                d_logp = -adv[i] * ratio * inv if plain <= cut else np.float32(0.0)
+                for k in range(width):
+                    g_actor[i, k] = -d_logp * p[k] + c_ent * p[k] * (logp_all[k] + h_i)
+                g_actor[i, a] += d_logp
+                err = values[i, 0] - returns[r, pick[i]]
+                value_loss += 0.5 * err * err
+                g_critic[i, 0] = np.float32(value_coef) * err * inv
+                if abs(ratio - 1.0) > clip:
+                    clipped += 1.0
+                approx_kl += (ratio - 1.0) - log_ratio
+            gwa, gba, sq_a = _backward(ws, r, ha, g_actor, activation)
+            gwc, gbc, sq_c = _backward(ws, rows + r, hc, g_critic, activation)
+            norm_a, norm_c = np.sqrt(sq_a), np.sqrt(sq_c)
+            step = steps[r] + u + 1.0
+            _adam(ws, bs, mw, vw, mb, vb, r, gwa, gba,
+                  min(1.0, max_grad_norm / (norm_a + 1e-6)), lrs[r], step, b1, b2, eps)
+            _adam(ws, bs, mw, vw, mb, vb, rows + r, gwc, gbc,
+                  min(1.0, max_grad_norm / (norm_c + 1e-6)), lrs[r], step, b1, b2, eps)
+            stats[r, 0] += policy_loss / size
+            stats[r, 1] += value_loss / size
+            stats[r, 2] += entropy / size
+            stats[r, 3] += clipped / size
+            stats[r, 4] += approx_kl / size
+            stats[r, 5] += norm_a
+            stats[r, 6] += norm_c
+
+
+@learner_kernel
+def discriminator_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, policy_idx, policy_obs,
+                         policy_actions, expert_obs, expert_actions, width, b1, b2, eps,
+                         activation, stats):
+    """Every discriminator step of one rollout for the stacked discriminators (one per row).
+
+    Step u of row r: binary cross-entropy of expert pairs ``expert_obs/actions[r, u]`` (label 1)
+    against the policy pairs ``policy_idx[r, u]`` of the rollout (label 0), both halves' means
+    added, then Adam. Inputs are (normalised observation, one-hot action). ``stats[r]`` gets the
+    sums of: loss, expert accuracy (logit > 0), policy accuracy (logit < 0).
+    """
+    rows = counts.size
+    o = policy_obs.shape[2]
+    b = expert_obs.shape[2]
+    for r in range(rows):
+        for u in range(counts[r]):
+            x = np.zeros((2 * b, o + width), dtype=np.float32)
+            for i in range(b):
+                x[i, :o] = expert_obs[r, u, i]
+                x[i, o + expert_actions[r, u, i]] = 1.0
+                j = policy_idx[r, u, i]
+                x[b + i, :o] = policy_obs[r, j]
+                x[b + i, o + policy_actions[r, j]] = 1.0
+            hs = _forward(ws, bs, r, x, activation)
+            logits = hs[-1][:, 0]
+            g = np.empty((2 * b, 1), dtype=np.float32)
+            loss = 0.0
+            right_e = 0.0
+            right_p = 0.0
+            inv = np.float32(1.0 / b)
+            for i in range(2 * b):
+                s = logits[i]
+                sig = np.float32(1.0 / (1.0 + np.exp(-s)))
+                softplus = max(s, 0.0) + np.log1p(np.exp(-abs(s)))
+                if i < b:  # expert, label 1: log(1 + e^-s)
+                    loss += softplus - s
+                    g[i, 0] = (sig - np.float32(1.0)) * inv
+                    right_e += 1.0 if s > 0 else 0.0
+                else:  # policy, label 0: log(1 + e^s)
+                    loss += softplus
+                    g[i, 0] = sig * inv
+                    right_p += 1.0 if s < 0 else 0.0
+            gws, gbs, _ = _backward(ws, r, hs, g, activation)
+            _adam(ws, bs, mw, vw, mb, vb, r, gws, gbs, 1.0, lrs[r], steps[r] + u + 1.0,
+                  b1, b2, eps)
+            stats[r, 0] += loss / b
+            stats[r, 1] += right_e / b
+            stats[r, 2] += right_p / b
