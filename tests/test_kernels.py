@@ -106,3 +106,19 @@ def test_discriminator_kernel_matches_autograd():
             if counts[0] == 0:  # run 0's rows 0, 1 untouched
                 assert torch.equal(value[:2], before[key][:2]), key
     assert kernel.opt.steps == reference.opt.steps == [6, 7]
+
+
+def test_sampling_kernel_matches_torch():
+    """Inverse-CDF sampling: the compiled actors give the torch reference's actions and
+    log-probabilities (and never an action outside an agent's table)."""
+    model = ActorCritic(8, (5, 10) * 3, (16, 16), "relu", torch.Generator().manual_seed(5))
+    g = torch.Generator().manual_seed(6)
+    obs = 3 * torch.randn(6, 700, 8, generator=g)
+    uniform = torch.rand(6, 700, generator=g)
+    actions, logp = model.sample(obs, uniform)
+    ref_actions, ref_logp = model.sample_reference(obs, uniform)
+    assert (actions != ref_actions).float().mean() < 1e-3  # a draw on a cdf step may round apart
+    same = actions == ref_actions
+    np.testing.assert_allclose(logp[same].numpy(), ref_logp[same].numpy(), rtol=1e-5, atol=1e-5)
+    assert actions[0::2].max() <= 4 and actions[1::2].max() <= 9
+    assert len(set(actions[0].tolist())) == 5  # all of the leader's actions occur

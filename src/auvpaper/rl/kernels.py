@@ -246,3 +246,32 @@ def discriminator_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, policy_idx,
             stats[r, 0] += loss / b
             stats[r, 1] += right_e / b
             stats[r, 2] += right_p / b
+
+
+@learner_kernel
+def sample_actions(ws, bs, obs, uniform, logit_mask, last_action, activation, actions, logp):
+    """Actions by inverse CDF and their log-probabilities for the actor rows r < R = obs.shape[0]
+    (obs (R, B, in), uniform draws (R, B) in [0, 1)): the action is the number of cumulative
+    probabilities <= the draw, capped at ``last_action[r]`` (rounding may leave cdf[-1] < 1)."""
+    width = logit_mask.shape[1]
+    z = np.empty(width, dtype=np.float32)
+    for r in range(obs.shape[0]):
+        logits = _forward(ws, bs, r, obs[r], activation)[-1]
+        for i in range(obs.shape[1]):
+            top = np.float32(-np.inf)
+            for k in range(width):
+                z[k] = logits[i, k] + logit_mask[r, k]
+                top = max(top, z[k])
+            total = np.float32(0.0)
+            for k in range(width):
+                total += np.exp(z[k] - top)
+            lse = top + np.log(total)
+            cdf = np.float32(0.0)
+            a = 0
+            for k in range(width):
+                cdf += np.exp(z[k] - lse)
+                if cdf <= uniform[r, i]:
+                    a += 1
+            a = min(a, last_action[r])
+            actions[r, i] = a
+            logp[r, i] = z[a] - lse

@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import torch
 from torch import nn
 
 from auvpaper.config import Config
+from auvpaper.rl import kernels
 
 ACTIVATIONS = {"relu": torch.relu_, "tanh": torch.tanh_}  # in place on a fresh product
 MASKED_LOGIT = -1e9  # logits of actions an agent does not have (the leader has 5 of 10)
@@ -144,7 +146,24 @@ class ActorCritic(nn.Module):
     def sample(self, obs: torch.Tensor, uniform: torch.Tensor):
         """Actions (A, B) by inverse CDF from ``uniform`` draws (A, B) in [0, 1), and their
         log-probabilities: each agent's draw is its own, so a run's actions do not depend on
-        which other runs share the batch (torch.multinomial takes one generator per call)."""
+        which other runs share the batch (torch.multinomial takes one generator per call).
+        On the CPU in one compiled call (``kernels.sample_actions``: the actors only)."""
+        if obs.device.type == "cpu":
+            a, b = uniform.shape
+            actions = np.empty((a, b), dtype=np.int64)
+            logp = np.empty((a, b), dtype=np.float32)
+            kernels.sample_actions(
+                tuple(w.detach().numpy() for w in self.nets.weights),
+                tuple(b_.detach().numpy() for b_ in self.nets.biases),
+                np.ascontiguousarray(obs.numpy()), np.ascontiguousarray(uniform.numpy()),
+                self.logit_mask[:, 0, :].numpy(), self.last_action[:, 0].numpy(),
+                kernels.ACTIVATION_CODES[self.nets.activation_name], actions, logp)
+            return torch.from_numpy(actions), torch.from_numpy(logp)
+        return self.sample_reference(obs, uniform)
+
+    @torch.no_grad()
+    def sample_reference(self, obs: torch.Tensor, uniform: torch.Tensor):
+        """``sample`` in torch operations (any device; the kernel is tested against it)."""
         logp = self.forward_t(obs)[0]  # (A, width, B)
         cdf = logp.exp().cumsum(1)
         actions = (cdf <= uniform.unsqueeze(1)).sum(1)
