@@ -75,6 +75,20 @@ def experts_block(run: Path) -> str:
     return "\n".join(lines)
 
 
+def expert_spread_block(run: Path) -> str:
+    """The expert replicates' spread, as results/summary/experts.csv has it."""
+    from auvpaper.eval.experts import experts_markdown
+
+    table = pd.read_csv(run / "results/summary/experts.csv")
+    n = int(table.expert_seed.notna().sum())
+    return (f"Expert replicates (`results/summary/experts.csv`, {n} replicates): the optimal "
+            "and sub-optimal pair of each as selected (joint rollouts of the pair, "
+            "`selection.csv`), the optimal pair's evaluation (`evaluation.episodes` per task), "
+            "and the mean, min, max and standard deviation over the replicates. Imitation runs "
+            "are normalised by their own replicate's optimal return, IPPO by the mean:\n\n"
+            + experts_markdown(table))
+
+
 def training_block(run: Path) -> str:
     t = pd.read_csv(run / "results/summary/training.csv")
     seeds = t.seed.nunique()
@@ -152,6 +166,7 @@ def main() -> None:
         wall = m.group(1) if m else "not measured"
     readme = block(readme, "table3", (run / "results/table3.md").read_text())
     readme = block(readme, "experts", experts_block(run))
+    readme = block(readme, "expert_spread", expert_spread_block(run))
     readme = block(readme, "training", training_block(run))
     readme = block(readme, "claims", claims_block(run))
     readme = block(readme, "bench", bench_block(run, wall))

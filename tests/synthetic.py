@@ -54,6 +54,19 @@ def selection(replicate_id: int = 0, shift: float = 0.0) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def expert_evaluation(replicate_id: int, returns=(208.0, 198.0), success=1.0,
+                      tasks=TASKS) -> pd.DataFrame:
+    """An expert replicate's evaluation metrics.csv: per task, returns ``returns`` + the
+    replicate id + the task's index (leader, follower) and success ``success`` - 0.1 x index."""
+    rows = []
+    for j, task in enumerate(tasks):
+        rows.append({"method": "expert", "seed": replicate_id, "task": task, "greedy": False,
+                     "episodes": 100, "success_rate": success - 0.1 * j,
+                     "return_leader": returns[0] + replicate_id + j,
+                     "return_follower": returns[1] + replicate_id + j})
+    return pd.DataFrame(rows)
+
+
 def training(final: dict, auc: dict, spread: float = 0.01, seeds=SEEDS,
              per_seed: dict | None = None) -> pd.DataFrame:
     """final / auc: method -> (leader, follower) normalised levels; ``per_seed``:

@@ -39,7 +39,8 @@ def test_dry_run(configfile):
     assert proc.returncode == 0, proc.stderr[-3000:]
     for rule in ("calibration", "scenarios", "train_expert_seeds0", "select_experts",
                  "export_demos", "train_magail_optimal_seeds1", "training_summary",
-                 "evaluate_run", "evaluate_expert", "evaluation_summary", "fig08", "scores",
+                 "evaluate_run", "evaluate_expert", "evaluation_summary", "expert_summary",
+                 "fig08", "scores",
                  "table3", "delay_sweep", "fig14", "claims", "fig_episodes", "benchmarks_table"):
         assert f"rule {rule}" in proc.stdout, rule
     # one training job per method (all seeds in one job); experts {0, 1} and {2} by default
@@ -96,6 +97,9 @@ def test_ci_config_runs_the_pipeline(ci_run):
     magail = summary[summary.method == "magail_optimal"].groupby("seed").expert.first()
     assert magail.to_dict() == {1: 1, 2: 0}
     assert summary[summary.method == "ippo"].expert.isna().all()
+    experts = pd.read_csv(tmp_path / "results/summary/experts.csv")
+    assert experts.replicate.tolist() == ["e0", "e1", "mean", "min", "max", "std"]
+    assert "Expert replicates" in (tmp_path / "results/claims.md").read_text()
     evaluation = pd.read_csv(tmp_path / "results/eval/summary.csv")
     assert len(evaluation) == (12 + 2) * 3  # (12 runs + 2 expert replicates) x 3 tasks
     claims = pd.read_csv(tmp_path / "results/claims.csv")
@@ -142,6 +146,7 @@ MAGAIL_FIGURES = {"fig_episodes", "fig14"}  # read MAGAIL-optimal's traces and d
     # the experts' PPO: the experts, tuned IPPO (same settings) and all that reads demonstrations
     ("ppo: {expert: {entropy_coef: 0.002}}\n",
      {"train_expert_seeds0-1", "select_experts", "export_demos", "evaluate_expert",
+      "expert_summary",
       "train_ippo_tuned_seeds1-2", "train_magail_optimal_seeds1-2",
       "train_magail_suboptimal_seeds1-2", "train_magail_uniform_seeds1-2", "train_bc_seeds1-2",
       "evaluate_run", "delay_sweep"} | REPORTS | MAGAIL_FIGURES),

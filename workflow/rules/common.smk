@@ -65,6 +65,7 @@ FINAL_OUTPUTS = [
     *[f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS],
     *[demos_path(k, s) for k in EXPERT_SEEDS for s in ("optimal", "suboptimal")],
     "results/summary/training.csv",
+    "results/summary/experts.csv",
     "results/eval/summary.csv",
     "figures/fig08.png",
     "figures/fig08_extra.png",

@@ -75,6 +75,25 @@ rule evaluation_summary:
         "../scripts/evaluation_summary.py"
 
 
+rule expert_summary:
+    input:
+        selections=[f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS],
+        metrics=expand("results/eval/expert/e{replicate}/metrics.csv", replicate=EXPERT_SEEDS),
+    output:
+        csv="results/summary/experts.csv",
+    params:
+        expert_seeds=EXPERT_SEEDS,
+    log:
+        "logs/expert_summary.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/expert_summary.py"
+
+
 rule delay_sweep:
     input:
         finals=expand("results/runs/{method}/seed{seed}/final.pt",

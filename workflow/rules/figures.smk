@@ -102,6 +102,7 @@ rule claims:
         evaluation="results/eval/summary.csv",
         delays="results/delay/episodes.csv",
         selections=_SELECTIONS,
+        experts="results/summary/experts.csv",
     output:
         csv=report("results/claims.csv", caption="../report/claims.rst", category="Tables"),
         md="results/claims.md",

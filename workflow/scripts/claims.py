@@ -2,7 +2,8 @@
 
 Inputs: ``training`` (results/summary/training.csv), ``evaluation`` (results/eval/summary.csv),
 ``delays`` (results/delay/episodes.csv), ``selections`` (every expert replicate's
-selection.csv, in ``params.expert_seeds`` order). Params: ``roles``, ``methods``, ``claims``
+selection.csv, in ``params.expert_seeds`` order), ``experts`` (results/summary/experts.csv, the
+replicates' spread, shown in the markdown). Params: ``roles``, ``methods``, ``claims``
 (config sections), ``expert_seeds`` (experts.seeds), ``delay_method`` (delay_sweep.method).
 Outputs: ``csv`` (one row per claim), ``md``, ``parts`` (one row per claim part and subset).
 """
@@ -25,6 +26,6 @@ with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     table, parts = claims_tables(study)
     for frame, path in ((table, out.csv), (parts, out.parts)):
         write_csv(frame, path)
-    write_text(out.md, claims_markdown(table, thresholds))
+    write_text(out.md, claims_markdown(table, thresholds, pd.read_csv(i.experts)))
     print(table[["claim", "verdict", "verdict_first_half", "verdict_second_half", "stable",
                  "replicates_agree"]])

@@ -33,6 +33,7 @@ import pandas as pd
 import scipy.stats
 
 from auvpaper.config import Bootstrap, Thresholds  # config key claims
+from auvpaper.eval.experts import experts_markdown
 from auvpaper.eval.stats import Estimate, Interval, difference, estimate
 from auvpaper.eval.stats import probability_of_improvement as p_improvement
 from auvpaper.eval.table3 import paper_rate, success_values
@@ -546,7 +547,11 @@ def claims_tables(study: Study) -> tuple[pd.DataFrame, pd.DataFrame]:
                                                                    columns=PART_COLUMNS)
 
 
-def claims_markdown(table: pd.DataFrame, thresholds: Thresholds) -> str:
+def claims_markdown(table: pd.DataFrame, thresholds: Thresholds,
+                    experts: pd.DataFrame | None = None) -> str:
+    """The claims table, the replication check and the verdict rule in markdown; with
+    ``experts`` (results/summary/experts.csv) also the expert replicates' spread, which the
+    normalised scores and C4 are measured against."""
     def cell(text) -> str:
         return str(text).replace("|", "\\|")
 
@@ -580,4 +585,12 @@ def claims_markdown(table: pd.DataFrame, thresholds: Thresholds) -> str:
               f"{100 * thresholds.above_expert:.0f} % above the demonstrating expert, "
               f"'comparable' within {thresholds.comparable_margin} of the expert's return "
               "(auvpaper/eval/claims.py)."]
+    if experts is not None:
+        lines += ["", "Expert replicates (`results/summary/experts.csv`): each replicate's "
+                  "optimal and sub-optimal pair as selected (joint rollouts, "
+                  "`results/experts/e{k}/selection.csv`) and the optimal pair's evaluation "
+                  "(`results/eval/expert/e{k}/metrics.csv`); then the mean, min, max and "
+                  "standard deviation over the replicates. Every imitation run is normalised "
+                  "by its own replicate's optimal return, IPPO by their mean.", "",
+                  experts_markdown(experts).rstrip()]
     return "\n".join(lines) + "\n"

@@ -1,0 +1,15 @@
+"""Rule expert_summary: the expert replicates' spread (results/summary/experts.csv).
+
+Inputs: ``selections`` (every replicate's selection.csv) and ``metrics`` (its evaluation
+metrics.csv), both in ``params.expert_seeds`` order (experts.seeds)."""
+
+from auvpaper.eval.experts import write_expert_table
+from auvpaper.io import redirect_output
+
+with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
+    i, p = snakemake.input, snakemake.params  # noqa: F821
+    seeds = [int(k) for k in p.expert_seeds]
+    table = write_expert_table(dict(zip(seeds, i.selections, strict=True)),
+                               dict(zip(seeds, i.metrics, strict=True)),
+                               snakemake.output.csv)  # noqa: F821
+    print(table.to_string())
