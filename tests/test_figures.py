@@ -155,3 +155,53 @@ def test_benchmark_tables(tmp_path):
     r = rules.set_index("rule")
     assert r.loc["train_run", "jobs"] == 2 and r.loc["train_run", "total_wall_s"] == 24.0
     assert r.loc["calibration", "peak_rss_mb"] == 100
+
+
+def test_fig14_has_the_c10_slope_panel_with_the_claims_numbers(tmp_path, monkeypatch):
+    import auvpaper.plots.delay as delay_plot
+    from auvpaper.eval.claims import delay_slopes
+    from auvpaper.eval.stats import estimate
+
+    # seed s: mean e_t = 0.05 + 0.01 s x delay, so its slope is 0.01 s per second of delay
+    rows, steps, example = [], [], []
+    for delay in (0.0, 0.2, 0.6, 1.0):
+        for seed in range(1, 6):
+            for episode in range(3):
+                rows.append({"delay_s": delay, "seed": seed, "episode": episode,
+                             "success": True, "length": 100, "greedy": False,
+                             "mean_tracking_error": 0.05 + 0.01 * seed * delay,
+                             "return_follower": 150.0})
+        for k in range(20):
+            steps.append({"delay_s": delay, "step": k, "time_s": 0.5 * k, "mean": 0.1,
+                          "q25": 0.05, "q75": 0.15, "episodes": 15})
+            example.append({"delay_s": delay, "step": k, "time_s": 0.5 * k,
+                            "tracking_error": 0.1 + delay})
+    episodes = pd.DataFrame(rows)
+    np.testing.assert_allclose(delay_slopes(episodes).value, 0.01 * np.arange(1, 6))
+    drawn = []
+    original = delay_plot.save_figure
+    monkeypatch.setattr(delay_plot, "save_figure",
+                        lambda fig, path: (drawn.append(fig), original(fig, path))[1])
+    delay_plot.plot_delay(pd.DataFrame(example), pd.DataFrame(steps), episodes,
+                          tmp_path / "fig14.png", "magail_optimal", FAST, "iqm")
+    assert (tmp_path / "fig14.png").stat().st_size > 10_000
+    (fig,) = drawn
+    titles = [ax.get_title() for ax in fig.axes]
+    assert [t[:3] for t in titles] == ["(a)", "(b)", "(c)"] and "C10" in titles[2]
+    ax = fig.axes[2]
+    assert "1/s" in ax.get_ylabel() and "Eq. 22" in fig.axes[0].get_ylabel()
+    points = [line for line in ax.lines if line.get_label() == "one seed"]
+    np.testing.assert_allclose(points[0].get_ydata(), 0.01 * np.arange(1, 6))
+    e = estimate(0.01 * np.arange(1, 6), FAST, "iqm")
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert f"IQM {e.iqm:.2g} 1/s" in labels and f"mean {e.mean:.2g} 1/s" in labels
+    assert f"95 % bootstrap CI of the IQM: [{e.low:.2g}, {e.high:.2g}] 1/s" in labels
+    band = ax.patches[0]  # the CI, from the same bootstrap as the claims'
+    assert band.get_y() == pytest.approx(e.low)
+    assert band.get_y() + band.get_height() == pytest.approx(e.high)
+    # the legend sits below the panel: it covers no point
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    renderer = FigureCanvasAgg(fig).get_renderer()  # the saved figure was closed
+    legend = ax.get_legend().get_window_extent(renderer)
+    assert legend.y1 < ax.get_window_extent(renderer).y0

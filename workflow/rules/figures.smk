@@ -85,6 +85,9 @@ rule fig14:
         pdf="figures/fig14.pdf",
     params:
         method=config["delay_sweep"]["method"],
+        # only how C10's slope interval is computed (a claims threshold does not redraw it)
+        statistic=config["claims"]["statistic"],
+        bootstrap=config["claims"]["bootstrap"],
     log:
         "logs/fig14.log",
     localrule: True

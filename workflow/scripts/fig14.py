@@ -1,16 +1,18 @@
-"""Rule fig14: tracking error over time per communication delay.
+"""Rule fig14: tracking error over time per communication delay, and C10's per-seed slopes.
 
-Inputs: ``example``, ``steps``, ``episodes`` (results/delay/*.csv). Param: ``method``
-(delay_sweep.method, for the title).
+Inputs: ``example``, ``steps``, ``episodes`` (results/delay/*.csv). Params: ``method``
+(delay_sweep.method, for the title), ``statistic`` and ``bootstrap`` (claims.statistic and
+claims.bootstrap: the slopes' interval, as the claims compute it).
 """
 
 import pandas as pd
 
+from auvpaper.config import Bootstrap
 from auvpaper.io import redirect_output
 from auvpaper.plots.delay import plot_delay
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    i = snakemake.input  # noqa: F821
-    frames = [pd.read_csv(p) for p in (i.example, i.steps, i.episodes)]
+    i, p = snakemake.input, snakemake.params  # noqa: F821
+    frames = [pd.read_csv(f) for f in (i.example, i.steps, i.episodes)]
     for path in snakemake.output:  # noqa: F821
-        plot_delay(*frames, path, snakemake.params.method)  # noqa: F821
+        plot_delay(*frames, path, p.method, Bootstrap(**p.bootstrap), p.statistic)

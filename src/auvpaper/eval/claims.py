@@ -220,9 +220,12 @@ def _eval(s: Study, method: str, task: str, column: str) -> pd.DataFrame:
     return pd.DataFrame({"seed": e.seed, "value": e[column].astype(float)})
 
 
-def _delay_slopes(s: Study) -> pd.DataFrame:
-    """Per seed: the least-squares slope of the mean tracking error e_t against the delay."""
-    d = s.delays.groupby(["seed", "delay_s"]).mean_tracking_error.mean().reset_index()
+def delay_slopes(delays: pd.DataFrame) -> pd.DataFrame:
+    """C10's statistic, per seed (columns ``seed``, ``value``): the least-squares slope of the
+    mean tracking error e_t (Eq. 22, dimensionless) against the delay (s), so in 1/s; NaN for a
+    seed swept at one delay only. ``delays``: results/delay/episodes.csv (``seed``,
+    ``delay_s``, ``mean_tracking_error`` per episode). Fig 14 (c) draws these values."""
+    d = delays.groupby(["seed", "delay_s"]).mean_tracking_error.mean().reset_index()
     rows = []
     for seed, g in d.groupby("seed"):
         slope = (scipy.stats.linregress(g.delay_s, g.mean_tracking_error).slope
@@ -361,7 +364,7 @@ def _c8(s: Study) -> list[Part]:
 
 def _c10(s: Study) -> list[Part]:
     m, th = s.delay_method, s.thresholds
-    parts = [threshold(s, "slope of mean e_t against delay", "1/s", m, _delay_slopes(s),
+    parts = [threshold(s, "slope of mean e_t against delay", "1/s", m, delay_slopes(s.delays),
                        lower=0.0)]
     for delay in s.delay_values:
         parts.append(threshold(s, f"success rate at {delay:g} s delay", "", m,

@@ -1,20 +1,63 @@
-"""Fig 14: the follower's tracking error e_t (Eq. 22) over time for each communication delay."""
+"""Fig 14: the follower's tracking error e_t (Eq. 22) over time for each communication delay,
+and claim C10's statistic: the per-seed slope of the mean e_t against the delay."""
 
 from __future__ import annotations
 
 import os
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 
-from auvpaper.plots.style import apply_style, method_label, save_figure
+from auvpaper.eval.claims import delay_slopes
+from auvpaper.eval.stats import Bootstrap, estimate
+from auvpaper.plots.style import apply_style, method_colour, method_label, save_figure
+
+E_T = "e_t (Eq. 22, dimensionless)"
+SLOPE_TITLE = "(c) claim C10: growth of e_t with delay, per seed"
+
+
+def _slope_panel(ax, episodes: pd.DataFrame, method: str, settings: Bootstrap,
+                 statistic: str) -> None:
+    """Per-seed slopes (points), their mean and IQM (lines) and the bootstrap CI of
+    ``statistic`` (band): the numbers claim C10 is judged on (``auvpaper.eval.claims``)."""
+    slopes = delay_slopes(episodes).sort_values("seed")
+    e = estimate(slopes.value, settings, statistic)
+    colour = method_colour(method)
+    x = np.arange(len(slopes))
+    if np.isfinite(e.low):
+        ax.axhspan(e.low, e.high, color=colour, alpha=0.15, lw=0,
+                   label=f"{100 * settings.confidence:.0f} % bootstrap CI of the "
+                         f"{statistic.upper()}: [{e.low:.2g}, {e.high:.2g}] 1/s")
+    ax.axhline(e.mean, color="k", lw=1.2, ls="--", label=f"mean {e.mean:.2g} 1/s")
+    ax.axhline(e.iqm, color=colour, lw=1.6, label=f"IQM {e.iqm:.2g} 1/s")
+    ax.axhline(0.0, color="grey", lw=1, ls=":", label="no growth (C10 needs > 0)")
+    ax.plot(x, slopes.value, "o", color=colour, ms=6, mec="k", mew=0.6, label="one seed",
+            zorder=3)
+    ax.set_xticks(x, [str(int(s)) for s in slopes.seed])
+    ax.set_xlim(-0.6, len(slopes) - 0.4)
+    ax.set_xlabel("seed")
+    ax.set_ylabel("slope of mean e_t against delay (1/s)")
+    ax.set_title(SLOPE_TITLE)
+    # below the axes: the legend never covers a seed's point
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2,
+              frameon=False)
 
 
 def plot_delay(example: pd.DataFrame, steps: pd.DataFrame, episodes: pd.DataFrame,
-               path: str | os.PathLike, method: str) -> None:
-    """(a) one episode and (b) every episode's e_t over time per delay, for ``method``."""
+               path: str | os.PathLike, method: str, settings: Bootstrap,
+               statistic: str = "iqm") -> None:
+    """(a) one episode and (b) every episode's e_t over time per delay, for ``method``; (c) the
+    per-seed slope of the mean e_t against the delay with its ``statistic`` and bootstrap CI
+    (``settings`` and ``statistic``: config claims.bootstrap and claims.statistic), as claim C10
+    judges it."""
     apply_style()
-    fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True)
+    fig = plt.figure(figsize=(17, 4.6))
+    outer = fig.add_gridspec(1, 2, width_ratios=[2, 0.85], wspace=0.17)
+    left = outer[0].subgridspec(1, 2, wspace=0.05)
+    ax_a = fig.add_subplot(left[0])
+    ax_b = fig.add_subplot(left[1], sharey=ax_a)
+    ax_c = fig.add_subplot(outer[1])
     colours = plt.get_cmap("viridis")
     delays = sorted(example.delay_s.unique())
     for i, delay in enumerate(delays):
@@ -31,8 +74,9 @@ def plot_delay(example: pd.DataFrame, steps: pd.DataFrame, episodes: pd.DataFram
     for ax in (ax_a, ax_b):
         ax.set_xlabel("time (s)")
         ax.legend(fontsize=8)
-    ax_a.set_ylabel("tracking error e_t (Eq. 22)")
+    ax_a.set_ylabel(f"tracking error {E_T}")
+    ax_b.tick_params(labelleft=False)
+    _slope_panel(ax_c, episodes, method, settings, statistic)
     fig.suptitle(f"Follower tracking error with communication delay ({method_label(method)})",
                  y=1.02)
-    fig.tight_layout()
     save_figure(fig, path)
