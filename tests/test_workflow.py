@@ -49,6 +49,36 @@ def test_dry_run(configfile):
     assert proc.stdout.count("rule select_experts:") == (3 if configfile is None else 2)
 
 
+def job_outputs(stdout: str) -> dict[str, set[str]]:
+    """rule name -> the outputs of its job(s), from a dry run's listing."""
+    out, rule = {}, None
+    for line in stdout.splitlines():
+        if line.startswith(("rule ", "localrule ")):
+            rule = line.split()[1].rstrip(":")
+        elif rule and line.strip().startswith("output: "):
+            out.setdefault(rule, set()).update(line.strip()[8:].split(", "))
+    return out
+
+
+def test_training_jobs_declare_every_table_their_runs_write():
+    # diagnostics.csv (every PPO run, auvpaper.rl.train) and discriminator.csv (MAGAIL,
+    # auvpaper.rl.magail) are outputs, so Snakemake removes them on a rerun; BC writes neither
+    proc = snakemake("-n", "--forceall", "--cores", "2", "--configfile", "tests/config-ci.yaml")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    outputs = job_outputs(proc.stdout)
+    for method, tables in (("ippo", {"diagnostics"}), ("ippo_tuned", {"diagnostics"}),
+                           ("magail_optimal", {"diagnostics", "discriminator"}),
+                           ("magail_uniform", {"diagnostics", "discriminator"}),
+                           ("bc", set())):
+        declared = outputs[f"train_{method}_seeds1-2"]
+        for seed in (1, 2):
+            run = f"results/runs/{method}/seed{seed}"
+            tables_there = {t for t in ("diagnostics", "discriminator")
+                            if f"{run}/{t}.csv" in declared}
+            assert tables_there == tables, (method, seed, sorted(declared))
+            assert {f"{run}/curve.csv", f"{run}/final.pt"} <= declared
+
+
 def test_seeds_per_job_splits_the_training_jobs(tmp_path):
     split = tmp_path / "split.yaml"
     split.write_text("runs: {seeds_per_job: 4}\nexperts: {seeds_per_job: 1}\n")
@@ -77,6 +107,7 @@ def test_ci_config_runs_the_pipeline(ci_run):
                 "benchmarks/train_expert/seeds0-1.tsv",
                 "results/runs/magail_optimal/seed2/curve.csv",
                 "results/runs/ippo/seed1/diagnostics.csv", "results/runs/bc/seed1/final.pt",
+                "results/runs/magail_uniform/seed2/discriminator.csv",
                 "results/summary/training.csv", "results/eval/expert/e1/dense_closure.h5",
                 "results/eval/summary.csv", "figures/fig08.png", "figures/fig08_extra.pdf",
                 "figures/scores.png", "results/table3.md", "figures/fig14.pdf",

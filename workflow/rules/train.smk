@@ -5,6 +5,10 @@
 # runs.seeds_per_job is not a rerun trigger. MAGAIL and BC runs read the demonstrations of
 # their expert replicate (auvpaper.study.expert_of).
 
+# The per-run tables each kind writes beside curve.csv and final.pt (auvpaper.rl.train: PPO
+# diagnostics; auvpaper.rl.magail: the discriminator's); BC writes neither.
+RUN_TABLES = {"ippo": ["diagnostics"], "magail": ["diagnostics", "discriminator"], "bc": []}
+
 for _method in METHODS:
     for _seeds in seed_groups(SEEDS, config["runs"]["seeds_per_job"]):
 
@@ -18,6 +22,8 @@ for _method in METHODS:
             output:
                 curves=[f"results/runs/{_method}/seed{s}/curve.csv" for s in _seeds],
                 finals=[f"results/runs/{_method}/seed{s}/final.pt" for s in _seeds],
+                **{table: [f"results/runs/{_method}/seed{s}/{table}.csv" for s in _seeds]
+                   for table in RUN_TABLES[config["methods"][_method]["kind"]]},
             params:
                 name=_method,
                 **method_params(_method),
