@@ -39,13 +39,44 @@ def test_dry_run(configfile):
     assert proc.returncode == 0, proc.stderr[-3000:]
     for rule in ("calibration", "scenarios", "train_expert_seeds0", "select_experts",
                  "export_demos", "train_magail_optimal_seeds1", "training_summary",
-                 "evaluate_run", "evaluate_expert", "evaluation_summary", "fig08", "scores",
+                 "evaluate_run", "evaluate_expert", "evaluation_summary", "expert_summary",
+                 "fig08", "scores",
                  "table3", "delay_sweep", "fig14", "claims", "fig_episodes", "benchmarks_table"):
         assert f"rule {rule}" in proc.stdout, rule
     # one training job per method (all seeds in one job); experts {0, 1} and {2} by default
     assert proc.stdout.count("rule train_") == (6 + 2 if configfile is None else 6 + 1)
     assert proc.stdout.count("rule evaluate_run:") == (60 if configfile is None else 12)
     assert proc.stdout.count("rule select_experts:") == (3 if configfile is None else 2)
+
+
+def job_outputs(stdout: str) -> dict[str, set[str]]:
+    """rule name -> the outputs of its job(s), from a dry run's listing."""
+    out, rule = {}, None
+    for line in stdout.splitlines():
+        if line.startswith(("rule ", "localrule ")):
+            rule = line.split()[1].rstrip(":")
+        elif rule and line.strip().startswith("output: "):
+            out.setdefault(rule, set()).update(line.strip()[8:].split(", "))
+    return out
+
+
+def test_training_jobs_declare_every_table_their_runs_write():
+    # diagnostics.csv (every PPO run, auvpaper.rl.train) and discriminator.csv (MAGAIL,
+    # auvpaper.rl.magail) are outputs, so Snakemake removes them on a rerun; BC writes neither
+    proc = snakemake("-n", "--forceall", "--cores", "2", "--configfile", "tests/config-ci.yaml")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    outputs = job_outputs(proc.stdout)
+    for method, tables in (("ippo", {"diagnostics"}), ("ippo_tuned", {"diagnostics"}),
+                           ("magail_optimal", {"diagnostics", "discriminator"}),
+                           ("magail_uniform", {"diagnostics", "discriminator"}),
+                           ("bc", set())):
+        declared = outputs[f"train_{method}_seeds1-2"]
+        for seed in (1, 2):
+            run = f"results/runs/{method}/seed{seed}"
+            tables_there = {t for t in ("diagnostics", "discriminator")
+                            if f"{run}/{t}.csv" in declared}
+            assert tables_there == tables, (method, seed, sorted(declared))
+            assert {f"{run}/curve.csv", f"{run}/final.pt"} <= declared
 
 
 def test_seeds_per_job_splits_the_training_jobs(tmp_path):
@@ -76,6 +107,7 @@ def test_ci_config_runs_the_pipeline(ci_run):
                 "benchmarks/train_expert/seeds0-1.tsv",
                 "results/runs/magail_optimal/seed2/curve.csv",
                 "results/runs/ippo/seed1/diagnostics.csv", "results/runs/bc/seed1/final.pt",
+                "results/runs/magail_uniform/seed2/discriminator.csv",
                 "results/summary/training.csv", "results/eval/expert/e1/dense_closure.h5",
                 "results/eval/summary.csv", "figures/fig08.png", "figures/fig08_extra.pdf",
                 "figures/scores.png", "results/table3.md", "figures/fig14.pdf",
@@ -96,6 +128,9 @@ def test_ci_config_runs_the_pipeline(ci_run):
     magail = summary[summary.method == "magail_optimal"].groupby("seed").expert.first()
     assert magail.to_dict() == {1: 1, 2: 0}
     assert summary[summary.method == "ippo"].expert.isna().all()
+    experts = pd.read_csv(tmp_path / "results/summary/experts.csv")
+    assert experts.replicate.tolist() == ["e0", "e1", "mean", "min", "max", "std"]
+    assert "Expert replicates" in (tmp_path / "results/claims.md").read_text()
     evaluation = pd.read_csv(tmp_path / "results/eval/summary.csv")
     assert len(evaluation) == (12 + 2) * 3  # (12 runs + 2 expert replicates) x 3 tasks
     claims = pd.read_csv(tmp_path / "results/claims.csv")
@@ -142,6 +177,7 @@ MAGAIL_FIGURES = {"fig_episodes", "fig14"}  # read MAGAIL-optimal's traces and d
     # the experts' PPO: the experts, tuned IPPO (same settings) and all that reads demonstrations
     ("ppo: {expert: {entropy_coef: 0.002}}\n",
      {"train_expert_seeds0-1", "select_experts", "export_demos", "evaluate_expert",
+      "expert_summary",
       "train_ippo_tuned_seeds1-2", "train_magail_optimal_seeds1-2",
       "train_magail_suboptimal_seeds1-2", "train_magail_uniform_seeds1-2", "train_bc_seeds1-2",
       "evaluate_run", "delay_sweep"} | REPORTS | MAGAIL_FIGURES),

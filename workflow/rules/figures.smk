@@ -85,6 +85,9 @@ rule fig14:
         pdf="figures/fig14.pdf",
     params:
         method=config["delay_sweep"]["method"],
+        # only how C10's slope interval is computed (a claims threshold does not redraw it)
+        statistic=config["claims"]["statistic"],
+        bootstrap=config["claims"]["bootstrap"],
     log:
         "logs/fig14.log",
     localrule: True
@@ -102,6 +105,7 @@ rule claims:
         evaluation="results/eval/summary.csv",
         delays="results/delay/episodes.csv",
         selections=_SELECTIONS,
+        experts="results/summary/experts.csv",
     output:
         csv=report("results/claims.csv", caption="../report/claims.rst", category="Tables"),
         md="results/claims.md",

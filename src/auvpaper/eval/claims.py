@@ -33,6 +33,7 @@ import pandas as pd
 import scipy.stats
 
 from auvpaper.config import Bootstrap, Thresholds  # config key claims
+from auvpaper.eval.experts import experts_markdown
 from auvpaper.eval.stats import Estimate, Interval, difference, estimate
 from auvpaper.eval.stats import probability_of_improvement as p_improvement
 from auvpaper.eval.table3 import paper_rate, success_values
@@ -219,9 +220,12 @@ def _eval(s: Study, method: str, task: str, column: str) -> pd.DataFrame:
     return pd.DataFrame({"seed": e.seed, "value": e[column].astype(float)})
 
 
-def _delay_slopes(s: Study) -> pd.DataFrame:
-    """Per seed: the least-squares slope of the mean tracking error e_t against the delay."""
-    d = s.delays.groupby(["seed", "delay_s"]).mean_tracking_error.mean().reset_index()
+def delay_slopes(delays: pd.DataFrame) -> pd.DataFrame:
+    """C10's statistic, per seed (columns ``seed``, ``value``): the least-squares slope of the
+    mean tracking error e_t (Eq. 22, dimensionless) against the delay (s), so in 1/s; NaN for a
+    seed swept at one delay only. ``delays``: results/delay/episodes.csv (``seed``,
+    ``delay_s``, ``mean_tracking_error`` per episode). Fig 14 (c) draws these values."""
+    d = delays.groupby(["seed", "delay_s"]).mean_tracking_error.mean().reset_index()
     rows = []
     for seed, g in d.groupby("seed"):
         slope = (scipy.stats.linregress(g.delay_s, g.mean_tracking_error).slope
@@ -360,7 +364,7 @@ def _c8(s: Study) -> list[Part]:
 
 def _c10(s: Study) -> list[Part]:
     m, th = s.delay_method, s.thresholds
-    parts = [threshold(s, "slope of mean e_t against delay", "1/s", m, _delay_slopes(s),
+    parts = [threshold(s, "slope of mean e_t against delay", "1/s", m, delay_slopes(s.delays),
                        lower=0.0)]
     for delay in s.delay_values:
         parts.append(threshold(s, f"success rate at {delay:g} s delay", "", m,
@@ -546,7 +550,11 @@ def claims_tables(study: Study) -> tuple[pd.DataFrame, pd.DataFrame]:
                                                                    columns=PART_COLUMNS)
 
 
-def claims_markdown(table: pd.DataFrame, thresholds: Thresholds) -> str:
+def claims_markdown(table: pd.DataFrame, thresholds: Thresholds,
+                    experts: pd.DataFrame | None = None) -> str:
+    """The claims table, the replication check and the verdict rule in markdown; with
+    ``experts`` (results/summary/experts.csv) also the expert replicates' spread, which the
+    normalised scores and C4 are measured against."""
     def cell(text) -> str:
         return str(text).replace("|", "\\|")
 
@@ -580,4 +588,12 @@ def claims_markdown(table: pd.DataFrame, thresholds: Thresholds) -> str:
               f"{100 * thresholds.above_expert:.0f} % above the demonstrating expert, "
               f"'comparable' within {thresholds.comparable_margin} of the expert's return "
               "(auvpaper/eval/claims.py)."]
+    if experts is not None:
+        lines += ["", "Expert replicates (`results/summary/experts.csv`): each replicate's "
+                  "optimal and sub-optimal pair as selected (joint rollouts, "
+                  "`results/experts/e{k}/selection.csv`) and the optimal pair's evaluation "
+                  "(`results/eval/expert/e{k}/metrics.csv`); then the mean, min, max and "
+                  "standard deviation over the replicates. Every imitation run is normalised "
+                  "by its own replicate's optimal return, IPPO by their mean.", "",
+                  experts_markdown(experts).rstrip()]
     return "\n".join(lines) + "\n"
