@@ -83,3 +83,24 @@ def test_delay_sweep_writes_the_paths_it_is_given(tmp_path, ci_config_for_delay)
 def ci_config_for_delay():
     return load_config(CI_CONFIG, overrides={"delay_sweep": {"delays": [0.0, 0.6],
                                                              "episodes": 1}})
+
+
+def test_group_runs_pairs_each_seed_with_its_policy_and_traces():
+    from auvpaper.eval.evaluate import group_runs
+
+    tasks = ["original", "dense_closure"]
+    finals = [f"results/runs/bc/seed{s}/final.pt" for s in (1, 2, 3)]  # every seed of the method
+    metrics = [f"results/eval/bc/seed{s}/metrics.csv" for s in (3, 1)]
+    traces = [f"results/eval/bc/seed{s}/{t}.h5" for s in (1, 3) for t in tasks]
+    runs = group_runs(finals, metrics, traces, tasks)
+    assert [r.seed for r in runs] == [3, 1]
+    assert str(runs[0].final) == "results/runs/bc/seed3/final.pt"
+    assert str(runs[1].traces["dense_closure"]) == "results/eval/bc/seed1/dense_closure.h5"
+    with pytest.raises(ValueError, match="no final.pt of seed 3"):
+        group_runs(finals[:2], metrics, traces, tasks)
+    with pytest.raises(ValueError, match="seed3/metrics.csv: traces"):
+        group_runs(finals, metrics, traces[:-1], tasks)
+    with pytest.raises(ValueError, match=r"traces of seeds \[2\] without a metrics.csv"):
+        group_runs(finals, metrics, [*traces, "results/eval/bc/seed2/original.h5"], tasks)
+    with pytest.raises(ValueError, match="not a run folder"):
+        group_runs(finals, ["results/eval/bc/metrics.csv"], traces, tasks)

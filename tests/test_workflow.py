@@ -1,14 +1,18 @@
 """The Snakemake workflow: lint, dry runs of the full and CI configs, and a real CI-config run."""
 
+import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
 
+import h5py
+import numpy as np
 import pandas as pd
 import pytest
 
 from auvpaper.data import load_demos
-from conftest import ROOT
+from conftest import ROOT, copy_pipeline
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 # We install with pip, not conda or containers, so this one lint finding stays by design.
@@ -39,12 +43,15 @@ def test_dry_run(configfile):
     assert proc.returncode == 0, proc.stderr[-3000:]
     for rule in ("calibration", "scenarios", "train_expert_seeds0", "select_experts",
                  "export_demos", "train_magail_optimal_seeds1", "training_summary",
-                 "evaluate_run", "evaluate_expert", "evaluation_summary", "fig08", "scores",
-                 "table3", "delay_sweep", "fig14", "claims", "fig_episodes", "benchmarks_table"):
+                 "evaluate_magail_optimal_seeds1", "evaluate_expert", "evaluation_summary",
+                 "fig08", "scores", "table3", "delay_sweep", "fig14", "claims", "fig_episodes",
+                 "benchmarks_table"):
         assert f"rule {rule}" in proc.stdout, rule
     # one training job per method (all seeds in one job); experts {0, 1} and {2} by default
     assert proc.stdout.count("rule train_") == (6 + 2 if configfile is None else 6 + 1)
-    assert proc.stdout.count("rule evaluate_run:") == (60 if configfile is None else 12)
+    # and one evaluation job per method, grouped like the training
+    evaluations = proc.stdout.count("rule evaluate_") - proc.stdout.count("rule evaluate_expert:")
+    assert evaluations == 6
     assert proc.stdout.count("rule select_experts:") == (3 if configfile is None else 2)
 
 
@@ -55,6 +62,7 @@ def test_seeds_per_job_splits_the_training_jobs(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     for label in ("seeds1-4", "seeds5-8", "seeds9-10"):
         assert f"rule train_ippo_{label}:" in proc.stdout, label
+        assert f"rule evaluate_ippo_{label}:" in proc.stdout, label
     assert all(f"rule train_expert_seeds{k}:" in proc.stdout for k in (0, 1, 2))
 
 
@@ -102,7 +110,7 @@ def test_ci_config_runs_the_pipeline(ci_run):
     assert claims.claim.tolist() == [f"C{i}" for i in range(1, 12)]
     assert set(claims.verdict) <= {"supported", "not supported", "inconclusive"}
     rules = pd.read_csv(tmp_path / "results/benchmarks_per_rule.csv")
-    assert {"train", "train_expert", "evaluate_run"} <= set(rules.rule)
+    assert {"train", "train_expert", "evaluate"} <= set(rules.rule)
     report = snakemake("--report", "report.html", "--configfile", "tests/config-ci.yaml",
                        cwd=tmp_path)
     assert report.returncode == 0, report.stderr[-2000:]
@@ -116,7 +124,7 @@ def test_ci_config_runs_the_pipeline(ci_run):
                         cwd=tmp_path)
     assert changed.returncode == 0, changed.stderr[-2000:]
     for rule in ("train_expert_seeds0-1", "select_experts", "export_demos",
-                 "train_ippo_seeds1-2", "evaluate_run", "delay_sweep"):
+                 "train_ippo_seeds1-2", "evaluate_ippo_seeds1-2", "delay_sweep"):
         assert f"rule {rule}:" in changed.stdout, rule
 
 
@@ -138,20 +146,24 @@ MAGAIL_FIGURES = {"fig_episodes", "fig14"}  # read MAGAIL-optimal's traces and d
 
 @pytest.mark.parametrize("override, expected", [
     # BC's epochs: the BC runs, their evaluation and what reads them; no other training
-    ("bc: {epochs: 3}\n", {"train_bc_seeds1-2", "evaluate_run"} | REPORTS),
+    ("bc: {epochs: 3}\n", {"train_bc_seeds1-2", "evaluate_bc_seeds1-2"} | REPORTS),
     # the experts' PPO: the experts, tuned IPPO (same settings) and all that reads demonstrations
     ("ppo: {expert: {entropy_coef: 0.002}}\n",
      {"train_expert_seeds0-1", "select_experts", "export_demos", "evaluate_expert",
       "train_ippo_tuned_seeds1-2", "train_magail_optimal_seeds1-2",
       "train_magail_suboptimal_seeds1-2", "train_magail_uniform_seeds1-2", "train_bc_seeds1-2",
-      "evaluate_run", "delay_sweep"} | REPORTS | MAGAIL_FIGURES),
+      "evaluate_ippo_tuned_seeds1-2", "evaluate_magail_optimal_seeds1-2",
+      "evaluate_magail_suboptimal_seeds1-2", "evaluate_magail_uniform_seeds1-2",
+      "evaluate_bc_seeds1-2", "delay_sweep"} | REPORTS | MAGAIL_FIGURES),
     # the discriminators: the MAGAIL runs only (and what reads them)
     ("magail: {discriminator: {learning_rate: 0.0002}}\n",
      {"train_magail_optimal_seeds1-2", "train_magail_suboptimal_seeds1-2",
-      "train_magail_uniform_seeds1-2", "evaluate_run", "delay_sweep"} | REPORTS | MAGAIL_FIGURES),
+      "train_magail_uniform_seeds1-2", "evaluate_magail_optimal_seeds1-2",
+      "evaluate_magail_suboptimal_seeds1-2", "evaluate_magail_uniform_seeds1-2",
+      "delay_sweep"} | REPORTS | MAGAIL_FIGURES),
     # a claims threshold: the tables and figures that show it, nothing trained or evaluated
     ("claims: {table3_points: 0.2}\n", {"claims", "table3", "fig08", "scores"}),
-    # how seeds are split into jobs changes no result: nothing reruns
+    # how seeds are split into jobs (training and evaluation) changes no result: nothing reruns
     ("runs: {seeds_per_job: 1}\n", set()),
 ])
 def test_a_config_edit_reruns_exactly_what_reads_it(ci_run, tmp_path, override, expected):
@@ -159,3 +171,46 @@ def test_a_config_edit_reruns_exactly_what_reads_it(ci_run, tmp_path, override, 
     downstream_only = {"benchmarks_table"}  # reads every output: reruns after any of them
     assert rerun - downstream_only == expected - downstream_only, (
         f"unexpected: {sorted(rerun - expected)}; missing: {sorted(expected - rerun)}")
+
+
+def h5_contents(path: Path) -> dict:
+    """Every dataset and attribute of an HDF5 file, by name (attributes as ``name@key``)."""
+    with h5py.File(path, "r") as f:
+        found = {f"@{k}": v for k, v in f.attrs.items()}
+
+        def visit(name, obj):
+            found.update({f"{name}@{k}": v for k, v in obj.attrs.items()})
+            if isinstance(obj, h5py.Dataset):
+                found[name] = obj[()]
+        f.visititems(visit)
+    return found
+
+
+def test_a_run_evaluates_the_same_alone_and_in_a_group(ci_run, tmp_path):
+    """Seed 2, evaluated after seed 1 in one job (evaluate_ippo_seeds1-2, the CI run), and alone
+    (evaluate_ippo_seeds2 with runs.seeds_per_job 1): the same metrics and traces. The traces
+    record the config, which differs in runs.seeds_per_job only."""
+    work = copy_pipeline(tmp_path / "alone")
+    shutil.copytree(ci_run / "results/runs/ippo", work / "results/runs/ippo")  # its inputs
+    (work / "split.yaml").write_text("runs: {seeds_per_job: 1}\n")
+    out = "results/eval/ippo/seed2"
+    proc = snakemake("--cores", "1", f"{out}/metrics.csv", "--configfile", "tests/config-ci.yaml",
+                     "split.yaml", cwd=work)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    log = proc.stdout + proc.stderr
+    jobs = [line.split()[1] for line in log.splitlines()
+            if line.startswith(("rule ", "localrule "))]
+    assert jobs == ["evaluate_ippo_seeds2:"], log[-3000:]
+    assert not (work / "results/eval/ippo/seed1").exists()
+    assert (work / out / "metrics.csv").read_text() == (ci_run / out / "metrics.csv").read_text()
+    for task in ("original", "continuous", "dense_closure"):
+        alone = h5_contents(work / out / f"{task}.h5")
+        grouped = h5_contents(ci_run / out / f"{task}.h5")
+        assert sorted(alone) == sorted(grouped), task
+        configs = [json.loads(c.pop("config")) for c in (alone, grouped)]
+        assert configs[0]["runs"].pop("seeds_per_job") == 1
+        assert configs[1]["runs"].pop("seeds_per_job") == 0
+        assert configs[0] == configs[1], task
+        assert alone.pop("@config_sha256") != grouped.pop("@config_sha256")
+        for name, value in grouped.items():
+            assert np.array_equal(alone[name], value), (task, name)

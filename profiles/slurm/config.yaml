@@ -21,29 +21,29 @@ default-resources:
   slurm_account: ""
   slurm_partition: ""
 
-# Many evaluation-sized jobs (5-10 s each, README "On a cluster") would flood the scheduler one
-# Slurm job each: group them. `groups` names the group of each rule; `group-components` bundles
-# that many independent jobs of a group into one Slurm job, which runs them with the CPUs it asks
-# for (the group's largest layer, limited by `cores` below).
+# Small jobs (5-15 s each, README "On a cluster") would flood the scheduler one Slurm job each:
+# group them (the runs' evaluations are one job per seed group already). `groups` names the
+# group of each rule; `group-components` bundles that many independent jobs of a group into one
+# Slurm job, which runs them with the CPUs it asks for (the group's largest layer, limited by
+# `cores` below).
 groups:
-  evaluate_run: evaluation
   evaluate_expert: evaluation
   delay_sweep: evaluation
   export_demos: demos
   calibration: simulator
   scenarios: simulator
 group-components:
-  evaluation: 7
+  evaluation: 4
   demos: 2
   simulator: 2
-# CPUs one group job asks for: its jobs run one after another (7 evaluations: about a minute),
-# so a group job starts wherever one CPU is free.
+# CPUs one group job asks for: its jobs run one after another (three expert evaluations and the
+# delay sweep: under a minute), so a group job starts wherever one CPU is free.
 cores: 1
 
-# Every rule declares its own threads, mem_mb and runtime (the training rules scale them with
-# the seeds of their group). To give a rule more (a slower cluster, a larger config) add it
-# here, e.g. `set-resources: {train_magail_optimal_seeds1-10: {runtime: 120}}`; threads likewise
-# with set-threads.
+# Every rule declares its own threads, mem_mb and runtime (the training and evaluation rules
+# scale them with the seeds of their group). To give a rule more (a slower cluster, a larger
+# config) add it here, e.g. `set-resources: {train_magail_optimal_seeds1-10: {runtime: 120}}`;
+# threads likewise with set-threads.
 
 # Plugin options (--slurm-*).
 slurm-init-seconds-before-status-checks: 20

@@ -1,31 +1,42 @@
 # Evaluation of every final policy (and the optimal expert) on the tasks of evaluation.tasks.
 
 
-rule evaluate_run:
-    input:
-        final="results/runs/{method}/seed{seed}/final.pt",
-    output:
-        metrics="results/eval/{method}/seed{seed}/metrics.csv",
-        traces=expand("results/eval/{{method}}/seed{{seed}}/{task}.h5", task=EVAL_TASKS),
-    params:
-        evaluation=config["evaluation"],
-        tasks=EVAL_TASKS,
-        networks=config["networks"],
-        environment=ENVIRONMENT,
-    wildcard_constraints:
-        method="|".join(METHODS),
-        seed=r"\d+",
-    log:
-        "logs/eval/{method}_seed{seed}.log",
-    benchmark:
-        "benchmarks/evaluate_run/{method}_seed{seed}.tsv"
-    threads: 1
-    resources:
-        # measured: 442 MB peak, 4-12 s
-        mem_mb=1000,
-        runtime=5,
-    script:
-        "../scripts/evaluate_run.py"
+# Each job evaluates a group of seeds of one method in one process, grouped like the training
+# jobs (runs.seeds_per_job; 0: all seeds of a method in one job), which saves a Python start-up
+# (~4 s of torch, numba and pandas imports) per run. Every run keeps its own outputs in
+# results/eval/{method}/seed{s}/, the same whatever group evaluated it, so runs.seeds_per_job is
+# not a rerun trigger: the seeds come from the output folders, not from params, and the inputs
+# are the final policies of all the method's seeds (the same set however the seeds are grouped).
+
+for _method in METHODS:
+    for _seeds in seed_groups(SEEDS, config["runs"]["seeds_per_job"]):
+
+        rule:
+            name:
+                f"evaluate_{_method}_{group_label(_seeds)}"
+            input:
+                finals=[f"results/runs/{_method}/seed{s}/final.pt" for s in SEEDS],
+            output:
+                metrics=[f"results/eval/{_method}/seed{s}/metrics.csv" for s in _seeds],
+                traces=[f"results/eval/{_method}/seed{s}/{task}.h5"
+                        for s in _seeds for task in EVAL_TASKS],
+            params:
+                name=_method,
+                evaluation=config["evaluation"],
+                tasks=EVAL_TASKS,
+                networks=config["networks"],
+                environment=ENVIRONMENT,
+            log:
+                f"logs/eval/{_method}_{group_label(_seeds)}.log",
+            benchmark:
+                f"benchmarks/evaluate/{_method}_{group_label(_seeds)}.tsv"
+            threads: 1
+            resources:
+                # measured per seed: 442 MB peak, 4-12 s (one run per job)
+                mem_mb=1000 + 50 * len(_seeds),
+                runtime=5 + 1 * len(_seeds),
+            script:
+                "../scripts/evaluate_runs.py"
 
 
 rule evaluate_expert:

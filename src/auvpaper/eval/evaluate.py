@@ -8,6 +8,7 @@ choice is written into every output. Traces are HDF5 files in the demonstration 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +19,7 @@ from auvpaper.data.demos import write_demos
 from auvpaper.io import write_csv
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode, rollout
+from auvpaper.study import run_seed
 
 METRIC_COLUMNS = ["method", "seed", "task", "greedy", "episodes", "success_rate",
                   "return_leader", "return_follower", "path_length_leader",
@@ -83,3 +85,39 @@ def evaluate(config: Config, model: ActorCritic, method: str, seed: int | None,
     frame = pd.DataFrame(rows, columns=METRIC_COLUMNS)
     write_csv(frame, metrics_csv)
     return frame
+
+
+@dataclass(frozen=True)
+class RunOutputs:
+    """One run's evaluation job: its seed, final policy and output files."""
+
+    seed: int
+    final: Path  # results/runs/{method}/seed{s}/final.pt
+    metrics: Path  # results/eval/{method}/seed{s}/metrics.csv
+    traces: dict[str, Path]  # task -> results/eval/{method}/seed{s}/{task}.h5
+
+
+def group_runs(finals: list, metrics: list, traces: list, tasks: list[str]) -> list[RunOutputs]:
+    """The runs of a seed group (rules evaluate_{method}_seeds*), in the order of ``metrics``.
+
+    Every path carries its run's seed in its folder (``.../seed{s}/``), which is how a rule
+    passes seeds (no param, so regrouping seeds is no rerun trigger). ``finals`` may hold more
+    runs than the group (a rule lists every seed of the method); each output seed needs its
+    final.pt and a trace ``{task}.h5`` per task, else a ValueError names what is missing."""
+    final_of = {run_seed(Path(f).parent): Path(f) for f in finals}
+    traces_of: dict[int, dict[str, Path]] = {}
+    for t in map(Path, traces):
+        traces_of.setdefault(run_seed(t.parent), {})[t.stem] = t
+    runs = []
+    for m in map(Path, metrics):
+        seed = run_seed(m.parent)
+        if seed not in final_of:
+            raise ValueError(f"{m}: no final.pt of seed {seed} among the inputs {list(finals)}")
+        have = traces_of.pop(seed, {})
+        if set(have) != set(tasks) or any(p.parent != m.parent for p in have.values()):
+            raise ValueError(f"{m}: traces {sorted(map(str, have.values()))} are not one "
+                             f"{{task}}.h5 beside it per task of {list(tasks)}")
+        runs.append(RunOutputs(seed, final_of[seed], m, {task: have[task] for task in tasks}))
+    if traces_of:
+        raise ValueError(f"traces of seeds {sorted(traces_of)} without a metrics.csv output")
+    return runs

@@ -1,0 +1,25 @@
+"""Rules evaluate_{method}_seeds*: the final policies of a group of seeds of one method, one after
+the other in one process, on every evaluation task.
+
+output.metrics[j] and output.traces: each run's metrics.csv and {task}.h5 in
+results/eval/{method}/seed{s}/ (the seed is read from that folder, so regrouping the seeds
+changes no param); input.finals: the final.pt of every seed of the method, of which each run
+reads its own. A run's outputs are the same as when it is evaluated alone (rollout seeds come
+from evaluation.seed, not from the process)."""
+
+import torch
+
+from auvpaper.config import from_dict
+from auvpaper.eval.evaluate import evaluate, group_runs
+from auvpaper.io import redirect_output
+from auvpaper.rl.train import load_model
+
+with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
+    torch.set_num_threads(snakemake.threads)  # noqa: F821
+    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
+    p, out = snakemake.params, snakemake.output  # noqa: F821
+    for run in group_runs(snakemake.input.finals, out.metrics, out.traces, p.tasks):  # noqa: F821
+        model = load_model(config, run.final)
+        print(f"{p.name} seed {run.seed}:")
+        print(evaluate(config, model, p.name, run.seed, run.traces, run.metrics,
+                       {"source": str(run.final)}))
