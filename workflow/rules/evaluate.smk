@@ -32,8 +32,9 @@ for _method in METHODS:
                 f"benchmarks/evaluate/{_method}_{group_label(_seeds)}.tsv"
             threads: 1
             resources:
-                # measured per seed: 442 MB peak, 4-12 s (one run per job)
-                mem_mb=1000 + 50 * len(_seeds),
+                # measured: 465 MB peak for ten seeds (459 MB for one: the runs are evaluated
+                # one after the other), 5-13 s per seed
+                mem_mb=1000,
                 runtime=5 + 1 * len(_seeds),
             script:
                 "../scripts/evaluate_runs.py"
