@@ -3,6 +3,10 @@
 Adam is element-wise, so one optimiser over the stacked parameters is K optimisers, provided each
 run keeps its own step count (bias correction) and learning rate, and a run that takes no step
 this time is masked: its parameters and moments stay exactly as they were.
+
+On the CPU the compiled updates (``auvpaper.rl.kernels``) take the moments as NumPy views
+(``arrays``) and do the Adam arithmetic themselves, then count their steps here (``advance``);
+``step`` (torch's fused Adam) serves the autograd reference updates on any device.
 """
 
 from __future__ import annotations
