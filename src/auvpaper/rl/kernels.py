@@ -80,6 +80,21 @@ def _backward(ws, net, hs, g, activation):
 
 
 @learner_kernel
+def _log_softmax(logits, mask, out):
+    """out = log-softmax(logits + mask) of one row; the mask adds -1e9 to missing actions."""
+    top = np.float32(-np.inf)
+    for k in range(out.size):
+        out[k] = logits[k] + mask[k]
+        top = max(top, out[k])
+    total = np.float32(0.0)
+    for k in range(out.size):
+        total += np.exp(out[k] - top)
+    lse = top + np.log(total)
+    for k in range(out.size):
+        out[k] -= lse
+
+
+@learner_kernel
 def _adam_tensor(p, m, v, grad, scale, step_size, root_bc2, b1, b2, eps):
     """Adam on one contiguous tensor, in place (float32 arithmetic, as torch's)."""
     p, m, v, grad = p.ravel(), m.ravel(), v.ravel(), grad.ravel()
@@ -150,17 +165,9 @@ def ppo_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, draws, obs, actions, 
             p = np.empty(width, dtype=np.float32)
             logp_all = np.empty(width, dtype=np.float32)
             for i in range(size):
-                top = np.float32(-np.inf)
-                for k in range(width):
-                    logp_all[k] = logits[i, k] + mask[k]
-                    top = max(top, logp_all[k])
-                total = np.float32(0.0)
-                for k in range(width):
-                    total += np.exp(logp_all[k] - top)
-                lse = top + np.log(total)
+                _log_softmax(logits[i], mask, logp_all)
                 h_i = np.float32(0.0)
                 for k in range(width):
-                    logp_all[k] -= lse
                     p[k] = np.exp(logp_all[k])
                     h_i -= p[k] * logp_all[k]
                 entropy += h_i
@@ -254,24 +261,17 @@ def sample_actions(ws, bs, obs, uniform, logit_mask, last_action, activation, ac
     (obs (R, B, in), uniform draws (R, B) in [0, 1)): the action is the number of cumulative
     probabilities <= the draw, capped at ``last_action[r]`` (rounding may leave cdf[-1] < 1)."""
     width = logit_mask.shape[1]
-    z = np.empty(width, dtype=np.float32)
+    z = np.empty(width, dtype=np.float32)  # one row's log-probabilities
     for r in range(obs.shape[0]):
         logits = _forward(ws, bs, r, obs[r], activation)[-1]
         for i in range(obs.shape[1]):
-            top = np.float32(-np.inf)
-            for k in range(width):
-                z[k] = logits[i, k] + logit_mask[r, k]
-                top = max(top, z[k])
-            total = np.float32(0.0)
-            for k in range(width):
-                total += np.exp(z[k] - top)
-            lse = top + np.log(total)
+            _log_softmax(logits[i], logit_mask[r], z)
             cdf = np.float32(0.0)
             a = 0
             for k in range(width):
-                cdf += np.exp(z[k] - lse)
+                cdf += np.exp(z[k])
                 if cdf <= uniform[r, i]:
                     a += 1
             a = min(a, last_action[r])
             actions[r, i] = a
-            logp[r, i] = z[a] - lse
+            logp[r, i] = z[a]
