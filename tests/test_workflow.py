@@ -83,6 +83,10 @@ def test_training_jobs_declare_every_table_their_runs_write():
                             if f"{run}/{t}.csv" in declared}
             assert tables_there == tables, (method, seed, sorted(declared))
             assert {f"{run}/curve.csv", f"{run}/final.pt"} <= declared
+    experts = outputs["train_expert_seeds0-1"]  # the experts are PPO runs too
+    for k in (0, 1):
+        assert {f"results/experts/e{k}/train/{f}" for f in (
+            "curve.csv", "final.pt", "snapshots.pt", "diagnostics.csv")} <= experts, k
 
 
 def test_seeds_per_job_splits_the_training_jobs(tmp_path):

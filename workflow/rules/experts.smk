@@ -14,6 +14,7 @@ for _seeds in seed_groups(EXPERT_SEEDS, config["experts"]["seeds_per_job"]):
             curves=[f"{expert_dir(k)}/train/curve.csv" for k in _seeds],
             finals=[f"{expert_dir(k)}/train/final.pt" for k in _seeds],
             snapshots=[f"{expert_dir(k)}/train/snapshots.pt" for k in _seeds],
+            diagnostics=[f"{expert_dir(k)}/train/diagnostics.csv" for k in _seeds],
         params:
             # exactly the config the result depends on (a change reruns the rule)
             experts=EXPERT_TRAINING,
