@@ -25,9 +25,7 @@ TABLES = ["results/experts/e0/selection.csv", "results/experts/e1/candidates.csv
           "results/runs/bc/seed1/curve.csv", "results/eval/magail_optimal/seed1/metrics.csv",
           "results/eval/bc/seed1/metrics.csv"]
 DEMOS = ["results/demos/e1/optimal.h5", "results/demos/e1/suboptimal.h5"]
-# discriminator.csv and diagnostics.csv are written beside curve.csv but are not declared
-# outputs of the training rules
-TARGETS = [t for t in TABLES if not t.endswith(("discriminator.csv", "diagnostics.csv"))] + DEMOS
+TARGETS = TABLES + DEMOS  # every table here is a declared output (discriminator.csv too)
 
 
 def datasets(path) -> dict[str, np.ndarray]:
