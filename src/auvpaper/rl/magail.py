@@ -121,16 +121,14 @@ class MagailHook(RewardHook):
 
     def _update_compiled(self, rollout: Rollout, counts: list[int], batches, a_n: int):
         """All the rollout's discriminator steps in one compiled call (``kernels``)."""
-        per_row = lambda values: np.repeat(np.asarray(values), a_n)  # noqa: E731
         stats = np.zeros((self.runs * a_n, 3))
         idx, e_obs, e_act = batches
         kernels.discriminator_update(
-            *self.opt.arrays(self.disc.net), per_row(self.opt.steps).astype(np.float64),
-            per_row(self.opt.lr).astype(np.float64), per_row(counts).astype(np.int64),
-            idx.numpy(), np.ascontiguousarray(rollout.obs.numpy()),
+            *self.opt.kernel_state(self.disc.net, counts), idx.numpy(),
+            np.ascontiguousarray(rollout.obs.numpy()),
             np.ascontiguousarray(rollout.actions.numpy()), e_obs.numpy(), e_act.numpy(),
             self.disc.width, self.opt.betas[0], self.opt.betas[1], self.opt.eps,
-            kernels.ACTIVATION_CODES[self.disc.net.activation_name], stats)
+            self.disc.net.activation_code, stats)
         self.opt.advance(counts)
         return torch.from_numpy(stats.T.copy()).float()  # (3, K*A) sums over the steps
 

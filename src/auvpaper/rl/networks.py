@@ -51,6 +51,13 @@ class BatchedMLP(nn.Module):
             self.biases.append(nn.Parameter(torch.zeros(n, 1, fan_out)))
         self.activation = ACTIVATIONS[activation]
         self.activation_name = activation
+        self.activation_code = kernels.ACTIVATION_CODES[activation]  # for the compiled kernels
+
+    def layer_arrays(self) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
+        """NumPy views (sharing memory, CPU) of the stacked weights and biases, as the compiled
+        kernels (``auvpaper.rl.kernels``) take them."""
+        return (tuple(w.detach().numpy() for w in self.weights),
+                tuple(b.detach().numpy() for b in self.biases))
 
     def forward(self, x: torch.Tensor, rows: torch.Tensor | None = None) -> torch.Tensor:
         """(n, B, in) -> (n, B, out); with ``rows``, only those models: (len(rows), B, in) ->
@@ -153,11 +160,10 @@ class ActorCritic(nn.Module):
             actions = np.empty((a, b), dtype=np.int64)
             logp = np.empty((a, b), dtype=np.float32)
             kernels.sample_actions(
-                tuple(w.detach().numpy() for w in self.nets.weights),
-                tuple(b_.detach().numpy() for b_ in self.nets.biases),
+                *self.nets.layer_arrays(),
                 np.ascontiguousarray(obs.numpy()), np.ascontiguousarray(uniform.numpy()),
                 self.logit_mask[:, 0, :].numpy(), self.last_action[:, 0].numpy(),
-                kernels.ACTIVATION_CODES[self.nets.activation_name], actions, logp)
+                self.nets.activation_code, actions, logp)
             return torch.from_numpy(actions), torch.from_numpy(logp)
         return self.sample_reference(obs, uniform)
 

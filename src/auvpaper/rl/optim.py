@@ -5,7 +5,7 @@ run keeps its own step count (bias correction) and learning rate, and a run that
 this time is masked: its parameters and moments stay exactly as they were.
 
 On the CPU the compiled updates (``auvpaper.rl.kernels``) take the moments as NumPy views
-(``arrays``) and do the Adam arithmetic themselves, then count their steps here (``advance``);
+(``kernel_state``) and do the Adam arithmetic themselves, then count their steps here (``advance``);
 ``step`` (torch's fused Adam) serves the autograd reference updates on any device.
 """
 
@@ -82,17 +82,23 @@ class StackedAdam:
 
     # ------------------------------------------------------- the compiled kernels' view
 
-    def arrays(self, mlp) -> tuple[tuple[np.ndarray, ...], ...]:
-        """NumPy views (sharing memory) of a ``BatchedMLP``'s stacked layers and their moments,
-        as ``auvpaper.rl.kernels`` takes them: (weights, biases, m_w, v_w, m_b, v_b)."""
+    def kernel_state(self, mlp, counts: list[int]) -> tuple:
+        """What a compiled update (``auvpaper.rl.kernels``) takes for a ``BatchedMLP`` whose
+        parameters this optimiser holds: its weights and biases and their moments (NumPy views,
+        updated in place), then per row (run, agent) the step count so far, the learning rate
+        and the number of steps to take (``counts`` per run)."""
         index = {id(p): k for k, p in enumerate(self.params)}
-        out = []
-        for tensors in (lambda k: self.params[k].data, lambda k: self.exp_avg[k],
-                        lambda k: self.exp_avg_sq[k]):
-            out.append([tuple(tensors(index[id(p)]).numpy() for p in group)
-                        for group in (mlp.weights, mlp.biases)])
-        (w, b), (mw, mb), (vw, vb) = out
-        return w, b, mw, vw, mb, vb
+
+        def moments(m: list[torch.Tensor], group) -> tuple[np.ndarray, ...]:
+            return tuple(m[index[id(p)]].numpy() for p in group)
+
+        def per_row(values, dtype) -> np.ndarray:
+            return np.repeat(np.asarray(values, dtype=dtype), self.agents)
+
+        return (*mlp.layer_arrays(), moments(self.exp_avg, mlp.weights),
+                moments(self.exp_avg_sq, mlp.weights), moments(self.exp_avg, mlp.biases),
+                moments(self.exp_avg_sq, mlp.biases), per_row(self.steps, np.float64),
+                per_row(self.lr, np.float64), per_row(counts, np.int64))
 
     def advance(self, counts: list[int]) -> None:
         """Count ``counts[j]`` steps that run j's parameters took outside ``step``."""

@@ -100,7 +100,8 @@ def update(model: ActorCritic, optimizer: StackedAdam, batch: Batch, settings: P
     count is masked (no gradient, no optimiser step). Returns (K*A, len(STAT_NAMES)) diagnostics,
     each the mean over that run's steps (NaN for a run that made none).
 
-    On the CPU the steps run in one compiled call (``kernels.ppo_update``, ~5x faster here);
+    On the CPU the steps run in one compiled call (``kernels.ppo_update``; ~3x faster per step
+    here at K = 1-2);
     elsewhere in ``update_autograd``, the reference the kernel is tested against.
     """
     ka, m = batch.actions.shape
@@ -108,18 +109,16 @@ def update(model: ActorCritic, optimizer: StackedAdam, batch: Batch, settings: P
     if batch.obs.device.type != "cpu":
         return update_autograd(model, optimizer, batch, settings, num_updates, draws)
     agents = ka // len(num_updates)
-    per_row = lambda values: np.repeat(np.asarray(values), agents)  # noqa: E731
     stats = np.zeros((ka, len(STAT_NAMES)))
     kernels.ppo_update(
-        *optimizer.arrays(model.nets), per_row(optimizer.steps).astype(np.float64),
-        per_row(optimizer.lr).astype(np.float64), per_row(num_updates).astype(np.int64),
-        draws.numpy(), *(np.ascontiguousarray(t.numpy()) for t in (
+        *optimizer.kernel_state(model.nets, num_updates), draws.numpy(),
+        *(np.ascontiguousarray(t.numpy()) for t in (
             batch.obs, batch.actions, batch.logp, batch.advantages, batch.returns)),
         np.ascontiguousarray(model.logit_mask[:, 0, :].numpy()),
         min(settings.minibatch_size, m), settings.clip, settings.value_coef,
         settings.entropy_coef, settings.max_grad_norm, settings.normalize_advantages,
         optimizer.betas[0], optimizer.betas[1], optimizer.eps,
-        kernels.ACTIVATION_CODES[model.nets.activation_name], stats)
+        model.nets.activation_code, stats)
     optimizer.advance(num_updates)
     counts = torch.tensor(num_updates, dtype=torch.float64).repeat_interleave(agents)
     return (torch.from_numpy(stats) / counts.unsqueeze(1)).float()  # 0/0 = NaN: no step
