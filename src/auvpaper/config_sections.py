@@ -173,6 +173,9 @@ class Actions:
     follower: tuple[Action, ...]
 
 
+AGENTS = ("leader", "follower")  # the two AUVs, in the order of every per-agent axis
+
+
 @dataclass(frozen=True)
 class LeaderRewards:
     heading_divisor: float
@@ -451,4 +454,4 @@ class Config:
 
 
 __all__ = [name for name, obj in dict(globals()).items()
-           if isinstance(obj, type) and obj.__module__ == __name__] + ["split_seeds"]
+           if isinstance(obj, type) and obj.__module__ == __name__] + ["split_seeds", "AGENTS"]

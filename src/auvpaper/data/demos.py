@@ -34,12 +34,11 @@ import h5py
 import numpy as np
 
 from auvpaper import __version__
-from auvpaper.config import Config
+from auvpaper.config import AGENTS, Config
 from auvpaper.io import atomic_path
 
 FORMAT = "auvpaper-demonstrations"
 FORMAT_VERSION = 1
-AGENTS = ("leader", "follower")
 PER_STEP = ("observations", "actions", "rewards", "terminations", "truncations", "positions",
             "headings", "obstacle_detected")
 

@@ -28,7 +28,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from auvpaper._jit import kernel
-from auvpaper.config import Config, check_value, load_config
+from auvpaper.config import (
+    AGENTS,  # noqa: F401 (re-exported: the environment's agents)
+    Config,
+    check_value,
+    load_config,
+)
 from auvpaper.env import equations as eq
 from auvpaper.env.equations import observation_scale
 from auvpaper.sim import current as gm
@@ -36,7 +41,6 @@ from auvpaper.sim import dynamics as dyn
 from auvpaper.sim.scenarios import task_obstacles
 from auvpaper.sim.sensors import sector_distances
 
-AGENTS = ("leader", "follower")
 LEADER, FOLLOWER = 0, 1
 OBS_SIZE = 8  # [g, a, d_1 ... d_6] for the default six sectors (2 + sectors in general)
 

@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 import scipy.stats
 
-from auvpaper.config import Bootstrap, Thresholds  # config key claims
+from auvpaper.config import AGENTS, Bootstrap, Thresholds  # config key claims
 from auvpaper.eval.experts import experts_markdown
 from auvpaper.eval.stats import Estimate, Interval, difference, estimate
 from auvpaper.eval.stats import probability_of_improvement as p_improvement
@@ -47,7 +47,6 @@ CLAIM_COLUMNS = ["claim", "statement", "statistic", "ours", "ci", "p_improvement
 PART_COLUMNS = ["subset", "claim", "part", "unit", "method_a", "method_b", "n_a", "n_b",
                 "mean_a", "iqm_a", "mean_b", "iqm_b", "point", "low", "high", "lower", "upper",
                 "p_improvement", "p_low", "p_high", "result", "values_a", "values_b"]
-AGENTS = ("leader", "follower")
 EXPERT_METHOD = "expert"  # evaluation rows of the experts themselves
 TASK_ORDER = ("original", "continuous", "dense_closure")
 

@@ -21,10 +21,10 @@ from pathlib import Path
 
 import pandas as pd
 
+from auvpaper.config import AGENTS
 from auvpaper.io import write_csv
 
 SELECTIONS = ("optimal", "suboptimal")
-AGENTS = ("leader", "follower")
 AGGREGATES = ("mean", "min", "max", "std")
 EXPERT_METHOD = "expert"  # the method name of the experts' evaluation rows
 

@@ -9,12 +9,12 @@ import os
 import matplotlib.pyplot as plt
 import pandas as pd
 
+from auvpaper.config import AGENTS
 from auvpaper.eval.stats import Bootstrap, estimate, probability_of_improvement
 from auvpaper.plots.style import apply_style, method_colour, method_label, save_figure
 from auvpaper.roles import Roles
 
 SCORES = (("normalised_final", "final return / expert"), ("auc_normalised", "AUC / expert"))
-AGENTS = ("leader", "follower")
 
 
 def _interval(ax, y: float, low: float, point: float, high: float, colour: str) -> None:

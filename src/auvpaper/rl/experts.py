@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Config
+from auvpaper.config import AGENTS, Config
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic, combine_agents
@@ -28,7 +28,6 @@ from auvpaper.rl.policy import check_policy_meta, policy_from_state
 from auvpaper.rl.rollout import rollout, summarise
 
 log = logging.getLogger(__name__)
-AGENTS = ("leader", "follower")
 SELECTION_COLUMNS = ["selection", "agent", "checkpoint_episode", "mean_return", "std_return",
                      "success_rate", "target", "alone_return", "episodes", "greedy"]
 

@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from auvpaper.config import Config
+from auvpaper.config import AGENTS, Config
 from auvpaper.data.demos import Demonstrations
 from auvpaper.env.equations import observation_scale
 from auvpaper.io import write_csv
@@ -97,7 +97,7 @@ class MagailHook(RewardHook):
                                 rollout.ended[:, j * self.num_envs:(j + 1) * self.num_envs],
                                 rollout.steps)
             corr = self._correlation(j)
-            for k, agent in enumerate(("leader", "follower")):
+            for k, agent in enumerate(AGENTS):
                 r = j * a_n + k
                 self.rows[j].append([self.updates[j], len(self.finished[j]), agent,
                                      float(stats[0, r]), float(stats[1, r]), float(stats[2, r]),
