@@ -1,15 +1,26 @@
 """Shared fixtures: the default and CI configurations, a calm-water variant for exact tests, and
 one CI-config pipeline run (with helpers to copy the pipeline and compare results)."""
 
-import shutil
-import subprocess
-import sys
-from pathlib import Path
+import os
 
-import pandas as pd
-import pytest
+# One thread per test process: the CI run (below) goes on beside the tests on the same cores, and
+# torch's or OpenBLAS's spinning threads would fight its jobs (a 2 s test took 26 s). Set before
+# NumPy and torch load; a job of the pipeline sets its own threads.
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-from auvpaper.config import load_config
+import shutil  # noqa: E402
+import signal  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import threading  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import pandas as pd  # noqa: E402
+import pytest  # noqa: E402
+
+from auvpaper.config import load_config  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CI_CONFIG = ROOT / "tests" / "config-ci.yaml"
@@ -48,15 +59,117 @@ def run_snakemake(*args, cwd=ROOT, timeout=900):
                           timeout=timeout)
 
 
+class Processes:
+    """The subprocesses of the background scenarios, each in a process group of its own (so that
+    killing it kills the jobs it started), killed together if the session ends first."""
+
+    def __init__(self):
+        self._procs: list[subprocess.Popen] = []
+        self._lock = threading.Lock()
+
+    def popen(self, args, cwd, log: Path) -> subprocess.Popen:
+        with self._lock, open(log, "w") as out:
+            proc = subprocess.Popen(args, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
+                                    start_new_session=True)
+            self._procs.append(proc)
+        return proc
+
+    def run(self, args, cwd, log: Path, timeout=900) -> tuple[int, str]:
+        """Run to the end; its exit code and its output (stdout and stderr, in ``log``)."""
+        proc = self.popen(args, cwd, log)
+        return proc.wait(timeout=timeout), log.read_text()
+
+    def kill_all(self):
+        for proc in self._procs:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+
+
+class Scenario(threading.Thread):
+    """A scenario (a function of a fresh folder, the session's Processes and the scenarios
+    started before it) run in a thread from the session's first test on; ``result`` waits for it
+    and re-raises what it raised."""
+
+    def __init__(self, name: str, fn, folder: Path, procs: Processes, earlier: dict):
+        super().__init__(name=name, daemon=True)
+        self.fn, self.folder, self.procs, self.earlier = fn, folder, procs, earlier
+        self.value, self.error = None, None
+        self.start()
+
+    def run(self):
+        try:
+            self.value = self.fn(self.folder, self.procs, self.earlier)
+        except BaseException as exc:  # handed to the test that asks for the result
+            self.error = exc
+
+    def result(self, timeout=900):
+        self.join(timeout)
+        assert not self.is_alive(), f"background scenario {self.name} still runs after {timeout} s"
+        if self.error is not None:
+            raise self.error
+        return self.value
+
+    def wait_for(self, relative: str, timeout=900) -> None:
+        """Until ``folder/relative`` exists or the scenario has ended."""
+        deadline = time.monotonic() + timeout
+        while self.is_alive() and not (self.folder / relative).exists():
+            assert time.monotonic() < deadline, f"{self.name}: no {relative} after {timeout} s"
+            time.sleep(0.5)
+
+
+# The pipeline runs that tests check or compare against, by the name of the fixture that returns
+# their result. They go on in the background beside the unit tests (the pipeline's jobs are
+# mostly start-up and leave a core idle); a scenario starts when a test of the session asks for
+# its fixture. Test modules add theirs at import (collection comes before the first test).
+BACKGROUND: dict = {}
+
+
+def background(name: str):
+    """Register ``fn(folder, processes, earlier)`` as the scenario of fixture ``name``."""
+    def register(fn):
+        BACKGROUND[name] = fn
+        return fn
+    return register
+
+
+@background("ci_run")
+def run_ci_config(folder: Path, procs: Processes, earlier: dict) -> Path:
+    """`snakemake --cores 2 --configfile tests/config-ci.yaml` in a fresh copy of the pipeline."""
+    path = copy_pipeline(folder)
+    code, log = procs.run([*SNAKEMAKE, "--cores", "2", "--configfile", "tests/config-ci.yaml"],
+                          cwd=path, log=folder.parent / f"{folder.name}.log")
+    assert code == 0, log[-3000:]
+    return path
+
+
+def pytest_collection_modifyitems(items):
+    """The tests that wait for a background scenario run last (in their order), so that the unit
+    tests fill the time the scenarios take instead of waiting for them."""
+    items.sort(key=lambda item: any(name in BACKGROUND for name in item.fixturenames))
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _background(request, tmp_path_factory):
+    """The background scenarios some test of the session asks for, started in order."""
+    wanted = {name for item in request.session.items for name in item.fixturenames}
+    procs = Processes()
+    started = {}
+    for name, fn in BACKGROUND.items():
+        if name in wanted:
+            started[name] = Scenario(name, fn, tmp_path_factory.mktemp(name), procs, dict(started))
+    try:
+        yield started
+    finally:
+        procs.kill_all()
+
+
 @pytest.fixture(scope="session")
-def ci_run(tmp_path_factory):
+def ci_run(_background):
     """A copy of the pipeline after `snakemake --cores 2 --configfile tests/config-ci.yaml`: run
     once per session and shared by the tests that check its outputs or compare against them
     (they must not change it)."""
-    path = copy_pipeline(tmp_path_factory.mktemp("ci-run"))
-    proc = run_snakemake("--cores", "2", "--configfile", "tests/config-ci.yaml", cwd=path)
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    return path
+    return _background["ci_run"].result()
 
 
 def result_tables(root: Path, only: list[str] | None = None) -> dict[str, pd.DataFrame]:
