@@ -59,7 +59,7 @@ def test_ppo_solves_a_contextual_bandit():
     names, else 0; the optimum is 1 per episode for both agents."""
     torch.manual_seed(0)
     gen = torch.Generator().manual_seed(0)
-    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(32,), activation="relu")
+    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(32, 32), activation="relu")
     opt = ppo.make_optimizer(model, SETTINGS)
 
     def best(obs):  # (A, B, 3) -> (A, B): 2 sign bits of the first two features
@@ -84,9 +84,9 @@ def test_ppo_solves_a_contextual_bandit():
 
 
 def test_agents_do_not_share_parameters():
-    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16,), activation="relu")
-    other = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16,), activation="relu")
-    mixed = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16,), activation="relu")
+    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16, 16), activation="relu")
+    other = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16, 16), activation="relu")
+    mixed = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16, 16), activation="relu")
     mixed.load_state_dict(combine_agents([model.state_dict(), other.state_dict()], [0, 1]))
     obs = torch.randn(2, 5, 3)
     lp_m, v_m = model(obs)
@@ -100,7 +100,7 @@ def test_agents_do_not_share_parameters():
 @pytest.mark.parametrize("agent", [0, 1])
 def test_an_agents_loss_moves_only_its_own_parameters(agent):
     torch.manual_seed(1)
-    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16,), activation="relu")
+    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16, 16), activation="relu")
     before = {k: v.clone() for k, v in model.state_dict().items()}
     obs = torch.randn(2, 64, 3)
     actions, logp = model.act(obs)
@@ -127,7 +127,7 @@ def test_a_masked_run_keeps_its_parameters_and_optimiser_state():
     from auvpaper.rl.networks import run_state
 
     torch.manual_seed(2)
-    model = ActorCritic(obs_size=3, num_actions=(4, 8) * 2, hidden=(16,), activation="relu")
+    model = ActorCritic(obs_size=3, num_actions=(4, 8) * 2, hidden=(16, 16), activation="relu")
     opt = ppo.make_optimizer(model, SETTINGS, runs=2)
     obs = torch.randn(4, 64, 3)
     actions, logp = model.act(obs)
@@ -148,7 +148,7 @@ def test_a_masked_run_keeps_its_parameters_and_optimiser_state():
 
 def test_inverse_cdf_sampling_follows_the_policy():
     torch.manual_seed(3)
-    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16,), activation="relu")
+    model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16, 16), activation="relu")
     obs = torch.randn(2, 1, 3).expand(2, 20000, 3)
     u = torch.rand(2, 20000, generator=torch.Generator().manual_seed(0))
     actions, logp = model.sample(obs, u)

@@ -15,6 +15,7 @@ their key as ``name`` when the dataclass has such a field.
 from __future__ import annotations
 
 import copy
+import functools
 import math
 import types
 import typing
@@ -75,13 +76,18 @@ def _build(cls: type, data: dict[str, Any], key: str, where: str, name: str | No
 # --------------------------------------------------------------------------- loading
 
 
+# libyaml's parser when PyYAML has it (the same documents, about 10x faster: every pipeline job
+# and test reads config.yaml and the schema), else PyYAML's own
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def _read_yaml(path: Path) -> dict[str, Any]:
     try:
         text = Path(path).read_text()
     except OSError as exc:
         raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_YAML_LOADER)  # noqa: S506 (a safe loader)
     except yaml.YAMLError as exc:
         raise ConfigError(f"config file {path} is not valid YAML: {exc}") from None
     if data is None:
@@ -102,8 +108,10 @@ def deep_merge(base: dict[str, Any], override: dict[str, Any]) -> dict[str, Any]
     return out
 
 
+@functools.cache
 def _schema() -> dict[str, Any]:
-    return yaml.safe_load(SCHEMA_PATH.read_text())
+    """The config's JSON schema (read once per process; callers do not change it)."""
+    return yaml.load(SCHEMA_PATH.read_text(), Loader=_YAML_LOADER)  # noqa: S506 (a safe loader)
 
 
 def _key(path: Any) -> str:
