@@ -159,3 +159,21 @@ def test_inverse_cdf_sampling_follows_the_policy():
         assert actions[agent].max() < k
     edge = model.sample(obs[:, :1], torch.full((2, 1), 1.0 - 1e-7))[0]
     assert edge.tolist() == [[3], [7]]  # a draw near 1 never leaves the action table
+
+
+@pytest.mark.parametrize("batch", [1, 128])
+def test_actor_log_probs_are_the_full_forwards_bit_for_bit(batch):
+    """``log_probs`` runs the actors only (acting, behaviour cloning); its numbers and gradients
+    are those of the full actor-critic forward, so evaluations and BC runs do not change."""
+    torch.manual_seed(0)
+    model = ActorCritic(obs_size=12, num_actions=(5, 10), hidden=(64, 64), activation="relu")
+    obs = torch.randn(2, batch, 12)
+    grads = []
+    for logp in (lambda: model.forward(obs)[0], lambda: model.log_probs(obs)):
+        model.zero_grad()
+        out = logp()
+        (out * torch.randn(out.shape, generator=torch.Generator().manual_seed(1))).sum().backward()
+        grads.append((out.detach(), [p.grad.clone() for p in model.parameters()]))
+    (full, full_grads), (actors, actor_grads) = grads
+    assert torch.equal(full, actors)
+    assert all(torch.equal(a, b) for a, b in zip(full_grads, actor_grads, strict=True))

@@ -59,19 +59,22 @@ class BatchedMLP(nn.Module):
         return (tuple(w.detach().numpy() for w in self.weights),
                 tuple(b.detach().numpy() for b in self.biases))
 
-    def forward(self, x: torch.Tensor, rows: torch.Tensor | None = None) -> torch.Tensor:
-        """(n, B, in) -> (n, B, out); with ``rows``, only those models: (len(rows), B, in) ->
-        (len(rows), B, out), gradients flowing back into those rows of the parameters."""
+    def forward(self, x: torch.Tensor, rows: torch.Tensor | slice | None = None) -> torch.Tensor:
+        """(n, B, in) -> (n, B, out); with ``rows`` (indices or a slice), only those models:
+        (len(rows), B, in) -> (len(rows), B, out), gradients flowing back into those rows."""
         last = len(self.weights) - 1
         for k, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
-            if rows is not None:
+            if isinstance(rows, slice):  # a range of models: views, no copy
+                w, b = w[rows], b[rows]
+            elif rows is not None:
                 w, b = w.index_select(0, rows), b.index_select(0, rows)
             x = torch.baddbmm(b, x, w)
             if k < last:
                 x = self.activation(x)
         return x
 
-    def forward_t(self, x: torch.Tensor, rows: torch.Tensor | None = None) -> torch.Tensor:
+    def forward_t(self, x: torch.Tensor, rows: torch.Tensor | slice | None = None
+                  ) -> torch.Tensor:
         """The same as ``forward`` but the output transposed: (n, B, in) -> (n, out, B). Small
         outputs (the 10 logits) then lie along the batch, where softmax-like reductions over
         them vectorise (log_softmax over a last axis of 10 is ~10x slower here)."""
@@ -99,6 +102,7 @@ class ActorCritic(nn.Module):
                                out_gains=[0.01] * n + [1.0] * n, generator=generator)
         self.register_buffer("last_action", torch.tensor(num_actions).reshape(n, 1) - 1,
                              persistent=False)
+        self.actor_rows = slice(0, n)  # the actors' networks (the critics follow)
         mask = torch.zeros(n, 1, width)
         for i, k in enumerate(num_actions):
             mask[i, 0, k:] = MASKED_LOGIT
@@ -130,8 +134,11 @@ class ActorCritic(nn.Module):
         return logp.transpose(1, 2), value
 
     def log_probs(self, obs: torch.Tensor) -> torch.Tensor:
-        """(A, B, width) log-probabilities; actions an agent lacks get ~ -1e9."""
-        return self.forward(obs)[0]
+        """(A, B, width) log-probabilities; actions an agent lacks get ~ -1e9. The actors only
+        (acting and behaviour cloning need no values): half the work of ``forward``, the same
+        numbers."""
+        out = self.nets.forward_t(obs, self.actor_rows)
+        return torch.log_softmax(out + self.logit_mask.transpose(1, 2), dim=1).transpose(1, 2)
 
     def value(self, obs: torch.Tensor) -> torch.Tensor:
         """(A, B) state values."""
