@@ -104,3 +104,25 @@ def test_group_runs_pairs_each_seed_with_its_policy_and_traces():
         group_runs(finals, metrics, [*traces, "results/eval/bc/seed2/original.h5"], tasks)
     with pytest.raises(ValueError, match="not a run folder"):
         group_runs(finals, ["results/eval/bc/metrics.csv"], traces, tasks)
+
+
+def test_traces_outgrowing_their_buffers_are_the_same(monkeypatch):
+    """A rollout's trace buffers are sized by the time limit and double when an episode is
+    longer: sized for 2 steps, every trace comes out as with room to spare."""
+    import auvpaper.rl.rollout as ro
+
+    config = load_config(CI_CONFIG)
+    torch.manual_seed(0)
+    model = ActorCritic.from_config(config, 8, (5, 10))
+    roomy = ro.rollout(config, model, 6, seed=3, greedy=False, record=True, num_envs=4)
+    small = ro._Traces
+    monkeypatch.setattr(ro, "_Traces", lambda out, capacity: small(out, 2))
+    tight = ro.rollout(config, model, 6, seed=3, greedy=False, record=True, num_envs=4)
+    assert [e.length for e in roomy] == [e.length for e in tight] and roomy[0].length > 4
+    for a, b in zip(roomy, tight, strict=True):
+        assert sorted(a.trace) == sorted(b.trace)
+        for name, value in a.trace.items():
+            assert value.dtype == b.trace[name].dtype, name
+            np.testing.assert_array_equal(value, b.trace[name], err_msg=name)
+        assert a.trace["obs"].shape == (2, a.length + 1, 8)
+        assert a.trace["actions"].shape == (2, a.length)

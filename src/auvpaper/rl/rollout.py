@@ -67,7 +67,7 @@ def rollout(
     out = env.reset(episode_seeds=start_seeds)
     active = row_episode < episodes
     next_episode = n
-    traces = [_new_trace(out, i) for i in range(n)] if record else None
+    traces = _Traces(out, config.world.time_limit_steps) if record else None
     returns = np.zeros((n, 2))
     done_eps: list[Episode] = []
     obs = out.obs_norm
@@ -78,15 +78,14 @@ def rollout(
         out = env.step(a[0], a[1])
         returns += out.reward
         if record:
-            for i in np.flatnonzero(active & out.active):
-                _extend_trace(traces[i], out, i, a[:, i])
+            traces.extend(out, np.flatnonzero(active & out.active), a)
         finished = np.flatnonzero(out.done & active)
         for i in finished:
             done_eps.append(Episode(
                 index=int(row_episode[i]), seed=int(out.episode_seed[i]),
                 success=bool(out.success[i]), reasons=reason_names(int(out.reason[i])),
                 returns=returns[i].copy(), length=int(out.steps[i]),
-                trace=_finish_trace(traces[i]) if record else {},
+                trace=traces.finish(i) if record else {},
             ))
         if finished.size:
             mask = np.zeros(n, bool)
@@ -103,48 +102,75 @@ def rollout(
             if mask.any():
                 out = env.reset_done(rows=mask, episode_seeds=new_seeds)
                 if record:
-                    for i in np.flatnonzero(mask):
-                        traces[i] = _new_trace(out, i)
+                    traces.start(out, np.flatnonzero(mask))
         obs = out.obs_norm
     return sorted(done_eps, key=lambda e: e.index)
 
 
-def _new_trace(out, i) -> dict[str, list]:
-    return {
-        "obs": [out.obs[i].copy()],
-        "position": [out.position[i].copy()],
-        "heading": [out.heading[i].copy()],
-        "tracking_error": [float(out.tracking_error[i])],
-        "clearance": [out.clearance[i].copy()],
-        "actions": [], "rewards": [], "terminations": [], "truncations": [],
-    }
+class _Traces:
+    """The traces of a rollout's rows, filled for every recording row at once each step (a
+    Python loop over the rows and fields was most of an evaluation's time). Row i holds its
+    current episode's states (T+1) and steps (T); ``finish`` cuts them out."""
 
+    STATES = ("obs", "position", "heading", "tracking_error", "clearance")
 
-def _extend_trace(trace, out, i, actions) -> None:
-    trace["obs"].append(out.obs[i].copy())
-    trace["position"].append(out.position[i].copy())
-    trace["heading"].append(out.heading[i].copy())
-    trace["tracking_error"].append(float(out.tracking_error[i]))
-    trace["clearance"].append(out.clearance[i].copy())
-    trace["actions"].append(actions.copy())
-    trace["rewards"].append(out.reward[i].copy())
-    trace["terminations"].append(bool(out.terminated[i]))
-    trace["truncations"].append(bool(out.truncated[i]))
+    def __init__(self, out, capacity: int):
+        n = out.obs.shape[0]
+        self.steps = np.zeros(n, dtype=np.int64)
+        self.states = {k: self._buffer(getattr(out, k), capacity + 1) for k in self.STATES}
+        self.actions = np.empty((n, capacity, out.reward.shape[1]), dtype=np.int64)
+        self.rewards = self._buffer(out.reward, capacity)
+        self.terminations = np.empty((n, capacity), dtype=bool)
+        self.truncations = np.empty((n, capacity), dtype=bool)
+        self.start(out, np.arange(n))
 
+    @staticmethod
+    def _buffer(like: np.ndarray, length: int) -> np.ndarray:
+        return np.empty((like.shape[0], length, *like.shape[1:]), dtype=like.dtype)
 
-def _finish_trace(trace) -> dict[str, np.ndarray]:
-    """Stack a trace; per-agent arrays get the agent as their first axis."""
-    return {
-        "obs": np.stack(trace["obs"], axis=1),  # (2, T+1, 2+q)
-        "position": np.stack(trace["position"], axis=1),  # (2, T+1, 2)
-        "heading": np.stack(trace["heading"], axis=1),  # (2, T+1)
-        "actions": np.stack(trace["actions"], axis=1).astype(np.int64),  # (2, T)
-        "rewards": np.stack(trace["rewards"], axis=1),  # (2, T)
-        "terminations": np.array(trace["terminations"], dtype=bool),  # (T,)
-        "truncations": np.array(trace["truncations"], dtype=bool),  # (T,)
-        "tracking_error": np.array(trace["tracking_error"]),  # (T+1,)
-        "clearance": np.stack(trace["clearance"], axis=0),  # (T+1, 2)
-    }
+    def _grow(self) -> None:
+        """Double the capacity (an episode longer than the buffers were sized for)."""
+        def double(v: np.ndarray) -> np.ndarray:
+            return np.concatenate([v, np.empty_like(v)], axis=1)
+
+        self.states = {k: double(v) for k, v in self.states.items()}
+        self.actions, self.rewards, self.terminations, self.truncations = map(
+            double, (self.actions, self.rewards, self.terminations, self.truncations))
+
+    def start(self, out, rows: np.ndarray) -> None:
+        """New episodes in ``rows``: their first states."""
+        self.steps[rows] = 0
+        for k in self.STATES:
+            self.states[k][rows, 0] = getattr(out, k)[rows]
+
+    def extend(self, out, rows: np.ndarray, actions: np.ndarray) -> None:
+        """One step of ``rows``: the actions (agents, rows) taken and what followed."""
+        t = self.steps[rows]
+        while t.size and t.max() >= self.rewards.shape[1]:
+            self._grow()
+        for k in self.STATES:
+            self.states[k][rows, t + 1] = getattr(out, k)[rows]
+        self.actions[rows, t] = actions[:, rows].T
+        self.rewards[rows, t] = out.reward[rows]
+        self.terminations[rows, t] = out.terminated[rows]
+        self.truncations[rows, t] = out.truncated[rows]
+        self.steps[rows] += 1
+
+    def finish(self, i: int) -> dict[str, np.ndarray]:
+        """Row ``i``'s episode; per-agent arrays get the agent as their first axis."""
+        t = int(self.steps[i])
+        s = {k: v[i, :t + 1] for k, v in self.states.items()}
+        return {
+            "obs": s["obs"].transpose(1, 0, 2).copy(),  # (2, T+1, 2+q)
+            "position": s["position"].transpose(1, 0, 2).copy(),  # (2, T+1, 2)
+            "heading": s["heading"].T.copy(),  # (2, T+1)
+            "actions": self.actions[i, :t].T.copy(),  # (2, T)
+            "rewards": self.rewards[i, :t].T.copy(),  # (2, T)
+            "terminations": self.terminations[i, :t].copy(),  # (T,)
+            "truncations": self.truncations[i, :t].copy(),  # (T,)
+            "tracking_error": s["tracking_error"].astype(np.float64),  # (T+1,)
+            "clearance": s["clearance"].copy(),  # (T+1, 2)
+        }
 
 
 def summarise(episodes: list[Episode]) -> dict:
