@@ -24,20 +24,22 @@ from conftest import (
     result_tables,
 )
 
-# One seed per training and evaluation job (split.yaml), so that seed 1's runs need replicate 1's
-# demonstrations only: a slice of the pipeline with every kind of step (expert training and
-# selection, demonstrations, MAGAIL and BC training, evaluation) in 7 jobs. It is compared with
-# the CI run, where seeds 1 and 2 share each job: a run's results do not depend on its group.
+# One seed per training job (split.yaml): a slice of the pipeline with every kind of step (expert
+# training and selection, demonstrations, MAGAIL and BC training, an evaluation) in 8 jobs. A
+# training job reads the demonstrations of every seed's replicate (so replicate 0's are made
+# too), and a method's evaluation job reads every seed's policy, so the evaluation here is an
+# expert's. It is compared with the CI run, where seeds 1 and 2 share each job: a run's results
+# do not depend on its group.
 CONFIG = ["--configfile", "tests/config-ci.yaml", "split.yaml"]  # last: takes every word after it
 TABLES = ["results/experts/e1/selection.csv", "results/experts/e1/candidates.csv",
           "results/experts/e1/train/curve.csv", "results/runs/magail_optimal/seed1/curve.csv",
           "results/runs/magail_optimal/seed1/discriminator.csv",
           "results/runs/magail_optimal/seed1/diagnostics.csv",
-          "results/runs/bc/seed1/curve.csv", "results/eval/magail_optimal/seed1/metrics.csv",
-          "results/eval/bc/seed1/metrics.csv"]
+          "results/runs/bc/seed1/curve.csv", "results/eval/expert/e1/metrics.csv"]
 DEMOS = ["results/demos/e1/optimal.h5"]
 TARGETS = TABLES + DEMOS  # every table here is a declared output (discriminator.csv too)
-JOBS = 7  # train_expert, select_experts, export_demos, 2 x (train, evaluate)
+# train_expert, select_experts x 2, export_demos x 2, train MAGAIL and BC, evaluate_expert
+JOBS = 8
 
 
 def datasets(path) -> dict[str, np.ndarray]:
@@ -119,6 +121,8 @@ def test_a_run_killed_at_a_random_point_resumes_with_one_command(killed_and_resu
                 ours[name], reference[name] = (without_seeds_per_job(c)
                                                for c in (ours[name], reference[name]))
             assert np.array_equal(ours[name], reference[name]), f"{where}: {demo}/{name}"
+    ran = sorted(p.relative_to(work / "benchmarks") for p in (work / "benchmarks").rglob("*.tsv"))
+    assert len(ran) == JOBS, f"{where}: the slice ran {len(ran)} jobs, not {JOBS}: {ran}"
     assert stale_temporary_files(work) == [], where
     assert not list((work / ".snakemake/incomplete").glob("*")), where
     assert not list((work / ".snakemake/locks").glob("*")), where
