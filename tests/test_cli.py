@@ -11,15 +11,24 @@ from conftest import CI_CONFIG
 
 
 def run(*args):
+    """``python -m auvpaper.cli ARGS`` in a process of its own: the entry point itself."""
     proc = subprocess.run([sys.executable, "-m", "auvpaper.cli", *args], capture_output=True,
                           text=True, timeout=600)
     return proc
 
 
-def test_calibrate_json():
-    proc = run("calibrate", "--config", str(CI_CONFIG), "--json")
-    assert proc.returncode == 0, proc.stderr
-    data = json.loads(proc.stdout)
+def run_json(capsys, *args) -> dict:
+    """``main(ARGS)`` in this process (no second start-up of torch and the kernels) and its
+    JSON output."""
+    capsys.readouterr()
+    code = main(list(args))
+    out = capsys.readouterr()
+    assert code in (0, None), out.err
+    return json.loads(out.out)
+
+
+def test_calibrate_json(capsys):
+    data = run_json(capsys, "calibrate", "--config", str(CI_CONFIG), "--json")
     assert set(data) == {"speed", "turn"}
     assert set(data["speed"]) == {"-250", "-300", "-350"}
     assert 1.4 < data["speed"]["-300"] < 1.6
@@ -27,10 +36,8 @@ def test_calibrate_json():
     assert {"rudder", "rotor", "radius_m", "speed"} <= set(data["turn"][0])
 
 
-def test_bench_env_json():
-    proc = run("bench", "env", "--num-envs", "8", "--steps", "5", "--json")
-    assert proc.returncode == 0, proc.stderr
-    data = json.loads(proc.stdout)
+def test_bench_env_json(capsys):
+    data = run_json(capsys, "bench", "env", "--num-envs", "8", "--steps", "5", "--json")
     assert data["num_envs"] == 8 and data["agent_steps_per_s"] > 0
 
 
@@ -49,11 +56,9 @@ def test_usage_errors(argv):
 
 
 @pytest.mark.parametrize("method", ["ippo", "magail_optimal"])
-def test_bench_train_json_is_an_aggregate_over_the_group(method):
-    proc = run("bench", "train", "--seeds", "2", "--method", method, "--episodes", "4",
-               "--config", str(CI_CONFIG), "--json")
-    assert proc.returncode == 0, proc.stderr
-    data = json.loads(proc.stdout)
+def test_bench_train_json_is_an_aggregate_over_the_group(method, capsys):
+    data = run_json(capsys, "bench", "train", "--seeds", "2", "--method", method, "--episodes",
+                    "4", "--config", str(CI_CONFIG), "--json")
     assert data["seeds"] == 2 and data["method"] == method and data["episodes_per_run"] == 4
     assert data["episodes_per_s"] == pytest.approx(8 / data["seconds"])
     assert 0 < data["ppo_update_share"] < 1 and data["ppo_update_gflop_per_s"] > 0
