@@ -84,6 +84,12 @@ class BatchedMLP(nn.Module):
         return self.forward(x, rows).transpose(1, 2).contiguous()
 
 
+def _log_softmax_t(logits_t: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+    """Log-probabilities (A, width, B) from transposed actor outputs and the logit mask
+    (A, 1, width) that gives an agent's missing actions ~ -1e9."""
+    return torch.log_softmax(logits_t + mask.transpose(1, 2), dim=1)
+
+
 class ActorCritic(nn.Module):
     """Actors and critics of both AUVs (agent 0 leader, 1 follower).
 
@@ -125,8 +131,7 @@ class ActorCritic(nn.Module):
         mask = self.logit_mask if agents is None else self.logit_mask.index_select(0, agents)
         out = self.nets.forward_t(obs.repeat(2, 1, 1), rows)
         k = obs.shape[0]
-        logp = torch.log_softmax(out[:k] + mask.transpose(1, 2), dim=1)
-        return logp, out[k:, 0, :]
+        return _log_softmax_t(out[:k], mask), out[k:, 0, :]
 
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Log-probabilities (A, B, width) and values (A, B) for observations (A, B, obs)."""
@@ -138,7 +143,7 @@ class ActorCritic(nn.Module):
         (acting and behaviour cloning need no values): half the work of ``forward``, the same
         numbers."""
         out = self.nets.forward_t(obs, self.actor_rows)
-        return torch.log_softmax(out + self.logit_mask.transpose(1, 2), dim=1).transpose(1, 2)
+        return _log_softmax_t(out, self.logit_mask).transpose(1, 2)
 
     def value(self, obs: torch.Tensor) -> torch.Tensor:
         """(A, B) state values."""
