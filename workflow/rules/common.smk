@@ -3,6 +3,7 @@
 # which adds the cross-field checks and builds the dataclasses every script uses).
 
 from auvpaper.config import from_dict, split_seeds
+from auvpaper.provenance import code_digest
 from auvpaper.study import demos_path, expert_dir, expert_of
 
 CONFIG = from_dict(config, source="snakemake config (config.yaml + --configfile)")
@@ -11,6 +12,13 @@ METHODS = list(config["methods"])
 SEEDS = list(config["runs"]["seeds"])
 EVAL_TASKS = list(config["evaluation"]["tasks"])
 EXPERT_SEEDS = list(config["experts"]["seeds"])
+
+
+def script_code(script):
+    """The ``code`` param of the rule that runs ``workflow/scripts/{script}``: a digest of the
+    script and every auvpaper module it imports, so editing that code reruns the rule (params
+    rerun trigger; auvpaper.provenance)."""
+    return code_digest(f"{workflow.basedir}/workflow/scripts/{script}")
 
 
 def seed_groups(seeds, per_job):

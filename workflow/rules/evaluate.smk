@@ -21,6 +21,7 @@ for _method in METHODS:
                 traces=[f"results/eval/{_method}/seed{s}/{task}.h5"
                         for s in _seeds for task in EVAL_TASKS],
             params:
+                code=script_code("evaluate_runs.py"),
                 name=_method,
                 evaluation=config["evaluation"],
                 tasks=EVAL_TASKS,
@@ -48,6 +49,7 @@ rule evaluate_expert:
         metrics="results/eval/expert/e{replicate}/metrics.csv",
         traces=expand("results/eval/expert/e{{replicate}}/{task}.h5", task=EVAL_TASKS),
     params:
+        code=script_code("evaluate_expert.py"),
         evaluation=config["evaluation"],
         tasks=EVAL_TASKS,
         networks=config["networks"],
@@ -74,6 +76,7 @@ rule evaluation_summary:
     output:
         summary="results/eval/summary.csv",
     params:
+        code=script_code("evaluation_summary.py"),
         methods=config["methods"],
         expert_seeds=EXPERT_SEEDS,
     log:
@@ -94,6 +97,7 @@ rule expert_summary:
     output:
         csv="results/summary/experts.csv",
     params:
+        code=script_code("expert_summary.py"),
         expert_seeds=EXPERT_SEEDS,
     log:
         "logs/expert_summary.log",
@@ -115,6 +119,7 @@ rule delay_sweep:
         steps="results/delay/steps.csv",
         example="results/delay/example.csv",
     params:
+        code=script_code("delay_sweep.py"),
         delay_sweep=config["delay_sweep"],
         seeds=SEEDS,
         greedy=config["evaluation"]["greedy"],

@@ -16,6 +16,7 @@ for _seeds in seed_groups(EXPERT_SEEDS, config["experts"]["seeds_per_job"]):
             snapshots=[f"{expert_dir(k)}/train/snapshots.pt" for k in _seeds],
             diagnostics=[f"{expert_dir(k)}/train/diagnostics.csv" for k in _seeds],
         params:
+            code=script_code("train_expert.py"),
             # exactly the config the result depends on (a change reruns the rule)
             experts=EXPERT_TRAINING,
             ppo=config["ppo"][config["experts"]["ppo"]],
@@ -42,6 +43,7 @@ rule select_experts:
         selection="results/experts/e{replicate}/selection.csv",
         candidates="results/experts/e{replicate}/candidates.csv",
     params:
+        code=script_code("select_experts.py"),
         experts={k: v for k, v in config["experts"].items() if k not in EXPERT_TRAINING},
         networks=config["networks"],
         environment=ENVIRONMENT,
@@ -67,6 +69,7 @@ rule export_demos:
     output:
         demos="results/demos/e{replicate}/{selection}.h5",
     params:
+        code=script_code("export_demos.py"),
         demos=config["demos"],
         greedy=config["experts"]["greedy"],
         networks=config["networks"],

@@ -16,6 +16,7 @@ rule fig08:
                          category="Figures"),
         extra_pdf="figures/fig08_extra.pdf",
     params:
+        code=script_code("fig08.py"),
         methods=METHODS,
         seeds=SEEDS,
         roles=config["roles"],
@@ -39,6 +40,7 @@ rule scores:
         png=report("figures/scores.png", caption="../report/scores.rst", category="Figures"),
         pdf="figures/scores.pdf",
     params:
+        code=script_code("scores.py"),
         roles=config["roles"],
         methods=config["methods"],
         claims=config["claims"],
@@ -60,6 +62,7 @@ rule table3:
         csv=report("results/table3.csv", caption="../report/table3.rst", category="Tables"),
         md="results/table3.md",
     params:
+        code=script_code("table3.py"),
         tasks=EVAL_TASKS,
         roles=config["roles"],
         methods=config["methods"],
@@ -84,6 +87,7 @@ rule fig14:
         png=report("figures/fig14.png", caption="../report/fig14.rst", category="Figures"),
         pdf="figures/fig14.pdf",
     params:
+        code=script_code("fig14.py"),
         method=config["delay_sweep"]["method"],
         # only how C10's slope interval is computed (a claims threshold does not redraw it)
         statistic=config["claims"]["statistic"],
@@ -111,6 +115,7 @@ rule claims:
         md="results/claims.md",
         parts="results/claims_parts.csv",
     params:
+        code=script_code("claims.py"),
         roles=config["roles"],
         methods=config["methods"],
         claims=config["claims"],
@@ -149,6 +154,7 @@ rule fig_episodes:
         fig13=report("figures/fig13.png", caption="../report/fig13.rst", category="Figures"),
         fig13_pdf="figures/fig13.pdf",
     params:
+        code=script_code("fig_episodes.py"),
         tasks=EVAL_TASKS,
         roles=config["roles"],
         methods=config["methods"],
@@ -170,6 +176,8 @@ rule benchmarks_table:
     output:
         jobs="results/benchmarks.csv",
         rules="results/benchmarks_per_rule.csv",
+    params:
+        code=script_code("benchmarks_table.py"),
     log:
         "logs/benchmarks_table.log",
     localrule: True

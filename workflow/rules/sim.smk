@@ -10,6 +10,7 @@ rule calibration:
             category="Simulator",
         ),
     params:
+        code=script_code("calibration.py"),
         # the config sections the result depends on (a change reruns the rule)
         sim=config["sim"],
         vehicle=config["vehicle"],
@@ -36,6 +37,7 @@ rule scenarios:
             category="Simulator",
         ),
     params:
+        code=script_code("scenarios.py"),
         tasks=TASKS,
         layouts=config["tasks"],
         world=config["world"],

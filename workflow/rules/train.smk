@@ -25,6 +25,7 @@ for _method in METHODS:
                 **{table: [f"results/runs/{_method}/seed{s}/{table}.csv" for s in _seeds]
                    for table in RUN_TABLES[config["methods"][_method]["kind"]]},
             params:
+                code=script_code("train_run.py"),
                 name=_method,
                 **method_params(_method),
             log:
@@ -46,6 +47,7 @@ rule training_summary:
     output:
         summary="results/summary/training.csv",
     params:
+        code=script_code("training_summary.py"),
         methods=config["methods"],
         seeds=SEEDS,
         expert_seeds=EXPERT_SEEDS,
