@@ -11,12 +11,19 @@
   folder named by a hash of the kernels' sources: this file and every module of the package that
   imports it (the simulator's and the environment's kernel files). Editing one of them starts a
   fresh cache; editing anything else (a plot label, the training loop) keeps the compiled code.
+- Compiling (or loading from the cache) holds a file lock in the cache folder, so two jobs that
+  start together on an empty cache compile each kernel once: the second waits, then loads what
+  the first saved, instead of compiling it a second time on the other core.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
+import functools
 import hashlib
 import os
+import threading
 from pathlib import Path
 
 import numba
@@ -50,9 +57,53 @@ def _cache_dir() -> Path:
 
 numba.config.CACHE_DIR = str(_cache_dir())
 
-kernel = njit(cache=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+_held = threading.local()  # how deep this thread is in compile calls (kernels compile kernels)
+
+
+@contextlib.contextmanager
+def compile_lock():
+    """Exclusive use of the cache folder across processes (re-entrant within a thread)."""
+    depth = getattr(_held, "depth", 0)
+    if depth:
+        _held.depth = depth + 1
+        try:
+            yield
+        finally:
+            _held.depth = depth
+        return
+    folder = Path(numba.config.CACHE_DIR)
+    folder.mkdir(parents=True, exist_ok=True)
+    with open(folder / "compile.lock", "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        _held.depth = 1
+        try:
+            yield
+        finally:
+            _held.depth = 0
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+def _locked(dispatcher):
+    """``dispatcher`` whose compile-or-load of a new signature holds the compile lock."""
+    compile_ = dispatcher.compile
+
+    @functools.wraps(compile_)
+    def compile(sig):
+        with compile_lock():
+            return compile_(sig)
+
+    dispatcher.compile = compile
+    return dispatcher
+
+
+def _jit(**options):
+    decorate = njit(**options)
+    return lambda fn: _locked(decorate(fn))
+
+
+kernel = _jit(cache=True, error_model="numpy", fastmath=FASTMATH, inline="always")
 # the same, but compiled as a separate function (for code kept out of the hot loop)
-kernel_call = njit(cache=True, error_model="numpy", fastmath=FASTMATH)
+kernel_call = _jit(cache=True, error_model="numpy", fastmath=FASTMATH)
 # the learner's kernels (auvpaper.rl.kernels): IEEE arithmetic, no fast-math, so that a run's
 # updates are the same bit for bit whatever other runs share the call
-learner_kernel = njit(cache=True, error_model="numpy")
+learner_kernel = _jit(cache=True, error_model="numpy")
