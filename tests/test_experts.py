@@ -37,3 +37,28 @@ def test_choose_pair_uses_the_joint_rollout_not_the_single_agent_ranks():
     ranked = {"leader": [1, 2, 3], "follower": [20, 30, 40]}
     assert choose_pair(ranked, evaluate, (200.0, 200.0), "optimal", 2) == (2, 30)
     assert sorted(seen) == sorted(joint)  # exactly the top 2 x top 2 pairs were rolled out
+
+
+def test_stacked_policies_rolled_out_together_play_what_each_plays_alone(config):
+    """rollout_runs (expert selection's one batch of candidates): with arg-max actions, each
+    stacked run's episodes are those of its policy rolled out alone; sampled, the same episode
+    seeds in the same order."""
+    import torch
+
+    from auvpaper.rl.networks import stack_runs
+    from auvpaper.rl.policy import build_policy, policy_from_state
+    from auvpaper.rl.rollout import rollout, rollout_runs
+
+    states = [build_policy(config, generator=torch.Generator().manual_seed(s)).state_dict()
+              for s in (1, 2, 3)]
+    stacked = policy_from_state(config, stack_runs(states), "test", runs=3)
+    for greedy in (True, False):
+        together = rollout_runs(config, stacked, 3, 5, seed=7, greedy=greedy, num_envs=2)
+        for state, eps in zip(states, together, strict=True):
+            alone = rollout(config, policy_from_state(config, state, "test"), 5, seed=7,
+                            greedy=greedy, num_envs=2)
+            assert [e.seed for e in eps] == [e.seed for e in alone]
+            if greedy:
+                assert [e.length for e in eps] == [e.length for e in alone]
+                np.testing.assert_array_equal([e.returns for e in eps],
+                                              [e.returns for e in alone])

@@ -23,9 +23,9 @@ import pandas as pd
 from auvpaper.config import AGENTS, Config
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
-from auvpaper.rl.networks import ActorCritic, combine_agents
+from auvpaper.rl.networks import ActorCritic, combine_agents, stack_runs
 from auvpaper.rl.policy import check_policy_meta, policy_from_state
-from auvpaper.rl.rollout import rollout, summarise
+from auvpaper.rl.rollout import rollout, rollout_runs, summarise
 
 log = logging.getLogger(__name__)
 SELECTION_COLUMNS = ["selection", "agent", "checkpoint_episode", "mean_return", "std_return",
@@ -54,10 +54,16 @@ def load_snapshots(path: str | Path, config: Config | None = None) -> dict[int, 
     return {int(s["episode"]): s["model"] for s in data["snapshots"]}
 
 
-def evaluate_pair(config: Config, snapshots, leader_episode, follower_episode, seed) -> dict:
-    model = pair_model(config, snapshots, leader_episode, follower_episode)
+def evaluate_pairs(config: Config, snapshots: dict[int, dict], pairs: list[tuple[int, int]],
+                   seed: int) -> list[dict]:
+    """The summary of each (leader, follower) snapshot pair rolled out jointly for
+    ``experts.select_episodes`` episodes, all pairs in one batch (the same episodes for each)."""
+    states = [combine_agents([snapshots[leader], snapshots[follower]], [0, 1])
+              for leader, follower in pairs]
+    model = policy_from_state(config, stack_runs(states), "snapshots", runs=len(pairs))
     e = config.experts
-    return summarise(rollout(config, model, e.select_episodes, seed, e.greedy))
+    return [summarise(eps) for eps in
+            rollout_runs(config, model, len(pairs), e.select_episodes, seed, e.greedy)]
 
 
 def rank_candidates(table: pd.DataFrame, selection: str, target: float) -> list[int]:
@@ -101,16 +107,16 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
     snaps = load_snapshots(snapshots_path, config)
     final = max(snaps)
     seed = e.select_seed
+    # every snapshot of each agent beside the other agent's final snapshot, in one batch
+    measured = [(episode, k) for episode in sorted(snaps) for k in range(len(AGENTS))]
+    pairs = [(episode, final) if k == 0 else (final, episode) for episode, k in measured]
     rows = []
-    for episode in sorted(snaps):
-        for k, agent in enumerate(AGENTS):
-            pair = (episode, final) if k == 0 else (final, episode)
-            s = evaluate_pair(config, snaps, *pair, seed)
-            rows.append({"agent": agent, "checkpoint_episode": episode,
-                         "mean_return": s["mean_return"][k], "std_return": s["std_return"][k],
-                         "success_rate": s["success_rate"]})
-            log.info("snapshot %d %s: %.1f (success %.2f)", episode, agent,
-                     s["mean_return"][k], s["success_rate"])
+    for (episode, k), s in zip(measured, evaluate_pairs(config, snaps, pairs, seed), strict=True):
+        rows.append({"agent": AGENTS[k], "checkpoint_episode": episode,
+                     "mean_return": s["mean_return"][k], "std_return": s["std_return"][k],
+                     "success_rate": s["success_rate"]})
+        log.info("snapshot %d %s: %.1f (success %.2f)", episode, AGENTS[k],
+                 s["mean_return"][k], s["success_rate"])
     cand = pd.DataFrame(rows)
     write_csv(cand, candidates_csv)
 
@@ -118,17 +124,20 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
         m = cand[(cand.agent == agent) & (cand.checkpoint_episode == episode)]
         return float(m.mean_return.iloc[0])
 
-    joint = {}
-
-    def evaluate(pair: tuple[int, int]) -> np.ndarray:
-        joint[pair] = evaluate_pair(config, snaps, *pair, seed)
-        return np.asarray(joint[pair]["mean_return"], dtype=float)
+    # the candidate pairs of both selections, rolled out jointly in one batch
+    ranked = {name: {a: rank_candidates(cand[cand.agent == a], name,
+                                        getattr(e.targets, name)[k])
+                     for k, a in enumerate(AGENTS)}
+              for name in ("optimal", "suboptimal")}
+    joint_pairs = sorted({pair for r in ranked.values() for pair in itertools.product(
+        r["leader"][:e.pair_candidates], r["follower"][:e.pair_candidates])})
+    joint = dict(zip(joint_pairs, evaluate_pairs(config, snaps, joint_pairs, seed), strict=True))
 
     choices = {}
     for name in ("optimal", "suboptimal"):
-        ranked = {a: rank_candidates(cand[cand.agent == a], name, getattr(e.targets, name)[k])
-                  for k, a in enumerate(AGENTS)}
-        pair = choose_pair(ranked, evaluate, getattr(e.targets, name), name, e.pair_candidates)
+        pair = choose_pair(ranked[name],
+                           lambda p: np.asarray(joint[p]["mean_return"], dtype=float),
+                           getattr(e.targets, name), name, e.pair_candidates)
         choices[name] = Choice(name, *pair)
         log.info("%s pair: leader %d, follower %d -> %s", name, *pair,
                  np.round(joint[pair]["mean_return"], 1))

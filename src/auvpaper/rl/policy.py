@@ -50,9 +50,10 @@ def check_policy_meta(config: Config, meta: dict, path: str | Path) -> None:
                 "actions): the policy would see or act on something else")
 
 
-def policy_from_state(config: Config, state: dict, path: str | Path) -> ActorCritic:
-    """An ActorCritic holding ``state`` (a single run's state dict read from ``path``)."""
-    model = build_policy(config)
+def policy_from_state(config: Config, state: dict, path: str | Path,
+                      runs: int = 1) -> ActorCritic:
+    """An ActorCritic holding ``state`` (a state dict of ``runs`` stacked runs, from ``path``)."""
+    model = build_policy(config, runs)
     try:
         model.load_state_dict(state)
     except RuntimeError as exc:

@@ -56,46 +56,66 @@ def rollout(
     ``rewards``, ``terminations``, ``truncations`` (T,), ``position`` (T+1, 2), ``heading``
     (T+1,), and per step ``tracking_error`` (T+1,), ``clearance`` (T+1, 2).
     """
+    return rollout_runs(config, model, 1, episodes, seed, greedy, task, delay_s, record,
+                        num_envs)[0]
+
+
+def rollout_runs(
+    config: Config,
+    model: ActorCritic,
+    runs: int,
+    episodes: int,
+    seed: int,
+    greedy: bool,
+    task: str = "original",
+    delay_s: float | None = None,
+    record: bool = False,
+    num_envs: int = 128,
+) -> list[list[Episode]]:
+    """``rollout`` of each of the ``runs`` stacked policies of ``model`` (``stack_runs``), all in
+    one batch: run r's rows are ``r * n ... (r + 1) * n``, and every run plays the same
+    episodes (the same episode seeds) as it would alone. The sampled actions are drawn for the
+    whole batch, so they differ from a rollout of the run alone (one run: the same draws)."""
     n = max(1, min(num_envs, episodes))
-    env = FormationBatch(n, task=task, config=config, delay_s=delay_s)
+    rows = runs * n
+    env = FormationBatch(rows, task=task, config=config, delay_s=delay_s)
     seeds = episode_seeds(seed, episodes)
     generator = torch.Generator().manual_seed(seed)
     device = next(model.parameters()).device
-    row_episode = np.arange(n)
-    start_seeds = np.zeros(n, dtype=np.uint64)
-    start_seeds[:] = seeds[np.minimum(row_episode, episodes - 1)]
-    out = env.reset(episode_seeds=start_seeds)
+    row_run = np.repeat(np.arange(runs), n)
+    row_episode = np.tile(np.arange(n), runs)
+    out = env.reset(episode_seeds=seeds[np.minimum(row_episode, episodes - 1)])
     active = row_episode < episodes
-    next_episode = n
+    next_episode = np.full(runs, n)
     traces = _Traces(out, config.world.time_limit_steps) if record else None
-    returns = np.zeros((n, 2))
-    done_eps: list[Episode] = []
+    returns = np.zeros((rows, 2))
+    done_eps: list[list[Episode]] = [[] for _ in range(runs)]
     obs = out.obs_norm
     while active.any():
-        obs_t = torch.as_tensor(obs, dtype=torch.float32, device=device).transpose(0, 1)
-        actions, _ = model.act(obs_t, greedy=greedy, generator=None if greedy else generator)
-        a = actions.cpu().numpy()
-        out = env.step(a[0], a[1])
+        actions = _act(model, obs, runs, n, greedy, generator, device)
+        out = env.step(actions[:, 0].ravel(), actions[:, 1].ravel())
         returns += out.reward
         if record:
-            traces.extend(out, np.flatnonzero(active & out.active), a)
+            traces.extend(out, np.flatnonzero(active & out.active),
+                          actions.transpose(1, 0, 2).reshape(2, rows))
         finished = np.flatnonzero(out.done & active)
         for i in finished:
-            done_eps.append(Episode(
+            done_eps[row_run[i]].append(Episode(
                 index=int(row_episode[i]), seed=int(out.episode_seed[i]),
                 success=bool(out.success[i]), reasons=reason_names(int(out.reason[i])),
                 returns=returns[i].copy(), length=int(out.steps[i]),
                 trace=traces.finish(i) if record else {},
             ))
         if finished.size:
-            mask = np.zeros(n, bool)
-            new_seeds = np.zeros(n, dtype=np.uint64)
+            mask = np.zeros(rows, bool)
+            new_seeds = np.zeros(rows, dtype=np.uint64)
             for i in finished:
-                if next_episode < episodes:
-                    row_episode[i] = next_episode
-                    new_seeds[i] = seeds[next_episode]
+                r = row_run[i]
+                if next_episode[r] < episodes:
+                    row_episode[i] = next_episode[r]
+                    new_seeds[i] = seeds[next_episode[r]]
                     mask[i] = True
-                    next_episode += 1
+                    next_episode[r] += 1
                 else:
                     active[i] = False
             returns[finished] = 0.0
@@ -104,7 +124,20 @@ def rollout(
                 if record:
                     traces.start(out, np.flatnonzero(mask))
         obs = out.obs_norm
-    return sorted(done_eps, key=lambda e: e.index)
+    return [sorted(eps, key=lambda e: e.index) for eps in done_eps]
+
+
+def _act(model: ActorCritic, obs: np.ndarray, runs: int, n: int, greedy: bool,
+         generator: torch.Generator, device) -> np.ndarray:
+    """Actions (runs, 2, n) of the stacked policies for the batch's observations (runs * n, 2,
+    obs): the model's agent rows are (run, agent), each with its run's n rows."""
+    obs_t = torch.as_tensor(obs, dtype=torch.float32, device=device)
+    if runs == 1:
+        obs_t = obs_t.transpose(0, 1)
+    else:
+        obs_t = obs_t.reshape(runs, n, 2, -1).transpose(1, 2).reshape(2 * runs, n, -1)
+    actions, _ = model.act(obs_t, greedy=greedy, generator=None if greedy else generator)
+    return actions.cpu().numpy().reshape(runs, 2, n)
 
 
 class _Traces:
