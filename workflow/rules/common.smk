@@ -15,9 +15,9 @@ EXPERT_SEEDS = list(config["experts"]["seeds"])
 
 
 def script_code(script):
-    """The ``code`` param of the rule that runs ``workflow/scripts/{script}``: a digest of the
-    script and every auvpaper module it imports, so editing that code reruns the rule (params
-    rerun trigger; auvpaper.provenance)."""
+    """The ``code`` param of the jobs running ``workflow/scripts/{script}``, a digest of the
+    script and every auvpaper module it imports (auvpaper.provenance): editing that code reruns
+    them (the params rerun trigger)."""
     return code_digest(f"{workflow.basedir}/workflow/scripts/{script}")
 
 
