@@ -281,3 +281,10 @@ claims:                      # thresholds of the claims table (SPEC §11) and it
     resamples: 10000         # percentile bootstrap resamples (CI bounds move < 0.5 % of width)
     seed: 0                  # seeded: the same tables give the same intervals
     confidence: 0.95
+
+variants:                    # study variants (README "Study variants"): `snakemake --cores 2
+                             # variants` runs the whole study under each; not part of the default run
+  - variants/period_0p2s.yaml
+  - variants/period_0p8s.yaml
+  - variants/current_0p6.yaml
+  - variants/sluggish.yaml

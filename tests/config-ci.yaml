@@ -28,3 +28,4 @@ evaluation:
   episodes: 3
 delay_sweep:
   episodes: 2
+variants: [tests/variants/ci_period.yaml, tests/variants/ci_current.yaml]  # two tiny variants

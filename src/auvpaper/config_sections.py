@@ -440,6 +440,7 @@ class Config:
     delay_sweep: DelaySweepConfig
     roles: Roles
     claims: Thresholds
+    variants: tuple[str, ...] = ()  # study variant files (auvpaper.variants)
     source: str = "config"
     merged: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 

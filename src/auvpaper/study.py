@@ -28,6 +28,17 @@ def demos_path(replicate: int, selection: str) -> str:
     return f"results/demos/e{replicate}/{selection}.h5"
 
 
+def study_input(inputs: Sequence[str], relative: str) -> str:
+    """The rule input that is the study file ``relative`` (``results/demos/e0/optimal.h5``):
+    a study variant's paths carry a prefix (``results/variants/{name}/``), so scripts find
+    their files among their inputs instead of building the path."""
+    found = [f for f in inputs if f == relative or str(f).endswith(f"/{relative}")]
+    if len(found) != 1:
+        raise ValueError(f"rule inputs {list(inputs)} hold {len(found)} files named {relative}, "
+                         "not one")
+    return str(found[0])
+
+
 def run_seed(run_dir: str | Path) -> int:
     """The seed of a run folder ``results/runs/{method}/seed{s}`` (rules pass seeds this way,
     not as params, so regrouping seeds into jobs is no rerun trigger)."""

@@ -6,7 +6,8 @@ type: object
 additionalProperties: false
 required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
-           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, roles, claims]
+           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, roles, claims,
+           variants]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -477,3 +478,10 @@ properties:
           resamples: {type: integer, minimum: 100}
           seed: {type: integer, minimum: 0}
           confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+  variants:
+    type: array
+    uniqueItems: true
+    description: >-
+      study variant files (YAML overlays merged over this config; README "Study variants"):
+      `snakemake variants` runs the whole study under each into results/variants/{stem}/
+    items: {type: string, pattern: "\\.ya?ml$"}

@@ -10,7 +10,7 @@ from pathlib import Path
 from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.rl.runs import run_group
-from auvpaper.study import demos_path, expert_of, run_seed
+from auvpaper.study import demos_path, expert_of, run_seed, study_input
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
@@ -21,10 +21,9 @@ with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     if snakemake.input.demos:  # noqa: F821
         # each seed's own replicate's file, among the method's (auvpaper.study.expert_of)
         kind = config.methods[p.name]
-        demos = [demos_path(expert_of(s, config.experts.seeds), kind.demos) for s in seeds]
-        missing = sorted(set(demos) - set(snakemake.input.demos))  # noqa: F821
-        if missing:
-            raise ValueError(f"rule inputs lack the demonstrations {missing}")
+        demos = [study_input(snakemake.input.demos,  # noqa: F821
+                             demos_path(expert_of(s, config.experts.seeds), kind.demos))
+                 for s in seeds]
     curves = run_group(config, p.name, seeds, out_dirs, demos, threads=snakemake.threads)  # noqa: F821
     for s, curve in zip(seeds, curves, strict=True):
         tail = curve.tail(max(1, len(curve) // 10))[["return_leader", "return_follower"]]

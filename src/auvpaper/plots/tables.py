@@ -16,7 +16,8 @@ from auvpaper.roles import Roles
 TABLE3_COLUMNS = ["task", "algorithm", "method", "success_rate", "success_rate_low",
                   "success_rate_high", "episodes", "paper_success_rate", "success_rate_min",
                   "success_rate_max", "seeds", "greedy"]
-__all__ = ["PAPER_TABLE3", "TABLE3_COLUMNS", "table3", "write_table3"]
+__all__ = ["PAPER_TABLE3", "TABLE3_COLUMNS", "table3", "write_matrix", "write_table3",
+           "write_table3_studies"]
 
 
 def table3(evaluation: pd.DataFrame, tasks: list[str], roles: Roles,
@@ -34,18 +35,25 @@ def table3(evaluation: pd.DataFrame, tasks: list[str], roles: Roles,
     return pd.DataFrame(rows, columns=TABLE3_COLUMNS)
 
 
+def _ci(r) -> str:
+    if pd.isna(r.success_rate_low):
+        return "-"
+    return f"{100 * r.success_rate_low:.1f}-{100 * r.success_rate_high:.1f} %"
+
+
+def _paper(r) -> str:
+    return "" if pd.isna(r.paper_success_rate) else f"{100 * r.paper_success_rate:.0f} %"
+
+
 def write_table3(table: pd.DataFrame, csv_path: str | os.PathLike,
                  md_path: str | os.PathLike) -> None:
     write_text(csv_path, table.to_csv(index=False, float_format="%.4g"))
     lines = ["| task | algorithm | success rate (ours) | 95 % CI | range over seeds | episodes | "
              "paper |", "|---|---|---:|---:|---:|---:|---:|"]
     for r in table.itertuples():
-        paper = "" if pd.isna(r.paper_success_rate) else f"{100 * r.paper_success_rate:.0f} %"
-        ci = ("-" if pd.isna(r.success_rate_low) else
-              f"{100 * r.success_rate_low:.1f}-{100 * r.success_rate_high:.1f} %")
-        lines.append(f"| {r.task} | {r.algorithm} | {100 * r.success_rate:.1f} % | {ci} | "
+        lines.append(f"| {r.task} | {r.algorithm} | {100 * r.success_rate:.1f} % | {_ci(r)} | "
                      f"{100 * r.success_rate_min:.0f}-{100 * r.success_rate_max:.0f} % | "
-                     f"{r.episodes} | {paper} |")
+                     f"{r.episodes} | {_paper(r)} |")
     greedy = "greedy" if table.greedy.any() else "sampled"
     names = "; ".join(f"{a} = {method_label(m)}" for a, m in
                       dict(zip(table.algorithm, table.method, strict=False)).items())
@@ -53,4 +61,39 @@ def write_table3(table: pd.DataFrame, csv_path: str | os.PathLike,
     lines.append(f"Final policies of seeds {table.seeds.iloc[0]}, actions {greedy}; {names}. "
                  "Rate: mean over seeds; CI: 95 % percentile bootstrap over seeds. Paper: Fang "
                  "et al. (2022), Table 3.")
+    write_text(md_path, "\n".join(lines) + "\n")
+
+
+def write_table3_studies(tables: dict[str, pd.DataFrame], md_path: str | os.PathLike) -> None:
+    """Table 3 of every study (nominal first, then the variants) beside the paper's."""
+    names = list(tables)
+    lines = ["| task | algorithm | " + " | ".join(names) + " | paper |",
+             "|---|---|" + "---:|" * (len(names) + 1)]
+    for r in tables[names[0]].itertuples():
+        cells = []
+        for name in names:
+            t = tables[name]
+            m = list(t[(t.task == r.task) & (t.algorithm == r.algorithm)].itertuples())
+            cells.append(f"{100 * m[0].success_rate:.1f} % ({_ci(m[0])})" if m else "")
+        lines.append(f"| {r.task} | {r.algorithm} | " + " | ".join(cells) + f" | {_paper(r)} |")
+    lines += ["", "Success rate, mean over seeds (95 % percentile bootstrap CI over seeds) of "
+              "each study's final policies; the studies' seeds differ (see their table3.csv)."]
+    write_text(md_path, "\n".join(lines) + "\n")
+
+
+def write_matrix(matrix: pd.DataFrame, reasons: dict[str, str], csv_path: str | os.PathLike,
+                 md_path: str | os.PathLike) -> None:
+    """The verdict matrix (auvpaper.eval.matrix) as CSV and markdown; ``reasons``: each study
+    (nominal first) and why it exists."""
+    studies = list(reasons)
+    write_text(csv_path, matrix.to_csv(index=False))
+    lines = ["Each cell: the verdict, then the claim's first part with its 95 % CI over seeds. "
+             "robust: the same verdict in every study.", "",
+             "| claim | " + " | ".join(studies) + " | robust |",
+             "|---|" + "---|" * len(studies) + "---|"]
+    for _, r in matrix.iterrows():
+        cells = [f"**{r[f'{s}_verdict']}** {r[f'{s}_estimate']}".strip() for s in studies]
+        lines.append(f"| {r.claim} | " + " | ".join(cells)
+                     + f" | {'yes' if r.robust else 'no'} |")
+    lines += ["", "Studies:", ""] + [f"- `{s}`: {why}" for s, why in reasons.items()]
     write_text(md_path, "\n".join(lines) + "\n")

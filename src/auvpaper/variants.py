@@ -1,0 +1,75 @@
+"""Study variants (config key ``variants``): the whole study again under another assumption.
+
+A variant is a YAML file merged over the study's config like ``--configfile``; its name is the
+file's stem and its first line, a comment, says why it exists. The workflow runs each variant's
+study into ``results/variants/{name}/`` (a Snakemake module with that prefix) and compares the
+verdicts of every study in one matrix (``auvpaper.eval.matrix``).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from auvpaper.config import ConfigError, deep_merge, from_dict
+
+NAME = re.compile(r"[a-z][a-z0-9_]*")
+PREFIX = "results/variants"
+
+
+@dataclass(frozen=True)
+class Variant:
+    name: str
+    path: str
+    reason: str
+    config: dict[str, Any]  # the merged config its study runs with (no variants of its own)
+
+
+def variant_prefix(name: str) -> str:
+    """The folder a variant's study writes into (every path of the study under it)."""
+    return f"{PREFIX}/{name}"
+
+
+def read_variant(path: str | Path, base: dict[str, Any]) -> Variant:
+    """The variant in ``path`` merged over the config ``base``; any error names the file."""
+    path = Path(path)
+    where = f"variant file {path} (config key variants)"
+    name = path.stem
+    if not NAME.fullmatch(name):
+        raise ConfigError(f"{where}: the name {name!r} (the file's stem) must be lower-case "
+                          "letters, digits and _, starting with a letter (it names rules)")
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(f"{where}: cannot be read: {exc.strerror}") from None
+    first = text.lstrip().splitlines()[0] if text.strip() else ""
+    if not first.startswith("#"):
+        raise ConfigError(f"{where}: the first line must be a comment saying why the variant "
+                          "exists")
+    try:
+        overlay = yaml.safe_load(text) or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{where}: not valid YAML: {exc}") from None
+    if not isinstance(overlay, dict):
+        raise ConfigError(f"{where}: must be a mapping of config keys, got "
+                          f"{type(overlay).__name__}")
+    if "variants" in overlay:
+        raise ConfigError(f"{where}: a variant cannot list variants of its own")
+    merged = deep_merge(base, overlay)
+    merged["variants"] = []
+    from_dict(merged, source=where)  # the schema and the cross-field checks, naming the file
+    return Variant(name, str(path), first.lstrip("# ").strip(), merged)
+
+
+def read_variants(paths: list[str], base: dict[str, Any]) -> list[Variant]:
+    """Every variant of config key ``variants``, in order; names must differ."""
+    variants = [read_variant(p, base) for p in paths]
+    names = [v.name for v in variants]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise ConfigError(f"config key variants: the names {repeated} are used twice")
+    return variants

@@ -1,0 +1,23 @@
+"""Rule claims_matrix: each claim's verdict in the nominal study and every variant, Table 3 of
+each study beside the paper's, and the matrix figure.
+
+Inputs: ``claims``, ``parts``, ``table3``: one file per study, nominal first (params.studies
+order). Params: ``studies`` (names), ``reasons`` (why each study exists)."""
+
+import pandas as pd
+
+from auvpaper.eval.matrix import verdict_matrix
+from auvpaper.io import redirect_output
+from auvpaper.plots.matrix import plot_matrix
+from auvpaper.plots.tables import write_matrix, write_table3_studies
+
+with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
+    i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+    studies = list(p.studies)
+    matrix = verdict_matrix({s: (pd.read_csv(c), pd.read_csv(q))
+                             for s, c, q in zip(studies, i.claims, i.parts, strict=True)})
+    write_matrix(matrix, dict(zip(studies, p.reasons, strict=True)), o.csv, o.md)
+    write_table3_studies({s: pd.read_csv(t) for s, t in zip(studies, i.table3, strict=True)},
+                         o.table3)
+    plot_matrix(matrix, studies, o.figure)
+    print(matrix[["claim", *[f"{s}_verdict" for s in studies], "robust"]].to_string())

@@ -1,0 +1,16 @@
+# One study: the whole chain, vehicle calibration to claims, for the config it is given. The
+# Snakefile includes it for the nominal study and loads it again as a module for each variant
+# (workflow/rules/variants.smk), its paths then prefixed with results/variants/{name}/.
+
+
+include: "rules/common.smk"
+include: "rules/sim.smk"
+include: "rules/experts.smk"
+include: "rules/train.smk"
+include: "rules/evaluate.smk"
+include: "rules/figures.smk"
+
+
+rule study:
+    input:
+        FINAL_OUTPUTS,
