@@ -2,10 +2,10 @@
 
     python docs/refresh.py [--wall "18 min 11 s"] [--run PATH]
 
-Copies the figures and tables shown in the README into docs/, and rewrites the README blocks
-between ``<!-- BEGIN name -->`` and ``<!-- END name -->`` from results/ (so no number there is
-typed by hand). ``--wall`` is the measured wall time of the run (the shell measures it, not a
-file), kept from the README if not given.
+Copies the figures and tables shown in the README into docs/, and rewrites the blocks between
+``<!-- BEGIN name -->`` and ``<!-- END name -->`` in the README and docs/*.md from results/ (so
+no number there is typed by hand). ``--wall`` is the measured wall time of the run (the shell
+measures it, not a file), kept from the docs if not given.
 """
 
 from __future__ import annotations
@@ -159,18 +159,22 @@ def main() -> None:
         shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
     for name in ("table3", "claims"):
         shutil.copy(run / "results" / f"{name}.md", docs / f"{name}.md")
-    readme = (ROOT / "README.md").read_text()
+    pages = {path: path.read_text() for path in [ROOT / "README.md", *sorted(docs.glob("*.md"))]}
     wall = args.wall
     if wall is None:
-        m = re.search(r"this machine \(2-core Intel Xeon VM\): \*\*(.+?)\*\*", readme)
+        m = re.search(r"this machine \(2-core Intel Xeon VM\): \*\*(.+?)\*\*",
+                      "\n".join(pages.values()))
         wall = m.group(1) if m else "not measured"
-    readme = block(readme, "table3", (run / "results/table3.md").read_text())
-    readme = block(readme, "experts", experts_block(run))
-    readme = block(readme, "expert_spread", expert_spread_block(run))
-    readme = block(readme, "training", training_block(run))
-    readme = block(readme, "claims", claims_block(run))
-    readme = block(readme, "bench", bench_block(run, wall))
-    (ROOT / "README.md").write_text(readme)
+    blocks = {"table3": (run / "results/table3.md").read_text(), "experts": experts_block(run),
+              "expert_spread": expert_spread_block(run), "training": training_block(run),
+              "claims": claims_block(run), "bench": bench_block(run, wall)}
+    for name, text in blocks.items():  # each block lives in one page: the README or a docs page
+        holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
+        if len(holders) != 1:
+            raise SystemExit(f"block {name} is in {len(holders)} pages, not one")
+        pages[holders[0]] = block(pages[holders[0]], name, text)
+    for path, page in pages.items():
+        path.write_text(page)
 
 
 if __name__ == "__main__":
