@@ -20,6 +20,18 @@ def spec(config, episodes=30, every=10, seed=3):
                    checkpoint_every=every)
 
 
+def stop_after(checkpoints):
+    """An ``on_checkpoint`` callback that interrupts the group at its n-th resume state, as a
+    crash right after that write would."""
+    written = []
+
+    def callback(spec):
+        written.append(spec)
+        if len(written) >= checkpoints:
+            raise KeyboardInterrupt(f"stopped after {len(written)} checkpoints")
+    return callback
+
+
 def assert_same_run(a_dir, b_dir):
     """The same curve (wall_s aside), diagnostics and final policy, bit for bit."""
     cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
@@ -59,7 +71,7 @@ def test_an_interrupted_group_resumes_to_the_same_runs(group_config, tmp_path):
     train_group(group_config, specs, whole)
     cut = [tmp_path / "b" / f"seed{s}" for s in seeds]
     with pytest.raises(KeyboardInterrupt):
-        train_group(group_config, specs, cut, interrupt_after_snapshots=3)
+        train_group(group_config, specs, cut, on_checkpoint=stop_after(3))
     assert any((d / "resume.pt").exists() for d in cut)
     train_group(group_config, specs, cut)
     for a, b in zip(whole, cut, strict=True):
@@ -95,7 +107,7 @@ def test_interrupted_run_resumes_to_the_same_curve(ci_config, tmp_path):
     whole = train(ci_config, spec(ci_config, 40), tmp_path / "a", threads=1)
     with pytest.raises(KeyboardInterrupt):
         train(ci_config, spec(ci_config, 40), tmp_path / "b", threads=1,
-              interrupt_after_snapshots=2)
+              on_checkpoint=stop_after(2))
     assert (tmp_path / "b" / "resume.pt").exists()
     resumed = train(ci_config, spec(ci_config, 40), tmp_path / "b", threads=1)
     cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
@@ -108,7 +120,7 @@ def test_interrupted_run_resumes_to_the_same_curve(ci_config, tmp_path):
 
 def test_resume_state_of_another_run_is_refused(ci_config, tmp_path):
     with pytest.raises(KeyboardInterrupt):
-        train(ci_config, spec(ci_config, 30), tmp_path, interrupt_after_snapshots=1)
+        train(ci_config, spec(ci_config, 30), tmp_path, on_checkpoint=stop_after(1))
     other = RunSpec(run="other", seed=3, ppo=ci_config.ppo["expert"], episodes=30,
                     checkpoint_every=10)
     with pytest.raises(ckpt.CheckpointError, match="belongs to run 't'"):

@@ -25,6 +25,7 @@ from __future__ import annotations
 import logging
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -38,7 +39,8 @@ from auvpaper.env.batch import AGENTS, FormationBatch
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import kernels, ppo
-from auvpaper.rl.networks import resolve_device, run_state, stack_runs
+from auvpaper.rl.networks import ActorCritic, resolve_device, run_state, stack_runs
+from auvpaper.rl.optim import StackedAdam
 from auvpaper.rl.policy import build_policy, load_policy, policy_meta
 
 log = logging.getLogger(__name__)
@@ -116,6 +118,66 @@ class _Run:
             ("snapshots", "snapshots.pt"), ("resume", "resume.pt"))}
 
 
+@dataclass
+class _Buffers:
+    """One rollout's pairs in step order, (T, K*N, A, ...), refilled by every rollout."""
+
+    obs: np.ndarray  # (T, K*N, A, obs) normalised o_t
+    next_obs: np.ndarray  # o_{t+1}, or the final observation of a row that ended at t
+    actions: np.ndarray  # (T, K*N, A)
+    logp: np.ndarray  # (T, K*N, A) log-probabilities of the actions
+    rewards: np.ndarray  # (T, K*N, A) evaluation rewards
+    terminated: np.ndarray  # (T, K*N) failure or goal at t
+    ended: np.ndarray  # (T, K*N) the episode ended at t (terminated or truncated)
+
+    @classmethod
+    def empty(cls, steps: int, rows: int, agents: int, obs_size: int) -> _Buffers:
+        obs = np.zeros((steps, rows, agents, obs_size), dtype=np.float32)
+        return cls(obs=obs, next_obs=np.zeros_like(obs),
+                   actions=np.zeros((steps, rows, agents), dtype=np.int64),
+                   logp=np.zeros((steps, rows, agents), dtype=np.float32),
+                   rewards=np.zeros((steps, rows, agents)), terminated=np.zeros((steps, rows)),
+                   ended=np.zeros((steps, rows)))
+
+    @property
+    def steps(self) -> int:
+        return self.obs.shape[0]
+
+
+@dataclass
+class _Group:
+    """What the K runs of a group share: stacked policies and optimiser, the environments
+    (run j's are rows ``rows(j)``), the episodes in progress and the rollout buffers."""
+
+    config: Config
+    runs: list[_Run]
+    settings: PPOSettings
+    device: torch.device
+    env: FormationBatch
+    model: ActorCritic
+    optimizer: StackedAdam
+    obs_now: np.ndarray  # (K*N, A, obs) the observations the next step acts on
+    running: np.ndarray  # (K*N, A) evaluation-reward returns of the episodes in progress
+    buffers: _Buffers
+    num_envs: int  # N, per run
+    start: float = 0.0  # perf_counter at the start of this call's training
+
+    @property
+    def budget(self) -> int:
+        return self.runs[0].spec.episodes
+
+    def rows(self, j: int) -> slice:
+        """Run j's environment rows."""
+        return slice(j * self.num_envs, (j + 1) * self.num_envs)
+
+    def stacked(self, buf: np.ndarray) -> torch.Tensor:
+        """(T, K*N, A, ...) -> (K*A, T*N, ...) on the group's device, rows (run, agent)."""
+        steps, k_runs, n, a_n = buf.shape[0], len(self.runs), self.num_envs, len(AGENTS)
+        t = torch.as_tensor(buf).reshape(steps, k_runs, n, a_n, *buf.shape[3:])
+        t = t.permute(1, 3, 0, 2, *range(4, t.dim()))
+        return t.reshape(k_runs * a_n, steps * n, *buf.shape[3:]).to(self.device)
+
+
 class _Progress:
     """A self-overwriting line on a terminal; plain periodic lines in a log file."""
 
@@ -160,190 +222,228 @@ def train_group(
     out_dirs: list[str | Path],
     threads: int = 1,
     hook: RewardHook | None = None,
-    interrupt_after_snapshots: int | None = None,
+    on_checkpoint: Callable[[RunSpec], None] | None = None,
 ) -> list[pd.DataFrame]:
     """Train K runs of one method at once; return their learning curves (also written to each
-    run's ``curve.csv``). ``interrupt_after_snapshots`` stops the group (KeyboardInterrupt) after
-    that many snapshots in this call, over all runs: the resume tests use it."""
+    run's ``curve.csv``). ``on_checkpoint(spec)`` is called after each resume state is written
+    (the resume tests raise KeyboardInterrupt from it to cut a group short)."""
     _check_group(specs, out_dirs)
     torch.set_num_threads(threads)
     kernels.limit_blas_threads(threads)  # the compiled updates' BLAS, like torch's threads
     hook = hook or RewardHook()
-    settings, tr = specs[0].ppo, config.training
+    group = _start(config, specs, out_dirs)
+    for j, r in enumerate(group.runs):
+        if r.paths["resume"].exists():
+            _resume(group, j, hook)
+    seeds_text = ",".join(str(s.seed) for s in specs)
+    progress = _Progress(group.budget * len(specs), config.training.log_every_s,
+                         f"{specs[0].run} seeds {seeds_text}")
+    group.start = time.perf_counter()
+    frames: dict[int, pd.DataFrame] = {}
+    while any(r.training for r in group.runs):
+        finished = _rollout(group)
+        batch = _advantages(group, finished, hook)
+        _update(group, batch, finished)
+        wall = time.perf_counter() - group.start
+        for j, r in enumerate(group.runs):
+            if r.training and _checkpoint_due(r, group.budget):
+                _checkpoint(group, j, hook, wall)
+                if on_checkpoint is not None:
+                    on_checkpoint(r.spec)
+            if r.training and len(r.curve) >= group.budget:
+                frames[j] = _finish(group, j, wall + r.elapsed_before)
+                hook.write(j, r.out_dir)
+                r.paths["resume"].unlink(missing_ok=True)
+                r.training = False
+        _report(progress, group, wall)
+    return [frames[j] for j in range(len(specs))]
+
+
+def _start(config: Config, specs: list[RunSpec], out_dirs: list[str | Path]) -> _Group:
+    """A group from scratch: each run's initial weights from its own generator, stacked; the
+    environments reset with the runs' seeds."""
+    tr = config.training
     device = resolve_device(tr.device)
-    k_runs, n, steps, a_n = len(specs), tr.num_envs, tr.rollout_steps, len(AGENTS)
+    k_runs, n, a_n = len(specs), tr.num_envs, len(AGENTS)
     runs = [_Run(s, Path(d), torch.Generator().manual_seed(s.seed))
             for s, d in zip(specs, out_dirs, strict=True)]
+    for r in runs:
+        r.out_dir.mkdir(parents=True, exist_ok=True)
     env = FormationBatch(k_runs * n, task=specs[0].task, config=config)
     singles = [build_policy(config, generator=r.generator).state_dict() for r in runs]
     model = build_policy(config, runs=k_runs)
     model.load_state_dict(stack_runs(singles))
     model.to(device)
-    optimizer = ppo.make_optimizer(model, settings, runs=k_runs)
+    optimizer = ppo.make_optimizer(model, specs[0].ppo, runs=k_runs)
     obs_now = env.reset(seed=[s.seed for s in specs]).obs_norm  # (K*N, A, obs)
-    running = np.zeros((k_runs * n, a_n))
-    meta_policy = policy_meta(config)
+    return _Group(config=config, runs=runs, settings=specs[0].ppo, device=device, env=env,
+                  model=model, optimizer=optimizer, obs_now=obs_now,
+                  running=np.zeros((k_runs * n, a_n)),
+                  buffers=_Buffers.empty(tr.rollout_steps, k_runs * n, a_n, env.obs_size),
+                  num_envs=n)
 
-    for j, r in enumerate(runs):
-        r.out_dir.mkdir(parents=True, exist_ok=True)
-        if r.paths["resume"].exists():
-            rows = slice(j * n, (j + 1) * n)
-            state = ckpt.load(r.paths["resume"], required=("model", "optimizer", "env", "run"))
-            if state["run"] != r.spec.run or state["seed"] != r.spec.seed:
-                raise ckpt.CheckpointError(
-                    f"{r.paths['resume']} belongs to run {state['run']!r} seed {state['seed']}, "
-                    f"not {r.spec.run!r} seed {r.spec.seed}")
-            group_state = model.state_dict()
-            merged = stack_runs([state["model"] if i == j else run_state(group_state, k_runs, i)
-                                 for i in range(k_runs)])
-            model.load_state_dict(merged)
-            optimizer.load_run_state(j, state["optimizer"])
-            r.generator.set_state(state["generator"])
-            env.set_state(ckpt.from_storable(state["env"]), rows=rows)
-            obs_now[rows] = state["obs_now"].numpy()
-            running[rows] = state["running"].numpy()
-            r.curve = state["curve"].tolist()
-            r.diagnostics = state["diagnostics"]
-            r.snapshots = state["snapshots"]
-            r.env_steps = int(state["env_steps"])
-            r.elapsed_before = float(state["elapsed"])
-            hook.load_run_state(j, state.get("hook", {}))
-            log.info("%s seed %d: resumed at %d episodes", r.spec.run, r.spec.seed, len(r.curve))
 
-    budget = specs[0].episodes
-    seeds_text = ",".join(str(s.seed) for s in specs)
-    progress = _Progress(budget * k_runs, tr.log_every_s, f"{specs[0].run} seeds {seeds_text}")
-    start = time.perf_counter()
-    snapshots_this_call = 0
-    obs_buf = np.zeros((steps, k_runs * n, a_n, env.obs_size), dtype=np.float32)
-    next_buf = np.zeros_like(obs_buf)
-    act_buf = np.zeros((steps, k_runs * n, a_n), dtype=np.int64)
-    logp_buf = np.zeros((steps, k_runs * n, a_n), dtype=np.float32)
-    rew_buf = np.zeros((steps, k_runs * n, a_n))
-    term_buf = np.zeros((steps, k_runs * n))
-    end_buf = np.zeros((steps, k_runs * n))
+def _resume(group: _Group, j: int, hook: RewardHook) -> None:
+    """Put run j back where its ``resume.pt`` left it: weights, Adam state, generator,
+    environments, episodes in progress, curve and the hook's state."""
+    r, rows, k_runs = group.runs[j], group.rows(j), len(group.runs)
+    state = ckpt.load(r.paths["resume"], required=("model", "optimizer", "env", "run"))
+    if state["run"] != r.spec.run or state["seed"] != r.spec.seed:
+        raise ckpt.CheckpointError(
+            f"{r.paths['resume']} belongs to run {state['run']!r} seed {state['seed']}, "
+            f"not {r.spec.run!r} seed {r.spec.seed}")
+    group_state = group.model.state_dict()
+    group.model.load_state_dict(stack_runs([
+        state["model"] if i == j else run_state(group_state, k_runs, i) for i in range(k_runs)]))
+    group.optimizer.load_run_state(j, state["optimizer"])
+    r.generator.set_state(state["generator"])
+    group.env.set_state(ckpt.from_storable(state["env"]), rows=rows)
+    group.obs_now[rows] = state["obs_now"].numpy()
+    group.running[rows] = state["running"].numpy()
+    r.curve = state["curve"].tolist()
+    r.diagnostics = state["diagnostics"]
+    r.snapshots = state["snapshots"]
+    r.env_steps = int(state["env_steps"])
+    r.elapsed_before = float(state["elapsed"])
+    hook.load_run_state(j, state.get("hook", {}))
+    log.info("%s seed %d: resumed at %d episodes", r.spec.run, r.spec.seed, len(r.curve))
+
+
+def _rollout(group: _Group) -> list[int]:
+    """``rollout_steps`` steps of every environment into the group's buffers; each episode that
+    ends goes on its run's curve. Returns the episodes each run finished (a finished run's rows
+    keep stepping, without random draws, and count for nothing)."""
+    g, buf, env, runs = group, group.buffers, group.env, group.runs
+    k_runs, n, a_n = len(runs), g.num_envs, len(AGENTS)
     idle = torch.zeros(a_n, n)
-    frames: dict[int, pd.DataFrame] = {}
+    finished = [0] * k_runs
+    for t in range(buf.steps):
+        uniform = torch.cat([torch.rand(a_n, n, generator=r.generator) if r.training else idle
+                             for r in runs])  # (K*A, N)
+        obs_t = torch.as_tensor(g.obs_now, dtype=torch.float32).reshape(
+            k_runs, n, a_n, -1).transpose(1, 2).reshape(k_runs * a_n, n, -1)
+        actions, logp = g.model.sample(obs_t.to(g.device), uniform.to(g.device))
+        actions_np = actions.cpu().numpy().reshape(k_runs, a_n, n).transpose(1, 0, 2)
+        actions_np = actions_np.reshape(a_n, k_runs * n)
+        out = env.step(actions_np[0], actions_np[1])
+        buf.obs[t] = g.obs_now
+        buf.next_obs[t] = out.obs_norm  # final observation for rows that just ended
+        buf.actions[t] = actions_np.T
+        buf.logp[t] = logp.cpu().numpy().reshape(k_runs, a_n, n).transpose(0, 2, 1).reshape(
+            k_runs * n, a_n)
+        buf.rewards[t] = out.reward
+        buf.terminated[t] = out.terminated
+        buf.ended[t] = out.done
+        g.running += out.reward
+        for r in runs:
+            r.env_steps += n if r.training else 0
+        if out.done.any():
+            now = time.perf_counter() - g.start
+            for i in np.flatnonzero(out.done):
+                j = i // n
+                r = runs[j]
+                if r.training:
+                    r.curve.append([len(r.curve) + 1, r.env_steps, now + r.elapsed_before,
+                                    g.running[i, 0], g.running[i, 1], int(out.steps[i]),
+                                    bool(out.success[i])])
+                    finished[j] += 1
+                g.running[i] = 0.0
+            g.obs_now = env.reset_done().obs_norm
+        else:
+            g.obs_now = out.obs_norm
+    return finished
 
-    def stacked(buf: np.ndarray) -> torch.Tensor:
-        """(T, K*N, A, ...) -> (K*A, T*N, ...), rows (run, agent)."""
-        t = torch.as_tensor(buf).reshape(steps, k_runs, n, a_n, *buf.shape[3:])
-        t = t.permute(1, 3, 0, 2, *range(4, t.dim()))
-        return t.reshape(k_runs * a_n, steps * n, *buf.shape[3:]).to(device)
 
-    while any(r.training for r in runs):
-        finished = [0] * k_runs
-        for t in range(steps):
-            uniform = torch.cat([torch.rand(a_n, n, generator=r.generator) if r.training else idle
-                                 for r in runs])  # (K*A, N)
-            obs_t = torch.as_tensor(obs_now, dtype=torch.float32).reshape(
-                k_runs, n, a_n, -1).transpose(1, 2).reshape(k_runs * a_n, n, -1)
-            actions, logp = model.sample(obs_t.to(device), uniform.to(device))
-            actions_np = actions.cpu().numpy().reshape(k_runs, a_n, n).transpose(1, 0, 2)
-            actions_np = actions_np.reshape(a_n, k_runs * n)
-            out = env.step(actions_np[0], actions_np[1])
-            obs_buf[t] = obs_now
-            next_buf[t] = out.obs_norm  # final observation for rows that just ended
-            act_buf[t] = actions_np.T
-            logp_buf[t] = logp.cpu().numpy().reshape(k_runs, a_n, n).transpose(0, 2, 1).reshape(
-                k_runs * n, a_n)
-            rew_buf[t] = out.reward
-            term_buf[t] = out.terminated
-            end_buf[t] = out.done
-            running += out.reward
-            for r in runs:
-                r.env_steps += n if r.training else 0
-            if out.done.any():
-                now = time.perf_counter() - start
-                for i in np.flatnonzero(out.done):
-                    j = i // n
-                    r = runs[j]
-                    if r.training:
-                        r.curve.append([len(r.curve) + 1, r.env_steps, now + r.elapsed_before,
-                                        running[i, 0], running[i, 1], int(out.steps[i]),
-                                        bool(out.success[i])])
-                        finished[j] += 1
-                    running[i] = 0.0
-                obs_now = env.reset_done().obs_norm
-            else:
-                obs_now = out.obs_norm
-        # ---- advantages, all runs and agents at once: tensors (K*A, T*N, ...)
-        flat, flat_next = stacked(obs_buf), stacked(next_buf)
-        with torch.no_grad():
-            values = model.value(flat).reshape(k_runs, a_n, steps, n).cpu().numpy()
-            next_values = model.value(flat_next).reshape(k_runs, a_n, steps, n).cpu().numpy()
-        acts = stacked(act_buf)
-        env_rewards = stacked(rew_buf.astype(np.float32))
-        training = [r.training for r in runs]
-        rewards = hook.rewards(Rollout(flat, acts, env_rewards, end_buf.copy(), finished,
-                                       training, steps, n))
-        rewards = rewards.reshape(k_runs, a_n, steps, n).cpu().numpy()
-        per_t = (2, 0, 1, 3)  # (K, A, T, N) -> (T, K, A, N)
-        ends = (term_buf.reshape(steps, k_runs, 1, n), end_buf.reshape(steps, k_runs, 1, n))
-        adv = ppo.gae(rewards.transpose(per_t), values.transpose(per_t),
-                      next_values.transpose(per_t), *ends, settings.gamma,
-                      settings.gae_lambda).transpose(1, 2, 0, 3)  # (K, A, T, N)
-        batch = ppo.Batch(
-            obs=flat,
-            actions=acts,
-            logp=stacked(logp_buf),
-            advantages=torch.as_tensor(adv.reshape(k_runs * a_n, -1), dtype=torch.float32,
-                                       device=device),
-            returns=torch.as_tensor((adv + values).reshape(k_runs * a_n, -1),
-                                    dtype=torch.float32, device=device),
-        )
-        for j, r in enumerate(runs):
-            if settings.anneal_lr:
-                optimizer.lr[j] = settings.learning_rate * max(0.0, 1.0 - len(r.curve) / budget)
-        counts = [settings.updates_per_episode * max(1, f) if r.training else 0
-                  for f, r in zip(finished, runs, strict=True)]
-        stats = ppo.update(model, optimizer, batch, settings, counts,
-                           [r.generator for r in runs]).numpy()
-        wall = time.perf_counter() - start
-        for j, r in enumerate(runs):
-            if not r.training:
-                continue
+def _advantages(group: _Group, finished: list[int], hook: RewardHook) -> ppo.Batch:
+    """The rollout as PPO's batch, all runs and agents at once (tensors (K*A, T*N, ...)): the
+    hook's training rewards, the critics' values and GAE advantages and returns."""
+    g, buf, k_runs, a_n = group, group.buffers, len(group.runs), len(AGENTS)
+    steps, n, settings = buf.steps, g.num_envs, g.settings
+    flat, flat_next = g.stacked(buf.obs), g.stacked(buf.next_obs)
+    with torch.no_grad():
+        values = g.model.value(flat).reshape(k_runs, a_n, steps, n).cpu().numpy()
+        next_values = g.model.value(flat_next).reshape(k_runs, a_n, steps, n).cpu().numpy()
+    acts = g.stacked(buf.actions)
+    env_rewards = g.stacked(buf.rewards.astype(np.float32))
+    rewards = hook.rewards(Rollout(flat, acts, env_rewards, buf.ended.copy(), finished,
+                                   [r.training for r in g.runs], steps, n))
+    rewards = rewards.reshape(k_runs, a_n, steps, n).cpu().numpy()
+    per_t = (2, 0, 1, 3)  # (K, A, T, N) -> (T, K, A, N)
+    ends = (buf.terminated.reshape(steps, k_runs, 1, n), buf.ended.reshape(steps, k_runs, 1, n))
+    adv = ppo.gae(rewards.transpose(per_t), values.transpose(per_t),
+                  next_values.transpose(per_t), *ends, settings.gamma,
+                  settings.gae_lambda).transpose(1, 2, 0, 3)  # (K, A, T, N)
+    return ppo.Batch(
+        obs=flat,
+        actions=acts,
+        logp=g.stacked(buf.logp),
+        advantages=torch.as_tensor(adv.reshape(k_runs * a_n, -1), dtype=torch.float32,
+                                   device=g.device),
+        returns=torch.as_tensor((adv + values).reshape(k_runs * a_n, -1), dtype=torch.float32,
+                                device=g.device),
+    )
+
+
+def _update(group: _Group, batch: ppo.Batch, finished: list[int]) -> None:
+    """PPO's minibatch steps for every training run (``updates_per_episode`` x its finished
+    episodes, at least 1; the learning rate annealed by episodes done); their diagnostics
+    go on each run's table."""
+    settings, runs = group.settings, group.runs
+    for j, r in enumerate(runs):
+        if settings.anneal_lr:
+            group.optimizer.lr[j] = settings.learning_rate * max(
+                0.0, 1.0 - len(r.curve) / group.budget)
+    counts = [settings.updates_per_episode * max(1, f) if r.training else 0
+              for f, r in zip(finished, runs, strict=True)]
+    stats = ppo.update(group.model, group.optimizer, batch, settings, counts,
+                       [r.generator for r in runs]).numpy()
+    a_n = len(AGENTS)
+    for j, r in enumerate(runs):
+        if r.training:
             for a, agent in enumerate(AGENTS):
                 r.diagnostics.append([r.spec.run, r.spec.seed, len(r.curve), counts[j], agent,
                                       *stats[j * a_n + a].tolist()])
-            # ---- snapshots and the resume state at every checkpoint_every boundary
-            due = min(len(r.curve), budget) // r.spec.checkpoint_every
-            if due > len(r.snapshots) and len(r.curve) < budget:
-                rows = slice(j * n, (j + 1) * n)
-                model_j = run_state(model.state_dict(), k_runs, j)
-                r.snapshots.append({"episode": len(r.curve), "env_steps": r.env_steps,
-                                    "model": {k: v.cpu() for k, v in model_j.items()}})
-                ckpt.save(r.paths["resume"], {
-                    "run": r.spec.run, "seed": r.spec.seed, "model": model_j,
-                    "optimizer": optimizer.run_state(j), "generator": r.generator.get_state(),
-                    "env": ckpt.to_storable(env.get_state(rows=rows)),
-                    "obs_now": torch.from_numpy(obs_now[rows].copy()),
-                    "running": torch.from_numpy(running[rows].copy()),
-                    "curve": torch.tensor(r.curve, dtype=torch.float64),
-                    "diagnostics": r.diagnostics, "snapshots": r.snapshots,
-                    "env_steps": r.env_steps, "elapsed": wall + r.elapsed_before,
-                    "hook": hook.run_state(j),
-                })
-                snapshots_this_call += 1
-            if len(r.curve) >= budget:
-                frames[j] = _finish(config, r, run_state(model.state_dict(), k_runs, j),
-                                    wall + r.elapsed_before, meta_policy)
-                hook.write(j, r.out_dir)
-                r.paths["resume"].unlink(missing_ok=True)
-                r.training = False
-        recent = np.array([row[3:5] + [row[6]] for r in runs for row in r.curve[-100:]],
-                          dtype=float)
-        progress(sum(min(len(r.curve), budget) for r in runs), wall, recent,
-                 force=not any(r.training for r in runs))
-        if interrupt_after_snapshots is not None and \
-                snapshots_this_call >= interrupt_after_snapshots:
-            raise KeyboardInterrupt(f"stopped after {snapshots_this_call} snapshots (test hook)")
-    return [frames[j] for j in range(k_runs)]
 
 
-def _finish(config: Config, r: _Run, final_state: dict, wall: float,
-            meta_policy: dict) -> pd.DataFrame:
-    """Write one completed run's curve, diagnostics, snapshots and final policy."""
+def _checkpoint_due(r: _Run, budget: int) -> bool:
+    """A snapshot at the first update after each ``checkpoint_every`` boundary (none at the end:
+    ``_finish`` adds the final policy)."""
+    due = min(len(r.curve), budget) // r.spec.checkpoint_every
+    return due > len(r.snapshots) and len(r.curve) < budget
+
+
+def _checkpoint(group: _Group, j: int, hook: RewardHook, wall: float) -> None:
+    """Run j's snapshot of its policy, and its whole state in ``resume.pt``."""
+    r, rows = group.runs[j], group.rows(j)
+    model_j = run_state(group.model.state_dict(), len(group.runs), j)
+    r.snapshots.append({"episode": len(r.curve), "env_steps": r.env_steps,
+                        "model": {k: v.cpu() for k, v in model_j.items()}})
+    ckpt.save(r.paths["resume"], {
+        "run": r.spec.run, "seed": r.spec.seed, "model": model_j,
+        "optimizer": group.optimizer.run_state(j), "generator": r.generator.get_state(),
+        "env": ckpt.to_storable(group.env.get_state(rows=rows)),
+        "obs_now": torch.from_numpy(group.obs_now[rows].copy()),
+        "running": torch.from_numpy(group.running[rows].copy()),
+        "curve": torch.tensor(r.curve, dtype=torch.float64),
+        "diagnostics": r.diagnostics, "snapshots": r.snapshots,
+        "env_steps": r.env_steps, "elapsed": wall + r.elapsed_before,
+        "hook": hook.run_state(j),
+    })
+
+
+def _report(progress: _Progress, group: _Group, wall: float) -> None:
+    """The progress line: episodes done over all runs and the last 100 returns of each."""
+    runs, budget = group.runs, group.budget
+    recent = np.array([row[3:5] + [row[6]] for r in runs for row in r.curve[-100:]],
+                      dtype=float)
+    progress(sum(min(len(r.curve), budget) for r in runs), wall, recent,
+             force=not any(r.training for r in runs))
+
+
+def _finish(group: _Group, j: int, wall: float) -> pd.DataFrame:
+    """Write run j's curve, diagnostics, snapshots and final policy (it has completed)."""
+    config, r = group.config, group.runs[j]
+    final_state = run_state(group.model.state_dict(), len(group.runs), j)
     curve = r.curve[: r.spec.episodes]
     frame = pd.DataFrame(curve, columns=CURVE_COLUMNS[2:])
     frame.insert(0, "seed", r.spec.seed)
@@ -354,7 +454,7 @@ def _finish(config: Config, r: _Run, final_state: dict, wall: float,
     meta = {"run": r.spec.run, "seed": r.spec.seed, "task": r.spec.task, "ppo": r.spec.ppo.name,
             "episodes": len(frame), "env_steps": r.env_steps, "wall_s": wall,
             "package_version": __version__, "config_sha256": config.sha256(),
-            "policy": meta_policy}
+            "policy": policy_meta(config)}
     final_state = {k: v.cpu() for k, v in final_state.items()}
     snapshots = r.snapshots + [{"episode": len(frame), "env_steps": r.env_steps,
                                 "model": final_state}]
@@ -367,9 +467,9 @@ def _finish(config: Config, r: _Run, final_state: dict, wall: float,
 
 def train(config: Config, spec: RunSpec, out_dir: str | Path, threads: int = 1,
           hook: RewardHook | None = None,
-          interrupt_after_snapshots: int | None = None) -> pd.DataFrame:
+          on_checkpoint: Callable[[RunSpec], None] | None = None) -> pd.DataFrame:
     """One run on its own: a group of one."""
-    return train_group(config, [spec], [out_dir], threads, hook, interrupt_after_snapshots)[0]
+    return train_group(config, [spec], [out_dir], threads, hook, on_checkpoint)[0]
 
 
 load_model = load_policy  # the name the scripts and tests use
