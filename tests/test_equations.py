@@ -23,11 +23,11 @@ def test_wrap_angle_is_half_open():
 
 def test_leader_observation_signs():
     # on the route, heading along it: no deviation
-    assert eq.leader_observation(50.0, 0.0, 0.0, 15.0) == (0.0, 0.0)
+    assert eq.leader_observation(0.0, 0.0, 15.0) == (0.0, 0.0)
     # right of the route (y < 0) heading +x: c is to the left, so a_L > 0; g_L is a distance (E4)
-    g, a = eq.leader_observation(50.0, -3.0, 0.0, 15.0)
+    g, a = eq.leader_observation(-3.0, 0.0, 15.0)
     assert g == 3.0 and a == pytest.approx(math.atan2(3.0, 15.0)) and a > 0
-    g, a = eq.leader_observation(50.0, 3.0, 0.2, 15.0)
+    g, a = eq.leader_observation(3.0, 0.2, 15.0)
     assert g == 3.0 and a == pytest.approx(-math.atan2(3.0, 15.0) - 0.2)
 
 

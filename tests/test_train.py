@@ -6,7 +6,8 @@ import torch
 
 from auvpaper.config import load_config
 from auvpaper.rl import checkpoint as ckpt
-from auvpaper.rl.train import CURVE_COLUMNS, RunSpec, load_model, train, train_group
+from auvpaper.rl.policy import load_policy
+from auvpaper.rl.train import CURVE_COLUMNS, RunSpec, train, train_group
 from conftest import CI_CONFIG
 
 
@@ -98,7 +99,7 @@ def test_curve_and_outputs(ci_config, tmp_path):
     snaps = ckpt.load(tmp_path / "snapshots.pt", required=("snapshots", "meta"))
     # a snapshot at the end of the first rollout that reaches each multiple of checkpoint_every
     assert [s["episode"] // 10 for s in snaps["snapshots"]] == [1, 2, 3]
-    model = load_model(ci_config, tmp_path / "final.pt")
+    model = load_policy(ci_config, tmp_path / "final.pt")
     assert model.num_actions == (5, 10)
     assert not (tmp_path / "resume.pt").exists()
 
@@ -129,14 +130,14 @@ def test_resume_state_of_another_run_is_refused(ci_config, tmp_path):
 
 def test_bad_checkpoints_are_named(ci_config, tmp_path):
     with pytest.raises(ckpt.CheckpointError, match="does not exist"):
-        load_model(ci_config, tmp_path / "none.pt")
+        load_policy(ci_config, tmp_path / "none.pt")
     bad = tmp_path / "bad.pt"
     bad.write_bytes(b"not a checkpoint")
     with pytest.raises(ckpt.CheckpointError, match="cannot be read"):
-        load_model(ci_config, bad)
+        load_policy(ci_config, bad)
     ckpt.save(tmp_path / "empty.pt", {"meta": {}})
     with pytest.raises(ckpt.CheckpointError, match="lacks model"):
-        load_model(ci_config, tmp_path / "empty.pt")
+        load_policy(ci_config, tmp_path / "empty.pt")
 
 
 def test_a_checkpoint_under_another_observation_scale_is_refused(ci_config, tmp_path):
@@ -147,13 +148,13 @@ def test_a_checkpoint_under_another_observation_scale_is_refused(ci_config, tmp_
     from conftest import CI_CONFIG
 
     train(ci_config, spec(ci_config, 12, 6), tmp_path)
-    assert load_model(ci_config, tmp_path / "final.pt").num_actions == (5, 10)
+    assert load_policy(ci_config, tmp_path / "final.pt").num_actions == (5, 10)
     wider = load_config(CI_CONFIG, overrides={"observation_scale": {"angle": 1.0}})
     with pytest.raises(ckpt.CheckpointError, match=r"observation_scale = \[30\.0, 25\.0, 3\.14"):
-        load_model(wider, tmp_path / "final.pt")
+        load_policy(wider, tmp_path / "final.pt")
     with pytest.raises(ckpt.CheckpointError, match="observation_scale"):
         load_snapshots(tmp_path / "snapshots.pt", wider)
     turned = load_config(CI_CONFIG, overrides={"actions": {"leader": [
         {"name": f"a{i}", "fin1": 0.1 * i, "rotor": -300.0} for i in range(5)]}})
     with pytest.raises(ckpt.CheckpointError, match="actions"):
-        load_model(turned, tmp_path / "final.pt")
+        load_policy(turned, tmp_path / "final.pt")

@@ -8,7 +8,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import Any
 
 
@@ -375,9 +375,6 @@ class Roles:
         """Fig 8's extra figure: the ablation and the baselines beyond the paper."""
         return [m for m in (self.imitation_optimal, self.ablation, self.strong_baseline)
                 if m is not None]
-
-    def all_methods(self) -> list[str]:
-        return list(dict.fromkeys(m for f in fields(self) if (m := getattr(self, f.name))))
 
 
 @dataclass(frozen=True)

@@ -12,14 +12,14 @@ import torch
 from auvpaper.config import from_dict
 from auvpaper.eval.evaluate import evaluate, group_runs
 from auvpaper.io import redirect_output
-from auvpaper.rl.train import load_model
+from auvpaper.rl.policy import load_policy
 
 with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     torch.set_num_threads(snakemake.threads)  # noqa: F821
     config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
     p, out = snakemake.params, snakemake.output  # noqa: F821
     for run in group_runs(snakemake.input.finals, out.metrics, out.traces, p.tasks):  # noqa: F821
-        model = load_model(config, run.final)
+        model = load_policy(config, run.final)
         print(f"{p.name} seed {run.seed}:")
         print(evaluate(config, model, p.name, run.seed, run.traces, run.metrics,
                        {"source": str(run.final)}))

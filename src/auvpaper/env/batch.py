@@ -42,7 +42,6 @@ from auvpaper.sim.scenarios import task_obstacles
 from auvpaper.sim.sensors import sector_distances
 
 LEADER, FOLLOWER = 0, 1
-OBS_SIZE = 8  # [g, a, d_1 ... d_6] for the default six sectors (2 + sectors in general)
 
 EnvParams = namedtuple(
     "EnvParams",
@@ -131,7 +130,7 @@ def _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear):
     """Fill row i's observations; return the true (g_F, a_F) of the follower."""
     lead = veh[i, LEADER]
     foll = veh[i, FOLLOWER]
-    g, a = eq.leader_observation(lead[dyn.IX], lead[dyn.IY], lead[dyn.IPSI], ep.lookahead)
+    g, a = eq.leader_observation(lead[dyn.IY], lead[dyn.IPSI], ep.lookahead)
     obs[i, LEADER, 0] = g
     obs[i, LEADER, 1] = a
     rx, ry = _received_leader(hist, head, i, ep.delay_steps)
@@ -162,7 +161,7 @@ def _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear):
 
 @kernel
 def _reset_rows(
-    mask, seeds, veh, cur, rng, hist, head, tstep, done, obstacles, vp, cp, ep, tp,
+    mask, seeds, veh, cur, rng, hist, head, tstep, done, obstacles, cp, ep, tp,
     obs, recv, clear, terr,
 ):  # fmt: skip
     for i in range(veh.shape[0]):
@@ -435,10 +434,6 @@ class FormationBatch:
         )  # fmt: skip
         return self._output(rew, term, trunc, succ, active)
 
-    def vehicle_states(self) -> np.ndarray:
-        """(N, 2, 8) copy of the vehicle states [x, y, psi, u, v, r, delta, omega]."""
-        return self._veh.copy()
-
     def current(self) -> np.ndarray:
         """(N, 2) current velocity (m/s) in the inertial frame."""
         return self._cur[:, :1] * self._cur[:, 1:]
@@ -499,8 +494,8 @@ class FormationBatch:
     def _reset_mask(self, mask: np.ndarray) -> None:
         _reset_rows(
             mask, self._seeds, self._veh, self._cur, self._rng, self._hist, self._head,
-            self._tstep, self._done, self.obstacles, self.vehicle, self.current_params,
-            self.params, self.tracking_params, self._obs, self._recv, self._clear, self._terr,
+            self._tstep, self._done, self.obstacles, self.current_params, self.params,
+            self.tracking_params, self._obs, self._recv, self._clear, self._terr,
         )  # fmt: skip
         self._reason[mask] = 0
 

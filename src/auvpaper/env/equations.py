@@ -140,7 +140,7 @@ def wrap_angle(a):
 
 
 @kernel
-def leader_observation(x, y, psi, lookahead):
+def leader_observation(y, psi, lookahead):
     """(g_L, a_L) of o_1 (§3.3): distance from the route y = 0 (E4: g_L >= 0) and the angle from
     the heading to the look-ahead point c, ``lookahead`` m ahead of the projection on the route
     (positive when c is to the left)."""

@@ -46,9 +46,3 @@ def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str 
         hook = MagailHook(config, [load_demos(p) for p in demos_paths], m.sampling,
                           list(seeds), config.training.num_envs)
     return train_group(config, specs, out_dirs, threads=threads, hook=hook)
-
-
-def run_method(config: Config, method: str, seed: int, out_dir: str | Path,
-               demos_path: str | Path | None = None, threads: int = 1) -> pd.DataFrame:
-    """Train ``method`` with ``seed``; outputs in ``out_dir`` (curve.csv, final.pt, ...)."""
-    return run_group(config, method, [seed], [out_dir], [demos_path], threads)[0]

@@ -41,7 +41,7 @@ from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import kernels, ppo
 from auvpaper.rl.networks import ActorCritic, resolve_device, run_state, stack_runs
 from auvpaper.rl.optim import StackedAdam
-from auvpaper.rl.policy import build_policy, load_policy, policy_meta
+from auvpaper.rl.policy import build_policy, policy_meta
 
 log = logging.getLogger(__name__)
 
@@ -470,6 +470,3 @@ def train(config: Config, spec: RunSpec, out_dir: str | Path, threads: int = 1,
           on_checkpoint: Callable[[RunSpec], None] | None = None) -> pd.DataFrame:
     """One run on its own: a group of one."""
     return train_group(config, [spec], [out_dir], threads, hook, on_checkpoint)[0]
-
-
-load_model = load_policy  # the name the scripts and tests use
