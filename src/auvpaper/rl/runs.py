@@ -33,7 +33,7 @@ def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str 
         raise ValueError(f"{len(seeds)} seeds need as many output folders and demonstration "
                          f"files, got {len(out_dirs)} and {len(demos_paths)}")
     if m.kind in ("magail", "bc") and any(p is None for p in demos_paths):
-        raise ConfigError(f"method {method!r} (kind {m['kind']}) needs demonstrations")
+        raise ConfigError(f"method {method!r} (kind {m.kind}) needs demonstrations")
     if m.kind == "bc":  # supervised and cheap: the seeds one after the other
         return [train_bc(config, load_demos(p), s, d, run=method, threads=threads)
                 for s, d, p in zip(seeds, out_dirs, demos_paths, strict=True)]

@@ -1,0 +1,24 @@
+"""Training runs of a named method: what run_group refuses before any training starts."""
+
+import pytest
+
+from auvpaper.config import ConfigError, load_config
+from auvpaper.rl.runs import run_group
+from conftest import CI_CONFIG
+
+
+@pytest.fixture(scope="module")
+def ci_config():
+    return load_config(CI_CONFIG)
+
+
+@pytest.mark.parametrize("kind", ["magail", "bc"])
+def test_a_method_that_imitates_needs_demonstrations(ci_config, tmp_path, kind):
+    method = next(name for name, m in ci_config.methods.items() if m.kind == kind)
+    with pytest.raises(ConfigError, match=f"method {method!r} \\(kind {kind}\\) needs demonstr"):
+        run_group(ci_config, method, [1], [tmp_path / "seed1"])
+
+
+def test_an_unknown_method_is_named(ci_config, tmp_path):
+    with pytest.raises(ConfigError, match="unknown method 'nope'"):
+        run_group(ci_config, "nope", [1], [tmp_path / "seed1"])
