@@ -3,7 +3,7 @@
 from auvpaper.bench import benchmark_tables
 from auvpaper.io import redirect_output
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    jobs, rules = benchmark_tables("benchmarks", snakemake.output.jobs,  # noqa: F821
-                                   snakemake.output.rules)  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    jobs, rules = benchmark_tables("benchmarks", snakemake.output.jobs,
+                                   snakemake.output.rules)
     print(rules.to_string())

@@ -14,8 +14,8 @@ from auvpaper.eval.claims import Study, claims_markdown, claims_tables, threshol
 from auvpaper.io import redirect_output, write_csv, write_text
 from auvpaper.roles import roles_from_config
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    i, p, out = snakemake.input, snakemake.params, snakemake.output  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    i, p, out = snakemake.input, snakemake.params, snakemake.output
     roles = roles_from_config(dict(p.roles), dict(p.methods), source="snakemake config")
     thresholds = thresholds_from_config(p.claims)
     selections = {int(k): pd.read_csv(f)

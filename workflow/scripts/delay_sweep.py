@@ -7,11 +7,11 @@ from auvpaper.eval.delay import TABLES, delay_sweep
 from auvpaper.io import redirect_output
 from auvpaper.rl.policy import load_policy
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    torch.set_num_threads(snakemake.threads)  # noqa: F821
-    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
-    models = {s: load_policy(config, f) for s, f in zip(snakemake.params.seeds,  # noqa: F821
-                                                        snakemake.input.finals, strict=True)}  # noqa: F821
-    outputs = {name: getattr(snakemake.output, name) for name in TABLES}  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    torch.set_num_threads(snakemake.threads)
+    config = from_dict(snakemake.config, source="snakemake config")
+    models = {s: load_policy(config, f) for s, f in zip(snakemake.params.seeds,
+                                                        snakemake.input.finals, strict=True)}
+    outputs = {name: getattr(snakemake.output, name) for name in TABLES}
     frames = delay_sweep(config, models, outputs)
     print(frames["episodes"].groupby("delay_s")[["success", "mean_tracking_error"]].mean())

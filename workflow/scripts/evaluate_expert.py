@@ -7,14 +7,14 @@ from auvpaper.eval.evaluate import evaluate
 from auvpaper.io import redirect_output
 from auvpaper.rl.experts import load_snapshots, pair_model, read_selection
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    torch.set_num_threads(snakemake.threads)  # noqa: F821
-    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
-    choice = read_selection(snakemake.input.selection)["optimal"]  # noqa: F821
-    model = pair_model(config, load_snapshots(snakemake.input.snapshots, config),  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    torch.set_num_threads(snakemake.threads)
+    config = from_dict(snakemake.config, source="snakemake config")
+    choice = read_selection(snakemake.input.selection)["optimal"]
+    model = pair_model(config, load_snapshots(snakemake.input.snapshots, config),
                        choice.leader_episode, choice.follower_episode)
-    traces = dict(zip(snakemake.params.tasks, snakemake.output.traces, strict=True))  # noqa: F821
-    replicate = int(snakemake.wildcards.replicate)  # noqa: F821
-    print(evaluate(config, model, "expert", replicate, traces, snakemake.output.metrics, {  # noqa: F821
+    traces = dict(zip(snakemake.params.tasks, snakemake.output.traces, strict=True))
+    replicate = int(snakemake.wildcards.replicate)
+    print(evaluate(config, model, "expert", replicate, traces, snakemake.output.metrics, {
         "leader_checkpoint_episode": choice.leader_episode,
         "follower_checkpoint_episode": choice.follower_episode}))

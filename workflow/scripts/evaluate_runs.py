@@ -14,11 +14,11 @@ from auvpaper.eval.evaluate import evaluate, group_runs
 from auvpaper.io import redirect_output
 from auvpaper.rl.policy import load_policy
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    torch.set_num_threads(snakemake.threads)  # noqa: F821
-    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
-    p, out = snakemake.params, snakemake.output  # noqa: F821
-    for run in group_runs(snakemake.input.finals, out.metrics, out.traces, p.tasks):  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    torch.set_num_threads(snakemake.threads)
+    config = from_dict(snakemake.config, source="snakemake config")
+    p, out = snakemake.params, snakemake.output
+    for run in group_runs(snakemake.input.finals, out.metrics, out.traces, p.tasks):
         model = load_policy(config, run.final)
         print(f"{p.name} seed {run.seed}:")
         print(evaluate(config, model, p.name, run.seed, run.traces, run.metrics,

@@ -10,9 +10,9 @@ from auvpaper.study import expert_of
 
 IMITATION_KINDS = ("magail", "bc")
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    p = snakemake.params  # noqa: F821
-    paths = list(snakemake.input.runs) + list(snakemake.input.experts)  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    p = snakemake.params
+    paths = list(snakemake.input.runs) + list(snakemake.input.experts)
     frame = pd.concat([pd.read_csv(f) for f in paths], ignore_index=True)
 
     def replicate(row):
@@ -22,5 +22,5 @@ with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
         return expert_of(int(row.seed), p.expert_seeds) if kind in IMITATION_KINDS else None
 
     frame["expert"] = pd.array([replicate(r) for r in frame.itertuples()], dtype="Int64")
-    write_csv(frame, snakemake.output.summary)  # noqa: F821
+    write_csv(frame, snakemake.output.summary)
     print(frame.groupby(["method", "task"])["success_rate"].mean())

@@ -6,10 +6,10 @@ metrics.csv), both in ``params.expert_seeds`` order (experts.seeds)."""
 from auvpaper.eval.experts import write_expert_table
 from auvpaper.io import redirect_output
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    i, p = snakemake.input, snakemake.params  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    i, p = snakemake.input, snakemake.params
     seeds = [int(k) for k in p.expert_seeds]
     table = write_expert_table(dict(zip(seeds, i.selections, strict=True)),
                                dict(zip(seeds, i.metrics, strict=True)),
-                               snakemake.output.csv)  # noqa: F821
+                               snakemake.output.csv)
     print(table.to_string())

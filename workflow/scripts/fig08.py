@@ -13,8 +13,8 @@ from auvpaper.io import redirect_output
 from auvpaper.plots.learning_curves import plot_learning_curves
 from auvpaper.roles import roles_from_config
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    p, i, out = snakemake.params, snakemake.input, snakemake.output  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    p, i, out = snakemake.params, snakemake.input, snakemake.output
     roles = roles_from_config(dict(p.roles), dict(p.method_settings), source="snakemake config")
     settings = thresholds_from_config(p.claims).bootstrap
     keys = [(m, s) for m in p.methods for s in p.seeds]

@@ -11,8 +11,8 @@ from auvpaper.config import Bootstrap
 from auvpaper.io import redirect_output
 from auvpaper.plots.delay import plot_delay
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    i, p = snakemake.input, snakemake.params  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    i, p = snakemake.input, snakemake.params
     frames = [pd.read_csv(f) for f in (i.example, i.steps, i.episodes)]
-    for path in snakemake.output:  # noqa: F821
+    for path in snakemake.output:
         plot_delay(*frames, path, p.method, Bootstrap(**p.bootstrap), p.statistic)

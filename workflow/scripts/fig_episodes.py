@@ -12,9 +12,9 @@ from auvpaper.io import redirect_output
 from auvpaper.plots.episodes import episode_trace, plot_time_series, plot_trajectories
 from auvpaper.roles import roles_from_config
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
-    p, i, out = snakemake.params, snakemake.input, snakemake.output  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    config = from_dict(snakemake.config, source="snakemake config")
+    p, i, out = snakemake.params, snakemake.input, snakemake.output
     roles = roles_from_config(dict(p.roles), dict(p.methods), source="snakemake config")
     period = config.sim.control_period_s
     files = {name: dict(zip(p.tasks, i[key], strict=True))

@@ -4,7 +4,7 @@ from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.plots.scenarios import plot_scenarios
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
-    plot_scenarios(config, list(snakemake.params.tasks), snakemake.output.figure)  # noqa: F821
-    print("drew", list(snakemake.params.tasks))  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    config = from_dict(snakemake.config, source="snakemake config")
+    plot_scenarios(config, list(snakemake.params.tasks), snakemake.output.figure)
+    print("drew", list(snakemake.params.tasks))

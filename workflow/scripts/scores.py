@@ -11,11 +11,11 @@ from auvpaper.io import redirect_output
 from auvpaper.plots.scores import plot_scores
 from auvpaper.roles import roles_from_config
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    p = snakemake.params  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    p = snakemake.params
     roles = roles_from_config(dict(p.roles), dict(p.methods), source="snakemake config")
     th = thresholds_from_config(p.claims)
-    training = pd.read_csv(snakemake.input.training)  # noqa: F821
+    training = pd.read_csv(snakemake.input.training)
     methods = [m for m in p.methods if m in set(training.method)]
-    for path in snakemake.output:  # noqa: F821
+    for path in snakemake.output:
         plot_scores(training, roles, methods, path, th.bootstrap, th.statistic)

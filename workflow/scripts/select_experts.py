@@ -6,10 +6,10 @@ from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.rl.experts import select
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    torch.set_num_threads(snakemake.threads)  # noqa: F821
-    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
-    choices = select(config, snakemake.input.snapshots,  # noqa: F821
-                     snakemake.output.selection, snakemake.output.candidates)  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    torch.set_num_threads(snakemake.threads)
+    config = from_dict(snakemake.config, source="snakemake config")
+    choices = select(config, snakemake.input.snapshots,
+                     snakemake.output.selection, snakemake.output.candidates)
     for choice in choices.values():
         print(choice)

@@ -11,10 +11,10 @@ from auvpaper.io import redirect_output
 from auvpaper.plots.tables import table3, write_table3
 from auvpaper.roles import roles_from_config
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    p = snakemake.params  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    p = snakemake.params
     roles = roles_from_config(dict(p.roles), dict(p.methods), source="snakemake config")
     settings = thresholds_from_config(p.claims).bootstrap
-    table = table3(pd.read_csv(snakemake.input.evaluation), list(p.tasks), roles, settings)  # noqa: F821
-    write_table3(table, snakemake.output.csv, snakemake.output.md)  # noqa: F821
+    table = table3(pd.read_csv(snakemake.input.evaluation), list(p.tasks), roles, settings)
+    write_table3(table, snakemake.output.csv, snakemake.output.md)
     print(table)

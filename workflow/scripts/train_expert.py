@@ -9,14 +9,14 @@ from auvpaper.io import redirect_output
 from auvpaper.rl.train import RunSpec, train_group
 from auvpaper.study import replicate_of_dir
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    config = from_dict(snakemake.config, source="snakemake config")
     e = config.experts
-    out_dirs = [Path(c).parent for c in snakemake.output.curves]  # noqa: F821
+    out_dirs = [Path(c).parent for c in snakemake.output.curves]
     seeds = [replicate_of_dir(d) for d in out_dirs]
     specs = [RunSpec(run="expert", seed=s, ppo=config.ppo[e.ppo], episodes=e.episodes,
                      checkpoint_every=e.checkpoint_every) for s in seeds]
-    curves = train_group(config, specs, out_dirs, threads=snakemake.threads)  # noqa: F821
+    curves = train_group(config, specs, out_dirs, threads=snakemake.threads)
     for s, curve in zip(seeds, curves, strict=True):
         print(f"expert seed {s}, last 100 episodes:")
         print(curve.tail(100)[["return_leader", "return_follower", "success"]].mean())

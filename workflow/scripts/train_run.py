@@ -12,20 +12,20 @@ from auvpaper.io import redirect_output
 from auvpaper.rl.runs import run_group
 from auvpaper.study import demos_path, expert_of, run_seed
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
-    p = snakemake.params  # noqa: F821
-    out_dirs = [Path(c).parent for c in snakemake.output.curves]  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    config = from_dict(snakemake.config, source="snakemake config")
+    p = snakemake.params
+    out_dirs = [Path(c).parent for c in snakemake.output.curves]
     seeds = [run_seed(d) for d in out_dirs]
     demos = None
-    if snakemake.input.demos:  # noqa: F821
+    if snakemake.input.demos:
         # each seed's own replicate's file, among the method's (auvpaper.study.expert_of)
         kind = config.methods[p.name]
         demos = [demos_path(expert_of(s, config.experts.seeds), kind.demos) for s in seeds]
-        missing = sorted(set(demos) - set(snakemake.input.demos))  # noqa: F821
+        missing = sorted(set(demos) - set(snakemake.input.demos))
         if missing:
             raise ValueError(f"rule inputs lack the demonstrations {missing}")
-    curves = run_group(config, p.name, seeds, out_dirs, demos, threads=snakemake.threads)  # noqa: F821
+    curves = run_group(config, p.name, seeds, out_dirs, demos, threads=snakemake.threads)
     for s, curve in zip(seeds, curves, strict=True):
         tail = curve.tail(max(1, len(curve) // 10))[["return_leader", "return_follower"]]
         print(f"{p.name} seed {s}, last 10 %:", tail.mean().round(2).to_dict())

@@ -17,8 +17,8 @@ from auvpaper.study import expert_of
 
 IMITATION_KINDS = ("magail", "bc")
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    p, i = snakemake.params, snakemake.input  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    p, i = snakemake.params, snakemake.input
     expert_seeds = list(p.expert_seeds)
     selections = dict(zip(expert_seeds, i.selections, strict=True))
     methods = p.methods
@@ -26,4 +26,4 @@ with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
     curves = dict(zip(keys, i.curves, strict=True))
     replicate = {(m, s): expert_of(s, expert_seeds) if methods[m]["kind"] in IMITATION_KINDS
                  else None for m, s in keys}
-    print(write_summary(curves, selections, replicate, snakemake.output.summary))  # noqa: F821
+    print(write_summary(curves, selections, replicate, snakemake.output.summary))
