@@ -192,7 +192,8 @@ networks:
 training:
   num_envs: 16               # parallel episodes per rollout (SPEC §7 prototype: 16)
   rollout_steps: 32          # control steps per rollout; 16 x 32 = 512 pairs, ~2 episodes
-  device: auto               # auto: CUDA when present, else CPU
+  device: cpu                # cpu: the compiled kernels, the pipeline's numbers; auto (CUDA
+                             # when present) or cuda[:N] run the torch reference paths instead
   log_every_s: 15.0          # progress line period in a rule's log
 
 experts:                     # SPEC §7: IPPO on the evaluation rewards, original task

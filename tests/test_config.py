@@ -28,6 +28,16 @@ def test_default_and_ci_configs_load():
     assert ci.calibration.duration_s < cfg.calibration.duration_s
 
 
+def test_training_device_is_cpu_unless_chosen(tmp_path):
+    """The CPU kernels give the pipeline's numbers; auto and cuda are explicit choices."""
+    assert load_config().training.device == "cpu"
+    for device in ("auto", "cuda", "cuda:1", "cpu"):
+        assert load_config(overrides={"training": {"device": device}}).training.device == device
+    path = write(tmp_path, {"training": {"device": "gpu"}})
+    with pytest.raises(ConfigError, match=r"training\.device.*gpu"):
+        load_config(path)
+
+
 def test_override_file_is_deep_merged(tmp_path):
     cfg = load_config(write(tmp_path, {"vehicle": {"rudder": {"area": 0.012}}}))
     assert cfg.vehicle.rudder.area == 0.012

@@ -128,6 +128,18 @@ def test_resume_state_of_another_run_is_refused(ci_config, tmp_path):
         train(ci_config, other, tmp_path)
 
 
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="no CUDA device on this machine")
+def test_a_run_trains_on_cuda_when_chosen(tmp_path):
+    """training.device: cuda runs the torch reference paths on the GPU; the outputs are the
+    same files, their tensors on the CPU."""
+    cuda = load_config(CI_CONFIG, overrides={"training": {"device": "cuda"}})
+    curve = train(cuda, spec(cuda, 12, 6), tmp_path)
+    assert curve.episode.tolist() == list(range(1, 13))
+    final = ckpt.load(tmp_path / "final.pt")["model"]
+    assert all(v.device.type == "cpu" for v in final.values())
+    assert load_policy(cuda, tmp_path / "final.pt").num_actions == (5, 10)
+
+
 def test_bad_checkpoints_are_named(ci_config, tmp_path):
     with pytest.raises(ckpt.CheckpointError, match="does not exist"):
         load_policy(ci_config, tmp_path / "none.pt")

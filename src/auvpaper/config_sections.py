@@ -270,7 +270,7 @@ class NetworkConfig:
 class TrainingConfig:
     num_envs: int
     rollout_steps: int
-    device: str
+    device: str  # cpu (config.yaml's default), or explicitly auto or cuda[:N]
     log_every_s: float
 
 

@@ -333,7 +333,9 @@ properties:
     properties:
       num_envs: {type: integer, minimum: 1}
       rollout_steps: {type: integer, minimum: 1}
-      device: {type: string, pattern: "^(auto|cpu|cuda(:[0-9]+)?)$"}
+      device: {type: string, pattern: "^(auto|cpu|cuda(:[0-9]+)?)$",
+               description: "cpu (the default in config.yaml: the compiled kernels give the
+                 pipeline's numbers), or an explicit auto (CUDA when present) or cuda[:N]"}
       log_every_s: {$ref: "#/$defs/positive"}
 
   experts:
