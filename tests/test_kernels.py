@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from auvpaper.config import PPOSettings
-from auvpaper.rl import ppo
+from auvpaper.rl import discriminator, ppo
 from auvpaper.rl.discriminator import Discriminators
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.optim import StackedAdam
@@ -62,50 +62,46 @@ def test_ppo_kernel_matches_autograd(activation):
         np.testing.assert_allclose(m_k.numpy(), m_r.numpy(), rtol=1e-3, atol=1e-9)
 
 
+class _Sampler:
+    """Expert pairs without demonstrations: random observations and leader actions."""
+
+    def __init__(self, generator):
+        self.generator = generator
+
+    def sample(self, size, flags=False):
+        return (torch.randn(AGENTS, size, 8, generator=self.generator),
+                torch.randint(0, 5, (AGENTS, size), generator=self.generator))
+
+
 def test_discriminator_kernel_matches_autograd():
-    """The MAGAIL hook's compiled and autograd discriminator steps give the same networks."""
-    from auvpaper.rl.magail import MagailHook
-    from auvpaper.rl.train import Rollout
-
-    class _Hook(MagailHook):  # the two update paths without a config or demonstrations
-        def __init__(self, seed):
-            self.settings = type("S", (), {"batch_size": 32, "updates_per_episode": 3})()
-            self.runs, self.obs_size = RUNS, 8
-            self.generators = [torch.Generator().manual_seed(seed + j) for j in range(RUNS)]
-            self.disc = Discriminators(8, (5, 10) * RUNS, (16, 16),
-                                       generator=torch.Generator().manual_seed(9))
-            self.opt = StackedAdam(self.disc.parameters(), RUNS, 1e-3, eps=1e-8)
-
-            class _Sampler:
-                def __init__(s, g):
-                    s.g = g
-
-                def sample(s, size, flags=False):
-                    return (torch.randn(AGENTS, size, 8, generator=s.g),
-                            torch.randint(0, 5, (AGENTS, size), generator=s.g))
-            self.samplers = [_Sampler(g) for g in self.generators]
-
-    kernel, reference = _Hook(0), _Hook(0)
+    """The compiled and autograd discriminator steps give the same networks, moments, step
+    counts and diagnostics; a run with no steps is untouched by both."""
+    kernel = Discriminators(8, (5, 10) * RUNS, (16, 16), generator=torch.Generator().manual_seed(9))
+    reference = copy.deepcopy(kernel)
+    opt_k = StackedAdam(kernel.parameters(), RUNS, 1e-3, eps=1e-8)
+    opt_r = StackedAdam(reference.parameters(), RUNS, 1e-3, eps=1e-8)
+    gens_k = [torch.Generator().manual_seed(j) for j in range(RUNS)]
+    gens_r = [torch.Generator().manual_seed(j) for j in range(RUNS)]
+    samplers_k, samplers_r = [_Sampler(g) for g in gens_k], [_Sampler(g) for g in gens_r]
     g = torch.Generator().manual_seed(4)
-    rollout = Rollout(torch.randn(RUNS * AGENTS, 64, 8, generator=g),
-                      torch.randint(0, 5, (RUNS * AGENTS, 64), generator=g),
-                      torch.zeros(RUNS * AGENTS, 64), np.zeros((4, RUNS * 16)), [2, 1],
-                      [True, True], 4, 16)
+    obs = torch.randn(RUNS * AGENTS, 64, 8, generator=g)
+    actions = torch.randint(0, 5, (RUNS * AGENTS, 64), generator=g)
     for counts in ([6, 3], [0, 4]):
-        before = {k: v.clone() for k, v in kernel.disc.state_dict().items()}
-        batches_k = kernel._batches(counts, 64, AGENTS)
-        batches_r = reference._batches(counts, 64, AGENTS)
-        for a, b in zip(batches_k, batches_r, strict=True):
-            assert torch.equal(a, b)
-        stats_k = kernel._update_compiled(rollout, counts, batches_k, AGENTS)
-        stats_r = reference._update_autograd(rollout, counts, batches_r, AGENTS)
+        before = {k: v.clone() for k, v in kernel.state_dict().items()}
+        stats_k = discriminator.update(kernel, opt_k, obs, actions, counts, gens_k, samplers_k, 32)
+        batches = discriminator.minibatch_pairs(gens_r, samplers_r, counts, AGENTS, 64, 8, 32)
+        stats_r = discriminator.update_autograd(reference, opt_r, obs, actions, counts, batches)
         np.testing.assert_allclose(stats_k.numpy(), stats_r.numpy(), rtol=1e-4, atol=1e-5)
-        for key, value in kernel.disc.state_dict().items():
-            np.testing.assert_allclose(value.numpy(), reference.disc.state_dict()[key].numpy(),
+        for key, value in kernel.state_dict().items():
+            np.testing.assert_allclose(value.numpy(), reference.state_dict()[key].numpy(),
                                        rtol=1e-4, atol=2e-6, err_msg=key)
             if counts[0] == 0:  # run 0's rows 0, 1 untouched
                 assert torch.equal(value[:2], before[key][:2]), key
-    assert kernel.opt.steps == reference.opt.steps == [6, 7]
+        if counts[0] == 0:
+            assert torch.isnan(stats_k[:2]).all() and torch.isnan(stats_r[:2]).all()
+    assert opt_k.steps == opt_r.steps == [6, 7]
+    for m_k, m_r in zip(opt_k.exp_avg_sq, opt_r.exp_avg_sq, strict=True):
+        np.testing.assert_allclose(m_k.numpy(), m_r.numpy(), rtol=1e-3, atol=1e-9)
 
 
 def test_sampling_kernel_matches_torch():

@@ -7,9 +7,17 @@ trained with Adam on binary cross-entropy (expert 1, policy 0), and the policy's
     r = -log(1 - D) = softplus(logit)        (Eq. 11 with E3's labels)
 
 which is finite for every logit and increasing in D.
+
+The update of a rollout, for K runs stacked like their policies (``auvpaper.rl.ppo``'s layout):
+run j's discriminators make ``num_updates[j]`` Adam steps, each on ``batch_size`` expert pairs and
+``batch_size`` of the rollout's policy pairs drawn with run j's generator. On the CPU the steps
+run in one compiled call (``kernels.discriminator_update``); elsewhere in ``update_autograd``,
+the reference the kernel is tested against.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -18,7 +26,11 @@ from torch import nn
 
 from auvpaper.data.demos import AGENTS, DemoFileError, Demonstrations
 from auvpaper.env.equations import normalise
-from auvpaper.rl.networks import BatchedMLP
+from auvpaper.rl import kernels
+from auvpaper.rl.networks import BatchedMLP, active_rows
+from auvpaper.rl.optim import StackedAdam
+
+STAT_NAMES = ("loss", "accuracy_expert", "accuracy_policy")
 
 
 def gail_reward(logits: torch.Tensor) -> torch.Tensor:
@@ -108,3 +120,78 @@ class ExpertSampler:
         if not flags:
             return torch.stack(obs), torch.stack(actions)
         return torch.stack(obs), torch.stack(actions), torch.stack(detected)
+
+
+@dataclass
+class Minibatches:
+    """Every discriminator step's pairs of one rollout, per (run, agent) row; U = max steps."""
+
+    policy_idx: torch.Tensor  # (K*A, U, b) indices of policy pairs into the rollout
+    expert_obs: torch.Tensor  # (K*A, U, b, obs) normalised expert observations
+    expert_actions: torch.Tensor  # (K*A, U, b)
+
+
+def minibatch_pairs(generators: list[torch.Generator], samplers: list[ExpertSampler],
+                    num_updates: list[int], agents: int, pairs: int, obs_size: int,
+                    batch_size: int) -> Minibatches:
+    """The pairs of every step, drawn per run in step order: run j's ``num_updates[j]`` steps
+    from its own generator (its policy pairs) and sampler (its expert pairs); the rest stay 0."""
+    runs, u_max = len(num_updates), max(num_updates, default=0)
+    idx = torch.zeros(runs * agents, u_max, batch_size, dtype=torch.int64)
+    e_obs = torch.zeros(runs * agents, u_max, batch_size, obs_size)
+    e_act = torch.zeros(runs * agents, u_max, batch_size, dtype=torch.int64)
+    for j, n in enumerate(num_updates):
+        rows = slice(j * agents, (j + 1) * agents)
+        for u in range(n):
+            idx[rows, u] = torch.randint(pairs, (agents, batch_size), generator=generators[j])
+            e_obs[rows, u], e_act[rows, u] = samplers[j].sample(batch_size, flags=False)
+    return Minibatches(idx, e_obs, e_act)
+
+
+def update(disc: Discriminators, optimizer: StackedAdam, obs: torch.Tensor,
+           actions: torch.Tensor, num_updates: list[int], generators: list[torch.Generator],
+           samplers: list[ExpertSampler], batch_size: int) -> torch.Tensor:
+    """The discriminator steps of one rollout (policy pairs ``obs`` (K*A, M, obs), ``actions``
+    (K*A, M)) for K runs at once. Returns (K*A, len(STAT_NAMES)), each the mean over that run's
+    steps (NaN for a run that made none)."""
+    ka, m = actions.shape
+    agents = ka // len(num_updates)
+    batches = minibatch_pairs(generators, samplers, num_updates, agents, m, obs.shape[2],
+                              batch_size)
+    if obs.device.type != "cpu":
+        return update_autograd(disc, optimizer, obs, actions, num_updates, batches)
+    sums = np.zeros((ka, len(STAT_NAMES)))
+    kernels.discriminator_update(
+        *optimizer.kernel_state(disc.net, num_updates), batches.policy_idx.numpy(),
+        np.ascontiguousarray(obs.numpy()), np.ascontiguousarray(actions.numpy()),
+        batches.expert_obs.numpy(), batches.expert_actions.numpy(), disc.width,
+        optimizer.betas[0], optimizer.betas[1], optimizer.eps, disc.net.activation_code, sums)
+    optimizer.advance(num_updates)
+    return _means(torch.from_numpy(sums).float(), num_updates, agents)
+
+
+def update_autograd(disc: Discriminators, optimizer: StackedAdam, obs: torch.Tensor,
+                    actions: torch.Tensor, num_updates: list[int],
+                    batches: Minibatches) -> torch.Tensor:
+    """``update`` with torch autograd (any device), on the pairs ``batches`` holds."""
+    ka = actions.shape[0]
+    agents = ka // len(num_updates)
+    sums = torch.zeros(ka, len(STAT_NAMES))
+    for u in range(max(num_updates, default=0)):
+        on = active_rows(num_updates, u, agents)
+        rows = on.rows.unsqueeze(1)
+        idx = batches.policy_idx[on.rows, u]
+        loss, acc_e, acc_p = disc.loss(batches.expert_obs[on.rows, u],
+                                       batches.expert_actions[on.rows, u],
+                                       obs[rows, idx], actions[rows, idx], on.select)
+        optimizer.zero_grad()
+        loss.sum().backward()
+        optimizer.step(on.runs)
+        sums[on.rows] += torch.stack([loss.detach(), acc_e, acc_p], dim=1)
+    return _means(sums, num_updates, agents)
+
+
+def _means(sums: torch.Tensor, num_updates: list[int], agents: int) -> torch.Tensor:
+    """Sums over each row's steps -> means (0/0 = NaN where a run made no step)."""
+    counts = torch.tensor(num_updates, dtype=torch.float32).repeat_interleave(agents)
+    return sums / counts.unsqueeze(1)

@@ -7,7 +7,7 @@ layout (run, agent), every minibatch step's forward pass, loss gradient, backwar
 clipping and Adam step, with the matrix products in BLAS. Each row is computed on its own from
 its own data, so a run's result does not depend on which other runs share the call.
 
-The arithmetic is ``ppo.update_autograd``'s and ``Discriminators.loss``'s (the readable,
+The arithmetic is ``ppo.update_autograd``'s and ``discriminator.update_autograd``'s (the readable,
 device-generic reference; ``tests/test_kernels.py`` checks the two agree), and Adam is
 ``torch.optim.Adam``'s: m = b1 m + (1 - b1) g, v = b2 v + (1 - b2) g^2,
 p -= lr / (1 - b1^t) * m / (sqrt(v) / sqrt(1 - b2^t) + eps).

@@ -24,7 +24,7 @@ from auvpaper.data.demos import Demonstrations
 from auvpaper.env.equations import observation_scale
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
-from auvpaper.rl import kernels
+from auvpaper.rl import discriminator
 from auvpaper.rl.discriminator import Discriminators, ExpertSampler, gail_reward
 from auvpaper.rl.networks import run_state, stack_runs
 from auvpaper.rl.optim import StackedAdam
@@ -66,7 +66,6 @@ class MagailHook(RewardHook):
         scale = observation_scale(config)
         self.samplers = [ExpertSampler(d, scale, sampling, g)
                          for d, g in zip(demos, self.generators, strict=True)]
-        self.obs_size = obs_size
         self.num_envs = num_envs
         self.running = np.zeros((self.runs, num_envs, 2, 2))  # (K, N, agent, [D, eval return])
         # per run, one row per finished episode: [d_L, e_L, d_F, e_F]
@@ -76,16 +75,11 @@ class MagailHook(RewardHook):
 
     def rewards(self, rollout: Rollout) -> torch.Tensor:
         s = self.settings
-        ka, m = rollout.actions.shape
-        a_n = ka // self.runs
+        a_n = rollout.actions.shape[0] // self.runs
         counts = [s.updates_per_episode * max(1, e) if t else 0
                   for e, t in zip(rollout.episodes, rollout.training, strict=True)]
-        batches = self._batches(counts, m, a_n)
-        if rollout.obs.device.type == "cpu":
-            stats = self._update_compiled(rollout, counts, batches, a_n)
-        else:
-            stats = self._update_autograd(rollout, counts, batches, a_n)
-        stats /= torch.tensor(counts, dtype=torch.float32).repeat_interleave(a_n)
+        stats = discriminator.update(self.disc, self.opt, rollout.obs, rollout.actions, counts,
+                                     self.generators, self.samplers, s.batch_size)
         with torch.no_grad():
             reward = gail_reward(self.disc(rollout.obs, rollout.actions))
         for j in range(self.runs):
@@ -100,60 +94,9 @@ class MagailHook(RewardHook):
             for k, agent in enumerate(AGENTS):
                 r = j * a_n + k
                 self.rows[j].append([self.updates[j], len(self.finished[j]), agent,
-                                     float(stats[0, r]), float(stats[1, r]), float(stats[2, r]),
+                                     float(stats[r, 0]), float(stats[r, 1]), float(stats[r, 2]),
                                      float(reward[r].mean()), corr[k]])
         return reward
-
-    def _batches(self, counts: list[int], pairs: int, a_n: int):
-        """Every discriminator step's pairs for this rollout, drawn per run with its own
-        generator in step order: policy pair indices (K*A, U, b) into the rollout and expert
-        observations (K*A, U, b, obs) and actions (K*A, U, b); U = max(counts)."""
-        b, u_max = self.settings.batch_size, max(counts, default=0)
-        idx = torch.zeros(self.runs * a_n, u_max, b, dtype=torch.int64)
-        e_obs = torch.zeros(self.runs * a_n, u_max, b, self.obs_size)
-        e_act = torch.zeros(self.runs * a_n, u_max, b, dtype=torch.int64)
-        for j, n in enumerate(counts):
-            rows = slice(j * a_n, (j + 1) * a_n)
-            for u in range(n):
-                idx[rows, u] = torch.randint(pairs, (a_n, b), generator=self.generators[j])
-                e_obs[rows, u], e_act[rows, u] = self.samplers[j].sample(b, flags=False)
-        return idx, e_obs, e_act
-
-    def _update_compiled(self, rollout: Rollout, counts: list[int], batches, a_n: int):
-        """All the rollout's discriminator steps in one compiled call (``kernels``)."""
-        stats = np.zeros((self.runs * a_n, 3))
-        idx, e_obs, e_act = batches
-        kernels.discriminator_update(
-            *self.opt.kernel_state(self.disc.net, counts), idx.numpy(),
-            np.ascontiguousarray(rollout.obs.numpy()),
-            np.ascontiguousarray(rollout.actions.numpy()), e_obs.numpy(), e_act.numpy(),
-            self.disc.width, self.opt.betas[0], self.opt.betas[1], self.opt.eps,
-            self.disc.net.activation_code, stats)
-        self.opt.advance(counts)
-        return torch.from_numpy(stats.T.copy()).float()  # (3, K*A) sums over the steps
-
-    def _update_autograd(self, rollout: Rollout, counts: list[int], batches, a_n: int):
-        """The same steps with torch autograd (any device): the kernel's reference."""
-        ka = self.runs * a_n
-        idx_all, e_obs_all, e_act_all = batches
-        stats = torch.zeros(3, ka)
-        for u in range(max(counts, default=0)):
-            active = [u < c for c in counts]
-            on = [j for j in range(self.runs) if active[j]]
-            # only the active runs' discriminators run (a run past its count makes no step)
-            sel = None if len(on) == self.runs else torch.tensor(
-                [j * a_n + a for j in on for a in range(a_n)])
-            rows = (torch.arange(ka) if sel is None else sel).unsqueeze(1)
-            net_rows = rows.squeeze(1)
-            idx = idx_all[net_rows, u]
-            loss, acc_e, acc_p = self.disc.loss(e_obs_all[net_rows, u], e_act_all[net_rows, u],
-                                                rollout.obs[rows, idx], rollout.actions[rows, idx],
-                                                sel)
-            self.opt.zero_grad()
-            loss.sum().backward()
-            self.opt.step(active)
-            stats[:, net_rows] += torch.stack([loss.detach(), acc_e, acc_p])
-        return stats
 
     def _track_returns(self, j: int, reward, env_rewards, ended: np.ndarray,
                        t_steps: int) -> None:

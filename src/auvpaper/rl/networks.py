@@ -9,6 +9,7 @@ products, so one call serves both; no parameter or gradient is shared between th
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 import torch
@@ -203,6 +204,25 @@ def run_rows(leading: int, runs: int, run: int, agents: int = 2) -> torch.Tensor
     """The rows of ``run_slices`` as one index tensor."""
     return torch.cat([torch.arange(s.start, s.stop)
                       for s in run_slices(leading, runs, run, agents)])
+
+
+class ActiveRows(NamedTuple):
+    """The runs that make one minibatch step and their rows of a stacked network."""
+
+    runs: list[bool]  # per run: it makes this step
+    select: torch.Tensor | None  # the active (run, agent) rows; None when every run is active
+    rows: torch.Tensor  # the active rows as indices (every row when every run is active)
+
+
+def active_rows(num_updates: list[int], step: int, agents: int) -> ActiveRows:
+    """Who makes minibatch step ``step`` when run j makes ``num_updates[j]`` steps: a run past
+    its count is not computed at all (no forward pass, no gradient, no optimiser step)."""
+    runs = [step < n for n in num_updates]
+    on = [j for j, active in enumerate(runs) if active]
+    select = None if len(on) == len(runs) else torch.tensor(
+        [j * agents + a for j in on for a in range(agents)])
+    rows = torch.arange(len(runs) * agents) if select is None else select
+    return ActiveRows(runs, select, rows)
 
 
 def run_state(state: dict, runs: int, run: int) -> dict:

@@ -16,7 +16,7 @@ import torch
 
 from auvpaper.config import PPOSettings
 from auvpaper.rl import kernels
-from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.networks import ActorCritic, active_rows
 from auvpaper.rl.optim import StackedAdam
 
 
@@ -134,14 +134,9 @@ def update_autograd(model: ActorCritic, optimizer: StackedAdam, batch: Batch,
     size = min(settings.minibatch_size, m)
     stats = torch.zeros(ka, len(STAT_NAMES))
     for u in range(max(num_updates, default=0)):
-        active = [u < n for n in num_updates]
-        on = [j for j in range(runs) if active[j]]
-        # the active runs' (run, agent) rows; a run past its count is not computed at all
-        sel = None if len(on) == runs else torch.tensor(
-            [j * agents + a for j in on for a in range(agents)])
-        rows = (torch.arange(ka) if sel is None else sel).unsqueeze(1)
-        idx = draws[rows.squeeze(1), u].argsort(dim=1, stable=True)[:, :size].to(
-            batch.obs.device)
+        on = active_rows(num_updates, u, agents)
+        rows = on.rows.unsqueeze(1)
+        idx = draws[on.rows, u].argsort(dim=1, stable=True)[:, :size].to(batch.obs.device)
         obs = batch.obs[rows, idx]
         act = batch.actions[rows, idx]
         adv = batch.advantages[rows, idx]
@@ -149,7 +144,7 @@ def update_autograd(model: ActorCritic, optimizer: StackedAdam, batch: Batch,
         old = batch.logp[rows, idx]
         if settings.normalize_advantages:
             adv = (adv - adv.mean(1, keepdim=True)) / (adv.std(1, keepdim=True) + 1e-8)
-        logp_all, value = model.forward_t(obs, sel)  # (rows, width, size), (rows, size)
+        logp_all, value = model.forward_t(obs, on.select)  # (rows, width, size), (rows, size)
         logp = logp_all.gather(1, act.unsqueeze(1)).squeeze(1)
         ratio = (logp - old).exp()
         surrogate = torch.min(ratio * adv, ratio.clamp(1 - settings.clip, 1 + settings.clip) * adv)
@@ -160,13 +155,12 @@ def update_autograd(model: ActorCritic, optimizer: StackedAdam, batch: Batch,
         optimizer.zero_grad()
         loss.sum().backward()  # runs and agents are independent terms
         grad_norm = _clip_per_network(model, settings.max_grad_norm)
-        optimizer.step(active)
+        optimizer.step(on.runs)
         with torch.no_grad():
             clipped = ((ratio - 1).abs() > settings.clip).float().mean(1)
             approx_kl = ((ratio - 1) - (logp - old)).mean(1)
-            net_rows = rows.squeeze(1)
             step = torch.stack([policy_loss, value_loss, entropy, clipped, approx_kl,
-                                grad_norm[net_rows], grad_norm[ka + net_rows]], dim=1)
-            stats[net_rows] += step.detach()
+                                grad_norm[on.rows], grad_norm[ka + on.rows]], dim=1)
+            stats[on.rows] += step.detach()
     counts = torch.tensor(num_updates, dtype=torch.float32).repeat_interleave(agents)
     return stats / counts.unsqueeze(1)  # 0/0 = NaN where a run made no step
