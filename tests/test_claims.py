@@ -8,20 +8,19 @@ import pytest
 import synthetic as syn
 import yaml
 
-from auvpaper.config import load_config
-from auvpaper.eval.claims import (
+from auvpaper.config import Thresholds, load_config
+from auvpaper.eval.claims import CLAIMS, thresholds_from_config
+from auvpaper.eval.stats import Bootstrap, iqm
+from auvpaper.eval.verdicts import (
     CLAIM_COLUMNS,
     INCONCLUSIVE,
     NOT_SUPPORTED,
     SUPPORTED,
     Study,
-    Thresholds,
-    claims_markdown,
     claims_tables,
     halves,
-    thresholds_from_config,
 )
-from auvpaper.eval.stats import Bootstrap, iqm
+from auvpaper.plots.tables import claims_markdown
 from auvpaper.roles import roles_from_config
 
 FAST = Thresholds(0.95, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=1000))
@@ -39,7 +38,7 @@ def verdicts(table: pd.DataFrame) -> dict[str, str]:
 
 @pytest.fixture(scope="module")
 def paper_like():
-    return claims_tables(study(syn.scenario(paper_like=True)))
+    return claims_tables(CLAIMS, study(syn.scenario(paper_like=True)))
 
 
 def test_paper_like_results_support_every_claim_stably(paper_like):
@@ -70,7 +69,7 @@ def test_parts_carry_the_per_seed_values_estimates_and_ci(paper_like):
 
 
 def test_contrary_results_are_not_supported():
-    table, _ = claims_tables(study(syn.scenario(paper_like=False)))
+    table, _ = claims_tables(CLAIMS, study(syn.scenario(paper_like=False)))
     v = verdicts(table)
     for claim in ("C1", "C2", "C5", "C6", "C7", "C8", "C9", "C10"):
         assert v[claim] == NOT_SUPPORTED, claim
@@ -83,7 +82,7 @@ def test_overlapping_methods_are_inconclusive_with_a_detectable_difference():
     training, evaluation, delays, sel = syn.scenario(paper_like=True)
     auc = {m: (0.5, 0.5) for m in syn.METHODS}
     final = {m: (0.9, 0.9) for m in syn.METHODS}
-    table, parts = claims_tables(study((syn.training(final, auc, spread=0.2), evaluation,
+    table, parts = claims_tables(CLAIMS, study((syn.training(final, auc, spread=0.2), evaluation,
                                         delays, sel)))
     c1 = table.set_index("claim").loc["C1"]
     assert c1.verdict == INCONCLUSIVE
@@ -105,7 +104,7 @@ def test_a_claim_carried_by_half_the_seeds_is_unstable():
     tables[0] = syn.training(final, auc, spread=0.001, per_seed=boost)
     mean_stat = Thresholds(0.95, 2.0, 0.10, 0.05, 0.05, statistic="mean",
                            bootstrap=Bootstrap(resamples=1000))
-    table, _ = claims_tables(study(tables, mean_stat))
+    table, _ = claims_tables(CLAIMS, study(tables, mean_stat))
     c1 = table.set_index("claim").loc["C1"]
     assert c1.verdict == SUPPORTED
     assert c1.verdict_first_half == SUPPORTED and c1.verdict_second_half == NOT_SUPPORTED
@@ -120,7 +119,7 @@ def test_a_claim_that_rests_on_one_expert_replicate_is_flagged():
     boost = {("magail_optimal", s): 0.2 for s in syn.SEEDS
              if syn.replicate("magail_optimal", s) != 2}
     tables[0] = syn.training(final, auc, spread=0.001, per_seed=boost)
-    table, _ = claims_tables(study(tables))
+    table, _ = claims_tables(CLAIMS, study(tables))
     c1 = table.set_index("claim").loc["C1"]
     assert not c1.replicates_agree
     assert c1.replicates.startswith("e0: +0.2 (supported); e1: +0.2 (supported); e2: -")
@@ -130,26 +129,26 @@ def test_thresholds_fail_when_their_ci_lies_beyond_them():
     training, evaluation, delays, sel = syn.scenario(paper_like=True)
     low = evaluation.copy()
     low.loc[(low.method == "ippo") & (low.task == "original"), "success_rate"] = 0.80
-    v = verdicts(claims_tables(study((training, low, delays, sel)))[0])
+    v = verdicts(claims_tables(CLAIMS, study((training, low, delays, sel)))[0])
     assert v["C5"] == NOT_SUPPORTED and v["C8"] == NOT_SUPPORTED
     strict = Thresholds(0.995, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=1000))
-    v = verdicts(claims_tables(study((training, evaluation, delays, sel), strict))[0])
+    v = verdicts(claims_tables(CLAIMS, study((training, evaluation, delays, sel), strict))[0])
     assert v["C5"] == NOT_SUPPORTED  # 0.99 with a tight CI is below 0.995
 
 
 def test_delay_claim_uses_the_slope_over_seeds():
     training, evaluation, delays, sel = syn.scenario(paper_like=True)
-    _, parts = claims_tables(study((training, evaluation, delays, sel)))
+    _, parts = claims_tables(CLAIMS, study((training, evaluation, delays, sel)))
     slope = parts[(parts.subset == "all") & (parts.claim == "C10")].iloc[0]
     assert slope.point == pytest.approx(0.03 / 1.0 * (1.0 / 1.0), rel=0.35)  # 0.05->0.08 in 1 s
     flat = delays.copy()
     flat["mean_tracking_error"] = 0.05 + 0.01 * (flat.seed % 2 - 0.5)  # no trend, seed noise
-    v = verdicts(claims_tables(study((training, evaluation, flat, sel)))[0])
+    v = verdicts(claims_tables(CLAIMS, study((training, evaluation, flat, sel)))[0])
     assert v["C10"] == INCONCLUSIVE
 
 
 def test_one_seed_gives_no_interval_and_no_verdict():
-    table, _ = claims_tables(study(syn.scenario(paper_like=True, seeds=[1])))
+    table, _ = claims_tables(CLAIMS, study(syn.scenario(paper_like=True, seeds=[1])))
     assert (table.verdict == INCONCLUSIVE).all()
     assert not table.stable.any()  # the second half has no seed: nothing replicates
 
@@ -159,7 +158,7 @@ def test_parts_do_not_depend_on_what_a_subset_holds():
     training, evaluation, delays, sel = syn.scenario(paper_like=True, seeds=[1, 2])
     evaluation.loc[evaluation.method == "expert", "seed"] = np.nan  # today's expert rows
     delays = delays[delays.seed == 1]
-    table, parts = claims_tables(study((training, evaluation, delays, sel)))
+    table, parts = claims_tables(CLAIMS, study((training, evaluation, delays, sel)))
     c10 = parts[parts.claim == "C10"]
     assert c10.groupby("subset").size().nunique() == 1  # 1 slope + 4 delays in every subset
     assert not table.set_index("claim").loc["C10", "stable"]
@@ -219,5 +218,5 @@ def test_runs_that_never_reach_90_percent_are_named_not_shown_as_a_number():
     training.loc[sub, "episodes_to_90pct"] = float("nan")
     training.loc[sub & (training.agent == "leader") & (training.seed == 1),
                  "episodes_to_90pct"] = 700.0
-    c3 = claims_tables(study((training, *rest)))[0].set_index("claim").loc["C3", "ours"]
+    c3 = claims_tables(CLAIMS, study((training, *rest)))[0].set_index("claim").loc["C3", "ours"]
     assert "leader magail_suboptimal iqm 3001 (9 of 10 seeds never; counted as budget + 1)" in c3

@@ -9,9 +9,11 @@ import pytest
 import synthetic as syn
 
 from auvpaper.config import Thresholds
-from auvpaper.eval.claims import Study, claims_markdown, claims_tables
+from auvpaper.eval.claims import CLAIMS
 from auvpaper.eval.experts import AGGREGATES, expert_table, experts_markdown, write_expert_table
 from auvpaper.eval.stats import Bootstrap
+from auvpaper.eval.verdicts import Study, claims_tables
+from auvpaper.plots.tables import claims_markdown
 
 FAST = Thresholds(0.95, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=200))
 
@@ -108,8 +110,8 @@ def test_markdown_shows_each_replicate_and_the_spread(table):
 
 
 def test_claims_markdown_shows_the_experts_spread(table):
-    claims = claims_tables(Study(*syn.scenario(True), syn.ROLES, syn.DEMOS, "magail_optimal",
-                                 FAST))[0]
+    study = Study(*syn.scenario(True), syn.ROLES, syn.DEMOS, "magail_optimal", FAST)
+    claims = claims_tables(CLAIMS, study)[0]
     md = claims_markdown(claims, FAST, table)
     assert "Expert replicates (`results/summary/experts.csv`)" in md
     assert experts_markdown(table).rstrip() in md

@@ -10,8 +10,10 @@ Outputs: ``csv`` (one row per claim), ``md``, ``parts`` (one row per claim part 
 
 import pandas as pd
 
-from auvpaper.eval.claims import Study, claims_markdown, claims_tables, thresholds_from_config
+from auvpaper.eval.claims import CLAIMS, thresholds_from_config
+from auvpaper.eval.verdicts import Study, claims_tables
 from auvpaper.io import redirect_output, write_csv, write_text
+from auvpaper.plots.tables import claims_markdown
 from auvpaper.roles import roles_from_config
 
 with redirect_output(snakemake.log[0]):
@@ -23,7 +25,7 @@ with redirect_output(snakemake.log[0]):
     demos = {m: v["demos"] for m, v in p.methods.items() if v.get("demos")}
     study = Study(pd.read_csv(i.training), pd.read_csv(i.evaluation), pd.read_csv(i.delays),
                   selections, roles, demos, p.delay_method, thresholds)
-    table, parts = claims_tables(study)
+    table, parts = claims_tables(CLAIMS, study)
     for frame, path in ((table, out.csv), (parts, out.parts)):
         write_csv(frame, path)
     write_text(out.md, claims_markdown(table, thresholds, pd.read_csv(i.experts)))

@@ -1,5 +1,6 @@
-"""Table 3: success rates of the final policies on the three tasks, with a 95 % bootstrap CI
-over seeds per cell (:mod:`auvpaper.eval.table3`), beside the paper's."""
+"""The tables as files: Table 3 (success rates of the final policies on the three tasks, with a
+95 % bootstrap CI over seeds per cell (:mod:`auvpaper.eval.table3`), beside the paper's) and
+the claims table in markdown (:mod:`auvpaper.eval.verdicts`)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,8 @@ import os
 
 import pandas as pd
 
+from auvpaper.config import Thresholds  # config key claims
+from auvpaper.eval.experts import experts_markdown
 from auvpaper.eval.stats import Bootstrap
 from auvpaper.eval.table3 import PAPER_ALGORITHMS, PAPER_TABLE3, paper_rate, success_cell
 from auvpaper.io import write_text
@@ -16,7 +19,7 @@ from auvpaper.roles import Roles
 TABLE3_COLUMNS = ["task", "algorithm", "method", "success_rate", "success_rate_low",
                   "success_rate_high", "episodes", "paper_success_rate", "success_rate_min",
                   "success_rate_max", "seeds", "greedy"]
-__all__ = ["PAPER_TABLE3", "TABLE3_COLUMNS", "table3", "write_table3"]
+__all__ = ["PAPER_TABLE3", "TABLE3_COLUMNS", "claims_markdown", "table3", "write_table3"]
 
 
 def table3(evaluation: pd.DataFrame, tasks: list[str], roles: Roles,
@@ -54,3 +57,52 @@ def write_table3(table: pd.DataFrame, csv_path: str | os.PathLike,
                  "Rate: mean over seeds; CI: 95 % percentile bootstrap over seeds. Paper: Fang "
                  "et al. (2022), Table 3.")
     write_text(md_path, "\n".join(lines) + "\n")
+
+
+def claims_markdown(table: pd.DataFrame, thresholds: Thresholds,
+                    experts: pd.DataFrame | None = None) -> str:
+    """The claims table, the replication check and the verdict rule in markdown; with
+    ``experts`` (results/summary/experts.csv) also the expert replicates' spread, which the
+    normalised scores and C4 are measured against."""
+    def cell(text) -> str:
+        return str(text).replace("|", "\\|")
+
+    lines = ["| claim | statement | ours | 95 % CI | P(improvement) [95 % CI] | paper | verdict |",
+             "|---|---|---|---|---|---|---|"]
+    for r in table.itertuples():
+        lines.append(f"| {r.claim} | {cell(r.statement)} | {cell(r.ours)} | {cell(r.ci)} | "
+                     f"{cell(r.p_improvement)} | {cell(r.paper)} | **{r.verdict}** |")
+    seeds = table.seeds.iloc[0] if len(table) else ""
+    lines += ["", f"Replication check: seeds {seeds}; first half "
+              f"{table.first_half.iloc[0] if len(table) else ''}, second half "
+              f"{table.second_half.iloc[0] if len(table) else ''}.", "",
+              "| claim | verdict | first half | second half | stable | per expert replicate "
+              "(first part's estimate, verdict) | replicates agree | detectable difference "
+              "(open parts: CI half-width) |", "|---|---|---|---|---|---|---|---|"]
+    for r in table.itertuples():
+        lines.append(f"| {r.claim} | {r.verdict} | {r.verdict_first_half} | "
+                     f"{r.verdict_second_half} | {'yes' if r.stable else '**no**'} | "
+                     f"{cell(r.replicates)} | {'yes' if r.replicates_agree else '**no**'} | "
+                     f"{cell(r.detectable)} |")
+    b = thresholds.bootstrap
+    lines += ["", f"Verdict rule: each part of a claim has a {100 * b.confidence:.0f} % "
+              f"percentile bootstrap CI over seeds ({b.resamples} resamples, seed {b.seed}) of "
+              f"the {thresholds.statistic} (Table 3 cells: the mean); a claim is supported when "
+              "every part's CI lies on the claim's side, not supported when some part's CI lies "
+              "wholly on the other side, inconclusive otherwise. Stable: neither half of the "
+              "seeds has a CI or a point estimate on the other side from the whole's estimate. "
+              f"Thresholds (config claims): success rate > {thresholds.success_rate}, mean "
+              f"|g_F - 15| < {thresholds.follower_distance_error_m} m, Table 3 within "
+              f"{100 * thresholds.table3_points:.0f} points, at most "
+              f"{100 * thresholds.above_expert:.0f} % above the demonstrating expert, "
+              f"'comparable' within {thresholds.comparable_margin} of the expert's return "
+              "(auvpaper/eval/claims.py)."]
+    if experts is not None:
+        lines += ["", "Expert replicates (`results/summary/experts.csv`): each replicate's "
+                  "optimal and sub-optimal pair as selected (joint rollouts, "
+                  "`results/experts/e{k}/selection.csv`) and the optimal pair's evaluation "
+                  "(`results/eval/expert/e{k}/metrics.csv`); then the mean, min, max and "
+                  "standard deviation over the replicates. Every imitation run is normalised "
+                  "by its own replicate's optimal return, IPPO by their mean.", "",
+                  experts_markdown(experts).rstrip()]
+    return "\n".join(lines) + "\n"

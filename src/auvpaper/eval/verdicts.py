@@ -1,0 +1,324 @@
+"""The verdict machinery of the claims table (SPEC §11): parts, their combination into a
+verdict, and the replication check; the claims themselves are in :mod:`auvpaper.eval.claims`.
+
+A claim has *parts*, each one statistic with the region where the claim holds:
+- a comparison of two methods (``compare``): the difference of their statistic over seeds (IQM
+  by default, config ``claims.statistic``) must be > 0 (or < 0 where smaller is better); the
+  probability of improvement is reported beside it;
+- an equivalence (``comparable``): the difference lies within +- ``comparable_margin``;
+- a threshold (``threshold``): a method's statistic above or below a config value (``claims``).
+Every part has a 95 % bootstrap CI over seeds (:mod:`auvpaper.eval.stats`). A part *holds*
+when its CI lies inside its region, is *contradicted* when its CI lies wholly outside, else is
+*open*. A claim is ``supported`` when every part holds, ``not supported`` when some part is
+contradicted, else ``inconclusive``; then the table gives the CI half-width of the open parts,
+the difference the study could have detected.
+
+Replication check (Henderson et al. 2018): every claim is judged again on the first and the
+second half of the sorted seeds, and on the runs of each expert replicate (IPPO runs, which
+have no expert, are kept whole). A verdict is ``stable`` when neither half contradicts the whole:
+no half's CI lies on the other side of a part's region from the whole's point estimate, and both
+halves' point estimates lie on the whole's side. ``replicates_agree`` applies the same test to
+the expert replicates.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+import numpy as np
+import pandas as pd
+
+from auvpaper.config import Thresholds  # config key claims
+from auvpaper.eval.stats import Estimate, Interval, difference, estimate
+from auvpaper.eval.stats import probability_of_improvement as p_improvement
+from auvpaper.roles import Roles
+
+SUPPORTED, NOT_SUPPORTED, INCONCLUSIVE = "supported", "not supported", "inconclusive"
+RESULTS = {1: "holds", -1: "contradicted", 0: "open"}  # of one part
+CLAIM_COLUMNS = ["claim", "statement", "statistic", "ours", "ci", "p_improvement", "detectable",
+                 "paper", "verdict", "seeds", "first_half", "verdict_first_half", "second_half",
+                 "verdict_second_half", "stable", "replicates", "replicates_agree"]
+PART_COLUMNS = ["subset", "claim", "part", "unit", "method_a", "method_b", "n_a", "n_b",
+                "mean_a", "iqm_a", "mean_b", "iqm_b", "point", "low", "high", "lower", "upper",
+                "p_improvement", "p_low", "p_high", "result", "values_a", "values_b"]
+EXPERT_METHOD = "expert"  # evaluation rows of the experts themselves
+TASK_ORDER = ("original", "continuous", "dense_closure")
+
+
+
+@dataclass(frozen=True)
+class Part:
+    """One statistic of a claim with its CI and the region (lower, upper) where the claim
+    holds; for comparisons ``a`` and ``b`` are the two methods, for thresholds ``b`` is None."""
+
+    name: str
+    unit: str
+    a: Estimate
+    b: Estimate | None
+    value: Interval
+    lower: float
+    upper: float
+    method_a: str = ""
+    method_b: str = ""
+    p_improvement: Interval | None = None  # P(a better than b) with its CI, comparisons only
+    values_a: tuple = ()
+    values_b: tuple = ()
+
+    @property
+    def result(self) -> int:
+        """+1 the CI lies inside the region, -1 wholly outside, 0 open (or no CI)."""
+        lo, hi = self.value.low, self.value.high
+        if not (np.isfinite(lo) and np.isfinite(hi)):
+            return 0
+        if self.lower < lo and hi < self.upper:
+            return 1
+        if hi < self.lower or lo > self.upper:
+            return -1
+        return 0
+
+    @property
+    def side(self) -> int:
+        """+1 when the point estimate lies inside the region, else -1."""
+        return 1 if self.lower < self.value.point < self.upper else -1
+
+
+def combine(results: list[int]) -> str:
+    if any(r < 0 for r in results):
+        return NOT_SUPPORTED
+    if results and all(r > 0 for r in results):
+        return SUPPORTED
+    return INCONCLUSIVE
+
+
+def contradicts(whole: list[Part], sub: list[Part]) -> bool:
+    """Does ``sub`` (a half, a replicate) contradict ``whole``: a CI on the other side of a
+    part's region from the whole's point estimate, or a point estimate on the other side?
+    A subset without values for a part (no seed left) cannot confirm it and counts as
+    contradicting."""
+    for w, s in zip(whole, sub, strict=True):
+        if not np.isfinite(s.value.point) or s.side != w.side or s.result == -w.side:
+            return True
+    return False
+
+
+@dataclass
+class Study:
+    """The pipeline's tables, the roles and the thresholds; :meth:`subset` keeps some seeds or
+    one expert replicate."""
+
+    training: pd.DataFrame    # results/summary/training.csv
+    evaluation: pd.DataFrame  # results/eval/summary.csv
+    delays: pd.DataFrame      # results/delay/episodes.csv
+    selections: dict[int, pd.DataFrame]  # replicate -> its selection.csv
+    roles: Roles
+    demos: dict[str, str]     # imitation method -> "optimal" | "suboptimal" (config methods)
+    delay_method: str         # config delay_sweep.method
+    thresholds: Thresholds
+
+    def __post_init__(self):
+        # what the claims' parts range over is fixed by the whole study, not by a subset
+        self.tasks = [t for t in TASK_ORDER if t in set(self.evaluation.task)]
+        self.delay_values = sorted(float(d) for d in self.delays.delay_s.unique())
+        experts = self.training[["method", "seed", "expert"]].drop_duplicates(["method", "seed"])
+        self.evaluation = _with_expert(self.evaluation, experts, "evaluation summary")
+        d = self.delays.assign(method=self.delay_method)
+        self.delays = _with_expert(d, experts, "delay episodes")
+
+    def seeds(self) -> list[int]:
+        return sorted(int(s) for s in self.training.seed.unique())
+
+    def replicates(self) -> list[int]:
+        return sorted(int(k) for k in self.training.expert.dropna().unique())
+
+    def subset(self, seeds: list[int] | None = None, replicate: int | None = None) -> Study:
+        def keep(t: pd.DataFrame) -> pd.DataFrame:
+            m = pd.Series(True, index=t.index)
+            if seeds is not None:
+                m &= t.seed.isin(seeds) | (t.method == EXPERT_METHOD)
+            if replicate is not None:
+                m &= t.expert.isna() | (t.expert == replicate)
+            return t[m]
+
+        out = copy.copy(self)  # the tables already carry the expert column
+        out.training, out.evaluation, out.delays = (keep(t) for t in
+                                                    (self.training, self.evaluation, self.delays))
+        if replicate is not None:
+            out.selections = {replicate: self.selections[replicate]}
+        return out
+
+
+def _with_expert(table: pd.DataFrame, experts: pd.DataFrame, what: str) -> pd.DataFrame:
+    """``table`` with the expert replicate of each (method, seed) from the training summary;
+    an ``expert`` column already there must agree with it."""
+    t = table.copy()
+    t["seed"] = pd.to_numeric(t["seed"], errors="coerce").astype(float)
+    experts = experts.assign(seed=experts.seed.astype(float))
+    merged = t.drop(columns=["expert"], errors="ignore").merge(
+        experts.rename(columns={"expert": "_expert"}), on=["method", "seed"], how="left")
+    if "expert" in t.columns:
+        given = pd.to_numeric(t["expert"], errors="coerce").to_numpy()
+        ours = merged["_expert"].astype("Float64").to_numpy(dtype=float, na_value=np.nan)
+        runs = (t.method != EXPERT_METHOD).to_numpy()
+        bad = runs & ~((np.isnan(given) & np.isnan(ours)) | (given == ours))
+        if bad.any():
+            j = int(np.flatnonzero(bad)[0])
+            r = t.iloc[j]
+            raise ValueError(f"{what}: run {r.method} seed {int(r.seed)} names expert replicate "
+                             f"{int(given[j])}, the training summary {ours[j]:g}")
+    merged = merged.rename(columns={"_expert": "expert"})
+    if "expert" in t.columns:  # keep the experts' own rows' replicate (their seed)
+        merged.loc[merged.method == EXPERT_METHOD, "expert"] = t.loc[
+            t.method == EXPERT_METHOD, "expert"].to_numpy()
+    return merged
+
+
+# ---------------------------------------------------------------- parts
+
+
+def compare(s: Study, name: str, unit: str, a: str, b: str,
+            values: Callable[[str], pd.DataFrame], larger_is_better: bool = True) -> Part:
+    """Method ``a`` better than ``b``: their difference (a - b) > 0, or < 0 if smaller wins."""
+    th = s.thresholds
+    va, vb = values(a), values(b)
+    sign = 1.0 if larger_is_better else -1.0
+    p = p_improvement(sign * va.value, sign * vb.value, th.bootstrap)
+    lower, upper = (0.0, np.inf) if larger_is_better else (-np.inf, 0.0)
+    return Part(name, unit, estimate(va.value, th.bootstrap, th.statistic),
+                estimate(vb.value, th.bootstrap, th.statistic),
+                difference(va.value, vb.value, th.bootstrap, th.statistic), lower, upper,
+                a, b, p, tuple(va.value), tuple(vb.value))
+
+
+def comparable(s: Study, name: str, unit: str, a: str, b: str,
+               values: Callable[[str], pd.DataFrame], margin: float) -> Part:
+    """``a`` and ``b`` comparable: their difference within +- ``margin``."""
+    part = compare(s, name, unit, a, b, values)
+    return replace(part, lower=-margin, upper=margin)
+
+
+def threshold(s: Study, name: str, unit: str, method: str, values: pd.DataFrame,
+              lower: float = -np.inf, upper: float = np.inf, statistic: str | None = None) -> Part:
+    """A method's statistic over seeds inside (lower, upper)."""
+    th = s.thresholds
+    est = estimate(values.value, th.bootstrap, statistic or th.statistic)
+    return Part(name, unit, est, None, Interval(est.point, est.low, est.high), lower, upper,
+                method, "", None, tuple(values.value))
+
+
+@dataclass(frozen=True)
+class Claim:
+    """A claim of the paper: its id, statement, what we measure, the paper's value, and its
+    parts on a study."""
+
+    claim: str
+    statement: str
+    statistic: str
+    paper: str
+    parts: Callable[[Study], list[Part]]
+    note: Callable[[Study], str] | None = None  # extra text for "ours" (not judged)
+
+
+# ---------------------------------------------------------------- tables
+
+
+def _g(x: float) -> str:
+    return "nan" if not np.isfinite(x) else f"{x:.3g}"
+
+
+def _signed(x: float) -> str:
+    return "nan" if not np.isfinite(x) else f"{x:+.3g}"
+
+
+def _ours(p: Part, statistic: str) -> str:
+    unit = f" {p.unit}" if p.unit else ""
+    a = f"{_g(p.a.mean)} ({statistic} {_g(p.a.point)})"
+    if p.b is None:
+        return f"{p.name}: {a}{unit}"
+    return f"{p.name}: {p.method_a} {a} vs {p.method_b} {_g(p.b.mean)} ({statistic} " \
+           f"{_g(p.b.point)}){unit}"
+
+
+def _ci(p: Part) -> str:
+    what = "difference" if p.b is not None else "value"
+    region = (f"> {_g(p.lower)}" if not np.isfinite(p.upper) else
+              f"< {_g(p.upper)}" if not np.isfinite(p.lower) else
+              f"in ({_g(p.lower)}, {_g(p.upper)})")
+    return (f"{p.name}: {what} {_signed(p.value.point)} [{_signed(p.value.low)}, "
+            f"{_signed(p.value.high)}] (claim: {region}) {RESULTS[p.result]}")
+
+
+def judge(claims: list[Claim], study: Study) -> dict[str, list[Part]]:
+    """claim -> its parts on ``study``."""
+    return {c.claim: c.parts(study) for c in claims}
+
+
+def halves(seeds: list[int]) -> tuple[list[int], list[int]]:
+    """The sorted seeds split in two (the first half takes the odd one out)."""
+    s = sorted(seeds)
+    k = (len(s) + 1) // 2
+    return s[:k], s[k:]
+
+
+def _part_rows(subset: str, claim: str, parts: list[Part]) -> list[dict]:
+    rows = []
+    for p in parts:
+        p_imp = p.p_improvement or Interval(np.nan, np.nan, np.nan)
+        b = p.b or Estimate(point=np.nan, low=np.nan, high=np.nan)
+        rows.append({"subset": subset, "claim": claim, "part": p.name, "unit": p.unit,
+                     "method_a": p.method_a, "method_b": p.method_b, "n_a": p.a.n, "n_b": b.n,
+                     "mean_a": p.a.mean, "iqm_a": p.a.iqm, "mean_b": b.mean, "iqm_b": b.iqm,
+                     "point": p.value.point, "low": p.value.low, "high": p.value.high,
+                     "lower": p.lower, "upper": p.upper, "p_improvement": p_imp.point,
+                     "p_low": p_imp.low, "p_high": p_imp.high, "result": p.result,
+                     "values_a": " ".join(f"{v:.6g}" for v in p.values_a),
+                     "values_b": " ".join(f"{v:.6g}" for v in p.values_b)})
+    return rows
+
+
+def claims_tables(claims: list[Claim], study: Study) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The claims table (one row per claim) and the parts table (one row per claim part and
+    subset: all seeds, each half, each expert replicate) of ``claims`` judged on ``study``."""
+    seeds = study.seeds()
+    first, second = halves(seeds)
+    whole = judge(claims, study)
+    subsets = {"all": whole,
+               "first_half": judge(claims, study.subset(seeds=first)),
+               "second_half": judge(claims, study.subset(seeds=second))}
+    for k in study.replicates():
+        subsets[f"e{k}"] = judge(claims, study.subset(replicate=k))
+    rows, part_rows = [], []
+    for c in claims:
+        parts = whole[c.claim]
+        verdict = combine([p.result for p in parts])
+        stable = not any(contradicts(parts, subsets[h][c.claim])
+                         for h in ("first_half", "second_half"))
+        reps = [k for k in subsets if k.startswith("e")]
+        agree = not any(contradicts(parts, subsets[k][c.claim]) for k in reps)
+        replicate_text = "; ".join(
+            f"{k}: {_signed(subsets[k][c.claim][0].value.point)} "
+            f"({combine([p.result for p in subsets[k][c.claim]])})" for k in reps)
+        open_parts = [p for p in parts if p.result == 0]
+        ours = "; ".join(_ours(p, study.thresholds.statistic) for p in parts)
+        if c.note is not None:
+            ours += "; " + c.note(study)
+        rows.append({
+            "claim": c.claim, "statement": c.statement, "statistic": c.statistic, "ours": ours,
+            "ci": "; ".join(_ci(p) for p in parts),
+            "p_improvement": "; ".join(
+                f"{p.name}: {_g(p.p_improvement.point)} [{_g(p.p_improvement.low)}, "
+                f"{_g(p.p_improvement.high)}]" for p in parts if p.p_improvement is not None),
+            "detectable": "; ".join(f"{p.name}: +-{_g(p.value.half_width)}"
+                                    for p in open_parts),
+            "paper": c.paper, "verdict": verdict, "seeds": " ".join(map(str, seeds)),
+            "first_half": " ".join(map(str, first)),
+            "verdict_first_half": combine([p.result for p in subsets["first_half"][c.claim]]),
+            "second_half": " ".join(map(str, second)),
+            "verdict_second_half": combine([p.result for p in subsets["second_half"][c.claim]]),
+            "stable": stable, "replicates": replicate_text, "replicates_agree": agree,
+        })
+        for name, judged in subsets.items():
+            part_rows += _part_rows(name, c.claim, judged[c.claim])
+    return pd.DataFrame(rows, columns=CLAIM_COLUMNS), pd.DataFrame(part_rows,
+                                                                   columns=PART_COLUMNS)
