@@ -6,7 +6,8 @@ import torch
 
 from auvpaper.config import load_config
 from auvpaper.rl import checkpoint as ckpt
-from auvpaper.rl.train import CURVE_COLUMNS, RunSpec, load_model, train, train_group
+from auvpaper.rl.policy import load_policy
+from auvpaper.rl.train import CURVE_COLUMNS, RunSpec, train, train_group
 from conftest import CI_CONFIG
 
 
@@ -18,6 +19,18 @@ def ci_config():
 def spec(config, episodes=30, every=10, seed=3):
     return RunSpec(run="t", seed=seed, ppo=config.ppo["expert"], episodes=episodes,
                    checkpoint_every=every)
+
+
+def stop_after(checkpoints):
+    """An ``on_checkpoint`` callback that interrupts the group at its n-th resume state, as a
+    crash right after that write would."""
+    written = []
+
+    def callback(spec):
+        written.append(spec)
+        if len(written) >= checkpoints:
+            raise KeyboardInterrupt(f"stopped after {len(written)} checkpoints")
+    return callback
 
 
 def assert_same_run(a_dir, b_dir):
@@ -59,7 +72,7 @@ def test_an_interrupted_group_resumes_to_the_same_runs(group_config, tmp_path):
     train_group(group_config, specs, whole)
     cut = [tmp_path / "b" / f"seed{s}" for s in seeds]
     with pytest.raises(KeyboardInterrupt):
-        train_group(group_config, specs, cut, interrupt_after_snapshots=3)
+        train_group(group_config, specs, cut, on_checkpoint=stop_after(3))
     assert any((d / "resume.pt").exists() for d in cut)
     train_group(group_config, specs, cut)
     for a, b in zip(whole, cut, strict=True):
@@ -86,7 +99,7 @@ def test_curve_and_outputs(ci_config, tmp_path):
     snaps = ckpt.load(tmp_path / "snapshots.pt", required=("snapshots", "meta"))
     # a snapshot at the end of the first rollout that reaches each multiple of checkpoint_every
     assert [s["episode"] // 10 for s in snaps["snapshots"]] == [1, 2, 3]
-    model = load_model(ci_config, tmp_path / "final.pt")
+    model = load_policy(ci_config, tmp_path / "final.pt")
     assert model.num_actions == (5, 10)
     assert not (tmp_path / "resume.pt").exists()
 
@@ -95,7 +108,7 @@ def test_interrupted_run_resumes_to_the_same_curve(ci_config, tmp_path):
     whole = train(ci_config, spec(ci_config, 40), tmp_path / "a", threads=1)
     with pytest.raises(KeyboardInterrupt):
         train(ci_config, spec(ci_config, 40), tmp_path / "b", threads=1,
-              interrupt_after_snapshots=2)
+              on_checkpoint=stop_after(2))
     assert (tmp_path / "b" / "resume.pt").exists()
     resumed = train(ci_config, spec(ci_config, 40), tmp_path / "b", threads=1)
     cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
@@ -108,23 +121,35 @@ def test_interrupted_run_resumes_to_the_same_curve(ci_config, tmp_path):
 
 def test_resume_state_of_another_run_is_refused(ci_config, tmp_path):
     with pytest.raises(KeyboardInterrupt):
-        train(ci_config, spec(ci_config, 30), tmp_path, interrupt_after_snapshots=1)
+        train(ci_config, spec(ci_config, 30), tmp_path, on_checkpoint=stop_after(1))
     other = RunSpec(run="other", seed=3, ppo=ci_config.ppo["expert"], episodes=30,
                     checkpoint_every=10)
     with pytest.raises(ckpt.CheckpointError, match="belongs to run 't'"):
         train(ci_config, other, tmp_path)
 
 
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="no CUDA device on this machine")
+def test_a_run_trains_on_cuda_when_chosen(tmp_path):
+    """training.device: cuda runs the torch reference paths on the GPU; the outputs are the
+    same files, their tensors on the CPU."""
+    cuda = load_config(CI_CONFIG, overrides={"training": {"device": "cuda"}})
+    curve = train(cuda, spec(cuda, 12, 6), tmp_path)
+    assert curve.episode.tolist() == list(range(1, 13))
+    final = ckpt.load(tmp_path / "final.pt")["model"]
+    assert all(v.device.type == "cpu" for v in final.values())
+    assert load_policy(cuda, tmp_path / "final.pt").num_actions == (5, 10)
+
+
 def test_bad_checkpoints_are_named(ci_config, tmp_path):
     with pytest.raises(ckpt.CheckpointError, match="does not exist"):
-        load_model(ci_config, tmp_path / "none.pt")
+        load_policy(ci_config, tmp_path / "none.pt")
     bad = tmp_path / "bad.pt"
     bad.write_bytes(b"not a checkpoint")
     with pytest.raises(ckpt.CheckpointError, match="cannot be read"):
-        load_model(ci_config, bad)
+        load_policy(ci_config, bad)
     ckpt.save(tmp_path / "empty.pt", {"meta": {}})
     with pytest.raises(ckpt.CheckpointError, match="lacks model"):
-        load_model(ci_config, tmp_path / "empty.pt")
+        load_policy(ci_config, tmp_path / "empty.pt")
 
 
 def test_a_checkpoint_under_another_observation_scale_is_refused(ci_config, tmp_path):
@@ -135,13 +160,13 @@ def test_a_checkpoint_under_another_observation_scale_is_refused(ci_config, tmp_
     from conftest import CI_CONFIG
 
     train(ci_config, spec(ci_config, 12, 6), tmp_path)
-    assert load_model(ci_config, tmp_path / "final.pt").num_actions == (5, 10)
+    assert load_policy(ci_config, tmp_path / "final.pt").num_actions == (5, 10)
     wider = load_config(CI_CONFIG, overrides={"observation_scale": {"angle": 1.0}})
     with pytest.raises(ckpt.CheckpointError, match=r"observation_scale = \[30\.0, 25\.0, 3\.14"):
-        load_model(wider, tmp_path / "final.pt")
+        load_policy(wider, tmp_path / "final.pt")
     with pytest.raises(ckpt.CheckpointError, match="observation_scale"):
         load_snapshots(tmp_path / "snapshots.pt", wider)
     turned = load_config(CI_CONFIG, overrides={"actions": {"leader": [
         {"name": f"a{i}", "fin1": 0.1 * i, "rotor": -300.0} for i in range(5)]}})
     with pytest.raises(ckpt.CheckpointError, match="actions"):
-        load_model(turned, tmp_path / "final.pt")
+        load_policy(turned, tmp_path / "final.pt")

@@ -11,8 +11,8 @@ from auvpaper.io import redirect_output
 from auvpaper.plots.matrix import plot_matrix
 from auvpaper.plots.tables import write_matrix, write_table3_studies
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    i, o, p = snakemake.input, snakemake.output, snakemake.params
     studies = list(p.studies)
     matrix = verdict_matrix({s: (pd.read_csv(c), pd.read_csv(q))
                              for s, c, q in zip(studies, i.claims, i.parts, strict=True)})
