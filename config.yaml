@@ -64,6 +64,10 @@ sensors:                     # rangefinders (SPEC §4, paper §4.2)
   span: 2.0943951023931953   # rad, S = 2 pi / 3, centred on the heading
   sectors: 6                 # q; sector 1 is the right-most
   range: 25.0                # m
+  range_noise_sigma: 0.0     # m, Gaussian noise added to each observed sector distance, clipped to
+                             # [0, range] (SPEC §12; 0: off, the paper's noise-free sensor)
+  ray_dropout: 0.0           # probability that a ray misses (reports no hit) at a control step
+                             # (SPEC §12; 0: off)
 
 world:                       # SPEC §2
   x_goal: 150.0              # m, end of the route y = 0 (E2)
@@ -78,6 +82,8 @@ world:                       # SPEC §2
     rotor: -300.0            # rad/s; both start at the steady straight speed of this rotor setting
   time_limit_steps: 450      # control steps (SPEC §3): a truncation, not a termination
   delay_s: 0.0               # s, communication delay of the leader position to the follower (SPEC §6)
+  packet_loss: 0.0           # probability that the follower's update of the leader position is lost
+                             # at a control step; it keeps the last one received (SPEC §12; 0: off)
 
 tasks:                       # obstacle layouts (SPEC §2, E8); "obstacles" as [x, y, radius] in m,
                              # "rings" are circles of equally spaced cylinders with some slots empty

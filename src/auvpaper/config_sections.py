@@ -118,6 +118,8 @@ class SensorConfig:
     span: float
     sectors: int
     range: float
+    range_noise_sigma: float  # m, 0: off (SPEC §12)
+    ray_dropout: float  # probability per ray and step, 0: off
 
 
 @dataclass(frozen=True)
@@ -142,6 +144,7 @@ class WorldConfig:
     start: Start
     time_limit_steps: int
     delay_s: float
+    packet_loss: float  # probability per control step, 0: off (SPEC §12)
 
 
 @dataclass(frozen=True)

@@ -193,18 +193,22 @@ properties:
   sensors:
     type: object
     additionalProperties: false
-    required: [rays, span, sectors, range]
+    required: [rays, span, sectors, range, range_noise_sigma, ray_dropout]
     properties:
       rays: {type: integer, minimum: 2}
       span: {type: number, exclusiveMinimum: 0, maximum: 3.141592653589793,
              description: "rad, total field of view centred on the heading (<= pi)"}
       sectors: {type: integer, minimum: 1}
       range: {$ref: "#/$defs/positive"}
+      range_noise_sigma: {type: number, minimum: 0, maximum: 10,
+                          description: "m, sigma of the Gaussian noise on each sector distance"}
+      ray_dropout: {type: number, minimum: 0, maximum: 1,
+                    description: "probability that a ray reports no hit at a control step"}
 
   world:
     type: object
     additionalProperties: false
-    required: [x_goal, area, lookahead, start, time_limit_steps, delay_s]
+    required: [x_goal, area, lookahead, start, time_limit_steps, delay_s, packet_loss]
     properties:
       x_goal: {type: number}
       area:
@@ -226,6 +230,8 @@ properties:
           rotor: {type: number, minimum: -510, maximum: 510}
       time_limit_steps: {type: integer, minimum: 1}
       delay_s: {$ref: "#/$defs/delay"}
+      packet_loss: {type: number, minimum: 0, maximum: 1,
+                    description: "probability that a leader-position update is lost at a step"}
 
   tasks:
     type: object

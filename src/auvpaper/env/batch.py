@@ -17,6 +17,14 @@ Communication delay (SPEC §6): the follower observes the leader's position ``de
 interpolated linearly in a history kept at physics-step resolution; before t = 0 the leader is
 taken to have cruised along its initial velocity. Rewards, terminations and the tracking error
 use the true positions (the world's judgement); only the follower's observation is delayed.
+
+Perturbations (SPEC §12; each off at 0, the default): ``sensors.range_noise_sigma`` adds Gaussian
+noise to each observed sector distance, ``sensors.ray_dropout`` drops rays, and
+``world.packet_loss`` loses the follower's update of the leader position at a control step (it
+keeps the last position it received; with a delay, the delayed position is what arrives). They
+change what the policies observe only: rewards and terminations use the clean sector distances
+and the true positions. Their draws are hashes of the episode seed and the step
+(``auvpaper.sim.noise``), so they never touch the current's random stream.
 """
 
 from __future__ import annotations
@@ -38,8 +46,9 @@ from auvpaper.env import equations as eq
 from auvpaper.env.equations import observation_scale
 from auvpaper.sim import current as gm
 from auvpaper.sim import dynamics as dyn
+from auvpaper.sim import noise
 from auvpaper.sim.scenarios import task_obstacles
-from auvpaper.sim.sensors import sector_distances
+from auvpaper.sim.sensors import add_range_noise, sector_distances, sector_distances_dropout
 
 LEADER, FOLLOWER = 0, 1
 OBS_SIZE = 8  # [g, a, d_1 ... d_6] for the default six sectors (2 + sectors in general)
@@ -63,6 +72,9 @@ EnvParams = namedtuple(
         "y_max",
         "time_limit",
         "delay_steps",
+        "range_noise",
+        "ray_dropout",
+        "packet_loss",
         "start_lx",
         "start_ly",
         "start_fx",
@@ -127,14 +139,22 @@ def _received_leader(hist, head, i, delay_steps):
 
 
 @kernel
-def _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear):
-    """Fill row i's observations; return the true (g_F, a_F) of the follower."""
+def _observe_row(i, veh, hist, head, obstacles, ep, seeds, tstep, obs, recv, clear, sensed):
+    """Fill row i's observations and ``sensed`` (each agent's clean d = min_k d_k, what rewards
+    and terminations judge); return the true (g_F, a_F) of the follower."""
     lead = veh[i, LEADER]
     foll = veh[i, FOLLOWER]
     g, a = eq.leader_observation(lead[dyn.IX], lead[dyn.IY], lead[dyn.IPSI], ep.lookahead)
     obs[i, LEADER, 0] = g
     obs[i, LEADER, 1] = a
-    rx, ry = _received_leader(hist, head, i, ep.delay_steps)
+    lost = False
+    if ep.packet_loss > 0.0 and tstep[i] > 0:  # the first position of an episode always arrives
+        key = noise.draw_key(seeds[i], noise.PACKET_LOSS, tstep[i], FOLLOWER)
+        lost = noise.uniform_at(key, 0) < ep.packet_loss
+    if lost:
+        rx, ry = recv[i, 0], recv[i, 1]
+    else:
+        rx, ry = _received_leader(hist, head, i, ep.delay_steps)
     recv[i, 0] = rx
     recv[i, 1] = ry
     g, a = eq.follower_observation(foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI], rx, ry)
@@ -153,7 +173,19 @@ def _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear):
             ep.max_range,
             obs[i, agent, 2:],
         )
-    if ep.delay_steps == 0.0:
+        d = obs[i, agent, 2]
+        for k in range(3, obs.shape[2]):
+            d = min(d, obs[i, agent, k])
+        sensed[i, agent] = d
+        if ep.ray_dropout > 0.0:
+            key = noise.draw_key(seeds[i], noise.RAY_DROPOUT, tstep[i], agent)
+            sector_distances_dropout(s[dyn.IX], s[dyn.IY], s[dyn.IPSI], obstacles, ep.n_rays,
+                                     ep.span, ep.n_sectors, ep.max_range, key, ep.ray_dropout,
+                                     obs[i, agent, 2:])
+        if ep.range_noise > 0.0:
+            key = noise.draw_key(seeds[i], noise.RANGE_NOISE, tstep[i], agent)
+            add_range_noise(obs[i, agent, 2:], key, ep.range_noise, ep.max_range)
+    if ep.delay_steps == 0.0 and ep.packet_loss == 0.0:
         return obs[i, FOLLOWER, 0], obs[i, FOLLOWER, 1]
     return eq.follower_observation(
         foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI], lead[dyn.IX], lead[dyn.IY]
@@ -163,7 +195,7 @@ def _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear):
 @kernel
 def _reset_rows(
     mask, seeds, veh, cur, rng, hist, head, tstep, done, obstacles, vp, cp, ep, tp,
-    obs, recv, clear, terr,
+    obs, recv, clear, sensed, terr,
 ):  # fmt: skip
     for i in range(veh.shape[0]):
         if not mask[i]:
@@ -190,15 +222,16 @@ def _reset_rows(
             hist[i, k, 1] = ep.start_ly - vy * back
         tstep[i] = 0
         done[i] = False
-        g_true, a_true = _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear)
+        g_true, a_true = _observe_row(i, veh, hist, head, obstacles, ep, seeds, tstep, obs,
+                                      recv, clear, sensed)
         terr[i] = eq.tracking_error(g_true, a_true, tp)
 
 
 @kernel
 def _step_rows(
-    a_lead, a_foll, table_lead, table_foll, veh, cur, rng, hist, head, tstep, done, obstacles,
-    vp, cp, ep, rp, bands, tp, te,
-    obs, rew, term, trunc, succ, reason, recv, clear, terr, active,
+    a_lead, a_foll, table_lead, table_foll, veh, cur, rng, seeds, hist, head, tstep, done,
+    obstacles, vp, cp, ep, rp, bands, tp, te,
+    obs, rew, term, trunc, succ, reason, recv, clear, sensed, terr, active,
 ):  # fmt: skip
     length = hist.shape[1]
     for i in range(veh.shape[0]):
@@ -226,14 +259,12 @@ def _step_rows(
             hist[i, h, 0] = lead[dyn.IX]
             hist[i, h, 1] = lead[dyn.IY]
         tstep[i] += 1
-        g_f, a_f = _observe_row(i, veh, hist, head, obstacles, ep, obs, recv, clear)
+        g_f, a_f = _observe_row(i, veh, hist, head, obstacles, ep, seeds, tstep, obs, recv,
+                                clear, sensed)
         g_l = obs[i, LEADER, 0]
         a_l = obs[i, LEADER, 1]
-        d_l = obs[i, LEADER, 2]
-        d_f = obs[i, FOLLOWER, 2]
-        for k in range(3, obs.shape[2]):
-            d_l = min(d_l, obs[i, LEADER, k])
-            d_f = min(d_f, obs[i, FOLLOWER, k])
+        d_l = sensed[i, LEADER]
+        d_f = sensed[i, FOLLOWER]
         code_l = eq.leader_failure(g_l, a_l, d_l, tp)
         code_f = eq.follower_failure(g_f, a_f, d_f, tp)
         code = code_l | code_f
@@ -322,6 +353,9 @@ class FormationBatch:
             y_max=w.area.y[1],
             time_limit=w.time_limit_steps,
             delay_steps=delay / sim.dt,
+            range_noise=s.range_noise_sigma,
+            ray_dropout=s.ray_dropout,
+            packet_loss=w.packet_loss,
             start_lx=w.start.leader[0],
             start_ly=w.start.leader[1],
             start_fx=w.start.follower[0],
@@ -346,6 +380,7 @@ class FormationBatch:
         self._obs = np.zeros((n, 2, self.obs_size))
         self._recv = np.zeros((n, 2))
         self._clear = np.zeros((n, 2))
+        self._sensed = np.zeros((n, 2))  # clean d per agent, recomputed at every observation
         self._terr = np.zeros(n)
         self._reason = np.zeros(n, dtype=np.int32)
         self._row_base = np.zeros(n, dtype=np.uint64)  # base seed of each row's block
@@ -427,11 +462,11 @@ class FormationBatch:
         active = np.zeros(n, bool)
         _step_rows(
             a_l, a_f, self.tables[0], self.tables[1], self._veh, self._cur, self._rng,
-            self._hist, self._head, self._tstep, self._done, self.obstacles,
+            self._seeds, self._hist, self._head, self._tstep, self._done, self.obstacles,
             self.vehicle, self.current_params, self.params, self.reward_params, self.bands,
             self.termination_params, self.tracking_params,
             self._obs, rew, term, trunc, succ, self._reason, self._recv, self._clear,
-            self._terr, active,
+            self._sensed, self._terr, active,
         )  # fmt: skip
         return self._output(rew, term, trunc, succ, active)
 
@@ -500,7 +535,8 @@ class FormationBatch:
         _reset_rows(
             mask, self._seeds, self._veh, self._cur, self._rng, self._hist, self._head,
             self._tstep, self._done, self.obstacles, self.vehicle, self.current_params,
-            self.params, self.tracking_params, self._obs, self._recv, self._clear, self._terr,
+            self.params, self.tracking_params, self._obs, self._recv, self._clear, self._sensed,
+            self._terr,
         )  # fmt: skip
         self._reason[mask] = 0
 
