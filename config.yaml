@@ -262,6 +262,28 @@ delay_sweep:                 # SPEC §6, Fig 14: MAGAIL-optimal policies with de
   seed: 3000                 # rollout seed: the same episodes at every delay
   method: magail_optimal
 
+robustness:                  # SPEC §12: every method's final policies (all seeds) on the evaluation
+                             # tasks in perturbed worlds, one sweep at a time around the nominal world
+  episodes: 12               # per value, task and run: 10 seeds x 3 tasks x 12 = 360 episodes per
+                             # method and value, a success rate's 95 % CI over seeds about +-0.05
+                             # at 80 %; the default run gains ~2 min (README, "Robustness")
+  seed: 4000                 # rollout seed: the same episodes for every method, value and task
+  sweeps:                    # name: {key: a numeric config key of the world, or perturbation: one
+                             # of auvpaper.sweeps.PERTURBATIONS; values: increasing, with the
+                             # nominal one; trained: [lo, hi] the values training saw, default the
+                             # nominal alone; values outside it are flagged as extrapolation}
+    current_speed: {perturbation: current_speed, values: [0.0, 0.15, 0.3, 0.45, 0.6],
+                    trained: [0.0, 0.3]}  # m/s, max and initial speed together (training: <= 0.3)
+    rudder_effectiveness: {perturbation: rudder_effectiveness,
+                           values: [0.2, 0.6, 1.0, 1.4, 3.0]}  # x lift slope. The Munk moment
+                             # sets most of the turn: x 0.6 .. 1.4 moves the radius at Fin1 0.364
+                             # only from 7.3 to 6.5 m (nominal 6.8), so 0.2 (8.7 m) and 3.0 (6.0 m)
+                             # widen it (results/robustness/turning_radius.csv)
+    range_noise: {key: sensors.range_noise_sigma, values: [0.0, 0.25, 0.5, 1.0]}  # m
+    ray_dropout: {key: sensors.ray_dropout, values: [0.0, 0.05, 0.1, 0.2]}
+    packet_loss: {key: world.packet_loss, values: [0.0, 0.1, 0.25, 0.5]}
+    control_period: {key: sim.control_period_s, values: [0.3, 0.35, 0.4, 0.45, 0.5]}  # s
+
 roles:                       # which methods (keys of methods) the claims, Table 3 and figures compare
   imitation_optimal: magail_optimal      # "MAGAIL" of the paper (Fig 8-14, Table 3)
   imitation_suboptimal: magail_suboptimal  # Fig 8, C3, C4

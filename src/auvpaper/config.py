@@ -29,6 +29,7 @@ import yaml
 
 from auvpaper.config_sections import *  # noqa: F403 (every section dataclass, re-exported)
 from auvpaper.config_sections import Config, ConfigError, Named
+from auvpaper.sweeps import check_sweeps
 
 
 def _resource(name: str) -> Path:
@@ -162,6 +163,7 @@ def validate_dict(data: dict[str, Any], source: str = "config") -> None:
     """Validate a merged config dict against the schema and the cross-field rules."""
     _validate(data, _schema(), source)
     _check_cross_fields(data, source)
+    check_sweeps(data, source, check_value, _check_cross_fields)
 
 
 def _check_cross_fields(d: dict[str, Any], source: str) -> None:

@@ -414,6 +414,24 @@ class DelaySweepConfig:
 
 
 @dataclass(frozen=True)
+class Sweep:
+    """One robustness sweep (config key robustness.sweeps.<name>; ``auvpaper.sweeps``)."""
+
+    name: str
+    values: tuple[float, ...]
+    key: str | None = None  # a numeric config key of the world, dotted
+    perturbation: str | None = None  # or a named perturbation (auvpaper.sweeps.PERTURBATIONS)
+    trained: tuple[float, float] | None = None  # values training saw; None: the nominal only
+
+
+@dataclass(frozen=True)
+class RobustnessConfig:
+    episodes: int  # per value, task and run
+    seed: int
+    sweeps: dict[str, Sweep]
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole validated configuration, one field per top-level section of config.yaml."""
 
@@ -441,6 +459,7 @@ class Config:
     bc: BCConfig
     evaluation: EvaluationConfig
     delay_sweep: DelaySweepConfig
+    robustness: RobustnessConfig
     roles: Roles
     claims: Thresholds
     source: str = "config"

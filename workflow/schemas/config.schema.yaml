@@ -6,7 +6,8 @@ type: object
 additionalProperties: false
 required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
-           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, roles, claims]
+           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, robustness,
+           roles, claims]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -449,6 +450,27 @@ properties:
       episodes: {type: integer, minimum: 1}
       seed: {type: integer, minimum: 0}
       method: {type: string, description: "a key of methods"}
+
+  robustness:
+    type: object
+    description: "final policies in perturbed worlds, one sweep at a time (auvpaper.sweeps)"
+    additionalProperties: false
+    required: [episodes, seed, sweeps]
+    properties:
+      episodes: {type: integer, minimum: 1, description: "per value, task and run"}
+      seed: {type: integer, minimum: 0}
+      sweeps:
+        type: object
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [values]
+          properties:
+            key: {type: string, description: "a numeric config key of the world, dotted"}
+            perturbation: {enum: [current_speed, rudder_effectiveness]}
+            values: {type: array, minItems: 1, items: {type: number}}
+            trained: {$ref: "#/$defs/pair", description: "the range of values training saw"}
 
   roles:
     type: object
