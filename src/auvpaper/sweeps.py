@@ -26,6 +26,14 @@ PERTURBATIONS = {
     "rudder_effectiveness": "vehicle.rudder.lift_slope x v: the rudder's lift per angle",
 }
 
+AXIS_LABELS = {"current_speed": "max and initial current speed (m/s)",
+               "rudder_effectiveness": "rudder lift slope (x nominal)"}
+
+
+def axis_label(sweep: dict[str, Any]) -> str:
+    """What a sweep's values are, for a figure's axis: its config key or perturbation."""
+    return sweep["key"] if "key" in sweep else AXIS_LABELS[sweep["perturbation"]]
+
 
 def _get(data: dict[str, Any], key: str) -> Any:
     node: Any = data

@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from auvpaper.config import Config
+from auvpaper.eval.evaluate import mean_tracking_error
 from auvpaper.io import write_csv
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import rollout
@@ -46,7 +47,7 @@ def delay_sweep(config: Config, models: dict[int, ActorCritic],
                 series.append(err)
                 episode_rows.append({"delay_s": delay, "seed": seed, "episode": e.index,
                                      "success": e.success, "length": e.length,
-                                     "mean_tracking_error": float(err[1:].mean()),
+                                     "mean_tracking_error": mean_tracking_error(e),
                                      "return_follower": float(e.returns[1]), "greedy": greedy})
                 if seed == first_seed and e.index == 0:
                     example_rows += [{"delay_s": delay, "step": k, "time_s": k * period,

@@ -34,6 +34,11 @@ def path_length(position: np.ndarray) -> float:
     return float(np.hypot(*np.diff(position, axis=0).T).sum())
 
 
+def mean_tracking_error(e: Episode) -> float:
+    """Mean of the follower's tracking error e_t (Eq. 22) over the states after each step."""
+    return float(e.trace["tracking_error"][1:].mean())
+
+
 def episode_metrics(e: Episode, distance_target: float) -> dict[str, float]:
     """Metrics of one traced episode: path lengths, closest sensed obstacle, mean g_L, mean
     |g_F - 15| and the spread (standard deviation) of each agent's heading deviation a."""

@@ -1,0 +1,182 @@
+"""Robustness sweeps (SPEC §12, config ``robustness``): every final policy in perturbed worlds.
+
+The worlds are the nominal one and, for each sweep, each of its other values
+(``auvpaper.sweeps``). In a world every policy (method x seed) runs the same
+``robustness.episodes`` episodes (``robustness.seed``) on every evaluation task, all policies in
+one batch per task (``rollout_runs``). Each run and task keeps numbers, not traces: the success
+rate, the mean tracking error e_t (Eq. 22) and the leader's mean route distance g_L, each
+computed by the evaluation's own metrics (``auvpaper.eval.evaluate``).
+
+Tables: per sweep, the mean over seeds of each metric per method, task (and ``all``, the mean
+over the tasks) and value, with its bootstrap CI (``auvpaper.eval.stats``, config
+``claims.bootstrap``), the nominal value and extrapolation marked; a summary per method, sweep
+and metric: the nominal value, the mean and the worst case over the sweep's values.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from auvpaper import sweeps
+from auvpaper.config import Config, from_dict
+from auvpaper.eval.evaluate import episode_metrics, mean_tracking_error
+from auvpaper.eval.stats import estimate
+from auvpaper.io import write_csv
+from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.rollout import rollout_runs
+from auvpaper.sim.calibration import calibrate
+
+NOMINAL = "nominal"  # the world name of the unperturbed world
+ALL_TASKS = "all"  # the task label of the mean over the evaluation tasks
+# each metric and its worst case over a sweep's values
+METRICS = {"success_rate": "min", "mean_tracking_error": "max",
+           "mean_route_distance_leader": "max"}
+
+
+def _sweep(config: Config, name: str) -> dict:
+    if name not in config.robustness.sweeps:
+        raise ValueError(f"unknown sweep {name!r} (config key robustness.sweeps; known: "
+                         f"{', '.join(config.robustness.sweeps)})")
+    return config.merged["robustness"]["sweeps"][name]
+
+
+def world_names(config: Config) -> list[str]:
+    """The nominal world and one entry per sweep (its non-nominal values)."""
+    return [NOMINAL, *config.robustness.sweeps]
+
+
+def nominal_value(config: Config, name: str) -> float:
+    return sweeps.nominal_value(config.merged, _sweep(config, name))
+
+
+def world_values(config: Config, name: str) -> list[float]:
+    """The values of sweep ``name`` other than the nominal one (the nominal world is shared)."""
+    nominal = nominal_value(config, name)
+    return [v for v in config.robustness.sweeps[name].values if not np.isclose(v, nominal)]
+
+
+def world_config(config: Config, name: str, value: float) -> Config:
+    """The config of the world at ``value`` of sweep ``name``."""
+    data = sweeps.perturbed(config.merged, _sweep(config, name), value)
+    if data is config.merged:
+        return config
+    return from_dict(data, source=f"{config.source} with robustness.sweeps.{name} at {value!r}")
+
+
+def evaluate_world(world: Config, policies: Mapping[tuple[str, int], ActorCritic],
+                   tasks: list[str], episodes: int, seed: int, greedy: bool) -> list[dict]:
+    """One row per run (method, seed) and task: the means of the metrics over the episodes."""
+    runs = sorted(policies)
+    target = world.rewards.follower.distance_target
+    rows = []
+    for task in tasks:
+        per_run = rollout_runs(world, [policies[r] for r in runs], episodes, seed, greedy,
+                               task=task, record=True, sample_seeds=[s for _, s in runs])
+        for (method, run_seed), eps in zip(runs, per_run, strict=True):
+            m = pd.DataFrame([{**episode_metrics(e, target),
+                               "mean_tracking_error": mean_tracking_error(e)}
+                              for e in eps]).mean()
+            rows.append({"method": method, "seed": run_seed, "task": task,
+                         "episodes": len(eps), "greedy": greedy,
+                         "success_rate": m["success"],
+                         "mean_tracking_error": m["mean_tracking_error"],
+                         "mean_route_distance_leader": m["mean_route_distance_leader"]})
+    return rows
+
+
+def run_world(config: Config, name: str, policies: Mapping[tuple[str, int], ActorCritic],
+              path: str | os.PathLike) -> pd.DataFrame:
+    """Evaluate world ``name`` (``NOMINAL`` or a sweep: each of its non-nominal values) on the
+    evaluation tasks; write one row per value, run and task to ``path`` and return them."""
+    r, ev = config.robustness, config.evaluation
+    values = [None] if name == NOMINAL else world_values(config, name)
+    rows = []
+    for value in values:
+        world = config if value is None else world_config(config, name, value)
+        for row in evaluate_world(world, policies, list(ev.tasks), r.episodes, r.seed,
+                                  ev.greedy):
+            rows.append({"world": name, "value": value, **row})
+    frame = pd.DataFrame(rows)
+    write_csv(frame, path)
+    return frame
+
+
+def turning_radius(world: Config) -> float:
+    """Radius (m) of the leader's sharpest turn (its largest |Fin1|) in the calibration
+    manoeuvre (``auvpaper.sim.calibration``)."""
+    leader = world.actions.leader
+    sharpest = max(abs(a.fin1) for a in leader)
+    rotors = {a.rotor for a in leader if abs(a.fin1) == sharpest}
+    return float(np.mean([t.radius_m for t in calibrate(world).turns
+                          if abs(t.fin1) == sharpest and t.rotor in rotors]))
+
+
+def _touches_vehicle(config: Config, name: str) -> bool:
+    sweep = _sweep(config, name)
+    keys = sweeps.changes(config.merged, sweep, nominal_value(config, name))
+    return any(k.startswith("vehicle.") for k in keys)
+
+
+def sweep_table(config: Config, name: str, nominal: pd.DataFrame,
+                perturbed: pd.DataFrame) -> pd.DataFrame:
+    """Sweep ``name``'s table: per method, task (and ``all``) and value, the mean of each
+    metric over seeds with its bootstrap CI; ``nominal`` and ``perturbed`` are ``run_world``
+    rows of the nominal world and of the sweep's world."""
+    sweep, settings = _sweep(config, name), config.claims.bootstrap
+    nominal_v = nominal_value(config, name)
+    rows = pd.concat([nominal.assign(value=nominal_v), perturbed], ignore_index=True)
+    per_seed = pd.concat([rows, rows.groupby(["method", "seed", "value"], as_index=False)
+                         [list(METRICS)].mean().assign(task=ALL_TASKS)], ignore_index=True)
+    radius = ({v: turning_radius(world_config(config, name, v))
+               for v in config.robustness.sweeps[name].values}
+              if _touches_vehicle(config, name) else {})
+    out = []
+    for (method, task, value), g in per_seed.groupby(["method", "task", "value"], sort=False):
+        row = {"sweep": name, "method": method, "task": task, "value": value,
+               "nominal": bool(np.isclose(value, nominal_v)),
+               "extrapolation": sweeps.is_extrapolation(config.merged, sweep, value),
+               "seeds": len(g)}
+        if radius:
+            row["turning_radius_m"] = radius[value]
+        for metric in METRICS:
+            e = estimate(g[metric], settings, "mean")
+            row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
+        out.append(row)
+    order = {t: i for i, t in enumerate([*config.evaluation.tasks, ALL_TASKS])}
+    table = pd.DataFrame(out)
+    return table.sort_values(["method", "task", "value"], key=lambda c: c.map(order)
+                             if c.name == "task" else c, ignore_index=True)
+
+
+def summary(tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per method, sweep and metric (the mean over the tasks): the nominal value, the mean over
+    the sweep's values and the worst case with the value where it occurs."""
+    rows = []
+    for name, table in tables.items():
+        t = table[table.task == ALL_TASKS]
+        for method, g in t.groupby("method", sort=False):
+            for metric, worst in METRICS.items():
+                at = g[metric].idxmin() if worst == "min" else g[metric].idxmax()
+                rows.append({"method": method, "sweep": name, "metric": metric,
+                             "nominal": float(g.loc[g.nominal, metric].iloc[0]),
+                             "mean": float(g[metric].mean()), "worst": float(g.loc[at, metric]),
+                             "worst_value": float(g.loc[at, "value"]),
+                             "worst_is_extrapolation": bool(g.loc[at, "extrapolation"])})
+    return pd.DataFrame(rows)
+
+
+def write_tables(config: Config, worlds: Mapping[str, pd.DataFrame],
+                 outputs: Mapping[str, str | os.PathLike], summary_path: str | os.PathLike
+                 ) -> dict[str, pd.DataFrame]:
+    """Write every sweep's table (``outputs[name]``) and the summary from the ``run_world``
+    rows of each world (``worlds[name]``, with ``worlds[NOMINAL]``)."""
+    tables = {name: sweep_table(config, name, worlds[NOMINAL], worlds[name])
+              for name in config.robustness.sweeps}
+    for name, table in tables.items():
+        write_csv(table, outputs[name])
+    write_csv(summary(tables), summary_path)
+    return tables
