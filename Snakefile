@@ -23,6 +23,7 @@ include: "workflow/rules/experts.smk"
 include: "workflow/rules/train.smk"
 include: "workflow/rules/evaluate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/robustness.smk"
 
 
 rule all:

@@ -28,3 +28,5 @@ evaluation:
   episodes: 3
 delay_sweep:
   episodes: 2
+robustness:
+  episodes: 2  # every sweep and value, two episodes per task and run

@@ -44,6 +44,12 @@ def test_a_bad_sweep_is_refused_naming_it(tmp_path, sweep, why):
     assert str(path) in msg
 
 
+def test_a_sweep_named_like_another_output_is_refused(tmp_path):
+    with pytest.raises(ConfigError, match="robustness.sweeps.nominal: the name 'nominal' is "
+                                          "reserved"):
+        load_config(with_sweep(tmp_path, {"key": "world.delay_s", "values": [0.0]}, "nominal"))
+
+
 def test_a_sweep_added_by_yaml_loads(tmp_path):
     cfg = load_config(with_sweep(tmp_path, {"key": "vehicle.rudder.area",
                                             "values": [0.005, 0.01, 0.02]}))

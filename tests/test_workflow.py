@@ -45,7 +45,8 @@ def test_dry_run(configfile):
                  "export_demos", "train_magail_optimal_seeds1", "training_summary",
                  "evaluate_magail_optimal_seeds1", "evaluate_expert", "evaluation_summary",
                  "expert_summary", "fig08", "scores", "table3", "delay_sweep", "fig14", "claims",
-                 "fig_episodes", "benchmarks_table"):
+                 "fig_episodes", "robustness_world", "robustness_tables", "fig_robustness",
+                 "benchmarks_table"):
         assert f"rule {rule}" in proc.stdout, rule
     # one training job per method (all seeds in one job); experts {0, 1} and {2} by default
     assert proc.stdout.count("rule train_") == (6 + 2 if configfile is None else 6 + 1)
@@ -180,11 +181,12 @@ def rules_to_rerun(root: Path, override: str, tmp_path: Path) -> set[str]:
 REPORTS = {"training_summary", "evaluation_summary", "fig08", "scores", "table3", "claims",
            "benchmarks_table"}
 MAGAIL_FIGURES = {"fig_episodes", "fig14"}  # read MAGAIL-optimal's traces and delay sweep
+ROBUSTNESS = {"robustness_world", "robustness_tables", "fig_robustness"}  # every final policy
 
 
 @pytest.mark.parametrize("override, expected", [
     # BC's epochs: the BC runs, their evaluation and what reads them; no other training
-    ("bc: {epochs: 3}\n", {"train_bc_seeds1-2", "evaluate_bc_seeds1-2"} | REPORTS),
+    ("bc: {epochs: 3}\n", {"train_bc_seeds1-2", "evaluate_bc_seeds1-2"} | REPORTS | ROBUSTNESS),
     # the experts' PPO: the experts, tuned IPPO (same settings) and all that reads demonstrations
     ("ppo: {expert: {entropy_coef: 0.002}}\n",
      {"train_expert_seeds0-1", "select_experts", "export_demos", "evaluate_expert",
@@ -193,17 +195,20 @@ MAGAIL_FIGURES = {"fig_episodes", "fig14"}  # read MAGAIL-optimal's traces and d
       "train_magail_suboptimal_seeds1-2", "train_magail_uniform_seeds1-2", "train_bc_seeds1-2",
       "evaluate_ippo_tuned_seeds1-2", "evaluate_magail_optimal_seeds1-2",
       "evaluate_magail_suboptimal_seeds1-2", "evaluate_magail_uniform_seeds1-2",
-      "evaluate_bc_seeds1-2", "delay_sweep"} | REPORTS | MAGAIL_FIGURES),
+      "evaluate_bc_seeds1-2", "delay_sweep"} | REPORTS | MAGAIL_FIGURES | ROBUSTNESS),
     # the discriminators: the MAGAIL runs only (and what reads them)
     ("magail: {discriminator: {learning_rate: 0.0002}}\n",
      {"train_magail_optimal_seeds1-2", "train_magail_suboptimal_seeds1-2",
       "train_magail_uniform_seeds1-2", "evaluate_magail_optimal_seeds1-2",
       "evaluate_magail_suboptimal_seeds1-2", "evaluate_magail_uniform_seeds1-2",
-      "delay_sweep"} | REPORTS | MAGAIL_FIGURES),
+      "delay_sweep"} | REPORTS | MAGAIL_FIGURES | ROBUSTNESS),
     # a claims threshold: the tables and figures that show it, nothing trained or evaluated
     ("claims: {table3_points: 0.2}\n", {"claims", "table3", "fig08", "scores"}),
     # how seeds are split into jobs (training and evaluation) changes no result: nothing reruns
     ("runs: {seeds_per_job: 1}\n", set()),
+    # a sweep's values: its world job (not the others, see test_robustness), tables and figure
+    ("robustness: {sweeps: {packet_loss: {key: world.packet_loss, values: [0.0, 0.3]}}}\n",
+     ROBUSTNESS),
 ])
 def test_a_config_edit_reruns_exactly_what_reads_it(ci_run, tmp_path, override, expected):
     rerun = rules_to_rerun(ci_run, override, tmp_path)

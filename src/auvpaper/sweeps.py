@@ -19,6 +19,7 @@ from typing import Any
 
 from auvpaper.config_sections import ConfigError
 
+RESERVED = ("nominal", "summary", "worlds")  # names of the pipeline's other robustness files
 SWEEPABLE = ("sim", "vehicle", "current", "sensors", "world")  # the sections of the world
 PERTURBATIONS = {
     "current_speed": "current.speed_max = v (m/s), current.initial_speed scaled by v / nominal "
@@ -106,6 +107,8 @@ def check_sweeps(data: dict[str, Any], source: str,
         def fail(why: str, where: str = where) -> None:
             raise ConfigError(f"{where}: {why}")
 
+        if name in RESERVED:
+            fail(f"the name {name!r} is reserved ({', '.join(RESERVED)}): rename the sweep")
         if ("key" in sweep) == ("perturbation" in sweep):
             fail("give exactly one of 'key' (a config key) and 'perturbation' "
                  f"({', '.join(PERTURBATIONS)})")

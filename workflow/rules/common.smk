@@ -83,5 +83,7 @@ FINAL_OUTPUTS = [
     "results/claims.csv",
     "figures/fig09.png",
     "figures/fig12.png",
+    "results/robustness/summary.csv",
+    "figures/robustness.png",
     "results/benchmarks.csv",
 ]

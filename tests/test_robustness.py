@@ -1,0 +1,103 @@
+"""Robustness sweeps: many policies in one batch, the tables, the figure, the pipeline's outputs."""
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from auvpaper.config import load_config
+from auvpaper.eval import robustness as rb
+from auvpaper.plots.robustness import plot_robustness
+from auvpaper.rl.policy import build_policy
+from auvpaper.rl.rollout import rollout, rollout_runs
+from conftest import CI_CONFIG
+
+
+@pytest.fixture(scope="module")
+def policies():
+    cfg = load_config()
+    return cfg, [build_policy(cfg, generator=torch.Generator().manual_seed(k)) for k in range(3)]
+
+
+def _same(a, b):
+    assert [e.seed for e in a] == [e.seed for e in b]
+    assert [e.length for e in a] == [e.length for e in b]
+    np.testing.assert_array_equal([e.returns for e in a], [e.returns for e in b])
+
+
+def test_a_policy_runs_the_same_episodes_alone_and_among_others(policies):
+    cfg, models = policies
+    together = rollout_runs(cfg, models, 3, 7, greedy=False, sample_seeds=[4, 5, 6])
+    alone = rollout_runs(cfg, models[1:2], 3, 7, greedy=False, sample_seeds=[5])
+    _same(together[1], alone[0])
+    assert [e.index for e in together[2]] == [0, 1, 2]
+    # greedy: the stacked networks act as each policy alone does in the evaluation's rollout
+    greedy = rollout_runs(cfg, models, 3, 7, greedy=True, task="dense_closure")
+    for model, eps in zip(models, greedy, strict=True):
+        _same(eps, rollout(cfg, model, 3, 7, greedy=True, task="dense_closure"))
+
+
+def _world_rows(world, values, methods=("a", "b"), seeds=(1, 2, 3), tasks=("t1", "t2")):
+    """Synthetic ``run_world`` rows: method b's success falls with the value, a's does not."""
+    rows = []
+    for v in values:
+        for m in methods:
+            for s in seeds:
+                for t in tasks:
+                    drop = 0.0 if m == "a" or v is None else v
+                    rows.append({"world": world, "value": v, "method": m, "seed": s, "task": t,
+                                 "episodes": 4, "greedy": False,
+                                 "success_rate": 0.9 - drop - 0.01 * s,
+                                 "mean_tracking_error": 0.1 + (drop or 0.0),
+                                 "mean_route_distance_leader": 2.0 + s})
+    return pd.DataFrame(rows)
+
+
+def test_sweep_tables_and_summary(tmp_path):
+    cfg = load_config(overrides={"evaluation": {"tasks": ["original", "continuous"]}})
+    nominal = _world_rows("nominal", [None], tasks=("original", "continuous"))
+    packet = _world_rows("packet_loss", [0.1, 0.25, 0.5], tasks=("original", "continuous"))
+    table = rb.sweep_table(cfg, "packet_loss", nominal, packet)
+    assert set(table.task) == {"original", "continuous", rb.ALL_TASKS}
+    assert len(table) == 2 * 3 * 4  # methods x (tasks + all) x values (nominal included)
+    nom = table[table.nominal]
+    assert set(nom.value) == {0.0} and not nom.extrapolation.any()
+    assert table[~table.nominal].extrapolation.all()  # training saw no packet loss
+    b = table[(table.method == "b") & (table.task == rb.ALL_TASKS)].set_index("value")
+    assert b.success_rate.to_dict() == pytest.approx({0.0: 0.88, 0.1: 0.78, 0.25: 0.63,
+                                                      0.5: 0.38})
+    assert (b.success_rate_low <= b.success_rate).all() and b.success_rate_low.notna().all()
+    assert "turning_radius_m" not in table  # not a vehicle sweep
+    s = rb.summary({"packet_loss": table}).set_index(["method", "metric"])
+    assert s.loc[("b", "success_rate"), "worst"] == pytest.approx(0.38)
+    assert s.loc[("b", "success_rate"), "worst_value"] == 0.5
+    assert s.loc[("b", "mean_tracking_error"), "worst_value"] == 0.5  # worst = largest error
+    assert s.loc[("a", "success_rate"), "nominal"] == pytest.approx(0.88)
+    assert s.loc[("b", "success_rate"), "mean"] == pytest.approx(np.mean([.88, .78, .63, .38]))
+    rudder = rb.sweep_table(cfg, "rudder_effectiveness", nominal,
+                            _world_rows("rudder_effectiveness", [0.2, 0.6, 1.4, 3.0],
+                                        tasks=("original", "continuous")))
+    radius = rudder.drop_duplicates("value").set_index("value").turning_radius_m
+    assert radius.is_monotonic_decreasing and 5 < radius[1.0] < 9  # SPEC §3: 5-9 m at 0.364
+    path = tmp_path / "robustness.png"
+    plot_robustness({"packet_loss": table, "rudder_effectiveness": rudder},
+                    {"packet_loss": "p", "rudder_effectiveness": "x"}, path)
+    assert path.stat().st_size > 20_000
+
+
+def test_the_pipeline_writes_every_sweep(ci_run):
+    cfg = load_config(CI_CONFIG)
+    root = ci_run / "results/robustness"
+    assert (ci_run / "figures/robustness.png").stat().st_size > 50_000
+    methods, seeds, tasks = len(cfg.methods), len(cfg.runs.seeds), len(cfg.evaluation.tasks)
+    for name, sweep in cfg.robustness.sweeps.items():
+        table = pd.read_csv(root / f"{name}.csv")
+        assert len(table) == methods * (tasks + 1) * len(sweep.values), name
+        assert table.value.drop_duplicates().tolist() == list(sweep.values)
+        assert (table.seeds == seeds).all() and table.success_rate.between(0, 1).all()
+        world = pd.read_csv(root / "worlds" / f"{name}.csv")
+        assert (world.episodes == cfg.robustness.episodes).all()
+        assert (ci_run / f"benchmarks/robustness_world/{name}.tsv").exists()
+    summary = pd.read_csv(root / "summary.csv")
+    assert len(summary) == methods * len(cfg.robustness.sweeps) * len(rb.METRICS)
+    assert not list(root.rglob("*.h5"))  # numbers only, no traces

@@ -1,0 +1,90 @@
+# Robustness sweeps (config robustness, SPEC §12): every method's final policies (all seeds) on
+# the evaluation tasks in perturbed worlds, one sweep at a time around the nominal world.
+#
+# A job per world: the nominal world once (shared by every sweep) and one per sweep for its other
+# values, each running every policy on the same episodes in one batch per task. Each world job's
+# params are its own sweep's entry, so editing one sweep reruns that sweep's job and the tables,
+# not the other worlds.
+
+from auvpaper.sweeps import axis_label
+
+SWEEPS = list(config["robustness"]["sweeps"])
+ROBUSTNESS_WORLDS = ["nominal", *SWEEPS]
+
+
+def robustness_world_params(wildcards):
+    """A world job's own config: its sweep (none for the nominal world), episodes and seed."""
+    r = config["robustness"]
+    return {"sweep": r["sweeps"].get(wildcards.world), "episodes": r["episodes"],
+            "seed": r["seed"]}
+
+
+rule robustness_world:
+    input:
+        finals=expand("results/runs/{method}/seed{seed}/final.pt", method=METHODS, seed=SEEDS),
+    output:
+        csv="results/robustness/worlds/{world}.csv",
+    params:
+        code=script_code("robustness_world.py"),
+        world=robustness_world_params,
+        evaluation={k: config["evaluation"][k] for k in ("tasks", "greedy")},
+        networks=config["networks"],
+        environment=ENVIRONMENT,
+    wildcard_constraints:
+        world="|".join(ROBUSTNESS_WORLDS),
+    log:
+        "logs/robustness/{world}.log",
+    benchmark:
+        "benchmarks/robustness_world/{world}.tsv"
+    threads: 1
+    resources:
+        # measured (CI config): ~450 MB peak; default config ~20-40 s per sweep (README)
+        mem_mb=1500,
+        runtime=10,
+    script:
+        "../scripts/robustness_world.py"
+
+
+rule robustness_tables:
+    input:
+        worlds=expand("results/robustness/worlds/{world}.csv", world=ROBUSTNESS_WORLDS),
+    output:
+        tables=expand("results/robustness/{sweep}.csv", sweep=SWEEPS),
+        summary="results/robustness/summary.csv",
+    params:
+        code=script_code("robustness_tables.py"),
+        robustness=config["robustness"],
+        bootstrap=config["claims"]["bootstrap"],
+        calibration=config["calibration"],  # the turning radius of the vehicle sweeps
+        environment=ENVIRONMENT,
+    log:
+        "logs/robustness_tables.log",
+    benchmark:
+        "benchmarks/robustness_tables.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/robustness_tables.py"
+
+
+rule fig_robustness:
+    input:
+        tables=expand("results/robustness/{sweep}.csv", sweep=SWEEPS),
+    output:
+        png=report("figures/robustness.png", caption="../report/robustness.rst",
+                   category="Figures"),
+    params:
+        code=script_code("fig_robustness.py"),
+        sweeps=SWEEPS,
+        labels={name: axis_label(s) for name, s in config["robustness"]["sweeps"].items()},
+    log:
+        "logs/fig_robustness.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_robustness.py"
