@@ -22,7 +22,7 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ["vehicle_calibration", "scenarios", "fig08", "scores", "fig09", "fig10", "fig12",
-           "fig14"]
+           "fig14", "robustness"]
 
 
 def block(readme: str, name: str, text: str) -> str:
@@ -133,6 +133,26 @@ def claims_block(run: Path) -> str:
             f"expert replicates: {', '.join(differ.claim) or 'none'}.")
 
 
+def robustness_block(run: Path) -> str:
+    """Success rate per method and sweep: nominal, mean and worst case over the values."""
+    s = pd.read_csv(run / "results/robustness/summary.csv")
+    s = s[s.metric == "success_rate"]
+    sweeps = list(dict.fromkeys(s.sweep))
+    lines = ["![robustness](docs/robustness.png)", "",
+             "Success rate over all tasks (`results/robustness/summary.csv`): nominal / mean / "
+             "worst over each sweep's values (the worst's value; * = extrapolation).", "",
+             "| method | " + " | ".join(sweeps) + " |", "|---|" + "---|" * len(sweeps)]
+    for method, g in s.groupby("method", sort=False):
+        cells = []
+        for name in sweeps:
+            r = g[g.sweep == name].iloc[0]
+            star = "*" if r.worst_is_extrapolation else ""
+            cells.append(f"{r.nominal:.2f} / {r['mean']:.2f} / {r.worst:.2f} "
+                         f"({r.worst_value:g}{star})")
+        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def bench_block(run: Path, wall: str) -> str:
     rules = pd.read_csv(run / "results/benchmarks_per_rule.csv")
     lines = [f"The whole pipeline, `snakemake --cores 2` from a fresh clone on this machine "
@@ -169,6 +189,7 @@ def main() -> None:
     readme = block(readme, "expert_spread", expert_spread_block(run))
     readme = block(readme, "training", training_block(run))
     readme = block(readme, "claims", claims_block(run))
+    readme = block(readme, "robustness", robustness_block(run))
     readme = block(readme, "bench", bench_block(run, wall))
     (ROOT / "README.md").write_text(readme)
 

@@ -18,6 +18,7 @@ def with_sweep(tmp_path, sweep, name="mine"):
     ({"key": "sensors", "values": [1.0]}, "not a number"),
     ({"key": "sim.integrator", "values": [1.0]}, "not a number"),
     ({"key": "ppo.paper.clip", "values": [0.05]}, "not in a section of the world"),
+    ({"key": "sensors.sectors", "values": [6]}, "cannot be swept"),
     ({"key": "sensors.range_noise_sigma", "values": [0.0, "loud"]}, "'loud'"),
     ({"key": "sensors.range_noise_sigma", "values": [0.0, True]}, "True"),
     ({"key": "sensors.ray_dropout", "values": [0.0, 0.5, 1.5]}, "at value 1.5: config key "

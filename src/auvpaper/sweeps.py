@@ -21,6 +21,7 @@ from auvpaper.config_sections import ConfigError
 
 RESERVED = ("nominal", "summary", "worlds")  # names of the pipeline's other robustness files
 SWEEPABLE = ("sim", "vehicle", "current", "sensors", "world")  # the sections of the world
+FIXED = ("sensors.sectors",)  # the policies' input size: a trained policy cannot take another
 PERTURBATIONS = {
     "current_speed": "current.speed_max = v (m/s), current.initial_speed scaled by v / nominal "
                      "speed_max: 0 is still water",
@@ -120,6 +121,8 @@ def check_sweeps(data: dict[str, Any], source: str,
                 fail(f"unknown config key {key!r}")
             if key.split(".")[0] not in SWEEPABLE:
                 fail(f"key {key!r} is not in a section of the world ({', '.join(SWEEPABLE)})")
+            if key in FIXED:
+                fail(f"key {key!r} sets what the trained policies take in; it cannot be swept")
             if not _is_number(current):
                 fail(f"key {key!r} holds {current!r}, not a number")
         values = sweep["values"]
