@@ -150,6 +150,16 @@ def robustness_block(run: Path) -> str:
             cells.append(f"{r.nominal:.2f} / {r['mean']:.2f} / {r.worst:.2f} "
                          f"({r.worst_value:g}{star})")
         lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    d = pd.read_csv(run / "results/robustness/degradation.csv")
+    lines += ["", "Which method degrades less (`results/robustness/degradation.csv`: a seed's "
+              "nominal success minus its mean over the other values; the difference of the "
+              "two methods' `claims.statistic` with its 95 % bootstrap CI):", "",
+              "| sweep | methods | degradation a / b | b - a [95 % CI] | verdict |",
+              "|---|---|---|---|---|"]
+    for r in d.itertuples():
+        lines.append(f"| {r.sweep} | {r.method_a} / {r.method_b} | {r.degradation_a:.2f} / "
+                     f"{r.degradation_b:.2f} | {r.difference_b_minus_a:+.2f} [{r.low:+.2f}, "
+                     f"{r.high:+.2f}] | {r.verdict} |")
     return "\n".join(lines)
 
 

@@ -79,6 +79,15 @@ def test_sweep_tables_and_summary(tmp_path):
                                         tasks=("original", "continuous")))
     radius = rudder.drop_duplicates("value").set_index("value").turning_radius_m
     assert radius.is_monotonic_decreasing and 5 < radius[1.0] < 9  # SPEC §3: 5-9 m at 0.364
+    worlds = {name: _world_rows(name, rb.world_values(cfg, name), tasks=("original", "continuous"))
+              for name in cfg.robustness.sweeps} | {"nominal": nominal}
+    roles = load_config(overrides={"evaluation": {"tasks": ["original", "continuous"]},
+                                   "roles": {"imitation_optimal": "a", "baseline": "b",
+                                             "strong_baseline": None}})
+    d = rb.degradation(roles, worlds).set_index("sweep")
+    assert len(d) == len(cfg.robustness.sweeps) and d.loc["packet_loss", "verdict"] == (
+        "a degrades less")
+    assert d.loc["packet_loss", "difference_b_minus_a"] == pytest.approx(np.mean([.1, .25, .5]))
     path = tmp_path / "robustness.png"
     plot_robustness({"packet_loss": table, "rudder_effectiveness": rudder},
                     {"packet_loss": "p", "rudder_effectiveness": "x"}, path)

@@ -51,10 +51,13 @@ rule robustness_tables:
     output:
         tables=expand("results/robustness/{sweep}.csv", sweep=SWEEPS),
         summary="results/robustness/summary.csv",
+        degradation="results/robustness/degradation.csv",
     params:
         code=script_code("robustness_tables.py"),
         robustness=config["robustness"],
         bootstrap=config["claims"]["bootstrap"],
+        statistic=config["claims"]["statistic"],  # the degradation comparison, as the claims
+        roles=config["roles"],
         calibration=config["calibration"],  # the turning radius of the vehicle sweeps
         environment=ENVIRONMENT,
     log:

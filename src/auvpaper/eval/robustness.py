@@ -24,7 +24,7 @@ import pandas as pd
 from auvpaper import sweeps
 from auvpaper.config import Config, from_dict
 from auvpaper.eval.evaluate import episode_metrics, mean_tracking_error
-from auvpaper.eval.stats import estimate
+from auvpaper.eval.stats import difference, estimate
 from auvpaper.io import write_csv
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import rollout_runs
@@ -121,6 +121,16 @@ def _touches_vehicle(config: Config, name: str) -> bool:
     return any(k.startswith("vehicle.") for k in keys)
 
 
+def per_seed(config: Config, name: str, nominal: pd.DataFrame,
+             perturbed: pd.DataFrame) -> pd.DataFrame:
+    """Sweep ``name``'s rows per method, seed, task and value, the nominal world's at the
+    nominal value, and the mean over the tasks as task ``all``."""
+    rows = pd.concat([nominal.assign(value=nominal_value(config, name)), perturbed],
+                     ignore_index=True)
+    return pd.concat([rows, rows.groupby(["method", "seed", "value"], as_index=False)
+                      [list(METRICS)].mean().assign(task=ALL_TASKS)], ignore_index=True)
+
+
 def sweep_table(config: Config, name: str, nominal: pd.DataFrame,
                 perturbed: pd.DataFrame) -> pd.DataFrame:
     """Sweep ``name``'s table: per method, task (and ``all``) and value, the mean of each
@@ -128,14 +138,12 @@ def sweep_table(config: Config, name: str, nominal: pd.DataFrame,
     rows of the nominal world and of the sweep's world."""
     sweep, settings = _sweep(config, name), config.claims.bootstrap
     nominal_v = nominal_value(config, name)
-    rows = pd.concat([nominal.assign(value=nominal_v), perturbed], ignore_index=True)
-    per_seed = pd.concat([rows, rows.groupby(["method", "seed", "value"], as_index=False)
-                         [list(METRICS)].mean().assign(task=ALL_TASKS)], ignore_index=True)
+    seeds = per_seed(config, name, nominal, perturbed)
     radius = ({v: turning_radius(world_config(config, name, v))
                for v in config.robustness.sweeps[name].values}
               if _touches_vehicle(config, name) else {})
     out = []
-    for (method, task, value), g in per_seed.groupby(["method", "task", "value"], sort=False):
+    for (method, task, value), g in seeds.groupby(["method", "task", "value"], sort=False):
         row = {"sweep": name, "method": method, "task": task, "value": value,
                "nominal": bool(np.isclose(value, nominal_v)),
                "extrapolation": sweeps.is_extrapolation(config.merged, sweep, value),
@@ -166,6 +174,40 @@ def summary(tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
                              "mean": float(g[metric].mean()), "worst": float(g.loc[at, metric]),
                              "worst_value": float(g.loc[at, "value"]),
                              "worst_is_extrapolation": bool(g.loc[at, "extrapolation"])})
+    return pd.DataFrame(rows)
+
+
+def degradation(config: Config, worlds: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+    """Beyond the paper (issue 18 §3): per sweep, which method degrades less. A seed's
+    degradation is its nominal success rate (all tasks) minus its mean over the sweep's other
+    values; MAGAIL-optimal (``roles.imitation_optimal``) is compared with each IPPO baseline
+    (``roles.baseline``, ``roles.strong_baseline``) by the claims' statistic and bootstrap
+    (``claims.statistic``, ``claims.bootstrap``): the difference baseline - MAGAIL with its
+    CI, and a verdict when the CI excludes 0."""
+    roles, th = config.roles, config.claims
+    a = roles.imitation_optimal
+    rows = []
+    for name in config.robustness.sweeps:
+        s = per_seed(config, name, worlds[NOMINAL], worlds[name])
+        s = s[s.task == ALL_TASKS]
+        nominal_v = nominal_value(config, name)
+        at_nominal = np.isclose(s.value, nominal_v)
+        drop = (s[at_nominal].set_index(["method", "seed"]).success_rate
+                - s[~at_nominal].groupby(["method", "seed"]).success_rate.mean())
+        for b in dict.fromkeys(m for m in (roles.baseline, roles.strong_baseline) if m):
+            if a not in drop.index.get_level_values(0) or b not in drop.index:
+                continue
+            d = difference(drop[b].values, drop[a].values, th.bootstrap, th.statistic)
+            verdict = (f"{a} degrades less" if d.low > 0 else f"{b} degrades less"
+                       if d.high < 0 else "inconclusive")
+            rows.append({"sweep": name, "method_a": a, "method_b": b,
+                         "statistic": th.statistic,
+                         "degradation_a": float(estimate(drop[a], th.bootstrap,
+                                                         th.statistic).point),
+                         "degradation_b": float(estimate(drop[b], th.bootstrap,
+                                                         th.statistic).point),
+                         "difference_b_minus_a": d.point, "low": d.low, "high": d.high,
+                         "verdict": verdict})
     return pd.DataFrame(rows)
 
 
