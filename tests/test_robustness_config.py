@@ -1,10 +1,19 @@
 """Robustness sweeps in the config: what a user can add by YAML, and what is refused."""
 
+import subprocess
+
 import pytest
 import yaml
 
 from auvpaper import sweeps
 from auvpaper.config import ConfigError, from_dict, load_config
+from auvpaper.sweeps import check_sweeps
+from conftest import CI_CONFIG, ROOT, SNAKEMAKE
+
+
+def load(path):
+    """What the workflow and the robustness evaluation do with a config file."""
+    return check_sweeps(load_config(path))
 
 
 def with_sweep(tmp_path, sweep, name="mine"):
@@ -39,7 +48,7 @@ def with_sweep(tmp_path, sweep, name="mine"):
 def test_a_bad_sweep_is_refused_naming_it(tmp_path, sweep, why):
     path = with_sweep(tmp_path, sweep)
     with pytest.raises(ConfigError) as err:
-        load_config(path)
+        load(path)
     msg = str(err.value)
     assert "robustness.sweeps.mine" in msg and why in msg, msg
     assert str(path) in msg
@@ -48,14 +57,19 @@ def test_a_bad_sweep_is_refused_naming_it(tmp_path, sweep, why):
 def test_a_sweep_named_like_another_output_is_refused(tmp_path):
     with pytest.raises(ConfigError, match="robustness.sweeps.nominal: the name 'nominal' is "
                                           "reserved"):
-        load_config(with_sweep(tmp_path, {"key": "world.delay_s", "values": [0.0]}, "nominal"))
+        load(with_sweep(tmp_path, {"key": "world.delay_s", "values": [0.0]}, "nominal"))
 
 
 def test_a_sweep_added_by_yaml_loads(tmp_path):
-    cfg = load_config(with_sweep(tmp_path, {"key": "vehicle.rudder.area",
+    cfg = load(with_sweep(tmp_path, {"key": "vehicle.rudder.area",
                                             "values": [0.005, 0.01, 0.02]}))
     assert cfg.robustness.sweeps["mine"].values == (0.005, 0.01, 0.02)
     assert "current_speed" in cfg.robustness.sweeps  # the defaults stay
+
+
+def test_the_default_and_ci_sweeps_pass(config):
+    ci = load_config(CI_CONFIG)
+    assert check_sweeps(config) is config and check_sweeps(ci) is ci
 
 
 def test_perturbed_worlds():
@@ -77,3 +91,12 @@ def test_perturbed_worlds():
     assert not sweeps.is_extrapolation(d, current, 0.15)
     noise = d["robustness"]["sweeps"]["range_noise"]
     assert not sweeps.is_extrapolation(d, noise, 0.0) and sweeps.is_extrapolation(d, noise, 0.25)
+
+
+def test_a_bad_sweep_stops_the_workflow_naming_it(tmp_path):
+    path = with_sweep(tmp_path, {"key": "current.top_speed", "values": [0.3]})
+    proc = subprocess.run([*SNAKEMAKE, "-n", "--cores", "1", "--configfile", str(path)],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode != 0
+    assert "robustness.sweeps.mine: unknown config key 'current.top_speed'" in (
+        proc.stdout + proc.stderr)

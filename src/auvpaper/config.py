@@ -29,7 +29,6 @@ import yaml
 
 from auvpaper.config_sections import *  # noqa: F403 (every section dataclass, re-exported)
 from auvpaper.config_sections import Config, ConfigError, Named
-from auvpaper.sweeps import check_sweeps
 
 
 def _resource(name: str) -> Path:
@@ -162,11 +161,11 @@ def check_value(key: str, value: Any, source: str) -> None:
 def validate_dict(data: dict[str, Any], source: str = "config") -> None:
     """Validate a merged config dict against the schema and the cross-field rules."""
     _validate(data, _schema(), source)
-    _check_cross_fields(data, source)
-    check_sweeps(data, source, check_value, _check_cross_fields)
+    check_world(data, source)
 
 
-def _check_cross_fields(d: dict[str, Any], source: str) -> None:
+def check_world(d: dict[str, Any], source: str) -> None:
+    """The cross-field rules of a merged config dict (the schema cannot express them)."""
     def fail(key: str, value: Any, why: str) -> None:
         raise ConfigError(f"{source}: config key {key}: bad value {value!r} ({why})")
 

@@ -6,18 +6,19 @@ A sweep names either a numeric config key of the world (``key``: a dotted path u
 the config itself gives). ``trained`` is the range of values training saw (default: the
 nominal value alone); values outside it are extrapolation.
 
-These functions work on the merged config dict (no dataclasses), so ``auvpaper.config`` can
-check every sweep when it loads a file: each value is checked against its key's schema entry and
-the perturbed world against the cross-field rules, and an error names the sweep.
+These functions work on the merged config dict. ``check_sweeps`` checks every sweep: each value
+against its key's schema entry and the perturbed world against the cross-field rules, with an
+error naming the sweep. The workflow calls it when it reads the config (robustness.smk) and the
+robustness evaluation before it runs; ``auvpaper.config`` does not import this module, so an
+edit here reruns the robustness rules only (the rules' ``code`` param), not every rule.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from typing import Any
 
-from auvpaper.config_sections import ConfigError
+from auvpaper.config import Config, ConfigError, check_value, check_world
 
 RESERVED = ("nominal", "summary", "worlds")  # names of the pipeline's other robustness files
 SWEEPABLE = ("sim", "vehicle", "current", "sensors", "world")  # the sections of the world
@@ -96,12 +97,11 @@ def is_extrapolation(data: dict[str, Any], sweep: dict[str, Any], value: float) 
     return not (lo - 1e-12 <= value <= hi + 1e-12)
 
 
-def check_sweeps(data: dict[str, Any], source: str,
-                 check_value: Callable[[str, Any, str], None],
-                 check_world: Callable[[dict[str, Any], str], None]) -> None:
+def check_sweeps(config: Config) -> Config:
     """Refuse a sweep of an unknown or non-numeric key, or whose values are not increasing
-    numbers, miss the nominal value or make an invalid world (``check_value`` checks one key
-    against the schema, ``check_world`` the cross-field rules); the error names the sweep."""
+    numbers, miss the nominal value or make an invalid world; the error names the sweep and the
+    config's source. Returns ``config``."""
+    data, source = config.merged, config.source
     for name, sweep in data["robustness"]["sweeps"].items():
         where = f"{source}: config key robustness.sweeps.{name}"
 
@@ -143,3 +143,4 @@ def check_sweeps(data: dict[str, Any], source: str,
                 check_value(key, v, f"{where} at value {value!r}")
                 world = _replaced(world, key, v)
             check_world(world, f"{where} at value {value!r}")
+    return config

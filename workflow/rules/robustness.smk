@@ -6,8 +6,9 @@
 # params are its own sweep's entry, so editing one sweep reruns that sweep's job and the tables,
 # not the other worlds.
 
-from auvpaper.sweeps import axis_label
+from auvpaper.sweeps import axis_label, check_sweeps
 
+check_sweeps(CONFIG)  # a bad sweep stops every snakemake command, naming the sweep
 SWEEPS = list(config["robustness"]["sweeps"])
 ROBUSTNESS_WORLDS = ["nominal", *SWEEPS]
 

@@ -29,6 +29,7 @@ from auvpaper.io import write_csv
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import rollout_runs
 from auvpaper.sim.calibration import calibrate
+from auvpaper.sweeps import check_sweeps
 
 NOMINAL = "nominal"  # the world name of the unperturbed world
 ALL_TASKS = "all"  # the task label of the mean over the evaluation tasks
@@ -92,7 +93,7 @@ def run_world(config: Config, name: str, policies: Mapping[tuple[str, int], Acto
               path: str | os.PathLike) -> pd.DataFrame:
     """Evaluate world ``name`` (``NOMINAL`` or a sweep: each of its non-nominal values) on the
     evaluation tasks; write one row per value, run and task to ``path`` and return them."""
-    r, ev = config.robustness, config.evaluation
+    r, ev = check_sweeps(config).robustness, config.evaluation
     values = [None] if name == NOMINAL else world_values(config, name)
     rows = []
     for value in values:
@@ -216,7 +217,7 @@ def write_tables(config: Config, worlds: Mapping[str, pd.DataFrame],
                  ) -> dict[str, pd.DataFrame]:
     """Write every sweep's table (``outputs[name]``) and the summary from the ``run_world``
     rows of each world (``worlds[name]``, with ``worlds[NOMINAL]``)."""
-    tables = {name: sweep_table(config, name, worlds[NOMINAL], worlds[name])
+    tables = {name: sweep_table(check_sweeps(config), name, worlds[NOMINAL], worlds[name])
               for name in config.robustness.sweeps}
     for name, table in tables.items():
         write_csv(table, outputs[name])
