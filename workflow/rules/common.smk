@@ -5,6 +5,7 @@
 from auvpaper.config import from_dict, split_seeds
 from auvpaper.provenance import code_digest
 from auvpaper.study import demos_path, expert_dir, expert_of
+from auvpaper.sweeps import axis_label, check_sweeps
 
 CONFIG = from_dict(config, source="snakemake config (config.yaml + --configfile)")
 TASKS = list(config["tasks"])
@@ -45,6 +46,20 @@ ENVIRONMENT = {
     for key in ("sim", "vehicle", "current", "sensors", "world", "tasks", "actions", "rewards",
                 "termination", "tracking_error", "observation_scale")
 }
+
+
+# The robustness sweeps (robustness.smk): a bad sweep stops every snakemake command, naming it.
+check_sweeps(CONFIG)
+SWEEPS = list(config["robustness"]["sweeps"])
+ROBUSTNESS_WORLDS = ["nominal", *SWEEPS]  # the nominal world is shared by every sweep
+SWEEP_LABELS = {name: axis_label(s) for name, s in config["robustness"]["sweeps"].items()}
+
+
+def robustness_world_params(wildcards):
+    """A world job's own config: its sweep (none for the nominal world), episodes and seed."""
+    r = config["robustness"]
+    return {"sweep": r["sweeps"].get(wildcards.world), "episodes": r["episodes"],
+            "seed": r["seed"]}
 
 
 RUN_BUDGET = {key: config["runs"][key] for key in ("episodes", "checkpoint_every")}

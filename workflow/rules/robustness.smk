@@ -5,20 +5,7 @@
 # values, each running every policy on the same episodes in one batch per task. Each world job's
 # params are its own sweep's entry, so editing one sweep reruns that sweep's job and the tables,
 # not the other worlds.
-
-from auvpaper.sweeps import axis_label, check_sweeps
-
-check_sweeps(CONFIG)  # a bad sweep stops every snakemake command, naming the sweep
-SWEEPS = list(config["robustness"]["sweeps"])
-ROBUSTNESS_WORLDS = ["nominal", *SWEEPS]
-
-
-def robustness_world_params(wildcards):
-    """A world job's own config: its sweep (none for the nominal world), episodes and seed."""
-    r = config["robustness"]
-    return {"sweep": r["sweeps"].get(wildcards.world), "episodes": r["episodes"],
-            "seed": r["seed"]}
-
+# SWEEPS, ROBUSTNESS_WORLDS and robustness_world_params live in common.smk.
 
 rule robustness_world:
     input:
@@ -82,7 +69,7 @@ rule fig_robustness:
     params:
         code=script_code("fig_robustness.py"),
         sweeps=SWEEPS,
-        labels={name: axis_label(s) for name, s in config["robustness"]["sweeps"].items()},
+        labels=SWEEP_LABELS,
     log:
         "logs/fig_robustness.log",
     localrule: True
