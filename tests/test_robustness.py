@@ -9,7 +9,6 @@ from auvpaper.config import load_config
 from auvpaper.eval import robustness as rb
 from auvpaper.plots.robustness import plot_robustness
 from auvpaper.rl.policy import build_policy
-from auvpaper.rl.rollout import rollout, rollout_runs
 from conftest import CI_CONFIG
 
 
@@ -19,22 +18,16 @@ def policies():
     return cfg, [build_policy(cfg, generator=torch.Generator().manual_seed(k)) for k in range(3)]
 
 
-def _same(a, b):
-    assert [e.seed for e in a] == [e.seed for e in b]
-    assert [e.length for e in a] == [e.length for e in b]
-    np.testing.assert_array_equal([e.returns for e in a], [e.returns for e in b])
-
-
-def test_a_policy_runs_the_same_episodes_alone_and_among_others(policies):
+def test_a_run_scores_the_same_among_others_as_alone_when_greedy(policies):
+    """All policies act through one stacked network on the same episodes: greedy, a run's
+    metrics do not depend on the others in the batch."""
     cfg, models = policies
-    together = rollout_runs(cfg, models, 3, 7, greedy=False, sample_seeds=[4, 5, 6])
-    alone = rollout_runs(cfg, models[1:2], 3, 7, greedy=False, sample_seeds=[5])
-    _same(together[1], alone[0])
-    assert [e.index for e in together[2]] == [0, 1, 2]
-    # greedy: the stacked networks act as each policy alone does in the evaluation's rollout
-    greedy = rollout_runs(cfg, models, 3, 7, greedy=True, task="dense_closure")
-    for model, eps in zip(models, greedy, strict=True):
-        _same(eps, rollout(cfg, model, 3, 7, greedy=True, task="dense_closure"))
+    runs = {("a", 1): models[0], ("b", 2): models[1], ("c", 3): models[2]}
+    together = pd.DataFrame(rb.evaluate_world(cfg, runs, ["dense_closure"], 3, 7, True))
+    alone = pd.DataFrame(rb.evaluate_world(cfg, {("b", 2): models[1]}, ["dense_closure"], 3, 7,
+                                           True))
+    pd.testing.assert_frame_equal(together[together.method == "b"].reset_index(drop=True), alone)
+    assert list(together.method) == ["a", "b", "c"] and (together.episodes == 3).all()
 
 
 def _world_rows(world, values, methods=("a", "b"), seeds=(1, 2, 3), tasks=("t1", "t2")):

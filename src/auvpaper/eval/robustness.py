@@ -3,9 +3,11 @@
 The worlds are the nominal one and, for each sweep, each of its other values
 (``auvpaper.sweeps``). In a world every policy (method x seed) runs the same
 ``robustness.episodes`` episodes (``robustness.seed``) on every evaluation task, all policies in
-one batch per task (``rollout_runs``). Each run and task keeps numbers, not traces: the success
-rate, the mean tracking error e_t (Eq. 22) and the leader's mean route distance g_L, each
-computed by the evaluation's own metrics (``auvpaper.eval.evaluate``).
+one batch per task through one stacked network (``rollout_runs``: one environment of policies x
+episodes rows, not a rollout per policy with its per-step overheads). Each run and task keeps
+numbers, not traces: the success rate, the mean tracking error e_t (Eq. 22) and the leader's
+mean route distance g_L, each computed by the evaluation's own metrics
+(``auvpaper.eval.evaluate``).
 
 Tables: per sweep, the mean over seeds of each metric per method, task (and ``all``, the mean
 over the tasks) and value, with its bootstrap CI (``auvpaper.eval.stats``, config
@@ -26,7 +28,8 @@ from auvpaper.config import Config, from_dict
 from auvpaper.eval.evaluate import episode_metrics, mean_tracking_error
 from auvpaper.eval.stats import difference, estimate
 from auvpaper.io import write_csv
-from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.networks import ActorCritic, stack_runs
+from auvpaper.rl.policy import policy_from_state
 from auvpaper.rl.rollout import rollout_runs
 from auvpaper.sim.calibration import calibrate
 from auvpaper.sweeps import check_sweeps
@@ -70,13 +73,16 @@ def world_config(config: Config, name: str, value: float) -> Config:
 
 def evaluate_world(world: Config, policies: Mapping[tuple[str, int], ActorCritic],
                    tasks: list[str], episodes: int, seed: int, greedy: bool) -> list[dict]:
-    """One row per run (method, seed) and task: the means of the metrics over the episodes."""
+    """One row per run (method, seed) and task: the means of the metrics over the episodes.
+    Every run plays the same episodes; all of them act through one stacked network."""
     runs = sorted(policies)
+    model = policy_from_state(world, stack_runs([policies[r].state_dict() for r in runs]),
+                              "the final policies", runs=len(runs))
     target = world.rewards.follower.distance_target
     rows = []
     for task in tasks:
-        per_run = rollout_runs(world, [policies[r] for r in runs], episodes, seed, greedy,
-                               task=task, record=True, sample_seeds=[s for _, s in runs])
+        per_run = rollout_runs(world, model, len(runs), episodes, seed, greedy, task=task,
+                               record=True)
         for (method, run_seed), eps in zip(runs, per_run, strict=True):
             m = pd.DataFrame([{**episode_metrics(e, target),
                                "mean_tracking_error": mean_tracking_error(e)}

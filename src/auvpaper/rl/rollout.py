@@ -6,10 +6,6 @@ A learner utility (expert selection, BC's learning curve) that evaluation also u
 Episode j of a rollout with seed s has the episode seed ``episode_seed(s, j, 0)``, whatever the
 batch size, so every method can be evaluated on the same episodes. Actions are sampled from the
 policy or taken greedily (arg-max); which one is an argument and is recorded by callers.
-
-``rollout_runs`` runs many policies (methods, seeds) on the same episodes in one batch, with
-one batched forward of all their networks per step: what a grid of perturbed worlds needs,
-where one rollout per policy would spend most of its time in per-step overheads.
 """
 
 from __future__ import annotations
@@ -22,8 +18,7 @@ import torch
 from auvpaper.config import Config
 from auvpaper.env.batch import FormationBatch
 from auvpaper.env.equations import reason_names
-from auvpaper.rl.networks import ActorCritic, stack_runs
-from auvpaper.rl.policy import build_policy
+from auvpaper.rl.networks import ActorCritic
 from auvpaper.sim.current import episode_seed
 
 
@@ -143,57 +138,6 @@ def _act(model: ActorCritic, obs: np.ndarray, runs: int, n: int, greedy: bool,
         obs_t = obs_t.reshape(runs, n, 2, -1).transpose(1, 2).reshape(2 * runs, n, -1)
     actions, _ = model.act(obs_t, greedy=greedy, generator=None if greedy else generator)
     return actions.cpu().numpy().reshape(runs, 2, n)
-
-
-def rollout_runs(
-    config: Config,
-    models: list[ActorCritic],
-    episodes: int,
-    seed: int,
-    greedy: bool,
-    task: str = "original",
-    record: bool = False,
-    sample_seeds: list[int] | None = None,
-) -> list[list[Episode]]:
-    """Run every policy of ``models`` on the same ``episodes`` episodes (episode j has the seed
-    ``episode_seed(seed, j, 0)``, as in ``rollout``); return each policy's episodes in order.
-
-    Policy r acts in rows r E ... (r + 1) E - 1 of one batch through one stacked network.
-    Sampled actions use policy r's own generator, seeded from ``seed`` and ``sample_seeds[r]``
-    (default r; e.g. the run's training seed), by inverse CDF: a policy's episodes do not
-    depend on which others share the batch.
-    """
-    runs, e = len(models), episodes
-    n = runs * e
-    stacked = build_policy(config, runs)
-    stacked.load_state_dict(stack_runs([m.state_dict() for m in models]))
-    streams = range(runs) if sample_seeds is None else sample_seeds
-    generators = [torch.Generator().manual_seed(int(episode_seed(seed, s, 1))) for s in streams]
-    env = FormationBatch(n, task=task, config=config)
-    out = env.reset(episode_seeds=np.tile(episode_seeds(seed, e), runs))
-    traces = _Traces(out, config.world.time_limit_steps) if record else None
-    returns = np.zeros((n, 2))
-    finished: dict[int, Episode] = {}
-    while len(finished) < n:
-        # (rows, agent, obs) -> (run x agent, episode, obs): the stacked networks' layout
-        obs = out.obs_norm.reshape(runs, e, 2, -1).transpose(0, 2, 1, 3).reshape(2 * runs, e, -1)
-        obs_t = torch.as_tensor(obs, dtype=torch.float32)
-        if greedy:
-            actions, _ = stacked.act(obs_t, greedy=True)
-        else:
-            uniform = torch.cat([torch.rand((2, e), generator=g) for g in generators])
-            actions, _ = stacked.sample(obs_t, uniform)
-        a = actions.numpy().reshape(runs, 2, e).transpose(1, 0, 2).reshape(2, n)
-        out = env.step(a[0], a[1])
-        returns += out.reward
-        if record:
-            traces.extend(out, np.flatnonzero(out.active), a)
-        for i in np.flatnonzero(out.done & out.active):
-            finished[int(i)] = Episode(
-                index=int(i) % e, seed=int(out.episode_seed[i]), success=bool(out.success[i]),
-                reasons=reason_names(int(out.reason[i])), returns=returns[i].copy(),
-                length=int(out.steps[i]), trace=traces.finish(i) if record else {})
-    return [[finished[r * e + j] for j in range(e)] for r in range(runs)]
 
 
 class _Traces:
