@@ -264,9 +264,9 @@ delay_sweep:                 # SPEC §6, Fig 14: MAGAIL-optimal policies with de
 
 robustness:                  # SPEC §12: every method's final policies (all seeds) on the evaluation
                              # tasks in perturbed worlds, one sweep at a time around the nominal world
-  episodes: 12               # per value, task and run: 10 seeds x 3 tasks x 12 = 360 episodes per
-                             # method and value, a success rate's 95 % CI over seeds about +-0.05
-                             # at 80 %; the default run gains ~2 min (README, "Robustness")
+  episodes: 16               # per value, task and run: 10 seeds x 3 tasks x 16 = 480 episodes per
+                             # method and value; the binomial part of a success rate's 95 % CI over
+                             # seeds is +-0.036 at 80 %. Costs <= 1.5 min on 2 cores (README)
   seed: 4000                 # rollout seed: the same episodes for every method, value and task
   sweeps:                    # name: {key: a numeric config key of the world, or perturbation: one
                              # of auvpaper.sweeps.PERTURBATIONS; values: increasing, with the
