@@ -1,15 +1,18 @@
 """Robustness sweeps: many policies in one batch, the tables, the figure, the pipeline's outputs."""
 
+import subprocess
+
 import numpy as np
 import pandas as pd
 import pytest
 import torch
+from test_workflow import job_outputs
 
 from auvpaper.config import load_config
 from auvpaper.eval import robustness as rb
 from auvpaper.plots.robustness import plot_robustness
 from auvpaper.rl.policy import build_policy
-from conftest import CI_CONFIG
+from conftest import CI_CONFIG, SNAKEMAKE
 
 
 @pytest.fixture(scope="module")
@@ -103,3 +106,15 @@ def test_the_pipeline_writes_every_sweep(ci_run):
     summary = pd.read_csv(root / "summary.csv")
     assert len(summary) == methods * len(cfg.robustness.sweeps) * len(rb.METRICS)
     assert not list(root.rglob("*.h5"))  # numbers only, no traces
+
+
+def test_editing_one_sweep_reruns_its_world_only(ci_run, tmp_path):
+    override = tmp_path / "sweep.yaml"
+    override.write_text("robustness: {sweeps: {packet_loss: {key: world.packet_loss, "
+                        "values: [0.0, 0.3]}}}\n")
+    proc = subprocess.run([*SNAKEMAKE, "-n", "--cores", "1", "--configfile",
+                           "tests/config-ci.yaml", str(override)], cwd=ci_run,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert job_outputs(proc.stdout)["robustness_world"] == {
+        "results/robustness/worlds/packet_loss.csv"}
