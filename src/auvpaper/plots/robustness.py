@@ -18,7 +18,7 @@ import pandas as pd
 from auvpaper.plots.style import apply_style, method_colour, method_label, save_figure
 
 ALL_TASKS = "all"  # auvpaper.eval.robustness.ALL_TASKS (plots read files, not the evaluator)
-EXTRAPOLATION_COLOUR = "#f2d7a6"
+EXTRAPOLATION_COLOUR = "#d9d9d9"
 
 
 def _shade_extrapolation(ax, table: pd.DataFrame) -> None:
@@ -30,7 +30,7 @@ def _shade_extrapolation(ax, table: pd.DataFrame) -> None:
                             [values[-1] + step / 2]])
     for k, v in enumerate(values):
         if v in flagged:
-            ax.axvspan(edges[k], edges[k + 1], color=EXTRAPOLATION_COLOUR, alpha=0.5, lw=0,
+            ax.axvspan(edges[k], edges[k + 1], color=EXTRAPOLATION_COLOUR, alpha=0.45, lw=0,
                        zorder=0)
     ax.set_xlim(edges[0], edges[-1])
 
@@ -63,7 +63,7 @@ def plot_robustness(tables: Mapping[str, pd.DataFrame], labels: Mapping[str, str
                     label=method_label(method))
             if g.success_rate_low.notna().all():
                 ax.fill_between(g.value, g.success_rate_low, g.success_rate_high, color=c,
-                                alpha=0.12, lw=0)
+                                alpha=0.2, lw=0)
         nominal = t.loc[t.nominal, "value"].iloc[0]
         ax.axvline(nominal, color="k", ls=":", lw=1.2)
         ax.set_xticks(sorted(t.value.unique()), _tick_labels(t))
@@ -76,7 +76,7 @@ def plot_robustness(tables: Mapping[str, pd.DataFrame], labels: Mapping[str, str
         ax.set_visible(False)
     handles, names_ = axes.flat[0].get_legend_handles_labels()
     handles += [plt.Line2D([], [], color="k", ls=":"),
-                plt.Rectangle((0, 0), 1, 1, color=EXTRAPOLATION_COLOUR, alpha=0.5)]
+                plt.Rectangle((0, 0), 1, 1, color=EXTRAPOLATION_COLOUR, alpha=0.45)]
     names_ += ["nominal world", "extrapolation (beyond what training saw)"]
     fig.legend(handles, names_, loc="lower center", ncol=4, frameon=False,
                bbox_to_anchor=(0.5, -0.04 - 0.02 * (rows > 1)))
