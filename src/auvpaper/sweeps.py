@@ -67,6 +67,11 @@ def nominal_value(data: dict[str, Any], sweep: dict[str, Any]) -> float:
     return float(_get(data, sweep["key"]))
 
 
+def is_nominal(value: float, nominal: float) -> bool:
+    """The one test of "this value is the nominal one" (floating-point noise aside)."""
+    return math.isclose(value, nominal, rel_tol=1e-12, abs_tol=1e-12)
+
+
 def changes(data: dict[str, Any], sweep: dict[str, Any], value: float) -> dict[str, Any]:
     """The config keys (dotted) and values that put the world at ``value`` of the sweep."""
     p = sweep.get("perturbation")
@@ -83,7 +88,7 @@ def changes(data: dict[str, Any], sweep: dict[str, Any], value: float) -> dict[s
 def perturbed(data: dict[str, Any], sweep: dict[str, Any], value: float) -> dict[str, Any]:
     """The merged config dict of the world at ``value`` of the sweep: the nominal value gives
     ``data`` itself; any other has no sweeps of its own (they are around the nominal world)."""
-    if value == nominal_value(data, sweep):
+    if is_nominal(value, nominal_value(data, sweep)):
         return data
     for key, v in changes(data, sweep, value).items():
         data = _replaced(data, key, v)
@@ -132,7 +137,7 @@ def check_sweeps(config: Config) -> Config:
         if any(b <= a for a, b in zip(values, values[1:], strict=False)):
             fail(f"values {values!r} must increase")
         nominal = nominal_value(data, sweep)
-        if not any(math.isclose(v, nominal, rel_tol=1e-12, abs_tol=1e-12) for v in values):
+        if not any(is_nominal(v, nominal) for v in values):
             fail(f"values {values!r} do not include the nominal value {nominal!r}")
         trained = sweep.get("trained")
         if trained is not None and not trained[0] <= nominal <= trained[1]:

@@ -60,7 +60,8 @@ def nominal_value(config: Config, name: str) -> float:
 def world_values(config: Config, name: str) -> list[float]:
     """The values of sweep ``name`` other than the nominal one (the nominal world is shared)."""
     nominal = nominal_value(config, name)
-    return [v for v in config.robustness.sweeps[name].values if not np.isclose(v, nominal)]
+    return [v for v in config.robustness.sweeps[name].values
+            if not sweeps.is_nominal(v, nominal)]
 
 
 def world_config(config: Config, name: str, value: float) -> Config:
@@ -152,7 +153,7 @@ def sweep_table(config: Config, name: str, nominal: pd.DataFrame,
     out = []
     for (method, task, value), g in seeds.groupby(["method", "task", "value"], sort=False):
         row = {"sweep": name, "method": method, "task": task, "value": value,
-               "nominal": bool(np.isclose(value, nominal_v)),
+               "nominal": sweeps.is_nominal(value, nominal_v),
                "extrapolation": sweeps.is_extrapolation(config.merged, sweep, value),
                "seeds": len(g)}
         if radius:
@@ -198,7 +199,7 @@ def degradation(config: Config, worlds: Mapping[str, pd.DataFrame]) -> pd.DataFr
         s = per_seed(config, name, worlds[NOMINAL], worlds[name])
         s = s[s.task == ALL_TASKS]
         nominal_v = nominal_value(config, name)
-        at_nominal = np.isclose(s.value, nominal_v)
+        at_nominal = s.value.map(lambda v, n=nominal_v: sweeps.is_nominal(v, n))
         drop = (s[at_nominal].set_index(["method", "seed"]).success_rate
                 - s[~at_nominal].groupby(["method", "seed"]).success_rate.mean())
         for b in dict.fromkeys(m for m in (roles.baseline, roles.strong_baseline) if m):
