@@ -64,6 +64,10 @@ sensors:                     # rangefinders (SPEC §4, paper §4.2)
   span: 2.0943951023931953   # rad, S = 2 pi / 3, centred on the heading
   sectors: 6                 # q; sector 1 is the right-most
   range: 25.0                # m
+  range_noise_sigma: 0.0     # m, Gaussian noise added to each observed sector distance, clipped to
+                             # [0, range] (SPEC §12; 0: off, the paper's noise-free sensor)
+  ray_dropout: 0.0           # probability that a ray misses (reports no hit) at a control step
+                             # (SPEC §12; 0: off)
 
 world:                       # SPEC §2
   x_goal: 150.0              # m, end of the route y = 0 (E2)
@@ -78,6 +82,8 @@ world:                       # SPEC §2
     rotor: -300.0            # rad/s; both start at the steady straight speed of this rotor setting
   time_limit_steps: 450      # control steps (SPEC §3): a truncation, not a termination
   delay_s: 0.0               # s, communication delay of the leader position to the follower (SPEC §6)
+  packet_loss: 0.0           # probability that the follower's update of the leader position is lost
+                             # at a control step; it keeps the last one received (SPEC §12; 0: off)
 
 tasks:                       # obstacle layouts (SPEC §2, E8); "obstacles" as [x, y, radius] in m,
                              # "rings" are circles of equally spaced cylinders with some slots empty
@@ -256,6 +262,28 @@ delay_sweep:                 # SPEC §6, Fig 14: MAGAIL-optimal policies with de
   episodes: 100              # per delay and seed
   seed: 3000                 # rollout seed: the same episodes at every delay
   method: magail_optimal
+
+robustness:                  # SPEC §12: every method's final policies (all seeds) on the evaluation
+                             # tasks in perturbed worlds, one sweep at a time around the nominal world
+  episodes: 16               # per value, task and run: 10 seeds x 3 tasks x 16 = 480 episodes per
+                             # method and value; the binomial part of a success rate's 95 % CI over
+                             # seeds is +-0.036 at 80 %. Costs <= 1.5 min on 2 cores (README)
+  seed: 4000                 # rollout seed: the same episodes for every method, value and task
+  sweeps:                    # name: {key: a numeric config key of the world, or perturbation: one
+                             # of auvpaper.sweeps.PERTURBATIONS; values: increasing, with the
+                             # nominal one; trained: [lo, hi] the values training saw, default the
+                             # nominal alone; values outside it are flagged as extrapolation}
+    current_speed: {perturbation: current_speed, values: [0.0, 0.15, 0.3, 0.45, 0.6],
+                    trained: [0.0, 0.3]}  # m/s, max and initial speed together (training: <= 0.3)
+    rudder_effectiveness: {perturbation: rudder_effectiveness,
+                           values: [0.2, 0.6, 1.0, 1.4, 3.0]}  # x lift slope. The Munk moment
+                             # sets most of the turn: x 0.6 .. 1.4 moves the radius at Fin1 0.364
+                             # only from 7.3 to 6.5 m (nominal 6.8), so 0.2 (8.7 m) and 3.0 (6.0 m)
+                             # widen it (results/robustness/turning_radius.csv)
+    range_noise: {key: sensors.range_noise_sigma, values: [0.0, 0.25, 0.5, 1.0]}  # m
+    ray_dropout: {key: sensors.ray_dropout, values: [0.0, 0.05, 0.1, 0.2]}
+    packet_loss: {key: world.packet_loss, values: [0.0, 0.1, 0.25, 0.5]}
+    control_period: {key: sim.control_period_s, values: [0.3, 0.35, 0.4, 0.45, 0.5]}  # s
 
 roles:                       # which methods (keys of methods) the claims, Table 3 and figures compare
   imitation_optimal: magail_optimal      # "MAGAIL" of the paper (Fig 8-14, Table 3)

@@ -22,7 +22,7 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ["vehicle_calibration", "scenarios", "fig08", "scores", "fig09", "fig10", "fig12",
-           "fig14"]
+           "fig14", "robustness"]
 
 
 def block(readme: str, name: str, text: str) -> str:
@@ -133,6 +133,36 @@ def claims_block(run: Path) -> str:
             f"expert replicates: {', '.join(differ.claim) or 'none'}.")
 
 
+def robustness_block(run: Path) -> str:
+    """Success rate per method and sweep: nominal, mean and worst case over the values."""
+    s = pd.read_csv(run / "results/robustness/summary.csv")
+    s = s[s.metric == "success_rate"]
+    sweeps = list(dict.fromkeys(s.sweep))
+    lines = ["![robustness](robustness.png)", "",
+             "Success rate over all tasks (`results/robustness/summary.csv`): nominal / mean / "
+             "worst over each sweep's values (the worst's value; * = extrapolation).", "",
+             "| method | " + " | ".join(sweeps) + " |", "|---|" + "---|" * len(sweeps)]
+    for method, g in s.groupby("method", sort=False):
+        cells = []
+        for name in sweeps:
+            r = g[g.sweep == name].iloc[0]
+            star = "*" if r.worst_is_extrapolation else ""
+            cells.append(f"{r.nominal:.2f} / {r['mean']:.2f} / {r.worst:.2f} "
+                         f"({r.worst_value:g}{star})")
+        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    d = pd.read_csv(run / "results/robustness/degradation.csv")
+    lines += ["", "Which method degrades less (`results/robustness/degradation.csv`: a seed's "
+              "nominal success minus its mean over the other values; the difference of the "
+              "two methods' `claims.statistic` with its 95 % bootstrap CI):", "",
+              "| sweep | methods | degradation a / b | b - a [95 % CI] | verdict |",
+              "|---|---|---|---|---|"]
+    for r in d.itertuples():
+        lines.append(f"| {r.sweep} | {r.method_a} / {r.method_b} | {r.degradation_a:.2f} / "
+                     f"{r.degradation_b:.2f} | {r.difference_b_minus_a:+.2f} [{r.low:+.2f}, "
+                     f"{r.high:+.2f}] | {r.verdict} |")
+    return "\n".join(lines)
+
+
 def bench_block(run: Path, wall: str) -> str:
     rules = pd.read_csv(run / "results/benchmarks_per_rule.csv")
     lines = [f"The whole pipeline, `snakemake --cores 2` from a fresh clone on this machine "
@@ -167,7 +197,8 @@ def main() -> None:
         wall = m.group(1) if m else "not measured"
     blocks = {"table3": (run / "results/table3.md").read_text(), "experts": experts_block(run),
               "expert_spread": expert_spread_block(run), "training": training_block(run),
-              "claims": claims_block(run), "bench": bench_block(run, wall)}
+              "claims": claims_block(run), "robustness": robustness_block(run),
+              "bench": bench_block(run, wall)}
     for name, text in blocks.items():  # each block lives in one page: the README or a docs page
         holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
         if len(holders) != 1:

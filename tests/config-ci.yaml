@@ -28,4 +28,6 @@ evaluation:
   episodes: 3
 delay_sweep:
   episodes: 2
+robustness:
+  episodes: 2  # every sweep and value, two episodes per task and run
 variants: [tests/variants/ci_period.yaml, tests/variants/ci_current.yaml]  # two tiny variants

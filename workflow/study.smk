@@ -9,6 +9,7 @@ include: "rules/experts.smk"
 include: "rules/train.smk"
 include: "rules/evaluate.smk"
 include: "rules/figures.smk"
+include: "rules/robustness.smk"
 
 
 rule study:

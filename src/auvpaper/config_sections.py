@@ -118,6 +118,8 @@ class SensorConfig:
     span: float
     sectors: int
     range: float
+    range_noise_sigma: float  # m, 0: off (SPEC §12)
+    ray_dropout: float  # probability per ray and step, 0: off
 
 
 @dataclass(frozen=True)
@@ -142,6 +144,7 @@ class WorldConfig:
     start: Start
     time_limit_steps: int
     delay_s: float
+    packet_loss: float  # probability per control step, 0: off (SPEC §12)
 
 
 @dataclass(frozen=True)
@@ -408,6 +411,24 @@ class DelaySweepConfig:
 
 
 @dataclass(frozen=True)
+class Sweep:
+    """One robustness sweep (config key robustness.sweeps.<name>; ``auvpaper.sweeps``)."""
+
+    name: str
+    values: tuple[float, ...]
+    key: str | None = None  # a numeric config key of the world, dotted
+    perturbation: str | None = None  # or a named perturbation (auvpaper.sweeps.PERTURBATIONS)
+    trained: tuple[float, float] | None = None  # values training saw; None: the nominal only
+
+
+@dataclass(frozen=True)
+class RobustnessConfig:
+    episodes: int  # per value, task and run
+    seed: int
+    sweeps: dict[str, Sweep]
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole validated configuration, one field per top-level section of config.yaml."""
 
@@ -435,6 +456,7 @@ class Config:
     bc: BCConfig
     evaluation: EvaluationConfig
     delay_sweep: DelaySweepConfig
+    robustness: RobustnessConfig
     roles: Roles
     claims: Thresholds
     variants: tuple[str, ...] = ()  # study variant files (auvpaper.variants)

@@ -61,6 +61,10 @@ def read_variant(path: str | Path, base: dict[str, Any]) -> Variant:
         raise ConfigError(f"{where}: a variant cannot list variants of its own")
     merged = deep_merge(base, overlay)
     merged["variants"] = []
+    # the robustness sweeps perturb the nominal world (each lists the nominal value), so a
+    # variant's study runs none unless its file lists its own
+    if "sweeps" not in overlay.get("robustness", {}):
+        merged["robustness"]["sweeps"] = {}
     from_dict(merged, source=where)  # the schema and the cross-field checks, naming the file
     return Variant(name, str(path), first.lstrip("# ").strip(), merged)
 

@@ -6,8 +6,8 @@ type: object
 additionalProperties: false
 required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
-           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, roles, claims,
-           variants]
+           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, robustness,
+           roles, claims, variants]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -194,18 +194,22 @@ properties:
   sensors:
     type: object
     additionalProperties: false
-    required: [rays, span, sectors, range]
+    required: [rays, span, sectors, range, range_noise_sigma, ray_dropout]
     properties:
       rays: {type: integer, minimum: 2}
       span: {type: number, exclusiveMinimum: 0, maximum: 3.141592653589793,
              description: "rad, total field of view centred on the heading (<= pi)"}
       sectors: {type: integer, minimum: 1}
       range: {$ref: "#/$defs/positive"}
+      range_noise_sigma: {type: number, minimum: 0, maximum: 10,
+                          description: "m, sigma of the Gaussian noise on each sector distance"}
+      ray_dropout: {type: number, minimum: 0, maximum: 1,
+                    description: "probability that a ray reports no hit at a control step"}
 
   world:
     type: object
     additionalProperties: false
-    required: [x_goal, area, lookahead, start, time_limit_steps, delay_s]
+    required: [x_goal, area, lookahead, start, time_limit_steps, delay_s, packet_loss]
     properties:
       x_goal: {type: number}
       area:
@@ -227,6 +231,8 @@ properties:
           rotor: {type: number, minimum: -510, maximum: 510}
       time_limit_steps: {type: integer, minimum: 1}
       delay_s: {$ref: "#/$defs/delay"}
+      packet_loss: {type: number, minimum: 0, maximum: 1,
+                    description: "probability that a leader-position update is lost at a step"}
 
   tasks:
     type: object
@@ -446,6 +452,27 @@ properties:
       episodes: {type: integer, minimum: 1}
       seed: {type: integer, minimum: 0}
       method: {type: string, description: "a key of methods"}
+
+  robustness:
+    type: object
+    description: "final policies in perturbed worlds, one sweep at a time (auvpaper.sweeps)"
+    additionalProperties: false
+    required: [episodes, seed, sweeps]
+    properties:
+      episodes: {type: integer, minimum: 1, description: "per value, task and run"}
+      seed: {type: integer, minimum: 0}
+      sweeps:
+        type: object
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [values]
+          properties:
+            key: {type: string, description: "a numeric config key of the world, dotted"}
+            perturbation: {enum: [current_speed, rudder_effectiveness]}
+            values: {type: array, minItems: 1, items: {type: number}}
+            trained: {$ref: "#/$defs/pair", description: "the range of values training saw"}
 
   roles:
     type: object
