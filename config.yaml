@@ -317,3 +317,4 @@ variants:                    # study variants (README "Study variants"): `snakem
   - variants/period_0p8s.yaml
   - variants/current_0p6.yaml
   - variants/sluggish.yaml
+  - variants/tight_closure.yaml
