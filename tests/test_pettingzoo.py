@@ -14,6 +14,11 @@ def test_parallel_api(task):
     parallel_api_test(parallel_env(task=task), num_cycles=1000)
 
 
+def test_parallel_api_for_wrappers():
+    """The options wrappers use (a frame renderer, minimal infos) keep the API."""
+    parallel_api_test(parallel_env(render_mode="rgb_array", minimal_infos=True), num_cycles=200)
+
+
 def test_parallel_seed():
     parallel_seed_test(lambda: parallel_env(task="original", delay_s=0.6), num_cycles=500)
 
@@ -57,7 +62,8 @@ def test_errors():
         env.step({"leader": 0})
     with pytest.raises(ValueError, match="follower action 12 is out of range"):
         env.step({"leader": 0, "follower": 12})
-    with pytest.raises(ValueError, match="render_mode 'human'"):
+    with pytest.raises(ValueError, match="render_mode 'human' is not supported; accepted: "
+                       "None, 'rgb_array'"):
         parallel_env(render_mode="human")
 
 
@@ -140,3 +146,55 @@ def test_torchrl_pettingzoo_wrapper_runs_a_few_steps():
     assert td.batch_size[0] == 5
     assert td["leader", "info", "reason"].shape == (5, 1)  # (steps, agents in the group)
     assert td["follower", "info", "position"].shape == (5, 1, 2)
+
+
+def test_rgb_array_frame_shows_the_vehicles_where_they_are():
+    from auvpaper.env import render
+
+    env = parallel_env(task="original", render_mode="rgb_array")
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.render()
+    env.reset(seed=0)
+    first = env.render()
+    assert first.dtype == np.uint8 and first.ndim == 3 and first.shape[2] == 3
+    assert first.shape[:2] == (210, 480)  # (60 + 10) m x (150 + 10) m at 3 px/m
+    canvas = render.Canvas(env.config)
+    for agent, colour in (("leader", render.LEADER), ("follower", render.FOLLOWER)):
+        x, y = env._last.position[0, env.possible_agents.index(agent)]
+        assert tuple(first[canvas.pixel(x, y)]) == colour, agent
+    x, y, _ = env.obstacles[0]
+    assert tuple(first[canvas.pixel(x, y)]) == render.OBSTACLE
+    for _ in range(10):
+        env.step({"leader": 2, "follower": 5})
+    moved = env.render()
+    assert moved.shape == first.shape and (moved != first).any()
+    assert parallel_env().render() is None  # render_mode None draws nothing
+
+
+def test_time_limit_is_exposed_for_wrappers():
+    config = load_config(overrides={"world": {"time_limit_steps": 7}})
+    env = parallel_env(config=config)
+    assert env.max_steps == env.metadata["max_steps"] == 7
+    assert type(env).metadata.get("max_steps") is None  # per instance, not per class
+    env.reset(seed=0)
+    steps = 0
+    while env.agents:
+        *_, trunc, _ = env.step({"leader": 2, "follower": 5})
+        steps += 1
+    assert steps == 7 and trunc["leader"]
+
+
+def test_minimal_infos_keep_only_the_reason_and_the_same_episode():
+    full, minimal = parallel_env(), parallel_env(minimal_infos=True)
+    _, infos = minimal.reset(seed=4)
+    full.reset(seed=4)
+    assert infos == {"leader": {"reason": 0}, "follower": {"reason": 0}}
+    rng = np.random.default_rng(2)
+    while full.agents:
+        a = {"leader": int(rng.integers(5)), "follower": int(rng.integers(10))}
+        o_full, r_full, *_, i_full = full.step(a)
+        o_min, r_min, *_, i_min = minimal.step(a)
+        np.testing.assert_array_equal(o_full["follower"], o_min["follower"])
+        assert r_full == r_min
+        assert i_min["leader"] == {"reason": i_full["leader"]["reason"]}
+    assert not minimal.agents and i_min["leader"]["reason"] != 0

@@ -85,6 +85,20 @@ def observation_scale(config: Config) -> np.ndarray:
                      [o.follower_distance, o.angle] + [o.sector] * q])
 
 
+def observation_bounds(config: Config, scale: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """float32 (low, high) of one agent's normalised observation: raw bounds / ``scale`` (that
+    agent's row of ``observation_scale``).
+
+    Distances are bounded by ``OBSERVED_DISTANCE_MAX`` (see its reason), angles by pi (wrapped),
+    sectors by the sensor range. The PettingZoo Box and the TorchRL spec are built from these.
+    """
+    q = config.sensors.sectors
+    raw_low = np.array([0.0, -np.pi] + [0.0] * q)
+    raw_high = np.array([OBSERVED_DISTANCE_MAX, np.pi] + [config.sensors.range] * q)
+    return (normalise(raw_low, scale).astype(np.float32),
+            normalise(raw_high, scale).astype(np.float32))
+
+
 def normalise(obs: np.ndarray, scale: np.ndarray) -> np.ndarray:
     """What the policies see (SPEC §4): raw observations / ``observation_scale``.
 

@@ -9,6 +9,11 @@ bits' names are ``FormationParallelEnv.reason_names``, i.e. ``equations.REASON_N
 episode's 64-bit seed, which may exceed a signed 64-bit integer, is the attribute
 ``episode_seed``. All dynamics, observations and rewards come from ``FormationBatch``; this
 class only reshapes them.
+
+For wrappers (TorchRL's PettingZooWrapper, BenchMARL): the time limit is ``env.max_steps`` and
+``env.metadata["max_steps"]``; ``minimal_infos=True`` keeps only ``reason`` in the infos (the
+wrapper converts every info key every step); ``render_mode="rgb_array"`` makes ``render()``
+return a small RGB frame of the current state (``auvpaper.env.render``).
 """
 
 from __future__ import annotations
@@ -21,26 +26,23 @@ from pettingzoo import ParallelEnv
 
 from auvpaper.config import Config
 from auvpaper.env import equations as eq
+from auvpaper.env import render
 from auvpaper.env.batch import AGENTS, FormationBatch, StepOutput
+
+RENDER_MODES = (None, "rgb_array")
 
 
 def _observation_box(config: Config, scale: np.ndarray) -> spaces.Box:
-    """Bounds of one agent's normalised observation: raw bounds / ``observation_scale``.
-
-    Distances are bounded by ``equations.OBSERVED_DISTANCE_MAX`` (see its reason), angles by pi
-    (wrapped), sectors by the sensor range.
-    """
-    q = config.sensors.sectors
-    raw_low = np.array([0.0, -np.pi] + [0.0] * q)
-    raw_high = np.array([eq.OBSERVED_DISTANCE_MAX, np.pi] + [config.sensors.range] * q)
-    return spaces.Box(low=eq.normalise(raw_low, scale).astype(np.float32),
-                      high=eq.normalise(raw_high, scale).astype(np.float32), dtype=np.float32)
+    """One agent's normalised observation space (``equations.observation_bounds``)."""
+    low, high = eq.observation_bounds(config, scale)
+    return spaces.Box(low=low, high=high, dtype=np.float32)
 
 
 class FormationParallelEnv(ParallelEnv):
     """Leader-follower formation task with obstacles (Fang et al. 2022, §4.2)."""
 
-    metadata = {"name": "auvpaper_formation_v0", "render_modes": [], "is_parallelizable": True}
+    metadata = {"name": "auvpaper_formation_v0", "render_modes": ["rgb_array"],
+                "is_parallelizable": True}
     reason_names = eq.REASON_NAMES  # bit -> name of infos' "reason" (eq.reason_names decodes)
 
     def __init__(
@@ -49,15 +51,22 @@ class FormationParallelEnv(ParallelEnv):
         delay_s: float | None = None,
         config: Config | None = None,
         render_mode: str | None = None,
+        minimal_infos: bool = False,
     ) -> None:
-        if render_mode is not None:
+        if render_mode not in RENDER_MODES:
             raise ValueError(
-                f"render_mode {render_mode!r} is not supported (only None); draw episodes with "
-                "auvpaper.plots from the positions in infos"
+                f"render_mode {render_mode!r} is not supported; accepted: "
+                f"{', '.join(map(repr, RENDER_MODES))}"
             )
         self.render_mode = render_mode
+        self.minimal_infos = bool(minimal_infos)
         self._batch = FormationBatch(1, task=task, config=config, delay_s=delay_s)
         self.config = self._batch.config
+        self.max_steps = self.config.world.time_limit_steps  # truncation after this many steps
+        self.metadata = {**type(self).metadata, "max_steps": self.max_steps,
+                         "render_fps": 1.0 / self.config.sim.control_period_s}
+        self._canvas: render.Canvas | None = None
+        self._background: np.ndarray | None = None
         self.task = task
         self.delay_s = self._batch.delay_s
         self.obstacles = self._batch.obstacles.copy()  # (K, 3): x, y, radius in m
@@ -123,8 +132,18 @@ class FormationParallelEnv(ParallelEnv):
             raise RuntimeError("call reset() first")
         return self._last.obs_norm[0].reshape(-1).astype(np.float32)
 
-    def render(self) -> None:
-        return None
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``, an (H, W, 3) uint8 frame of the current state
+        (vehicles, obstacles, route); with None, nothing."""
+        if self.render_mode is None:
+            return None
+        if self._last is None:
+            raise RuntimeError("call reset() before render()")
+        if self._canvas is None:
+            self._canvas = render.Canvas(self.config)
+            self._background = render.background(self._canvas, self.config, self.obstacles)
+        return render.frame(self._canvas, self._background, self._last.position[0],
+                            self._last.heading[0])
 
     def close(self) -> None:
         return None
@@ -133,6 +152,8 @@ class FormationParallelEnv(ParallelEnv):
         return {a: out.obs_norm[0, k].astype(np.float32) for k, a in enumerate(AGENTS)}
 
     def _infos(self, out: StepOutput) -> dict[str, dict[str, Any]]:
+        if self.minimal_infos:
+            return {a: {"reason": int(out.reason[0])} for a in AGENTS}
         infos = {}
         for k, a in enumerate(AGENTS):
             infos[a] = {
@@ -155,7 +176,9 @@ def parallel_env(
     delay_s: float | None = None,
     config: Config | None = None,
     render_mode: str | None = None,
+    minimal_infos: bool = False,
 ) -> FormationParallelEnv:
     """The formation task as a PettingZoo ParallelEnv (see FormationParallelEnv); ``delay_s``
     defaults to the config's ``world.delay_s``."""
-    return FormationParallelEnv(task=task, delay_s=delay_s, config=config, render_mode=render_mode)
+    return FormationParallelEnv(task=task, delay_s=delay_s, config=config, render_mode=render_mode,
+                                minimal_infos=minimal_infos)
