@@ -14,6 +14,7 @@ FORBIDDEN = {
     "env": ("rl", "eval", "plots", "torch"),
     "rl": ("eval", "plots"),
     "data": ("rl", "eval", "plots"),
+    "marl": ("rl", "eval", "plots", "data"),  # TorchRL/BenchMARL adapters over env (torch here)
 }
 
 

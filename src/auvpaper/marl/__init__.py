@@ -1,0 +1,6 @@
+"""Adapters of the batched formation environment to MARL libraries (TorchRL, BenchMARL).
+
+Optional: these modules need the ``benchmarl`` extra (torchrl, tensordict); nothing else in the
+package imports them. They sit above ``auvpaper.env`` so that the environment itself imports no
+torch (STYLE.md's layering).
+"""

@@ -1,0 +1,161 @@
+"""The formation task as a natively batched TorchRL environment over ``FormationBatch``.
+
+``batch_size = [num_envs]``; one group per agent of the environment (``auvpaper.env.AGENTS``),
+each group holding its one agent, so a group's entries have shape ``(num_envs, 1, ...)``:
+``(group, "observation")`` the normalised [g, a, d_1..d_q] (bounds from
+``equations.observation_bounds``), ``(group, "action")`` an index into the agent's action table
+(config ``actions.<agent>``), ``(group, "reward")`` the evaluation reward (Eq. 14-21). ``done``,
+``terminated`` (failure or goal) and ``truncated`` (``world.time_limit_steps``, exposed as
+``max_steps``) are shared by the agents and sit at the root, shape ``(num_envs, 1)``, as in
+TorchRL's VMAS environments.
+
+Episodes and seeds: ``set_seed(s)`` makes the next reset restart every env, env i's episode k
+then having ``FormationBatch``'s seed ``episode_seed(s, i, k)``; a reset with a ``"_reset"``
+mask restarts only those envs, each with its next episode seed, leaving the others in place.
+Without ``set_seed`` the first reset draws a fresh seed (as the PettingZoo view does).
+
+With ``infos=True`` each group also gets ``(group, "info")``: ``success`` (0/1), ``reason`` (the
+bits of ``equations.REASON_NAMES``, exact in float32), ``tracking_error`` (Eq. 22, m) and the
+agent's ``clearance`` (m), all float32 so loggers can average them.
+
+``_step`` is one ``FormationBatch.step`` plus one NumPy -> torch conversion per output array; no
+loop over envs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from auvpaper.config import Config
+from auvpaper.env import AGENTS, FormationBatch, StepOutput
+from auvpaper.env import equations as eq
+
+INFO_KEYS = ("success", "reason", "tracking_error", "clearance")
+
+
+class FormationTorchEnv(EnvBase):
+    """``num_envs`` episodes of one formation task as a TorchRL ``EnvBase`` (module docstring)."""
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        task: str = "original",
+        config: Config | None = None,
+        delay_s: float | None = None,
+        infos: bool = False,
+        device: str | torch.device = "cpu",
+    ) -> None:
+        batch = FormationBatch(num_envs, task=task, config=config, delay_s=delay_s)
+        super().__init__(batch_size=torch.Size([batch.num_envs]), device=device)
+        self.batch = batch
+        self.config = batch.config
+        self.task = task
+        self.infos = bool(infos)
+        self.agents = list(AGENTS)
+        self.group_map = {agent: [agent] for agent in self.agents}
+        self.max_steps = self.config.world.time_limit_steps
+        self._pending_seed: int | None = None
+        self._started = False  # the batch has had its first reset(seed)
+        self._make_specs()
+
+    # ------------------------------------------------------------------ specs
+
+    def _make_specs(self) -> None:
+        n, dev = self.batch.num_envs, self.device
+        group_shape = (n, 1)  # (envs, agents in the group)
+        observation = Composite(shape=(n,), device=dev)
+        action = Composite(shape=(n,), device=dev)
+        reward = Composite(shape=(n,), device=dev)
+        for k, agent in enumerate(self.agents):
+            low, high = eq.observation_bounds(self.config, self.batch.obs_scale[k])
+            size = (*group_shape, len(low))
+            group_obs = Composite(
+                observation=Bounded(low=torch.from_numpy(low).expand(size),
+                                    high=torch.from_numpy(high).expand(size),
+                                    shape=size, dtype=torch.float32, device=dev),
+                shape=group_shape, device=dev)
+            if self.infos:
+                group_obs["info"] = Composite(
+                    {key: Unbounded(shape=(*group_shape, 1), dtype=torch.float32, device=dev)
+                     for key in INFO_KEYS}, shape=group_shape, device=dev)
+            observation[agent] = group_obs
+            action[agent] = Composite(
+                action=Categorical(n=self.batch.num_actions[k], shape=group_shape,
+                                   dtype=torch.int64, device=dev),
+                shape=group_shape, device=dev)
+            reward[agent] = Composite(
+                reward=Unbounded(shape=(*group_shape, 1), dtype=torch.float32, device=dev),
+                shape=group_shape, device=dev)
+        flag = Categorical(n=2, shape=(n, 1), dtype=torch.bool, device=dev)
+        self.observation_spec = observation
+        self.action_spec = action
+        self.reward_spec = reward
+        self.done_spec = Composite(done=flag, terminated=flag.clone(), truncated=flag.clone(),
+                                   shape=(n,), device=dev)
+
+    # ------------------------------------------------------------------ EnvBase
+
+    def _set_seed(self, seed: int | None) -> None:
+        if seed is None:
+            return
+        if int(seed) != seed or seed < 0:
+            raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+        self._pending_seed = int(seed)
+
+    def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
+        reset = None if tensordict is None else tensordict.get("_reset", None)
+        mask = None if reset is None else reset.reshape(self.batch.num_envs).cpu().numpy()
+        partial = mask is not None and not mask.all()
+        if self._pending_seed is None and not self._started:
+            self._pending_seed = int(np.random.SeedSequence().entropy % (2**63))
+        if self._pending_seed is not None:
+            if partial:
+                raise ValueError("set_seed() restarts every env: reset without a partial "
+                                 "'_reset' mask after it")
+            out = self.batch.reset(seed=self._pending_seed)
+            self._pending_seed = None
+            self._started = True
+        else:
+            rows = np.ones(self.batch.num_envs, dtype=bool) if mask is None else mask
+            out = self.batch.reset_done(rows=rows)
+        return self._pack(out, rewards=False)
+
+    def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        actions = [tensordict.get((agent, "action")).reshape(-1).cpu().numpy()
+                   for agent in self.agents]
+        return self._pack(self.batch.step(*actions), rewards=True)
+
+    # ------------------------------------------------------------------ internals
+
+    def _pack(self, out: StepOutput, rewards: bool) -> TensorDict:
+        """One TensorDict of ``out``: every NumPy array converted once, groups as views."""
+        n, dev = self.batch.num_envs, self.device  # tensors made on the CPU, moved if needed
+        obs = torch.from_numpy(out.obs_norm.astype(np.float32))  # (N, A, 2+q)
+        terminated = torch.from_numpy(out.terminated).unsqueeze(-1)  # (N, 1)
+        truncated = torch.from_numpy(out.truncated).unsqueeze(-1)
+        reward = torch.from_numpy(out.reward.astype(np.float32)) if rewards else None  # (N, A)
+        info = self._info(out) if self.infos else None  # (N, A, keys)
+        source: dict = {"done": terminated | truncated, "terminated": terminated,
+                        "truncated": truncated}
+        for k, agent in enumerate(self.agents):
+            group = {"observation": obs[:, k : k + 1]}
+            if rewards:
+                group["reward"] = reward[:, k : k + 1, None]
+            if info is not None:
+                group["info"] = TensorDict(
+                    {key: info[:, k : k + 1, j : j + 1] for j, key in enumerate(INFO_KEYS)},
+                    batch_size=(n, 1), device=dev)
+            source[agent] = TensorDict(group, batch_size=(n, 1), device=dev)
+        return TensorDict(source, batch_size=(n,), device=dev)
+
+    def _info(self, out: StepOutput) -> torch.Tensor:
+        """(N, A, len(INFO_KEYS)) float32 numeric infos, in ``INFO_KEYS`` order."""
+        shared = np.stack([out.success, out.reason, out.tracking_error], axis=-1)  # (N, 3)
+        values = np.concatenate(
+            [np.broadcast_to(shared[:, None, :], (*out.clearance.shape, 3)),
+             out.clearance[..., None]], axis=-1)
+        return torch.from_numpy(values.astype(np.float32))

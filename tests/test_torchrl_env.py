@@ -1,0 +1,154 @@
+"""The batched TorchRL environment (auvpaper.marl.torchrl_env): specs, seeds, resets, and the same
+episodes as FormationBatch stepped directly. Skipped without the optional torchrl."""
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch")
+pytest.importorskip("torchrl", reason="optional: pip install -e '.[benchmarl]'")
+
+from tensordict import TensorDict  # noqa: E402
+from torchrl.envs.utils import check_env_specs  # noqa: E402
+
+from auvpaper.config import load_config  # noqa: E402
+from auvpaper.env import AGENTS, FormationBatch  # noqa: E402
+from auvpaper.env import equations as eq  # noqa: E402
+from auvpaper.marl.torchrl_env import INFO_KEYS, FormationTorchEnv  # noqa: E402
+from auvpaper.sim.current import episode_seed  # noqa: E402
+
+TASKS = sorted(load_config().tasks)
+
+
+@pytest.mark.parametrize("num_envs", [1, 64])
+@pytest.mark.parametrize("task", TASKS)
+def test_check_env_specs(task, num_envs):
+    check_env_specs(FormationTorchEnv(num_envs, task=task), seed=0)
+
+
+def test_check_env_specs_with_infos_and_partial_resets():
+    env = FormationTorchEnv(64, task="dense_closure", infos=True)
+    check_env_specs(env, seed=1, break_when_any_done="both")
+
+
+def test_groups_and_specs_come_from_the_environment_and_config():
+    config = load_config(overrides={"observation_scale": {"angle": float(np.pi / 3)},
+                                    "world": {"time_limit_steps": 30}})
+    env = FormationTorchEnv(4, config=config)
+    assert env.agents == list(AGENTS) and env.group_map == {a: [a] for a in AGENTS}
+    assert env.max_steps == 30
+    for k, agent in enumerate(AGENTS):
+        assert env.full_action_spec[agent, "action"].n == len(getattr(config.actions, agent))
+        low, high = eq.observation_bounds(config, eq.observation_scale(config)[k])
+        spec = env.full_observation_spec[agent, "observation"]
+        assert spec.shape == (4, 1, len(low))
+        np.testing.assert_array_equal(spec.space.high[0, 0].numpy(), high)
+        np.testing.assert_array_equal(spec.space.low[0, 0].numpy(), low)
+    assert float(high[1]) == pytest.approx(3.0)  # angle / (pi / 3)
+    assert set(env.full_done_spec.keys()) == {"done", "terminated", "truncated"}
+
+
+def _scripted_rollout(env, actions):
+    """env.rollout with the (T, N) action indices of each agent, resetting finished envs."""
+    step = {"t": 0}
+
+    def policy(td):
+        for agent in AGENTS:
+            td.set((agent, "action"), torch.as_tensor(actions[agent][step["t"]]).unsqueeze(-1))
+        step["t"] += 1
+        return td
+
+    return env.rollout(len(actions["leader"]), policy=policy, break_when_any_done=False)
+
+
+@pytest.mark.parametrize("task,time_limit", [("dense_closure", 450), ("original", 25)])
+def test_rollout_equals_the_batch_stepped_directly(task, time_limit):
+    """Same seeds and actions: same observations, rewards, terminations and truncations, through
+    TorchRL's resets of finished envs (in place, each env its next episode seed)."""
+    config = load_config(overrides={"world": {"time_limit_steps": time_limit}})
+    n, steps, seed = 8, 90, 7
+    rng = np.random.default_rng(0)
+    actions = {a: rng.integers(0, k, size=(steps, n)) for a, k in
+               zip(AGENTS, (len(config.actions.leader), len(config.actions.follower)), strict=True)}
+    env = FormationTorchEnv(n, task=task, config=config, infos=True)
+    env.set_seed(seed)
+    td = _scripted_rollout(env, actions)
+
+    core = FormationBatch(n, task=task, config=config)
+    out = core.reset(seed=seed)
+    for k, agent in enumerate(AGENTS):
+        np.testing.assert_array_equal(td[agent, "observation"][:, 0, 0].numpy(),
+                                      out.obs_norm[:, k].astype(np.float32))
+    terminated = truncated = 0
+    for t in range(steps):
+        out = core.step(actions["leader"][t], actions["follower"][t])
+        nxt = td["next"][:, t]
+        for k, agent in enumerate(AGENTS):
+            np.testing.assert_array_equal(nxt[agent, "observation"][:, 0].numpy(),
+                                          out.obs_norm[:, k].astype(np.float32))
+            np.testing.assert_array_equal(nxt[agent, "reward"][:, 0, 0].numpy(),
+                                          out.reward[:, k].astype(np.float32))
+            np.testing.assert_array_equal(nxt[agent, "info", "reason"][:, 0, 0].numpy(),
+                                          out.reason.astype(np.float32))
+        np.testing.assert_array_equal(nxt["terminated"][:, 0].numpy(), out.terminated)
+        np.testing.assert_array_equal(nxt["truncated"][:, 0].numpy(), out.truncated)
+        np.testing.assert_array_equal(nxt["done"][:, 0].numpy(), out.done)
+        terminated += int(out.terminated.sum())
+        truncated += int(out.truncated.sum())
+        if out.done.any():
+            out = core.reset_done()
+            if t + 1 < steps:  # the next step starts from the restarted envs' first observation
+                for k, agent in enumerate(AGENTS):
+                    np.testing.assert_array_equal(
+                        td[agent, "observation"][:, t + 1, 0].numpy(),
+                        out.obs_norm[:, k].astype(np.float32))
+    assert terminated > 0  # the test saw failures and restarts
+    assert (truncated > 0) == (time_limit < steps)
+
+
+def test_every_env_has_its_own_episode_seed_and_restarts_in_place():
+    n, seed = 6, 11
+    env = FormationTorchEnv(n)
+    env.set_seed(seed)
+    first = env.reset()
+    assert list(env.batch.reset_done(rows=np.zeros(n, bool)).episode_seed) == [
+        episode_seed(seed, i, 0) for i in range(n)]
+    for _ in range(5):
+        first = env.rand_action(first)
+        first = env.step(first)["next"]
+    before = first["follower", "observation"].clone()
+    mask = torch.zeros(n, 1, dtype=torch.bool)
+    mask[[1, 4]] = True
+    first.set("_reset", mask)
+    after = env.reset(first)
+    seeds = env.batch.reset_done(rows=np.zeros(n, bool)).episode_seed
+    assert [int(s) for s in seeds] == [episode_seed(seed, i, int(i in (1, 4))) for i in range(n)]
+    keep = ~mask[:, 0]
+    torch.testing.assert_close(after["follower", "observation"][keep], before[keep])
+    replay = FormationBatch(n).reset(episode_seeds=seeds)
+    np.testing.assert_array_equal(after["follower", "observation"][~keep, 0].numpy(),
+                                  replay.obs_norm[~keep.numpy(), 1].astype(np.float32))
+    assert not after["done"].any()
+
+
+def test_infos_are_numeric_and_only_there_when_asked():
+    assert "info" not in FormationTorchEnv(2).full_observation_spec["leader"].keys()
+    env = FormationTorchEnv(2, infos=True)
+    env.set_seed(0)
+    td = env.rollout(60, break_when_any_done=False)
+    info = td["next", "follower", "info"]
+    assert set(info.keys()) == set(INFO_KEYS)
+    assert all(v.dtype == torch.float32 and v.shape == (2, 60, 1, 1) for v in info.values())
+    done = td["next", "done"][..., 0]
+    reasons = info["reason"][..., 0, 0]
+    assert (reasons[done] != 0).all() and (reasons[~done] == 0).all()
+    assert set(info["success"].unique().tolist()) <= {0.0, 1.0}
+
+
+def test_bad_seeds_and_a_partial_reset_after_set_seed_are_refused():
+    env = FormationTorchEnv(2)
+    with pytest.raises(ValueError, match="seed must be a non-negative integer, got -1"):
+        env.set_seed(-1)
+    env.set_seed(3)
+    td = TensorDict({"_reset": torch.tensor([[True], [False]])}, batch_size=[2])
+    with pytest.raises(ValueError, match="set_seed\\(\\) restarts every env"):
+        env.reset(td)
