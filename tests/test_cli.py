@@ -41,6 +41,17 @@ def test_bench_env_json(capsys):
     assert data["num_envs"] == 8 and data["agent_steps_per_s"] > 0
 
 
+def test_bench_env_torchrl_json(capsys):
+    """The raw batch, the TorchRL env and the PettingZooWrapper path side by side (optional)."""
+    pytest.importorskip("torchrl", reason="optional: pip install -e '.[benchmarl]'")
+    data = run_json(capsys, "bench", "env", "--torchrl", "--num-envs", "4", "--steps", "5",
+                    "--json")
+    assert [r["num_envs"] for r in data["sizes"]] == [4]
+    assert data["sizes"][0]["raw_env_steps_per_s"] > 0
+    assert data["sizes"][0]["torchrl_env_steps_per_s"] > 0
+    assert data["pettingzoo_wrapper_minimal_infos_env_steps_per_s"] > 0
+
+
 def test_bad_config_is_a_clear_error(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text("vehicle: {mass: -1}\n")

@@ -61,6 +61,78 @@ def bench_env(
     }
 
 
+def _random_actions(num_actions, steps: int, num_envs: int, seed: int) -> list[np.ndarray]:
+    """(steps, num_envs) uniformly random action indices per agent, drawn as ``bench_env`` does."""
+    rng = np.random.default_rng(seed)
+    return [rng.integers(0, k, size=(steps, num_envs)) for k in num_actions]
+
+
+def bench_torchrl(
+    config: Config, num_envs: int, steps: int, task: str = "original", seed: int = 0
+) -> dict:
+    """Time ``steps`` control steps of the batched TorchRL environment (``auvpaper.marl``) with
+    the random actions of ``bench_env``, stepped as TorchRL's collectors do
+    (``step_and_maybe_reset``: the step, then a reset of the finished envs). One thread."""
+    import torch
+
+    from auvpaper.marl.torchrl_env import FormationTorchEnv
+
+    torch.set_num_threads(1)
+    env = FormationTorchEnv(num_envs, task=task, config=config)
+    actions = [torch.from_numpy(a).unsqueeze(-1) for a in
+               _random_actions(env.batch.num_actions, steps, num_envs, seed)]
+    _warm_up(env.batch)
+    env.set_seed(seed)
+    td = env.reset()
+    episodes = 0
+    start = time.perf_counter()
+    for k in range(steps):
+        for agent, a in zip(env.agents, actions, strict=True):
+            td.set((agent, "action"), a[k])
+        out, td = env.step_and_maybe_reset(td)
+        episodes += int(out["next", "done"].sum())
+    seconds = time.perf_counter() - start
+    return {"num_envs": num_envs, "steps": steps, "task": task, "path": "torchrl",
+            "episodes_finished": episodes, "seconds": seconds,
+            "env_steps_per_s": num_envs * steps / seconds, "threads": 1}
+
+
+def bench_pettingzoo_wrapper(
+    config: Config, steps: int, task: str = "original", seed: int = 0,
+    minimal_infos: bool = False,
+) -> dict:
+    """Time ``steps`` control steps of one PettingZoo view through TorchRL's
+    ``PettingZooWrapper`` (how BenchMARL's PettingZoo tasks run it), stepped like
+    ``bench_torchrl``. The wrapper holds one episode, so this is its rate at any number of
+    envs stepped one after another. One thread."""
+    import torch
+    from torchrl.envs.libs.pettingzoo import PettingZooWrapper
+
+    from auvpaper.env.pettingzoo_env import parallel_env
+
+    torch.set_num_threads(1)
+    view = parallel_env(task=task, config=config, minimal_infos=minimal_infos)
+    env = PettingZooWrapper(env=view, categorical_actions=True, seed=seed)
+    actions = [torch.from_numpy(a).unsqueeze(-1) for a in
+               _random_actions([view.action_space(a).n for a in view.possible_agents],
+                               steps, 1, seed)]
+    td = env.reset()
+    env.rollout(3)  # warm-up: kernels and the wrapper's first conversions
+    td = env.reset()
+    episodes = 0
+    start = time.perf_counter()
+    for k in range(steps):
+        for agent, a in zip(view.possible_agents, actions, strict=True):
+            td.set((agent, "action"), a[k])
+        out, td = env.step_and_maybe_reset(td)
+        episodes += int(out["next", "done"].any())
+    seconds = time.perf_counter() - start
+    return {"num_envs": 1, "steps": steps, "task": task,
+            "path": "pettingzoo_wrapper_minimal_infos" if minimal_infos else "pettingzoo_wrapper",
+            "episodes_finished": episodes, "seconds": seconds,
+            "env_steps_per_s": steps / seconds, "threads": 1}
+
+
 def _bench_demos(config: Config, pairs: int = 4096, seed: int = 0):
     """Demonstrations for a MAGAIL benchmark: random-policy pairs from the environment. Their
     quality does not matter for throughput; the obstacle flag alternates so both of balanced

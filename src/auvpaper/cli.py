@@ -37,6 +37,8 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
     cfg = load_config(args.config)
     sizes = [args.num_envs] if args.num_envs else list(cfg.bench.num_envs)
     steps = args.steps or cfg.bench.steps
+    if args.torchrl:
+        return _bench_torchrl(cfg, sizes, steps, args)
     results = [bench_env(cfg, n, steps, task=args.task) for n in sizes]
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results))
@@ -45,6 +47,41 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
     for r in results:
         print(f"{r['num_envs']:>9} {r['agent_steps_per_s']:>14,.0f} "
               f"{1e3 * r['seconds'] / r['steps']:>9.3f}")
+    return 0
+
+
+def _bench_torchrl(cfg, sizes: list[int], steps: int, args: argparse.Namespace) -> int:
+    """``bench env --torchrl``: env-steps/s of the raw batch, the batched TorchRL environment and
+    (one env) TorchRL's PettingZooWrapper over the PettingZoo view, full and minimal infos."""
+    from auvpaper.bench import bench_env, bench_pettingzoo_wrapper, bench_torchrl
+
+    try:
+        import torchrl  # noqa: F401
+    except ImportError as exc:
+        print(f"auvpaper bench env --torchrl needs the optional torchrl ({exc}); "
+              "pip install -e '.[benchmarl]'", file=sys.stderr)
+        return 2
+    rows = []
+    for n in sizes:
+        raw = bench_env(cfg, n, steps, task=args.task)
+        rows.append({"num_envs": n, "raw_env_steps_per_s": raw["env_steps_per_s"],
+                     "torchrl_env_steps_per_s":
+                         bench_torchrl(cfg, n, steps, task=args.task)["env_steps_per_s"]})
+    wrapper = {m: bench_pettingzoo_wrapper(cfg, steps, task=args.task, minimal_infos=m)
+               ["env_steps_per_s"] for m in (False, True)}
+    if args.json:
+        print(json.dumps({"task": args.task, "steps": steps, "threads": 1, "sizes": rows,
+                          "pettingzoo_wrapper_env_steps_per_s": wrapper[False],
+                          "pettingzoo_wrapper_minimal_infos_env_steps_per_s": wrapper[True]}))
+        return 0
+    print(f"env-steps/s (task {args.task}, {steps} steps, one thread, random actions, finished "
+          "envs reset as collectors do)")
+    print(f"{'num_envs':>9} {'raw batch':>11} {'TorchRL env':>12} {'TorchRL/raw':>12}")
+    for r in rows:
+        raw, trl = r["raw_env_steps_per_s"], r["torchrl_env_steps_per_s"]
+        print(f"{r['num_envs']:>9} {raw:>11,.0f} {trl:>12,.0f} {trl / raw:>11.0%}")
+    print(f"PettingZooWrapper over parallel_env (one env): {wrapper[False]:,.0f} "
+          f"(minimal_infos=True: {wrapper[True]:,.0f})")
     return 0
 
 
@@ -120,6 +157,8 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--num-envs", type=int, help="parallel episodes (default: bench.num_envs)")
     env.add_argument("--steps", type=int, help="control steps to time (default: bench.steps)")
     env.add_argument("--task", default="original")
+    env.add_argument("--torchrl", action="store_true", help="also time the batched TorchRL env "
+                     "and TorchRL's PettingZooWrapper path (needs the benchmarl extra)")
     _config_and_json(env, "print JSON")
     env.set_defaults(func=_cmd_bench_env)
     trn = bench_sub.add_parser("train", help="training throughput of a group of seeds "
