@@ -152,3 +152,23 @@ def test_bad_seeds_and_a_partial_reset_after_set_seed_are_refused():
     td = TensorDict({"_reset": torch.tensor([[True], [False]])}, batch_size=[2])
     with pytest.raises(ValueError, match="set_seed\\(\\) restarts every env"):
         env.reset(td)
+
+
+def test_render_draws_the_chosen_env():
+    from auvpaper.env import render
+
+    env = FormationTorchEnv(3)
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.render()
+    env.set_seed(0)
+    td = env.reset()
+    for _ in range(8):
+        td = env.step(env.rand_action(td))["next"]
+    frames = [env.render(env_index=i).numpy() for i in range(3)]
+    assert frames[0].shape == (210, 480, 3) and frames[0].dtype == np.uint8
+    canvas = render.Canvas(env.config)
+    x, y = env.batch.vehicle_states()[2, 0, :2]
+    assert tuple(frames[2][canvas.pixel(x, y)]) == render.LEADER
+    assert not np.array_equal(frames[0], frames[2])  # different random actions, different poses
+    with pytest.raises(ValueError, match="accepted: 'rgb_array'"):
+        env.render(mode="human")

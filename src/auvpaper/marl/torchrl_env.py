@@ -33,6 +33,7 @@ from torchrl.envs import EnvBase
 from auvpaper.config import Config
 from auvpaper.env import AGENTS, FormationBatch, StepOutput
 from auvpaper.env import equations as eq
+from auvpaper.env import render as drawing
 
 INFO_KEYS = ("success", "reason", "tracking_error", "clearance")
 
@@ -60,6 +61,9 @@ class FormationTorchEnv(EnvBase):
         self.max_steps = self.config.world.time_limit_steps
         self._pending_seed: int | None = None
         self._started = False  # the batch has had its first reset(seed)
+        self._last: StepOutput | None = None  # for render()
+        self._canvas: drawing.Canvas | None = None
+        self._background: np.ndarray | None = None
         self._make_specs()
 
     # ------------------------------------------------------------------ specs
@@ -129,10 +133,25 @@ class FormationTorchEnv(EnvBase):
                    for agent in self.agents]
         return self._pack(self.batch.step(*actions), rewards=True)
 
+    def render(self, mode: str = "rgb_array", env_index: int = 0) -> torch.Tensor:
+        """(H, W, 3) uint8 frame of env ``env_index``'s current state (``auvpaper.env.render``),
+        what BenchMARL's videos record."""
+        if mode != "rgb_array":
+            raise ValueError(f"render mode {mode!r} is not supported; accepted: 'rgb_array'")
+        if self._last is None:
+            raise RuntimeError("call reset() before render()")
+        if self._canvas is None:
+            self._canvas = drawing.Canvas(self.config)
+            self._background = drawing.background(self._canvas, self.config, self.batch.obstacles)
+        frame = drawing.frame(self._canvas, self._background, self._last.position[env_index],
+                              self._last.heading[env_index])
+        return torch.from_numpy(frame)
+
     # ------------------------------------------------------------------ internals
 
     def _pack(self, out: StepOutput, rewards: bool) -> TensorDict:
         """One TensorDict of ``out``: every NumPy array converted once, groups as views."""
+        self._last = out
         n, dev = self.batch.num_envs, self.device  # tensors made on the CPU, moved if needed
         obs = torch.from_numpy(out.obs_norm.astype(np.float32))  # (N, A, 2+q)
         terminated = torch.from_numpy(out.terminated).unsqueeze(-1)  # (N, 1)

@@ -1,0 +1,76 @@
+"""The BenchMARL tasks (auvpaper.marl.benchmarl_task): wiring, seeds, and short IPPO / MAPPO runs
+that log returns per group. Skipped without the optional benchmarl extra."""
+
+import numpy as np
+import pytest
+
+pytest.importorskip("benchmarl", reason="optional: pip install -e '.[benchmarl]'")
+import torch  # noqa: E402
+from benchmarl.algorithms import IppoConfig, MappoConfig  # noqa: E402
+from benchmarl.experiment import Experiment, ExperimentConfig  # noqa: E402
+from benchmarl.models.mlp import MlpConfig  # noqa: E402
+
+from auvpaper.config import load_config  # noqa: E402
+from auvpaper.env import AGENTS, FormationBatch  # noqa: E402
+from auvpaper.marl.benchmarl_task import FormationTask, FormationTaskClass  # noqa: E402
+
+
+def test_one_member_per_config_task():
+    assert {t.name.lower() for t in FormationTask} == set(load_config().tasks)
+    task = FormationTask.DENSE_CLOSURE.get_task()
+    assert isinstance(task, FormationTaskClass) and task.config["infos"] is True
+
+
+def test_env_seeds_max_steps_and_groups_come_from_benchmarl_and_the_config(tmp_path):
+    override = tmp_path / "short.yaml"
+    override.write_text("world: {time_limit_steps: 40}\n")
+    task = FormationTask.ORIGINAL.get_task(config={"config": str(override), "infos": False})
+    env = task.get_env_fun(num_envs=4, continuous_actions=False, seed=5, device="cpu")()
+    assert task.max_steps(env) == 40
+    assert task.group_map(env) == {a: [a] for a in AGENTS}
+    assert task.info_spec(env) is None
+    assert set(task.observation_spec(env)[AGENTS[0]].keys()) == {"observation"}
+    td = env.reset()
+    core = FormationBatch(4).reset(seed=5)
+    np.testing.assert_array_equal(td[AGENTS[1], "observation"][:, 0].numpy(),
+                                  core.obs_norm[:, 1].astype(np.float32))
+
+
+def test_bad_task_settings_are_named():
+    with pytest.raises(ValueError, match=r"unknown keys \['delay'\]"):
+        FormationTask.ORIGINAL.get_task(config={"delay": 0.6}).get_env_fun(2, False, 0, "cpu")
+    with pytest.raises(ValueError, match="discrete actions only"):
+        FormationTask.ORIGINAL.get_task().get_env_fun(2, True, 0, "cpu")
+
+
+@pytest.mark.parametrize("algorithm", [IppoConfig, MappoConfig])
+def test_two_iterations_log_returns_per_group(algorithm, tmp_path):
+    config = ExperimentConfig.get_from_yaml()
+    config.max_n_iters = 2
+    config.on_policy_collected_frames_per_batch = 256
+    config.on_policy_n_envs_per_worker = 8
+    config.on_policy_n_minibatch_iters = 1
+    config.on_policy_minibatch_size = 128
+    config.evaluation = False
+    config.render = False
+    config.loggers = ["csv"]
+    config.save_folder = str(tmp_path)
+    config.checkpoint_at_end = False
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)  # small softmaxes are ~20x slower with 2 threads on this build
+    try:
+        experiment = Experiment(task=FormationTask.ORIGINAL.get_task(),
+                                algorithm_config=algorithm.get_from_yaml(),
+                                model_config=MlpConfig.get_from_yaml(),
+                                critic_model_config=MlpConfig.get_from_yaml(), seed=0,
+                                config=config)
+        experiment.run()
+    finally:
+        torch.set_num_threads(threads)
+    scalars = next(tmp_path.glob("*/*/scalars"))
+    for agent in AGENTS:
+        rows = (scalars / f"collection_{agent}_reward_episode_reward_mean.csv").read_text()
+        values = [float(line.split(",")[1]) for line in rows.split()]
+        assert len(values) == 2 and all(np.isfinite(values))  # one per iteration
+        success = (scalars / f"collection_{agent}_info_success.csv").read_text().split()
+        assert len(success) == 2
