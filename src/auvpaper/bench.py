@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Config
+from auvpaper.config import AGENTS, Config
 from auvpaper.env.batch import FormationBatch
 
 
@@ -137,7 +137,7 @@ def _bench_demos(config: Config, pairs: int = 4096, seed: int = 0):
     """Demonstrations for a MAGAIL benchmark: random-policy pairs from the environment. Their
     quality does not matter for throughput; the obstacle flag alternates so both of balanced
     sampling's groups exist."""
-    from auvpaper.data.demos import AGENTS, Demonstrations
+    from auvpaper.data.demos import Demonstrations
 
     env = FormationBatch(16, config=config)
     rng = np.random.default_rng(seed)
@@ -228,7 +228,74 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         "ppo_update_share": timing["seconds"] / seconds,
         "ppo_update_gflop_per_s": flop * timing["run_updates"] / timing["seconds"] / 1e9,
         "ppo_update_ms_per_run_update": 1e3 * timing["seconds"] / timing["run_updates"],
+        "env_steps_per_run": steps / seeds,
+        **{f"late_return_{agent}": float(np.mean([late_returns(c)[agent] for c in curves]))
+           for agent in AGENTS},
     }
+
+
+LATE_WINDOW = 6000  # env steps: one batch of BenchMARL's default on-policy collection
+
+
+def late_returns(curve: pd.DataFrame, window: int = LATE_WINDOW) -> dict[str, float]:
+    """Mean return per agent of a learning curve's episodes that ended in its last ``window``
+    env steps (what BenchMARL logs as the last iteration's mean episode reward)."""
+    late = curve[curve["env_steps"] > curve["env_steps"].max() - window]
+    return {agent: float(late[f"return_{agent}"].mean()) for agent in AGENTS}
+
+
+def bench_benchmarl(config_path: str | None, frames: int, path: str = "batched",
+                    task: str = "original", seed: int = 0) -> dict:
+    """BenchMARL's default IPPO (its default experiment and MLP settings, evaluation off) on the
+    formation task for ``frames`` env steps, one thread, through the batched TorchRL environment
+    (``path="batched"``) or TorchRL's PettingZooWrapper over the PettingZoo view
+    (``"pettingzoo"``, minimal infos); env-steps/s with and without the updates, and the last
+    iteration's mean episode return per group."""
+    import tempfile
+
+    import torch
+    from benchmarl.algorithms import IppoConfig
+    from benchmarl.experiment import Experiment, ExperimentConfig
+    from benchmarl.models.mlp import MlpConfig
+
+    from auvpaper.marl.benchmarl_task import FormationTask, PettingZooViewTaskClass
+
+    if path not in ("batched", "pettingzoo"):
+        raise ValueError(f"path must be 'batched' or 'pettingzoo', got {path!r}")
+    torch.set_num_threads(1)
+    settings = {"config": config_path, "delay_s": None, "infos": False}
+    benchmarl_task = (FormationTask[task.upper()].get_task(config=settings) if path == "batched"
+                      else PettingZooViewTaskClass(task.upper(), settings))
+    with tempfile.TemporaryDirectory() as tmp:
+        experiment_config = ExperimentConfig.get_from_yaml()
+        experiment_config.max_n_frames = frames
+        experiment_config.evaluation = False
+        experiment_config.render = False
+        experiment_config.loggers = ["csv"]
+        experiment_config.save_folder = tmp
+        experiment_config.checkpoint_at_end = False
+        experiment_config.create_json = False
+        experiment = Experiment(task=benchmarl_task, algorithm_config=IppoConfig.get_from_yaml(),
+                                model_config=MlpConfig.get_from_yaml(),
+                                critic_model_config=MlpConfig.get_from_yaml(), seed=seed,
+                                config=experiment_config)
+        start = time.perf_counter()
+        experiment.run()
+        seconds = time.perf_counter() - start
+        scalars = next(Path(tmp).glob("*/*/scalars"))
+
+        def column(name: str) -> np.ndarray:
+            text = (scalars / f"{name}.csv").read_text().split()
+            return np.array([float(line.split(",")[1]) for line in text])
+
+        done = float(column("counters_total_frames")[-1])
+        collection_s = float(column("timers_collection_time").sum())
+        late = {f"late_return_{agent}":
+                float(column(f"collection_{agent}_reward_episode_reward_mean")[-1])
+                for agent in AGENTS}
+    return {"path": path, "task": task, "frames": done, "seconds": seconds,
+            "env_steps_per_s": done / seconds, "collection_env_steps_per_s": done / collection_s,
+            "threads": 1, **late}
 
 
 # ----------------------------------------------------------------------------- Snakemake benchmarks

@@ -85,6 +85,42 @@ def _bench_torchrl(cfg, sizes: list[int], steps: int, args: argparse.Namespace) 
     return 0
 
 
+def _cmd_bench_benchmarl(args: argparse.Namespace) -> int:
+    """``bench benchmarl``: our trainer's IPPO for ``--episodes``, then BenchMARL's default IPPO
+    for as many env steps (rounded up to its 6000-step batches) on each ``--paths``; env-steps/s
+    and the mean return of the last 6000 env steps, per agent. One thread, one seed."""
+    try:
+        import benchmarl  # noqa: F401
+    except ImportError as exc:
+        print(f"auvpaper bench benchmarl needs the optional benchmarl ({exc}); "
+              "pip install -e '.[benchmarl]'", file=sys.stderr)
+        return 2
+    from auvpaper.bench import LATE_WINDOW, bench_benchmarl, bench_train
+
+    cfg = load_config(args.config)
+    ours = bench_train(cfg, seeds=1, method="ippo", episodes=args.episodes)
+    frames = args.frames or int(-(-ours["env_steps_per_run"] // LATE_WINDOW) * LATE_WINDOW)
+    rows = [{"path": "auvpaper trainer (ippo)", "frames": ours["env_steps_per_run"],
+             "env_steps_per_s": ours["env_steps_per_s"], "collection_env_steps_per_s": None,
+             "late_return_leader": ours["late_return_leader"],
+             "late_return_follower": ours["late_return_follower"]}]
+    rows += [bench_benchmarl(args.config, frames, path=p) for p in args.paths]
+    if args.json:
+        print(json.dumps(rows))
+        return 0
+    print(f"IPPO, one seed, one thread; return = mean episode return of the last {LATE_WINDOW} "
+          "env steps")
+    print(f"{'path':<26} {'env steps':>10} {'steps/s':>9} {'collect/s':>10} "
+          f"{'return leader':>14} {'return follower':>16}")
+    for r in rows:
+        name = r["path"] if r["path"].startswith("auvpaper") else f"BenchMARL, {r['path']}"
+        collect = r["collection_env_steps_per_s"]
+        print(f"{name:<26} {r['frames']:>10,.0f} {r['env_steps_per_s']:>9,.0f} "
+              f"{'' if collect is None else f'{collect:,.0f}':>10} "
+              f"{r['late_return_leader']:>14.1f} {r['late_return_follower']:>16.1f}")
+    return 0
+
+
 def _cmd_bench_train(args: argparse.Namespace) -> int:
     from auvpaper.bench import bench_train
 
@@ -171,6 +207,16 @@ def build_parser() -> argparse.ArgumentParser:
     trn.add_argument("--threads", type=int, default=1, help="torch threads")
     _config_and_json(trn)
     trn.set_defaults(func=_cmd_bench_train)
+
+    bml = bench_sub.add_parser("benchmarl", help="BenchMARL's default IPPO on the batched env and "
+                               "through PettingZooWrapper beside our trainer (benchmarl extra)")
+    bml.add_argument("--episodes", type=int, default=1000,
+                     help="our trainer's budget; BenchMARL gets as many env steps")
+    bml.add_argument("--frames", type=int, help="BenchMARL's env steps instead")
+    bml.add_argument("--paths", nargs="+", default=["batched", "pettingzoo"],
+                     choices=["batched", "pettingzoo"])
+    _config_and_json(bml, "print JSON")
+    bml.set_defaults(func=_cmd_bench_benchmarl)
 
     demos = sub.add_parser("demos", help="demonstration files")
     demos_sub = demos.add_subparsers(dest="action", required=True)

@@ -30,8 +30,8 @@ DEFAULT_TASK_CONFIG = {"config": None, "delay_s": None, "infos": True}
 class FormationTaskClass(TaskClass):
     """How BenchMARL builds and reads one formation task (see the module docstring)."""
 
-    def get_env_fun(self, num_envs: int, continuous_actions: bool, seed: int | None,
-                    device) -> Callable[[], EnvBase]:
+    def get_env_fun_checks(self, continuous_actions: bool) -> None:
+        """Refuse unknown task settings and continuous actions, naming them."""
         unknown = set(self.config) - set(DEFAULT_TASK_CONFIG)
         if unknown:
             raise ValueError(f"unknown keys {sorted(unknown)} in the config of BenchMARL task "
@@ -39,6 +39,10 @@ class FormationTaskClass(TaskClass):
         if continuous_actions:
             raise ValueError(f"task {self.name} has discrete actions only (tables in config "
                              "key actions); choose an algorithm with discrete actions")
+
+    def get_env_fun(self, num_envs: int, continuous_actions: bool, seed: int | None,
+                    device) -> Callable[[], EnvBase]:
+        self.get_env_fun_checks(continuous_actions)
         settings = {**DEFAULT_TASK_CONFIG, **self.config}
         config = load_config(settings["config"])
         task = self.name.lower()
@@ -95,6 +99,51 @@ class FormationTaskClass(TaskClass):
     @staticmethod
     def env_name() -> str:
         return "auvpaper"
+
+
+class PettingZooViewTaskClass(FormationTaskClass):
+    """The same task through TorchRL's ``PettingZooWrapper`` over ``parallel_env`` (one episode
+    per env; BenchMARL steps ``num_envs`` of them in a ``SerialEnv``): the path a BenchMARL user
+    had before the batched environment, kept to compare speeds (``auvpaper bench benchmarl``)."""
+
+    def get_env_fun(self, num_envs: int, continuous_actions: bool, seed: int | None,
+                    device) -> Callable[[], EnvBase]:
+        from torchrl.envs.libs.pettingzoo import PettingZooWrapper
+        from torchrl.envs.utils import MarlGroupMapType
+
+        from auvpaper.env.pettingzoo_env import parallel_env
+
+        self.get_env_fun_checks(continuous_actions)
+        settings = {**DEFAULT_TASK_CONFIG, **self.config}
+        config = load_config(settings["config"])
+        task = self.name.lower()
+        return lambda: PettingZooWrapper(
+            env=parallel_env(task=task, config=config, delay_s=settings["delay_s"],
+                             render_mode="rgb_array", minimal_infos=not settings["infos"]),
+            categorical_actions=True, seed=seed, device=device, use_mask=False,
+            group_map=MarlGroupMapType.ONE_GROUP_PER_AGENT)
+
+    def max_steps(self, env: EnvBase) -> int:
+        return load_config({**DEFAULT_TASK_CONFIG, **self.config}["config"]).world.time_limit_steps
+
+    def observation_spec(self, env: EnvBase) -> Composite:
+        spec = env.observation_spec.clone()
+        for group in self.group_map(env):
+            for key in list(spec[group].keys()):
+                if key != "observation":
+                    del spec[(group, key)]
+        return spec
+
+    def info_spec(self, env: EnvBase) -> Composite | None:
+        spec = env.observation_spec.clone()
+        for group in self.group_map(env):
+            for key in list(spec[group].keys()):
+                if key != "info":
+                    del spec[(group, key)]
+        return spec
+
+    def action_spec(self, env: EnvBase) -> Composite:
+        return env.full_action_spec
 
 
 class _FormationTasks(Task):
