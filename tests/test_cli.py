@@ -52,6 +52,17 @@ def test_bench_env_torchrl_json(capsys):
     assert data["pettingzoo_wrapper_minimal_infos_env_steps_per_s"] > 0
 
 
+def test_late_returns_average_the_episodes_of_the_last_window():
+    import pandas as pd
+
+    from auvpaper.bench import late_returns
+
+    curve = pd.DataFrame({"env_steps": [100, 5000, 6500, 9000, 12000],
+                          "return_leader": [1.0, 2.0, 3.0, 4.0, 5.0],
+                          "return_follower": [-1.0, -2.0, -3.0, -4.0, -8.0]})
+    assert late_returns(curve, window=6000) == {"leader": 4.0, "follower": -5.0}
+
+
 def test_bad_config_is_a_clear_error(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text("vehicle: {mass: -1}\n")

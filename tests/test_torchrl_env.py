@@ -172,3 +172,22 @@ def test_render_draws_the_chosen_env():
     assert not np.array_equal(frames[0], frames[2])  # different random actions, different poses
     with pytest.raises(ValueError, match="accepted: 'rgb_array'"):
         env.render(mode="human")
+
+
+def test_a_group_map_renames_and_regroups_agents():
+    env = FormationTorchEnv(3, group_map={"second": ["follower"], "first": ["leader"]})
+    plain = FormationTorchEnv(3)
+    for e in (env, plain):
+        e.set_seed(2)
+    td, ref = env.reset(), plain.reset()
+    torch.testing.assert_close(td["second", "observation"], ref["follower", "observation"])
+    td.set(("first", "action"), torch.full((3, 1), 4))
+    td.set(("second", "action"), torch.full((3, 1), 9))
+    ref.set(("leader", "action"), torch.full((3, 1), 4))
+    ref.set(("follower", "action"), torch.full((3, 1), 9))
+    torch.testing.assert_close(env.step(td)["next", "first", "reward"],
+                               plain.step(ref)["next", "leader", "reward"])
+    with pytest.raises(ValueError, match="exactly once"):
+        FormationTorchEnv(2, group_map={"all": ["leader"]})
+    with pytest.raises(ValueError, match=r"mixes agents with different action tables .*\[5, 10\]"):
+        FormationTorchEnv(2, group_map={"auvs": ["leader", "follower"]})

@@ -1,13 +1,14 @@
 """The formation task as a natively batched TorchRL environment over ``FormationBatch``.
 
-``batch_size = [num_envs]``; one group per agent of the environment (``auvpaper.env.AGENTS``),
-each group holding its one agent, so a group's entries have shape ``(num_envs, 1, ...)``:
-``(group, "observation")`` the normalised [g, a, d_1..d_q] (bounds from
-``equations.observation_bounds``), ``(group, "action")`` an index into the agent's action table
-(config ``actions.<agent>``), ``(group, "reward")`` the evaluation reward (Eq. 14-21). ``done``,
-``terminated`` (failure or goal) and ``truncated`` (``world.time_limit_steps``, exposed as
-``max_steps``) are shared by the agents and sit at the root, shape ``(num_envs, 1)``, as in
-TorchRL's VMAS environments.
+``batch_size = [num_envs]``; by default one group per agent of the environment
+(``auvpaper.env.AGENTS``), each holding its one agent, so a group's entries have shape
+``(num_envs, 1, ...)``; ``group_map`` may put agents with the same action table together
+(``(num_envs, agents in the group, ...)``). ``(group, "observation")`` is the normalised
+[g, a, d_1..d_q] (bounds from ``equations.observation_bounds``), ``(group, "action")`` an index
+into the agent's action table (config ``actions.<agent>``), ``(group, "reward")`` the evaluation
+reward (Eq. 14-21). ``done``, ``terminated`` (failure or goal) and ``truncated``
+(``world.time_limit_steps``, exposed as ``max_steps``) are shared by the agents and sit at the
+root, shape ``(num_envs, 1)``, as in TorchRL's VMAS environments.
 
 Episodes and seeds: ``set_seed(s)`` makes the next reset restart every env, env i's episode k
 then having ``FormationBatch``'s seed ``episode_seed(s, i, k)``; a reset with a ``"_reset"``
@@ -49,6 +50,7 @@ class FormationTorchEnv(EnvBase):
         delay_s: float | None = None,
         infos: bool = False,
         device: str | torch.device = "cpu",
+        group_map: dict[str, list[str]] | None = None,
     ) -> None:
         batch = FormationBatch(num_envs, task=task, config=config, delay_s=delay_s)
         super().__init__(batch_size=torch.Size([batch.num_envs]), device=device)
@@ -57,7 +59,9 @@ class FormationTorchEnv(EnvBase):
         self.task = task
         self.infos = bool(infos)
         self.agents = list(AGENTS)
-        self.group_map = {agent: [agent] for agent in self.agents}
+        self.group_map = _checked_group_map(group_map, self.agents, batch.num_actions)
+        # agent indices of each group, in the (N, A, ...) arrays of StepOutput
+        self._members = {g: [self.agents.index(a) for a in m] for g, m in self.group_map.items()}
         self.max_steps = self.config.world.time_limit_steps
         self._pending_seed: int | None = None
         self._started = False  # the batch has had its first reset(seed)
@@ -70,16 +74,17 @@ class FormationTorchEnv(EnvBase):
 
     def _make_specs(self) -> None:
         n, dev = self.batch.num_envs, self.device
-        group_shape = (n, 1)  # (envs, agents in the group)
         observation = Composite(shape=(n,), device=dev)
         action = Composite(shape=(n,), device=dev)
         reward = Composite(shape=(n,), device=dev)
-        for k, agent in enumerate(self.agents):
-            low, high = eq.observation_bounds(self.config, self.batch.obs_scale[k])
-            size = (*group_shape, len(low))
+        for agent, members in self._members.items():  # agent: the group's name
+            group_shape = (n, len(members))  # (envs, agents in the group)
+            bounds = [eq.observation_bounds(self.config, self.batch.obs_scale[k])
+                      for k in members]
+            low, high = (torch.from_numpy(np.stack(b)) for b in zip(*bounds, strict=True))
+            size = (*group_shape, low.shape[-1])
             group_obs = Composite(
-                observation=Bounded(low=torch.from_numpy(low).expand(size),
-                                    high=torch.from_numpy(high).expand(size),
+                observation=Bounded(low=low.expand(size), high=high.expand(size),
                                     shape=size, dtype=torch.float32, device=dev),
                 shape=group_shape, device=dev)
             if self.infos:
@@ -88,7 +93,7 @@ class FormationTorchEnv(EnvBase):
                      for key in INFO_KEYS}, shape=group_shape, device=dev)
             observation[agent] = group_obs
             action[agent] = Composite(
-                action=Categorical(n=self.batch.num_actions[k], shape=group_shape,
+                action=Categorical(n=self.batch.num_actions[members[0]], shape=group_shape,
                                    dtype=torch.int64, device=dev),
                 shape=group_shape, device=dev)
             reward[agent] = Composite(
@@ -129,8 +134,11 @@ class FormationTorchEnv(EnvBase):
         return self._pack(out, rewards=False)
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
-        actions = [tensordict.get((agent, "action")).reshape(-1).cpu().numpy()
-                   for agent in self.agents]
+        actions: list = [None] * len(self.agents)  # (N,) per agent, in the batch's agent order
+        for group, members in self._members.items():
+            chosen = tensordict.get((group, "action")).cpu().numpy()  # (N, agents in group)
+            for j, k in enumerate(members):
+                actions[k] = chosen[:, j]
         return self._pack(self.batch.step(*actions), rewards=True)
 
     def render(self, mode: str = "rgb_array", env_index: int = 0) -> torch.Tensor:
@@ -160,15 +168,16 @@ class FormationTorchEnv(EnvBase):
         info = self._info(out) if self.infos else None  # (N, A, keys)
         source: dict = {"done": terminated | truncated, "terminated": terminated,
                         "truncated": truncated}
-        for k, agent in enumerate(self.agents):
-            group = {"observation": obs[:, k : k + 1]}
+        for name, members in self._members.items():
+            pick = _index(members)
+            group = {"observation": obs[:, pick]}
             if rewards:
-                group["reward"] = reward[:, k : k + 1, None]
+                group["reward"] = reward[:, pick, None]
             if info is not None:
                 group["info"] = TensorDict(
-                    {key: info[:, k : k + 1, j : j + 1] for j, key in enumerate(INFO_KEYS)},
-                    batch_size=(n, 1), device=dev)
-            source[agent] = TensorDict(group, batch_size=(n, 1), device=dev)
+                    {key: info[:, pick, j : j + 1] for j, key in enumerate(INFO_KEYS)},
+                    batch_size=(n, len(members)), device=dev)
+            source[name] = TensorDict(group, batch_size=(n, len(members)), device=dev)
         return TensorDict(source, batch_size=(n,), device=dev)
 
     def _info(self, out: StepOutput) -> torch.Tensor:
@@ -178,3 +187,28 @@ class FormationTorchEnv(EnvBase):
             [np.broadcast_to(shared[:, None, :], (*out.clearance.shape, 3)),
              out.clearance[..., None]], axis=-1)
         return torch.from_numpy(values.astype(np.float32))
+
+
+def _index(members: list[int]) -> slice | list[int]:
+    """A slice (a view, no copy) when a group's agents are adjacent, else their indices."""
+    if members == list(range(members[0], members[-1] + 1)):
+        return slice(members[0], members[-1] + 1)
+    return members
+
+
+def _checked_group_map(group_map: dict[str, list[str]] | None, agents: list[str],
+                       num_actions) -> dict[str, list[str]]:
+    """One group per agent by default; a given map must hold every agent once, and a group
+    only agents with the same number of actions (one action spec per group)."""
+    if group_map is None:
+        return {agent: [agent] for agent in agents}
+    listed = [a for members in group_map.values() for a in members]
+    if sorted(listed) != sorted(agents):
+        raise ValueError(f"group_map must hold every agent of {agents} exactly once, got "
+                         f"{group_map}")
+    for group, members in group_map.items():
+        counts = {num_actions[agents.index(a)] for a in members}
+        if len(counts) > 1:
+            raise ValueError(f"group {group!r} mixes agents with different action tables "
+                             f"({members}: {sorted(counts)} actions)")
+    return {group: list(members) for group, members in group_map.items()}
