@@ -152,6 +152,10 @@ def test_bad_seeds_and_a_partial_reset_after_set_seed_are_refused():
     td = TensorDict({"_reset": torch.tensor([[True], [False]])}, batch_size=[2])
     with pytest.raises(ValueError, match="set_seed\\(\\) restarts every env"):
         env.reset(td)
+    td = env.rand_action(env.reset())
+    td.set("_step", torch.tensor([True, False]))
+    with pytest.raises(ValueError, match="partial '_step' mask is not supported"):
+        env.step(td)
 
 
 def test_render_draws_the_chosen_env():

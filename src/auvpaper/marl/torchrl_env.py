@@ -77,7 +77,7 @@ class FormationTorchEnv(EnvBase):
         observation = Composite(shape=(n,), device=dev)
         action = Composite(shape=(n,), device=dev)
         reward = Composite(shape=(n,), device=dev)
-        for agent, members in self._members.items():  # agent: the group's name
+        for group, members in self._members.items():
             group_shape = (n, len(members))  # (envs, agents in the group)
             bounds = [eq.observation_bounds(self.config, self.batch.obs_scale[k])
                       for k in members]
@@ -91,12 +91,12 @@ class FormationTorchEnv(EnvBase):
                 group_obs["info"] = Composite(
                     {key: Unbounded(shape=(*group_shape, 1), dtype=torch.float32, device=dev)
                      for key in INFO_KEYS}, shape=group_shape, device=dev)
-            observation[agent] = group_obs
-            action[agent] = Composite(
+            observation[group] = group_obs
+            action[group] = Composite(
                 action=Categorical(n=self.batch.num_actions[members[0]], shape=group_shape,
                                    dtype=torch.int64, device=dev),
                 shape=group_shape, device=dev)
-            reward[agent] = Composite(
+            reward[group] = Composite(
                 reward=Unbounded(shape=(*group_shape, 1), dtype=torch.float32, device=dev),
                 shape=group_shape, device=dev)
         flag = Categorical(n=2, shape=(n, 1), dtype=torch.bool, device=dev)
@@ -134,6 +134,10 @@ class FormationTorchEnv(EnvBase):
         return self._pack(out, rewards=False)
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        partial = tensordict.get("_step", None)
+        if partial is not None and not partial.all():
+            raise ValueError("a partial '_step' mask is not supported: FormationBatch steps every "
+                             "unfinished env at once")
         actions: list = [None] * len(self.agents)  # (N,) per agent, in the batch's agent order
         for group, members in self._members.items():
             chosen = tensordict.get((group, "action")).cpu().numpy()  # (N, agents in group)
