@@ -192,7 +192,8 @@ networks:
 training:
   num_envs: 16               # parallel episodes per rollout (SPEC §7 prototype: 16)
   rollout_steps: 32          # control steps per rollout; 16 x 32 = 512 pairs, ~2 episodes
-  device: auto               # auto: CUDA when present, else CPU
+  device: cpu                # cpu: the compiled kernels, the pipeline's numbers; auto (CUDA
+                             # when present) or cuda[:N] run the torch reference paths instead
   log_every_s: 15.0          # progress line period in a rule's log
 
 experts:                     # SPEC §7: IPPO on the evaluation rewards, original task
@@ -281,3 +282,10 @@ claims:                      # thresholds of the claims table (SPEC §11) and it
     resamples: 10000         # percentile bootstrap resamples (CI bounds move < 0.5 % of width)
     seed: 0                  # seeded: the same tables give the same intervals
     confidence: 0.95
+
+variants:                    # study variants (README "Study variants"): `snakemake --cores 2
+                             # variants` runs the whole study under each; not part of the default run
+  - variants/period_0p2s.yaml
+  - variants/period_0p8s.yaml
+  - variants/current_0p6.yaml
+  - variants/sluggish.yaml

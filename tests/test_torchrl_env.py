@@ -171,7 +171,7 @@ def test_render_draws_the_chosen_env():
     frames = [env.render(env_index=i).numpy() for i in range(3)]
     assert frames[0].shape == (210, 480, 3) and frames[0].dtype == np.uint8
     canvas = render.Canvas(env.config)
-    x, y = env.batch.vehicle_states()[2, 0, :2]
+    x, y = env.batch.reset_done(rows=np.zeros(3, bool)).position[2, 0]  # reports, restarts none
     assert tuple(frames[2][canvas.pixel(x, y)]) == render.LEADER
     assert not np.array_equal(frames[0], frames[2])  # different random actions, different poses
     with pytest.raises(ValueError, match="accepted: 'rgb_array'"):

@@ -8,7 +8,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import Any
 
 
@@ -270,7 +270,7 @@ class NetworkConfig:
 class TrainingConfig:
     num_envs: int
     rollout_steps: int
-    device: str
+    device: str  # cpu (config.yaml's default), or explicitly auto or cuda[:N]
     log_every_s: float
 
 
@@ -376,9 +376,6 @@ class Roles:
         return [m for m in (self.imitation_optimal, self.ablation, self.strong_baseline)
                 if m is not None]
 
-    def all_methods(self) -> list[str]:
-        return list(dict.fromkeys(m for f in fields(self) if (m := getattr(self, f.name))))
-
 
 @dataclass(frozen=True)
 class Bootstrap:
@@ -440,6 +437,7 @@ class Config:
     delay_sweep: DelaySweepConfig
     roles: Roles
     claims: Thresholds
+    variants: tuple[str, ...] = ()  # study variant files (auvpaper.variants)
     source: str = "config"
     merged: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 

@@ -6,7 +6,8 @@ type: object
 additionalProperties: false
 required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
-           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, roles, claims]
+           experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, roles, claims,
+           variants]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -333,7 +334,9 @@ properties:
     properties:
       num_envs: {type: integer, minimum: 1}
       rollout_steps: {type: integer, minimum: 1}
-      device: {type: string, pattern: "^(auto|cpu|cuda(:[0-9]+)?)$"}
+      device: {type: string, pattern: "^(auto|cpu|cuda(:[0-9]+)?)$",
+               description: "cpu (the default in config.yaml: the compiled kernels give the
+                 pipeline's numbers), or an explicit auto (CUDA when present) or cuda[:N]"}
       log_every_s: {$ref: "#/$defs/positive"}
 
   experts:
@@ -477,3 +480,10 @@ properties:
           resamples: {type: integer, minimum: 100}
           seed: {type: integer, minimum: 0}
           confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+  variants:
+    type: array
+    uniqueItems: true
+    description: >-
+      study variant files (YAML overlays merged over this config; README "Study variants"):
+      `snakemake variants` runs the whole study under each into results/variants/{stem}/
+    items: {type: string, pattern: "\\.ya?ml$"}
