@@ -65,8 +65,7 @@ class FormationParallelEnv(ParallelEnv):
         self.max_steps = self.config.world.time_limit_steps  # truncation after this many steps
         self.metadata = {**type(self).metadata, "max_steps": self.max_steps,
                          "render_fps": 1.0 / self.config.sim.control_period_s}
-        self._canvas: render.Canvas | None = None
-        self._background: np.ndarray | None = None
+        self._painter: render.Painter | None = None  # made at the first render()
         self.task = task
         self.delay_s = self._batch.delay_s
         self.obstacles = self._batch.obstacles.copy()  # (K, 3): x, y, radius in m
@@ -139,11 +138,9 @@ class FormationParallelEnv(ParallelEnv):
             return None
         if self._last is None:
             raise RuntimeError("call reset() before render()")
-        if self._canvas is None:
-            self._canvas = render.Canvas(self.config)
-            self._background = render.background(self._canvas, self.config, self.obstacles)
-        return render.frame(self._canvas, self._background, self._last.position[0],
-                            self._last.heading[0])
+        if self._painter is None:
+            self._painter = render.Painter(self.config, self.obstacles)
+        return self._painter.frame(self._last.position[0], self._last.heading[0])
 
     def close(self) -> None:
         return None

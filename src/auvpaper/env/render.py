@@ -4,7 +4,7 @@
 North up, x to the right, to scale: the task area, the route y = 0 up to the goal line, the
 obstacles, and every vehicle as a disc with a heading tick (the leader in blue, followers in red,
 as in the figures). The static part is drawn once per environment (``background``); a frame
-only adds the vehicles (``frame``).
+only adds the vehicles (``frame``); ``Painter`` holds both for an environment.
 """
 
 from __future__ import annotations
@@ -87,3 +87,15 @@ def frame(canvas: Canvas, static: np.ndarray, position: np.ndarray,
         tip = (x + HEADING_TICK_M * np.cos(psi), y + HEADING_TICK_M * np.sin(psi))
         canvas.segment(image, (x, y), tip, colour)
     return image
+
+
+class Painter:
+    """Frames of one task's episodes: the canvas and the static picture made once."""
+
+    def __init__(self, config: Config, obstacles: np.ndarray) -> None:
+        self.canvas = Canvas(config)
+        self.static = background(self.canvas, config, obstacles)
+
+    def frame(self, position: np.ndarray, heading: np.ndarray) -> np.ndarray:
+        """(H, W, 3) uint8 frame with the vehicles at ``position`` (A, 2) m, ``heading`` (A,)."""
+        return frame(self.canvas, self.static, position, heading)

@@ -66,8 +66,7 @@ class FormationTorchEnv(EnvBase):
         self._pending_seed: int | None = None
         self._started = False  # the batch has had its first reset(seed)
         self._last: StepOutput | None = None  # for render()
-        self._canvas: drawing.Canvas | None = None
-        self._background: np.ndarray | None = None
+        self._painter: drawing.Painter | None = None  # made at the first render()
         self._make_specs()
 
     # ------------------------------------------------------------------ specs
@@ -152,12 +151,10 @@ class FormationTorchEnv(EnvBase):
             raise ValueError(f"render mode {mode!r} is not supported; accepted: 'rgb_array'")
         if self._last is None:
             raise RuntimeError("call reset() before render()")
-        if self._canvas is None:
-            self._canvas = drawing.Canvas(self.config)
-            self._background = drawing.background(self._canvas, self.config, self.batch.obstacles)
-        frame = drawing.frame(self._canvas, self._background, self._last.position[env_index],
-                              self._last.heading[env_index])
-        return torch.from_numpy(frame)
+        if self._painter is None:
+            self._painter = drawing.Painter(self.config, self.batch.obstacles)
+        return torch.from_numpy(self._painter.frame(self._last.position[env_index],
+                                                    self._last.heading[env_index]))
 
     # ------------------------------------------------------------------ internals
 
