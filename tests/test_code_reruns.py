@@ -117,11 +117,14 @@ def test_editing_a_module_no_rule_imports_reruns_nothing(ci_run, tmp_path):
 
 
 def test_every_rule_reruns_when_the_package_root_changes(ci_run, tmp_path):
-    """Every script imports auvpaper: an edit of its __init__ reruns every rule, so no rule
-    lacks its code param."""
+    """Every script imports auvpaper: an edit of its __init__ reruns every rule of the default
+    target (all that --forceall would run), so no rule lacks its code param."""
     rerun = rules_after_editing(ci_run, tmp_path, "__init__.py")
-    proc = subprocess.run([*SNAKEMAKE, "--list-rules", "--configfile", "tests/config-ci.yaml"],
-                          cwd=ci_run, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2", "--configfile",
+                           "tests/config-ci.yaml"], cwd=ci_run, capture_output=True, text=True,
+                          timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    rules = {line.strip() for line in proc.stdout.splitlines() if line.strip()} - {"all"}
-    assert rerun == rules
+    every = {line.split()[1].rstrip(":") for line in proc.stdout.splitlines()
+             if line.startswith(("rule ", "localrule "))} - {"all"}
+    assert len(every) > 20
+    assert rerun == every

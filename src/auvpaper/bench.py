@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Config
+from auvpaper.config import AGENTS, Config
 from auvpaper.env.batch import FormationBatch
 
 
@@ -61,11 +61,83 @@ def bench_env(
     }
 
 
+def _random_actions(num_actions, steps: int, num_envs: int, seed: int) -> list[np.ndarray]:
+    """(steps, num_envs) uniformly random action indices per agent, drawn as ``bench_env`` does."""
+    rng = np.random.default_rng(seed)
+    return [rng.integers(0, k, size=(steps, num_envs)) for k in num_actions]
+
+
+def bench_torchrl(
+    config: Config, num_envs: int, steps: int, task: str = "original", seed: int = 0
+) -> dict:
+    """Time ``steps`` control steps of the batched TorchRL environment (``auvpaper.marl``) with
+    the random actions of ``bench_env``, stepped as TorchRL's collectors do
+    (``step_and_maybe_reset``: the step, then a reset of the finished envs). One thread."""
+    import torch
+
+    from auvpaper.marl.torchrl_env import FormationTorchEnv
+
+    torch.set_num_threads(1)
+    env = FormationTorchEnv(num_envs, task=task, config=config)
+    actions = [torch.from_numpy(a).unsqueeze(-1) for a in
+               _random_actions(env.batch.num_actions, steps, num_envs, seed)]
+    _warm_up(env.batch)
+    env.set_seed(seed)
+    td = env.reset()
+    episodes = 0
+    start = time.perf_counter()
+    for k in range(steps):
+        for agent, a in zip(env.agents, actions, strict=True):
+            td.set((agent, "action"), a[k])
+        out, td = env.step_and_maybe_reset(td)
+        episodes += int(out["next", "done"].sum())
+    seconds = time.perf_counter() - start
+    return {"num_envs": num_envs, "steps": steps, "task": task, "path": "torchrl",
+            "episodes_finished": episodes, "seconds": seconds,
+            "env_steps_per_s": num_envs * steps / seconds, "threads": 1}
+
+
+def bench_pettingzoo_wrapper(
+    config: Config, steps: int, task: str = "original", seed: int = 0,
+    minimal_infos: bool = False,
+) -> dict:
+    """Time ``steps`` control steps of one PettingZoo view through TorchRL's
+    ``PettingZooWrapper`` (how BenchMARL's PettingZoo tasks run it), stepped like
+    ``bench_torchrl``. The wrapper holds one episode, so this is its rate at any number of
+    envs stepped one after another. One thread."""
+    import torch
+    from torchrl.envs.libs.pettingzoo import PettingZooWrapper
+
+    from auvpaper.env.pettingzoo_env import parallel_env
+
+    torch.set_num_threads(1)
+    view = parallel_env(task=task, config=config, minimal_infos=minimal_infos)
+    env = PettingZooWrapper(env=view, categorical_actions=True, seed=seed)
+    actions = [torch.from_numpy(a).unsqueeze(-1) for a in
+               _random_actions([view.action_space(a).n for a in view.possible_agents],
+                               steps, 1, seed)]
+    td = env.reset()
+    env.rollout(3)  # warm-up: kernels and the wrapper's first conversions
+    td = env.reset()
+    episodes = 0
+    start = time.perf_counter()
+    for k in range(steps):
+        for agent, a in zip(view.possible_agents, actions, strict=True):
+            td.set((agent, "action"), a[k])
+        out, td = env.step_and_maybe_reset(td)
+        episodes += int(out["next", "done"].any())
+    seconds = time.perf_counter() - start
+    return {"num_envs": 1, "steps": steps, "task": task,
+            "path": "pettingzoo_wrapper_minimal_infos" if minimal_infos else "pettingzoo_wrapper",
+            "episodes_finished": episodes, "seconds": seconds,
+            "env_steps_per_s": steps / seconds, "threads": 1}
+
+
 def _bench_demos(config: Config, pairs: int = 4096, seed: int = 0):
     """Demonstrations for a MAGAIL benchmark: random-policy pairs from the environment. Their
     quality does not matter for throughput; the obstacle flag alternates so both of balanced
     sampling's groups exist."""
-    from auvpaper.data.demos import AGENTS, Demonstrations
+    from auvpaper.data.demos import Demonstrations
 
     env = FormationBatch(16, config=config)
     rng = np.random.default_rng(seed)
@@ -156,7 +228,74 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         "ppo_update_share": timing["seconds"] / seconds,
         "ppo_update_gflop_per_s": flop * timing["run_updates"] / timing["seconds"] / 1e9,
         "ppo_update_ms_per_run_update": 1e3 * timing["seconds"] / timing["run_updates"],
+        "env_steps_per_run": steps / seeds,
+        **{f"late_return_{agent}": float(np.mean([late_returns(c)[agent] for c in curves]))
+           for agent in AGENTS},
     }
+
+
+LATE_WINDOW = 6000  # env steps: one batch of BenchMARL's default on-policy collection
+
+
+def late_returns(curve: pd.DataFrame, window: int = LATE_WINDOW) -> dict[str, float]:
+    """Mean return per agent of a learning curve's episodes that ended in its last ``window``
+    env steps (what BenchMARL logs as the last iteration's mean episode reward)."""
+    late = curve[curve["env_steps"] > curve["env_steps"].max() - window]
+    return {agent: float(late[f"return_{agent}"].mean()) for agent in AGENTS}
+
+
+def bench_benchmarl(config_path: str | None, frames: int, path: str = "batched",
+                    task: str = "original", seed: int = 0) -> dict:
+    """BenchMARL's default IPPO (its default experiment and MLP settings, evaluation off) on the
+    formation task for ``frames`` env steps, one thread, through the batched TorchRL environment
+    (``path="batched"``) or TorchRL's PettingZooWrapper over the PettingZoo view
+    (``"pettingzoo"``, minimal infos); env-steps/s with and without the updates, and the last
+    iteration's mean episode return per group."""
+    import tempfile
+
+    import torch
+    from benchmarl.algorithms import IppoConfig
+    from benchmarl.experiment import Experiment, ExperimentConfig
+    from benchmarl.models.mlp import MlpConfig
+
+    from auvpaper.marl.benchmarl_task import FormationTask, PettingZooViewTaskClass
+
+    if path not in ("batched", "pettingzoo"):
+        raise ValueError(f"path must be 'batched' or 'pettingzoo', got {path!r}")
+    torch.set_num_threads(1)
+    settings = {"config": config_path, "delay_s": None, "infos": False}
+    benchmarl_task = (FormationTask[task.upper()].get_task(config=settings) if path == "batched"
+                      else PettingZooViewTaskClass(task.upper(), settings))
+    with tempfile.TemporaryDirectory() as tmp:
+        experiment_config = ExperimentConfig.get_from_yaml()
+        experiment_config.max_n_frames = frames
+        experiment_config.evaluation = False
+        experiment_config.render = False
+        experiment_config.loggers = ["csv"]
+        experiment_config.save_folder = tmp
+        experiment_config.checkpoint_at_end = False
+        experiment_config.create_json = False
+        experiment = Experiment(task=benchmarl_task, algorithm_config=IppoConfig.get_from_yaml(),
+                                model_config=MlpConfig.get_from_yaml(),
+                                critic_model_config=MlpConfig.get_from_yaml(), seed=seed,
+                                config=experiment_config)
+        start = time.perf_counter()
+        experiment.run()
+        seconds = time.perf_counter() - start
+        scalars = next(Path(tmp).glob("*/*/scalars"))
+
+        def column(name: str) -> np.ndarray:
+            text = (scalars / f"{name}.csv").read_text().split()
+            return np.array([float(line.split(",")[1]) for line in text])
+
+        done = float(column("counters_total_frames")[-1])
+        collection_s = float(column("timers_collection_time").sum())
+        late = {f"late_return_{agent}":
+                float(column(f"collection_{agent}_reward_episode_reward_mean")[-1])
+                for agent in AGENTS}
+    return {"path": path, "task": task, "frames": done, "seconds": seconds,
+            "env_steps_per_s": done / seconds, "collection_env_steps_per_s": done / collection_s,
+            "threads": 1, **late}
 
 
 # ----------------------------------------------------------------------------- Snakemake benchmarks

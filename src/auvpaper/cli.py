@@ -37,6 +37,8 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
     cfg = load_config(args.config)
     sizes = [args.num_envs] if args.num_envs else list(cfg.bench.num_envs)
     steps = args.steps or cfg.bench.steps
+    if args.torchrl:
+        return _bench_torchrl(cfg, sizes, steps, args)
     results = [bench_env(cfg, n, steps, task=args.task) for n in sizes]
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results))
@@ -45,6 +47,77 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
     for r in results:
         print(f"{r['num_envs']:>9} {r['agent_steps_per_s']:>14,.0f} "
               f"{1e3 * r['seconds'] / r['steps']:>9.3f}")
+    return 0
+
+
+def _bench_torchrl(cfg, sizes: list[int], steps: int, args: argparse.Namespace) -> int:
+    """``bench env --torchrl``: env-steps/s of the raw batch, the batched TorchRL environment and
+    (one env) TorchRL's PettingZooWrapper over the PettingZoo view, full and minimal infos."""
+    from auvpaper.bench import bench_env, bench_pettingzoo_wrapper, bench_torchrl
+
+    try:
+        import torchrl  # noqa: F401
+    except ImportError as exc:
+        print(f"auvpaper bench env --torchrl needs the optional torchrl ({exc}); "
+              "pip install -e '.[benchmarl]'", file=sys.stderr)
+        return 2
+    rows = []
+    for n in sizes:
+        raw = bench_env(cfg, n, steps, task=args.task)
+        rows.append({"num_envs": n, "raw_env_steps_per_s": raw["env_steps_per_s"],
+                     "torchrl_env_steps_per_s":
+                         bench_torchrl(cfg, n, steps, task=args.task)["env_steps_per_s"]})
+    wrapper = {m: bench_pettingzoo_wrapper(cfg, steps, task=args.task, minimal_infos=m)
+               ["env_steps_per_s"] for m in (False, True)}
+    if args.json:
+        print(json.dumps({"task": args.task, "steps": steps, "threads": 1, "sizes": rows,
+                          "pettingzoo_wrapper_env_steps_per_s": wrapper[False],
+                          "pettingzoo_wrapper_minimal_infos_env_steps_per_s": wrapper[True]}))
+        return 0
+    print(f"env-steps/s (task {args.task}, {steps} steps, one thread, random actions, finished "
+          "envs reset as collectors do)")
+    print(f"{'num_envs':>9} {'raw batch':>11} {'TorchRL env':>12} {'TorchRL/raw':>12}")
+    for r in rows:
+        raw, trl = r["raw_env_steps_per_s"], r["torchrl_env_steps_per_s"]
+        print(f"{r['num_envs']:>9} {raw:>11,.0f} {trl:>12,.0f} {trl / raw:>11.0%}")
+    print(f"PettingZooWrapper over parallel_env (one env): {wrapper[False]:,.0f} "
+          f"(minimal_infos=True: {wrapper[True]:,.0f})")
+    return 0
+
+
+def _cmd_bench_benchmarl(args: argparse.Namespace) -> int:
+    """``bench benchmarl``: our trainer's IPPO for ``--episodes``, then BenchMARL's default IPPO
+    for as many env steps (rounded up to its 6000-step batches) on each ``--paths``; env-steps/s
+    and the mean return of the last 6000 env steps, per agent. One thread, one seed."""
+    try:
+        import benchmarl  # noqa: F401
+    except ImportError as exc:
+        print(f"auvpaper bench benchmarl needs the optional benchmarl ({exc}); "
+              "pip install -e '.[benchmarl]'", file=sys.stderr)
+        return 2
+    from auvpaper.bench import LATE_WINDOW, bench_benchmarl, bench_train
+
+    cfg = load_config(args.config)
+    ours = bench_train(cfg, seeds=1, method="ippo", episodes=args.episodes)
+    frames = args.frames or int(-(-ours["env_steps_per_run"] // LATE_WINDOW) * LATE_WINDOW)
+    rows = [{"path": "auvpaper trainer (ippo)", "frames": ours["env_steps_per_run"],
+             "env_steps_per_s": ours["env_steps_per_s"], "collection_env_steps_per_s": None,
+             "late_return_leader": ours["late_return_leader"],
+             "late_return_follower": ours["late_return_follower"]}]
+    rows += [bench_benchmarl(args.config, frames, path=p) for p in args.paths]
+    if args.json:
+        print(json.dumps(rows))
+        return 0
+    print(f"IPPO, one seed, one thread; return = mean episode return of the last {LATE_WINDOW} "
+          "env steps")
+    print(f"{'path':<26} {'env steps':>10} {'steps/s':>9} {'collect/s':>10} "
+          f"{'return leader':>14} {'return follower':>16}")
+    for r in rows:
+        name = r["path"] if r["path"].startswith("auvpaper") else f"BenchMARL, {r['path']}"
+        collect = r["collection_env_steps_per_s"]
+        print(f"{name:<26} {r['frames']:>10,.0f} {r['env_steps_per_s']:>9,.0f} "
+              f"{'' if collect is None else f'{collect:,.0f}':>10} "
+              f"{r['late_return_leader']:>14.1f} {r['late_return_follower']:>16.1f}")
     return 0
 
 
@@ -120,6 +193,8 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--num-envs", type=int, help="parallel episodes (default: bench.num_envs)")
     env.add_argument("--steps", type=int, help="control steps to time (default: bench.steps)")
     env.add_argument("--task", default="original")
+    env.add_argument("--torchrl", action="store_true", help="also time the batched TorchRL env "
+                     "and TorchRL's PettingZooWrapper path (needs the benchmarl extra)")
     _config_and_json(env, "print JSON")
     env.set_defaults(func=_cmd_bench_env)
     trn = bench_sub.add_parser("train", help="training throughput of a group of seeds "
@@ -132,6 +207,16 @@ def build_parser() -> argparse.ArgumentParser:
     trn.add_argument("--threads", type=int, default=1, help="torch threads")
     _config_and_json(trn)
     trn.set_defaults(func=_cmd_bench_train)
+
+    bml = bench_sub.add_parser("benchmarl", help="BenchMARL's default IPPO on the batched env and "
+                               "through PettingZooWrapper beside our trainer (benchmarl extra)")
+    bml.add_argument("--episodes", type=int, default=1000,
+                     help="our trainer's budget; BenchMARL gets as many env steps")
+    bml.add_argument("--frames", type=int, help="BenchMARL's env steps instead")
+    bml.add_argument("--paths", nargs="+", default=["batched", "pettingzoo"],
+                     choices=["batched", "pettingzoo"])
+    _config_and_json(bml, "print JSON")
+    bml.set_defaults(func=_cmd_bench_benchmarl)
 
     demos = sub.add_parser("demos", help="demonstration files")
     demos_sub = demos.add_subparsers(dest="action", required=True)

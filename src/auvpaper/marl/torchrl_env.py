@@ -1,0 +1,215 @@
+"""The formation task as a natively batched TorchRL environment over ``FormationBatch``.
+
+``batch_size = [num_envs]``; by default one group per agent of the environment
+(``auvpaper.env.AGENTS``), each holding its one agent, so a group's entries have shape
+``(num_envs, 1, ...)``; ``group_map`` may put agents with the same action table together
+(``(num_envs, agents in the group, ...)``). ``(group, "observation")`` is the normalised
+[g, a, d_1..d_q] (bounds from ``equations.observation_bounds``), ``(group, "action")`` an index
+into the agent's action table (config ``actions.<agent>``), ``(group, "reward")`` the evaluation
+reward (Eq. 14-21). ``done``, ``terminated`` (failure or goal) and ``truncated``
+(``world.time_limit_steps``, exposed as ``max_steps``) are shared by the agents and sit at the
+root, shape ``(num_envs, 1)``, as in TorchRL's VMAS environments.
+
+Episodes and seeds: ``set_seed(s)`` makes the next reset restart every env, env i's episode k
+then having ``FormationBatch``'s seed ``episode_seed(s, i, k)``; a reset with a ``"_reset"``
+mask restarts only those envs, each with its next episode seed, leaving the others in place.
+Without ``set_seed`` the first reset draws a fresh seed (as the PettingZoo view does).
+
+With ``infos=True`` each group also gets ``(group, "info")``: ``success`` (0/1), ``reason`` (the
+bits of ``equations.REASON_NAMES``, exact in float32), ``tracking_error`` (Eq. 22, m) and the
+agent's ``clearance`` (m), all float32 so loggers can average them.
+
+``_step`` is one ``FormationBatch.step`` plus one NumPy -> torch conversion per output array; no
+loop over envs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from auvpaper.config import Config
+from auvpaper.env import AGENTS, FormationBatch, StepOutput
+from auvpaper.env import equations as eq
+from auvpaper.env import render as drawing
+
+INFO_KEYS = ("success", "reason", "tracking_error", "clearance")
+
+
+class FormationTorchEnv(EnvBase):
+    """``num_envs`` episodes of one formation task as a TorchRL ``EnvBase`` (module docstring)."""
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        task: str = "original",
+        config: Config | None = None,
+        delay_s: float | None = None,
+        infos: bool = False,
+        device: str | torch.device = "cpu",
+        group_map: dict[str, list[str]] | None = None,
+    ) -> None:
+        batch = FormationBatch(num_envs, task=task, config=config, delay_s=delay_s)
+        super().__init__(batch_size=torch.Size([batch.num_envs]), device=device)
+        self.batch = batch
+        self.config = batch.config
+        self.task = task
+        self.infos = bool(infos)
+        self.agents = list(AGENTS)
+        self.group_map = _checked_group_map(group_map, self.agents, batch.num_actions)
+        # agent indices of each group, in the (N, A, ...) arrays of StepOutput
+        self._members = {g: [self.agents.index(a) for a in m] for g, m in self.group_map.items()}
+        self.max_steps = self.config.world.time_limit_steps
+        self._pending_seed: int | None = None
+        self._started = False  # the batch has had its first reset(seed)
+        self._last: StepOutput | None = None  # for render()
+        self._painter: drawing.Painter | None = None  # made at the first render()
+        self._make_specs()
+
+    # ------------------------------------------------------------------ specs
+
+    def _make_specs(self) -> None:
+        n, dev = self.batch.num_envs, self.device
+        observation = Composite(shape=(n,), device=dev)
+        action = Composite(shape=(n,), device=dev)
+        reward = Composite(shape=(n,), device=dev)
+        for group, members in self._members.items():
+            group_shape = (n, len(members))  # (envs, agents in the group)
+            bounds = [eq.observation_bounds(self.config, self.batch.obs_scale[k])
+                      for k in members]
+            low, high = (torch.from_numpy(np.stack(b)) for b in zip(*bounds, strict=True))
+            size = (*group_shape, low.shape[-1])
+            group_obs = Composite(
+                observation=Bounded(low=low.expand(size), high=high.expand(size),
+                                    shape=size, dtype=torch.float32, device=dev),
+                shape=group_shape, device=dev)
+            if self.infos:
+                group_obs["info"] = Composite(
+                    {key: Unbounded(shape=(*group_shape, 1), dtype=torch.float32, device=dev)
+                     for key in INFO_KEYS}, shape=group_shape, device=dev)
+            observation[group] = group_obs
+            action[group] = Composite(
+                action=Categorical(n=self.batch.num_actions[members[0]], shape=group_shape,
+                                   dtype=torch.int64, device=dev),
+                shape=group_shape, device=dev)
+            reward[group] = Composite(
+                reward=Unbounded(shape=(*group_shape, 1), dtype=torch.float32, device=dev),
+                shape=group_shape, device=dev)
+        flag = Categorical(n=2, shape=(n, 1), dtype=torch.bool, device=dev)
+        self.observation_spec = observation
+        self.action_spec = action
+        self.reward_spec = reward
+        self.done_spec = Composite(done=flag, terminated=flag.clone(), truncated=flag.clone(),
+                                   shape=(n,), device=dev)
+
+    # ------------------------------------------------------------------ EnvBase
+
+    def _set_seed(self, seed: int | None) -> None:
+        if seed is None:
+            return
+        if int(seed) != seed or seed < 0:
+            raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+        self._pending_seed = int(seed)
+
+    def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
+        reset = None if tensordict is None else tensordict.get("_reset", None)
+        mask = None if reset is None else reset.reshape(self.batch.num_envs).cpu().numpy()
+        partial = mask is not None and not mask.all()
+        if self._pending_seed is None and not self._started:
+            self._pending_seed = int(np.random.SeedSequence().entropy % (2**63))
+        if self._pending_seed is not None:
+            if partial:
+                raise ValueError("set_seed() restarts every env: reset without a partial "
+                                 "'_reset' mask after it")
+            out = self.batch.reset(seed=self._pending_seed)
+            self._pending_seed = None
+            self._started = True
+        else:
+            rows = np.ones(self.batch.num_envs, dtype=bool) if mask is None else mask
+            out = self.batch.reset_done(rows=rows)
+        return self._pack(out, rewards=False)
+
+    def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        partial = tensordict.get("_step", None)
+        if partial is not None and not partial.all():
+            raise ValueError("a partial '_step' mask is not supported: FormationBatch steps every "
+                             "unfinished env at once")
+        actions: list = [None] * len(self.agents)  # (N,) per agent, in the batch's agent order
+        for group, members in self._members.items():
+            chosen = tensordict.get((group, "action")).cpu().numpy()  # (N, agents in group)
+            for j, k in enumerate(members):
+                actions[k] = chosen[:, j]
+        return self._pack(self.batch.step(*actions), rewards=True)
+
+    def render(self, mode: str = "rgb_array", env_index: int = 0) -> torch.Tensor:
+        """(H, W, 3) uint8 frame of env ``env_index``'s current state (``auvpaper.env.render``),
+        what BenchMARL's videos record."""
+        if mode != "rgb_array":
+            raise ValueError(f"render mode {mode!r} is not supported; accepted: 'rgb_array'")
+        if self._last is None:
+            raise RuntimeError("call reset() before render()")
+        if self._painter is None:
+            self._painter = drawing.Painter(self.config, self.batch.obstacles)
+        return torch.from_numpy(self._painter.frame(self._last.position[env_index],
+                                                    self._last.heading[env_index]))
+
+    # ------------------------------------------------------------------ internals
+
+    def _pack(self, out: StepOutput, rewards: bool) -> TensorDict:
+        """One TensorDict of ``out``: every NumPy array converted once, groups as views."""
+        self._last = out
+        n, dev = self.batch.num_envs, self.device  # tensors made on the CPU, moved if needed
+        obs = torch.from_numpy(out.obs_norm.astype(np.float32))  # (N, A, 2+q)
+        terminated = torch.from_numpy(out.terminated).unsqueeze(-1)  # (N, 1)
+        truncated = torch.from_numpy(out.truncated).unsqueeze(-1)
+        reward = torch.from_numpy(out.reward.astype(np.float32)) if rewards else None  # (N, A)
+        info = self._info(out) if self.infos else None  # (N, A, keys)
+        source: dict = {"done": terminated | truncated, "terminated": terminated,
+                        "truncated": truncated}
+        for name, members in self._members.items():
+            pick = _index(members)
+            group = {"observation": obs[:, pick]}
+            if rewards:
+                group["reward"] = reward[:, pick, None]
+            if info is not None:
+                group["info"] = TensorDict(
+                    {key: info[:, pick, j : j + 1] for j, key in enumerate(INFO_KEYS)},
+                    batch_size=(n, len(members)), device=dev)
+            source[name] = TensorDict(group, batch_size=(n, len(members)), device=dev)
+        return TensorDict(source, batch_size=(n,), device=dev)
+
+    def _info(self, out: StepOutput) -> torch.Tensor:
+        """(N, A, len(INFO_KEYS)) float32 numeric infos, in ``INFO_KEYS`` order."""
+        shared = np.stack([out.success, out.reason, out.tracking_error], axis=-1)  # (N, 3)
+        values = np.concatenate(
+            [np.broadcast_to(shared[:, None, :], (*out.clearance.shape, 3)),
+             out.clearance[..., None]], axis=-1)
+        return torch.from_numpy(values.astype(np.float32))
+
+
+def _index(members: list[int]) -> slice | list[int]:
+    """A slice (a view, no copy) when a group's agents are adjacent, else their indices."""
+    if members == list(range(members[0], members[-1] + 1)):
+        return slice(members[0], members[-1] + 1)
+    return members
+
+
+def _checked_group_map(group_map: dict[str, list[str]] | None, agents: list[str],
+                       num_actions) -> dict[str, list[str]]:
+    """One group per agent by default; a given map must hold every agent once, and a group
+    only agents with the same number of actions (one action spec per group)."""
+    if group_map is None:
+        return {agent: [agent] for agent in agents}
+    listed = [a for members in group_map.values() for a in members]
+    if sorted(listed) != sorted(agents):
+        raise ValueError(f"group_map must hold every agent of {agents} exactly once, got "
+                         f"{group_map}")
+    for group, members in group_map.items():
+        counts = {num_actions[agents.index(a)] for a in members}
+        if len(counts) > 1:
+            raise ValueError(f"group {group!r} mixes agents with different action tables "
+                             f"({members}: {sorted(counts)} actions)")
+    return {group: list(members) for group, members in group_map.items()}
