@@ -18,9 +18,23 @@ def expert_of(seed: int, expert_seeds: Sequence[int]) -> int:
     return int(expert_seeds[seed % len(expert_seeds)])
 
 
-def expert_dir(replicate: int) -> str:
+def expert_dir(replicate: int | str) -> str:
     """Folder of one expert replicate's training and selection outputs."""
     return f"results/experts/e{replicate}"
+
+
+def run_dir(method: str, seed: int | str) -> str:
+    """Folder of one training run's outputs (curve.csv, final.pt, its per-run tables); ``seed``
+    may be a wildcard such as ``"{seed}"``."""
+    return f"results/runs/{method}/seed{seed}"
+
+
+def eval_dir(method: str, seed: int | str) -> str:
+    """Folder of one evaluation's outputs (metrics.csv, a ``{task}.h5`` trace per task): run
+    (method, seed), or with method ``expert`` the optimal pair of expert replicate ``seed``."""
+    if method == "expert":
+        return f"results/eval/expert/e{seed}"
+    return f"results/eval/{method}/seed{seed}"
 
 
 def demos_path(replicate: int, selection: str) -> str:
@@ -39,13 +53,23 @@ def study_input(inputs: Sequence[str], relative: str) -> str:
     return str(found[0])
 
 
-def run_seed(run_dir: str | Path) -> int:
-    """The seed of a run folder ``results/runs/{method}/seed{s}`` (rules pass seeds this way,
-    not as params, so regrouping seeds into jobs is no rerun trigger)."""
-    name = Path(run_dir).name
+def run_seed(folder: str | Path) -> int:
+    """The seed of a run or evaluation folder (``run_dir``, ``eval_dir``: ``.../seed{s}``; rules
+    pass seeds this way, not as params, so regrouping seeds into jobs is no rerun trigger)."""
+    name = Path(folder).name
     if not name.startswith("seed") or not name[4:].isdigit():
-        raise ValueError(f"{run_dir}: not a run folder named seed<N>")
+        raise ValueError(f"{folder}: not a run folder named seed<N>")
     return int(name[4:])
+
+
+def run_of(path: str | Path) -> tuple[str, int]:
+    """The (method, seed) of a file in a run folder (``run_dir``; a variant's prefix allowed),
+    e.g. an input final.pt, so a script learns whose policy it loads from its inputs."""
+    folder = Path(path).parent
+    method, seed = folder.parent.name, run_seed(folder)
+    if not folder.as_posix().endswith(run_dir(method, seed)):
+        raise ValueError(f"{path}: not a file in a run folder {run_dir('<method>', '<s>')}")
+    return method, seed
 
 
 def replicate_of_dir(train_dir: str | Path) -> int:

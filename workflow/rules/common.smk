@@ -4,7 +4,7 @@
 
 from auvpaper.config import from_dict, split_seeds
 from auvpaper.provenance import code_digest
-from auvpaper.study import demos_path, expert_dir, expert_of
+from auvpaper.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.sweeps import axis_label, check_sweeps
 
 CONFIG = from_dict(config, source="snakemake config (config.yaml + --configfile)")
@@ -30,6 +30,21 @@ def seed_groups(seeds, per_job):
 def group_label(seeds):
     """Name of a training job's seed group, e.g. seeds1-10 or seeds3."""
     return f"seeds{seeds[0]}" + (f"-{seeds[-1]}" if len(seeds) > 1 else "")
+
+
+def run_files(name, methods=METHODS, seeds=SEEDS):
+    """File ``name`` of every run (``run_dir``), method-major as the scripts pair them."""
+    return [f"{run_dir(m, s)}/{name}" for m in methods for s in seeds]
+
+
+def eval_files(name, methods=METHODS, seeds=SEEDS):
+    """File ``name`` of every run's evaluation (``eval_dir``), method-major."""
+    return [f"{eval_dir(m, s)}/{name}" for m in methods for s in seeds]
+
+
+def expert_eval_files(name, replicates=EXPERT_SEEDS):
+    """File ``name`` of every expert replicate's evaluation (``eval_dir("expert", k)``)."""
+    return eval_files(name, ["expert"], replicates)
 
 
 def run_demos(method, seed):

@@ -15,10 +15,10 @@ for _method in METHODS:
             name:
                 f"evaluate_{_method}_{group_label(_seeds)}"
             input:
-                finals=[f"results/runs/{_method}/seed{s}/final.pt" for s in SEEDS],
+                finals=run_files("final.pt", [_method]),
             output:
-                metrics=[f"results/eval/{_method}/seed{s}/metrics.csv" for s in _seeds],
-                traces=[f"results/eval/{_method}/seed{s}/{task}.h5"
+                metrics=eval_files("metrics.csv", [_method], _seeds),
+                traces=[f"{eval_dir(_method, s)}/{task}.h5"
                         for s in _seeds for task in EVAL_TASKS],
             params:
                 code=script_code("evaluate_runs.py"),
@@ -46,8 +46,8 @@ rule evaluate_expert:
         snapshots="results/experts/e{replicate}/train/snapshots.pt",
         selection="results/experts/e{replicate}/selection.csv",
     output:
-        metrics="results/eval/expert/e{replicate}/metrics.csv",
-        traces=expand("results/eval/expert/e{{replicate}}/{task}.h5", task=EVAL_TASKS),
+        metrics=f"{eval_dir('expert', '{replicate}')}/metrics.csv",
+        traces=[f"{eval_dir('expert', '{replicate}')}/{task}.h5" for task in EVAL_TASKS],
     params:
         code=script_code("evaluate_expert.py"),
         evaluation=config["evaluation"],
@@ -71,8 +71,8 @@ rule evaluate_expert:
 
 rule evaluation_summary:
     input:
-        runs=expand("results/eval/{method}/seed{seed}/metrics.csv", method=METHODS, seed=SEEDS),
-        experts=expand("results/eval/expert/e{replicate}/metrics.csv", replicate=EXPERT_SEEDS),
+        runs=eval_files("metrics.csv"),
+        experts=expert_eval_files("metrics.csv"),
     output:
         summary="results/eval/summary.csv",
     params:
@@ -93,7 +93,7 @@ rule evaluation_summary:
 rule expert_summary:
     input:
         selections=[f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS],
-        metrics=expand("results/eval/expert/e{replicate}/metrics.csv", replicate=EXPERT_SEEDS),
+        metrics=expert_eval_files("metrics.csv"),
     output:
         csv="results/summary/experts.csv",
     params:
@@ -112,8 +112,7 @@ rule expert_summary:
 
 rule delay_sweep:
     input:
-        finals=expand("results/runs/{method}/seed{seed}/final.pt",
-                      method=config["delay_sweep"]["method"], seed=SEEDS),
+        finals=run_files("final.pt", [config["delay_sweep"]["method"]]),
     output:
         episodes="results/delay/episodes.csv",
         steps="results/delay/steps.csv",

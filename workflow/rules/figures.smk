@@ -7,7 +7,7 @@ _SELECTIONS = [f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS]
 
 rule fig08:
     input:
-        curves=expand("results/runs/{method}/seed{seed}/curve.csv", method=METHODS, seed=SEEDS),
+        curves=run_files("curve.csv"),
         selections=_SELECTIONS,
     output:
         png=report("figures/fig08.png", caption="../report/fig08.rst", category="Figures"),
@@ -134,14 +134,13 @@ rule claims:
 
 rule fig_episodes:
     input:
-        imitation=expand("results/eval/{method}/seed{seed}/{task}.h5",
-                         method=config["roles"]["imitation_optimal"], seed=SEEDS[0],
-                         task=EVAL_TASKS),
-        baseline=expand("results/eval/{method}/seed{seed}/{task}.h5",
-                        method=config["roles"]["baseline"], seed=SEEDS[0], task=EVAL_TASKS),
+        imitation=[f"{eval_dir(config['roles']['imitation_optimal'], SEEDS[0])}/{task}.h5"
+                   for task in EVAL_TASKS],
+        baseline=[f"{eval_dir(config['roles']['baseline'], SEEDS[0])}/{task}.h5"
+                  for task in EVAL_TASKS],
         # the expert replicate the first seed's imitation run learnt from, on the same episode
-        expert=expand("results/eval/expert/e{replicate}/{task}.h5", task=EVAL_TASKS,
-                      replicate=expert_of(SEEDS[0], EXPERT_SEEDS)),
+        expert=[f"{eval_dir('expert', expert_of(SEEDS[0], EXPERT_SEEDS))}/{task}.h5"
+                for task in EVAL_TASKS],
     output:
         fig09=report("figures/fig09.png", caption="../report/fig09.rst", category="Figures"),
         fig09_pdf="figures/fig09.pdf",

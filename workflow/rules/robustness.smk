@@ -9,7 +9,7 @@
 
 rule robustness_world:
     input:
-        finals=expand("results/runs/{method}/seed{seed}/final.pt", method=METHODS, seed=SEEDS),
+        finals=run_files("final.pt"),
     output:
         csv="results/robustness/worlds/{world}.csv",
     params:

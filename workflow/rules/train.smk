@@ -20,9 +20,9 @@ for _method in METHODS:
                 # set is then the same however the seeds are grouped (no rerun on regrouping)
                 demos=sorted({d for s in SEEDS if (d := run_demos(_method, s))}),
             output:
-                curves=[f"results/runs/{_method}/seed{s}/curve.csv" for s in _seeds],
-                finals=[f"results/runs/{_method}/seed{s}/final.pt" for s in _seeds],
-                **{table: [f"results/runs/{_method}/seed{s}/{table}.csv" for s in _seeds]
+                curves=run_files("curve.csv", [_method], _seeds),
+                finals=run_files("final.pt", [_method], _seeds),
+                **{table: run_files(f"{table}.csv", [_method], _seeds)
                    for table in RUN_TABLES[config["methods"][_method]["kind"]]},
             params:
                 code=script_code("train_run.py"),
@@ -42,7 +42,7 @@ for _method in METHODS:
 
 rule training_summary:
     input:
-        curves=expand("results/runs/{method}/seed{seed}/curve.csv", method=METHODS, seed=SEEDS),
+        curves=run_files("curve.csv"),
         selections=[f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS],
     output:
         summary="results/summary/training.csv",

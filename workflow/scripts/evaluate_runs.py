@@ -1,8 +1,8 @@
 """Rules evaluate_{method}_seeds*: the final policies of a group of seeds of one method, one after
 the other in one process, on every evaluation task.
 
-output.metrics[j] and output.traces: each run's metrics.csv and {task}.h5 in
-results/eval/{method}/seed{s}/ (the seed is read from that folder, so regrouping the seeds
+output.metrics[j] and output.traces: each run's metrics.csv and {task}.h5 in its evaluation
+folder (``auvpaper.study.eval_dir``; the seed is read from that folder, so regrouping the seeds
 changes no param); input.finals: the final.pt of every seed of the method, of which each run
 reads its own. A run's outputs are the same as when it is evaluated alone (rollout seeds come
 from evaluation.seed, not from the process)."""

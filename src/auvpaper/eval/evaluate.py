@@ -97,9 +97,9 @@ class RunOutputs:
     """One run's evaluation job: its seed, final policy and output files."""
 
     seed: int
-    final: Path  # results/runs/{method}/seed{s}/final.pt
-    metrics: Path  # results/eval/{method}/seed{s}/metrics.csv
-    traces: dict[str, Path]  # task -> results/eval/{method}/seed{s}/{task}.h5
+    final: Path  # final.pt in its run folder (auvpaper.study.run_dir)
+    metrics: Path  # metrics.csv in its evaluation folder (auvpaper.study.eval_dir)
+    traces: dict[str, Path]  # task -> {task}.h5 beside metrics.csv
 
 
 def group_runs(finals: list, metrics: list, traces: list, tasks: list[str]) -> list[RunOutputs]:

@@ -15,6 +15,7 @@ from auvpaper.eval.table3 import PAPER_ALGORITHMS, PAPER_TABLE3, paper_rate, suc
 from auvpaper.io import write_text
 from auvpaper.plots.style import method_label
 from auvpaper.roles import Roles
+from auvpaper.study import eval_dir, expert_dir
 
 TABLE3_COLUMNS = ["task", "algorithm", "method", "success_rate", "success_rate_low",
                   "success_rate_high", "episodes", "paper_success_rate", "success_rate_min",
@@ -143,8 +144,8 @@ def claims_markdown(table: pd.DataFrame, thresholds: Thresholds,
     if experts is not None:
         lines += ["", "Expert replicates (`results/summary/experts.csv`): each replicate's "
                   "optimal and sub-optimal pair as selected (joint rollouts, "
-                  "`results/experts/e{k}/selection.csv`) and the optimal pair's evaluation "
-                  "(`results/eval/expert/e{k}/metrics.csv`); then the mean, min, max and "
+                  f"`{expert_dir('{k}')}/selection.csv`) and the optimal pair's evaluation "
+                  f"(`{eval_dir('expert', '{k}')}/metrics.csv`); then the mean, min, max and "
                   "standard deviation over the replicates. Every imitation run is normalised "
                   "by its own replicate's optimal return, IPPO by their mean.", "",
                   experts_markdown(experts).rstrip()]
