@@ -7,13 +7,13 @@ import torch
 from auvpaper.config import from_dict
 from auvpaper.eval.robustness import run_world
 from auvpaper.io import redirect_output
-from auvpaper.rl.train import load_model
+from auvpaper.rl.policy import load_policy
 from auvpaper.study import run_of
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    torch.set_num_threads(snakemake.threads)  # noqa: F821
-    config = from_dict(snakemake.config, source="snakemake config")  # noqa: F821
-    policies = {run_of(f): load_model(config, f) for f in snakemake.input.finals}  # noqa: F821
-    frame = run_world(config, snakemake.wildcards.world, policies,  # noqa: F821
-                      snakemake.output.csv)  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    torch.set_num_threads(snakemake.threads)
+    config = from_dict(snakemake.config, source="snakemake config")
+    policies = {run_of(f): load_policy(config, f) for f in snakemake.input.finals}
+    frame = run_world(config, snakemake.wildcards.world, policies,
+                      snakemake.output.csv)
     print(frame.groupby(["value", "method"], dropna=False).success_rate.mean().unstack())
