@@ -4,15 +4,12 @@
 # Study variants:   snakemake --cores 2 variants   (README "Study variants")
 # All logic lives in the installed package `auvpaper`; rules call thin scripts.
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 min_version("9.0")
 
 
 configfile: "config.yaml"
-
-
-validate(config, "workflow/schemas/config.schema.yaml")
 
 
 report: "workflow/report/workflow.rst"

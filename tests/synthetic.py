@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.roles import roles_from_config
+from auvpaper.config import Roles
 from auvpaper.study import expert_of
 
 SEEDS = list(range(1, 11))
@@ -25,10 +25,9 @@ METHODS = {
     "ippo_tuned": {"kind": "ippo"},
     "bc": {"kind": "bc", "demos": "optimal"},
 }
-ROLES = roles_from_config({"imitation_optimal": "magail_optimal",
-                           "imitation_suboptimal": "magail_suboptimal", "baseline": "ippo",
-                           "ablation": "magail_uniform", "strong_baseline": "ippo_tuned",
-                           "cloning": "bc"}, METHODS)
+ROLES = Roles(imitation_optimal="magail_optimal", imitation_suboptimal="magail_suboptimal",
+              baseline="ippo", ablation="magail_uniform", strong_baseline="ippo_tuned",
+              cloning="bc")
 DEMOS = {m: v["demos"] for m, v in METHODS.items() if "demos" in v}
 TASKS = ("original", "continuous", "dense_closure")
 EXPERT = {"optimal": (200.0, 190.0), "suboptimal": (180.0, 150.0)}  # leader, follower

@@ -6,10 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 import synthetic as syn
-import yaml
 
 from auvpaper.config import Thresholds, load_config
-from auvpaper.eval.claims import CLAIMS, thresholds_from_config
+from auvpaper.eval.claims import CLAIMS
 from auvpaper.eval.stats import Bootstrap, iqm
 from auvpaper.eval.verdicts import (
     CLAIM_COLUMNS,
@@ -21,7 +20,6 @@ from auvpaper.eval.verdicts import (
     halves,
 )
 from auvpaper.plots.tables import claims_markdown
-from auvpaper.roles import roles_from_config
 
 FAST = Thresholds(0.95, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=1000))
 
@@ -182,25 +180,11 @@ def test_expert_column_of_the_evaluation_must_match_the_training_summary():
 
 def test_thresholds_come_from_config():
     config = load_config()
-    th = thresholds_from_config(config.merged["claims"])
+    th = config.claims
     assert th.success_rate == 0.95 and th.follower_distance_error_m == 2.0
     assert th.table3_points == 0.10 and th.above_expert == 0.05
     assert th.bootstrap.resamples == config.merged["claims"]["bootstrap"]["resamples"]
-    roles = roles_from_config(config.merged["roles"], config.merged["methods"])
-    assert roles.baseline in config.merged["methods"]
-
-
-def test_roles_name_the_bad_key():
-    roles = yaml.safe_load("{imitation_optimal: magail_optimal, imitation_suboptimal: "
-                           "magail_suboptimal, baseline: ipo, ablation: magail_uniform}")
-    with pytest.raises(ValueError, match="roles.baseline: unknown method 'ipo'"):
-        roles_from_config(roles, syn.METHODS)
-    roles["baseline"] = "bc"
-    with pytest.raises(ValueError, match="roles.baseline: method 'bc' is of kind 'bc'"):
-        roles_from_config(roles, syn.METHODS)
-    del roles["ablation"]
-    with pytest.raises(ValueError, match="roles.ablation is missing"):
-        roles_from_config(roles, syn.METHODS)
+    assert config.roles.baseline in config.methods
 
 
 def test_markdown_has_every_claim_and_the_replication_table(paper_like):

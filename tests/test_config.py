@@ -28,6 +28,19 @@ def test_default_and_ci_configs_load():
     assert ci.calibration.duration_s < cfg.calibration.duration_s
 
 
+@pytest.mark.parametrize("roles, match", [
+    ({"baseline": "ipo"}, r"config key roles\.baseline: bad value 'ipo' \(not a key of methods"),
+    ({"baseline": "bc"}, r"roles\.baseline: bad value 'bc' \(a method of kind bc; the role "
+                         r"needs ippo\)"),
+    ({"cloning": "magail_optimal"}, r"roles\.cloning: .* of kind magail; the role needs bc"),
+    ({"ablation": None}, r"config key roles\.ablation: bad value None"),
+])
+def test_a_role_names_a_method_of_its_kind(roles, match):
+    with pytest.raises(ConfigError, match=match):
+        load_config(overrides={"roles": roles})
+    assert load_config(overrides={"roles": {"cloning": None}}).roles.cloning is None
+
+
 def test_training_device_is_cpu_unless_chosen(tmp_path):
     """The CPU kernels give the pipeline's numbers; auto and cuda are explicit choices."""
     assert load_config().training.device == "cpu"

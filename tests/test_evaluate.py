@@ -9,7 +9,13 @@ import torch
 
 from auvpaper.config import load_config
 from auvpaper.data import load_demos
-from auvpaper.eval.evaluate import METRIC_COLUMNS, episode_metrics, evaluate, path_length
+from auvpaper.eval.evaluate import (
+    METRIC_COLUMNS,
+    episode_metrics,
+    evaluate,
+    path_length,
+    write_evaluation_summary,
+)
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode
 from conftest import CI_CONFIG
@@ -126,3 +132,15 @@ def test_traces_outgrowing_their_buffers_are_the_same(monkeypatch):
             np.testing.assert_array_equal(value, b.trace[name], err_msg=name)
         assert a.trace["obs"].shape == (2, a.length + 1, 8)
         assert a.trace["actions"].shape == (2, a.length)
+
+
+def test_the_evaluation_summary_names_each_runs_expert_replicate(tmp_path):
+    config = load_config(CI_CONFIG)  # experts.seeds 0, 1: seed s imitates replicate s % 2
+    files = []
+    for method, seed in (("magail_optimal", 1), ("bc", 2), ("ippo", 1), ("expert", 1)):
+        files.append(tmp_path / f"{method}{seed}.csv")
+        pd.DataFrame([{"method": method, "seed": seed, "task": "original"}]).to_csv(files[-1])
+    frame = write_evaluation_summary(config, files, tmp_path / "summary.csv")
+    assert frame.expert.tolist()[:2] == [1, 0] and frame.expert.tolist()[3] == 1
+    assert pd.isna(frame.expert[2])  # IPPO learns from no expert
+    assert pd.read_csv(tmp_path / "summary.csv").expert.tolist()[:2] == [1, 0]

@@ -5,12 +5,15 @@ import pandas as pd
 import pytest
 import synthetic as syn
 
+from auvpaper.config import load_config
 from auvpaper.eval.stats import Bootstrap
-from auvpaper.eval.summary import final_count, final_mean, write_summary
+from auvpaper.eval.summary import final_count, final_mean, write_summary, write_training_summary
 from auvpaper.plots.learning_curves import plot_learning_curves, smoothed
 from auvpaper.plots.scores import plot_scores
 from auvpaper.plots.style import METHOD_STYLES, method_colour, method_label
 from auvpaper.plots.tables import PAPER_TABLE3, table3, write_table3
+from auvpaper.study import run_dir
+from conftest import CI_CONFIG
 
 FAST = Bootstrap(resamples=500)
 
@@ -71,6 +74,18 @@ def test_training_summary_normalises_by_the_runs_own_expert(tmp_path):
     assert back.expert.dropna().tolist() == [1, 1, 0, 0]
     with pytest.raises(ValueError, match="replicate 5, which has no selection.csv"):
         write_summary(curves, selections, {**experts, ("ippo", 1): 5}, tmp_path / "x.csv")
+
+    # the rule's way: each curve in its run folder (a variant's prefix allowed), each run's
+    # replicate from the config (the CI config: experts.seeds 0, 1, so seed s imitates s % 2)
+    config = load_config(CI_CONFIG)
+    files = []
+    for (m, s), path in curves.items():
+        files.append(tmp_path / "results/variants/v" / run_dir(m, s) / "curve.csv")
+        files[-1].parent.mkdir(parents=True)
+        files[-1].write_bytes(path.read_bytes())
+    ruled = write_training_summary(config, files[::-1], [selections[0], selections[1]],
+                                   tmp_path / "ruled.csv")
+    pd.testing.assert_frame_equal(ruled, t)
 
 
 def test_one_label_and_colour_per_method():

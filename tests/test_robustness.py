@@ -77,7 +77,10 @@ def test_sweep_tables_and_summary(tmp_path):
     assert radius.is_monotonic_decreasing and 5 < radius[1.0] < 9  # SPEC §3: 5-9 m at 0.364
     worlds = {name: _world_rows(name, rb.world_values(cfg, name), tasks=("original", "continuous"))
               for name in cfg.robustness.sweeps} | {"nominal": nominal}
+    methods = cfg.merged["methods"]  # a role names a method of its kind: a MAGAIL, b IPPO
     roles = load_config(overrides={"evaluation": {"tasks": ["original", "continuous"]},
+                                   "methods": {"a": methods["magail_optimal"],
+                                               "b": methods["ippo"]},
                                    "roles": {"imitation_optimal": "a", "baseline": "b",
                                              "strong_baseline": None}})
     d = rb.degradation(roles, worlds).set_index("sweep")

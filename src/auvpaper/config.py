@@ -28,7 +28,7 @@ import jsonschema
 import yaml
 
 from auvpaper.config_sections import *  # noqa: F403 (every section dataclass, re-exported)
-from auvpaper.config_sections import Config, ConfigError, Named
+from auvpaper.config_sections import ROLE_KINDS, Config, ConfigError, Named
 
 
 def _resource(name: str) -> Path:
@@ -210,6 +210,15 @@ def check_world(d: dict[str, Any], source: str) -> None:
                 fail(f"methods.{name}", method, f"a {kind} method needs '{key}'")
         if "ppo" in method and method["ppo"] not in d["ppo"]:
             fail(f"methods.{name}.ppo", method["ppo"], known("ppo"))
+    for role, method in d["roles"].items():
+        if method is None:  # an optional role nobody plays
+            continue
+        if method not in d["methods"]:
+            fail(f"roles.{role}", method, known("methods"))
+        kind = d["methods"][method]["kind"]
+        if kind not in ROLE_KINDS[role]:
+            fail(f"roles.{role}", method, f"a method of kind {kind}; the role needs "
+                 f"{' or '.join(ROLE_KINDS[role])}")
     if d["experts"]["ppo"] not in d["ppo"]:
         fail("experts.ppo", d["experts"]["ppo"], known("ppo"))
     if d["world"]["x_goal"] <= d["world"]["start"]["leader"][0]:

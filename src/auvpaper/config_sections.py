@@ -363,6 +363,13 @@ class EvaluationConfig:
 
 @dataclass(frozen=True)
 class Roles:
+    """Which methods the claims, Table 3 and the figures compare (config ``roles``).
+
+    The paper's comparisons are written in terms of roles (MAGAIL with optimal demonstrations
+    against the IPPO baseline, ...); each role names the method (a key of ``methods``) that plays
+    it, of a kind in ``ROLE_KINDS`` (checked with the config), so the claims code and the figures
+    never spell a method name."""
+
     imitation_optimal: str     # MAGAIL with optimal demonstrations (Fig 8, Table 3, Fig 9-13)
     imitation_suboptimal: str  # MAGAIL with sub-optimal demonstrations (Fig 8, C3, C4)
     baseline: str              # the paper's IPPO (Fig 8, Table 3, Fig 9-13)
@@ -378,6 +385,17 @@ class Roles:
         """Fig 8's extra figure: the ablation and the baselines beyond the paper."""
         return [m for m in (self.imitation_optimal, self.ablation, self.strong_baseline)
                 if m is not None]
+
+
+# role -> the method kinds that may play it (config roles; the cross-field checks)
+ROLE_KINDS = {
+    "imitation_optimal": ("magail",),
+    "imitation_suboptimal": ("magail",),
+    "baseline": ("ippo",),
+    "ablation": ("magail",),
+    "strong_baseline": ("ippo",),
+    "cloning": ("bc",),
+}
 
 
 @dataclass(frozen=True)
@@ -474,4 +492,5 @@ class Config:
 
 
 __all__ = [name for name, obj in dict(globals()).items()
-           if isinstance(obj, type) and obj.__module__ == __name__] + ["split_seeds", "AGENTS"]
+           if isinstance(obj, type) and obj.__module__ == __name__] + ["split_seeds", "AGENTS",
+                                                                "ROLE_KINDS"]

@@ -9,6 +9,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from auvpaper.config import Config
+
+IMITATION_KINDS = ("magail", "bc")  # the method kinds that learn from an expert's demonstrations
 
 
 def expert_of(seed: int, expert_seeds: Sequence[int]) -> int:
@@ -16,6 +22,14 @@ def expert_of(seed: int, expert_seeds: Sequence[int]) -> int:
     if not expert_seeds:
         raise ValueError("experts.seeds is empty: no expert replicate to assign")
     return int(expert_seeds[seed % len(expert_seeds)])
+
+
+def run_expert(config: Config, method: str, seed: int) -> int | None:
+    """The expert replicate run (method, seed) learns from; None for a method of a kind that
+    learns from no expert (IPPO)."""
+    if config.methods[method].kind not in IMITATION_KINDS:
+        return None
+    return expert_of(seed, config.experts.seeds)
 
 
 def expert_dir(replicate: int | str) -> str:

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from auvpaper.config import Config, ConfigError, check_value, check_world
+from auvpaper.config import Config, ConfigError, Sweep, check_value, check_world
 
 RESERVED = ("nominal", "summary", "worlds")  # names of the pipeline's other robustness files
 SWEEPABLE = ("sim", "vehicle", "current", "sensors", "world")  # the sections of the world
@@ -33,9 +33,9 @@ AXIS_LABELS = {"current_speed": "max and initial current speed (m/s)",
                "rudder_effectiveness": "rudder lift slope (x nominal)"}
 
 
-def axis_label(sweep: dict[str, Any]) -> str:
+def axis_label(sweep: Sweep) -> str:
     """What a sweep's values are, for a figure's axis: its config key or perturbation."""
-    return sweep["key"] if "key" in sweep else AXIS_LABELS[sweep["perturbation"]]
+    return sweep.key if sweep.key is not None else AXIS_LABELS[sweep.perturbation]
 
 
 def _get(data: dict[str, Any], key: str) -> Any:

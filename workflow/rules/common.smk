@@ -1,13 +1,15 @@
-# Helpers shared by all the workflow files. The configuration is validated twice on purpose
-# (against the JSON schema by Snakemake's validate in the Snakefile, and by the package's loader,
-# which adds the cross-field checks and builds the dataclasses every script uses).
+# Helpers shared by all the workflow files. The configuration is validated once here, when the
+# workflow is read (the package's loader: the JSON schema, the cross-field checks and the
+# robustness sweeps), so a bad config stops every snakemake command naming its key; each job's
+# script builds the same typed config from snakemake.config (auvpaper.config.from_dict).
 
 from auvpaper.config import from_dict, split_seeds
 from auvpaper.provenance import code_digest
 from auvpaper.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.sweeps import axis_label, check_sweeps
 
-CONFIG = from_dict(config, source="snakemake config (config.yaml + --configfile)")
+CONFIG_SOURCE = "snakemake config (config.yaml + --configfile)"
+STUDY_CONFIG = check_sweeps(from_dict(config, source=CONFIG_SOURCE))
 TASKS = list(config["tasks"])
 METHODS = list(config["methods"])
 SEEDS = list(config["runs"]["seeds"])
@@ -63,11 +65,10 @@ ENVIRONMENT = {
 }
 
 
-# The robustness sweeps (robustness.smk): a bad sweep stops every snakemake command, naming it.
-check_sweeps(CONFIG)
+# The robustness sweeps (robustness.smk), checked with the config above.
 SWEEPS = list(config["robustness"]["sweeps"])
 ROBUSTNESS_WORLDS = ["nominal", *SWEEPS]  # the nominal world is shared by every sweep
-SWEEP_LABELS = {name: axis_label(s) for name, s in config["robustness"]["sweeps"].items()}
+SWEEP_LABELS = {name: axis_label(s) for name, s in STUDY_CONFIG.robustness.sweeps.items()}
 
 
 def robustness_world_params(wildcards):

@@ -13,7 +13,7 @@ with redirect_output(snakemake.log[0]):
     choice = read_selection(snakemake.input.selection)["optimal"]
     model = pair_model(config, load_snapshots(snakemake.input.snapshots, config),
                        choice.leader_episode, choice.follower_episode)
-    traces = dict(zip(snakemake.params.tasks, snakemake.output.traces, strict=True))
+    traces = dict(zip(config.evaluation.tasks, snakemake.output.traces, strict=True))
     replicate = int(snakemake.wildcards.replicate)
     print(evaluate(config, model, "expert", replicate, traces, snakemake.output.metrics, {
         "leader_checkpoint_episode": choice.leader_episode,

@@ -18,7 +18,8 @@ with redirect_output(snakemake.log[0]):
     torch.set_num_threads(snakemake.threads)
     config = from_dict(snakemake.config, source="snakemake config")
     p, out = snakemake.params, snakemake.output
-    for run in group_runs(snakemake.input.finals, out.metrics, out.traces, p.tasks):
+    tasks = config.evaluation.tasks
+    for run in group_runs(snakemake.input.finals, out.metrics, out.traces, tasks):
         model = load_policy(config, run.final)
         print(f"{p.name} seed {run.seed}:")
         print(evaluate(config, model, p.name, run.seed, run.traces, run.metrics,

@@ -1,14 +1,15 @@
 """Rule expert_summary: the expert replicates' spread (results/summary/experts.csv).
 
 Inputs: ``selections`` (every replicate's selection.csv) and ``metrics`` (its evaluation
-metrics.csv), both in ``params.expert_seeds`` order (experts.seeds)."""
+metrics.csv), both in experts.seeds order."""
 
+from auvpaper.config import from_dict
 from auvpaper.eval.experts import write_expert_table
 from auvpaper.io import redirect_output
 
 with redirect_output(snakemake.log[0]):
-    i, p = snakemake.input, snakemake.params
-    seeds = [int(k) for k in p.expert_seeds]
+    config = from_dict(snakemake.config, source="snakemake config")
+    i, seeds = snakemake.input, config.experts.seeds
     table = write_expert_table(dict(zip(seeds, i.selections, strict=True)),
                                dict(zip(seeds, i.metrics, strict=True)),
                                snakemake.output.csv)

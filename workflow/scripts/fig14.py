@@ -1,18 +1,19 @@
 """Rule fig14: tracking error over time per communication delay, and C10's per-seed slopes.
 
-Inputs: ``example``, ``steps``, ``episodes`` (results/delay/*.csv). Params: ``method``
-(delay_sweep.method, for the title), ``statistic`` and ``bootstrap`` (claims.statistic and
-claims.bootstrap: the slopes' interval, as the claims compute it).
+Inputs: ``example``, ``steps``, ``episodes`` (results/delay/*.csv). Config:
+``delay_sweep.method`` (for the title), ``claims.statistic`` and ``claims.bootstrap`` (the
+slopes' interval, as the claims compute it).
 """
 
 import pandas as pd
 
-from auvpaper.config import Bootstrap
+from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.plots.delay import plot_delay
 
 with redirect_output(snakemake.log[0]):
-    i, p = snakemake.input, snakemake.params
+    config = from_dict(snakemake.config, source="snakemake config")
+    i, claims = snakemake.input, config.claims
     frames = [pd.read_csv(f) for f in (i.example, i.steps, i.episodes)]
     for path in snakemake.output:
-        plot_delay(*frames, path, p.method, Bootstrap(**p.bootstrap), p.statistic)
+        plot_delay(*frames, path, config.delay_sweep.method, claims.bootstrap, claims.statistic)

@@ -2,22 +2,20 @@
 episode 0 of the evaluation rollouts, first seed; the expert on the same episode).
 
 Inputs: ``imitation`` and ``baseline`` (the evaluation traces of roles.imitation_optimal and
-roles.baseline, first seed, one per task in ``params.tasks`` order), ``expert`` (the expert's
-traces, same order). Params: ``tasks``, ``roles``, ``methods`` (config methods); the
-environment sections come from the config (for the obstacles drawn in Fig 10 and 12).
+roles.baseline, first seed, one per task in evaluation.tasks order), ``expert`` (the expert's
+traces, same order). Config: ``evaluation.tasks``, ``roles``; the environment sections (for the
+obstacles drawn in Fig 10 and 12).
 """
 
 from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.plots.episodes import episode_trace, plot_time_series, plot_trajectories
-from auvpaper.roles import roles_from_config
 
 with redirect_output(snakemake.log[0]):
     config = from_dict(snakemake.config, source="snakemake config")
-    p, i, out = snakemake.params, snakemake.input, snakemake.output
-    roles = roles_from_config(dict(p.roles), dict(p.methods), source="snakemake config")
+    i, out, roles = snakemake.input, snakemake.output, config.roles
     period = config.sim.control_period_s
-    files = {name: dict(zip(p.tasks, i[key], strict=True))
+    files = {name: dict(zip(config.evaluation.tasks, i[key], strict=True))
              for name, key in ((roles.imitation_optimal, "imitation"),
                                (roles.baseline, "baseline"), ("expert", "expert"))}
 

@@ -4,10 +4,14 @@ from pathlib import Path
 
 import pandas as pd
 
+from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.plots.robustness import plot_robustness
+from auvpaper.sweeps import axis_label
 
-with redirect_output(snakemake.log[0]):  # noqa: F821 (injected by Snakemake)
-    tables = {Path(f).stem: pd.read_csv(f) for f in snakemake.input.tables}  # noqa: F821
-    tables = {name: tables[name] for name in snakemake.params.sweeps}  # noqa: F821
-    plot_robustness(tables, snakemake.params.labels, snakemake.output.png)  # noqa: F821
+with redirect_output(snakemake.log[0]):
+    config = from_dict(snakemake.config, source="snakemake config")
+    sweeps = config.robustness.sweeps
+    tables = {Path(f).stem: pd.read_csv(f) for f in snakemake.input.tables}
+    plot_robustness({name: tables[name] for name in sweeps},
+                    {name: axis_label(s) for name, s in sweeps.items()}, snakemake.output.png)

@@ -6,5 +6,5 @@ from auvpaper.plots.scenarios import plot_scenarios
 
 with redirect_output(snakemake.log[0]):
     config = from_dict(snakemake.config, source="snakemake config")
-    plot_scenarios(config, list(snakemake.params.tasks), snakemake.output.figure)
-    print("drew", list(snakemake.params.tasks))
+    plot_scenarios(config, list(config.tasks), snakemake.output.figure)
+    print("drew", list(config.tasks))

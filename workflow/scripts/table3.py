@@ -1,20 +1,18 @@
 """Rule table3: success rates of MAGAIL and IPPO on the three tasks with CIs, beside the paper's.
 
-Input: ``evaluation`` (results/eval/summary.csv). Params: ``tasks`` (evaluation.tasks),
-``roles``, ``methods`` (config methods), ``claims`` (its ``bootstrap`` settings).
+Input: ``evaluation`` (results/eval/summary.csv). Config: ``evaluation.tasks``, ``roles``,
+``claims.bootstrap``.
 """
 
 import pandas as pd
 
-from auvpaper.eval.claims import thresholds_from_config
+from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.plots.tables import table3, write_table3
-from auvpaper.roles import roles_from_config
 
 with redirect_output(snakemake.log[0]):
-    p = snakemake.params
-    roles = roles_from_config(dict(p.roles), dict(p.methods), source="snakemake config")
-    settings = thresholds_from_config(p.claims).bootstrap
-    table = table3(pd.read_csv(snakemake.input.evaluation), list(p.tasks), roles, settings)
+    config = from_dict(snakemake.config, source="snakemake config")
+    table = table3(pd.read_csv(snakemake.input.evaluation), list(config.evaluation.tasks),
+                   config.roles, config.claims.bootstrap)
     write_table3(table, snakemake.output.csv, snakemake.output.md)
     print(table)

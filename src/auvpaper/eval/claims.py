@@ -4,25 +4,14 @@ verdicts, and the replication check, is :mod:`auvpaper.eval.verdicts`'s."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import Any
-
 import numpy as np
 import pandas as pd
 import scipy.stats
 
-from auvpaper.config import AGENTS, Bootstrap, Thresholds  # config key claims
+from auvpaper.config import AGENTS
 from auvpaper.eval.stats import estimate
 from auvpaper.eval.table3 import paper_rate, success_values
 from auvpaper.eval.verdicts import Claim, Part, Study, comparable, compare, threshold
-
-
-def thresholds_from_config(claims: Mapping[str, Any]) -> Thresholds:
-    """Build :class:`Thresholds` from config ``claims`` (validated by the schema)."""
-    c = dict(claims)
-    boot = Bootstrap(**c.pop("bootstrap", {}))
-    return Thresholds(bootstrap=boot, **c)
-
 
 # ---------------------------------------------------------------- per-seed values of a study
 

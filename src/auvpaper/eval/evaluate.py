@@ -19,7 +19,7 @@ from auvpaper.data.demos import write_demos
 from auvpaper.io import write_csv
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode, rollout
-from auvpaper.study import run_seed
+from auvpaper.study import run_expert, run_seed
 
 METRIC_COLUMNS = ["method", "seed", "task", "greedy", "episodes", "success_rate",
                   "return_leader", "return_follower", "path_length_leader",
@@ -126,3 +126,15 @@ def group_runs(finals: list, metrics: list, traces: list, tasks: list[str]) -> l
     if traces_of:
         raise ValueError(f"traces of seeds {sorted(traces_of)} without a metrics.csv output")
     return runs
+
+
+def write_evaluation_summary(config: Config, metrics: list, path: str | Path) -> pd.DataFrame:
+    """Every evaluation's metrics.csv in one table (results/eval/summary.csv), with ``expert``:
+    the replicate a run learnt from (``auvpaper.study.run_expert``; empty for IPPO); the
+    experts' own rows have method ``expert`` and seed = their replicate."""
+    frame = pd.concat([pd.read_csv(f) for f in metrics], ignore_index=True)
+    replicates = [int(r.seed) if r.method == "expert" else run_expert(config, r.method, int(r.seed))
+                  for r in frame.itertuples()]
+    frame["expert"] = pd.array(replicates, dtype="Int64")
+    write_csv(frame, path)
+    return frame

@@ -24,7 +24,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from auvpaper.config import Config
 from auvpaper.io import write_csv
+from auvpaper.study import run_expert, run_of
 
 SUMMARY_COLUMNS = ["method", "seed", "agent", "expert", "final_return", "expert_return",
                    "normalised_final", "auc_normalised", "episodes_to_90pct", "episodes"]
@@ -107,3 +109,13 @@ def write_summary(curves: Mapping[tuple[str, int], str | Path],
     frame["expert"] = frame["expert"].astype("Int64")
     write_csv(frame, path)
     return frame
+
+
+def write_training_summary(config: Config, curves: list, selections: list,
+                           path: str | Path) -> pd.DataFrame:
+    """The training summary from every run's curve.csv (each in its run folder, which names its
+    method and seed: ``auvpaper.study.run_of``) and every expert replicate's selection.csv (in
+    ``experts.seeds`` order); each run normalised by the replicate it learnt from."""
+    runs = {run_of(f): f for f in curves}
+    return write_summary(runs, dict(zip(config.experts.seeds, selections, strict=True)),
+                         {key: run_expert(config, *key) for key in runs}, path)

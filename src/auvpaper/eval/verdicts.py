@@ -30,10 +30,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Thresholds  # config key claims
+from auvpaper.config import Roles, Thresholds  # config keys roles, claims
 from auvpaper.eval.stats import Estimate, Interval, difference, estimate
 from auvpaper.eval.stats import probability_of_improvement as p_improvement
-from auvpaper.roles import Roles
 
 SUPPORTED, NOT_SUPPORTED, INCONCLUSIVE = "supported", "not supported", "inconclusive"
 RESULTS = {1: "holds", -1: "contradicted", 0: "open"}  # of one part

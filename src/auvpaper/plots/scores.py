@@ -9,10 +9,9 @@ import os
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from auvpaper.config import AGENTS
+from auvpaper.config import AGENTS, Roles
 from auvpaper.eval.stats import Bootstrap, estimate, probability_of_improvement
 from auvpaper.plots.style import apply_style, method_colour, method_label, save_figure
-from auvpaper.roles import Roles
 
 SCORES = (("normalised_final", "final return / expert"), ("auc_normalised", "AUC / expert"))
 

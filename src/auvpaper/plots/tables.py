@@ -8,13 +8,12 @@ import os
 
 import pandas as pd
 
-from auvpaper.config import Thresholds  # config key claims
+from auvpaper.config import Roles, Thresholds  # config keys roles, claims
 from auvpaper.eval.experts import experts_markdown
 from auvpaper.eval.stats import Bootstrap
 from auvpaper.eval.table3 import PAPER_ALGORITHMS, PAPER_TABLE3, paper_rate, success_cell
 from auvpaper.io import write_text
 from auvpaper.plots.style import method_label
-from auvpaper.roles import Roles
 from auvpaper.study import eval_dir, expert_dir
 
 TABLE3_COLUMNS = ["task", "algorithm", "method", "success_rate", "success_rate_low",

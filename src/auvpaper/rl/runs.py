@@ -12,6 +12,7 @@ from auvpaper.data.demos import load_demos
 from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook
 from auvpaper.rl.train import RunSpec, train_group
+from auvpaper.study import demos_path, expert_of, run_seed, study_input
 
 
 def method_spec(config: Config, method: str) -> MethodConfig:
@@ -46,3 +47,20 @@ def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str 
         hook = MagailHook(config, [load_demos(p) for p in demos_paths], m.sampling,
                           list(seeds), config.training.num_envs)
     return train_group(config, specs, out_dirs, threads=threads, hook=hook)
+
+
+def train_outputs(config: Config, method: str, curves: list, demos: list,
+                  threads: int = 1) -> dict[int, pd.DataFrame]:
+    """Train the runs of ``method`` whose curve.csv files a job writes (rules
+    train_{method}_seeds*): each seed read from its run folder, its demonstrations its own
+    expert replicate's file (``auvpaper.study.expert_of``) found among the inputs ``demos``.
+    Returns each seed's learning curve."""
+    out_dirs = [Path(c).parent for c in curves]
+    seeds = [run_seed(d) for d in out_dirs]
+    selection = method_spec(config, method).demos
+    paths = None
+    if selection:
+        paths = [study_input(demos, demos_path(expert_of(s, config.experts.seeds), selection))
+                 for s in seeds]
+    frames = run_group(config, method, seeds, out_dirs, paths, threads=threads)
+    return dict(zip(seeds, frames, strict=True))
