@@ -106,6 +106,28 @@ def test_follower_terminating_conditions(params, g, a, d, bits):
     assert eq.follower_failure(g, a, d, tp) == bits
 
 
+def test_the_episode_ends_in_one_place(params, config):
+    t = params[2]
+    w = config.world
+    inside, x0 = (w.area.x[0] + 1.0, 0.0), w.area.x[0] + 1.0
+    limit = w.time_limit_steps
+
+    def end(failures=0, leader=inside, follower=inside, steps=1):
+        return eq.episode_end(failures, *leader, *follower, steps, t)
+
+    assert end() == 0  # it goes on
+    assert end(steps=limit) == eq.TIME_LIMIT  # a truncation, alone
+    assert end(eq.LEADER_ROUTE, steps=limit) == eq.LEADER_ROUTE  # a failure is no truncation
+    outside = (x0, w.area.y[1] + 1.0)
+    assert end(leader=outside) == eq.LEADER_LEFT_AREA
+    assert end(follower=outside, steps=limit) == eq.FOLLOWER_LEFT_AREA
+    past_goal = (max(w.x_goal, w.area.x[1]) + 1.0, 0.0)  # the goal may lie at the area's edge
+    assert end(leader=past_goal) == eq.GOAL
+    assert end(eq.FOLLOWER_FAR, leader=past_goal) == eq.FOLLOWER_FAR  # no success with a failure
+    assert end(leader=past_goal, follower=outside) == eq.FOLLOWER_LEFT_AREA
+    assert end(eq.LEADER_HEADING, leader=outside) == eq.LEADER_HEADING | eq.LEADER_LEFT_AREA
+
+
 def test_tracking_error_eq22(params):
     *_, te = params
     assert eq.tracking_error(15.0, 0.0, te) == 0.0

@@ -64,12 +64,6 @@ EnvParams = namedtuple(
         "n_sectors",
         "max_range",
         "lookahead",
-        "x_goal",
-        "x_min",
-        "x_max",
-        "y_min",
-        "y_max",
-        "time_limit",
         "delay_steps",
         "range_noise",
         "ray_dropout",
@@ -138,53 +132,54 @@ def _received_leader(hist, head, i, delay_steps):
 
 
 @kernel
-def _observe_row(i, veh, hist, head, obstacles, ep, seeds, tstep, obs, recv, clear, sensed):
+def _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, received,
+                 clearance, sensed):
     """Fill row i's observations and ``sensed`` (each agent's clean d = min_k d_k, what rewards
     and terminations judge); return the true (g_F, a_F) of the follower."""
-    lead = veh[i, LEADER]
-    foll = veh[i, FOLLOWER]
-    g, a = eq.leader_observation(lead[dyn.IY], lead[dyn.IPSI], ep.lookahead)
+    lead = vehicles[i, LEADER]
+    foll = vehicles[i, FOLLOWER]
+    g, a = eq.leader_observation(lead[dyn.IY], lead[dyn.IPSI], env.lookahead)
     obs[i, LEADER, 0] = g
     obs[i, LEADER, 1] = a
     lost = False
-    if ep.packet_loss > 0.0 and tstep[i] > 0:  # the first position of an episode always arrives
-        key = noise.draw_key(seeds[i], noise.PACKET_LOSS, tstep[i], FOLLOWER)
-        lost = noise.uniform_at(key, 0) < ep.packet_loss
+    if env.packet_loss > 0.0 and steps[i] > 0:  # the first position of an episode always arrives
+        key = noise.draw_key(seeds[i], noise.PACKET_LOSS, steps[i], FOLLOWER)
+        lost = noise.uniform_at(key, 0) < env.packet_loss
     if lost:
-        rx, ry = recv[i, 0], recv[i, 1]
+        rx, ry = received[i, 0], received[i, 1]
     else:
-        rx, ry = _received_leader(hist, head, i, ep.delay_steps)
-    recv[i, 0] = rx
-    recv[i, 1] = ry
+        rx, ry = _received_leader(history, head, i, env.delay_steps)
+    received[i, 0] = rx
+    received[i, 1] = ry
     g, a = eq.follower_observation(foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI], rx, ry)
     obs[i, FOLLOWER, 0] = g
     obs[i, FOLLOWER, 1] = a
     for agent in range(2):
-        s = veh[i, agent]
-        clear[i, agent] = sector_distances(
-            s[dyn.IX],
-            s[dyn.IY],
-            s[dyn.IPSI],
+        state = vehicles[i, agent]
+        clearance[i, agent] = sector_distances(
+            state[dyn.IX],
+            state[dyn.IY],
+            state[dyn.IPSI],
             obstacles,
-            ep.n_rays,
-            ep.span,
-            ep.n_sectors,
-            ep.max_range,
+            env.n_rays,
+            env.span,
+            env.n_sectors,
+            env.max_range,
             obs[i, agent, 2:],
         )
         d = obs[i, agent, 2]
         for k in range(3, obs.shape[2]):
             d = min(d, obs[i, agent, k])
         sensed[i, agent] = d
-        if ep.ray_dropout > 0.0:
-            key = noise.draw_key(seeds[i], noise.RAY_DROPOUT, tstep[i], agent)
-            sector_distances_dropout(s[dyn.IX], s[dyn.IY], s[dyn.IPSI], obstacles, ep.n_rays,
-                                     ep.span, ep.n_sectors, ep.max_range, key, ep.ray_dropout,
-                                     obs[i, agent, 2:])
-        if ep.range_noise > 0.0:
-            key = noise.draw_key(seeds[i], noise.RANGE_NOISE, tstep[i], agent)
-            add_range_noise(obs[i, agent, 2:], key, ep.range_noise, ep.max_range)
-    if ep.delay_steps == 0.0 and ep.packet_loss == 0.0:
+        if env.ray_dropout > 0.0:
+            key = noise.draw_key(seeds[i], noise.RAY_DROPOUT, steps[i], agent)
+            sector_distances_dropout(state[dyn.IX], state[dyn.IY], state[dyn.IPSI], obstacles,
+                                     env.n_rays, env.span, env.n_sectors, env.max_range, key,
+                                     env.ray_dropout, obs[i, agent, 2:])
+        if env.range_noise > 0.0:
+            key = noise.draw_key(seeds[i], noise.RANGE_NOISE, steps[i], agent)
+            add_range_noise(obs[i, agent, 2:], key, env.range_noise, env.max_range)
+    if env.delay_steps == 0.0 and env.packet_loss == 0.0:
         return obs[i, FOLLOWER, 0], obs[i, FOLLOWER, 1]
     return eq.follower_observation(
         foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI], lead[dyn.IX], lead[dyn.IY]
@@ -193,100 +188,98 @@ def _observe_row(i, veh, hist, head, obstacles, ep, seeds, tstep, obs, recv, cle
 
 @kernel
 def _reset_rows(
-    mask, seeds, veh, cur, rng, hist, head, tstep, done, obstacles, cp, ep, tp,
-    obs, recv, clear, sensed, terr,
+    mask, seeds, vehicles, current, rng, history, head, steps, done, obstacles, current_params,
+    env, tracking, obs, received, clearance, sensed, tracking_err,
 ):  # fmt: skip
-    for i in range(veh.shape[0]):
+    """Start a new episode in every row of ``mask`` (its seed in ``seeds``)."""
+    for i in range(vehicles.shape[0]):
         if not mask[i]:
             continue
         rng[i] = seeds[i]
-        gm.reset_current(rng, i, cur, cp)
-        starts = ((ep.start_lx, ep.start_ly), (ep.start_fx, ep.start_fy))
+        gm.reset_current(rng, i, current, current_params)
+        starts = ((env.start_lx, env.start_ly), (env.start_fx, env.start_fy))
         for agent in range(2):
-            s = veh[i, agent]
-            s[:] = 0.0
-            s[dyn.IX] = starts[agent][0]
-            s[dyn.IY] = starts[agent][1]
-            s[dyn.IPSI] = ep.start_heading
-            s[dyn.IU] = ep.start_speed
-            s[dyn.IOMEGA] = ep.start_rotor
+            state = vehicles[i, agent]
+            state[:] = 0.0
+            state[dyn.IX] = starts[agent][0]
+            state[dyn.IY] = starts[agent][1]
+            state[dyn.IPSI] = env.start_heading
+            state[dyn.IU] = env.start_speed
+            state[dyn.IOMEGA] = env.start_rotor
         # history: the leader cruised along its initial ground velocity before t = 0
-        vx = ep.start_speed * math.cos(ep.start_heading) + cur[i, 0] * cur[i, 1]
-        vy = ep.start_speed * math.sin(ep.start_heading) + cur[i, 0] * cur[i, 2]
-        length = hist.shape[1]
+        vx = env.start_speed * math.cos(env.start_heading) + current[i, 0] * current[i, 1]
+        vy = env.start_speed * math.sin(env.start_heading) + current[i, 0] * current[i, 2]
+        length = history.shape[1]
         head[i] = length - 1
         for k in range(length):
-            back = (length - 1 - k) * ep.dt
-            hist[i, k, 0] = ep.start_lx - vx * back
-            hist[i, k, 1] = ep.start_ly - vy * back
-        tstep[i] = 0
+            back = (length - 1 - k) * env.dt
+            history[i, k, 0] = env.start_lx - vx * back
+            history[i, k, 1] = env.start_ly - vy * back
+        steps[i] = 0
         done[i] = False
-        g_true, a_true = _observe_row(i, veh, hist, head, obstacles, ep, seeds, tstep, obs,
-                                      recv, clear, sensed)
-        terr[i] = eq.tracking_error(g_true, a_true, tp)
+        g_true, a_true = _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps,
+                                      obs, received, clearance, sensed)
+        tracking_err[i] = eq.tracking_error(g_true, a_true, tracking)
 
 
 @kernel
 def _step_rows(
-    a_lead, a_foll, table_lead, table_foll, veh, cur, rng, seeds, hist, head, tstep, done,
-    obstacles, vp, cp, ep, rp, bands, tp, te,
-    obs, rew, term, trunc, succ, reason, recv, clear, sensed, terr, active,
+    leader_actions, follower_actions, leader_table, follower_table, vehicles, current, rng,
+    seeds, history, head, steps, done, obstacles, vehicle_params, current_params, env,
+    reward_params, obstacle_bands, termination, tracking,
+    obs, reward, terminated, truncated, success, reason, received, clearance, sensed,
+    tracking_err, active,
 ):  # fmt: skip
-    length = hist.shape[1]
-    for i in range(veh.shape[0]):
-        rew[i, 0] = 0.0
-        rew[i, 1] = 0.0
-        term[i] = False
-        trunc[i] = False
-        succ[i] = False
+    """Advance every row not done by one control step: its actions, the physics substeps, the
+    observations, why the episode ends (``equations.episode_end``) and the rewards."""
+    length = history.shape[1]
+    for i in range(vehicles.shape[0]):
+        reward[i, 0] = 0.0
+        reward[i, 1] = 0.0
+        terminated[i] = False
+        truncated[i] = False
+        success[i] = False
         if done[i]:
             active[i] = False
             continue
         active[i] = True
-        rudder_l = ep.fin1_sign * table_lead[a_lead[i], 0]
-        rotor_l = table_lead[a_lead[i], 1]
-        rudder_f = ep.fin1_sign * table_foll[a_foll[i], 0]
-        rotor_f = table_foll[a_foll[i], 1]
-        lead = veh[i, LEADER]
-        foll = veh[i, FOLLOWER]
-        for _ in range(ep.substeps):
-            cx, cy = gm.step_current(rng, i, cur, cp)
-            dyn.advance(lead, rudder_l, rotor_l, cx, cy, vp, ep.integrator)
-            dyn.advance(foll, rudder_f, rotor_f, cx, cy, vp, ep.integrator)
-            h = (head[i] + 1) % length
-            head[i] = h
-            hist[i, h, 0] = lead[dyn.IX]
-            hist[i, h, 1] = lead[dyn.IY]
-        tstep[i] += 1
-        g_f, a_f = _observe_row(i, veh, hist, head, obstacles, ep, seeds, tstep, obs, recv,
-                                clear, sensed)
+        leader_rudder = env.fin1_sign * leader_table[leader_actions[i], 0]
+        leader_rotor = leader_table[leader_actions[i], 1]
+        follower_rudder = env.fin1_sign * follower_table[follower_actions[i], 0]
+        follower_rotor = follower_table[follower_actions[i], 1]
+        lead = vehicles[i, LEADER]
+        foll = vehicles[i, FOLLOWER]
+        for _ in range(env.substeps):
+            current_x, current_y = gm.step_current(rng, i, current, current_params)
+            dyn.advance(lead, leader_rudder, leader_rotor, current_x, current_y, vehicle_params,
+                        env.integrator)
+            dyn.advance(foll, follower_rudder, follower_rotor, current_x, current_y,
+                        vehicle_params, env.integrator)
+            newest = (head[i] + 1) % length
+            head[i] = newest
+            history[i, newest, 0] = lead[dyn.IX]
+            history[i, newest, 1] = lead[dyn.IY]
+        steps[i] += 1
+        g_f, a_f = _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs,
+                                received, clearance, sensed)
         g_l = obs[i, LEADER, 0]
         a_l = obs[i, LEADER, 1]
         d_l = sensed[i, LEADER]
         d_f = sensed[i, FOLLOWER]
-        code_l = eq.leader_failure(g_l, a_l, d_l, tp)
-        code_f = eq.follower_failure(g_f, a_f, d_f, tp)
-        code = code_l | code_f
-        goal = lead[dyn.IX] >= ep.x_goal
-        lx, ly = lead[dyn.IX], lead[dyn.IY]
-        if (not goal) and (lx < ep.x_min or lx > ep.x_max or ly < ep.y_min or ly > ep.y_max):
-            code |= eq.LEADER_LEFT_AREA
-        fx, fy = foll[dyn.IX], foll[dyn.IY]
-        if fx < ep.x_min or fx > ep.x_max or fy < ep.y_min or fy > ep.y_max:
-            code |= eq.FOLLOWER_LEFT_AREA
-        if code == 0 and goal:
-            code = eq.GOAL
-            succ[i] = True
-        if code != 0:
-            term[i] = True
-        elif tstep[i] >= ep.time_limit:
-            code = eq.TIME_LIMIT
-            trunc[i] = True
+        leader_code = eq.leader_failure(g_l, a_l, d_l, termination)
+        follower_code = eq.follower_failure(g_f, a_f, d_f, termination)
+        code = eq.episode_end(leader_code | follower_code, lead[dyn.IX], lead[dyn.IY],
+                              foll[dyn.IX], foll[dyn.IY], steps[i], termination)
+        success[i] = code == eq.GOAL
+        truncated[i] = code == eq.TIME_LIMIT
+        terminated[i] = code != 0 and code != eq.TIME_LIMIT
         reason[i] = code
-        done[i] = term[i] or trunc[i]
-        rew[i, 0] = eq.leader_reward(g_l, a_l, d_l, code_l != 0, rp, bands)
-        rew[i, 1] = eq.follower_reward(g_f, a_f, d_f, code_f != 0, rp, bands)
-        terr[i] = eq.tracking_error(g_f, a_f, te)
+        done[i] = code != 0
+        reward[i, 0] = eq.leader_reward(g_l, a_l, d_l, leader_code != 0, reward_params,
+                                        obstacle_bands)
+        reward[i, 1] = eq.follower_reward(g_f, a_f, d_f, follower_code != 0, reward_params,
+                                          obstacle_bands)
+        tracking_err[i] = eq.tracking_error(g_f, a_f, tracking)
 
 
 @kernel
@@ -345,12 +338,6 @@ class FormationBatch:
             n_sectors=s.sectors,
             max_range=s.range,
             lookahead=w.lookahead,
-            x_goal=w.x_goal,
-            x_min=w.area.x[0],
-            x_max=w.area.x[1],
-            y_min=w.area.y[0],
-            y_max=w.area.y[1],
-            time_limit=w.time_limit_steps,
             delay_steps=delay / sim.dt,
             range_noise=s.range_noise_sigma,
             ray_dropout=s.ray_dropout,

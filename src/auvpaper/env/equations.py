@@ -1,7 +1,8 @@
 """The paper's task equations, each written once (paper §4.2-4.4; SPEC §4-6).
 
 Observation geometry (o_1, o_2), evaluation rewards (Eq. 14-21), the terminating conditions
-(§4.2 and Eq. 17/21) and the tracking error (Eq. 22). They are numba kernels on scalars, fused
+(§4.2 and Eq. 17/21: the agents' failures, the task area, the goal and the time limit, all in
+``episode_end``) and the tracking error (Eq. 22). They are numba kernels on scalars, fused
 into the batched environment's step and callable from Python (tests, evaluation, plots).
 """
 
@@ -66,6 +67,12 @@ TerminationParams = namedtuple(
         "follower_distance_max",
         "follower_heading_max",
         "obstacle_min",
+        "goal_x",  # world.x_goal
+        "area_x_min",  # world.area: the task area Omega
+        "area_x_max",
+        "area_y_min",
+        "area_y_max",
+        "time_limit_steps",  # world.time_limit_steps
     ],
 )
 TrackingParams = namedtuple(
@@ -112,7 +119,9 @@ def reward_params(config: Config) -> tuple[RewardParams, np.ndarray]:
 
 
 def termination_params(config: Config) -> TerminationParams:
-    t = config.termination
+    """Every bound that ends an episode: config ``termination`` and the world's goal, area and
+    time limit."""
+    t, w = config.termination, config.world
     return TerminationParams(
         t.leader_route_max,
         t.leader_heading_max,
@@ -120,6 +129,12 @@ def termination_params(config: Config) -> TerminationParams:
         t.follower_distance[1],
         t.follower_heading_max,
         t.obstacle_min,
+        w.x_goal,
+        w.area.x[0],
+        w.area.x[1],
+        w.area.y[0],
+        w.area.y[1],
+        w.time_limit_steps,
     )
 
 
@@ -190,6 +205,31 @@ def follower_failure(g, a, d, t):
         code |= FOLLOWER_HEADING
     if d <= t.obstacle_min:
         code |= FOLLOWER_OBSTACLE
+    return code
+
+
+@kernel
+def outside_area(x, y, t):
+    """The vehicle at (x, y) is outside the task area Omega (no extra penalty)."""
+    return x < t.area_x_min or x > t.area_x_max or y < t.area_y_min or y > t.area_y_max
+
+
+@kernel
+def episode_end(failures, leader_x, leader_y, follower_x, follower_y, steps, t):
+    """Why the episode ends after a control step, as reason bits (0: it goes on): the agents'
+    own ``failures`` (``leader_failure | follower_failure``), a vehicle outside the area (the
+    leader not once it reached the goal), else the goal (success), else the time limit after
+    ``steps`` control steps (a truncation, the only code ``TIME_LIMIT`` is part of)."""
+    code = failures
+    goal = leader_x >= t.goal_x
+    if (not goal) and outside_area(leader_x, leader_y, t):
+        code |= LEADER_LEFT_AREA
+    if outside_area(follower_x, follower_y, t):
+        code |= FOLLOWER_LEFT_AREA
+    if code == 0 and goal:
+        code = GOAL
+    if code == 0 and steps >= t.time_limit_steps:
+        code = TIME_LIMIT
     return code
 
 
