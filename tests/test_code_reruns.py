@@ -124,4 +124,8 @@ def test_every_rule_reruns_when_the_package_root_changes(ci_run, tmp_path):
                           cwd=ci_run, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
     rules = {line.strip() for line in proc.stdout.splitlines() if line.strip()} - {"all"}
-    assert rerun == rules
+    # the default target is the nominal study: the variants' rules are its rules again (a module
+    # of workflow/study.smk), and study, variants and claims_matrix are not in it
+    nominal = {r for r in rules if not r.startswith("variant_")} - {"study", "variants",
+                                                                    "claims_matrix"}
+    assert rerun == nominal
