@@ -39,25 +39,16 @@ def episode_seeds(seed: int, episodes: int) -> np.ndarray:
     return np.array([episode_seed(seed, j, 0) for j in range(episodes)], dtype=np.uint64)
 
 
-def rollout(
-    config: Config,
-    model: ActorCritic,
-    episodes: int,
-    seed: int,
-    greedy: bool,
-    task: str = "original",
-    delay_s: float | None = None,
-    record: bool = False,
-    num_envs: int = 128,
-) -> list[Episode]:
+def rollout(config: Config, model: ActorCritic, episodes: int, seed: int, greedy: bool,
+            **options) -> list[Episode]:
     """Run ``episodes`` episodes; return them in episode order (with traces if ``record``).
+    ``options``: those of ``rollout_runs`` (task, delay_s, record, num_envs).
 
     A trace holds, per agent k (0 leader, 1 follower): ``obs`` (T+1, 2+q) raw, ``actions``,
     ``rewards``, ``terminations``, ``truncations`` (T,), ``position`` (T+1, 2), ``heading``
     (T+1,), and per step ``tracking_error`` (T+1,), ``clearance`` (T+1, 2).
     """
-    return rollout_runs(config, model, 1, episodes, seed, greedy, task, delay_s, record,
-                        num_envs)[0]
+    return rollout_runs(config, model, 1, episodes, seed, greedy, **options)[0]
 
 
 def rollout_runs(
