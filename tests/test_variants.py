@@ -104,7 +104,8 @@ def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
         assert set(matrix[f"{study}_verdict"]) <= {"supported", "not supported", "inconclusive"}
     nominal = pd.read_csv(variants_run / "results/claims.csv")
     assert list(matrix.nominal_verdict) == list(nominal.verdict)
-    assert "| robust |" in (out / "claims_matrix.md").read_text()
+    text = (out / "claims_matrix.md").read_text()
+    assert "| robust |" in text and "detectable difference" in text
     assert "ci_period" in (out / "table3.md").read_text()
     assert (variants_run / "figures/variants/claims_matrix.png").stat().st_size > 10_000
 

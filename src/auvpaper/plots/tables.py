@@ -98,6 +98,13 @@ def write_matrix(matrix: pd.DataFrame, reasons: dict[str, str], csv_path: str | 
         cells = [f"**{r[f'{s}_verdict']}** {r[f'{s}_estimate']}".strip() for s in studies]
         lines.append(f"| {r.claim} | " + " | ".join(cells)
                      + f" | {'yes' if r.robust else 'no'} |")
+    lines += ["", "What each study could resolve: the detectable difference of each open part (its "
+              "95 % CI half-width; empty where every part was decided).", "",
+              "| claim | " + " | ".join(studies) + " |", "|---|" + "---|" * len(studies)]
+    for _, r in matrix.iterrows():
+        lines.append(f"| {r.claim} | "
+                     + " | ".join(str(r[f"{s}_detectable"]).replace("|", "\\|") for s in studies)
+                     + " |")
     lines += ["", "Studies:", ""] + [f"- `{s}`: {why}" for s, why in reasons.items()]
     write_text(md_path, "\n".join(lines) + "\n")
 
