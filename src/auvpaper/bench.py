@@ -83,18 +83,24 @@ def bench_torchrl(
                _random_actions(env.batch.num_actions, steps, num_envs, seed)]
     _warm_up(env.batch)
     env.set_seed(seed)
+    episodes, seconds = _timed_steps(env, env.agents, actions, steps, lambda d: int(d.sum()))
+    return {"num_envs": num_envs, "steps": steps, "task": task, "path": "torchrl",
+            "episodes_finished": episodes, "seconds": seconds,
+            "env_steps_per_s": num_envs * steps / seconds, "threads": 1}
+
+
+def _timed_steps(env, agents, actions, steps: int, finished) -> tuple[int, float]:
+    """Reset a TorchRL env, then time ``steps`` steps of the per-agent ``actions`` (each
+    (steps, ...) tensors); ``finished(done)`` counts the episodes a step ended."""
     td = env.reset()
     episodes = 0
     start = time.perf_counter()
     for k in range(steps):
-        for agent, a in zip(env.agents, actions, strict=True):
+        for agent, a in zip(agents, actions, strict=True):
             td.set((agent, "action"), a[k])
         out, td = env.step_and_maybe_reset(td)
-        episodes += int(out["next", "done"].sum())
-    seconds = time.perf_counter() - start
-    return {"num_envs": num_envs, "steps": steps, "task": task, "path": "torchrl",
-            "episodes_finished": episodes, "seconds": seconds,
-            "env_steps_per_s": num_envs * steps / seconds, "threads": 1}
+        episodes += finished(out["next", "done"])
+    return episodes, time.perf_counter() - start
 
 
 def bench_pettingzoo_wrapper(
@@ -116,17 +122,10 @@ def bench_pettingzoo_wrapper(
     actions = [torch.from_numpy(a).unsqueeze(-1) for a in
                _random_actions([view.action_space(a).n for a in view.possible_agents],
                                steps, 1, seed)]
-    td = env.reset()
+    env.reset()
     env.rollout(3)  # warm-up: kernels and the wrapper's first conversions
-    td = env.reset()
-    episodes = 0
-    start = time.perf_counter()
-    for k in range(steps):
-        for agent, a in zip(view.possible_agents, actions, strict=True):
-            td.set((agent, "action"), a[k])
-        out, td = env.step_and_maybe_reset(td)
-        episodes += int(out["next", "done"].any())
-    seconds = time.perf_counter() - start
+    episodes, seconds = _timed_steps(env, view.possible_agents, actions, steps,
+                                     lambda d: int(d.any()))
     return {"num_envs": 1, "steps": steps, "task": task,
             "path": "pettingzoo_wrapper_minimal_infos" if minimal_infos else "pettingzoo_wrapper",
             "episodes_finished": episodes, "seconds": seconds,

@@ -21,7 +21,7 @@ from benchmarl.environments.common import Task, TaskClass
 from torchrl.data import Composite
 from torchrl.envs import EnvBase
 
-from auvpaper.config import load_config
+from auvpaper.config import Config, load_config
 from auvpaper.marl.torchrl_env import FormationTorchEnv
 
 DEFAULT_TASK_CONFIG = {"config": None, "delay_s": None, "infos": True}
@@ -42,10 +42,7 @@ class FormationTaskClass(TaskClass):
 
     def get_env_fun(self, num_envs: int, continuous_actions: bool, seed: int | None,
                     device) -> Callable[[], EnvBase]:
-        self.get_env_fun_checks(continuous_actions)
-        settings = {**DEFAULT_TASK_CONFIG, **self.config}
-        config = load_config(settings["config"])
-        task = self.name.lower()
+        settings, config, task = self._settings(continuous_actions)
 
         def make() -> FormationTorchEnv:
             env = FormationTorchEnv(num_envs, task=task, config=config,
@@ -56,6 +53,12 @@ class FormationTaskClass(TaskClass):
             return env
 
         return make
+
+    def _settings(self, continuous_actions: bool) -> tuple[dict, Config, str]:
+        """The checked task settings, the config they name and the auvpaper task name."""
+        self.get_env_fun_checks(continuous_actions)
+        settings = {**DEFAULT_TASK_CONFIG, **self.config}
+        return settings, load_config(settings["config"]), self.name.lower()
 
     def supports_continuous_actions(self) -> bool:
         return False
@@ -113,10 +116,7 @@ class PettingZooViewTaskClass(FormationTaskClass):
 
         from auvpaper.env.pettingzoo_env import parallel_env
 
-        self.get_env_fun_checks(continuous_actions)
-        settings = {**DEFAULT_TASK_CONFIG, **self.config}
-        config = load_config(settings["config"])
-        task = self.name.lower()
+        settings, config, task = self._settings(continuous_actions)
         return lambda: PettingZooWrapper(
             env=parallel_env(task=task, config=config, delay_s=settings["delay_s"],
                              render_mode="rgb_array", minimal_infos=not settings["infos"]),
