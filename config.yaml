@@ -85,6 +85,13 @@ world:                       # SPEC §2
   packet_loss: 0.0           # probability that the follower's update of the leader position is lost
                              # at a control step; it keeps the last one received (SPEC §12; 0: off)
 
+formation:                   # SPEC §12: a leader and a column of n followers (1: the paper's setting)
+  followers: 1               # n; follower i's predecessor (its reference, with the paper's
+                             # follower observation, reward and failures) is vehicle i - 1
+  shape: column              # the one shape: follower i starts at leader + i * (follower - leader)
+                             # of world.start, and the area's back edge moves back by (n - 1)
+                             # such spacings so that the column starts inside it
+
 tasks:                       # obstacle layouts (SPEC §2, E8); "obstacles" as [x, y, radius] in m,
                              # "rings" are circles of equally spaced cylinders with some slots empty
   original:
@@ -139,6 +146,8 @@ termination:                 # paper §4.2 (SPEC §5)
   follower_distance: [5.0, 25.0]         # m, fail when g_F < 5 or g_F > 25
   follower_heading_max: 1.0471975511965976  # rad, |a_F| >= pi / 3
   obstacle_min: 2.0          # m, fail when d <= this
+  vehicle_distance_min: 2.0  # m, two AUVs closer than this both fail (SPEC §12; the obstacle bound;
+                             # with one follower g_F < 5 ends the episode first)
 
 tracking_error:              # Eq. 22: ((g_F - target) / scale)^2 + (a_F / heading_scale)^2
   distance_target: 15.0

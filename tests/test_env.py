@@ -231,7 +231,7 @@ def test_delay_uses_the_leader_position_of_delay_s_earlier():
     te = eq.tracking_params(cfg)
     a_true = [eq.follower_observation(*foll[k], o.heading[0, 1], *lead[k])[1]
               for k, o in enumerate(outs)]
-    np.testing.assert_allclose([o.tracking_error[0] for o in outs],
+    np.testing.assert_allclose([o.tracking_error[0, 0] for o in outs],
                                eq.tracking_error(true_g, np.array(a_true), te), atol=1e-12)
 
 

@@ -113,7 +113,11 @@ def test_the_episode_ends_in_one_place(params, config):
     limit = w.time_limit_steps
 
     def end(failures=0, leader=inside, follower=inside, steps=1):
-        return eq.episode_end(failures, *leader, *follower, steps, t)
+        """The same composition as the environment's step: each vehicle's area bit joins the
+        agents' failures, then ``episode_end`` decides."""
+        failures |= eq.left_area(True, *leader, leader[0], t)
+        failures |= eq.left_area(False, *follower, leader[0], t)
+        return eq.episode_end(failures, leader[0], steps, t)
 
     assert end() == 0  # it goes on
     assert end(steps=limit) == eq.TIME_LIMIT  # a truncation, alone
@@ -141,3 +145,12 @@ def test_tracking_error_eq22(params):
 def test_reason_names():
     assert eq.reason_names(eq.GOAL) == ["goal"]
     assert eq.reason_names(eq.LEADER_ROUTE | eq.FOLLOWER_FAR) == ["leader_route", "follower_far"]
+
+
+def test_two_vehicles_closer_than_the_bound_collide(params, config):
+    t = params[2]
+    bound = config.termination.vehicle_distance_min
+    assert bound == 2.0  # the obstacle bound (SPEC §12)
+    assert eq.vehicles_collide(0.0, 0.0, 1.2, 1.5, t)  # 1.92 m
+    assert not eq.vehicles_collide(0.0, 0.0, 1.2, 1.6, t)  # exactly 2 m: not closer
+    assert not eq.vehicles_collide(10.0, 0.0, 0.0, 0.0, t)

@@ -176,7 +176,27 @@ class Actions:
     follower: tuple[Action, ...]
 
 
-AGENTS = ("leader", "follower")  # the two AUVs, in the order of every per-agent axis
+AGENTS = ("leader", "follower")  # the agents of the paper's setting (one follower)
+
+
+def agent_names(followers: int) -> tuple[str, ...]:
+    """The agents in the order of every per-agent axis: ``leader``, then ``follower`` when there
+    is one follower (the paper's setting, existing files keep their names), else ``follower_1``
+    ... ``follower_n`` (follower i behind vehicle i - 1)."""
+    if followers == 1:
+        return AGENTS
+    return ("leader", *(f"follower_{i}" for i in range(1, followers + 1)))
+
+
+def agent_role(agent: str) -> str:
+    """``leader`` or ``follower``: the action table, reward and observation an agent has."""
+    return "leader" if agent == "leader" else "follower"
+
+
+@dataclass(frozen=True)
+class FormationConfig:
+    followers: int  # n, the column's length behind the leader (1: the paper's setting)
+    shape: str  # "column": follower i's predecessor is vehicle i - 1
 
 
 @dataclass(frozen=True)
@@ -215,6 +235,7 @@ class TerminationConfig:
     follower_distance: tuple[float, float]  # (min, max)
     follower_heading_max: float
     obstacle_min: float
+    vehicle_distance_min: float  # two AUVs closer than this both fail (SPEC §12)
 
 
 @dataclass(frozen=True)
@@ -455,6 +476,7 @@ class Config:
     current: CurrentConfig
     sensors: SensorConfig
     world: WorldConfig
+    formation: FormationConfig
     tasks: dict[str, TaskConfig]
     actions: Actions
     rewards: RewardConfig
@@ -481,6 +503,11 @@ class Config:
     source: str = "config"
     merged: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
+    @property
+    def agents(self) -> tuple[str, ...]:
+        """The agents of the formation, leader first (``agent_names``)."""
+        return agent_names(self.formation.followers)
+
     def to_json(self) -> str:
         """The merged configuration as JSON (sorted keys), for provenance in output files."""
         return json.dumps(self.merged, sort_keys=True)
@@ -493,4 +520,5 @@ class Config:
 
 __all__ = [name for name, obj in dict(globals()).items()
            if isinstance(obj, type) and obj.__module__ == __name__] + ["split_seeds", "AGENTS",
+                                                                "agent_names", "agent_role",
                                                                 "ROLE_KINDS"]

@@ -4,7 +4,7 @@ description: >-
   override file (snakemake --configfile, auvpaper --config) only lists the keys it changes.
 type: object
 additionalProperties: false
-required: [sim, vehicle, current, sensors, world, tasks, actions, rewards, termination,
+required: [sim, vehicle, current, sensors, world, formation, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
            experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, robustness,
            roles, claims, variants]
@@ -234,6 +234,15 @@ properties:
       packet_loss: {type: number, minimum: 0, maximum: 1,
                     description: "probability that a leader-position update is lost at a step"}
 
+  formation:
+    type: object
+    additionalProperties: false
+    required: [followers, shape]
+    properties:
+      followers: {type: integer, minimum: 1, maximum: 16,
+                  description: "followers in the column behind the leader"}
+      shape: {enum: [column]}
+
   tasks:
     type: object
     minProperties: 1
@@ -276,13 +285,15 @@ properties:
     type: object
     additionalProperties: false
     required: [leader_route_max, leader_heading_max, follower_distance, follower_heading_max,
-               obstacle_min]
+               obstacle_min, vehicle_distance_min]
     properties:
       leader_route_max: {$ref: "#/$defs/positive"}
       leader_heading_max: {type: number, exclusiveMinimum: 0, maximum: 3.141592653589793}
       follower_distance: {$ref: "#/$defs/pair"}
       follower_heading_max: {type: number, exclusiveMinimum: 0, maximum: 3.141592653589793}
       obstacle_min: {$ref: "#/$defs/nonneg"}
+      vehicle_distance_min: {$ref: "#/$defs/nonneg",
+                             description: "two AUVs closer than this (m) both fail"}
 
   tracking_error:
     type: object

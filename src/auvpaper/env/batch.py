@@ -1,4 +1,5 @@
-"""Batched leader-follower formation environment: N independent episodes held in arrays.
+"""Batched formation environment: N independent episodes of a leader and a column of n
+followers (``formation.followers``, 1 by default: the paper's setting), held in arrays.
 
 One ``step`` advances every active row by one control period (``sim.control_period_s``) through
 ``sim.substeps`` physics steps, then computes the paper's observations, evaluation rewards and
@@ -13,15 +14,20 @@ the config, so it can be replayed in any row of any batch (``reset(episode_seeds
 ``reset(seed=[s_0, ..., s_{K-1}])`` splits the rows into K equal blocks, block j seeded as if it
 were a batch of its own reset with ``s_j``: that is how independent training runs share a batch.
 
-Communication delay (SPEC §6): the follower observes the leader's position ``delay_s`` earlier,
-interpolated linearly in a history kept at physics-step resolution; before t = 0 the leader is
-taken to have cruised along its initial velocity. Rewards, terminations and the tracking error
-use the true positions (the world's judgement); only the follower's observation is delayed.
+Column (SPEC §12): follower i's reference is its predecessor, vehicle i - 1 (the leader for
+i = 1): its observation, reward and failures are the paper's follower's with the predecessor in
+the leader's place. Two AUVs closer than ``termination.vehicle_distance_min`` both fail.
+
+Communication delay (SPEC §6): each follower observes its predecessor's position ``delay_s``
+earlier, interpolated linearly in a history kept at physics-step resolution; before t = 0 every
+vehicle is taken to have cruised along its initial velocity. Rewards, terminations and the
+tracking error use the true positions (the world's judgement); only the followers' observations
+are delayed.
 
 Perturbations (SPEC §12; each off at 0, the default): ``sensors.range_noise_sigma`` adds Gaussian
 noise to each observed sector distance, ``sensors.ray_dropout`` drops rays, and
-``world.packet_loss`` loses the follower's update of the leader position at a control step (it
-keeps the last position it received; with a delay, the delayed position is what arrives). They
+``world.packet_loss`` loses a follower's update of its predecessor's position at a control step
+(it keeps the last position it received; with a delay, the delayed position is what arrives). They
 change what the policies observe only: rewards and terminations use the clean sector distances
 and the true positions. Their draws are hashes of the episode seed and the step
 (``auvpaper.sim.noise``), so they never touch the current's random stream.
@@ -37,8 +43,9 @@ import numpy as np
 
 from auvpaper._jit import kernel
 from auvpaper.config import (
-    AGENTS,  # noqa: F401 (re-exported: the environment's agents)
+    AGENTS,  # noqa: F401 (re-exported: the agents of the one-follower setting)
     Config,
+    agent_role,
     check_value,
     load_config,
 )
@@ -50,7 +57,7 @@ from auvpaper.sim import noise
 from auvpaper.sim.scenarios import task_obstacles
 from auvpaper.sim.sensors import add_range_noise, sector_distances, sector_distances_dropout
 
-LEADER, FOLLOWER = 0, 1
+LEADER = 0  # agent 0 is the leader; agents 1 ... n are the followers, follower i behind i - 1
 
 EnvParams = namedtuple(
     "EnvParams",
@@ -68,10 +75,6 @@ EnvParams = namedtuple(
         "range_noise",
         "ray_dropout",
         "packet_loss",
-        "start_lx",
-        "start_ly",
-        "start_fx",
-        "start_fy",
         "start_heading",
         "start_rotor",
         "start_speed",
@@ -81,24 +84,24 @@ EnvParams = namedtuple(
 
 @dataclass
 class StepOutput:
-    """What one ``reset`` or ``step`` reports, per row (N) and agent (0 leader, 1 follower).
+    """What one ``reset`` or ``step`` reports, per row (N) and agent (A = 1 + n: the leader,
+    then followers 1 ... n; ``FormationBatch.agents``). Arrays are fresh copies the caller may
+    keep."""
 
-    Arrays are fresh copies the caller may keep.
-    """
-
-    obs: np.ndarray  # (N, 2, 2+q) raw [g, a, d_1..d_q] (m, rad, m)
-    obs_norm: np.ndarray  # (N, 2, 2+q) obs / observation_scale, what policies see
-    reward: np.ndarray  # (N, 2) evaluation rewards, Eq. 14-21
-    terminated: np.ndarray  # (N,) failure or success this step (for both agents)
+    obs: np.ndarray  # (N, A, 2+q) raw [g, a, d_1..d_q] (m, rad, m)
+    obs_norm: np.ndarray  # (N, A, 2+q) obs / observation_scale, what policies see
+    reward: np.ndarray  # (N, A) evaluation rewards, Eq. 14-21
+    terminated: np.ndarray  # (N,) failure or success this step (for every agent)
     truncated: np.ndarray  # (N,) time limit this step
     success: np.ndarray  # (N,) the leader reached x_goal with no failure this step
     reason: np.ndarray  # (N,) int32 bits of auvpaper.env.equations (why the episode ended)
-    position: np.ndarray  # (N, 2, 2) x, y in m
-    heading: np.ndarray  # (N, 2) psi in rad
-    speed: np.ndarray  # (N, 2) speed through the water in m/s
-    clearance: np.ndarray  # (N, 2) true distance to the nearest obstacle surface, m
-    tracking_error: np.ndarray  # (N,) Eq. 22 from the true positions
-    leader_received: np.ndarray  # (N, 2) leader position the follower observed (delayed)
+    agent_reason: np.ndarray  # (N, A) int32: the bits each agent met itself (reason = their OR)
+    position: np.ndarray  # (N, A, 2) x, y in m
+    heading: np.ndarray  # (N, A) psi in rad
+    speed: np.ndarray  # (N, A) speed through the water in m/s
+    clearance: np.ndarray  # (N, A) true distance to the nearest obstacle surface, m
+    tracking_error: np.ndarray  # (N, n) Eq. 22 of each follower from the true positions
+    received: np.ndarray  # (N, n, 2) predecessor position each follower observed (delayed)
     steps: np.ndarray  # (N,) control steps taken in the current episode
     active: np.ndarray  # (N,) the row was advanced by this call
     episode_seed: np.ndarray  # (N,) uint64 seed of the row's current episode
@@ -109,52 +112,63 @@ class StepOutput:
 
     @property
     def failed(self) -> np.ndarray:
-        """(N, 2) the agent's own terminating condition holds (it received the failure reward)."""
-        lead = (self.reason & eq.LEADER_FAILURES) != 0
-        follow = (self.reason & eq.FOLLOWER_FAILURES) != 0
-        return np.stack([lead, follow], axis=1)
+        """(N, A) the agent's own terminating condition holds (it received the failure reward)."""
+        return (self.agent_reason & eq.OWN_FAILURES) != 0
+
+    @property
+    def leader_received(self) -> np.ndarray:
+        """(N, 2) the leader position follower 1 observed (``received[:, 0]``)."""
+        return self.received[:, 0]
 
 
 @kernel
-def _received_leader(hist, head, i, delay_steps):
-    """Leader position ``delay_steps`` physics steps ago (linear interpolation in the history)."""
-    length = hist.shape[1]
+def _received_position(hist, head, i, p, delay_steps):
+    """Vehicle p's position ``delay_steps`` physics steps ago (linear interpolation in its
+    history)."""
+    length = hist.shape[2]
     k0 = int(math.floor(delay_steps))
     frac = delay_steps - k0
     a = (head[i] - k0) % length
     if frac == 0.0:
-        return hist[i, a, 0], hist[i, a, 1]
+        return hist[i, p, a, 0], hist[i, p, a, 1]
     b = (head[i] - k0 - 1) % length
     return (
-        (1.0 - frac) * hist[i, a, 0] + frac * hist[i, b, 0],
-        (1.0 - frac) * hist[i, a, 1] + frac * hist[i, b, 1],
+        (1.0 - frac) * hist[i, p, a, 0] + frac * hist[i, p, b, 0],
+        (1.0 - frac) * hist[i, p, a, 1] + frac * hist[i, p, b, 1],
     )
 
 
 @kernel
 def _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, received,
-                 clearance, sensed):
-    """Fill row i's observations and ``sensed`` (each agent's clean d = min_k d_k, what rewards
-    and terminations judge); return the true (g_F, a_F) of the follower."""
+                 clearance, sensed, truth):
+    """Fill row i's observations, ``sensed`` (each agent's clean d = min_k d_k, what rewards
+    and terminations judge) and ``truth`` (each follower's true (g_F, a_F) to its predecessor)."""
     lead = vehicles[i, LEADER]
-    foll = vehicles[i, FOLLOWER]
     g, a = eq.leader_observation(lead[dyn.IY], lead[dyn.IPSI], env.lookahead)
     obs[i, LEADER, 0] = g
     obs[i, LEADER, 1] = a
-    lost = False
-    if env.packet_loss > 0.0 and steps[i] > 0:  # the first position of an episode always arrives
-        key = noise.draw_key(seeds[i], noise.PACKET_LOSS, steps[i], FOLLOWER)
-        lost = noise.uniform_at(key, 0) < env.packet_loss
-    if lost:
-        rx, ry = received[i, 0], received[i, 1]
-    else:
-        rx, ry = _received_leader(history, head, i, env.delay_steps)
-    received[i, 0] = rx
-    received[i, 1] = ry
-    g, a = eq.follower_observation(foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI], rx, ry)
-    obs[i, FOLLOWER, 0] = g
-    obs[i, FOLLOWER, 1] = a
-    for agent in range(2):
+    for f in range(1, vehicles.shape[1]):
+        pred = vehicles[i, f - 1]
+        foll = vehicles[i, f]
+        lost = False
+        if env.packet_loss > 0.0 and steps[i] > 0:  # an episode's first position always arrives
+            key = noise.draw_key(seeds[i], noise.PACKET_LOSS, steps[i], f)
+            lost = noise.uniform_at(key, 0) < env.packet_loss
+        if lost:
+            rx, ry = received[i, f - 1, 0], received[i, f - 1, 1]
+        else:
+            rx, ry = _received_position(history, head, i, f - 1, env.delay_steps)
+        received[i, f - 1, 0] = rx
+        received[i, f - 1, 1] = ry
+        g, a = eq.follower_observation(foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI], rx, ry)
+        obs[i, f, 0] = g
+        obs[i, f, 1] = a
+        if env.delay_steps != 0.0 or env.packet_loss != 0.0:
+            g, a = eq.follower_observation(foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI],
+                                           pred[dyn.IX], pred[dyn.IY])
+        truth[i, f - 1, 0] = g
+        truth[i, f - 1, 1] = a
+    for agent in range(vehicles.shape[1]):
         state = vehicles[i, agent]
         clearance[i, agent] = sector_distances(
             state[dyn.IX],
@@ -179,63 +193,61 @@ def _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, 
         if env.range_noise > 0.0:
             key = noise.draw_key(seeds[i], noise.RANGE_NOISE, steps[i], agent)
             add_range_noise(obs[i, agent, 2:], key, env.range_noise, env.max_range)
-    if env.delay_steps == 0.0 and env.packet_loss == 0.0:
-        return obs[i, FOLLOWER, 0], obs[i, FOLLOWER, 1]
-    return eq.follower_observation(
-        foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI], lead[dyn.IX], lead[dyn.IY]
-    )
 
 
 @kernel
 def _reset_rows(
-    mask, seeds, vehicles, current, rng, history, head, steps, done, obstacles, current_params,
-    env, tracking, obs, received, clearance, sensed, tracking_err,
+    mask, seeds, starts, vehicles, current, rng, history, head, steps, done, obstacles,
+    current_params, env, tracking, obs, received, clearance, sensed, truth, tracking_err,
 ):  # fmt: skip
-    """Start a new episode in every row of ``mask`` (its seed in ``seeds``)."""
+    """Start a new episode in every row of ``mask`` (its seed in ``seeds``; agent k starts at
+    ``starts[k]``)."""
     for i in range(vehicles.shape[0]):
         if not mask[i]:
             continue
         rng[i] = seeds[i]
         gm.reset_current(rng, i, current, current_params)
-        starts = ((env.start_lx, env.start_ly), (env.start_fx, env.start_fy))
-        for agent in range(2):
+        for agent in range(vehicles.shape[1]):
             state = vehicles[i, agent]
             state[:] = 0.0
-            state[dyn.IX] = starts[agent][0]
-            state[dyn.IY] = starts[agent][1]
+            state[dyn.IX] = starts[agent, 0]
+            state[dyn.IY] = starts[agent, 1]
             state[dyn.IPSI] = env.start_heading
             state[dyn.IU] = env.start_speed
             state[dyn.IOMEGA] = env.start_rotor
-        # history: the leader cruised along its initial ground velocity before t = 0
+        # history: every predecessor cruised along its initial ground velocity before t = 0
         vx = env.start_speed * math.cos(env.start_heading) + current[i, 0] * current[i, 1]
         vy = env.start_speed * math.sin(env.start_heading) + current[i, 0] * current[i, 2]
-        length = history.shape[1]
+        length = history.shape[2]
         head[i] = length - 1
-        for k in range(length):
-            back = (length - 1 - k) * env.dt
-            history[i, k, 0] = env.start_lx - vx * back
-            history[i, k, 1] = env.start_ly - vy * back
+        for p in range(history.shape[1]):
+            for k in range(length):
+                back = (length - 1 - k) * env.dt
+                history[i, p, k, 0] = starts[p, 0] - vx * back
+                history[i, p, k, 1] = starts[p, 1] - vy * back
         steps[i] = 0
         done[i] = False
-        g_true, a_true = _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps,
-                                      obs, received, clearance, sensed)
-        tracking_err[i] = eq.tracking_error(g_true, a_true, tracking)
+        _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, received,
+                     clearance, sensed, truth)
+        for f in range(truth.shape[1]):
+            tracking_err[i, f] = eq.tracking_error(truth[i, f, 0], truth[i, f, 1], tracking)
 
 
 @kernel
 def _step_rows(
-    leader_actions, follower_actions, leader_table, follower_table, vehicles, current, rng,
-    seeds, history, head, steps, done, obstacles, vehicle_params, current_params, env,
-    reward_params, obstacle_bands, termination, tracking,
-    obs, reward, terminated, truncated, success, reason, received, clearance, sensed,
-    tracking_err, active,
+    actions, tables, vehicles, current, rng, seeds, history, head, steps, done, obstacles,
+    vehicle_params, current_params, env, reward_params, obstacle_bands, termination, tracking,
+    obs, reward, terminated, truncated, success, reason, agent_reason, received, clearance,
+    sensed, truth, tracking_err, active, rudder, rotor,
 ):  # fmt: skip
     """Advance every row not done by one control step: its actions, the physics substeps, the
-    observations, why the episode ends (``equations.episode_end``) and the rewards."""
-    length = history.shape[1]
+    observations, why the episode ends (``equations``: each agent's failures, collisions, the
+    area, ``episode_end``) and the rewards. ``rudder``, ``rotor`` (A,) are scratch."""
+    length = history.shape[2]
+    agents = vehicles.shape[1]
     for i in range(vehicles.shape[0]):
-        reward[i, 0] = 0.0
-        reward[i, 1] = 0.0
+        for agent in range(agents):
+            reward[i, agent] = 0.0
         terminated[i] = False
         truncated[i] = False
         success[i] = False
@@ -243,43 +255,58 @@ def _step_rows(
             active[i] = False
             continue
         active[i] = True
-        leader_rudder = env.fin1_sign * leader_table[leader_actions[i], 0]
-        leader_rotor = leader_table[leader_actions[i], 1]
-        follower_rudder = env.fin1_sign * follower_table[follower_actions[i], 0]
-        follower_rotor = follower_table[follower_actions[i], 1]
-        lead = vehicles[i, LEADER]
-        foll = vehicles[i, FOLLOWER]
+        for agent in range(agents):
+            rudder[agent] = env.fin1_sign * tables[agent, actions[i, agent], 0]
+            rotor[agent] = tables[agent, actions[i, agent], 1]
         for _ in range(env.substeps):
             current_x, current_y = gm.step_current(rng, i, current, current_params)
-            dyn.advance(lead, leader_rudder, leader_rotor, current_x, current_y, vehicle_params,
-                        env.integrator)
-            dyn.advance(foll, follower_rudder, follower_rotor, current_x, current_y,
-                        vehicle_params, env.integrator)
+            for agent in range(agents):
+                dyn.advance(vehicles[i, agent], rudder[agent], rotor[agent], current_x,
+                            current_y, vehicle_params, env.integrator)
             newest = (head[i] + 1) % length
             head[i] = newest
-            history[i, newest, 0] = lead[dyn.IX]
-            history[i, newest, 1] = lead[dyn.IY]
+            for p in range(history.shape[1]):
+                history[i, p, newest, 0] = vehicles[i, p, dyn.IX]
+                history[i, p, newest, 1] = vehicles[i, p, dyn.IY]
         steps[i] += 1
-        g_f, a_f = _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs,
-                                received, clearance, sensed)
-        g_l = obs[i, LEADER, 0]
-        a_l = obs[i, LEADER, 1]
-        d_l = sensed[i, LEADER]
-        d_f = sensed[i, FOLLOWER]
-        leader_code = eq.leader_failure(g_l, a_l, d_l, termination)
-        follower_code = eq.follower_failure(g_f, a_f, d_f, termination)
-        code = eq.episode_end(leader_code | follower_code, lead[dyn.IX], lead[dyn.IY],
-                              foll[dyn.IX], foll[dyn.IY], steps[i], termination)
+        _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, received,
+                     clearance, sensed, truth)
+        agent_reason[i, LEADER] = eq.leader_failure(obs[i, LEADER, 0], obs[i, LEADER, 1],
+                                                    sensed[i, LEADER], termination)
+        for f in range(1, agents):
+            agent_reason[i, f] = eq.follower_failure(truth[i, f - 1, 0], truth[i, f - 1, 1],
+                                                     sensed[i, f], termination)
+        for a in range(agents):
+            for b in range(a + 1, agents):
+                if eq.vehicles_collide(vehicles[i, a, dyn.IX], vehicles[i, a, dyn.IY],
+                                       vehicles[i, b, dyn.IX], vehicles[i, b, dyn.IY],
+                                       termination):
+                    agent_reason[i, a] |= eq.VEHICLE_COLLISION
+                    agent_reason[i, b] |= eq.VEHICLE_COLLISION
+        leader_x = vehicles[i, LEADER, dyn.IX]
+        failures = 0
+        for agent in range(agents):
+            own = agent_reason[i, agent]
+            if agent == LEADER:
+                reward[i, agent] = eq.leader_reward(obs[i, LEADER, 0], obs[i, LEADER, 1],
+                                                    sensed[i, LEADER], own != 0,
+                                                    reward_params, obstacle_bands)
+            else:
+                reward[i, agent] = eq.follower_reward(truth[i, agent - 1, 0],
+                                                      truth[i, agent - 1, 1], sensed[i, agent],
+                                                      own != 0, reward_params, obstacle_bands)
+            own |= eq.left_area(agent == LEADER, vehicles[i, agent, dyn.IX],
+                                vehicles[i, agent, dyn.IY], leader_x, termination)
+            agent_reason[i, agent] = own
+            failures |= own
+        code = eq.episode_end(failures, leader_x, steps[i], termination)
         success[i] = code == eq.GOAL
         truncated[i] = code == eq.TIME_LIMIT
         terminated[i] = code != 0 and code != eq.TIME_LIMIT
         reason[i] = code
         done[i] = code != 0
-        reward[i, 0] = eq.leader_reward(g_l, a_l, d_l, leader_code != 0, reward_params,
-                                        obstacle_bands)
-        reward[i, 1] = eq.follower_reward(g_f, a_f, d_f, follower_code != 0, reward_params,
-                                          obstacle_bands)
-        tracking_err[i] = eq.tracking_error(g_f, a_f, tracking)
+        for f in range(truth.shape[1]):
+            tracking_err[i, f] = eq.tracking_error(truth[i, f, 0], truth[i, f, 1], tracking)
 
 
 @kernel
@@ -296,8 +323,16 @@ def _first_episode_seeds(row_base, row_local, seeds):
         seeds[i] = gm.episode_seed(row_base[i], row_local[i], 0)
 
 
-def _action_table(actions) -> np.ndarray:
-    return np.array([[a.fin1, a.rotor] for a in actions], dtype=float)
+def _action_tables(config: Config) -> np.ndarray:
+    """(A, K, 2) [Fin1, rotor] of every agent's action table (its role's), zero-padded to the
+    longest (K actions)."""
+    roles = [agent_role(a) for a in config.agents]
+    per_role = {r: [[a.fin1, a.rotor] for a in getattr(config.actions, r)] for r in set(roles)}
+    width = max(len(v) for v in per_role.values())
+    tables = np.zeros((len(roles), width, 2))
+    for k, role in enumerate(roles):
+        tables[k, :len(per_role[role])] = per_role[role]
+    return tables
 
 
 class FormationBatch:
@@ -342,33 +377,36 @@ class FormationBatch:
             range_noise=s.range_noise_sigma,
             ray_dropout=s.ray_dropout,
             packet_loss=w.packet_loss,
-            start_lx=w.start.leader[0],
-            start_ly=w.start.leader[1],
-            start_fx=w.start.follower[0],
-            start_fy=w.start.follower[1],
             start_heading=w.start.heading,
             start_rotor=w.start.rotor,
             start_speed=dyn.steady_speed(self.vehicle, w.start.rotor),
         )
-        self.tables = (_action_table(cfg.actions.leader), _action_table(cfg.actions.follower))
-        self.num_actions = (len(cfg.actions.leader), len(cfg.actions.follower))
+        self.agents = cfg.agents
+        self.num_agents = a_n = len(self.agents)
+        self.starts = eq.start_positions(cfg)  # (A, 2)
+        self.tables = _action_tables(cfg)  # (A, K, 2)
+        self.num_actions = tuple(len(getattr(cfg.actions, agent_role(a))) for a in self.agents)
         self.obs_size = 2 + s.sectors
-        self.obs_scale = observation_scale(cfg)  # (2, 2+q)
+        self.obs_scale = observation_scale(cfg)  # (A, 2+q)
         n = self.num_envs
         history = int(math.floor(self.params.delay_steps)) + 2
-        self._veh = np.zeros((n, 2, dyn.STATE_SIZE))
+        self._veh = np.zeros((n, a_n, dyn.STATE_SIZE))
         self._cur = np.zeros((n, 3))
         self._rng = np.zeros(n, dtype=np.uint64)
-        self._hist = np.zeros((n, history, 2))
+        self._hist = np.zeros((n, a_n - 1, history, 2))  # every predecessor's recent positions
         self._head = np.zeros(n, dtype=np.int64)
         self._tstep = np.zeros(n, dtype=np.int64)
         self._done = np.ones(n, dtype=bool)
-        self._obs = np.zeros((n, 2, self.obs_size))
-        self._recv = np.zeros((n, 2))
-        self._clear = np.zeros((n, 2))
-        self._sensed = np.zeros((n, 2))  # clean d per agent, recomputed at every observation
-        self._terr = np.zeros(n)
+        self._obs = np.zeros((n, a_n, self.obs_size))
+        self._recv = np.zeros((n, a_n - 1, 2))
+        self._clear = np.zeros((n, a_n))
+        self._sensed = np.zeros((n, a_n))  # clean d per agent, recomputed at every observation
+        self._truth = np.zeros((n, a_n - 1, 2))  # each follower's true (g_F, a_F)
+        self._terr = np.zeros((n, a_n - 1))
         self._reason = np.zeros(n, dtype=np.int32)
+        self._agent_reason = np.zeros((n, a_n), dtype=np.int32)
+        self._rudder = np.zeros(a_n)  # scratch of the step kernel
+        self._rotor = np.zeros(a_n)
         self._row_base = np.zeros(n, dtype=np.uint64)  # base seed of each row's block
         self._row_local = np.arange(n, dtype=np.int64)  # index of the row within its block
         self._episode = np.zeros(n, dtype=np.int64)
@@ -409,8 +447,8 @@ class FormationBatch:
         self._seeds[:] = seeds
         self._reset_mask(np.ones(n, dtype=bool))
         self._started = True
-        return self._output(np.zeros((n, 2)), np.zeros(n, bool), np.zeros(n, bool),
-                            np.zeros(n, bool), np.ones(n, bool))
+        return self._output(np.zeros((n, self.num_agents)), np.zeros(n, bool),
+                            np.zeros(n, bool), np.zeros(n, bool), np.ones(n, bool))
 
     def reset_done(self, rows=None, episode_seeds=None) -> StepOutput:
         """Start the next episode in every finished row (or in the rows of the boolean ``rows``
@@ -432,27 +470,32 @@ class FormationBatch:
             self._seeds[mask] = seeds[mask].astype(np.uint64)
         self._reset_mask(mask)
         n = self.num_envs
-        return self._output(np.zeros((n, 2)), np.zeros(n, bool), np.zeros(n, bool),
-                            np.zeros(n, bool), mask)
+        return self._output(np.zeros((n, self.num_agents)), np.zeros(n, bool),
+                            np.zeros(n, bool), np.zeros(n, bool), mask)
 
-    def step(self, leader_actions, follower_actions) -> StepOutput:
-        """Advance every unfinished row by one control period with the given action indices."""
+    def step(self, *actions) -> StepOutput:
+        """Advance every unfinished row by one control period: one array of N action indices
+        per agent, in the order of ``agents`` (the leader's, then each follower's)."""
         self._require_started()
-        a_l = self._check_actions("leader", leader_actions, self.num_actions[0])
-        a_f = self._check_actions("follower", follower_actions, self.num_actions[1])
+        if len(actions) != self.num_agents:
+            raise ValueError(f"step takes one action array per agent {list(self.agents)}, "
+                             f"got {len(actions)}")
+        acts = np.stack([self._check_actions(agent, a, self.num_actions[k], agent_role(agent))
+                         for k, (agent, a) in enumerate(zip(self.agents, actions, strict=True))],
+                        axis=1)
         n = self.num_envs
-        rew = np.zeros((n, 2))
+        rew = np.zeros((n, self.num_agents))
         term = np.zeros(n, bool)
         trunc = np.zeros(n, bool)
         succ = np.zeros(n, bool)
         active = np.zeros(n, bool)
         _step_rows(
-            a_l, a_f, self.tables[0], self.tables[1], self._veh, self._cur, self._rng,
-            self._seeds, self._hist, self._head, self._tstep, self._done, self.obstacles,
-            self.vehicle, self.current_params, self.params, self.reward_params, self.bands,
+            acts, self.tables, self._veh, self._cur, self._rng, self._seeds, self._hist,
+            self._head, self._tstep, self._done, self.obstacles, self.vehicle,
+            self.current_params, self.params, self.reward_params, self.bands,
             self.termination_params, self.tracking_params,
-            self._obs, rew, term, trunc, succ, self._reason, self._recv, self._clear,
-            self._sensed, self._terr, active,
+            self._obs, rew, term, trunc, succ, self._reason, self._agent_reason, self._recv,
+            self._clear, self._sensed, self._truth, self._terr, active, self._rudder, self._rotor,
         )  # fmt: skip
         return self._output(rew, term, trunc, succ, active)
 
@@ -461,8 +504,8 @@ class FormationBatch:
         return self._cur[:, :1] * self._cur[:, 1:]
 
     _STATE_ARRAYS = ("_veh", "_cur", "_rng", "_hist", "_head", "_tstep", "_done", "_obs",
-                     "_recv", "_clear", "_terr", "_reason", "_episode", "_seeds", "_row_base",
-                     "_row_local")
+                     "_recv", "_clear", "_terr", "_reason", "_agent_reason", "_episode",
+                     "_seeds", "_row_base", "_row_local")
 
     def get_state(self, rows: slice | None = None) -> dict:
         """Everything needed to continue these episodes exactly (for resumable training); with
@@ -490,7 +533,7 @@ class FormationBatch:
         if not self._started:
             raise RuntimeError("call reset() before step()")
 
-    def _check_actions(self, agent: str, actions, count: int) -> np.ndarray:
+    def _check_actions(self, agent: str, actions, count: int, role: str) -> np.ndarray:
         arr = np.asarray(actions)
         if arr.shape == () and self.num_envs == 1:
             arr = arr.reshape(1)
@@ -509,17 +552,19 @@ class FormationBatch:
         if bad.any():
             raise ValueError(
                 f"{agent} action {int(arr[bad][0])} is out of range: the {agent} has {count} "
-                f"actions (0..{count - 1}, config key actions.{agent})"
+                f"actions (0..{count - 1}, config key actions.{role})"
             )
         return arr
 
     def _reset_mask(self, mask: np.ndarray) -> None:
         _reset_rows(
-            mask, self._seeds, self._veh, self._cur, self._rng, self._hist, self._head,
-            self._tstep, self._done, self.obstacles, self.current_params, self.params,
-            self.tracking_params, self._obs, self._recv, self._clear, self._sensed, self._terr,
+            mask, self._seeds, self.starts, self._veh, self._cur, self._rng, self._hist,
+            self._head, self._tstep, self._done, self.obstacles, self.current_params,
+            self.params, self.tracking_params, self._obs, self._recv, self._clear,
+            self._sensed, self._truth, self._terr,
         )  # fmt: skip
         self._reason[mask] = 0
+        self._agent_reason[mask] = 0
 
     def _output(self, rew, term, trunc, succ, active) -> StepOutput:
         v = self._veh
@@ -532,12 +577,13 @@ class FormationBatch:
             truncated=trunc,
             success=succ,
             reason=self._reason.copy(),
+            agent_reason=self._agent_reason.copy(),
             position=v[:, :, dyn.IX : dyn.IY + 1].copy(),
             heading=v[:, :, dyn.IPSI].copy(),
             speed=np.hypot(v[:, :, dyn.IU], v[:, :, dyn.IV]),
             clearance=self._clear.copy(),
             tracking_error=self._terr.copy(),
-            leader_received=self._recv.copy(),
+            received=self._recv.copy(),
             steps=self._tstep.copy(),
             active=active,
             episode_seed=self._seeds.copy(),

@@ -1,9 +1,11 @@
 """The paper's task equations, each written once (paper §4.2-4.4; SPEC §4-6).
 
 Observation geometry (o_1, o_2), evaluation rewards (Eq. 14-21), the terminating conditions
-(§4.2 and Eq. 17/21: the agents' failures, the task area, the goal and the time limit, all in
-``episode_end``) and the tracking error (Eq. 22). They are numba kernels on scalars, fused
-into the batched environment's step and callable from Python (tests, evaluation, plots).
+(§4.2 and Eq. 17/21: the agents' failures, collisions between AUVs, the task area, the goal
+and the time limit, judged by ``leader_failure``, ``follower_failure``, ``vehicles_collide``,
+``left_area`` and ``episode_end``) and the tracking error (Eq. 22). They are numba kernels on
+scalars, fused into the batched environment's step and callable from Python (tests, evaluation,
+plots).
 """
 
 from __future__ import annotations
@@ -17,7 +19,9 @@ from auvpaper._jit import kernel
 from auvpaper.config import Config
 from auvpaper.sim.fastmath import atan2
 
-# Terminating conditions as bits of a reason code (an episode may end for several at once).
+# Terminating conditions as bits of a reason code (an episode may end for several at once). With n
+# followers, a FOLLOWER_* bit says that some follower met it (``StepOutput.agent_reason`` says
+# which); each follower's conditions are taken with respect to its predecessor (SPEC §12).
 LEADER_ROUTE = 1 << 0  # |g_L| >= 30
 LEADER_HEADING = 1 << 1  # |a_L| >= pi
 LEADER_OBSTACLE = 1 << 2  # d_L <= 2
@@ -29,9 +33,11 @@ LEADER_LEFT_AREA = 1 << 7  # leader outside Omega (no extra penalty)
 FOLLOWER_LEFT_AREA = 1 << 8  # follower outside Omega (no extra penalty)
 TIME_LIMIT = 1 << 9  # truncation
 GOAL = 1 << 10  # success: the leader reached x_goal with no failure
+VEHICLE_COLLISION = 1 << 11  # two AUVs closer than termination.vehicle_distance_min (both fail)
 LEADER_FAILURES = LEADER_ROUTE | LEADER_HEADING | LEADER_OBSTACLE
 FOLLOWER_FAILURES = FOLLOWER_NEAR | FOLLOWER_FAR | FOLLOWER_HEADING | FOLLOWER_OBSTACLE
-FAILURES = LEADER_FAILURES | FOLLOWER_FAILURES | LEADER_LEFT_AREA | FOLLOWER_LEFT_AREA
+OWN_FAILURES = LEADER_FAILURES | FOLLOWER_FAILURES | VEHICLE_COLLISION  # get the failure reward
+FAILURES = OWN_FAILURES | LEADER_LEFT_AREA | FOLLOWER_LEFT_AREA
 REASON_NAMES = {
     LEADER_ROUTE: "leader_route",
     LEADER_HEADING: "leader_heading",
@@ -44,6 +50,7 @@ REASON_NAMES = {
     FOLLOWER_LEFT_AREA: "follower_left_area",
     TIME_LIMIT: "time_limit",
     GOAL: "goal",
+    VEHICLE_COLLISION: "vehicle_collision",
 }
 
 RewardParams = namedtuple(
@@ -67,6 +74,7 @@ TerminationParams = namedtuple(
         "follower_distance_max",
         "follower_heading_max",
         "obstacle_min",
+        "vehicle_distance_min",
         "goal_x",  # world.x_goal
         "area_x_min",  # world.area: the task area Omega
         "area_x_max",
@@ -86,10 +94,12 @@ OBSERVED_DISTANCE_MAX = 250.0
 
 
 def observation_scale(config: Config) -> np.ndarray:
-    """(2, 2+q) divisors of the raw observations [g, a, d_1..d_q] (leader row, follower row)."""
+    """(A, 2+q) divisors of the raw observations [g, a, d_1..d_q]: the leader's row, then one
+    follower row per follower (``config.agents``)."""
     o, q = config.observation_scale, config.sensors.sectors
-    return np.array([[o.leader_distance, o.angle] + [o.sector] * q,
-                     [o.follower_distance, o.angle] + [o.sector] * q])
+    leader = [o.leader_distance, o.angle] + [o.sector] * q
+    follower = [o.follower_distance, o.angle] + [o.sector] * q
+    return np.array([leader] + [follower] * config.formation.followers)
 
 
 def observation_bounds(config: Config, scale: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -109,7 +119,7 @@ def observation_bounds(config: Config, scale: np.ndarray) -> tuple[np.ndarray, n
 def normalise(obs: np.ndarray, scale: np.ndarray) -> np.ndarray:
     """What the policies see (SPEC §4): raw observations / ``observation_scale``.
 
-    ``obs`` (..., 2, 2+q) with ``scale`` from ``observation_scale``, or one agent's (..., 2+q)
+    ``obs`` (..., A, 2+q) with ``scale`` from ``observation_scale``, or one agent's (..., 2+q)
     with that agent's row of it. The environment, the discriminators' expert pairs and BC's
     demonstrations all normalise here.
     """
@@ -132,6 +142,25 @@ def reward_params(config: Config) -> tuple[RewardParams, np.ndarray]:
     return params, np.asarray(bands, dtype=float).reshape(-1, 3)
 
 
+def area_x_min(config: Config) -> float:
+    """The task area's back edge: world.area.x[0], moved back by (n - 1) start spacings for a
+    column of n > 1 followers so that every vehicle starts inside it (SPEC §12, config key
+    formation.shape)."""
+    w, n = config.world, config.formation.followers
+    if n == 1:
+        return w.area.x[0]
+    spacing = abs(w.start.leader[0] - w.start.follower[0])
+    return w.area.x[0] - (n - 1) * spacing
+
+
+def start_positions(config: Config) -> np.ndarray:
+    """(A, 2) start positions: the leader's and the follower's of world.start, follower i > 1
+    one more spacing (follower - leader) behind follower i - 1."""
+    s, n = config.world.start, config.formation.followers
+    leader, follower = np.array(s.leader, float), np.array(s.follower, float)
+    return np.array([leader] + [follower + k * (follower - leader) for k in range(n)])
+
+
 def termination_params(config: Config) -> TerminationParams:
     """Every bound that ends an episode: config ``termination`` and the world's goal, area and
     time limit."""
@@ -143,8 +172,9 @@ def termination_params(config: Config) -> TerminationParams:
         t.follower_distance[1],
         t.follower_heading_max,
         t.obstacle_min,
+        t.vehicle_distance_min,
         w.x_goal,
-        w.area.x[0],
+        area_x_min(config),
         w.area.x[1],
         w.area.y[0],
         w.area.y[1],
@@ -179,7 +209,8 @@ def leader_observation(y, psi, lookahead):
 @kernel
 def follower_observation(x, y, psi, leader_x, leader_y):
     """(g_F, a_F) of o_2 (§3.3): distance to the leader and the angle from the follower's heading
-    to the line towards the leader (positive when the leader is to the left)."""
+    to the line towards the leader (positive when the leader is to the left). In a column the
+    predecessor's position is passed as the leader's (SPEC §12)."""
     dx = leader_x - x
     dy = leader_y - y
     return math.sqrt(dx * dx + dy * dy), wrap_angle(atan2(dy, dx) - psi)
@@ -229,18 +260,34 @@ def outside_area(x, y, t):
 
 
 @kernel
-def episode_end(failures, leader_x, leader_y, follower_x, follower_y, steps, t):
-    """Why the episode ends after a control step, as reason bits (0: it goes on): the agents'
-    own ``failures`` (``leader_failure | follower_failure``), a vehicle outside the area (the
-    leader not once it reached the goal), else the goal (success), else the time limit after
-    ``steps`` control steps (a truncation, the only code ``TIME_LIMIT`` is part of)."""
+def left_area(is_leader, x, y, leader_x, t):
+    """The area bit of the vehicle at (x, y): the leader's only before it reached the goal (it
+    may run past the goal line), a follower's whenever it is outside Omega; 0 if inside."""
+    if is_leader:
+        if leader_x < t.goal_x and outside_area(x, y, t):
+            return LEADER_LEFT_AREA
+        return 0
+    if outside_area(x, y, t):
+        return FOLLOWER_LEFT_AREA
+    return 0
+
+
+@kernel
+def vehicles_collide(x1, y1, x2, y2, t):
+    """Two AUVs closer than ``vehicle_distance_min`` (SPEC §12): a failure for both."""
+    dx = x2 - x1
+    dy = y2 - y1
+    return math.sqrt(dx * dx + dy * dy) < t.vehicle_distance_min
+
+
+@kernel
+def episode_end(failures, leader_x, steps, t):
+    """Why the episode ends after a control step, as reason bits (0: it goes on): the union of
+    every agent's ``failures`` (its own conditions, ``vehicles_collide`` and ``left_area``),
+    else the goal (success), else the time limit after ``steps`` control steps (a truncation,
+    the only code ``TIME_LIMIT`` is part of)."""
     code = failures
-    goal = leader_x >= t.goal_x
-    if (not goal) and outside_area(leader_x, leader_y, t):
-        code |= LEADER_LEFT_AREA
-    if outside_area(follower_x, follower_y, t):
-        code |= FOLLOWER_LEFT_AREA
-    if code == 0 and goal:
+    if code == 0 and leader_x >= t.goal_x:
         code = GOAL
     if code == 0 and steps >= t.time_limit_steps:
         code = TIME_LIMIT

@@ -162,7 +162,7 @@ class FormationParallelEnv(ParallelEnv):
                 "clearance": float(out.clearance[0, k]),
                 "success": bool(out.success[0]),
                 "reason": int(out.reason[0]),  # bits of reason_names
-                "tracking_error": float(out.tracking_error[0]),
+                "tracking_error": float(out.tracking_error[0, 0]),
                 "step": int(out.steps[0]),
             }
         return infos

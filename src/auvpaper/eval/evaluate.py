@@ -34,9 +34,10 @@ def path_length(position: np.ndarray) -> float:
     return float(np.hypot(*np.diff(position, axis=0).T).sum())
 
 
-def mean_tracking_error(e: Episode) -> float:
-    """Mean of the follower's tracking error e_t (Eq. 22) over the states after each step."""
-    return float(e.trace["tracking_error"][1:].mean())
+def mean_tracking_error(e: Episode, follower: int = 1) -> float:
+    """Mean of follower ``follower``'s tracking error e_t (Eq. 22, to its predecessor) over the
+    states after each step."""
+    return float(e.trace["tracking_error"][follower - 1, 1:].mean())
 
 
 def episode_metrics(e: Episode, distance_target: float) -> dict[str, float]:

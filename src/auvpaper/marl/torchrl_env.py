@@ -183,7 +183,7 @@ class FormationTorchEnv(EnvBase):
 
     def _info(self, out: StepOutput) -> torch.Tensor:
         """(N, A, len(INFO_KEYS)) float32 numeric infos, in ``INFO_KEYS`` order."""
-        shared = np.stack([out.success, out.reason, out.tracking_error], axis=-1)  # (N, 3)
+        shared = np.stack([out.success, out.reason, out.tracking_error[:, 0]], axis=-1)  # (N, 3)
         values = np.concatenate(
             [np.broadcast_to(shared[:, None, :], (*out.clearance.shape, 3)),
              out.clearance[..., None]], axis=-1)

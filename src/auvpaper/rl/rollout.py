@@ -1,4 +1,5 @@
-"""Roll out a pair of policies on the batched environment for a set of episodes.
+"""Roll out the formation's policies (one per agent) on the batched environment for a set of
+episodes.
 
 A learner utility (expert selection, BC's learning curve) that evaluation also uses; it lives in
 ``rl`` so that ``rl`` never imports ``eval``.
@@ -24,13 +25,13 @@ from auvpaper.sim.current import episode_seed
 
 @dataclass
 class Episode:
-    """One finished episode; per-step arrays have T rows (per pair), observations T + 1."""
+    """One finished episode; per-step arrays have T rows (per step), observations T + 1."""
 
     index: int
     seed: int
     success: bool
     reasons: list[str]
-    returns: np.ndarray  # (2,) evaluation-reward return per agent
+    returns: np.ndarray  # (A,) evaluation-reward return per agent
     length: int
     trace: dict[str, np.ndarray] = field(default_factory=dict)
 
@@ -44,9 +45,10 @@ def rollout(config: Config, model: ActorCritic, episodes: int, seed: int, greedy
     """Run ``episodes`` episodes; return them in episode order (with traces if ``record``).
     ``options``: those of ``rollout_runs`` (task, delay_s, record, num_envs).
 
-    A trace holds, per agent k (0 leader, 1 follower): ``obs`` (T+1, 2+q) raw, ``actions``,
-    ``rewards``, ``terminations``, ``truncations`` (T,), ``position`` (T+1, 2), ``heading``
-    (T+1,), and per step ``tracking_error`` (T+1,), ``clearance`` (T+1, 2).
+    A trace holds, per agent k (0 leader, 1 ... n the followers): ``obs`` (A, T+1, 2+q) raw,
+    ``actions``, ``rewards`` (A, T), ``position`` (A, T+1, 2), ``heading`` (A, T+1), and
+    ``terminations``, ``truncations`` (T,), ``tracking_error`` (n, T+1) per follower,
+    ``clearance`` (T+1, A), ``agent_reason`` (A,) the bits each agent met at the end.
     """
     return rollout_runs(config, model, 1, episodes, seed, greedy, **options)[0]
 
@@ -79,16 +81,17 @@ def rollout_runs(
     active = row_episode < episodes
     next_episode = np.full(runs, n)
     traces = _Traces(out, config.world.time_limit_steps) if record else None
-    returns = np.zeros((rows, 2))
+    a_n = env.num_agents
+    returns = np.zeros((rows, a_n))
     done_eps: list[list[Episode]] = [[] for _ in range(runs)]
     obs = out.obs_norm
     while active.any():
         actions = _act(model, obs, runs, n, greedy, generator, device)
-        out = env.step(actions[:, 0].ravel(), actions[:, 1].ravel())
+        per_agent = actions.transpose(1, 0, 2).reshape(a_n, rows)
+        out = env.step(*per_agent)
         returns += out.reward
         if record:
-            traces.extend(out, np.flatnonzero(active & out.active),
-                          actions.transpose(1, 0, 2).reshape(2, rows))
+            traces.extend(out, np.flatnonzero(active & out.active), per_agent)
         finished = np.flatnonzero(out.done & active)
         for i in finished:
             done_eps[row_run[i]].append(Episode(
@@ -120,15 +123,16 @@ def rollout_runs(
 
 def _act(model: ActorCritic, obs: np.ndarray, runs: int, n: int, greedy: bool,
          generator: torch.Generator, device) -> np.ndarray:
-    """Actions (runs, 2, n) of the stacked policies for the batch's observations (runs * n, 2,
+    """Actions (runs, A, n) of the stacked policies for the batch's observations (runs * n, A,
     obs): the model's agent rows are (run, agent), each with its run's n rows."""
+    a_n = obs.shape[1]
     obs_t = torch.as_tensor(obs, dtype=torch.float32, device=device)
     if runs == 1:
         obs_t = obs_t.transpose(0, 1)
     else:
-        obs_t = obs_t.reshape(runs, n, 2, -1).transpose(1, 2).reshape(2 * runs, n, -1)
+        obs_t = obs_t.reshape(runs, n, a_n, -1).transpose(1, 2).reshape(a_n * runs, n, -1)
     actions, _ = model.act(obs_t, greedy=greedy, generator=None if greedy else generator)
-    return actions.cpu().numpy().reshape(runs, 2, n)
+    return actions.cpu().numpy().reshape(runs, a_n, n)
 
 
 class _Traces:
@@ -136,7 +140,7 @@ class _Traces:
     Python loop over the rows and fields was most of an evaluation's time). Row i holds its
     current episode's states (T+1) and steps (T); ``finish`` cuts them out."""
 
-    STATES = ("obs", "position", "heading", "tracking_error", "clearance")
+    STATES = ("obs", "position", "heading", "tracking_error", "clearance", "agent_reason")
 
     def __init__(self, out, capacity: int):
         n = out.obs.shape[0]
@@ -185,15 +189,16 @@ class _Traces:
         t = int(self.steps[i])
         s = {k: v[i, :t + 1] for k, v in self.states.items()}
         return {
-            "obs": s["obs"].transpose(1, 0, 2).copy(),  # (2, T+1, 2+q)
-            "position": s["position"].transpose(1, 0, 2).copy(),  # (2, T+1, 2)
-            "heading": s["heading"].T.copy(),  # (2, T+1)
-            "actions": self.actions[i, :t].T.copy(),  # (2, T)
-            "rewards": self.rewards[i, :t].T.copy(),  # (2, T)
+            "obs": s["obs"].transpose(1, 0, 2).copy(),  # (A, T+1, 2+q)
+            "position": s["position"].transpose(1, 0, 2).copy(),  # (A, T+1, 2)
+            "heading": s["heading"].T.copy(),  # (A, T+1)
+            "actions": self.actions[i, :t].T.copy(),  # (A, T)
+            "rewards": self.rewards[i, :t].T.copy(),  # (A, T)
             "terminations": self.terminations[i, :t].copy(),  # (T,)
             "truncations": self.truncations[i, :t].copy(),  # (T,)
-            "tracking_error": s["tracking_error"].astype(np.float64),  # (T+1,)
-            "clearance": s["clearance"].copy(),  # (T+1, 2)
+            "tracking_error": s["tracking_error"].T.copy(),  # (n, T+1), C order
+            "clearance": s["clearance"].copy(),  # (T+1, A)
+            "agent_reason": s["agent_reason"][-1].copy(),  # (A,)
         }
 
 
