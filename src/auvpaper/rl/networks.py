@@ -242,6 +242,19 @@ def stack_runs(states: list[dict]) -> dict:
     return out
 
 
+def map_agents(state: dict, source_agents: int, agent_of: list[int]) -> dict:
+    """A state dict of ``len(agent_of)`` agents whose agent k is agent ``agent_of[k]`` of
+    ``state`` (a single run of ``source_agents`` agents): e.g. a one-follower policy's follower
+    copied to every position of a column. Parameters are stacked as (actors..., critics...)."""
+    out = {}
+    for key, ref in state.items():
+        per_agent = ref.shape[0] // source_agents  # 2 for network parameters, 1 for the mask
+        blocks = ref.reshape(per_agent, source_agents, *ref.shape[1:])
+        out[key] = blocks[:, list(agent_of)].reshape(per_agent * len(agent_of),
+                                                     *ref.shape[1:]).clone()
+    return out
+
+
 def combine_agents(states: list[dict], agent_of: list[int]) -> dict:
     """A state dict whose agent k comes from ``states[agent_of[k]]`` (e.g. a leader snapshot with
     the final follower). Parameters are stacked as (actors..., critics...)."""

@@ -7,10 +7,9 @@ from pathlib import Path
 
 import torch
 
-from auvpaper.config import Config
-from auvpaper.env.batch import AGENTS
+from auvpaper.config import AGENTS, Config, agent_role
 from auvpaper.rl import checkpoint as ckpt
-from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.networks import ActorCritic, map_agents
 
 
 def obs_size(config: Config) -> int:
@@ -18,11 +17,17 @@ def obs_size(config: Config) -> int:
     return 2 + config.sensors.sectors
 
 
+def num_actions(config: Config) -> tuple[int, ...]:
+    """The size of each agent's action table (``config.agents`` order), by its role."""
+    return tuple(len(getattr(config.actions, agent_role(a))) for a in config.agents)
+
+
 def build_policy(config: Config, runs: int = 1,
                  generator: torch.Generator | None = None) -> ActorCritic:
-    """The actor-critics of ``runs`` stacked runs (both AUVs each), freshly initialised."""
-    num_actions = (len(config.actions.leader), len(config.actions.follower))
-    return ActorCritic.from_config(config, obs_size(config), num_actions * runs, generator)
+    """The actor-critics of ``runs`` stacked runs (every AUV of the formation each), freshly
+    initialised."""
+    return ActorCritic.from_config(config, obs_size(config), num_actions(config) * runs,
+                                    generator)
 
 
 def policy_meta(config: Config) -> dict:
@@ -68,3 +73,16 @@ def load_policy(config: Config, path: str | Path, key: str = "model",
     data = ckpt.load(path, required=(key,))
     check_policy_meta(config, data.get("meta", {}), path)
     return policy_from_state(config, data[key], path).to(device)
+
+
+def column_policy(config: Config, model: ActorCritic) -> ActorCritic:
+    """The zero-shot column (issue 20 §2): from a policy trained with one follower (2 agents),
+    the policy of ``config``'s formation with the leader's networks unchanged and the follower's
+    actor and critic copied to every follower position."""
+    if model.num_agents != len(AGENTS):
+        raise ValueError(f"column_policy needs a one-follower policy ({len(AGENTS)} agents), "
+                         f"got one of {model.num_agents} agents")
+    source = {agent_role(a): k for k, a in enumerate(AGENTS)}
+    state = map_agents(model.state_dict(), model.num_agents,
+                       [source[agent_role(a)] for a in config.agents])
+    return policy_from_state(config, state, "column_policy").to(model.logit_mask.device)
