@@ -294,6 +294,13 @@ robustness:                  # SPEC §12: every method's final policies (all see
     packet_loss: {key: world.packet_loss, values: [0.0, 0.1, 0.25, 0.5]}
     control_period: {key: sim.control_period_s, values: [0.3, 0.35, 0.4, 0.45, 0.5]}  # s
 
+columns:                     # issue 20 §2: zero-shot columns, the final one-follower policies (all
+                             # methods and seeds) with the follower network copied to every position
+  followers: [1, 2, 3, 4]    # column lengths n (formation.followers of each evaluation)
+  episodes: 12               # per length, task and run: 10 seeds x 3 tasks x 12 = 360 episodes per
+                             # method and length (README "Formations" gives the cost and CI widths)
+  seed: 5000                 # rollout seed: the same episodes for every method and length
+
 roles:                       # which methods (keys of methods) the claims, Table 3 and figures compare
   imitation_optimal: magail_optimal      # "MAGAIL" of the paper (Fig 8-14, Table 3)
   imitation_suboptimal: magail_suboptimal  # Fig 8, C3, C4

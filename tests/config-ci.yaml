@@ -31,3 +31,6 @@ delay_sweep:
 robustness:
   episodes: 2  # every sweep and value, two episodes per task and run
 variants: [tests/variants/ci_period.yaml, tests/variants/ci_current.yaml]  # two tiny variants
+columns:
+  followers: [1, 3]
+  episodes: 2  # two episodes per length, task and run

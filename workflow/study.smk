@@ -10,6 +10,7 @@ include: "rules/train.smk"
 include: "rules/evaluate.smk"
 include: "rules/figures.smk"
 include: "rules/robustness.smk"
+include: "rules/columns.smk"
 
 
 rule study:

@@ -468,6 +468,13 @@ class RobustnessConfig:
 
 
 @dataclass(frozen=True)
+class ColumnsConfig:
+    followers: tuple[int, ...]  # column lengths of the zero-shot evaluation
+    episodes: int  # per length, task and run
+    seed: int
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole validated configuration, one field per top-level section of config.yaml."""
 
@@ -497,6 +504,7 @@ class Config:
     evaluation: EvaluationConfig
     delay_sweep: DelaySweepConfig
     robustness: RobustnessConfig
+    columns: ColumnsConfig
     roles: Roles
     claims: Thresholds
     variants: tuple[str, ...] = ()  # study variant files (auvpaper.variants)

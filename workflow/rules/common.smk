@@ -60,8 +60,8 @@ def run_demos(method, seed):
 # of them in config.yaml reruns it (Snakemake's params rerun trigger).
 ENVIRONMENT = {
     key: config[key]
-    for key in ("sim", "vehicle", "current", "sensors", "world", "tasks", "actions", "rewards",
-                "termination", "tracking_error", "observation_scale")
+    for key in ("sim", "vehicle", "current", "sensors", "world", "formation", "tasks", "actions",
+                "rewards", "termination", "tracking_error", "observation_scale")
 }
 
 
@@ -116,5 +116,7 @@ FINAL_OUTPUTS = [
     "figures/fig12.png",
     "results/robustness/summary.csv",
     "figures/robustness.png",
+    "results/columns/slopes.csv",
+    "figures/columns.png",
     "results/benchmarks.csv",
 ]

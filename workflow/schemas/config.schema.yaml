@@ -7,7 +7,7 @@ additionalProperties: false
 required: [sim, vehicle, current, sensors, world, formation, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
            experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, robustness,
-           roles, claims, variants]
+           columns, roles, claims, variants]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -484,6 +484,20 @@ properties:
             perturbation: {enum: [current_speed, rudder_effectiveness]}
             values: {type: array, minItems: 1, items: {type: number}}
             trained: {$ref: "#/$defs/pair", description: "the range of values training saw"}
+
+  columns:
+    type: object
+    description: "zero-shot columns: the one-follower policies with n followers (eval.columns)"
+    additionalProperties: false
+    required: [followers, episodes, seed]
+    properties:
+      followers:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1, maximum: 16}
+      episodes: {type: integer, minimum: 1, description: "per length, task and run"}
+      seed: {type: integer, minimum: 0}
 
   roles:
     type: object

@@ -14,19 +14,30 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Config
+from auvpaper.config import AGENTS, Config
 from auvpaper.data.demos import write_demos
 from auvpaper.io import write_csv
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode, rollout
 from auvpaper.study import run_expert, run_seed
 
-METRIC_COLUMNS = ["method", "seed", "task", "greedy", "episodes", "success_rate",
-                  "return_leader", "return_follower", "path_length_leader",
-                  "path_length_follower", "min_obstacle_distance_leader",
-                  "min_obstacle_distance_follower", "mean_route_distance_leader",
-                  "mean_follower_distance_error",
-                  "heading_spread_leader", "heading_spread_follower"]
+PER_AGENT = ("return_{agent}", "path_length_{agent}", "min_obstacle_distance_{agent}")
+PER_FOLLOWER = ("mean_{agent}_distance_error",)
+SPREAD = "heading_spread_{agent}"
+
+
+def metric_columns(agents: tuple[str, ...]) -> list[str]:
+    """The metrics table's columns for the formation's ``agents`` (``config.agents``): with one
+    follower the paper's set (``METRIC_COLUMNS``), else one column per agent or follower."""
+    followers = agents[1:]
+    return ["method", "seed", "task", "greedy", "episodes", "success_rate",
+            *[c.format(agent=a) for c in PER_AGENT for a in agents],
+            "mean_route_distance_leader",
+            *[c.format(agent=a) for c in PER_FOLLOWER for a in followers],
+            *[SPREAD.format(agent=a) for a in agents]]
+
+
+METRIC_COLUMNS = metric_columns(AGENTS)
 
 
 def path_length(position: np.ndarray) -> float:
@@ -40,37 +51,40 @@ def mean_tracking_error(e: Episode, follower: int = 1) -> float:
     return float(e.trace["tracking_error"][follower - 1, 1:].mean())
 
 
-def episode_metrics(e: Episode, distance_target: float) -> dict[str, float]:
-    """Metrics of one traced episode: path lengths, closest sensed obstacle, mean g_L, mean
-    |g_F - 15| and the spread (standard deviation) of each agent's heading deviation a."""
+def episode_metrics(e: Episode, distance_target: float,
+                    agents: tuple[str, ...] = AGENTS) -> dict[str, float]:
+    """Metrics of one traced episode of the formation's ``agents``: path lengths, closest
+    sensed obstacle, mean g_L, each follower's mean |g_F - 15| (to its predecessor) and the
+    spread (standard deviation) of each agent's heading deviation a."""
     t = e.trace
-    obs = t["obs"]  # (2, T+1, 2+q)
+    obs = t["obs"]  # (A, T+1, 2+q)
     d = obs[:, 1:, 2:].min(axis=2)  # sensed obstacle distance after each step
-    return {
-        "success": float(e.success),
-        "return_leader": float(e.returns[0]),
-        "return_follower": float(e.returns[1]),
-        "path_length_leader": path_length(t["position"][0]),
-        "path_length_follower": path_length(t["position"][1]),
-        "min_obstacle_distance_leader": float(d[0].min()) if d.shape[1] else np.nan,
-        "min_obstacle_distance_follower": float(d[1].min()) if d.shape[1] else np.nan,
-        "mean_route_distance_leader": float(obs[0, 1:, 0].mean()),
-        "mean_follower_distance_error": float(np.abs(obs[1, 1:, 0] - distance_target).mean()),
-        "heading_spread_leader": float(obs[0, 1:, 1].std()),
-        "heading_spread_follower": float(obs[1, 1:, 1].std()),
-    }
+    out = {"success": float(e.success)}
+    for k, agent in enumerate(agents):
+        out[f"return_{agent}"] = float(e.returns[k])
+    for k, agent in enumerate(agents):
+        out[f"path_length_{agent}"] = path_length(t["position"][k])
+    for k, agent in enumerate(agents):
+        out[f"min_obstacle_distance_{agent}"] = float(d[k].min()) if d.shape[1] else np.nan
+    out["mean_route_distance_leader"] = float(obs[0, 1:, 0].mean())
+    for k, agent in enumerate(agents[1:], start=1):
+        out[f"mean_{agent}_distance_error"] = float(np.abs(obs[k, 1:, 0] - distance_target)
+                                                    .mean())
+    for k, agent in enumerate(agents):
+        out[f"heading_spread_{agent}"] = float(obs[k, 1:, 1].std())
+    return out
 
 
 def summarise_task(episodes: list[Episode], config: Config, method: str, seed: int | None,
                    task: str) -> dict:
     """One metrics row: means over the episodes (success rate = share of successes)."""
-    rows = pd.DataFrame([episode_metrics(e, config.rewards.follower.distance_target)
-                         for e in episodes])
+    rows = pd.DataFrame([episode_metrics(e, config.rewards.follower.distance_target,
+                                         config.agents) for e in episodes])
     means = rows.mean()
     return {
         "method": method, "seed": seed, "task": task, "greedy": config.evaluation.greedy,
         "episodes": len(episodes), "success_rate": means["success"],
-        **{k: means[k] for k in METRIC_COLUMNS[6:]},
+        **{k: means[k] for k in metric_columns(config.agents)[6:]},
     }
 
 
@@ -88,7 +102,7 @@ def evaluate(config: Config, model: ActorCritic, method: str, seed: int | None,
             "kind": "evaluation", "method": method, "run_seed": -1 if seed is None else seed,
             "task": task, "greedy": ev.greedy, **(metadata or {})})
         rows.append(summarise_task(episodes, config, method, seed, task))
-    frame = pd.DataFrame(rows, columns=METRIC_COLUMNS)
+    frame = pd.DataFrame(rows, columns=metric_columns(config.agents))
     write_csv(frame, metrics_csv)
     return frame
 

@@ -60,7 +60,8 @@ class MagailHook(RewardHook):
         singles = [Discriminators(obs_size, num_actions, self.settings.hidden,
                                   generator=g).state_dict() for g in self.generators]
         self.disc = Discriminators(obs_size, num_actions * self.runs, self.settings.hidden)
-        self.disc.load_state_dict(stack_runs(singles))
+        self.agents = len(num_actions)
+        self.disc.load_state_dict(stack_runs(singles, self.agents))
         self.opt = StackedAdam(self.disc.parameters(), self.runs, self.settings.learning_rate,
                                betas=self.settings.adam_betas, eps=1e-8)  # torch's Adam default
         scale = observation_scale(config)
@@ -123,7 +124,7 @@ class MagailHook(RewardHook):
         return out
 
     def run_state(self, run: int) -> dict:
-        return {"disc": run_state(self.disc.state_dict(), self.runs, run),
+        return {"disc": run_state(self.disc.state_dict(), self.runs, run, self.agents),
                 "opt": self.opt.run_state(run),
                 "generator": self.generators[run].get_state(),
                 "running": torch.from_numpy(self.running[run].copy()),
@@ -136,8 +137,8 @@ class MagailHook(RewardHook):
             return
         group = self.disc.state_dict()
         self.disc.load_state_dict(stack_runs([state["disc"] if i == run else
-                                              run_state(group, self.runs, i)
-                                              for i in range(self.runs)]))
+                                              run_state(group, self.runs, i, self.agents)
+                                              for i in range(self.runs)], self.agents))
         self.opt.load_run_state(run, state["opt"])
         self.generators[run].set_state(state["generator"])
         self.running[run] = state["running"].numpy()
@@ -150,4 +151,5 @@ class MagailHook(RewardHook):
         write_csv(pd.DataFrame(self.rows[run], columns=DIAGNOSTIC_COLUMNS),
                   Path(out_dir) / "discriminator.csv")
         ckpt.save(Path(out_dir) / "discriminator.pt",
-                  {"discriminator": run_state(self.disc.state_dict(), self.runs, run)})
+                  {"discriminator": run_state(self.disc.state_dict(), self.runs, run,
+                                              self.agents)})

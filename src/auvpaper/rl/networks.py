@@ -225,19 +225,31 @@ def active_rows(num_updates: list[int], step: int, agents: int) -> ActiveRows:
     return ActiveRows(runs, select, rows)
 
 
-def run_state(state: dict, runs: int, run: int) -> dict:
-    """One run's state dict (the single-run layout) cut from a stacked group's."""
-    return {k: v[run_rows(v.shape[0], runs, run)].detach().clone() for k, v in state.items()}
+def state_agents(state: dict, runs: int = 1) -> int:
+    """The agents per run of an ActorCritic state dict of ``runs`` stacked runs (its logit mask
+    has a row per run and agent); other networks' callers pass ``agents`` themselves."""
+    if "logit_mask" not in state:
+        raise ValueError("a state dict without a logit mask: pass the number of agents")
+    return state["logit_mask"].shape[0] // runs
 
 
-def stack_runs(states: list[dict]) -> dict:
+def run_state(state: dict, runs: int, run: int, agents: int | None = None) -> dict:
+    """One run's state dict (the single-run layout) cut from a stacked group's of ``agents``
+    agents per run (default: an ActorCritic's own count)."""
+    agents = state_agents(state, runs) if agents is None else agents
+    return {k: v[run_rows(v.shape[0], runs, run, agents)].detach().clone()
+            for k, v in state.items()}
+
+
+def stack_runs(states: list[dict], agents: int | None = None) -> dict:
     """A group's state dict from single-run state dicts (inverse of ``run_state``)."""
     runs = len(states)
+    agents = state_agents(states[0]) if agents is None else agents
     out = {}
     for key, ref in states[0].items():
         value = ref.new_empty((ref.shape[0] * runs, *ref.shape[1:]))
         for j, s in enumerate(states):
-            value[run_rows(value.shape[0], runs, j)] = s[key]
+            value[run_rows(value.shape[0], runs, j, agents)] = s[key]
         out[key] = value
     return out
 

@@ -1,0 +1,150 @@
+"""Zero-shot columns (issue 20 §2, SPEC §12): the final one-follower policies in columns of n
+followers, the follower network copied to every position (``rl.policy.column_policy``).
+
+For each column length n of ``columns.followers``, every run (method x seed) plays the same
+``columns.episodes`` episodes (``columns.seed``) on every evaluation task, all runs in one batch
+per task through one stacked network. Per run, task and follower position: the formation's
+success rate (the leader reaches the goal and no vehicle fails), the share of episodes that end
+in a collision between vehicles, the share in which this position failed itself, its mean
+tracking error e_t (Eq. 22, to its predecessor) and its mean |g_F - 15| (the distance kept).
+
+Tables: per method, column length, position and task (and ``all``, the mean over the tasks),
+the mean over seeds with its bootstrap CI (``claims.bootstrap``); and per method and column
+length, the growth of the tracking error down the column: each seed's least-squares slope of
+the error against the position, its mean over seeds with the CI.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from auvpaper.config import Config, deep_merge, from_dict
+from auvpaper.data.demos import write_demos
+from auvpaper.env import equations as eq
+from auvpaper.eval.evaluate import mean_tracking_error
+from auvpaper.eval.stats import estimate
+from auvpaper.io import write_csv
+from auvpaper.rl.networks import ActorCritic, stack_runs
+from auvpaper.rl.policy import column_policy, policy_from_state
+from auvpaper.rl.rollout import Episode, rollout_runs
+
+ALL_TASKS = "all"  # the task label of the mean over the evaluation tasks
+METRICS = ("success_rate", "collision_rate", "failure_rate", "mean_tracking_error",
+           "mean_distance_error")
+EXAMPLE_TASKS = ("continuous", "dense_closure")  # the trajectories figure's tasks (like Fig 12)
+
+
+def column_config(config: Config, followers: int) -> Config:
+    """The study's config with a column of ``followers`` (formation.followers)."""
+    if followers == config.formation.followers:
+        return config
+    data = deep_merge(config.merged, {"formation": {"followers": int(followers)}})
+    return from_dict(data, source=f"{config.source} with formation.followers = {followers}")
+
+
+def position_metrics(e: Episode, position: int, distance_target: float) -> dict[str, float]:
+    """One episode's numbers for follower ``position`` (1 = behind the leader)."""
+    g = e.trace["obs"][position, 1:, 0]
+    own = int(e.trace["agent_reason"][position])
+    return {"success_rate": float(e.success),
+            "collision_rate": float(any(int(r) & eq.VEHICLE_COLLISION
+                                        for r in e.trace["agent_reason"])),
+            "failure_rate": float(own & eq.OWN_FAILURES != 0),
+            "mean_tracking_error": mean_tracking_error(e, position),
+            "mean_distance_error": float(np.abs(g - distance_target).mean())}
+
+
+def evaluate_column(config: Config, followers: int,
+                    policies: Mapping[tuple[str, int], ActorCritic],
+                    examples: str | os.PathLike | None = None) -> pd.DataFrame:
+    """One row per run (method, seed), task and follower position of a column of
+    ``followers``; with ``examples``, episode 0 of each method's first seed on the
+    ``EXAMPLE_TASKS`` is written there (HDF5, the demonstration layout, one file)."""
+    c, ev = config.columns, config.evaluation
+    world = column_config(config, followers)
+    runs = sorted(policies)
+    stacked = stack_runs([column_policy(world, policies[r]).state_dict() for r in runs])
+    model = policy_from_state(world, stacked, "the final policies as a column", runs=len(runs))
+    target = world.rewards.follower.distance_target
+    rows, shown = [], []
+    first = {m: min(s for mm, s in runs if mm == m) for m, _ in runs}
+    for task in ev.tasks:
+        per_run = rollout_runs(world, model, len(runs), c.episodes, c.seed, ev.greedy,
+                               task=task, record=True)
+        for (method, seed), eps in zip(runs, per_run, strict=True):
+            for position in range(1, followers + 1):
+                m = pd.DataFrame([position_metrics(e, position, target) for e in eps]).mean()
+                rows.append({"method": method, "seed": seed, "task": task,
+                             "followers": followers, "position": position,
+                             "episodes": len(eps), "greedy": ev.greedy, **m.to_dict()})
+            if task in EXAMPLE_TASKS and seed == first[method]:
+                shown.append((method, seed, task, eps[0]))
+    if examples is not None:
+        write_examples(world, shown, examples)
+    return pd.DataFrame(rows)
+
+
+def write_examples(world: Config, shown: list[tuple[str, int, str, Episode]],
+                   path: str | os.PathLike) -> None:
+    """The example episodes, renumbered 0..k-1, each labelled with its method, seed and task
+    (attribute ``examples``: a JSON list in episode order)."""
+    import json
+    from dataclasses import replace
+
+    episodes = [replace(e, index=k) for k, (_, _, _, e) in enumerate(shown)]
+    labels = [{"method": m, "seed": s, "task": t} for m, s, t, _ in shown]
+    write_demos(path, episodes, world, seed=world.columns.seed,
+                metadata={"kind": "column_examples", "examples": json.dumps(labels)})
+
+
+def with_all_tasks(rows: pd.DataFrame) -> pd.DataFrame:
+    """The rows and their mean over the tasks per run, position and length (task ``all``)."""
+    keys = ["method", "seed", "followers", "position"]
+    return pd.concat([rows, rows.groupby(keys, as_index=False)[list(METRICS)].mean()
+                      .assign(task=ALL_TASKS)], ignore_index=True)
+
+
+def column_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
+    """Per method, column length, position and task: each metric's mean over seeds with its
+    bootstrap CI."""
+    settings = config.claims.bootstrap
+    out = []
+    keys = ["method", "followers", "position", "task"]
+    for key, g in with_all_tasks(rows).groupby(keys, sort=False):
+        row = dict(zip(keys, key, strict=True)) | {"seeds": len(g)}
+        for metric in METRICS:
+            e = estimate(g[metric], settings, "mean")
+            row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
+        out.append(row)
+    order = {t: i for i, t in enumerate([*config.evaluation.tasks, ALL_TASKS])}
+    return pd.DataFrame(out).sort_values(
+        keys, key=lambda c: c.map(order) if c.name == "task" else c, ignore_index=True)
+
+
+def error_slopes(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
+    """Per method and column length (n >= 2), over all tasks: the slope (per position) of the
+    mean tracking error down the column, each seed's least-squares fit, the mean over seeds
+    with its bootstrap CI, and whether the CI says it grows (``grows``: low > 0)."""
+    t = with_all_tasks(rows)
+    t = t[(t.task == ALL_TASKS) & (t.followers >= 2)]
+    out = []
+    for (method, n), g in t.groupby(["method", "followers"], sort=True):
+        slopes = [np.polyfit(s.position, s.mean_tracking_error, 1)[0]
+                  for _, s in g.groupby("seed")]
+        e = estimate(pd.Series(slopes), config.claims.bootstrap, "mean")
+        out.append({"method": method, "followers": n, "seeds": len(slopes),
+                    "slope_per_position": e.mean, "low": e.low, "high": e.high,
+                    "grows": bool(e.low > 0)})
+    return pd.DataFrame(out)
+
+
+def write_tables(config: Config, rows: pd.DataFrame, table_path: str | os.PathLike,
+                 slopes_path: str | os.PathLike) -> tuple[pd.DataFrame, pd.DataFrame]:
+    table, slopes = column_table(config, rows), error_slopes(config, rows)
+    write_csv(table, table_path)
+    write_csv(slopes, slopes_path)
+    return table, slopes

@@ -1,0 +1,77 @@
+# Zero-shot columns (config columns, issue 20 §2, SPEC §12): every method's final one-follower
+# policies (all seeds) in columns of n followers, the follower network copied to every position,
+# on the evaluation tasks. A job per column length (each runs every policy on the same episodes
+# in one batch per task), then the tables and the figures.
+
+COLUMN_LENGTHS = [int(n) for n in config["columns"]["followers"]]
+LONGEST_COLUMN = max(COLUMN_LENGTHS)
+
+
+rule column_length:
+    input:
+        finals=run_files("final.pt"),
+    output:
+        csv="results/columns/followers{n}.csv",
+        examples="results/columns/followers{n}_examples.h5",
+    params:
+        code=script_code("column_length.py"),
+        columns={k: config["columns"][k] for k in ("episodes", "seed")},
+        evaluation={k: config["evaluation"][k] for k in ("tasks", "greedy")},
+        networks=config["networks"],
+        environment=ENVIRONMENT,
+    wildcard_constraints:
+        n="|".join(map(str, COLUMN_LENGTHS)),
+    log:
+        "logs/columns/followers{n}.log",
+    benchmark:
+        "benchmarks/column_length/followers{n}.tsv"
+    threads: 1
+    resources:
+        # measured (default config, README "Formations"): ~20-60 s per length
+        mem_mb=1500,
+        runtime=10,
+    script:
+        "../scripts/column_length.py"
+
+
+rule column_tables:
+    input:
+        lengths=expand("results/columns/followers{n}.csv", n=COLUMN_LENGTHS),
+    output:
+        table="results/columns/table.csv",
+        slopes="results/columns/slopes.csv",
+    params:
+        code=script_code("column_tables.py"),
+        bootstrap=config["claims"]["bootstrap"],
+        tasks=config["evaluation"]["tasks"],
+    log:
+        "logs/column_tables.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/column_tables.py"
+
+
+rule fig_columns:
+    input:
+        table="results/columns/table.csv",
+        examples=f"results/columns/followers{LONGEST_COLUMN}_examples.h5",
+    output:
+        png=report("figures/columns.png", caption="../report/columns.rst", category="Figures"),
+        trajectories=report("figures/columns_trajectories.png",
+                            caption="../report/columns.rst", category="Figures"),
+    params:
+        code=script_code("fig_columns.py"),
+        roles=config["roles"],
+    log:
+        "logs/fig_columns.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_columns.py"

@@ -1,0 +1,20 @@
+"""Rule column_length: every final one-follower policy (input.finals, each in its run folder
+``auvpaper.study.run_dir``) in a column of wildcard n followers, the follower network copied to
+every position (``auvpaper.eval.columns``)."""
+
+import torch
+
+from auvpaper.config import from_dict
+from auvpaper.eval.columns import evaluate_column
+from auvpaper.io import redirect_output, write_csv
+from auvpaper.rl.policy import load_policy
+from auvpaper.study import run_of
+
+with redirect_output(snakemake.log[0]):
+    torch.set_num_threads(snakemake.threads)
+    config = from_dict(snakemake.config, source="snakemake config")
+    policies = {run_of(f): load_policy(config, f) for f in snakemake.input.finals}
+    rows = evaluate_column(config, int(snakemake.wildcards.n), policies,
+                           examples=snakemake.output.examples)
+    write_csv(rows, snakemake.output.csv)
+    print(rows.groupby(["method", "position"]).mean_tracking_error.mean().unstack())

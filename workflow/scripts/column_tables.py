@@ -1,0 +1,15 @@
+"""Rule column_tables: per method, column length, position and task the mean over seeds with
+its bootstrap CI, and the tracking error's slope down the column (``auvpaper.eval.columns``)."""
+
+import pandas as pd
+
+from auvpaper.config import from_dict
+from auvpaper.eval.columns import write_tables
+from auvpaper.io import redirect_output
+
+with redirect_output(snakemake.log[0]):
+    config = from_dict(snakemake.config, source="snakemake config")
+    rows = pd.concat([pd.read_csv(f) for f in snakemake.input.lengths], ignore_index=True)
+    table, slopes = write_tables(config, rows, snakemake.output.table, snakemake.output.slopes)
+    print(table[table.task == "all"].to_string())
+    print(slopes.to_string())

@@ -1,0 +1,16 @@
+"""Rule fig_columns: success against column length and the error per position; the longest
+column's trajectories in the continuous and dense-closure tasks, for the compared methods."""
+
+import pandas as pd
+
+from auvpaper.config import from_dict
+from auvpaper.io import redirect_output
+from auvpaper.plots.columns import plot_column_trajectories, plot_columns, read_examples
+
+with redirect_output(snakemake.log[0]):
+    config = from_dict(snakemake.config, source="snakemake config")
+    plot_columns(pd.read_csv(snakemake.input.table), snakemake.output.png)
+    roles = config.roles
+    methods = [roles.imitation_optimal, roles.baseline]
+    plot_column_trajectories(config, read_examples(snakemake.input.examples), methods,
+                             snakemake.output.trajectories)
