@@ -2,6 +2,7 @@
 # Run everything:   snakemake --cores 2
 # Reduced CI run:   snakemake --cores 2 --configfile tests/config-ci.yaml
 # Study variants:   snakemake --cores 2 variants   (README "Study variants")
+# Formations:       snakemake --cores 2 formations (README "Formations")
 # All logic lives in the installed package `auvpaper`; rules call thin scripts.
 
 from snakemake.utils import min_version
@@ -17,6 +18,7 @@ report: "workflow/report/workflow.rst"
 
 include: "workflow/study.smk"
 include: "workflow/rules/variants.smk"
+include: "workflow/rules/formations.smk"
 
 
 rule all:

@@ -334,3 +334,8 @@ variants:                    # study variants (README "Study variants"): `snakem
   - variants/current_0p6.yaml
   - variants/sluggish.yaml
   - variants/tight_closure.yaml
+
+formations:                  # trained formations (README "Formations"): `snakemake --cores 2
+                             # formations` runs the paper's chain again with n followers; not part
+                             # of the default run
+  - formations/column2.yaml

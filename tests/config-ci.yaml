@@ -32,5 +32,6 @@ robustness:
   episodes: 2  # every sweep and value, two episodes per task and run
 variants: [tests/variants/ci_period.yaml, tests/variants/ci_current.yaml]  # two tiny variants
 columns:
-  followers: [1, 3]
+  followers: [1, 2, 3]
   episodes: 2  # two episodes per length, task and run
+formations: [tests/formations/ci_column2.yaml]  # a tiny trained two-follower formation

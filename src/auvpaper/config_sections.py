@@ -508,6 +508,7 @@ class Config:
     roles: Roles
     claims: Thresholds
     variants: tuple[str, ...] = ()  # study variant files (auvpaper.variants)
+    formations: tuple[str, ...] = ()  # trained formation study files (auvpaper.variants)
     source: str = "config"
     merged: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 

@@ -34,10 +34,12 @@ def variant_prefix(name: str) -> str:
     return f"{PREFIX}/{name}"
 
 
-def read_variant(path: str | Path, base: dict[str, Any]) -> Variant:
-    """The variant in ``path`` merged over the config ``base``; any error names the file."""
+def read_variant(path: str | Path, base: dict[str, Any], key: str = "variants") -> Variant:
+    """The variant in ``path`` merged over the config ``base``; any error names the file and
+    the config key that lists it (``variants``, or ``formations`` for the trained formations,
+    which are studies of the same kind)."""
     path = Path(path)
-    where = f"variant file {path} (config key variants)"
+    where = f"variant file {path} (config key {key})"
     name = path.stem
     if not NAME.fullmatch(name):
         raise ConfigError(f"{where}: the name {name!r} (the file's stem) must be lower-case "
@@ -57,10 +59,12 @@ def read_variant(path: str | Path, base: dict[str, Any]) -> Variant:
     if not isinstance(overlay, dict):
         raise ConfigError(f"{where}: must be a mapping of config keys, got "
                           f"{type(overlay).__name__}")
-    if "variants" in overlay:
-        raise ConfigError(f"{where}: a variant cannot list variants of its own")
+    for own in ("variants", "formations"):
+        if own in overlay:
+            raise ConfigError(f"{where}: a variant cannot list {own} of its own")
     merged = deep_merge(base, overlay)
     merged["variants"] = []
+    merged["formations"] = []
     # the robustness sweeps perturb the nominal world (each lists the nominal value), so a
     # variant's study runs none unless its file lists its own
     if "sweeps" not in overlay.get("robustness", {}):
@@ -69,11 +73,21 @@ def read_variant(path: str | Path, base: dict[str, Any]) -> Variant:
     return Variant(name, str(path), first.lstrip("# ").strip(), merged)
 
 
-def read_variants(paths: list[str], base: dict[str, Any]) -> list[Variant]:
-    """Every variant of config key ``variants``, in order; names must differ."""
-    variants = [read_variant(p, base) for p in paths]
+def read_variants(paths: list[str], base: dict[str, Any], key: str = "variants"
+                  ) -> list[Variant]:
+    """Every variant of config key ``key`` (``variants`` or ``formations``), in order; names
+    must differ."""
+    variants = [read_variant(p, base, key) for p in paths]
     names = [v.name for v in variants]
     repeated = sorted({n for n in names if names.count(n) > 1})
     if repeated:
-        raise ConfigError(f"config key variants: the names {repeated} are used twice")
+        raise ConfigError(f"config key {key}: the names {repeated} are used twice")
     return variants
+
+
+FORMATIONS_PREFIX = "results/formations"
+
+
+def formation_prefix(name: str) -> str:
+    """The folder a trained formation's study writes into (issue 20 §3)."""
+    return f"{FORMATIONS_PREFIX}/{name}"

@@ -7,7 +7,7 @@ additionalProperties: false
 required: [sim, vehicle, current, sensors, world, formation, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
            experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, robustness,
-           columns, roles, claims, variants]
+           columns, roles, claims, variants, formations]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -538,4 +538,11 @@ properties:
     description: >-
       study variant files (YAML overlays merged over this config; README "Study variants"):
       `snakemake variants` runs the whole study under each into results/variants/{stem}/
+    items: {type: string, pattern: "\\.ya?ml$"}
+  formations:
+    type: array
+    uniqueItems: true
+    description: >-
+      trained formation studies (YAML overlays like variants, README "Formations"): `snakemake
+      formations` runs the whole chain under each into results/formations/{stem}/
     items: {type: string, pattern: "\\.ya?ml$"}

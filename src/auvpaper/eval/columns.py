@@ -26,7 +26,7 @@ from auvpaper.config import Config, deep_merge, from_dict
 from auvpaper.data.demos import write_demos
 from auvpaper.env import equations as eq
 from auvpaper.eval.evaluate import mean_tracking_error
-from auvpaper.eval.stats import estimate
+from auvpaper.eval.stats import difference, estimate
 from auvpaper.io import write_csv
 from auvpaper.rl.networks import ActorCritic, stack_runs
 from auvpaper.rl.policy import column_policy, policy_from_state
@@ -148,3 +148,45 @@ def write_tables(config: Config, rows: pd.DataFrame, table_path: str | os.PathLi
     write_csv(table, table_path)
     write_csv(slopes, slopes_path)
     return table, slopes
+
+
+def compare_trained(config: Config, zero_shot: pd.DataFrame, trained: pd.DataFrame
+                    ) -> pd.DataFrame:
+    """Does training in the column beat the copied follower (issue 20 §3)? Per method in both
+    and per quantity (the formation's success rate; each position's tracking error), over all
+    tasks: the zero-shot and the trained mean over seeds with CIs, and trained - zero-shot with
+    its bootstrap CI (``claims.bootstrap``, the mean; seeds resampled on each side); both row
+    sets are ``evaluate_column`` rows of the same column length."""
+    lengths = set(zero_shot.followers) | set(trained.followers)
+    if len(lengths) != 1:
+        raise ValueError(f"the zero-shot and the trained rows have column lengths "
+                         f"{sorted(lengths)}; compare one length")
+    settings = config.claims.bootstrap
+    z, tr = (with_all_tasks(r).query("task == @ALL_TASKS") for r in (zero_shot, trained))
+    quantities = [("success_rate", 1)] + [("mean_tracking_error", k)
+                                          for k in sorted(set(tr.position))]
+    out = []
+    for method in [m for m in dict.fromkeys(tr.method) if m in set(z.method)]:
+        for metric, position in quantities:
+            a = z[(z.method == method) & (z.position == position)][metric]
+            b = tr[(tr.method == method) & (tr.position == position)][metric]
+            ea, eb = estimate(a, settings, "mean"), estimate(b, settings, "mean")
+            d = difference(b, a, settings, "mean")
+            out.append({"method": method, "followers": int(next(iter(lengths))),
+                        "quantity": metric,
+                        "position": "formation" if metric == "success_rate" else position,
+                        "zero_shot": ea.mean, "zero_shot_low": ea.low,
+                        "zero_shot_high": ea.high, "zero_shot_seeds": ea.n,
+                        "trained": eb.mean, "trained_low": eb.low, "trained_high": eb.high,
+                        "trained_seeds": eb.n, "difference": d.point, "low": d.low,
+                        "high": d.high, "verdict": _better(metric, d)})
+    return pd.DataFrame(out)
+
+
+def _better(metric: str, d) -> str:
+    """Which side the CI of trained - zero-shot favours (success: higher; error: lower)."""
+    if not (d.low > 0 or d.high < 0):
+        return "inconclusive"
+    trained_higher = d.low > 0
+    return "trained better" if trained_higher == (metric == "success_rate") else (
+        "zero-shot better")

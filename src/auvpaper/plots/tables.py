@@ -19,8 +19,8 @@ from auvpaper.study import eval_dir, expert_dir
 TABLE3_COLUMNS = ["task", "algorithm", "method", "success_rate", "success_rate_low",
                   "success_rate_high", "episodes", "paper_success_rate", "success_rate_min",
                   "success_rate_max", "seeds", "greedy"]
-__all__ = ["PAPER_TABLE3", "TABLE3_COLUMNS", "claims_markdown", "table3", "write_matrix",
-           "write_table3", "write_table3_studies"]
+__all__ = ["PAPER_TABLE3", "TABLE3_COLUMNS", "claims_markdown", "formations_markdown", "table3",
+           "write_matrix", "write_table3", "write_table3_studies"]
 
 
 def table3(evaluation: pd.DataFrame, tasks: list[str], roles: Roles,
@@ -156,3 +156,29 @@ def claims_markdown(table: pd.DataFrame, thresholds: Thresholds,
                   "by its own replicate's optimal return, IPPO by their mean.", "",
                   experts_markdown(experts).rstrip()]
     return "\n".join(lines) + "\n"
+
+
+def formations_markdown(table: pd.DataFrame, reasons: dict[str, str],
+                        md_path: str | os.PathLike) -> None:
+    """Trained formations against the zero-shot columns (``eval.columns.compare_trained``):
+    a row per formation, method and quantity, each side's mean (95 % CI over seeds) and
+    trained - zero-shot with its CI and verdict."""
+    def cell(mean, low, high, scale=1.0, unit=""):
+        return f"{scale * mean:.3g}{unit} ({scale * low:.3g}–{scale * high:.3g})"
+
+    lines = ["| formation | method | quantity | zero-shot | trained | trained − zero-shot | "
+             "verdict |", "|---|---|---|---:|---:|---:|---|"]
+    for r in table.itertuples():
+        pct = 100.0 if r.quantity == "success_rate" else 1.0
+        unit = " %" if r.quantity == "success_rate" else ""
+        what = ("success of the formation" if r.quantity == "success_rate"
+                else f"tracking error, follower {r.position}")
+        lines.append(f"| {r.formation} | {method_label(r.method)} | {what} | "
+                     f"{cell(r.zero_shot, r.zero_shot_low, r.zero_shot_high, pct, unit)} | "
+                     f"{cell(r.trained, r.trained_low, r.trained_high, pct, unit)} | "
+                     f"{cell(r.difference, r.low, r.high, pct, unit)} | {r.verdict} |")
+    lines += ["", "All evaluation tasks; mean over seeds (95 % percentile bootstrap CI). "
+              "Zero-shot: the one-follower policies of the nominal study with the follower "
+              "network copied to every position; trained: the formation's own chain.", "",
+              "Formations:", ""] + [f"- `{n}`: {why}" for n, why in reasons.items()]
+    write_text(md_path, "\n".join(lines) + "\n")

@@ -1,0 +1,68 @@
+# Trained formations (config key formations, issue 20 §3): the paper's whole chain again with a
+# column of n followers (experts, demonstrations of every agent, MAGAIL with a discriminator per
+# agent, IPPO, BC), each a module of workflow/study.smk with its config merged from its file and
+# every path under results/formations/{name}/, evaluated like the zero-shot columns and compared
+# with them. `snakemake --cores 2 formations` runs them all, `formation_{name}` one; the default
+# target does not.
+
+from auvpaper.variants import formation_prefix
+
+FORMATIONS = read_variants(config["formations"], config, key="formations")
+# what a formation's study is run for: the learning curves, Table 3, the column evaluation
+FORMATION_OUTPUTS = ["results/eval/summary.csv", "results/summary/training.csv",
+                     "results/summary/experts.csv", "results/table3.csv", "figures/fig08.png",
+                     "results/columns/table.csv", "results/columns/slopes.csv"]
+
+
+def formation_length(formation):
+    """The column length of a formation study, which the nominal zero-shot columns must hold."""
+    n = int(formation.config["formation"]["followers"])
+    if n not in COLUMN_LENGTHS:
+        raise ValueError(f"formation file {formation.path}: {n} followers, but the zero-shot "
+                         f"columns (config key columns.followers) are {COLUMN_LENGTHS}: add "
+                         f"{n} there to compare the two")
+    return n
+
+
+for _formation in FORMATIONS:
+    _module = f"formation_{_formation.name}"
+    workflow.module(_module, snakefile="../study.smk", config=_formation.config,
+                    prefix=formation_prefix(_formation.name))
+    _alias = f"formation_{_formation.name}_"
+    use rule * from _module as _alias*
+
+    rule:
+        name:
+            f"formation_{_formation.name}"
+        input:
+            [f"{formation_prefix(_formation.name)}/{f}" for f in FORMATION_OUTPUTS],
+
+
+rule formations_comparison:
+    input:
+        zero_shot=[f"results/columns/followers{formation_length(f)}.csv" for f in FORMATIONS],
+        trained=[f"{formation_prefix(f.name)}/results/columns/followers{formation_length(f)}.csv"
+                 for f in FORMATIONS],
+    output:
+        csv="results/formations/comparison.csv",
+        md="results/formations/comparison.md",
+    params:
+        code=script_code("formations_comparison.py"),
+        names=[f.name for f in FORMATIONS],
+        reasons=[f.reason for f in FORMATIONS],
+        bootstrap=config["claims"]["bootstrap"],
+    log:
+        "logs/formations_comparison.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/formations_comparison.py"
+
+
+rule formations:
+    input:
+        rules.formations_comparison.output,
+        [f"{formation_prefix(f.name)}/{o}" for f in FORMATIONS for o in FORMATION_OUTPUTS],

@@ -1,0 +1,23 @@
+"""Rule formations_comparison: each trained formation against the zero-shot column of its
+length (the one-follower policies copied down the column), per method: success and each
+position's tracking error, trained - zero-shot with bootstrap CIs (``auvpaper.eval.columns``)."""
+
+import pandas as pd
+
+from auvpaper.config import from_dict
+from auvpaper.eval.columns import compare_trained
+from auvpaper.io import redirect_output, write_csv
+from auvpaper.plots.tables import formations_markdown
+
+with redirect_output(snakemake.log[0]):
+    config = from_dict(snakemake.config, source="snakemake config")
+    frames = []
+    for name, zero, trained in zip(snakemake.params.names, snakemake.input.zero_shot,
+                                   snakemake.input.trained, strict=True):
+        frames.append(compare_trained(config, pd.read_csv(zero), pd.read_csv(trained))
+                      .assign(formation=name))
+    table = pd.concat(frames, ignore_index=True)
+    write_csv(table, snakemake.output.csv)
+    formations_markdown(table, dict(zip(snakemake.params.names, snakemake.params.reasons,
+                                        strict=True)), snakemake.output.md)
+    print(table.to_string())
