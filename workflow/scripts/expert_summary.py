@@ -12,5 +12,5 @@ with redirect_output(snakemake.log[0]):
     i, seeds = snakemake.input, config.experts.seeds
     table = write_expert_table(dict(zip(seeds, i.selections, strict=True)),
                                dict(zip(seeds, i.metrics, strict=True)),
-                               snakemake.output.csv)
+                               snakemake.output.csv, config.agents)
     print(table.to_string())

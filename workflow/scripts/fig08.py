@@ -19,9 +19,10 @@ with redirect_output(snakemake.log[0]):
     curves = {run_of(f): pd.read_csv(f) for f in i.curves}
     selections = dict(enumerate(pd.read_csv(f) for f in i.selections))
     for path in (out.png, out.pdf):
-        plot_learning_curves(curves, selections, roles.paper_methods(), path, settings=settings)
+        plot_learning_curves(curves, selections, roles.paper_methods(), path, settings=settings,
+                             agents=config.agents)
     finals = [roles.cloning] if roles.cloning else []
     for path in (out.extra_png, out.extra_pdf):
         plot_learning_curves(curves, selections, roles.extra_methods(), path, finals=finals,
-                             per_seed=True, settings=settings,
+                             per_seed=True, settings=settings, agents=config.agents,
                              title="Beyond the paper: uniform expert sampling, tuned IPPO, BC")

@@ -29,23 +29,25 @@ AGGREGATES = ("mean", "min", "max", "std")
 EXPERT_METHOD = "expert"  # the method name of the experts' evaluation rows
 
 
-def _selection_cells(replicate: int, table: pd.DataFrame, where: str) -> dict:
+def _selection_cells(replicate: int, table: pd.DataFrame, where: str,
+                     agents: tuple[str, ...]) -> dict:
     cells = {}
     for name in SELECTIONS:
         rows = table[table.selection == name].set_index("agent")
-        missing = [a for a in AGENTS if a not in rows.index]
-        if missing or len(rows) != len(AGENTS):
+        missing = [a for a in agents if a not in rows.index]
+        if missing or len(rows) != len(agents):
             raise ValueError(f"{where}: expert replicate {replicate} needs one {name!r} row per "
-                             f"agent {list(AGENTS)}, has {sorted(rows.index)}")
-        for agent in AGENTS:
+                             f"agent {list(agents)}, has {sorted(rows.index)}")
+        for agent in agents:
             cells[f"{name}_{agent}_episode"] = int(rows.loc[agent, "checkpoint_episode"])
-        for agent in AGENTS:
+        for agent in agents:
             cells[f"{name}_return_{agent}"] = float(rows.loc[agent, "mean_return"])
         cells[f"{name}_success_rate"] = float(rows.loc["leader", "success_rate"])  # the pair's
     return cells
 
 
-def _evaluation_cells(replicate: int, table: pd.DataFrame, where: str) -> dict:
+def _evaluation_cells(replicate: int, table: pd.DataFrame, where: str,
+                      agents: tuple[str, ...]) -> dict:
     wrong = table[(table.method != EXPERT_METHOD) | (table.seed != replicate)]
     if len(wrong):
         r = wrong.iloc[0]
@@ -55,15 +57,16 @@ def _evaluation_cells(replicate: int, table: pd.DataFrame, where: str) -> dict:
     if table.task.duplicated().any():
         raise ValueError(f"{where}: task {table.task[table.task.duplicated()].iloc[0]!r} twice")
     cells = {}
-    for r in table.itertuples():
-        cells[f"eval_{r.task}_return_leader"] = float(r.return_leader)
-        cells[f"eval_{r.task}_return_follower"] = float(r.return_follower)
+    for _, r in table.iterrows():
+        for agent in agents:
+            cells[f"eval_{r.task}_return_{agent}"] = float(r[f"return_{agent}"])
         cells[f"eval_{r.task}_success_rate"] = float(r.success_rate)
     return cells
 
 
 def expert_table(selections: Mapping[int, pd.DataFrame], evaluations: Mapping[int, pd.DataFrame],
-                 sources: Mapping[int, tuple[str, str]] | None = None) -> pd.DataFrame:
+                 sources: Mapping[int, tuple[str, str]] | None = None,
+                 agents: tuple[str, ...] = AGENTS) -> pd.DataFrame:
     """The replicates' rows (sorted by replicate) and the ``AGGREGATES`` rows over them.
 
     ``selections`` / ``evaluations``: replicate -> its ``selection.csv`` / evaluation
@@ -77,8 +80,8 @@ def expert_table(selections: Mapping[int, pd.DataFrame], evaluations: Mapping[in
     for k in sorted(selections):
         sel_src, eval_src = (sources or {}).get(k, (f"selection of e{k}", f"evaluation of e{k}"))
         rows.append({"replicate": f"e{k}", "expert_seed": k,
-                     **_selection_cells(k, selections[k], sel_src),
-                     **_evaluation_cells(k, evaluations[k], eval_src)})
+                     **_selection_cells(k, selections[k], sel_src, agents),
+                     **_evaluation_cells(k, evaluations[k], eval_src, agents)})
     frame = pd.DataFrame(rows)
     tasks = {tuple(sorted(c for c in r if c.startswith("eval_"))) for r in rows}
     if len(tasks) > 1:
@@ -98,12 +101,13 @@ def expert_table(selections: Mapping[int, pd.DataFrame], evaluations: Mapping[in
 
 
 def write_expert_table(selections: Mapping[int, str | Path], evaluations: Mapping[int, str | Path],
-                       path: str | Path) -> pd.DataFrame:
+                       path: str | Path, agents: tuple[str, ...] = AGENTS) -> pd.DataFrame:
     """Read every replicate's ``selection.csv`` and evaluation ``metrics.csv`` (replicate ->
-    path), write :func:`expert_table` to ``path`` and return it."""
+    path), write :func:`expert_table` of the formation's ``agents`` to ``path`` and return
+    it."""
     sources = {k: (str(selections[k]), str(evaluations.get(k, "?"))) for k in selections}
     table = expert_table({k: pd.read_csv(p) for k, p in selections.items()},
-                         {k: pd.read_csv(p) for k, p in evaluations.items()}, sources)
+                         {k: pd.read_csv(p) for k, p in evaluations.items()}, sources, agents)
     write_csv(table, path)
     return table
 

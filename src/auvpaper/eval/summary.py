@@ -24,13 +24,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Config
+from auvpaper.config import AGENTS, Config
 from auvpaper.io import write_csv
 from auvpaper.study import run_expert, run_of
 
 SUMMARY_COLUMNS = ["method", "seed", "agent", "expert", "final_return", "expert_return",
                    "normalised_final", "auc_normalised", "episodes_to_90pct", "episodes"]
-AGENT_COLUMNS = {"leader": "return_leader", "follower": "return_follower"}
 FINAL_FRACTION = 0.1  # "final" = the last 10 % of a run's episodes
 
 
@@ -58,12 +57,13 @@ def episodes_to_fraction(returns: np.ndarray, target: float, window: int) -> flo
 
 def summarise_run(curve: pd.DataFrame, method: str, expert: dict[str, float],
                   replicate: int | None, window: int = 100) -> list[dict]:
-    """Rows of one run; ``expert`` holds the agents' optimal expert returns to normalise by."""
+    """Rows of one run; ``expert`` holds the agents' optimal expert returns to normalise by
+    (its keys are the agents, in the formation's order)."""
     rows = []
     n = len(curve)
     seed = int(curve["seed"].iloc[0])
-    for agent, col in AGENT_COLUMNS.items():
-        r = curve[col].to_numpy(dtype=float)
+    for agent in expert:
+        r = curve[f"return_{agent}"].to_numpy(dtype=float)
         final = final_mean(r)
         rows.append({
             "method": method, "seed": seed, "agent": agent,
@@ -78,25 +78,28 @@ def summarise_run(curve: pd.DataFrame, method: str, expert: dict[str, float],
     return rows
 
 
-def expert_returns(selection_csv: str | Path) -> dict[str, float]:
-    """Optimal expert return per agent of one replicate's ``selection.csv``."""
+def expert_returns(selection_csv: str | Path,
+                   agents: tuple[str, ...] = AGENTS) -> dict[str, float]:
+    """Optimal expert return per agent (in ``agents`` order) of one replicate's
+    ``selection.csv``."""
     table = pd.read_csv(selection_csv)
     opt = table[table.selection == "optimal"]
-    if set(opt.agent) != set(AGENT_COLUMNS):
-        raise ValueError(f"{selection_csv}: needs one optimal row per agent {list(AGENT_COLUMNS)}")
-    return dict(zip(opt.agent, opt.mean_return.astype(float), strict=True))
+    if sorted(opt.agent) != sorted(agents):
+        raise ValueError(f"{selection_csv}: needs one optimal row per agent {list(agents)}")
+    by_agent = dict(zip(opt.agent, opt.mean_return.astype(float), strict=True))
+    return {a: by_agent[a] for a in agents}
 
 
 def write_summary(curves: Mapping[tuple[str, int], str | Path],
                   selections: Mapping[int, str | Path],
                   expert_of: Mapping[tuple[str, int], int | None],
-                  path: str | Path) -> pd.DataFrame:
+                  path: str | Path, agents: tuple[str, ...] = AGENTS) -> pd.DataFrame:
     """``curves``: (method, seed) -> curve.csv; ``selections``: replicate -> selection.csv;
     ``expert_of``: (method, seed) -> the replicate the run learned from (None: no expert)."""
-    experts = {k: expert_returns(p) for k, p in selections.items()}
+    experts = {k: expert_returns(p, agents) for k, p in selections.items()}
     if not experts:
         raise ValueError("no expert selection given: the summary normalises by the experts")
-    pooled = {a: float(np.mean([e[a] for e in experts.values()])) for a in AGENT_COLUMNS}
+    pooled = {a: float(np.mean([e[a] for e in experts.values()])) for a in agents}
     rows = []
     for key, curve_path in sorted(curves.items()):
         replicate = expert_of[key]
@@ -118,4 +121,4 @@ def write_training_summary(config: Config, curves: list, selections: list,
     ``experts.seeds`` order); each run normalised by the replicate it learnt from."""
     runs = {run_of(f): f for f in curves}
     return write_summary(runs, dict(zip(config.experts.seeds, selections, strict=True)),
-                         {key: run_expert(config, *key) for key in runs}, path)
+                         {key: run_expert(config, *key) for key in runs}, path, config.agents)

@@ -1,4 +1,5 @@
-"""Fig 8: evaluation-reward return per training episode, leader and follower panels.
+"""Fig 8: evaluation-reward return per training episode, a panel per agent (leader, follower;
+in a trained formation, every follower of the column).
 
 Each seed's curve is smoothed with a trailing mean over ``window`` episodes; the line is the
 mean over seeds and the band its 95 % bootstrap CI over seeds (:func:`auvpaper.eval.stats.band`,
@@ -14,6 +15,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from auvpaper.config import AGENTS
 from auvpaper.eval.stats import Bootstrap, band
 from auvpaper.eval.summary import final_mean
 from auvpaper.plots.style import (
@@ -24,16 +26,16 @@ from auvpaper.plots.style import (
     save_figure,
 )
 
-AGENT_COLUMNS = (("leader", "return_leader"), ("follower", "return_follower"))
 Y_LIMITS = (-220, 230)  # returns lie in about [-200, 210] (failure penalty -200, experts ~205)
 
 
-def smoothed(curves: dict[tuple[str, int], pd.DataFrame], window: int, every: int) -> pd.DataFrame:
+def smoothed(curves: dict[tuple[str, int], pd.DataFrame], window: int, every: int,
+             agents: tuple[str, ...] = AGENTS) -> pd.DataFrame:
     """Long table (method, seed, episode, agent, return) of trailing means, every ``every``."""
     parts = []
     for (method, seed), c in curves.items():
-        for agent, col in AGENT_COLUMNS:
-            r = c[col].rolling(window, min_periods=1).mean()
+        for agent in agents:
+            r = c[f"return_{agent}"].rolling(window, min_periods=1).mean()
             keep = (c.episode % every == 0) | (c.episode == c.episode.max())
             parts.append(pd.DataFrame({"method": method, "seed": seed, "agent": agent,
                                        "episode": c.episode[keep], "return": r[keep]}))
@@ -50,14 +52,17 @@ def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
                          selections: dict[int, pd.DataFrame], methods: list[str],
                          path: str | os.PathLike, window: int = 50, every: int = 10,
                          finals: list[str] | None = None, title: str | None = None,
-                         per_seed: bool = False, settings: Bootstrap | None = None) -> None:
-    """Draw ``methods``' curves; ``finals`` are methods shown only by their final return (the
-    mean over seeds of the last 10 % of training, a dashed line: BC's curve is per epoch)."""
+                         per_seed: bool = False, settings: Bootstrap | None = None,
+                         agents: tuple[str, ...] = AGENTS) -> None:
+    """Draw ``methods``' curves, a panel per agent of ``agents`` (``config.agents``);
+    ``finals`` are methods shown only by their final return (the mean over seeds of the last
+    10 % of training, a dashed line: BC's curve is per epoch)."""
     apply_style()
     settings = settings or Bootstrap(resamples=2000)
-    data = smoothed({k: v for k, v in curves.items() if k[0] in methods}, window, every)
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6), sharex=True)
-    for ax, (agent, col) in zip(axes, AGENT_COLUMNS, strict=True):
+    data = smoothed({k: v for k, v in curves.items() if k[0] in methods}, window, every, agents)
+    fig, axes = plt.subplots(1, len(agents), figsize=(6 * len(agents), 4.6), sharex=True)
+    for k, (ax, agent) in enumerate(zip(axes, agents, strict=True)):
+        col = f"return_{agent}"
         for method in methods:
             sub = data[(data.agent == agent) & (data.method == method)]
             if sub.empty:
@@ -79,7 +84,7 @@ def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
                 value = sel[(sel.selection == name) & (sel.agent == agent)]
                 ax.axhline(float(value.mean_return.iloc[0]), color=EXPERT_COLOUR, ls=ls, lw=0.9,
                            alpha=0.8)
-        ax.set_title(f"({'a' if agent == 'leader' else 'b'}) {agent} AUV")
+        ax.set_title(f"({'abcdefghijklmnop'[k]}) {agent.replace('_', ' ')} AUV")
         ax.set_xlabel("training episode")
         ax.set_ylabel(f"return per episode (trailing mean of {window})")
         ax.set_ylim(*Y_LIMITS)
