@@ -237,6 +237,18 @@ def load_config(path: str | Path | None = None, overrides: dict[str, Any] | None
     return from_dict(data, source=source)
 
 
+def with_followers(config: Config, followers: int | None,
+                   source: str = "followers argument") -> Config:
+    """``config`` with ``formation.followers = followers``, checked like that key (the error
+    names ``source``); ``config`` itself for None or its own number. The environment views take
+    the column's length as an argument through this."""
+    if followers is None or followers == config.formation.followers:
+        return config
+    check_value("formation.followers", followers, source)
+    return from_dict(deep_merge(config.merged, {"formation": {"followers": int(followers)}}),
+                     source=config.source)
+
+
 def from_dict(data: dict[str, Any], source: str = "config") -> Config:
     """Validate an already-merged config dict (e.g. Snakemake's ``config``) and build a Config."""
     data = copy.deepcopy(dict(data))

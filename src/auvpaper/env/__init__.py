@@ -1,6 +1,7 @@
 """The leader-follower formation environment: batched core and PettingZoo view."""
 
 from auvpaper.env.batch import AGENTS, FormationBatch, StepOutput
-from auvpaper.env.pettingzoo_env import FormationParallelEnv, parallel_env
+from auvpaper.env.pettingzoo_env import FormationParallelEnv, aec_env, parallel_env
 
-__all__ = ["AGENTS", "FormationBatch", "FormationParallelEnv", "StepOutput", "parallel_env"]
+__all__ = ["AGENTS", "FormationBatch", "FormationParallelEnv", "StepOutput", "aec_env",
+           "parallel_env"]

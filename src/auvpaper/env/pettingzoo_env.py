@@ -1,14 +1,19 @@
 """PettingZoo ParallelEnv view of one row of the batched formation environment.
 
-Agents "leader" and "follower"; actions are indices into the paper's Table 1 / Table 2
-(``config.actions``); observations are the normalised vectors [g, a, d_1..d_6] / scale that the
-policies see. ``infos[agent]`` holds the raw values and the vehicle's pose, every value a number
-or a fixed-shape float array (so standard clients, e.g. TorchRL's PettingZooWrapper, can turn
-them into tensors): ``reason`` is the bit mask of why the episode ended (0 while it runs; the
-bits' names are ``FormationParallelEnv.reason_names``, i.e. ``equations.REASON_NAMES``). The
-episode's 64-bit seed, which may exceed a signed 64-bit integer, is the attribute
-``episode_seed``. All dynamics, observations and rewards come from ``FormationBatch``; this
-class only reshapes them.
+Agents: ``FormationBatch.agents``, i.e. "leader" and "follower" with one follower (the paper's
+setting), "leader", "follower_1" ... "follower_n" for a column of n (``followers=``, default the
+config's ``formation.followers``). Actions are indices into the paper's Table 1 / Table 2
+(``config.actions``, by the agent's role); observations are the normalised vectors
+[g, a, d_1..d_6] / scale that the policies see (follower i's g, a to its predecessor).
+``infos[agent]`` holds the raw values and the vehicle's pose, every value a number or a
+fixed-shape float array (so standard clients, e.g. TorchRL's PettingZooWrapper, can turn them
+into tensors): ``reason`` is the bit mask of why the episode ended (0 while it runs; the bits'
+names are ``FormationParallelEnv.reason_names``, i.e. ``equations.REASON_NAMES``),
+``agent_reason`` the bits this agent met itself, ``tracking_error`` a follower's own (Eq. 22, to
+its predecessor) and the leader's the column's mean (``agent_tracking_error``). The episode's
+64-bit seed, which may exceed a signed 64-bit integer, is the attribute ``episode_seed``. All
+dynamics, observations and rewards come from ``FormationBatch``; this class only reshapes them.
+``aec_env`` is the same environment as a PettingZoo AEC env.
 
 For wrappers (TorchRL's PettingZooWrapper, BenchMARL): the time limit is ``env.max_steps`` and
 ``env.metadata["max_steps"]``; ``minimal_infos=True`` keeps only ``reason`` in the infos (the
@@ -23,11 +28,12 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec
 
-from auvpaper.config import Config
+from auvpaper.config import Config, load_config, with_followers
 from auvpaper.env import equations as eq
 from auvpaper.env import render
-from auvpaper.env.batch import AGENTS, FormationBatch, StepOutput
+from auvpaper.env.batch import FormationBatch, StepOutput
 
 RENDER_MODES = (None, "rgb_array")
 
@@ -36,6 +42,13 @@ def _observation_box(config: Config, scale: np.ndarray) -> spaces.Box:
     """One agent's normalised observation space (``equations.observation_bounds``)."""
     low, high = eq.observation_bounds(config, scale)
     return spaces.Box(low=low, high=high, dtype=np.float32)
+
+
+def agent_tracking_error(out: StepOutput) -> np.ndarray:
+    """(N, A) tracking error (Eq. 22, m) reported per agent: each follower's own, to its
+    predecessor, and for the leader the mean over the column (the follower's, with one)."""
+    return np.concatenate([out.tracking_error.mean(axis=1, keepdims=True), out.tracking_error],
+                          axis=1)
 
 
 class FormationParallelEnv(ParallelEnv):
@@ -52,6 +65,7 @@ class FormationParallelEnv(ParallelEnv):
         config: Config | None = None,
         render_mode: str | None = None,
         minimal_infos: bool = False,
+        followers: int | None = None,
     ) -> None:
         if render_mode not in RENDER_MODES:
             raise ValueError(
@@ -60,6 +74,7 @@ class FormationParallelEnv(ParallelEnv):
             )
         self.render_mode = render_mode
         self.minimal_infos = bool(minimal_infos)
+        config = with_followers(config if config is not None else load_config(), followers)
         self._batch = FormationBatch(1, task=task, config=config, delay_s=delay_s)
         self.config = self._batch.config
         self.max_steps = self.config.world.time_limit_steps  # truncation after this many steps
@@ -69,14 +84,15 @@ class FormationParallelEnv(ParallelEnv):
         self.task = task
         self.delay_s = self._batch.delay_s
         self.obstacles = self._batch.obstacles.copy()  # (K, 3): x, y, radius in m
-        self.possible_agents = list(AGENTS)
+        self.possible_agents = list(self._batch.agents)
         self.agents: list[str] = []
         self._observation_spaces = {
             a: _observation_box(self.config, self._batch.obs_scale[k])
-            for k, a in enumerate(AGENTS)
+            for k, a in enumerate(self.possible_agents)
         }
         self._action_spaces = {
-            a: spaces.Discrete(n) for a, n in zip(AGENTS, self._batch.num_actions, strict=True)
+            a: spaces.Discrete(n)
+            for a, n in zip(self.possible_agents, self._batch.num_actions, strict=True)
         }
         self._seeded = False
         self._last: StepOutput | None = None
@@ -99,7 +115,7 @@ class FormationParallelEnv(ParallelEnv):
         self._seeded = True
         self._last = out
         self.episode_seed = int(out.episode_seed[0])
-        self.agents = list(AGENTS)
+        self.agents = list(self.possible_agents)
         return self._observations(out), self._infos(out)
 
     def step(self, actions: dict[str, Any]):
@@ -112,21 +128,20 @@ class FormationParallelEnv(ParallelEnv):
         if unknown:
             raise ValueError(f"step() got actions for agents that do not exist: {unknown} "
                              f"(agents: {self.agents})")
-        out = self._batch.step(
-            np.array([actions["leader"]]).reshape(1), np.array([actions["follower"]]).reshape(1)
-        )
+        out = self._batch.step(*(np.array([actions[a]]).reshape(1) for a in self.possible_agents))
         self._last = out
         obs = self._observations(out)
-        rewards = {a: float(out.reward[0, k]) for k, a in enumerate(AGENTS)}
-        terminations = {a: bool(out.terminated[0]) for a in AGENTS}
-        truncations = {a: bool(out.truncated[0]) for a in AGENTS}
+        agents = self.possible_agents
+        rewards = {a: float(out.reward[0, k]) for k, a in enumerate(agents)}
+        terminations = {a: bool(out.terminated[0]) for a in agents}
+        truncations = {a: bool(out.truncated[0]) for a in agents}
         infos = self._infos(out)
         if out.done[0]:
             self.agents = []
         return obs, rewards, terminations, truncations, infos
 
     def state(self) -> np.ndarray:
-        """Both agents' normalised observations, concatenated (leader first)."""
+        """Every agent's normalised observation, concatenated (in ``possible_agents`` order)."""
         if self._last is None:
             raise RuntimeError("call reset() first")
         return self._last.obs_norm[0].reshape(-1).astype(np.float32)
@@ -146,13 +161,15 @@ class FormationParallelEnv(ParallelEnv):
         return None
 
     def _observations(self, out: StepOutput) -> dict[str, np.ndarray]:
-        return {a: out.obs_norm[0, k].astype(np.float32) for k, a in enumerate(AGENTS)}
+        return {a: out.obs_norm[0, k].astype(np.float32)
+                for k, a in enumerate(self.possible_agents)}
 
     def _infos(self, out: StepOutput) -> dict[str, dict[str, Any]]:
         if self.minimal_infos:
-            return {a: {"reason": int(out.reason[0])} for a in AGENTS}
+            return {a: {"reason": int(out.reason[0])} for a in self.possible_agents}
+        tracking = agent_tracking_error(out)
         infos = {}
-        for k, a in enumerate(AGENTS):
+        for k, a in enumerate(self.possible_agents):
             infos[a] = {
                 "position": out.position[0, k].copy(),
                 "heading": float(out.heading[0, k]),
@@ -161,8 +178,9 @@ class FormationParallelEnv(ParallelEnv):
                 "d": out.obs[0, k, 2:].copy(),
                 "clearance": float(out.clearance[0, k]),
                 "success": bool(out.success[0]),
-                "reason": int(out.reason[0]),  # bits of reason_names
-                "tracking_error": float(out.tracking_error[0, 0]),
+                "reason": int(out.reason[0]),  # bits of reason_names, the episode's
+                "agent_reason": int(out.agent_reason[0, k]),  # the bits this agent met
+                "tracking_error": float(tracking[0, k]),
                 "step": int(out.steps[0]),
             }
         return infos
@@ -174,8 +192,15 @@ def parallel_env(
     config: Config | None = None,
     render_mode: str | None = None,
     minimal_infos: bool = False,
+    followers: int | None = None,
 ) -> FormationParallelEnv:
     """The formation task as a PettingZoo ParallelEnv (see FormationParallelEnv); ``delay_s``
-    defaults to the config's ``world.delay_s``."""
+    defaults to the config's ``world.delay_s``, ``followers`` to its ``formation.followers``."""
     return FormationParallelEnv(task=task, delay_s=delay_s, config=config, render_mode=render_mode,
-                                minimal_infos=minimal_infos)
+                                minimal_infos=minimal_infos, followers=followers)
+
+
+def aec_env(**kwargs):
+    """The same environment as a PettingZoo AEC env (``parallel_to_aec``; the agents act in
+    ``possible_agents`` order, the step happens after the last); ``kwargs`` as ``parallel_env``."""
+    return parallel_to_aec(parallel_env(**kwargs))
