@@ -74,3 +74,35 @@ def test_two_iterations_log_returns_per_group(algorithm, tmp_path):
         assert len(values) == 2 and all(np.isfinite(values))  # one per iteration
         success = (scalars / f"collection_{agent}_info_success.csv").read_text().split()
         assert len(success) == 2
+
+
+def test_followers_setting_gives_one_group_per_agent_of_the_column(tmp_path):
+    """A three-follower task: four groups, and two IPPO iterations log each follower's return."""
+    column = ["leader", "follower_1", "follower_2", "follower_3"]
+    task = FormationTask.ORIGINAL.get_task(config={"followers": 3, "infos": True})
+    env = task.get_env_fun(num_envs=2, continuous_actions=False, seed=0, device="cpu")()
+    assert task.group_map(env) == {a: [a] for a in column}
+    assert set(task.info_spec(env)["follower_3", "info"].keys()) >= {"tracking_error"}
+    config = ExperimentConfig.get_from_yaml()
+    config.max_n_iters = 2
+    config.on_policy_collected_frames_per_batch = 128
+    config.on_policy_n_envs_per_worker = 4
+    config.on_policy_n_minibatch_iters = 1
+    config.on_policy_minibatch_size = 64
+    config.evaluation = False
+    config.render = False
+    config.loggers = ["csv"]
+    config.save_folder = str(tmp_path)
+    config.checkpoint_at_end = False
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        Experiment(task=task, algorithm_config=IppoConfig.get_from_yaml(),
+                   model_config=MlpConfig.get_from_yaml(),
+                   critic_model_config=MlpConfig.get_from_yaml(), seed=0, config=config).run()
+    finally:
+        torch.set_num_threads(threads)
+    scalars = next(tmp_path.glob("*/*/scalars"))
+    for agent in column:
+        rows = (scalars / f"collection_{agent}_reward_episode_reward_mean.csv").read_text()
+        assert len(rows.split()) == 2

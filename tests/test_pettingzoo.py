@@ -198,3 +198,92 @@ def test_minimal_infos_keep_only_the_reason_and_the_same_episode():
         assert r_full == r_min
         assert i_min["leader"] == {"reason": i_full["leader"]["reason"]}
     assert not minimal.agents and i_min["leader"]["reason"] != 0
+
+
+# ------------------------------------------------------------------------- a column of followers
+COLUMN = ["leader", "follower_1", "follower_2", "follower_3"]
+
+
+def test_column_parallel_api_and_seed():
+    parallel_api_test(parallel_env(task="dense_closure", followers=3), num_cycles=500)
+    parallel_seed_test(lambda: parallel_env(followers=3, delay_s=0.6), num_cycles=300)
+
+
+@pytest.mark.parametrize("followers", [1, 3])
+def test_aec_api(followers):
+    from pettingzoo.test import api_test
+
+    from auvpaper.env import aec_env
+
+    api_test(aec_env(followers=followers), num_cycles=300)
+
+
+def test_followers_come_from_the_argument_or_the_config():
+    env = parallel_env(followers=3)
+    assert env.possible_agents == COLUMN and env.config.agents == tuple(COLUMN)
+    assert [env.action_space(a).n for a in COLUMN] == [5, 10, 10, 10]
+    config = load_config(overrides={"formation": {"followers": 2}})
+    assert parallel_env(config=config).possible_agents == COLUMN[:3]
+    assert parallel_env(config=config, followers=1).possible_agents == ["leader", "follower"]
+    with pytest.raises(ValueError, match="followers argument: config key formation.followers: "
+                       "bad value 0"):
+        parallel_env(followers=0)
+
+
+def test_column_view_matches_the_batched_core_agent_by_agent():
+    """Each follower's observation, reward, own reason bits and tracking error are row 0 of
+    FormationBatch's arrays at its index; the leader's tracking error is the column's mean."""
+    env = parallel_env(task="dense_closure", followers=3, delay_s=0.6)
+    core = FormationBatch(1, task="dense_closure", config=env.config, delay_s=0.6)
+    _, infos = env.reset(seed=9)
+    out = core.reset(seed=9)
+    rng = np.random.default_rng(0)
+    while True:
+        for k, agent in enumerate(COLUMN):
+            assert infos[agent]["agent_reason"] == out.agent_reason[0, k]
+            assert infos[agent]["clearance"] == out.clearance[0, k]
+            np.testing.assert_array_equal(infos[agent]["position"], out.position[0, k])
+        for i in (1, 2, 3):
+            assert infos[COLUMN[i]]["tracking_error"] == out.tracking_error[0, i - 1]
+        assert infos["leader"]["tracking_error"] == pytest.approx(out.tracking_error[0].mean())
+        if not env.agents:
+            break
+        a = {agent: int(rng.integers(env.action_space(agent).n)) for agent in COLUMN}
+        obs, rewards, *_, infos = env.step(a)
+        out = core.step(*([a[agent]] for agent in COLUMN))
+        for k, agent in enumerate(COLUMN):
+            np.testing.assert_array_equal(obs[agent], out.obs_norm[0, k].astype(np.float32))
+            assert rewards[agent] == out.reward[0, k]
+    own = 0
+    for info in infos.values():
+        own |= info["agent_reason"]
+    assert own != 0 and own == infos["leader"]["reason"] & eq.FAILURES
+
+
+def test_column_frame_draws_each_follower_in_its_shade():
+    from auvpaper.env import render
+
+    env = parallel_env(render_mode="rgb_array", followers=3)
+    env.reset(seed=0)
+    image = env.render()
+    canvas = render.Canvas(env.config)
+    assert image.shape[1] == canvas.width > 480  # the area's back edge moved back for the column
+    colours = [render.LEADER, *render.follower_colours(3)]
+    assert colours[1] == render.FOLLOWER and len(set(colours)) == 4
+    for k, colour in enumerate(colours):
+        x, y = env._last.position[0, k]
+        assert tuple(image[canvas.pixel(x, y)]) == colour, COLUMN[k]
+
+
+def test_torchrl_pettingzoo_wrapper_passes_check_env_specs_with_three_followers():
+    pytest.importorskip("torchrl")
+    from torchrl.envs.libs.pettingzoo import PettingZooWrapper
+    from torchrl.envs.utils import check_env_specs
+
+    env = PettingZooWrapper(env=parallel_env(followers=3), categorical_actions=True, seed=0)
+    # TorchRL groups agents by the name before "_": the followers form one group
+    assert env.group_map == {"leader": ["leader"], "follower": COLUMN[1:]}
+    check_env_specs(env, seed=0)
+    td = env.rollout(5)
+    assert td["follower", "info", "tracking_error"].shape == (5, 3)
+    assert td["follower", "observation"].shape == (5, 3, 8)

@@ -195,3 +195,49 @@ def test_a_group_map_renames_and_regroups_agents():
         FormationTorchEnv(2, group_map={"all": ["leader"]})
     with pytest.raises(ValueError, match=r"mixes agents with different action tables .*\[5, 10\]"):
         FormationTorchEnv(2, group_map={"auvs": ["leader", "follower"]})
+
+
+# ------------------------------------------------------------------------- a column of followers
+COLUMN = ["leader", "follower_1", "follower_2", "follower_3"]
+
+
+@pytest.mark.parametrize("num_envs", [1, 16])
+def test_check_env_specs_with_three_followers(num_envs):
+    env = FormationTorchEnv(num_envs, task="dense_closure", followers=3, infos=True)
+    assert env.agents == COLUMN and env.group_map == {a: [a] for a in COLUMN}
+    check_env_specs(env, seed=0, break_when_any_done="both")
+
+
+def test_column_rollout_reports_each_follower_as_the_batch_does():
+    """One shared group for the followers: its entries are the batch's agents 1..3 in order,
+    each follower's info its own tracking error and reason bits."""
+    config = load_config(overrides={"formation": {"followers": 3}})
+    groups = {"leader": ["leader"], "followers": COLUMN[1:]}
+    env = FormationTorchEnv(4, config=config, infos=True, group_map=groups)
+    check_env_specs(env, seed=3)
+    env.set_seed(3)
+    td = env.reset()
+    core = FormationBatch(4, config=config)
+    out = core.reset(seed=3)
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        lead, follow = rng.integers(0, 5, 4), rng.integers(0, 10, (4, 3))
+        td.set(("leader", "action"), torch.from_numpy(lead[:, None]))
+        td.set(("followers", "action"), torch.from_numpy(follow))
+        nxt = env.step(td)["next"]
+        out = core.step(lead, *follow.T)
+        np.testing.assert_array_equal(nxt["followers", "observation"].numpy(),
+                                      out.obs_norm[:, 1:].astype(np.float32))
+        info = nxt["followers", "info"]
+        np.testing.assert_array_equal(info["tracking_error"][..., 0].numpy(),
+                                      out.tracking_error.astype(np.float32))
+        np.testing.assert_array_equal(info["agent_reason"][..., 0].numpy(),
+                                      out.agent_reason[:, 1:].astype(np.float32))
+        if out.done.any():
+            break
+        td = nxt
+
+
+def test_followers_argument_is_checked():
+    with pytest.raises(ValueError, match="followers argument: config key formation.followers"):
+        FormationTorchEnv(2, followers=17)

@@ -3,8 +3,9 @@
 
 North up, x to the right, to scale: the task area, the route y = 0 up to the goal line, the
 obstacles, and every vehicle as a disc with a heading tick (the leader in blue, the followers in
-red as in the figures, a darker shade down a column: ``follower_colours``). The static part is drawn once per environment (``background``); a frame
-only adds the vehicles (``frame``); ``Painter`` holds both for an environment.
+red as in the figures, a darker shade down a column: ``follower_colours``). The static part is
+drawn once per environment (``background``); a frame only adds the vehicles (``frame``);
+``Painter`` holds both for an environment.
 """
 
 from __future__ import annotations

@@ -6,11 +6,12 @@ Wired like BenchMARL's ``VmasTask``: the environment is natively batched (BenchM
 experiment seed (``FormationTorchEnv.set_seed``). ``FormationTask`` has one member per task of
 the default ``config.yaml`` (``FormationTask.ORIGINAL``, ...). A task's config (a dict, BenchMARL's
 ``task.config``) holds ``config``: a YAML file merged over the default config (or None),
-``delay_s`` (None: the config's ``world.delay_s``) and ``infos`` (log success, reason bits,
-tracking error and clearance per group).
+``delay_s`` (None: the config's ``world.delay_s``), ``followers`` (None: the config's
+``formation.followers``; groups ``leader``, ``follower_1`` ... for n > 1) and ``infos`` (log
+success, reason bits, tracking error and clearance per group).
 
     from auvpaper.marl.benchmarl_task import FormationTask
-    task = FormationTask.ORIGINAL.get_task()   # or .get_task(config={"delay_s": 0.6, ...})
+    task = FormationTask.ORIGINAL.get_task()   # or .get_task(config={"followers": 3, ...})
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from torchrl.envs import EnvBase
 from auvpaper.config import Config, load_config
 from auvpaper.marl.torchrl_env import FormationTorchEnv
 
-DEFAULT_TASK_CONFIG = {"config": None, "delay_s": None, "infos": True}
+DEFAULT_TASK_CONFIG = {"config": None, "delay_s": None, "followers": None, "infos": True}
 
 
 class FormationTaskClass(TaskClass):
@@ -47,7 +48,7 @@ class FormationTaskClass(TaskClass):
         def make() -> FormationTorchEnv:
             env = FormationTorchEnv(num_envs, task=task, config=config,
                                     delay_s=settings["delay_s"], infos=settings["infos"],
-                                    device=device)
+                                    device=device, followers=settings["followers"])
             if seed is not None:
                 env.set_seed(seed)
             return env
@@ -119,7 +120,8 @@ class PettingZooViewTaskClass(FormationTaskClass):
         settings, config, task = self._settings(continuous_actions)
         return lambda: PettingZooWrapper(
             env=parallel_env(task=task, config=config, delay_s=settings["delay_s"],
-                             render_mode="rgb_array", minimal_infos=not settings["infos"]),
+                             render_mode="rgb_array", minimal_infos=not settings["infos"],
+                             followers=settings["followers"]),
             categorical_actions=True, seed=seed, device=device, use_mask=False,
             group_map=MarlGroupMapType.ONE_GROUP_PER_AGENT)
 

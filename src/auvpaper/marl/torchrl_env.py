@@ -1,11 +1,14 @@
 """The formation task as a natively batched TorchRL environment over ``FormationBatch``.
 
 ``batch_size = [num_envs]``; by default one group per agent of the environment
-(``auvpaper.env.AGENTS``), each holding its one agent, so a group's entries have shape
-``(num_envs, 1, ...)``; ``group_map`` may put agents with the same action table together
-(``(num_envs, agents in the group, ...)``). ``(group, "observation")`` is the normalised
-[g, a, d_1..d_q] (bounds from ``equations.observation_bounds``), ``(group, "action")`` an index
-into the agent's action table (config ``actions.<agent>``), ``(group, "reward")`` the evaluation
+(``FormationBatch.agents``: "leader", "follower" with one follower, "leader", "follower_1" ...
+"follower_n" for a column of n, ``followers=`` or the config's ``formation.followers``), each
+holding its one agent, so a group's entries have shape ``(num_envs, 1, ...)``; ``group_map`` may
+put agents with the same action table together (``(num_envs, agents in the group, ...)``, e.g.
+``{"leader": ["leader"], "followers": ["follower_1", ...]}`` for one shared follower policy).
+``(group, "observation")`` is the normalised [g, a, d_1..d_q] (bounds from
+``equations.observation_bounds``), ``(group, "action")`` an index into the agent's action table
+(config ``actions.<agent's role>``), ``(group, "reward")`` the evaluation
 reward (Eq. 14-21). ``done``, ``terminated`` (failure or goal) and ``truncated``
 (``world.time_limit_steps``, exposed as ``max_steps``) are shared by the agents and sit at the
 root, shape ``(num_envs, 1)``, as in TorchRL's VMAS environments.
@@ -16,8 +19,10 @@ mask restarts only those envs, each with its next episode seed, leaving the othe
 Without ``set_seed`` the first reset draws a fresh seed (as the PettingZoo view does).
 
 With ``infos=True`` each group also gets ``(group, "info")``: ``success`` (0/1), ``reason`` (the
-bits of ``equations.REASON_NAMES``, exact in float32), ``tracking_error`` (Eq. 22, m) and the
-agent's ``clearance`` (m), all float32 so loggers can average them.
+episode's bits of ``equations.REASON_NAMES``, exact in float32), ``tracking_error`` (Eq. 22, m; a
+follower's own, the leader's the column's mean: ``agent_tracking_error``), the agent's
+``clearance`` (m) and ``agent_reason`` (the bits it met itself), all float32 so loggers can
+average them.
 
 ``_step`` is one ``FormationBatch.step`` plus one NumPy -> torch conversion per output array; no
 loop over envs.
@@ -31,12 +36,13 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from auvpaper.config import Config
-from auvpaper.env import AGENTS, FormationBatch, StepOutput
+from auvpaper.config import Config, load_config, with_followers
+from auvpaper.env import FormationBatch, StepOutput
 from auvpaper.env import equations as eq
 from auvpaper.env import render as drawing
+from auvpaper.env.pettingzoo_env import agent_tracking_error
 
-INFO_KEYS = ("success", "reason", "tracking_error", "clearance")
+INFO_KEYS = ("success", "reason", "tracking_error", "clearance", "agent_reason")
 
 
 class FormationTorchEnv(EnvBase):
@@ -51,14 +57,16 @@ class FormationTorchEnv(EnvBase):
         infos: bool = False,
         device: str | torch.device = "cpu",
         group_map: dict[str, list[str]] | None = None,
+        followers: int | None = None,
     ) -> None:
+        config = with_followers(config if config is not None else load_config(), followers)
         batch = FormationBatch(num_envs, task=task, config=config, delay_s=delay_s)
         super().__init__(batch_size=torch.Size([batch.num_envs]), device=device)
         self.batch = batch
         self.config = batch.config
         self.task = task
         self.infos = bool(infos)
-        self.agents = list(AGENTS)
+        self.agents = list(batch.agents)
         self.group_map = _checked_group_map(group_map, self.agents, batch.num_actions)
         # agent indices of each group, in the (N, A, ...) arrays of StepOutput
         self._members = {g: [self.agents.index(a) for a in m] for g, m in self.group_map.items()}
@@ -183,10 +191,10 @@ class FormationTorchEnv(EnvBase):
 
     def _info(self, out: StepOutput) -> torch.Tensor:
         """(N, A, len(INFO_KEYS)) float32 numeric infos, in ``INFO_KEYS`` order."""
-        shared = np.stack([out.success, out.reason, out.tracking_error[:, 0]], axis=-1)  # (N, 3)
-        values = np.concatenate(
-            [np.broadcast_to(shared[:, None, :], (*out.clearance.shape, 3)),
-             out.clearance[..., None]], axis=-1)
+        shape = out.clearance.shape  # (N, A)
+        values = np.stack([np.broadcast_to(out.success[:, None], shape),
+                           np.broadcast_to(out.reason[:, None], shape),
+                           agent_tracking_error(out), out.clearance, out.agent_reason], axis=-1)
         return torch.from_numpy(values.astype(np.float32))
 
 
