@@ -41,6 +41,15 @@ def test_bench_env_json(capsys):
     assert data["num_envs"] == 8 and data["agent_steps_per_s"] > 0
 
 
+def test_bench_env_times_each_column_length_in_agent_steps(capsys):
+    data = run_json(capsys, "bench", "env", "--num-envs", "4", "--steps", "5", "--followers", "1",
+                    "3", "--json")
+    assert [(r["followers"], r["agents"]) for r in data] == [(1, 2), (3, 4)]
+    for r in data:
+        assert r["agent_steps_per_s"] == pytest.approx(r["agents"] * r["env_steps_per_s"])
+        assert r["us_per_agent_step"] == pytest.approx(1e6 / r["agent_steps_per_s"])
+
+
 def test_bench_env_torchrl_json(capsys):
     """The raw batch, the TorchRL env and the PettingZooWrapper path side by side (optional)."""
     pytest.importorskip("torchrl", reason="optional: pip install -e '.[benchmarl]'")

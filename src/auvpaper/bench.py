@@ -17,54 +17,59 @@ def _warm_up(env: FormationBatch) -> None:
     """Compile or load every kernel (one step and a reset of all rows) so timing excludes it."""
     zeros = np.zeros(env.num_envs, dtype=np.int64)
     env.reset(seed=0)
-    env.step(zeros, zeros)
+    env.step(*[zeros] * env.num_agents)
     env.reset_done(rows=np.ones(env.num_envs, dtype=bool))
+
+
+def _random_actions(num_actions, steps: int, num_envs: int, seed: int) -> list[np.ndarray]:
+    """(steps, num_envs) uniformly random action indices per agent (every benchmark's draws)."""
+    rng = np.random.default_rng(seed)
+    return [rng.integers(0, k, size=(steps, num_envs)) for k in num_actions]
 
 
 def bench_env(
     config: Config, num_envs: int, steps: int, task: str = "original", seed: int = 0
 ) -> dict:
-    """Time ``steps`` control steps of ``num_envs`` episodes with uniformly random actions.
+    """Time ``steps`` control steps of ``num_envs`` episodes with uniformly random actions, for
+    the config's column (``formation.followers``).
 
     Each step is the full ``FormationBatch.step`` (8 physics substeps, sensors, observations,
     rewards, terminations) followed by ``reset_done`` of the finished rows, as a training loop does.
-    One agent-step = one vehicle advanced one control period with its observation and reward.
+    One env-step = one row advanced one control period; one agent-step = one vehicle advanced one
+    control period with its observation and reward (env-steps x agents), so the time per
+    agent-step shows whether the cost per vehicle grows with the column's length.
     The kernels are single-threaded (numba without ``parallel``); compilation is excluded.
     """
     env = FormationBatch(num_envs, task=task, config=config)
-    rng = np.random.default_rng(seed)
-    lead = rng.integers(0, env.num_actions[0], size=(steps, num_envs))
-    follow = rng.integers(0, env.num_actions[1], size=(steps, num_envs))
+    actions = _random_actions(env.num_actions, steps, num_envs, seed)
     _warm_up(env)
     env.reset(seed=seed)
-    agent_steps = 0
+    env_steps = 0
     episodes = 0
     start = time.perf_counter()
     for k in range(steps):
-        out = env.step(lead[k], follow[k])
-        agent_steps += 2 * int(out.active.sum())
+        out = env.step(*(a[k] for a in actions))
+        env_steps += int(out.active.sum())
         finished = int(out.done.sum())
         episodes += finished
         if finished:
             env.reset_done()
     seconds = time.perf_counter() - start
+    agent_steps = env_steps * env.num_agents
     return {
         "num_envs": num_envs,
         "steps": steps,
         "task": task,
+        "followers": env.num_agents - 1,
+        "agents": env.num_agents,
         "agent_steps": agent_steps,
         "episodes_finished": episodes,
         "seconds": seconds,
         "agent_steps_per_s": agent_steps / seconds,
-        "env_steps_per_s": agent_steps / 2 / seconds,
+        "env_steps_per_s": env_steps / seconds,
+        "us_per_agent_step": 1e6 * seconds / agent_steps,
         "threads": 1,
     }
-
-
-def _random_actions(num_actions, steps: int, num_envs: int, seed: int) -> list[np.ndarray]:
-    """(steps, num_envs) uniformly random action indices per agent, drawn as ``bench_env`` does."""
-    rng = np.random.default_rng(seed)
-    return [rng.integers(0, k, size=(steps, num_envs)) for k in num_actions]
 
 
 def bench_torchrl(
@@ -113,12 +118,14 @@ def bench_pettingzoo_wrapper(
     envs stepped one after another. One thread."""
     import torch
     from torchrl.envs.libs.pettingzoo import PettingZooWrapper
+    from torchrl.envs.utils import MarlGroupMapType
 
     from auvpaper.env.pettingzoo_env import parallel_env
 
     torch.set_num_threads(1)
     view = parallel_env(task=task, config=config, minimal_infos=minimal_infos)
-    env = PettingZooWrapper(env=view, categorical_actions=True, seed=seed)
+    env = PettingZooWrapper(env=view, categorical_actions=True, seed=seed,
+                            group_map=MarlGroupMapType.ONE_GROUP_PER_AGENT)
     actions = [torch.from_numpy(a).unsqueeze(-1) for a in
                _random_actions([view.action_space(a).n for a in view.possible_agents],
                                steps, 1, seed)]

@@ -7,7 +7,7 @@ import json
 import os
 import sys
 
-from auvpaper.config import ConfigError, load_config
+from auvpaper.config import ConfigError, load_config, with_followers
 
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:
@@ -37,16 +37,26 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
     cfg = load_config(args.config)
     sizes = [args.num_envs] if args.num_envs else list(cfg.bench.num_envs)
     steps = args.steps or cfg.bench.steps
+    configs = [with_followers(cfg, n, "--followers") for n in
+               (args.followers or [cfg.formation.followers])]
     if args.torchrl:
-        return _bench_torchrl(cfg, sizes, steps, args)
-    results = [bench_env(cfg, n, steps, task=args.task) for n in sizes]
+        if len(configs) > 1:
+            print("auvpaper bench env --torchrl times one column length: pass one --followers",
+                  file=sys.stderr)
+            return 2
+        return _bench_torchrl(configs[0], sizes, steps, args)
+    results = [bench_env(c, n, steps, task=args.task) for c in configs for n in sizes]
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results))
         return 0
-    print(f"{'num_envs':>9} {'agent-steps/s':>14} {'ms/step':>9}  (task {args.task}, one thread)")
+    print(f"task {args.task}, {steps} steps, one thread, random actions, finished rows reset; "
+          "an agent-step is one vehicle's control period")
+    print(f"{'followers':>9} {'num_envs':>9} {'steps/s':>11} {'agent-steps/s':>14} "
+          f"{'us/agent-step':>14} {'ms/step':>9} {'episodes':>9}")
     for r in results:
-        print(f"{r['num_envs']:>9} {r['agent_steps_per_s']:>14,.0f} "
-              f"{1e3 * r['seconds'] / r['steps']:>9.3f}")
+        print(f"{r['followers']:>9} {r['num_envs']:>9} {r['env_steps_per_s']:>11,.0f} "
+              f"{r['agent_steps_per_s']:>14,.0f} {r['us_per_agent_step']:>14.3f} "
+              f"{1e3 * r['seconds'] / r['steps']:>9.3f} {r['episodes_finished']:>9}")
     return 0
 
 
@@ -70,12 +80,13 @@ def _bench_torchrl(cfg, sizes: list[int], steps: int, args: argparse.Namespace) 
     wrapper = {m: bench_pettingzoo_wrapper(cfg, steps, task=args.task, minimal_infos=m)
                ["env_steps_per_s"] for m in (False, True)}
     if args.json:
-        print(json.dumps({"task": args.task, "steps": steps, "threads": 1, "sizes": rows,
+        print(json.dumps({"task": args.task, "followers": cfg.formation.followers,
+                          "steps": steps, "threads": 1, "sizes": rows,
                           "pettingzoo_wrapper_env_steps_per_s": wrapper[False],
                           "pettingzoo_wrapper_minimal_infos_env_steps_per_s": wrapper[True]}))
         return 0
-    print(f"env-steps/s (task {args.task}, {steps} steps, one thread, random actions, finished "
-          "envs reset as collectors do)")
+    print(f"env-steps/s (task {args.task}, {cfg.formation.followers} follower(s), {steps} steps, "
+          "one thread, random actions, finished envs reset as collectors do)")
     print(f"{'num_envs':>9} {'raw batch':>11} {'TorchRL env':>12} {'TorchRL/raw':>12}")
     for r in rows:
         raw, trl = r["raw_env_steps_per_s"], r["torchrl_env_steps_per_s"]
@@ -193,6 +204,8 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--num-envs", type=int, help="parallel episodes (default: bench.num_envs)")
     env.add_argument("--steps", type=int, help="control steps to time (default: bench.steps)")
     env.add_argument("--task", default="original")
+    env.add_argument("--followers", type=int, nargs="+", help="column lengths n to time, e.g. "
+                     "1 2 3 4 (default: formation.followers)")
     env.add_argument("--torchrl", action="store_true", help="also time the batched TorchRL env "
                      "and TorchRL's PettingZooWrapper path (needs the benchmarl extra)")
     _config_and_json(env, "print JSON")
