@@ -22,7 +22,7 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ["vehicle_calibration", "scenarios", "fig08", "scores", "fig09", "fig10", "fig12",
-           "fig14", "robustness"]
+           "fig14", "robustness", "columns", "columns_trajectories"]
 
 
 def block(readme: str, name: str, text: str) -> str:
@@ -163,6 +163,36 @@ def robustness_block(run: Path) -> str:
     return "\n".join(lines)
 
 
+def columns_block(run: Path) -> str:
+    """Zero-shot columns: the formation's success per column length and, in the longest, the
+    tracking error per position and its slope down the column (all tasks, 95 % CIs)."""
+    t = pd.read_csv(run / "results/columns/table.csv")
+    t = t[t.task == "all"]
+    s = pd.read_csv(run / "results/columns/slopes.csv")
+    lengths = sorted(t.followers.unique())
+    longest = max(lengths)
+    lines = ["![zero-shot columns](docs/columns.png)", "",
+             "All tasks, mean over seeds [95 % bootstrap CI] (`results/columns/table.csv`, "
+             "`slopes.csv`): the formation's success rate with n followers; in the column of "
+             f"{longest}, each position's mean tracking error e_t and the slope of e_t per "
+             "position (grows: yes when its CI lies above 0, no when below, else open).", "",
+             "| method | " + " | ".join(f"success, n = {n}" for n in lengths)
+             + f" | e_t by position (n = {longest}) | slope per position | grows |",
+             "|---|" + "---:|" * len(lengths) + "---|---:|---|"]
+    for method, g in t.groupby("method", sort=False):
+        first = g[g.position == 1].set_index("followers")
+        cells = [f"{100 * first.loc[n, 'success_rate']:.1f} % "
+                 f"[{100 * first.loc[n, 'success_rate_low']:.0f}, "
+                 f"{100 * first.loc[n, 'success_rate_high']:.0f}]" for n in lengths]
+        errors = g[g.followers == longest].sort_values("position").mean_tracking_error
+        r = s[(s.method == method) & (s.followers == longest)].iloc[0]
+        lines.append(f"| {method} | " + " | ".join(cells)
+                     + f" | {' / '.join(f'{e:.3f}' for e in errors)} | "
+                     f"{r.slope_per_position:+.3f} [{r.low:+.3f}, {r.high:+.3f}] | "
+                     f"{'yes' if r.low > 0 else 'no: it falls' if r.high < 0 else 'open'} |")
+    return "\n".join(lines)
+
+
 def bench_block(run: Path, wall: str) -> str:
     rules = pd.read_csv(run / "results/benchmarks_per_rule.csv")
     lines = [f"The whole pipeline, `snakemake --cores 2` from a fresh clone on this machine "
@@ -198,6 +228,7 @@ def main() -> None:
     blocks = {"table3": (run / "results/table3.md").read_text(), "experts": experts_block(run),
               "expert_spread": expert_spread_block(run), "training": training_block(run),
               "claims": claims_block(run), "robustness": robustness_block(run),
+              "columns": columns_block(run),
               "bench": bench_block(run, wall)}
     for name, text in blocks.items():  # each block lives in one page: the README or a docs page
         holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]

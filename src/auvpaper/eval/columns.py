@@ -22,7 +22,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Config, deep_merge, from_dict
+from auvpaper.config import Config, with_followers
 from auvpaper.data.demos import write_demos
 from auvpaper.env import equations as eq
 from auvpaper.eval.evaluate import mean_tracking_error
@@ -36,14 +36,6 @@ ALL_TASKS = "all"  # the task label of the mean over the evaluation tasks
 METRICS = ("success_rate", "collision_rate", "failure_rate", "mean_tracking_error",
            "mean_distance_error")
 EXAMPLE_TASKS = ("continuous", "dense_closure")  # the trajectories figure's tasks (like Fig 12)
-
-
-def column_config(config: Config, followers: int) -> Config:
-    """The study's config with a column of ``followers`` (formation.followers)."""
-    if followers == config.formation.followers:
-        return config
-    data = deep_merge(config.merged, {"formation": {"followers": int(followers)}})
-    return from_dict(data, source=f"{config.source} with formation.followers = {followers}")
 
 
 def position_metrics(e: Episode, position: int, distance_target: float) -> dict[str, float]:
@@ -65,7 +57,7 @@ def evaluate_column(config: Config, followers: int,
     ``followers``; with ``examples``, episode 0 of each method's first seed on the
     ``EXAMPLE_TASKS`` is written there (HDF5, the demonstration layout, one file)."""
     c, ev = config.columns, config.evaluation
-    world = column_config(config, followers)
+    world = with_followers(config, followers, "config key columns.followers")
     runs = sorted(policies)
     stacked = stack_runs([column_policy(world, policies[r]).state_dict() for r in runs])
     model = policy_from_state(world, stacked, "the final policies as a column", runs=len(runs))
