@@ -78,8 +78,8 @@ def test_discriminator_kernel_matches_autograd():
     counts and diagnostics; a run with no steps is untouched by both."""
     kernel = Discriminators(8, (5, 10) * RUNS, (16, 16), generator=torch.Generator().manual_seed(9))
     reference = copy.deepcopy(kernel)
-    opt_k = StackedAdam(kernel.parameters(), RUNS, 1e-3, eps=1e-8)
-    opt_r = StackedAdam(reference.parameters(), RUNS, 1e-3, eps=1e-8)
+    opt_k = StackedAdam(kernel.parameters(), RUNS, 1e-3, eps=1e-8, agents=AGENTS)
+    opt_r = StackedAdam(reference.parameters(), RUNS, 1e-3, eps=1e-8, agents=AGENTS)
     gens_k = [torch.Generator().manual_seed(j) for j in range(RUNS)]
     gens_r = [torch.Generator().manual_seed(j) for j in range(RUNS)]
     samplers_k, samplers_r = [_Sampler(g) for g in gens_k], [_Sampler(g) for g in gens_r]

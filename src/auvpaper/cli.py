@@ -163,8 +163,9 @@ def _cmd_demos_inspect(args: argparse.Namespace) -> int:
         return 0
     print(f"{info['file']}: {info['episodes']} episodes, {info['steps']} steps, "
           f"success rate {info['success_rate']:.2f}")
+    width = max(8, *(len(agent) for agent in info["agents"]))
     for agent, a in info["agents"].items():
-        print(f"  {agent:8s} return {a['mean_return']:7.1f} +- {a['std_return']:5.1f}, "
+        print(f"  {agent:{width}s} return {a['mean_return']:7.1f} +- {a['std_return']:5.1f}, "
               f"obstacle detected in {100 * a['obstacle_share']:.1f} % of pairs")
     for key, value in info["attrs"].items():
         print(f"  {key}: {value}")

@@ -1,4 +1,5 @@
-"""Demonstration files (HDF5, Minari-shaped, two agents): write, validate, read, inspect.
+"""Demonstration files (HDF5, Minari-shaped, one group per agent): write, validate, read,
+inspect.
 
 Layout (``FORMAT`` version ``FORMAT_VERSION``):
 
@@ -7,7 +8,7 @@ Layout (``FORMAT`` version ``FORMAT_VERSION``):
                            std_returns, success_rate, config_sha256, seed, git_commit,
                            package_version, plus caller metadata (e.g. selection, checkpoints)
     /config                the resolved configuration (JSON text)
-    /episode_{i}           attrs: id, seed, total_steps, success, returns (leader, follower)
+    /episode_{i}           attrs: id, seed, total_steps, success, returns (one per agent)
         observations/{agent}       (T+1, 2+q) raw [g, a, d_1..d_q]
         actions/{agent}            (T,) int, index into the agent's action table
         rewards/{agent}            (T,) evaluation rewards
@@ -17,6 +18,8 @@ Layout (``FORMAT`` version ``FORMAT_VERSION``):
         headings/{agent}           (T+1,) rad
         obstacle_detected/{agent}  (T,) bool: some sector of o_t reads < range
 
+``agents`` names the formation's agents in order (``leader``, then ``follower`` or
+``follower_1`` ... ``follower_n``, as ``Config.agents``); readers take the names from it.
 Per-step arrays are gzip-compressed with the shuffle filter. A file is written to a temporary
 name and renamed when complete.
 """
@@ -34,7 +37,7 @@ import h5py
 import numpy as np
 
 from auvpaper import __version__
-from auvpaper.config import AGENTS, Config
+from auvpaper.config import AGENTS, Config, agent_role  # noqa: F401 (AGENTS re-exported)
 from auvpaper.io import atomic_path
 
 FORMAT = "auvpaper-demonstrations"
@@ -58,20 +61,25 @@ def git_commit() -> str:
 def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: int,
                 metadata: dict[str, Any] | None = None) -> None:
     """Write rolled-out episodes (``auvpaper.rl.rollout.Episode`` with traces) to ``path``."""
-    rng = config.sensors.range
-    returns = np.array([e.returns for e in episodes]).reshape(-1, 2)
+    rng, agents = config.sensors.range, config.agents
+    for e in episodes:
+        if len(e.returns) != len(agents):
+            raise ValueError(f"episode {e.index} has {len(e.returns)} agents, but the config's "
+                             f"formation has {len(agents)} {agents} (config key formation)")
+    returns = np.array([e.returns for e in episodes]).reshape(-1, len(agents))
     with atomic_path(path) as tmp, h5py.File(tmp, "w", track_order=True) as f:
         f.attrs["format"] = FORMAT
         f.attrs["format_version"] = FORMAT_VERSION
-        f.attrs["agents"] = list(AGENTS)
+        f.attrs["agents"] = list(agents)
         obs_size = 2 + config.sensors.sectors
         f.attrs["observation_spaces"] = json.dumps(
             {a: {"type": "Box", "shape": [obs_size], "fields": ["g", "a"] + [
                 f"d{k + 1}" for k in range(config.sensors.sectors)], "raw": True}
-             for a in AGENTS})
+             for a in agents})
         f.attrs["action_spaces"] = json.dumps(
-            {a: {"type": "Discrete", "n": len(getattr(config.actions, a)),
-                 "names": [x.name for x in getattr(config.actions, a)]} for a in AGENTS})
+            {a: {"type": "Discrete", "n": len(getattr(config.actions, agent_role(a))),
+                 "names": [x.name for x in getattr(config.actions, agent_role(a))]}
+             for a in agents})
         f.attrs["total_episodes"] = len(episodes)
         f.attrs["total_steps"] = int(sum(e.length for e in episodes))
         f.attrs["mean_returns"] = returns.mean(axis=0)
@@ -93,7 +101,7 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
             g.attrs["returns"] = e.returns
             g.attrs["reasons"] = ",".join(e.reasons)
             t = e.trace
-            for k, agent in enumerate(AGENTS):
+            for k, agent in enumerate(agents):
                 obs = t["obs"][k]
                 data = {
                     "observations": obs,
@@ -112,7 +120,8 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
 
 @dataclass
 class Demonstrations:
-    """Demonstration pairs per agent, flattened over episodes (raw observations)."""
+    """Demonstration pairs per agent, flattened over episodes (raw observations); the dicts
+    hold the agents in the file's order."""
 
     path: Path
     obs: dict[str, np.ndarray]  # agent -> (M, 2+q), the o_t of each (o_t, a_t) pair
@@ -120,10 +129,15 @@ class Demonstrations:
     rewards: dict[str, np.ndarray]  # agent -> (M,)
     obstacle_detected: dict[str, np.ndarray]  # agent -> (M,) bool
     episode: np.ndarray  # (M,) episode id of each pair
-    returns: np.ndarray  # (E, 2)
+    returns: np.ndarray  # (E, A)
     success: np.ndarray  # (E,)
     lengths: np.ndarray  # (E,)
     attrs: dict[str, Any]
+
+    @property
+    def agents(self) -> tuple[str, ...]:
+        """The agents, leader first (the file's ``agents`` attribute)."""
+        return tuple(self.obs)
 
 
 def _plain(value: Any) -> Any:
@@ -147,6 +161,15 @@ def _open(path: Path) -> h5py.File:
                             f"(truncated or corrupt?): {exc}") from None
 
 
+def _agents(f: h5py.File, path: Path) -> tuple[str, ...]:
+    """The agent names of the file's ``agents`` attribute, leader first."""
+    agents = tuple(str(a) for a in _plain(f.attrs.get("agents", [])))
+    if not agents or agents[0] != "leader":
+        raise DemoFileError(f"{path}: attribute /agents is {list(agents)!r}, expected the "
+                            "leader first and then the followers")
+    return agents
+
+
 def load_demos(path: str | os.PathLike) -> Demonstrations:
     """Read and validate a demonstration file; errors name the file and the HDF5 path."""
     path = Path(path)
@@ -161,14 +184,15 @@ def load_demos(path: str | os.PathLike) -> Demonstrations:
         names = sorted((k for k in f if k.startswith("episode_")), key=lambda k: int(k[8:]))
         if not names:
             raise DemoFileError(f"{path}: no /episode_* groups")
-        cols: dict[str, dict[str, list]] = {n: {a: [] for a in AGENTS}
+        agents = _agents(f, path)
+        cols: dict[str, dict[str, list]] = {n: {a: [] for a in agents}
                                             for n in ("obs", "actions", "rewards", "det")}
         ep_ids, returns, success, lengths = [], [], [], []
         for name in names:
             g = f[name]
             arrays = {}
             for key in PER_STEP:
-                for agent in AGENTS:
+                for agent in agents:
                     hpath = f"/{name}/{key}/{agent}"
                     if hpath not in f:
                         raise DemoFileError(f"{path}: missing dataset {hpath}")
@@ -178,7 +202,7 @@ def load_demos(path: str | os.PathLike) -> Demonstrations:
                         raise DemoFileError(f"{path}: dataset {hpath} cannot be read "
                                             f"(corrupt?): {exc}") from None
             steps = len(arrays["actions", "leader"])
-            for agent in AGENTS:
+            for agent in agents:
                 obs = arrays["observations", agent]
                 if obs.shape[0] != steps + 1:
                     raise DemoFileError(f"{path}: /{name}/observations/{agent} has "
@@ -194,10 +218,10 @@ def load_demos(path: str | os.PathLike) -> Demonstrations:
         attrs = {k: _plain(v) for k, v in f.attrs.items()}
     return Demonstrations(
         path=path,
-        obs={a: np.concatenate(cols["obs"][a]) for a in AGENTS},
-        actions={a: np.concatenate(cols["actions"][a]).astype(np.int64) for a in AGENTS},
-        rewards={a: np.concatenate(cols["rewards"][a]) for a in AGENTS},
-        obstacle_detected={a: np.concatenate(cols["det"][a]).astype(bool) for a in AGENTS},
+        obs={a: np.concatenate(cols["obs"][a]) for a in agents},
+        actions={a: np.concatenate(cols["actions"][a]).astype(np.int64) for a in agents},
+        rewards={a: np.concatenate(cols["rewards"][a]) for a in agents},
+        obstacle_detected={a: np.concatenate(cols["det"][a]).astype(bool) for a in agents},
         episode=np.concatenate(ep_ids),
         returns=np.array(returns),
         success=np.array(success),
@@ -219,10 +243,10 @@ def inspect(path: str | os.PathLike) -> dict:
                 "std_return": float(d.returns[:, k].std()),
                 "obstacle_share": float(d.obstacle_detected[a].mean()),
             }
-            for k, a in enumerate(AGENTS)
+            for k, a in enumerate(d.agents)
         },
         "success_rate": float(d.success.mean()),
         "attrs": {k: v for k, v in d.attrs.items() if k in (
             "selection", "seed", "config_sha256", "git_commit", "package_version",
-            "leader_checkpoint_episode", "follower_checkpoint_episode", "greedy")},
+            "greedy", *(f"{a}_checkpoint_episode" for a in d.agents))},
     }

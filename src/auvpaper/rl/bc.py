@@ -1,4 +1,5 @@
-"""Behaviour cloning: each AUV's actor fitted by cross-entropy to its expert's actions.
+"""Behaviour cloning: each AUV's actor (every agent of the formation) fitted by cross-entropy to
+its expert's actions.
 
 The simplest imitation baseline the paper names. After every epoch the policy is rolled out for
 ``bc.eval_episodes`` episodes; those evaluation-reward returns form its learning curve, in the
@@ -16,14 +17,14 @@ import torch
 
 from auvpaper import __version__
 from auvpaper.config import Config
-from auvpaper.data.demos import AGENTS, Demonstrations
+from auvpaper.data.demos import DemoFileError, Demonstrations
 from auvpaper.env.equations import normalise, observation_scale
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.policy import build_policy, policy_meta
 from auvpaper.rl.rollout import rollout
-from auvpaper.rl.train import CURVE_COLUMNS
+from auvpaper.rl.train import curve_columns
 
 EVAL_SEED_STRIDE = 1000  # epoch e of seed s is evaluated on rollout seed 1000 s + e: distinct for
 # fewer than 1000 epochs, and apart from other seeds' evaluation episodes
@@ -53,10 +54,14 @@ def accuracy(model: ActorCritic, obs: torch.Tensor, actions: torch.Tensor) -> np
 
 
 def demo_tensors(config: Config, demos: Demonstrations) -> tuple[torch.Tensor, torch.Tensor]:
+    """Normalised observations (A, M, o) and actions (A, M) of the config's agents."""
+    if demos.agents != config.agents:
+        raise DemoFileError(f"{demos.path} demonstrates agents {demos.agents}, but the config's "
+                            f"formation has {config.agents} (config key formation)")
     scale = observation_scale(config)
     obs = torch.stack([torch.as_tensor(normalise(demos.obs[a], scale[k]), dtype=torch.float32)
-                       for k, a in enumerate(AGENTS)])
-    actions = torch.stack([torch.as_tensor(demos.actions[a]) for a in AGENTS])
+                       for k, a in enumerate(config.agents)])
+    actions = torch.stack([torch.as_tensor(demos.actions[a]) for a in config.agents])
     return obs, actions
 
 
@@ -81,8 +86,8 @@ def train_bc(config: Config, demos: Demonstrations, seed: int, out_dir: str | Pa
         for e in episodes:
             env_steps += e.length
             rows.append([run, seed, len(rows) + 1, env_steps, time.perf_counter() - start,
-                         e.returns[0], e.returns[1], e.length, e.success])
-    frame = pd.DataFrame(rows, columns=CURVE_COLUMNS)
+                         *e.returns, e.length, e.success])
+    frame = pd.DataFrame(rows, columns=curve_columns(config.agents))
     meta = {"run": run, "seed": seed, "episodes": len(frame), "package_version": __version__,
             "config_sha256": config.sha256(),
             "train_accuracy": accuracy(model, obs, actions).tolist(),

@@ -1,7 +1,8 @@
 """MAGAIL's per-AUV discriminators (paper §3.2, Algorithm 1; SPEC §7 and E3).
 
 D_i(o, a) is the probability that a pair (normalised observation, one-hot action) comes from the
-expert. Both AUVs' discriminators are separate networks evaluated in one batched call. They are
+expert. Each AUV of the formation has its own discriminator; they are separate networks evaluated
+in one batched call. They are
 trained with Adam on binary cross-entropy (expert 1, policy 0), and the policy's reward is
 
     r = -log(1 - D) = softplus(logit)        (Eq. 11 with E3's labels)
@@ -24,7 +25,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from auvpaper.data.demos import AGENTS, DemoFileError, Demonstrations
+from auvpaper.data.demos import DemoFileError, Demonstrations
 from auvpaper.env.equations import normalise
 from auvpaper.rl import kernels
 from auvpaper.rl.networks import BatchedMLP, active_rows
@@ -73,10 +74,12 @@ class Discriminators(nn.Module):
 
 
 class ExpertSampler:
-    """Draws expert pairs for the discriminator batches, per agent.
+    """Draws expert pairs for the discriminator batches, per agent (the demonstrations' agents,
+    whose rows of ``obs_scale`` normalise them).
 
     ``balanced`` (the paper's method, §3.2): equal numbers from the pairs where an obstacle is
-    detected (some sector < range) and from those where none is; ``uniform``: original MAGAIL.
+    detected (some sector < range) and from those where none is, for each agent on its own;
+    ``uniform``: original MAGAIL.
     """
 
     def __init__(self, demos: Demonstrations, obs_scale: np.ndarray, mode: str,
@@ -86,7 +89,10 @@ class ExpertSampler:
         self.mode = mode
         self.generator = generator
         self.obs, self.actions, self.groups = [], [], []
-        for k, agent in enumerate(AGENTS):
+        if len(demos.agents) != len(obs_scale):
+            raise DemoFileError(f"{demos.path}: demonstrations of {len(demos.agents)} agents "
+                                f"{demos.agents}, but the formation has {len(obs_scale)}")
+        for k, agent in enumerate(demos.agents):
             obs = torch.as_tensor(normalise(demos.obs[agent], obs_scale[k]), dtype=torch.float32)
             self.obs.append(obs)
             self.actions.append(torch.as_tensor(demos.actions[agent]))

@@ -1,13 +1,17 @@
 """Expert selection (SPEC §7): pick optimal and sub-optimal policies among the training snapshots.
 
-Each snapshot is measured per agent, with the other agent running the final expert, by its mean
+Each snapshot is measured per agent, with the other agents running the final expert, by its mean
 evaluation return over ``experts.select_episodes`` episodes. For each selection the
 ``experts.pair_candidates`` best snapshots of each agent (highest return for the optimal one,
-closest to the target for the sub-optimal one) are paired every way, each pair is rolled out
-jointly, and the pair with the smallest miss is chosen: the summed shortfall below the optimal
-targets, or the summed distance from the sub-optimal targets, in units of the target. Pairing
-matters because a leader and a follower from different snapshots were not trained together.
-``selection.csv`` records the joint returns of both choices.
+closest to the target for the sub-optimal one) are combined every way (one snapshot per agent),
+each combination is rolled out jointly, and the one with the smallest miss is chosen: the summed
+shortfall below the optimal targets, or the summed distance from the sub-optimal targets, in
+units of the target. Combining matters because agents from different snapshots were not trained
+together. ``selection.csv`` records the joint returns of both choices.
+
+The targets (``experts.targets.optimal/suboptimal``) are (leader, follower) return pairs: in a
+formation of n followers every follower is ranked and scored against the follower target. The
+joint rollouts grow as ``pair_candidates`` ** (1 + n).
 """
 
 from __future__ import annotations
@@ -20,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import AGENTS, Config
+from auvpaper.config import Config, agent_role
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic, combine_agents, stack_runs
@@ -35,15 +39,33 @@ SELECTION_COLUMNS = ["selection", "agent", "checkpoint_episode", "mean_return", 
 @dataclass(frozen=True)
 class Choice:
     selection: str  # "optimal" or "suboptimal"
-    leader_episode: int
-    follower_episode: int
+    episodes: tuple[int, ...]  # the chosen snapshot of each agent, leader first
+
+    @property
+    def leader_episode(self) -> int:
+        return self.episodes[0]
+
+    @property
+    def follower_episode(self) -> int:
+        """The follower's snapshot (a formation of one follower)."""
+        if len(self.episodes) != 2:
+            raise ValueError(f"the {self.selection} choice has {len(self.episodes) - 1} "
+                             "followers: use Choice.episodes")
+        return self.episodes[1]
 
 
-def pair_model(config: Config, snapshots: dict[int, dict], leader_episode: int,
-               follower_episode: int) -> ActorCritic:
-    """The leader of one snapshot with the follower of another."""
-    state = combine_agents([snapshots[leader_episode], snapshots[follower_episode]], [0, 1])
-    return policy_from_state(config, state, f"snapshots {leader_episode}/{follower_episode}")
+def agent_targets(config: Config, selection: str) -> tuple[float, ...]:
+    """Each agent's target return of a selection: the leader's, or the follower's for every
+    follower (``experts.targets`` are (leader, follower) pairs)."""
+    leader, follower = getattr(config.experts.targets, selection)
+    return tuple(leader if agent_role(a) == "leader" else follower for a in config.agents)
+
+
+def pair_model(config: Config, snapshots: dict[int, dict], *episodes: int) -> ActorCritic:
+    """The policy whose agent k is agent k of snapshot ``episodes[k]`` (e.g. the leader of one
+    snapshot with the follower of another)."""
+    state = combine_agents([snapshots[e] for e in episodes], list(range(len(episodes))))
+    return policy_from_state(config, state, "snapshots " + "/".join(map(str, episodes)))
 
 
 def load_snapshots(path: str | Path, config: Config | None = None) -> dict[int, dict]:
@@ -54,12 +76,13 @@ def load_snapshots(path: str | Path, config: Config | None = None) -> dict[int, 
     return {int(s["episode"]): s["model"] for s in data["snapshots"]}
 
 
-def evaluate_pairs(config: Config, snapshots: dict[int, dict], pairs: list[tuple[int, int]],
+def evaluate_pairs(config: Config, snapshots: dict[int, dict], pairs: list[tuple[int, ...]],
                    seed: int) -> list[dict]:
-    """The summary of each (leader, follower) snapshot pair rolled out jointly for
-    ``experts.select_episodes`` episodes, all pairs in one batch (the same episodes for each)."""
-    states = [combine_agents([snapshots[leader], snapshots[follower]], [0, 1])
-              for leader, follower in pairs]
+    """The summary of each combination (one snapshot episode per agent, leader first) rolled out
+    jointly for ``experts.select_episodes`` episodes, all in one batch (the same episodes for
+    each)."""
+    states = [combine_agents([snapshots[e] for e in pair], list(range(len(pair))))
+              for pair in pairs]
     model = policy_from_state(config, stack_runs(states), "snapshots", runs=len(pairs))
     e = config.experts
     return [summarise(eps) for eps in
@@ -85,15 +108,22 @@ def miss(returns: np.ndarray, targets, selection: str) -> float:
     return float(np.sum(np.abs(off) / np.abs(targets)))
 
 
-def choose_pair(ranked: dict[str, list[int]], evaluate, targets, selection: str,
-                candidates: int) -> tuple[int, int]:
-    """The (leader, follower) pair among the top ``candidates`` of each agent with the least miss.
+def combinations(ranked: dict[str, list[int]], candidates: int):
+    """Every choice of one of the top ``candidates`` snapshots per agent (in ``ranked``'s agent
+    order), in rank order."""
+    return itertools.product(*(r[:candidates] for r in ranked.values()))
 
-    ``evaluate(pair)`` rolls the pair out jointly and returns its (leader, follower) mean returns.
-    Ties go to the first pair in rank order.
+
+def choose_pair(ranked: dict[str, list[int]], evaluate, targets, selection: str,
+                candidates: int) -> tuple[int, ...]:
+    """The combination of the top ``candidates`` of each agent (one snapshot per agent, in
+    ``ranked``'s order: the leader, then the followers) with the least miss.
+
+    ``evaluate(pair)`` rolls the combination out jointly and returns its mean returns per agent.
+    Ties go to the first combination in rank order.
     """
     best, best_pair = np.inf, None
-    for pair in itertools.product(ranked["leader"][:candidates], ranked["follower"][:candidates]):
+    for pair in combinations(ranked, candidates):
         m = miss(evaluate(pair), targets, selection)
         if m < best:
             best, best_pair = m, pair
@@ -108,14 +138,16 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
     final = max(snaps)
     seed = e.select_seed
     # every snapshot of each agent beside the other agent's final snapshot, in one batch
-    measured = [(episode, k) for episode in sorted(snaps) for k in range(len(AGENTS))]
-    pairs = [(episode, final) if k == 0 else (final, episode) for episode, k in measured]
+    agents = config.agents
+    measured = [(episode, k) for episode in sorted(snaps) for k in range(len(agents))]
+    pairs = [tuple(episode if i == k else final for i in range(len(agents)))
+             for episode, k in measured]
     rows = []
     for (episode, k), s in zip(measured, evaluate_pairs(config, snaps, pairs, seed), strict=True):
-        rows.append({"agent": AGENTS[k], "checkpoint_episode": episode,
+        rows.append({"agent": agents[k], "checkpoint_episode": episode,
                      "mean_return": s["mean_return"][k], "std_return": s["std_return"][k],
                      "success_rate": s["success_rate"]})
-        log.info("snapshot %d %s: %.1f (success %.2f)", episode, AGENTS[k],
+        log.info("snapshot %d %s: %.1f (success %.2f)", episode, agents[k],
                  s["mean_return"][k], s["success_rate"])
     cand = pd.DataFrame(rows)
     write_csv(cand, candidates_csv)
@@ -125,32 +157,30 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
         return float(m.mean_return.iloc[0])
 
     # the candidate pairs of both selections, rolled out jointly in one batch
-    ranked = {name: {a: rank_candidates(cand[cand.agent == a], name,
-                                        getattr(e.targets, name)[k])
-                     for k, a in enumerate(AGENTS)}
+    targets = {name: agent_targets(config, name) for name in ("optimal", "suboptimal")}
+    ranked = {name: {a: rank_candidates(cand[cand.agent == a], name, targets[name][k])
+                     for k, a in enumerate(agents)}
               for name in ("optimal", "suboptimal")}
-    joint_pairs = sorted({pair for r in ranked.values() for pair in itertools.product(
-        r["leader"][:e.pair_candidates], r["follower"][:e.pair_candidates])})
+    joint_pairs = sorted({pair for r in ranked.values()
+                          for pair in combinations(r, e.pair_candidates)})
     joint = dict(zip(joint_pairs, evaluate_pairs(config, snaps, joint_pairs, seed), strict=True))
 
     choices = {}
     for name in ("optimal", "suboptimal"):
         pair = choose_pair(ranked[name],
                            lambda p: np.asarray(joint[p]["mean_return"], dtype=float),
-                           getattr(e.targets, name), name, e.pair_candidates)
-        choices[name] = Choice(name, *pair)
-        log.info("%s pair: leader %d, follower %d -> %s", name, *pair,
-                 np.round(joint[pair]["mean_return"], 1))
+                           targets[name], name, e.pair_candidates)
+        choices[name] = Choice(name, pair)
+        log.info("%s: %s -> %s", name, ", ".join(f"{a} {ep}" for a, ep in zip(
+            agents, pair, strict=True)), np.round(joint[pair]["mean_return"], 1))
 
     out = []
     for name, choice in choices.items():
-        s = joint[choice.leader_episode, choice.follower_episode]
-        targets = getattr(e.targets, name)
-        for k, a in enumerate(AGENTS):
-            ep = choice.leader_episode if k == 0 else choice.follower_episode
+        s = joint[choice.episodes]
+        for k, (a, ep) in enumerate(zip(agents, choice.episodes, strict=True)):
             out.append({"selection": name, "agent": a, "checkpoint_episode": ep,
                         "mean_return": s["mean_return"][k], "std_return": s["std_return"][k],
-                        "success_rate": s["success_rate"], "target": targets[k],
+                        "success_rate": s["success_rate"], "target": targets[name][k],
                         "alone_return": alone(a, ep), "episodes": s["episodes"],
                         "greedy": e.greedy})
     write_csv(pd.DataFrame(out, columns=SELECTION_COLUMNS), selection_csv)
@@ -158,15 +188,17 @@ def select(config: Config, snapshots_path: str | Path, selection_csv: str | Path
 
 
 def read_selection(path: str | Path) -> dict[str, Choice]:
-    """The choices recorded in ``selection.csv``."""
+    """The choices recorded in ``selection.csv`` (one row per agent, leader first)."""
     table = pd.read_csv(path)
     missing = set(SELECTION_COLUMNS) - set(table.columns)
     if missing:
         raise ValueError(f"{path} lacks columns {sorted(missing)}")
     out = {}
     for name, g in table.groupby("selection"):
-        eps = dict(zip(g.agent, g.checkpoint_episode, strict=True))
-        out[name] = Choice(name, int(eps["leader"]), int(eps["follower"]))
+        if g.agent.iloc[0] != "leader":
+            raise ValueError(f"{path}: the {name} rows start with agent {g.agent.iloc[0]!r}, "
+                             "expected the leader first")
+        out[name] = Choice(name, tuple(int(x) for x in g.checkpoint_episode))
     return out
 
 
@@ -175,14 +207,14 @@ def export(config: Config, snapshots_path: str | Path, choice: Choice, path: str
     from auvpaper.data.demos import write_demos
 
     snaps = load_snapshots(snapshots_path, config)
-    model = pair_model(config, snaps, choice.leader_episode, choice.follower_episode)
+    model = pair_model(config, snaps, *choice.episodes)
     episodes = rollout(config, model, config.demos.episodes, config.demos.seed,
                        config.experts.greedy, record=True)
     summary = summarise(episodes)
     write_demos(path, episodes, config, seed=config.demos.seed, metadata={
         "selection": choice.selection,
-        "leader_checkpoint_episode": choice.leader_episode,
-        "follower_checkpoint_episode": choice.follower_episode,
+        **{f"{a}_checkpoint_episode": ep
+           for a, ep in zip(config.agents, choice.episodes, strict=True)},
         "greedy": config.experts.greedy,
         "source": str(snapshots_path),
     })

@@ -2,9 +2,10 @@
 
 Per episode of experience (so per rollout: ``updates_per_episode`` x episodes finished in it),
 for each run of a group (stacked like the policies, see ``auvpaper.rl.train``), each AUV's
-discriminator takes ``updates_per_episode`` Adam steps on ``batch_size`` policy pairs from the
-rollout and ``batch_size`` expert pairs (balanced or uniform sampling); then the rollout's pairs
-are scored with r = -log(1 - D) and the same PPO as the experts updates the policies. The
+discriminator (one per agent of the formation) takes ``updates_per_episode`` Adam steps on
+``batch_size`` policy pairs from the rollout and ``batch_size`` expert pairs (balanced or uniform
+sampling); then the rollout's pairs are scored with r = -log(1 - D) and the same PPO as the
+experts updates the policies. The
 evaluation rewards are never used for training: they are only logged, beside the diagnostics
 (``discriminator.csv``: loss, accuracy on expert and on policy pairs, mean reward, and the
 correlation of discriminator-reward returns with evaluation-reward returns over the last 100
@@ -19,7 +20,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from auvpaper.config import AGENTS, Config
+from auvpaper.config import Config
 from auvpaper.data.demos import Demonstrations
 from auvpaper.env.equations import observation_scale
 from auvpaper.io import write_csv
@@ -28,6 +29,7 @@ from auvpaper.rl import discriminator
 from auvpaper.rl.discriminator import Discriminators, ExpertSampler, gail_reward
 from auvpaper.rl.networks import run_state, stack_runs
 from auvpaper.rl.optim import StackedAdam
+from auvpaper.rl.policy import num_actions as policy_num_actions
 from auvpaper.rl.policy import obs_size as policy_obs_size
 from auvpaper.rl.train import RewardHook, Rollout
 
@@ -50,26 +52,31 @@ class MagailHook(RewardHook):
                  seeds: list[int], num_envs: int) -> None:
         if len(demos) != len(seeds):
             raise ValueError(f"{len(seeds)} MAGAIL runs but {len(demos)} demonstration sets")
+        self.agents = config.agents
+        for d in demos:
+            if d.agents != self.agents:
+                raise ValueError(f"{d.path} demonstrates agents {d.agents}, but the config's "
+                                 f"formation has {self.agents} (config key formation)")
         self.settings = config.magail.discriminator  # config key magail.discriminator
         self.runs = len(seeds)
         self.seeds = list(seeds)
         obs_size = policy_obs_size(config)
-        num_actions = (len(config.actions.leader), len(config.actions.follower))
+        num_actions, a_n = policy_num_actions(config), len(self.agents)
         self.generators = [torch.Generator().manual_seed(s + DISCRIMINATOR_SEED_OFFSET)
                            for s in seeds]
         singles = [Discriminators(obs_size, num_actions, self.settings.hidden,
                                   generator=g).state_dict() for g in self.generators]
         self.disc = Discriminators(obs_size, num_actions * self.runs, self.settings.hidden)
-        self.agents = len(num_actions)
-        self.disc.load_state_dict(stack_runs(singles, self.agents))
+        self.disc.load_state_dict(stack_runs(singles, a_n))
         self.opt = StackedAdam(self.disc.parameters(), self.runs, self.settings.learning_rate,
-                               betas=self.settings.adam_betas, eps=1e-8)  # torch's Adam default
+                               betas=self.settings.adam_betas, eps=1e-8,  # torch's Adam default
+                               agents=a_n)
         scale = observation_scale(config)
         self.samplers = [ExpertSampler(d, scale, sampling, g)
                          for d, g in zip(demos, self.generators, strict=True)]
         self.num_envs = num_envs
-        self.running = np.zeros((self.runs, num_envs, 2, 2))  # (K, N, agent, [D, eval return])
-        # per run, one row per finished episode: [d_L, e_L, d_F, e_F]
+        self.running = np.zeros((self.runs, num_envs, a_n, 2))  # (K, N, A, [D, eval return])
+        # per run, one row per finished episode: [d_0, e_0, d_1, e_1, ...] (agent 0 the leader)
         self.finished: list[list[list[float]]] = [[] for _ in seeds]
         self.rows: list[list[list]] = [[] for _ in seeds]
         self.updates = [0] * self.runs
@@ -92,7 +99,7 @@ class MagailHook(RewardHook):
                                 rollout.ended[:, j * self.num_envs:(j + 1) * self.num_envs],
                                 rollout.steps)
             corr = self._correlation(j)
-            for k, agent in enumerate(AGENTS):
+            for k, agent in enumerate(self.agents):
                 r = j * a_n + k
                 self.rows[j].append([self.updates[j], len(self.finished[j]), agent,
                                      float(stats[r, 0]), float(stats[r, 1]), float(stats[r, 2]),
@@ -101,9 +108,9 @@ class MagailHook(RewardHook):
 
     def _track_returns(self, j: int, reward, env_rewards, ended: np.ndarray,
                        t_steps: int) -> None:
-        n = self.num_envs
-        d = reward.reshape(2, t_steps, n).cpu().numpy()
-        e = env_rewards.reshape(2, t_steps, n).cpu().numpy()
+        n, a_n = self.num_envs, len(self.agents)
+        d = reward.reshape(a_n, t_steps, n).cpu().numpy()
+        e = env_rewards.reshape(a_n, t_steps, n).cpu().numpy()
         running = self.running[j]
         for t in range(t_steps):
             running[:, :, 0] += d[:, t].T
@@ -115,36 +122,36 @@ class MagailHook(RewardHook):
     def _correlation(self, j: int) -> list[float]:
         recent = np.array(self.finished[j][-100:])
         if len(recent) < 3:
-            return [float("nan"), float("nan")]
+            return [float("nan")] * len(self.agents)
         out = []
-        for k in range(2):
+        for k in range(len(self.agents)):
             x, y = recent[:, 2 * k], recent[:, 2 * k + 1]
             ok = x.std() > 0 and y.std() > 0
             out.append(float(np.corrcoef(x, y)[0, 1]) if ok else float("nan"))
         return out
 
     def run_state(self, run: int) -> dict:
-        return {"disc": run_state(self.disc.state_dict(), self.runs, run, self.agents),
+        return {"disc": run_state(self.disc.state_dict(), self.runs, run, len(self.agents)),
                 "opt": self.opt.run_state(run),
                 "generator": self.generators[run].get_state(),
                 "running": torch.from_numpy(self.running[run].copy()),
-                "finished": torch.tensor(self.finished[run], dtype=torch.float64).reshape(-1, 4),
-                "rows": [r[:2] + [r[2] == "leader"] + r[3:] for r in self.rows[run]],
+                "finished": torch.tensor(self.finished[run], dtype=torch.float64).reshape(
+                    -1, 2 * len(self.agents)),
+                "rows": [r[:2] + [self.agents.index(r[2])] + r[3:] for r in self.rows[run]],
                 "updates": self.updates[run]}
 
     def load_run_state(self, run: int, state: dict) -> None:
         if not state:
             return
-        group = self.disc.state_dict()
+        group, a_n = self.disc.state_dict(), len(self.agents)
         self.disc.load_state_dict(stack_runs([state["disc"] if i == run else
-                                              run_state(group, self.runs, i, self.agents)
-                                              for i in range(self.runs)], self.agents))
+                                              run_state(group, self.runs, i, a_n)
+                                              for i in range(self.runs)], a_n))
         self.opt.load_run_state(run, state["opt"])
         self.generators[run].set_state(state["generator"])
         self.running[run] = state["running"].numpy()
         self.finished[run] = state["finished"].tolist()
-        self.rows[run] = [r[:2] + ["leader" if r[2] else "follower"] + r[3:]
-                          for r in state["rows"]]
+        self.rows[run] = [r[:2] + [self.agents[r[2]]] + r[3:] for r in state["rows"]]
         self.updates[run] = int(state["updates"])
 
     def write(self, run: int, out_dir: Path) -> None:
@@ -152,4 +159,4 @@ class MagailHook(RewardHook):
                   Path(out_dir) / "discriminator.csv")
         ckpt.save(Path(out_dir) / "discriminator.pt",
                   {"discriminator": run_state(self.disc.state_dict(), self.runs, run,
-                                              self.agents)})
+                                              len(self.agents))})

@@ -1,9 +1,9 @@
-"""Per-AUV networks, evaluated for both AUVs in one batched call.
+"""Per-AUV networks, evaluated for every AUV of the formation in one batched call.
 
 Each AUV has its own actor (categorical policy over its action table) and its own critic, both on
-its own local observation only (decentralised training and execution, paper §3.1). The two
-AUVs' parameters are stored stacked along a leading "agent" axis and applied with batched matrix
-products, so one call serves both; no parameter or gradient is shared between the agents.
+its own local observation only (decentralised training and execution, paper §3.1). The AUVs'
+parameters are stored stacked along a leading "agent" axis and applied with batched matrix
+products, so one call serves all of them; no parameter or gradient is shared between the agents.
 """
 
 from __future__ import annotations
@@ -92,7 +92,7 @@ def _log_softmax_t(logits_t: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
 
 
 class ActorCritic(nn.Module):
-    """Actors and critics of both AUVs (agent 0 leader, 1 follower).
+    """Actors and critics of the A AUVs (agent 0 the leader, then the followers).
 
     The 2A networks (A actors, then A critics; same hidden sizes) run as one batched MLP whose
     output is as wide as the largest action table; a critic uses its first output.
@@ -191,16 +191,16 @@ class ActorCritic(nn.Module):
 
 
 
-def run_slices(leading: int, runs: int, run: int, agents: int = 2) -> list[slice]:
-    """The contiguous row ranges of run ``run`` in a stacked tensor of ``runs`` runs: the
-    leading axis is laid out (block, run, agent) with ``leading // (runs * agents)`` blocks
-    (actors, critics, ...)."""
+def run_slices(leading: int, runs: int, run: int, agents: int) -> list[slice]:
+    """The contiguous row ranges of run ``run`` in a stacked tensor of ``runs`` runs of
+    ``agents`` agents: the leading axis is laid out (block, run, agent) with
+    ``leading // (runs * agents)`` blocks (actors, critics, ...)."""
     blocks = leading // (runs * agents)
     return [slice(b * runs * agents + run * agents, b * runs * agents + (run + 1) * agents)
             for b in range(blocks)]
 
 
-def run_rows(leading: int, runs: int, run: int, agents: int = 2) -> torch.Tensor:
+def run_rows(leading: int, runs: int, run: int, agents: int) -> torch.Tensor:
     """The rows of ``run_slices`` as one index tensor."""
     return torch.cat([torch.arange(s.start, s.stop)
                       for s in run_slices(leading, runs, run, agents)])

@@ -28,7 +28,7 @@ class StackedAdam:
     """
 
     def __init__(self, params, runs: int, lr: float, betas: tuple[float, float] = (0.9, 0.999),
-                 eps: float = 1e-8, agents: int = 2) -> None:
+                 eps: float = 1e-8, *, agents: int) -> None:
         self.params = [p for p in params if p.requires_grad]
         self.runs, self.agents = runs, agents
         self.betas, self.eps = tuple(betas), eps

@@ -31,13 +31,15 @@ def build_policy(config: Config, runs: int = 1,
 
 
 def policy_meta(config: Config) -> dict:
-    """What a policy network saw and chose from, recorded in every checkpoint's ``meta``."""
+    """What a policy network saw and chose from, recorded in every checkpoint's ``meta``: the
+    action table of each agent of the formation (so also how many agents it has)."""
     scale = config.observation_scale
     return {"obs_size": obs_size(config),
             "observation_scale": [scale.leader_distance, scale.follower_distance, scale.angle,
                                   scale.sector],
-            "actions": {agent: [[a.fin1, a.rotor] for a in getattr(config.actions, agent)]
-                        for agent in AGENTS}}
+            "actions": {agent: [[a.fin1, a.rotor]
+                                for a in getattr(config.actions, agent_role(agent))]
+                        for agent in config.agents}}
 
 
 def check_policy_meta(config: Config, meta: dict, path: str | Path) -> None:
@@ -52,7 +54,7 @@ def check_policy_meta(config: Config, meta: dict, path: str | Path) -> None:
             raise ckpt.CheckpointError(
                 f"checkpoint {path} was trained with {name} = {recorded[name]!r}, but the "
                 f"config gives {expected[name]!r} (config keys observation_scale, sensors, "
-                "actions): the policy would see or act on something else")
+                "actions, formation): the policy would see or act on something else")
 
 
 def policy_from_state(config: Config, state: dict, path: str | Path,

@@ -34,8 +34,8 @@ import pandas as pd
 import torch
 
 from auvpaper import __version__
-from auvpaper.config import Config, PPOSettings
-from auvpaper.env.batch import AGENTS, FormationBatch
+from auvpaper.config import AGENTS, Config, PPOSettings
+from auvpaper.env.batch import FormationBatch
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import kernels, ppo
@@ -45,8 +45,15 @@ from auvpaper.rl.policy import build_policy, policy_meta
 
 log = logging.getLogger(__name__)
 
-CURVE_COLUMNS = ["run", "seed", "episode", "env_steps", "wall_s", "return_leader",
-                 "return_follower", "length", "success"]
+
+
+def curve_columns(agents: tuple[str, ...]) -> list[str]:
+    """The learning curve's columns: one evaluation-reward return per agent."""
+    return ["run", "seed", "episode", "env_steps", "wall_s", *(f"return_{a}" for a in agents),
+            "length", "success"]
+
+
+CURVE_COLUMNS = curve_columns(AGENTS)  # the paper's setting (one follower)
 DIAGNOSTIC_COLUMNS = ["run", "seed", "episodes", "updates", "agent", *ppo.STAT_NAMES]
 
 
@@ -172,7 +179,7 @@ class _Group:
 
     def stacked(self, buf: np.ndarray) -> torch.Tensor:
         """(T, K*N, A, ...) -> (K*A, T*N, ...) on the group's device, rows (run, agent)."""
-        steps, k_runs, n, a_n = buf.shape[0], len(self.runs), self.num_envs, len(AGENTS)
+        steps, k_runs, n, a_n = buf.shape[0], len(self.runs), self.num_envs, self.env.num_agents
         t = torch.as_tensor(buf).reshape(steps, k_runs, n, a_n, *buf.shape[3:])
         t = t.permute(1, 3, 0, 2, *range(4, t.dim()))
         return t.reshape(k_runs * a_n, steps * n, *buf.shape[3:]).to(self.device)
@@ -181,8 +188,8 @@ class _Group:
 class _Progress:
     """A self-overwriting line on a terminal; plain periodic lines in a log file."""
 
-    def __init__(self, total: int, every_s: float, name: str) -> None:
-        self.total, self.every_s, self.name = total, every_s, name
+    def __init__(self, total: int, every_s: float, name: str, agents: tuple[str, ...]) -> None:
+        self.total, self.every_s, self.name, self.agents = total, every_s, name, agents
         self.tty = sys.stderr.isatty()
         self.last = -1e9
 
@@ -190,10 +197,10 @@ class _Progress:
         if done == 0 or (not force and wall - self.last < (0.5 if self.tty else self.every_s)):
             return
         self.last = wall
-        mean = recent.mean(axis=0) if len(recent) else np.full(3, np.nan)
+        mean = recent.mean(axis=0) if len(recent) else np.full(len(self.agents) + 1, np.nan)
+        returns = ", ".join(f"{a} {m:.1f}" for a, m in zip(self.agents, mean, strict=False))
         line = (f"{self.name}: {done}/{self.total} episodes, {done / max(wall, 1e-9):.1f} ep/s, "
-                f"last 100 per run: leader {mean[0]:.1f}, follower {mean[1]:.1f}, "
-                f"success {mean[2]:.2f}")
+                f"last 100 per run: {returns}, success {mean[-1]:.2f}")
         if self.tty:
             print("\r" + line, end="\n" if force else "", file=sys.stderr, flush=True)
         else:
@@ -237,7 +244,7 @@ def train_group(
             _resume(group, j, hook)
     seeds_text = ",".join(str(s.seed) for s in specs)
     progress = _Progress(group.budget * len(specs), config.training.log_every_s,
-                         f"{specs[0].run} seeds {seeds_text}")
+                         f"{specs[0].run} seeds {seeds_text}", group.env.agents)
     group.start = time.perf_counter()
     frames: dict[int, pd.DataFrame] = {}
     while any(r.training for r in group.runs):
@@ -264,7 +271,7 @@ def _start(config: Config, specs: list[RunSpec], out_dirs: list[str | Path]) -> 
     environments reset with the runs' seeds."""
     tr = config.training
     device = resolve_device(tr.device)
-    k_runs, n, a_n = len(specs), tr.num_envs, len(AGENTS)
+    k_runs, n, a_n = len(specs), tr.num_envs, len(config.agents)
     runs = [_Run(s, Path(d), torch.Generator().manual_seed(s.seed))
             for s, d in zip(specs, out_dirs, strict=True)]
     for r in runs:
@@ -314,7 +321,7 @@ def _rollout(group: _Group) -> list[int]:
     ends goes on its run's curve. Returns the episodes each run finished (a finished run's rows
     keep stepping, without random draws, and count for nothing)."""
     g, buf, env, runs = group, group.buffers, group.env, group.runs
-    k_runs, n, a_n = len(runs), g.num_envs, len(AGENTS)
+    k_runs, n, a_n = len(runs), g.num_envs, env.num_agents
     idle = torch.zeros(a_n, n)
     finished = [0] * k_runs
     for t in range(buf.steps):
@@ -325,7 +332,7 @@ def _rollout(group: _Group) -> list[int]:
         actions, logp = g.model.sample(obs_t.to(g.device), uniform.to(g.device))
         actions_np = actions.cpu().numpy().reshape(k_runs, a_n, n).transpose(1, 0, 2)
         actions_np = actions_np.reshape(a_n, k_runs * n)
-        out = env.step(actions_np[0], actions_np[1])
+        out = env.step(*actions_np)
         buf.obs[t] = g.obs_now
         buf.next_obs[t] = out.obs_norm  # final observation for rows that just ended
         buf.actions[t] = actions_np.T
@@ -344,8 +351,7 @@ def _rollout(group: _Group) -> list[int]:
                 r = runs[j]
                 if r.training:
                     r.curve.append([len(r.curve) + 1, r.env_steps, now + r.elapsed_before,
-                                    g.running[i, 0], g.running[i, 1], int(out.steps[i]),
-                                    bool(out.success[i])])
+                                    *g.running[i], int(out.steps[i]), bool(out.success[i])])
                     finished[j] += 1
                 g.running[i] = 0.0
             g.obs_now = env.reset_done().obs_norm
@@ -357,7 +363,7 @@ def _rollout(group: _Group) -> list[int]:
 def _advantages(group: _Group, finished: list[int], hook: RewardHook) -> ppo.Batch:
     """The rollout as PPO's batch, all runs and agents at once (tensors (K*A, T*N, ...)): the
     hook's training rewards, the critics' values and GAE advantages and returns."""
-    g, buf, k_runs, a_n = group, group.buffers, len(group.runs), len(AGENTS)
+    g, buf, k_runs, a_n = group, group.buffers, len(group.runs), group.env.num_agents
     steps, n, settings = buf.steps, g.num_envs, g.settings
     flat, flat_next = g.stacked(buf.obs), g.stacked(buf.next_obs)
     with torch.no_grad():
@@ -397,12 +403,12 @@ def _update(group: _Group, batch: ppo.Batch, finished: list[int]) -> None:
               for f, r in zip(finished, runs, strict=True)]
     stats = ppo.update(group.model, group.optimizer, batch, settings, counts,
                        [r.generator for r in runs]).numpy()
-    a_n = len(AGENTS)
+    agents = group.env.agents
     for j, r in enumerate(runs):
         if r.training:
-            for a, agent in enumerate(AGENTS):
+            for a, agent in enumerate(agents):
                 r.diagnostics.append([r.spec.run, r.spec.seed, len(r.curve), counts[j], agent,
-                                      *stats[j * a_n + a].tolist()])
+                                      *stats[j * len(agents) + a].tolist()])
 
 
 def _checkpoint_due(r: _Run, budget: int) -> bool:
@@ -433,8 +439,9 @@ def _checkpoint(group: _Group, j: int, hook: RewardHook, wall: float) -> None:
 
 def _report(progress: _Progress, group: _Group, wall: float) -> None:
     """The progress line: episodes done over all runs and the last 100 returns of each."""
-    runs, budget = group.runs, group.budget
-    recent = np.array([row[3:5] + [row[6]] for r in runs for row in r.curve[-100:]],
+    runs, budget, a_n = group.runs, group.budget, group.env.num_agents
+    # a curve row: episode, env_steps, wall_s, one return per agent, length, success
+    recent = np.array([row[3:3 + a_n] + [row[4 + a_n]] for r in runs for row in r.curve[-100:]],
                       dtype=float)
     progress(sum(min(len(r.curve), budget) for r in runs), wall, recent,
              force=not any(r.training for r in runs))
@@ -445,7 +452,7 @@ def _finish(group: _Group, j: int, wall: float) -> pd.DataFrame:
     config, r = group.config, group.runs[j]
     final_state = run_state(group.model.state_dict(), len(group.runs), j)
     curve = r.curve[: r.spec.episodes]
-    frame = pd.DataFrame(curve, columns=CURVE_COLUMNS[2:])
+    frame = pd.DataFrame(curve, columns=curve_columns(config.agents)[2:])
     frame.insert(0, "seed", r.spec.seed)
     frame.insert(0, "run", r.spec.run)
     for column, kind in (("episode", int), ("env_steps", int), ("length", int),
