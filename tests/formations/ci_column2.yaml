@@ -5,3 +5,6 @@ experts:
   seeds: [0]
 columns:
   followers: [2]
+methods:                     # CI's tiny untrained experts never bring follower 2 near an obstacle,
+  magail_optimal: {sampling: uniform}     # so balanced sampling has no obstacle pairs to draw
+  magail_suboptimal: {sampling: uniform}  # (tests/test_formation_learners.py tests balanced)

@@ -1,4 +1,5 @@
-"""Rule evaluate_expert: the optimal expert pair on every evaluation task."""
+"""Rule evaluate_expert: the optimal expert (each agent's selected snapshot) on every evaluation
+task."""
 
 import torch
 
@@ -12,9 +13,9 @@ with redirect_output(snakemake.log[0]):
     config = from_dict(snakemake.config, source="snakemake config")
     choice = read_selection(snakemake.input.selection)["optimal"]
     model = pair_model(config, load_snapshots(snakemake.input.snapshots, config),
-                       choice.leader_episode, choice.follower_episode)
+                       *choice.episodes)
     traces = dict(zip(config.evaluation.tasks, snakemake.output.traces, strict=True))
     replicate = int(snakemake.wildcards.replicate)
     print(evaluate(config, model, "expert", replicate, traces, snakemake.output.metrics, {
-        "leader_checkpoint_episode": choice.leader_episode,
-        "follower_checkpoint_episode": choice.follower_episode}))
+        f"{agent}_checkpoint_episode": episode
+        for agent, episode in zip(config.agents, choice.episodes, strict=True)}))

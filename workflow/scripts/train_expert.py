@@ -19,4 +19,4 @@ with redirect_output(snakemake.log[0]):
     curves = train_group(config, specs, out_dirs, threads=snakemake.threads)
     for s, curve in zip(seeds, curves, strict=True):
         print(f"expert seed {s}, last 100 episodes:")
-        print(curve.tail(100)[["return_leader", "return_follower", "success"]].mean())
+        print(curve.tail(100)[[f"return_{a}" for a in config.agents] + ["success"]].mean())

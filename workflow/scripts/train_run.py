@@ -16,5 +16,5 @@ with redirect_output(snakemake.log[0]):
     curves = train_outputs(config, name, snakemake.output.curves, snakemake.input.demos,
                            threads=snakemake.threads)
     for s, curve in curves.items():
-        tail = curve.tail(max(1, len(curve) // 10))[["return_leader", "return_follower"]]
+        tail = curve.tail(max(1, len(curve) // 10))[[f"return_{a}" for a in config.agents]]
         print(f"{name} seed {s}, last 10 %:", tail.mean().round(2).to_dict())

@@ -323,6 +323,11 @@ def _first_episode_seeds(row_base, row_local, seeds):
         seeds[i] = gm.episode_seed(row_base[i], row_local[i], 0)
 
 
+def action_counts(config: Config) -> tuple[int, ...]:
+    """The size of each agent's action table (``config.agents`` order), by its role."""
+    return tuple(len(getattr(config.actions, agent_role(a))) for a in config.agents)
+
+
 def _action_tables(config: Config) -> np.ndarray:
     """(A, K, 2) [Fin1, rotor] of every agent's action table (its role's), zero-padded to the
     longest (K actions)."""
@@ -385,7 +390,7 @@ class FormationBatch:
         self.num_agents = a_n = len(self.agents)
         self.starts = eq.start_positions(cfg)  # (A, 2)
         self.tables = _action_tables(cfg)  # (A, K, 2)
-        self.num_actions = tuple(len(getattr(cfg.actions, agent_role(a))) for a in self.agents)
+        self.num_actions = action_counts(cfg)
         self.obs_size = 2 + s.sectors
         self.obs_scale = observation_scale(cfg)  # (A, 2+q)
         n = self.num_envs

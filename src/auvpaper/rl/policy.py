@@ -8,6 +8,7 @@ from pathlib import Path
 import torch
 
 from auvpaper.config import AGENTS, Config, agent_role
+from auvpaper.env.batch import action_counts
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic, map_agents
 
@@ -17,9 +18,7 @@ def obs_size(config: Config) -> int:
     return 2 + config.sensors.sectors
 
 
-def num_actions(config: Config) -> tuple[int, ...]:
-    """The size of each agent's action table (``config.agents`` order), by its role."""
-    return tuple(len(getattr(config.actions, agent_role(a))) for a in config.agents)
+num_actions = action_counts  # the size of each agent's action table (the environment's)
 
 
 def build_policy(config: Config, runs: int = 1,

@@ -1,0 +1,73 @@
+"""Trained formations (issue 20 §3): the CI config's tiny two-follower chain run as a Snakemake
+module, its demonstrations of every agent, its evaluation and the comparison with the
+zero-shot column; and the zero-shot columns of the default pipeline."""
+
+import json
+import shutil
+from pathlib import Path
+
+import h5py
+import pandas as pd
+import pytest
+
+from conftest import SNAKEMAKE, Processes, background
+
+FORMATION_CONFIG = ["--configfile", "tests/config-ci.yaml"]
+
+
+@background("formations_run")
+def run_formations(folder: Path, procs: Processes, earlier: dict) -> Path:
+    """`snakemake formations` in a copy of the finished CI run (its nominal study reused),
+    after the variants scenario when the session runs it (the two would share 2 cores)."""
+    ci = earlier["ci_run"].result()
+    if "variants_run" in earlier:
+        earlier["variants_run"].result()
+    shutil.copytree(ci, folder, dirs_exist_ok=True, symlinks=True)
+    code, log = procs.run([*SNAKEMAKE, "--cores", "2", "formations", *FORMATION_CONFIG],
+                          cwd=folder, log=folder.parent / f"{folder.name}.log")
+    assert code == 0, log[-3000:]
+    assert "rule train_ippo" not in log  # the nominal study was reused, not rerun
+    return folder
+
+
+@pytest.fixture(scope="session")
+def formations_run(_background):
+    return _background["formations_run"].result()
+
+
+def test_a_trained_formation_demonstrates_every_agent(formations_run):
+    study = formations_run / "results/formations/ci_column2/results"
+    with h5py.File(study / "demos/e0/optimal.h5") as f:
+        agents = [str(a) for a in f.attrs["agents"]]
+        assert agents == ["leader", "follower_1", "follower_2"]
+        assert json.loads(f["config"][()])["formation"]["followers"] == 2
+        for agent in agents:
+            assert f"episode_0/observations/{agent}" in f
+    summary = pd.read_csv(study / "eval/summary.csv")
+    assert {"return_follower_1", "return_follower_2",
+            "mean_follower_2_distance_error"} <= set(summary.columns)
+    assert (formations_run / "results/formations/ci_column2/figures/fig08.png").stat().st_size
+
+
+def test_the_trained_formation_is_compared_with_the_zero_shot_column(formations_run):
+    table = pd.read_csv(formations_run / "results/formations/comparison.csv")
+    assert set(table.formation) == {"ci_column2"} and set(table.followers) == {2}
+    assert set(table.position) == {"formation", "1", "2"}
+    assert set(table.verdict) <= {"trained better", "zero-shot better", "inconclusive"}
+    assert len(set(table.method)) == 6
+    text = (formations_run / "results/formations/comparison.md").read_text()
+    assert "tracking error, follower 2" in text and "ci_column2" in text
+
+
+def test_the_default_pipeline_evaluates_zero_shot_columns(ci_run):
+    table = pd.read_csv(ci_run / "results/columns/table.csv")
+    assert sorted(set(table.followers)) == [1, 2, 3]
+    longest = table[table.followers == 3]
+    assert sorted(set(longest.position)) == [1, 2, 3]
+    assert set(table.task) == {"original", "continuous", "dense_closure", "all"}
+    slopes = pd.read_csv(ci_run / "results/columns/slopes.csv")
+    assert sorted(set(slopes.followers)) == [2, 3]
+    for name in ("columns.png", "columns_trajectories.png"):
+        assert (ci_run / "figures" / name).stat().st_size > 10_000
+    with h5py.File(ci_run / "results/columns/followers3_examples.h5") as f:
+        assert [str(a) for a in f.attrs["agents"]][-1] == "follower_3"
