@@ -74,6 +74,18 @@ def test_robust_means_the_same_verdict_in_every_study():
     assert matrix.nominal_estimate.iloc[0] == "effect: +0.1 [+0, +0.2]"
 
 
+def test_the_nominal_claims_gain_the_robustness_of_each_verdict():
+    from auvpaper.eval.matrix import claims_with_robustness
+
+    studies = {"nominal": claims({"C1": "supported", "C2": "not supported"}),
+               "a": claims({"C1": "supported", "C2": "inconclusive"}),
+               "b": claims({"C1": "supported", "C2": "supported"})}
+    table = claims_with_robustness(studies["nominal"][0], verdict_matrix(studies), list(studies))
+    assert list(table.robust) == [True, False]
+    assert list(table.differs_in) == ["", "a b"]
+    assert list(table.verdict) == ["supported", "not supported"]  # the nominal verdicts
+
+
 # ------------------------------------------------------------------ the CI config's variants
 
 VARIANT_CONFIG = ["--configfile", "tests/config-ci.yaml"]
@@ -108,6 +120,13 @@ def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
     assert "| robust |" in text and "detectable difference" in text
     assert "ci_period" in (out / "table3.md").read_text()
     assert (variants_run / "figures/variants/claims_matrix.png").stat().st_size > 10_000
+    robust = pd.read_csv(out / "claims.csv")  # the nominal claims table gains the column
+    assert list(robust.verdict) == list(nominal.verdict)
+    assert list(robust.robust) == list(matrix.robust)
+    for r in robust.itertuples():
+        disagree = {s for s in ("ci_period", "ci_current")
+                    if matrix.set_index("claim").loc[r.claim, f"{s}_verdict"] != r.verdict}
+        assert set(str(r.differs_in).split()) - {"nan"} == disagree
 
 
 def test_a_variants_overlay_reaches_its_jobs(variants_run):

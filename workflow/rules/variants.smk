@@ -41,6 +41,7 @@ rule claims_matrix:
         md="results/variants/claims_matrix.md",
         table3="results/variants/table3.md",
         figure="figures/variants/claims_matrix.png",
+        claims="results/variants/claims.csv",  # the nominal claims table with column robust
     params:
         code=script_code("claims_matrix.py"),
         studies=["nominal", *[v.name for v in VARIANTS]],

@@ -1,13 +1,14 @@
 """Rule claims_matrix: each claim's verdict in the nominal study and every variant, Table 3 of
-each study beside the paper's, and the matrix figure.
+each study beside the paper's, the matrix figure, and the nominal claims table with each
+verdict's robustness (results/variants/claims.csv).
 
 Inputs: ``claims``, ``parts``, ``table3``: one file per study, nominal first (params.studies
 order). Params: ``studies`` (names), ``reasons`` (why each study exists)."""
 
 import pandas as pd
 
-from auvpaper.eval.matrix import verdict_matrix
-from auvpaper.io import redirect_output
+from auvpaper.eval.matrix import claims_with_robustness, verdict_matrix
+from auvpaper.io import redirect_output, write_csv
 from auvpaper.plots.matrix import plot_matrix
 from auvpaper.plots.tables import write_matrix, write_table3_studies
 
@@ -20,4 +21,5 @@ with redirect_output(snakemake.log[0]):
     write_table3_studies({s: pd.read_csv(t) for s, t in zip(studies, i.table3, strict=True)},
                          o.table3)
     plot_matrix(matrix, studies, o.figure)
+    write_csv(claims_with_robustness(pd.read_csv(i.claims[0]), matrix, studies), o.claims)
     print(matrix[["claim", *[f"{s}_verdict" for s in studies], "robust"]].to_string())

@@ -46,3 +46,18 @@ def verdict_matrix(studies: dict[str, tuple[pd.DataFrame, pd.DataFrame]]) -> pd.
         row["robust"] = len(set(verdicts)) == 1 and len(verdicts) == len(names)
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def claims_with_robustness(claims: pd.DataFrame, matrix: pd.DataFrame,
+                           studies: list[str]) -> pd.DataFrame:
+    """The nominal claims table with the matrix's ``robust`` column and ``differs_in``: the
+    studies (variants) whose verdict differs from the nominal one, or that did not judge the
+    claim (issue 19: the nominal claims table gains the robustness of each verdict)."""
+    m = matrix.set_index("claim")
+    out = claims.copy()
+    nominal, variants = studies[0], studies[1:]
+    out["robust"] = [bool(m.loc[c, "robust"]) for c in out.claim]
+    out["differs_in"] = [" ".join(v for v in variants
+                                  if m.loc[c, f"{v}_verdict"] != m.loc[c, f"{nominal}_verdict"])
+                         for c in out.claim]
+    return out
