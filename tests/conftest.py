@@ -55,6 +55,18 @@ def copy_pipeline(dst: Path) -> Path:
     return dst
 
 
+def target_on_ci_copy(target: str, folder: Path, procs: "Processes", ci: Path) -> Path:
+    """`snakemake --cores 2 <target>` with the CI config in ``folder``, a copy of the finished
+    CI run ``ci`` (its nominal study reused, not rerun: asserted)."""
+    shutil.copytree(ci, folder, dirs_exist_ok=True, symlinks=True)
+    code, log = procs.run([*SNAKEMAKE, "--cores", "2", target, "--configfile",
+                           "tests/config-ci.yaml"],
+                          cwd=folder, log=folder.parent / f"{folder.name}.log")
+    assert code == 0, log[-3000:]
+    assert "rule train_ippo" not in log  # the nominal study was reused, not rerun
+    return folder
+
+
 def run_snakemake(*args, cwd=ROOT, timeout=900):
     return subprocess.run([*SNAKEMAKE, *args], cwd=cwd, capture_output=True, text=True,
                           timeout=timeout)

@@ -43,19 +43,26 @@ def test_bad_task_settings_are_named():
         FormationTask.ORIGINAL.get_task().get_env_fun(2, True, 0, "cpu")
 
 
-@pytest.mark.parametrize("algorithm", [IppoConfig, MappoConfig])
-def test_two_iterations_log_returns_per_group(algorithm, tmp_path):
+def two_iterations(tmp_path, frames: int, envs: int):
+    """A BenchMARL experiment config of two on-policy iterations of ``frames`` frames on
+    ``envs`` environments, csv logs in ``tmp_path``, no evaluation, render or checkpoint."""
     config = ExperimentConfig.get_from_yaml()
     config.max_n_iters = 2
-    config.on_policy_collected_frames_per_batch = 256
-    config.on_policy_n_envs_per_worker = 8
+    config.on_policy_collected_frames_per_batch = frames
+    config.on_policy_n_envs_per_worker = envs
     config.on_policy_n_minibatch_iters = 1
-    config.on_policy_minibatch_size = 128
+    config.on_policy_minibatch_size = frames // 2
     config.evaluation = False
     config.render = False
     config.loggers = ["csv"]
     config.save_folder = str(tmp_path)
     config.checkpoint_at_end = False
+    return config
+
+
+@pytest.mark.parametrize("algorithm", [IppoConfig, MappoConfig])
+def test_two_iterations_log_returns_per_group(algorithm, tmp_path):
+    config = two_iterations(tmp_path, frames=256, envs=8)
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # small softmaxes are ~20x slower with 2 threads on this build
     try:
@@ -83,17 +90,7 @@ def test_followers_setting_gives_one_group_per_agent_of_the_column(tmp_path):
     env = task.get_env_fun(num_envs=2, continuous_actions=False, seed=0, device="cpu")()
     assert task.group_map(env) == {a: [a] for a in column}
     assert set(task.info_spec(env)["follower_3", "info"].keys()) >= {"tracking_error"}
-    config = ExperimentConfig.get_from_yaml()
-    config.max_n_iters = 2
-    config.on_policy_collected_frames_per_batch = 128
-    config.on_policy_n_envs_per_worker = 4
-    config.on_policy_n_minibatch_iters = 1
-    config.on_policy_minibatch_size = 64
-    config.evaluation = False
-    config.render = False
-    config.loggers = ["csv"]
-    config.save_folder = str(tmp_path)
-    config.checkpoint_at_end = False
+    config = two_iterations(tmp_path, frames=128, envs=4)
     threads = torch.get_num_threads()
     torch.set_num_threads(1)
     try:

@@ -3,16 +3,13 @@ module, its demonstrations of every agent, its evaluation and the comparison wit
 zero-shot column; and the zero-shot columns of the default pipeline."""
 
 import json
-import shutil
 from pathlib import Path
 
 import h5py
 import pandas as pd
 import pytest
 
-from conftest import SNAKEMAKE, Processes, background
-
-FORMATION_CONFIG = ["--configfile", "tests/config-ci.yaml"]
+from conftest import Processes, background, target_on_ci_copy
 
 
 @background("formations_run")
@@ -22,12 +19,7 @@ def run_formations(folder: Path, procs: Processes, earlier: dict) -> Path:
     ci = earlier["ci_run"].result()
     if "variants_run" in earlier:
         earlier["variants_run"].result()
-    shutil.copytree(ci, folder, dirs_exist_ok=True, symlinks=True)
-    code, log = procs.run([*SNAKEMAKE, "--cores", "2", "formations", *FORMATION_CONFIG],
-                          cwd=folder, log=folder.parent / f"{folder.name}.log")
-    assert code == 0, log[-3000:]
-    assert "rule train_ippo" not in log  # the nominal study was reused, not rerun
-    return folder
+    return target_on_ci_copy("formations", folder, procs, ci)
 
 
 @pytest.fixture(scope="session")

@@ -2,7 +2,6 @@
 (auvpaper.eval.matrix), and the CI config's two tiny variants run as Snakemake modules."""
 
 import json
-import shutil
 from pathlib import Path
 
 import h5py
@@ -12,7 +11,7 @@ import pytest
 from auvpaper.config import ConfigError, load_config
 from auvpaper.eval.matrix import verdict_matrix
 from auvpaper.variants import read_variant, read_variants
-from conftest import SNAKEMAKE, Processes, background
+from conftest import Processes, background, target_on_ci_copy
 
 BASE = load_config().merged
 
@@ -94,13 +93,7 @@ VARIANT_CONFIG = ["--configfile", "tests/config-ci.yaml"]
 @background("variants_run")
 def run_variants(folder: Path, procs: Processes, earlier: dict) -> Path:
     """`snakemake variants` in a copy of the finished CI run (its nominal study reused)."""
-    ci = earlier["ci_run"].result()
-    shutil.copytree(ci, folder, dirs_exist_ok=True, symlinks=True)
-    code, log = procs.run([*SNAKEMAKE, "--cores", "2", "variants", *VARIANT_CONFIG],
-                          cwd=folder, log=folder.parent / f"{folder.name}.log")
-    assert code == 0, log[-3000:]
-    assert "rule train_ippo" not in log  # the nominal study was reused, not rerun
-    return folder
+    return target_on_ci_copy("variants", folder, procs, earlier["ci_run"].result())
 
 
 @pytest.fixture(scope="session")
