@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Config
+from auvpaper.config import Config, with_followers
 from auvpaper.plots.scenarios import TASK_TITLES, draw_world
 from auvpaper.plots.style import (
     LEADER_COLOUR,
@@ -94,6 +94,8 @@ def plot_column_trajectories(config: Config, examples: list, methods: list[str],
     """A panel per task (rows) and method (columns): the x-y paths of the leader and of every
     follower of the longest column in one episode (episode 0 of the method's first seed)."""
     apply_style()
+    followers = max(len(positions) for _, positions, _ in examples) - 1
+    config = with_followers(config, followers, "the examples file's agents")
     tasks = list(dict.fromkeys(label["task"] for label, _, _ in examples))
     shown = [m for m in methods if any(label["method"] == m for label, _, _ in examples)]
     fig, axes = plt.subplots(len(tasks), len(shown), figsize=(6.2 * len(shown), 3.3 * len(tasks)),
@@ -113,8 +115,6 @@ def plot_column_trajectories(config: Config, examples: list, methods: list[str],
         outcome = "success" if success else "failed"
         ax.set_title(f"{method_label(label['method'])}, seed {label['seed']}: "
                      f"{TASK_TITLES.get(label['task'], label['task'])} ({outcome})", fontsize=9)
-        x_min = min(xy[:, 0].min() for xy in positions.values())
-        ax.set_xlim(min(ax.get_xlim()[0], x_min - 3), ax.get_xlim()[1])
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=len(labels), frameon=False,
                bbox_to_anchor=(0.5, -0.04))

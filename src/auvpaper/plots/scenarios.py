@@ -8,6 +8,7 @@ import matplotlib.pyplot as plt
 from matplotlib.patches import Circle, Rectangle
 
 from auvpaper.config import Config
+from auvpaper.env.equations import area_x_min, start_positions
 from auvpaper.plots.style import (
     FOLLOWER_COLOUR,
     LEADER_COLOUR,
@@ -25,9 +26,10 @@ TASK_TITLES = {
 
 
 def draw_world(ax: plt.Axes, config: Config, task: str, legend: bool = True) -> None:
-    """Draw the task area, the route, the goal, the starts and the task's obstacles on ``ax``."""
+    """Draw the task area, the route, the goal, the starts and the task's obstacles on ``ax``
+    (a column of followers: every follower's start, the area's moved-back edge)."""
     w = config.world
-    (x0, x1), (y0, y1) = w.area.x, w.area.y
+    (x0, x1), (y0, y1) = (area_x_min(config), w.area.x[1]), w.area.y
     ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec="#e08a00", lw=1.5,
                            label="task area Ω"))
     ax.plot([x0, w.x_goal], [0, 0], color="#c0392b", lw=1.2, label="route y = 0")
@@ -36,10 +38,10 @@ def draw_world(ax: plt.Axes, config: Config, task: str, legend: bool = True) -> 
     for k, (x, y, r) in enumerate(task_obstacles(config, task)):
         ax.add_patch(Circle((x, y), r, color=OBSTACLE_COLOUR, alpha=0.85,
                             label="obstacle (to scale)" if k == 0 else None))
-    ax.plot(*w.start.leader, marker=">", color=LEADER_COLOUR, ms=8, ls="none",
-            label="leader start")
-    ax.plot(*w.start.follower, marker=">", color=FOLLOWER_COLOUR, ms=8, ls="none",
-            label="follower start")
+    starts = start_positions(config)
+    ax.plot(*starts[0], marker=">", color=LEADER_COLOUR, ms=8, ls="none", label="leader start")
+    ax.plot(*starts[1:].T, marker=">", color=FOLLOWER_COLOUR, ms=8, ls="none",
+            label="follower start" + "s" * (len(starts) > 2))
     ax.set_xlim(x0 - 5, x1 + 5)
     ax.set_ylim(y0 - 5, y1 + 5)
     ax.set_aspect("equal")
