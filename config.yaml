@@ -301,6 +301,35 @@ columns:                     # issue 20 §2: zero-shot columns, the final one-fo
                              # method and length (README "Formations" gives the cost and CI widths)
   seed: 5000                 # rollout seed: the same episodes for every method and length
 
+layouts:                     # SPEC §12, issue 18 §2: generated layouts, never used in training or
+                             # tuning; `snakemake --cores 2 layouts` (not part of the default run).
+                             # Each layout is drawn from (seed, family, level, index) and redrawn
+                             # from the same stream until passable (auvpaper.sim.layouts)
+  per_level: 20              # layouts per family and level
+  episodes: 1                # per layout and run: 20 layouts x 10 seeds = 200 episodes per method
+                             # and level (the same episodes for every method)
+  seed: 6000                 # generator and rollout seed
+  region_x: [35.0, 140.0]    # m, where obstacles are placed: ahead of the starts, before the goal
+  corridor: 20.0             # m, the route region |y| <= corridor must hold a channel ...
+  margin: 1.0                # m, ... vehicle.length + margin wide beyond termination.obstacle_min,
+                             # from every start to x_goal
+  start_clearance: 10.0      # m, no obstacle surface closer than this to any vehicle's start
+  cylinder_radius: 1.5       # m, of the walls and slaloms (the tasks' cylinders)
+  wall_spacing: 3.9          # m, between a wall's cylinder centres (the dense-closure ring's 3.93):
+                             # a 0.9 m hole, impassable
+  max_draws: 100             # draws per layout; a level that never passes is an error
+  families:                  # values: the levels of the family's difficulty parameter, increasing
+    forest: {values: [1.0, 2.0, 3.0, 4.0, 5.0], radius: [1.0, 2.0]}  # cylinders per 1000 m^2 of
+                             # the route region (105 m x 40 m: 4 ... 21 cylinders), radii drawn
+    slalom: {values: [0.0, 3.0, 6.0, 9.0, 12.0], walls: 3}  # m, how far each wall (from the area's
+                             # edge, sides alternating) reaches past the route
+    wall: {values: [8.0, 9.0, 10.0, 12.0, 16.0], shift: 5.0}  # m, the one gap's width between
+                             # cylinder surfaces (smaller: harder); its centre drawn in +-shift
+    dense_closure: {values: [14.0, 15.5, 17.0, 18.5, 20.0], open_per_side: 3, shift: 2.0,
+                    task: dense_closure}  # m, ring radius (smaller: narrower openings); the
+                             # task's ring otherwise (32 slots, 3 open per side), centre drawn
+                             # in +-shift; at 20 m with shift 0 it is the task itself
+
 roles:                       # which methods (keys of methods) the claims, Table 3 and figures compare
   imitation_optimal: magail_optimal      # "MAGAIL" of the paper (Fig 8-14, Table 3)
   imitation_suboptimal: magail_suboptimal  # Fig 8, C3, C4

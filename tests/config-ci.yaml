@@ -34,4 +34,11 @@ variants: [tests/variants/ci_period.yaml, tests/variants/ci_current.yaml]  # two
 columns:
   followers: [1, 2, 3]
   episodes: 2  # two episodes per length, task and run
+layouts:  # every family at two levels, two layouts each, one episode per layout and run
+  per_level: 2
+  families:
+    forest: {values: [1.0, 4.0]}
+    slalom: {values: [0.0, 9.0]}
+    wall: {values: [8.0, 16.0]}
+    dense_closure: {values: [14.0, 20.0]}
 formations: [tests/formations/ci_column2.yaml]  # a tiny trained two-follower formation

@@ -11,6 +11,7 @@ include: "rules/evaluate.smk"
 include: "rules/figures.smk"
 include: "rules/robustness.smk"
 include: "rules/columns.smk"
+include: "rules/layouts.smk"
 
 
 rule study:

@@ -475,6 +475,35 @@ class ColumnsConfig:
 
 
 @dataclass(frozen=True)
+class LayoutFamily:
+    """One family of generated layouts (config key layouts.families.<name>; ``sim.layouts``):
+    the values of its difficulty parameter and the settings its kind reads."""
+
+    name: str
+    values: tuple[float, ...]  # the levels of the difficulty parameter
+    radius: tuple[float, float] | None = None  # forest: cylinder radii drawn in this range, m
+    walls: int | None = None  # slalom: walls along the route
+    shift: float | None = None  # wall, dense_closure: the opening's centre drawn within +-shift
+    open_per_side: int | None = None  # dense_closure: open slots where the route enters, leaves
+    task: str | None = None  # dense_closure: the task whose first ring is the template
+
+
+@dataclass(frozen=True)
+class LayoutsConfig:
+    per_level: int  # layouts per family and level
+    episodes: int  # per layout and run
+    seed: int
+    region_x: tuple[float, float]  # m, where obstacles are placed
+    corridor: float  # m, half-width of the route region that must hold a channel
+    margin: float  # m, the channel is vehicle.length + margin wide
+    start_clearance: float  # m, free space around every start
+    cylinder_radius: float  # m, of the walls' and slaloms' cylinders
+    wall_spacing: float  # m, between a wall's cylinder centres
+    max_draws: int  # draws per layout before an impassable level is an error
+    families: dict[str, LayoutFamily]
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole validated configuration, one field per top-level section of config.yaml."""
 
@@ -505,6 +534,7 @@ class Config:
     delay_sweep: DelaySweepConfig
     robustness: RobustnessConfig
     columns: ColumnsConfig
+    layouts: LayoutsConfig
     roles: Roles
     claims: Thresholds
     variants: tuple[str, ...] = ()  # study variant files (auvpaper.variants)

@@ -7,7 +7,7 @@ additionalProperties: false
 required: [sim, vehicle, current, sensors, world, formation, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
            experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, robustness,
-           columns, roles, claims, variants, formations]
+           columns, layouts, roles, claims, variants, formations]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -38,6 +38,11 @@ $defs:
     type: array
     minItems: 1
     items: {$ref: "#/$defs/action"}
+  layout_levels:
+    type: array
+    description: "the levels of a layout family's difficulty parameter, increasing"
+    minItems: 1
+    items: {type: number}
   obstacle:
     type: array
     description: "[x, y, radius] in m"
@@ -498,6 +503,61 @@ properties:
         items: {type: integer, minimum: 1, maximum: 16}
       episodes: {type: integer, minimum: 1, description: "per length, task and run"}
       seed: {type: integer, minimum: 0}
+
+  layouts:
+    type: object
+    description: "generated layouts, never used in training or tuning (auvpaper.sim.layouts)"
+    additionalProperties: false
+    required: [per_level, episodes, seed, region_x, corridor, margin, start_clearance,
+               cylinder_radius, wall_spacing, max_draws, families]
+    properties:
+      per_level: {type: integer, minimum: 1, description: "layouts per family and level"}
+      episodes: {type: integer, minimum: 1, description: "per layout and run"}
+      seed: {type: integer, minimum: 0}
+      region_x: {$ref: "#/$defs/pair", description: "m, where obstacles are placed"}
+      corridor: {$ref: "#/$defs/positive", description: "m, half-width of the route region"}
+      margin: {$ref: "#/$defs/nonneg", description: "m, the channel is vehicle.length + this"}
+      start_clearance: {$ref: "#/$defs/nonneg"}
+      cylinder_radius: {$ref: "#/$defs/positive"}
+      wall_spacing: {$ref: "#/$defs/positive"}
+      max_draws: {type: integer, minimum: 1}
+      families:
+        type: object
+        additionalProperties: false
+        minProperties: 1
+        properties:
+          forest:
+            type: object
+            additionalProperties: false
+            required: [values, radius]
+            properties:
+              values: {$ref: "#/$defs/layout_levels", description: "cylinders per 1000 m^2"}
+              radius: {$ref: "#/$defs/pair", description: "m, cylinder radii drawn in this range"}
+          slalom:
+            type: object
+            additionalProperties: false
+            required: [values, walls]
+            properties:
+              values: {$ref: "#/$defs/layout_levels",
+                       description: "m, how far each wall reaches past the route"}
+              walls: {type: integer, minimum: 1}
+          wall:
+            type: object
+            additionalProperties: false
+            required: [values, shift]
+            properties:
+              values: {$ref: "#/$defs/layout_levels",
+                       description: "m, the gap's width between cylinder surfaces"}
+              shift: {$ref: "#/$defs/nonneg"}
+          dense_closure:
+            type: object
+            additionalProperties: false
+            required: [values, open_per_side, shift, task]
+            properties:
+              values: {$ref: "#/$defs/layout_levels", description: "m, the ring's radius"}
+              open_per_side: {type: integer, minimum: 1}
+              shift: {$ref: "#/$defs/nonneg"}
+              task: {type: string, description: "the task whose first ring is the template"}
 
   roles:
     type: object

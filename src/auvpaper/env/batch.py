@@ -340,6 +340,18 @@ def _action_tables(config: Config) -> np.ndarray:
     return tables
 
 
+def _checked_obstacles(obstacles) -> np.ndarray:
+    """The ``obstacles`` argument as a float (K, 3) array of finite [x, y, radius > 0]."""
+    a = np.asarray(obstacles, dtype=float)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError(f"obstacles argument: expected a (K, 3) array of [x, y, radius], got "
+                         f"shape {a.shape}")
+    if not np.isfinite(a).all() or (a[:, 2] <= 0).any():
+        raise ValueError("obstacles argument: every [x, y, radius] must be finite with "
+                         f"radius > 0, got {a.tolist()!r}")
+    return np.ascontiguousarray(a)
+
+
 class FormationBatch:
     """N parallel episodes of one task (see the module docstring for row handling)."""
 
@@ -349,14 +361,18 @@ class FormationBatch:
         task: str = "original",
         config: Config | None = None,
         delay_s: float | None = None,
+        obstacles: np.ndarray | None = None,
     ) -> None:
+        """``obstacles``: a (K, 3) array of [x, y, radius] (m) that replaces ``task``'s layout,
+        e.g. a generated one (``auvpaper.sim.layouts``)."""
         if int(num_envs) != num_envs or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         self.config = config if config is not None else load_config()
         cfg = self.config
         self.task = task
         self.num_envs = int(num_envs)
-        self.obstacles = task_obstacles(cfg, task)
+        self.obstacles = (task_obstacles(cfg, task) if obstacles is None
+                          else _checked_obstacles(obstacles))
         if delay_s is not None:  # an argument overriding world.delay_s obeys its schema entry
             check_value("world.delay_s", delay_s, "delay_s argument")
         delay = float(cfg.world.delay_s if delay_s is None else delay_s)

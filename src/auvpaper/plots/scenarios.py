@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 
 import matplotlib.pyplot as plt
+import numpy as np
 from matplotlib.patches import Circle, Rectangle
 
 from auvpaper.config import Config
@@ -25,9 +26,11 @@ TASK_TITLES = {
 }
 
 
-def draw_world(ax: plt.Axes, config: Config, task: str, legend: bool = True) -> None:
+def draw_world(ax: plt.Axes, config: Config, task: str, legend: bool = True,
+               obstacles: np.ndarray | None = None) -> None:
     """Draw the task area, the route, the goal, the starts and the task's obstacles on ``ax``
-    (a column of followers: every follower's start, the area's moved-back edge)."""
+    (a column of followers: every follower's start, the area's moved-back edge; ``obstacles``
+    (K, 3), e.g. a generated layout's, instead of the task's)."""
     w = config.world
     (x0, x1), (y0, y1) = (area_x_min(config), w.area.x[1]), w.area.y
     ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec="#e08a00", lw=1.5,
@@ -35,7 +38,8 @@ def draw_world(ax: plt.Axes, config: Config, task: str, legend: bool = True) -> 
     ax.plot([x0, w.x_goal], [0, 0], color="#c0392b", lw=1.2, label="route y = 0")
     ax.axvline(w.x_goal, color="#c0392b", lw=0.8, ls="--")
     ax.annotate("goal", (w.x_goal, y1), textcoords="offset points", xytext=(-26, -14), fontsize=8)
-    for k, (x, y, r) in enumerate(task_obstacles(config, task)):
+    shown = task_obstacles(config, task) if obstacles is None else obstacles
+    for k, (x, y, r) in enumerate(shown):
         ax.add_patch(Circle((x, y), r, color=OBSTACLE_COLOUR, alpha=0.85,
                             label="obstacle (to scale)" if k == 0 else None))
     starts = start_positions(config)

@@ -43,7 +43,7 @@ def episode_seeds(seed: int, episodes: int) -> np.ndarray:
 def rollout(config: Config, model: ActorCritic, episodes: int, seed: int, greedy: bool,
             **options) -> list[Episode]:
     """Run ``episodes`` episodes; return them in episode order (with traces if ``record``).
-    ``options``: those of ``rollout_runs`` (task, delay_s, record, num_envs).
+    ``options``: those of ``rollout_runs`` (task, delay_s, record, num_envs, obstacles).
 
     A trace holds, per agent k (0 leader, 1 ... n the followers): ``obs`` (A, T+1, 2+q) raw,
     ``actions``, ``rewards`` (A, T), ``position`` (A, T+1, 2), ``heading`` (A, T+1), and
@@ -64,14 +64,16 @@ def rollout_runs(
     delay_s: float | None = None,
     record: bool = False,
     num_envs: int = 128,
+    obstacles: np.ndarray | None = None,
 ) -> list[list[Episode]]:
     """``rollout`` of each of the ``runs`` stacked policies of ``model`` (``stack_runs``), all in
     one batch: run r's rows are ``r * n ... (r + 1) * n``, and every run plays the same
     episodes (the same episode seeds) as it would alone. The sampled actions are drawn for the
-    whole batch, so they differ from a rollout of the run alone (one run: the same draws)."""
+    whole batch, so they differ from a rollout of the run alone (one run: the same draws).
+    ``obstacles`` (K, 3) replaces ``task``'s layout (``FormationBatch``)."""
     n = max(1, min(num_envs, episodes))
     rows = runs * n
-    env = FormationBatch(rows, task=task, config=config, delay_s=delay_s)
+    env = FormationBatch(rows, task=task, config=config, delay_s=delay_s, obstacles=obstacles)
     seeds = episode_seeds(seed, episodes)
     generator = torch.Generator().manual_seed(seed)
     device = next(model.parameters()).device

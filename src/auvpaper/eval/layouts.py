@@ -1,0 +1,266 @@
+"""Unseen layouts (SPEC §12, issue 18 §2-3; config ``layouts``): every final policy on every
+generated layout (``auvpaper.sim.layouts``).
+
+Per family, every run (method x seed) plays the same ``layouts.episodes`` episodes on every
+layout (the layout's own rollout seed), all runs in one batch per layout through one stacked
+network (``rollout_runs(..., obstacles=...)``). Each run and layout keeps numbers, not traces:
+the success rate and the leader's mean path length over its successful episodes
+(``eval.evaluate.path_length``; a failed episode's path stops where it failed). A few example
+episodes keep their traces for the figure.
+
+Tables: per family, method and level the mean over seeds (each seed's mean over the level's
+layouts) with its bootstrap CI (``claims.bootstrap``); per family, which method degrades less
+(beyond the paper, issue 18 §3): MAGAIL-optimal against each IPPO baseline by the claims'
+statistic and bootstrap; and the answer to the issue's question for the dense-closure family:
+at which ring radius IPPO's success falls to the paper's 43 %.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Mapping
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+
+from auvpaper.config import Config
+from auvpaper.data.demos import write_demos
+from auvpaper.env.equations import start_positions
+from auvpaper.eval.evaluate import path_length
+from auvpaper.eval.stats import difference, estimate
+from auvpaper.io import write_csv, write_text
+from auvpaper.rl.networks import ActorCritic, stack_runs
+from auvpaper.rl.policy import policy_from_state
+from auvpaper.rl.rollout import Episode, rollout_runs
+from auvpaper.sim import layouts
+from auvpaper.sim.layouts import Layout
+
+METRICS = ("success_rate", "path_length_leader")
+PAPER_IPPO_DENSE_CLOSURE = 0.43  # the paper's Table 3: IPPO's dense-closure success rate
+QUESTION_FAMILY = "dense_closure"
+
+
+def example_levels(values: tuple[float, ...], family: str) -> list[float]:
+    """The levels whose layout 0 the examples figure shows: the middle and the hardest one."""
+    ordered = sorted(values, key=lambda v: layouts.HARDER[family] * v)
+    return list(dict.fromkeys([ordered[len(ordered) // 2], ordered[-1]]))
+
+
+def run_metrics(episodes: list[Episode]) -> dict[str, float]:
+    """Success rate and the leader's mean path length (m) over the successful episodes."""
+    paths = [path_length(e.trace["position"][0]) for e in episodes if e.success]
+    return {"success_rate": float(np.mean([e.success for e in episodes])),
+            "path_length_leader": float(np.mean(paths)) if paths else float("nan")}
+
+
+def evaluate_family(config: Config, family: str, policies: Mapping[tuple[str, int], ActorCritic],
+                    examples: str | os.PathLike | None = None) -> pd.DataFrame:
+    """One row per run (method, seed) and layout of ``family``; with ``examples``, episode 0 of
+    each method's first seed on layout 0 of the ``example_levels`` is written there (HDF5, the
+    demonstration layout; attribute ``examples``: each one's label and obstacles)."""
+    lay, ev = layouts.check_layouts(config).layouts, config.evaluation
+    runs = sorted(policies)
+    model = policy_from_state(config, stack_runs([policies[r].state_dict() for r in runs]),
+                              "the final policies", runs=len(runs))
+    first = {m: min(s for mm, s in runs if mm == m) for m, _ in runs}
+    shown_levels = example_levels(lay.families[family].values, family)
+    rows, shown = [], []
+    for layout in layouts.family_layouts(config, family, start_positions(config)):
+        per_run = rollout_runs(config, model, len(runs), lay.episodes, layout.seed, ev.greedy,
+                               record=True, obstacles=layout.obstacles)
+        for (method, seed), eps in zip(runs, per_run, strict=True):
+            rows.append({"method": method, "seed": seed, "family": family,
+                         "value": layout.value, "index": layout.index,
+                         "obstacles": len(layout.obstacles), "draws": layout.draws,
+                         "episodes": len(eps), "greedy": ev.greedy, **run_metrics(eps)})
+            if layout.index == 0 and layout.value in shown_levels and seed == first[method]:
+                shown.append((method, seed, layout, eps[0]))
+    if examples is not None:
+        write_examples(config, shown, examples)
+    return pd.DataFrame(rows)
+
+
+def write_examples(config: Config, shown: list[tuple[str, int, Layout, Episode]],
+                   path: str | os.PathLike) -> None:
+    """The example episodes, renumbered 0..k-1, each labelled with its method, seed, family,
+    level, index and obstacles (attribute ``examples``, a JSON list in episode order)."""
+    episodes = [replace(e, index=k) for k, (_, _, _, e) in enumerate(shown)]
+    labels = [{"method": m, "seed": s, "family": lo.family, "value": lo.value,
+               "index": lo.index, "obstacles": lo.obstacles.tolist()} for m, s, lo, _ in shown]
+    write_demos(path, episodes, config, seed=config.layouts.seed,
+                metadata={"kind": "layout_examples", "examples": json.dumps(labels)})
+
+
+def per_seed(rows: pd.DataFrame) -> pd.DataFrame:
+    """Each run's mean over a level's layouts (path length over the layouts with a success)."""
+    return rows.groupby(["family", "method", "seed", "value"], as_index=False)[
+        list(METRICS)].mean()
+
+
+def family_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
+    """Per family, method and level: each metric's mean over seeds with its bootstrap CI, the
+    level's opening width (wall, dense closure) and the layouts behind it."""
+    settings, out = config.claims.bootstrap, []
+    layouts_per = rows.groupby(["family", "value"])["index"].nunique()
+    for (family, method, value), g in per_seed(rows).groupby(["family", "method", "value"],
+                                                              sort=True):
+        width = layouts.opening_width(config, family, value)
+        row = {"family": family, "method": method, "value": value,
+               "opening_width_m": np.nan if width is None else width,
+               "layouts": int(layouts_per[(family, value)]), "seeds": len(g)}
+        for metric in METRICS:
+            e = estimate(g[metric], settings, "mean")
+            row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def _verdict(d, better: str, worse: str) -> str:
+    return better if d.low > 0 else worse if d.high < 0 else "inconclusive"
+
+
+def degradation(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
+    """Beyond the paper (issue 18 §3): per family, MAGAIL-optimal (``roles.imitation_optimal``)
+    against each IPPO baseline (``roles.baseline``, ``roles.strong_baseline``). A seed's
+    degradation is its success at the easiest level minus its mean over the others; its grid
+    mean, the mean over all levels. Both compared by ``claims.statistic`` with the claims'
+    bootstrap (``stats.difference``), with a verdict when the CI excludes 0."""
+    roles, th = config.roles, config.claims
+    a = roles.imitation_optimal
+    s = per_seed(rows)
+    out = []
+    for family, g in s.groupby("family", sort=False):
+        easiest = min(g.value, key=lambda v, f=family: layouts.HARDER[f] * v)
+        wide = g.pivot_table(index=["method", "seed"], columns="value", values="success_rate")
+        grid = wide.mean(axis=1)
+        drop = wide[easiest] - wide.drop(columns=easiest).mean(axis=1) if wide.shape[1] > 1 \
+            else wide[easiest] * np.nan
+        methods = set(wide.index.get_level_values(0))
+        for b in dict.fromkeys(m for m in (roles.baseline, roles.strong_baseline) if m):
+            if a not in methods or b not in methods:
+                continue
+            dg = difference(grid[a].values, grid[b].values, th.bootstrap, th.statistic)
+            dd = difference(drop[b].values, drop[a].values, th.bootstrap, th.statistic)
+            out.append({
+                "family": family, "method_a": a, "method_b": b, "statistic": th.statistic,
+                "easiest_value": easiest,
+                "grid_a": estimate(grid[a], th.bootstrap, th.statistic).point,
+                "grid_b": estimate(grid[b], th.bootstrap, th.statistic).point,
+                "grid_a_minus_b": dg.point, "grid_low": dg.low, "grid_high": dg.high,
+                "grid_verdict": _verdict(dg, f"{a} higher", f"{b} higher"),
+                "degradation_a": estimate(drop[a], th.bootstrap, th.statistic).point,
+                "degradation_b": estimate(drop[b], th.bootstrap, th.statistic).point,
+                "degradation_b_minus_a": dd.point, "low": dd.low, "high": dd.high,
+                "verdict": _verdict(dd, f"{a} degrades less", f"{b} degrades less")})
+    return pd.DataFrame(out)
+
+
+def crossing(values: np.ndarray, success: np.ndarray, family: str,
+             level: float) -> float | None:
+    """The parameter at which ``success`` first falls below ``level`` going from the easiest
+    value to the hardest, interpolated linearly between the two levels around it; the easiest
+    value if it starts below; None if it never falls below."""
+    order = np.argsort(layouts.HARDER[family] * np.asarray(values, float))
+    v, s = np.asarray(values, float)[order], np.asarray(success, float)[order]
+    if s[0] < level:
+        return float(v[0])
+    for k in range(1, len(v)):
+        if s[k] < level:
+            return float(v[k - 1] + (s[k - 1] - level) / (s[k - 1] - s[k]) * (v[k] - v[k - 1]))
+    return None
+
+
+def answer(config: Config, table: pd.DataFrame, degraded: pd.DataFrame) -> pd.DataFrame:
+    """The issue's question for the dense-closure family: per compared method, where its mean
+    success (and each CI bound) falls to the paper's 43 %, as a ring radius and opening width;
+    with the degradation verdict against MAGAIL."""
+    roles = config.roles
+    t = table[table.family == QUESTION_FAMILY]
+    out = []
+    for method in dict.fromkeys(m for m in (roles.baseline, roles.imitation_optimal,
+                                            roles.strong_baseline) if m):
+        g = t[t.method == method].sort_values("value")
+        if g.empty:
+            continue
+        at = {k: crossing(g.value.values, g[col].values, QUESTION_FAMILY,
+                          PAPER_IPPO_DENSE_CLOSURE)
+              for k, col in (("mean", "success_rate"), ("low", "success_rate_low"),
+                             ("high", "success_rate_high"))}
+        worst = g.loc[g.success_rate.idxmin()]
+        row = {"family": QUESTION_FAMILY, "method": method, "level": PAPER_IPPO_DENSE_CLOSURE,
+               "radius_m": at["mean"], "radius_m_ci_low_band": at["low"],
+               "radius_m_ci_high_band": at["high"],
+               "opening_width_m": (np.nan if at["mean"] is None else
+                                   layouts.opening_width(config, QUESTION_FAMILY, at["mean"])),
+               "values": f"{g.value.min():g}-{g.value.max():g}",
+               "lowest_success": float(worst.success_rate),
+               "lowest_success_low": float(worst.success_rate_low),
+               "lowest_success_high": float(worst.success_rate_high),
+               "lowest_at": float(worst.value)}
+        d = degraded[(degraded.family == QUESTION_FAMILY) & (degraded.method_b == method)]
+        if len(d):
+            row["degradation_verdict"] = d.verdict.iloc[0]
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def _pct(x: float) -> str:
+    return "–" if x is None or not np.isfinite(x) else f"{100 * x:.0f} %"
+
+
+def answer_markdown(config: Config, table: pd.DataFrame, answered: pd.DataFrame,
+                    degraded: pd.DataFrame) -> str:
+    """The answer as markdown: the dense-closure table of the compared methods, where each
+    falls to 43 %, and the degradation verdicts of every family."""
+    roles = config.roles
+    methods = [m for m in (roles.baseline, roles.imitation_optimal, roles.strong_baseline) if m]
+    t = table[(table.family == QUESTION_FAMILY) & table.method.isin(methods)]
+    lines = [f"Dense-closure family ({layouts.PARAMETERS[QUESTION_FAMILY]}; opening width "
+             "beyond the failure distance): success rate, mean over seeds [95 % CI], and the "
+             "leader's path length over successful episodes.", "",
+             "| method | radius (m) | opening (m) | success | leader path (m) |",
+             "|---|---:|---:|---:|---:|"]
+    for _, r in t.sort_values(["method", "value"], ascending=[True, False]).iterrows():
+        lines.append(f"| {r.method} | {r.value:g} | {r.opening_width_m:.1f} | "
+                     f"{_pct(r.success_rate)} [{_pct(r.success_rate_low)}, "
+                     f"{_pct(r.success_rate_high)}] | {r.path_length_leader:.1f} |")
+    lines.append("")
+    for _, r in answered.iterrows():
+        if r.radius_m is None or not np.isfinite(r.radius_m):
+            lines.append(f"- {r.method}: never falls to {_pct(r.level)} within radius "
+                         f"{r['values']} m (lowest {_pct(r.lowest_success)} "
+                         f"[{_pct(r.lowest_success_low)}, {_pct(r.lowest_success_high)}] at "
+                         f"{r.lowest_at:g} m).")
+        else:
+            band = [x for x in (r.radius_m_ci_low_band, r.radius_m_ci_high_band)
+                    if x is not None and np.isfinite(x)]
+            span = (f" (CI band crossings: {', '.join(f'{x:.1f}' for x in band)} m)"
+                    if band else "")
+            lines.append(f"- {r.method}: falls to {_pct(r.level)} at radius "
+                         f"{r.radius_m:.1f} m, opening {r.opening_width_m:.1f} m{span}.")
+    lines += ["", "Which method degrades less (easiest level minus the mean of the others, "
+              f"{config.claims.statistic} over seeds, 95 % CI of the difference):", ""]
+    for _, d in degraded.iterrows():
+        lines.append(f"- {d.family}: {d.method_a} {_pct(d.degradation_a)} vs {d.method_b} "
+                     f"{_pct(d.degradation_b)}; difference {100 * d.degradation_b_minus_a:+.0f} "
+                     f"points [{100 * d.low:+.0f}, {100 * d.high:+.0f}]: {d.verdict}; mean "
+                     f"over the grid {_pct(d.grid_a)} vs {_pct(d.grid_b)}: {d.grid_verdict}.")
+    return "\n".join(lines) + "\n"
+
+
+def write_tables(config: Config, rows: pd.DataFrame, outputs: Mapping[str, str | os.PathLike],
+                 degradation_path: str | os.PathLike, answer_csv: str | os.PathLike,
+                 answer_md: str | os.PathLike) -> dict[str, pd.DataFrame]:
+    """Write each family's table (``outputs[family]``), the degradation comparison and the
+    answer (CSV and markdown) from the ``evaluate_family`` rows of every family."""
+    table = family_table(config, rows)
+    for family, path in outputs.items():
+        write_csv(table[table.family == family], path)
+    degraded = degradation(config, rows)
+    write_csv(degraded, degradation_path)
+    answered = answer(config, table, degraded)
+    write_csv(answered, answer_csv)
+    write_text(answer_md, answer_markdown(config, table, answered, degraded))
+    return {"table": table, "degradation": degraded, "answer": answered}

@@ -1,0 +1,108 @@
+# Unseen layouts (config layouts, SPEC §12, issue 18 §2-3; auvpaper.sim.layouts,
+# auvpaper.eval.layouts): every method's final policies (all seeds) on generated layouts never
+# used in training or tuning. A job per family (every level and layout, every policy in one batch
+# per layout), then the tables and the answer, then the figures. `snakemake --cores 2 layouts`
+# runs it; it is not part of the default target (FINAL_OUTPUTS), which is at its time budget.
+
+from auvpaper.sim.layouts import check_layouts
+
+check_layouts(STUDY_CONFIG)
+LAYOUT_FAMILIES = list(config["layouts"]["families"])
+
+
+def layout_family_params(wildcards):
+    """A family job's own config: the shared layouts settings and its family's entry only, so
+    editing one family reruns that family's job (and the tables), not the others."""
+    lay = config["layouts"]
+    return {**{k: v for k, v in lay.items() if k != "families"},
+            "family": lay["families"][wildcards.family]}
+
+
+rule layout_family:
+    input:
+        finals=run_files("final.pt"),
+    output:
+        csv="results/layouts/rows/{family}.csv",
+        examples="results/layouts/examples/{family}.h5",
+    params:
+        code=script_code("layout_family.py"),
+        layouts=layout_family_params,
+        evaluation={k: config["evaluation"][k] for k in ("greedy",)},
+        networks=config["networks"],
+        environment=ENVIRONMENT,
+    wildcard_constraints:
+        family="|".join(LAYOUT_FAMILIES),
+    log:
+        "logs/layouts/{family}.log",
+    benchmark:
+        "benchmarks/layout_family/{family}.tsv"
+    threads: 1
+    resources:
+        # measured (default config, docs/robustness.md "Unseen layouts"): ~1-2 min per family
+        mem_mb=1500,
+        runtime=20,
+    script:
+        "../scripts/layout_family.py"
+
+
+rule layout_tables:
+    input:
+        rows=expand("results/layouts/rows/{family}.csv", family=LAYOUT_FAMILIES),
+    output:
+        tables=expand("results/layouts/{family}.csv", family=LAYOUT_FAMILIES),
+        degradation="results/layouts/degradation.csv",
+        answer="results/layouts/answer.csv",
+        answer_md="results/layouts/answer.md",
+    params:
+        code=script_code("layout_tables.py"),
+        layouts=config["layouts"],
+        bootstrap=config["claims"]["bootstrap"],
+        statistic=config["claims"]["statistic"],  # the degradation comparison, as the claims
+        roles=config["roles"],
+        environment=ENVIRONMENT,  # the opening widths (vehicle, termination, tasks)
+    log:
+        "logs/layout_tables.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/layout_tables.py"
+
+
+rule fig_layouts:
+    input:
+        tables=expand("results/layouts/{family}.csv", family=LAYOUT_FAMILIES),
+        examples=expand("results/layouts/examples/{family}.h5", family=LAYOUT_FAMILIES),
+    output:
+        png=report("figures/layouts.png", caption="../report/layouts.rst", category="Figures"),
+        examples=report("figures/layouts_examples.png", caption="../report/layouts.rst",
+                        category="Figures"),
+    params:
+        code=script_code("fig_layouts.py"),
+        roles=config["roles"],
+    log:
+        "logs/fig_layouts.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_layouts.py"
+
+
+LAYOUT_OUTPUTS = [
+    *expand("results/layouts/{family}.csv", family=LAYOUT_FAMILIES),
+    "results/layouts/degradation.csv",
+    "results/layouts/answer.csv",
+    "results/layouts/answer.md",
+    "figures/layouts.png",
+    "figures/layouts_examples.png",
+]
+
+
+rule layouts:
+    input:
+        LAYOUT_OUTPUTS,

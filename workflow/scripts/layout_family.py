@@ -1,0 +1,20 @@
+"""Rule layout_family: every final policy (input.finals, each in its run folder
+``auvpaper.study.run_dir``, which names its method and seed) on every generated layout of the
+wildcard family (``auvpaper.eval.layouts``)."""
+
+import torch
+
+from auvpaper.config import from_dict
+from auvpaper.eval.layouts import evaluate_family
+from auvpaper.io import redirect_output, write_csv
+from auvpaper.rl.policy import load_policy
+from auvpaper.study import run_of
+
+with redirect_output(snakemake.log[0]):
+    torch.set_num_threads(snakemake.threads)
+    config = from_dict(snakemake.config, source="snakemake config")
+    policies = {run_of(f): load_policy(config, f) for f in snakemake.input.finals}
+    rows = evaluate_family(config, snakemake.wildcards.family, policies,
+                           examples=snakemake.output.examples)
+    write_csv(rows, snakemake.output.csv)
+    print(rows.groupby(["value", "method"]).success_rate.mean().unstack())

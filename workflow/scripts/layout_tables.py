@@ -1,0 +1,18 @@
+"""Rule layout_tables: per family the table (method x level, bootstrap CIs over seeds), which
+method degrades less, and the answer for the dense-closure family (``auvpaper.eval.layouts``)."""
+
+from pathlib import Path
+
+import pandas as pd
+
+from auvpaper.config import from_dict
+from auvpaper.eval.layouts import write_tables
+from auvpaper.io import redirect_output
+
+with redirect_output(snakemake.log[0]):
+    config = from_dict(snakemake.config, source="snakemake config")
+    rows = pd.concat([pd.read_csv(f) for f in snakemake.input.rows], ignore_index=True)
+    outputs = {Path(f).stem: f for f in snakemake.output.tables}
+    write_tables(config, rows, outputs, snakemake.output.degradation, snakemake.output.answer,
+                 snakemake.output.answer_md)
+    print(Path(snakemake.output.answer_md).read_text())
