@@ -45,7 +45,7 @@ QUESTION_FAMILY = "dense_closure"
 def example_levels(values: tuple[float, ...], family: str) -> list[float]:
     """The levels whose layout 0 the examples figure shows: the middle and the hardest one."""
     ordered = sorted(values, key=lambda v: layouts.HARDER[family] * v)
-    return list(dict.fromkeys([ordered[len(ordered) // 2], ordered[-1]]))
+    return list(dict.fromkeys([ordered[(len(ordered) - 1) // 2], ordered[-1]]))
 
 
 def run_metrics(episodes: list[Episode]) -> dict[str, float]:
