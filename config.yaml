@@ -305,8 +305,8 @@ layouts:                     # SPEC §12, issue 18 §2: generated layouts, never
                              # tuning; `snakemake --cores 2 layouts` (not part of the default run).
                              # Each layout is drawn from (seed, family, level, index) and redrawn
                              # from the same stream until passable (auvpaper.sim.layouts)
-  per_level: 20              # layouts per family and level
-  episodes: 1                # per layout and run: 20 layouts x 10 seeds = 200 episodes per method
+  per_level: 30              # layouts per family and level
+  episodes: 1                # per layout and run: 30 layouts x 10 seeds = 300 episodes per method
                              # and level (the same episodes for every method)
   seed: 6000                 # generator and rollout seed
   region_x: [35.0, 140.0]    # m, where obstacles are placed: ahead of the starts, before the goal

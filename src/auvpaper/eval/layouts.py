@@ -189,6 +189,7 @@ def answer(config: Config, table: pd.DataFrame, degraded: pd.DataFrame) -> pd.Da
               for k, col in (("mean", "success_rate"), ("low", "success_rate_low"),
                              ("high", "success_rate_high"))}
         worst = g.loc[g.success_rate.idxmin()]
+        easiest = g.loc[(layouts.HARDER[QUESTION_FAMILY] * g.value).idxmin()]
         row = {"family": QUESTION_FAMILY, "method": method, "level": PAPER_IPPO_DENSE_CLOSURE,
                "radius_m": at["mean"], "radius_m_ci_low_band": at["low"],
                "radius_m_ci_high_band": at["high"],
@@ -198,7 +199,8 @@ def answer(config: Config, table: pd.DataFrame, degraded: pd.DataFrame) -> pd.Da
                "lowest_success": float(worst.success_rate),
                "lowest_success_low": float(worst.success_rate_low),
                "lowest_success_high": float(worst.success_rate_high),
-               "lowest_at": float(worst.value)}
+               "lowest_at": float(worst.value),
+               "below_at_easiest": bool(easiest.success_rate < PAPER_IPPO_DENSE_CLOSURE)}
         d = degraded[(degraded.family == QUESTION_FAMILY) & (degraded.method_b == method)]
         if len(d):
             row["degradation_verdict"] = d.verdict.iloc[0]
@@ -233,6 +235,9 @@ def answer_markdown(config: Config, table: pd.DataFrame, answered: pd.DataFrame,
                          f"{r['values']} m (lowest {_pct(r.lowest_success)} "
                          f"[{_pct(r.lowest_success_low)}, {_pct(r.lowest_success_high)}] at "
                          f"{r.lowest_at:g} m).")
+        elif r.below_at_easiest:
+            lines.append(f"- {r.method}: below {_pct(r.level)} already at the easiest level, "
+                         f"radius {r.radius_m:g} m.")
         else:
             band = [x for x in (r.radius_m_ci_low_band, r.radius_m_ci_high_band)
                     if x is not None and np.isfinite(x)]
