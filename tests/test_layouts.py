@@ -206,6 +206,7 @@ def test_tables_answer_and_figures(tiny, tmp_path):
     assert set(d.family) == set(families) and set(d.method_b) == {config.roles.baseline}
     assert d.verdict.isin({"inconclusive", f"{config.roles.imitation_optimal} degrades less",
                            f"{config.roles.baseline} degrades less"}).all()
+    assert {"path_a_minus_b", "path_verdict", "route_a_minus_b", "route_verdict"} <= set(d)
     answer = pd.read_csv(tmp_path / "answer.csv")
     assert set(answer.method) == {config.roles.baseline, config.roles.imitation_optimal}
     text = (tmp_path / "answer.md").read_text()

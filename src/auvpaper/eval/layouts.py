@@ -4,8 +4,9 @@ generated layout (``auvpaper.sim.layouts``).
 Per family, every run (method x seed) plays the same ``layouts.episodes`` episodes on every
 layout (the layout's own rollout seed), all runs in one batch per layout through one stacked
 network (``rollout_runs(..., obstacles=...)``). Each run and layout keeps numbers, not traces:
-the success rate and the leader's mean path length over its successful episodes
-(``eval.evaluate.path_length``; a failed episode's path stops where it failed). A few example
+the success rate and, over its successful episodes, the leader's mean path length
+(``eval.evaluate.path_length``) and mean route distance g_L (a failed episode's path stops where
+it failed). A few example
 episodes keep their traces for the figure.
 
 Tables: per family, method and level the mean over seeds (each seed's mean over the level's
@@ -37,7 +38,9 @@ from auvpaper.rl.rollout import Episode, rollout_runs
 from auvpaper.sim import layouts
 from auvpaper.sim.layouts import Layout
 
-METRICS = ("success_rate", "path_length_leader")
+METRICS = ("success_rate", "path_length_leader", "mean_route_distance_leader")
+# C9's route keeping, compared over each family's grid (smaller is better)
+ROUTE_METRICS = {"path_length_leader": "path", "mean_route_distance_leader": "route"}
 PAPER_IPPO_DENSE_CLOSURE = 0.43  # the paper's Table 3: IPPO's dense-closure success rate
 QUESTION_FAMILY = "dense_closure"
 
@@ -49,10 +52,14 @@ def example_levels(values: tuple[float, ...], family: str) -> list[float]:
 
 
 def run_metrics(episodes: list[Episode]) -> dict[str, float]:
-    """Success rate and the leader's mean path length (m) over the successful episodes."""
-    paths = [path_length(e.trace["position"][0]) for e in episodes if e.success]
+    """Success rate, and over the successful episodes the leader's mean path length (m) and
+    mean route distance g_L (m; C9's two measures of route keeping)."""
+    won = [e for e in episodes if e.success]
+    paths = [path_length(e.trace["position"][0]) for e in won]
+    route = [float(e.trace["obs"][0, 1:, 0].mean()) for e in won]
     return {"success_rate": float(np.mean([e.success for e in episodes])),
-            "path_length_leader": float(np.mean(paths)) if paths else float("nan")}
+            "path_length_leader": float(np.mean(paths)) if won else float("nan"),
+            "mean_route_distance_leader": float(np.mean(route)) if won else float("nan")}
 
 
 def evaluate_family(config: Config, family: str, policies: Mapping[tuple[str, int], ActorCritic],
@@ -126,7 +133,9 @@ def degradation(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     against each IPPO baseline (``roles.baseline``, ``roles.strong_baseline``). A seed's
     degradation is its success at the easiest level minus its mean over the others; its grid
     mean, the mean over all levels. Both compared by ``claims.statistic`` with the claims'
-    bootstrap (``stats.difference``), with a verdict when the CI excludes 0."""
+    bootstrap (``stats.difference``), with a verdict when the CI excludes 0; and C9's route
+    keeping over the grid: the leader's path length and route distance (each seed's mean over
+    the levels, successful episodes), a - b with its CI."""
     roles, th = config.roles, config.claims
     a = roles.imitation_optimal
     s = per_seed(rows)
@@ -137,12 +146,19 @@ def degradation(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
         grid = wide.mean(axis=1)
         drop = wide[easiest] - wide.drop(columns=easiest).mean(axis=1) if wide.shape[1] > 1 \
             else wide[easiest] * np.nan
+        route = {k: g.groupby(["method", "seed"])[metric].mean()  # NaN: no success at all
+                 for metric, k in ROUTE_METRICS.items()}
         methods = set(wide.index.get_level_values(0))
         for b in dict.fromkeys(m for m in (roles.baseline, roles.strong_baseline) if m):
             if a not in methods or b not in methods:
                 continue
             dg = difference(grid[a].values, grid[b].values, th.bootstrap, th.statistic)
             dd = difference(drop[b].values, drop[a].values, th.bootstrap, th.statistic)
+            kept = {}
+            for k, v in route.items():
+                dk = difference(v[a].values, v[b].values, th.bootstrap, th.statistic)
+                kept |= {f"{k}_a_minus_b": dk.point, f"{k}_low": dk.low, f"{k}_high": dk.high,
+                         f"{k}_verdict": _verdict(dk, f"{b} smaller", f"{a} smaller")}
             out.append({
                 "family": family, "method_a": a, "method_b": b, "statistic": th.statistic,
                 "easiest_value": easiest,
@@ -153,7 +169,8 @@ def degradation(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
                 "degradation_a": estimate(drop[a], th.bootstrap, th.statistic).point,
                 "degradation_b": estimate(drop[b], th.bootstrap, th.statistic).point,
                 "degradation_b_minus_a": dd.point, "low": dd.low, "high": dd.high,
-                "verdict": _verdict(dd, f"{a} degrades less", f"{b} degrades less")})
+                "verdict": _verdict(dd, f"{a} degrades less", f"{b} degrades less"),
+                **kept})
     return pd.DataFrame(out)
 
 
@@ -221,13 +238,14 @@ def answer_markdown(config: Config, table: pd.DataFrame, answered: pd.DataFrame,
     t = table[(table.family == QUESTION_FAMILY) & table.method.isin(methods)]
     lines = [f"Dense-closure family ({layouts.PARAMETERS[QUESTION_FAMILY]}; opening width "
              "beyond the failure distance): success rate, mean over seeds [95 % CI], and the "
-             "leader's path length over successful episodes.", "",
-             "| method | radius (m) | opening (m) | success | leader path (m) |",
-             "|---|---:|---:|---:|---:|"]
+             "leader's path length and mean route distance g_L over successful episodes.", "",
+             "| method | radius (m) | opening (m) | success | leader path (m) | g_L (m) |",
+             "|---|---:|---:|---:|---:|---:|"]
     for _, r in t.sort_values(["method", "value"], ascending=[True, False]).iterrows():
         lines.append(f"| {r.method} | {r.value:g} | {r.opening_width_m:.1f} | "
                      f"{_pct(r.success_rate)} [{_pct(r.success_rate_low)}, "
-                     f"{_pct(r.success_rate_high)}] | {r.path_length_leader:.1f} |")
+                     f"{_pct(r.success_rate_high)}] | {r.path_length_leader:.1f} | "
+                     f"{r.mean_route_distance_leader:.2f} |")
     lines.append("")
     for _, r in answered.iterrows():
         if r.radius_m is None or not np.isfinite(r.radius_m):
@@ -251,7 +269,11 @@ def answer_markdown(config: Config, table: pd.DataFrame, answered: pd.DataFrame,
         lines.append(f"- {d.family}: {d.method_a} {_pct(d.degradation_a)} vs {d.method_b} "
                      f"{_pct(d.degradation_b)}; difference {100 * d.degradation_b_minus_a:+.0f} "
                      f"points [{100 * d.low:+.0f}, {100 * d.high:+.0f}]: {d.verdict}; mean "
-                     f"over the grid {_pct(d.grid_a)} vs {_pct(d.grid_b)}: {d.grid_verdict}.")
+                     f"over the grid {_pct(d.grid_a)} vs {_pct(d.grid_b)}: {d.grid_verdict}; "
+                     f"leader path a - b {d.path_a_minus_b:+.1f} m [{d.path_low:+.1f}, "
+                     f"{d.path_high:+.1f}]: {d.path_verdict}; route distance "
+                     f"{d.route_a_minus_b:+.2f} m [{d.route_low:+.2f}, {d.route_high:+.2f}]: "
+                     f"{d.route_verdict}.")
     return "\n".join(lines) + "\n"
 
 

@@ -31,7 +31,8 @@ def _ticks(t: pd.DataFrame) -> list[str]:
 
 def plot_layouts(tables: Mapping[str, pd.DataFrame], path: str | os.PathLike) -> None:
     """One panel per family (``tables[family]``, an ``eval.layouts.family_table`` slice):
-    success rate against the difficulty parameter, a line and CI band per method."""
+    success rate against the difficulty parameter (harder to the right), a line and CI band
+    per method."""
     apply_style()
     names = list(tables)
     cols = min(2, len(names))
@@ -49,10 +50,12 @@ def plot_layouts(tables: Mapping[str, pd.DataFrame], path: str | os.PathLike) ->
                                 alpha=0.15, lw=0)
         if family == "dense_closure":
             ax.axhline(PAPER_IPPO_DENSE_CLOSURE, color="k", ls=":", lw=1.2)
-            ax.annotate("paper's IPPO, dense closure (43 %)", (t.value.min(), 0.44), fontsize=8)
+            ax.text(0.02, PAPER_IPPO_DENSE_CLOSURE + 0.015, "paper's IPPO, dense closure (43 %)",
+                    transform=ax.get_yaxis_transform(), fontsize=8)
         ax.set_xticks(sorted(t.value.unique()), _ticks(t))
-        harder = "→ harder" if HARDER[family] > 0 else "← harder"
-        ax.set_xlabel(f"{PARAMETERS[family]}  ({harder})")
+        if HARDER[family] < 0:
+            ax.invert_xaxis()  # harder to the right in every panel
+        ax.set_xlabel(f"{PARAMETERS[family]}  (→ harder)")
         n = int(t.layouts.iloc[0])
         ax.set_title(f"{family.replace('_', ' ')} ({n} layouts per level)")
         ax.set_ylim(-0.03, 1.03)
