@@ -22,10 +22,10 @@ PAPER_IPPO_DENSE_CLOSURE = 0.43  # auvpaper.eval.layouts (plots read files, not 
 
 
 def _ticks(t: pd.DataFrame) -> list[str]:
-    """Values, with the opening width under each when the family has one."""
+    """Values, with the opening width (in brackets) under each when the family has one."""
     t = t.drop_duplicates("value").sort_values("value")
     if t.opening_width_m.notna().all():
-        return [f"{v:g}\nopen {w:.1f} m" for v, w in zip(t.value, t.opening_width_m, strict=True)]
+        return [f"{v:g}\n({w:.1f})" for v, w in zip(t.value, t.opening_width_m, strict=True)]
     return [f"{v:g}" for v in t.value]
 
 
@@ -55,7 +55,9 @@ def plot_layouts(tables: Mapping[str, pd.DataFrame], path: str | os.PathLike) ->
         ax.set_xticks(sorted(t.value.unique()), _ticks(t))
         if HARDER[family] < 0:
             ax.invert_xaxis()  # harder to the right in every panel
-        ax.set_xlabel(f"{PARAMETERS[family]}  (→ harder)")
+        opening = ("\n(free opening beyond the failure distance, m)"
+                   if t.opening_width_m.notna().all() else "")
+        ax.set_xlabel(f"{PARAMETERS[family]}  (→ harder){opening}")
         n = int(t.layouts.iloc[0])
         ax.set_title(f"{family.replace('_', ' ')} ({n} layouts per level)")
         ax.set_ylim(-0.03, 1.03)
@@ -92,9 +94,9 @@ def plot_layout_examples(config: Config, examples: list, methods: list[str],
     and the leader's (solid) and follower's (dashed) paths of each of ``methods`` in one
     episode; a cross marks where a failed episode ended."""
     apply_style()
+    families = list(dict.fromkeys(lb["family"] for lb, _, _ in examples))
     panels = sorted(dict.fromkeys((lb["family"], lb["value"]) for lb, _, _ in examples),
-                    key=lambda p: HARDER[p[0]] * p[1])  # easier first in each row
-    families = list(dict.fromkeys(f for f, _ in panels))
+                    key=lambda p: (families.index(p[0]), HARDER[p[0]] * p[1]))  # easier first
     cols = max(sum(f == fam for f, _ in panels) for fam in families)
     fig, axes = plt.subplots(len(families), cols, figsize=(6.4 * cols, 3.3 * len(families)),
                              squeeze=False)
@@ -118,10 +120,10 @@ def plot_layout_examples(config: Config, examples: list, methods: list[str],
             if not success:
                 ax.plot(*xy[-1], "x", color=c, ms=7, mew=2)
         outcomes.setdefault(key, []).append(
-            f"{method_label(label['method'])} {'succeeded' if success else 'failed'}")
-        ax.set_title(f"{label['family'].replace('_', ' ')} at {label['value']:g} "
-                     f"({PARAMETERS[label['family']].split(' (')[0]}): "
-                     f"{', '.join(outcomes[key])}", fontsize=9)
+            f"{method_label(label['method'])}: {'success' if success else 'failed'}")
+        ax.set_title(f"{label['family'].replace('_', ' ')}, "
+                     f"{PARAMETERS[label['family']].split(' (')[0]} {label['value']:g} — "
+                     f"{'; '.join(outcomes[key])}", fontsize=9)
     for ax in axes.flat:
         if not ax.has_data():
             ax.set_visible(False)
