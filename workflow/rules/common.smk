@@ -1,10 +1,11 @@
 # Helpers shared by all the workflow files. The configuration is validated once here, when the
-# workflow is read (the package's loader: the JSON schema, the cross-field checks and the
-# robustness sweeps), so a bad config stops every snakemake command naming its key; each job's
-# script builds the same typed config from snakemake.config (auvpaper.config.from_dict).
+# workflow is read (the package's loader: the JSON schema, the cross-field checks, the
+# robustness sweeps and the layout families), so a bad config stops every snakemake command
+# naming its key; each job's script builds the same typed config from snakemake.config (auvpaper.config.from_dict).
 
 from auvpaper.config import from_dict, split_seeds
 from auvpaper.provenance import code_digest
+from auvpaper.sim.layouts import check_layouts
 from auvpaper.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.sweeps import axis_label, check_sweeps
 
@@ -76,6 +77,19 @@ def robustness_world_params(wildcards):
     r = config["robustness"]
     return {"sweep": r["sweeps"].get(wildcards.world), "episodes": r["episodes"],
             "seed": r["seed"]}
+
+
+# The generated-layout families (layouts.smk), checked with the config above.
+check_layouts(STUDY_CONFIG)
+LAYOUT_FAMILIES = list(config["layouts"]["families"])
+
+
+def layout_family_params(wildcards):
+    """A layout family job's own config: the shared layouts settings and its family's entry
+    only, so editing one family reruns that family's job (and the tables), not the others."""
+    lay = config["layouts"]
+    return {**{k: v for k, v in lay.items() if k != "families"},
+            "family": lay["families"][wildcards.family]}
 
 
 RUN_BUDGET = {key: config["runs"][key] for key in ("episodes", "checkpoint_every")}

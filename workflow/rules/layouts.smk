@@ -4,19 +4,7 @@
 # per layout), then the tables and the answer, then the figures. `snakemake --cores 2 layouts`
 # runs it; it is not part of the default target (FINAL_OUTPUTS), which is at its time budget.
 
-from auvpaper.sim.layouts import check_layouts
-
-check_layouts(STUDY_CONFIG)
-LAYOUT_FAMILIES = list(config["layouts"]["families"])
-
-
-def layout_family_params(wildcards):
-    """A family job's own config: the shared layouts settings and its family's entry only, so
-    editing one family reruns that family's job (and the tables), not the others."""
-    lay = config["layouts"]
-    return {**{k: v for k, v in lay.items() if k != "families"},
-            "family": lay["families"][wildcards.family]}
-
+# LAYOUT_FAMILIES and layout_family_params live in common.smk (checked with the config there).
 
 rule layout_family:
     input:
