@@ -1,7 +1,10 @@
 """Generated layouts: reproducible per seed, passable, redrawn when not; the obstacles argument;
 bad config refused; the evaluation, tables, answer and figures on tiny sizes; the rules."""
 
+import os
+import shutil
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -13,11 +16,12 @@ from auvpaper.env.batch import FormationBatch
 from auvpaper.env.equations import start_positions
 from auvpaper.eval import layouts as ev
 from auvpaper.plots.layouts import plot_layout_examples, plot_layouts, read_examples
+from auvpaper.provenance import PACKAGE_DIR
 from auvpaper.rl.policy import build_policy
 from auvpaper.rl.rollout import rollout_runs
 from auvpaper.sim import layouts as lay
 from auvpaper.sim.scenarios import task_obstacles
-from conftest import CI_CONFIG, ROOT, SNAKEMAKE
+from conftest import CI_CONFIG, ROOT, SNAKEMAKE, Processes, background, target_on_ci_copy
 
 
 def _with(config, layouts):
@@ -231,3 +235,52 @@ def test_the_layouts_target_has_its_own_rules_outside_the_default_target():
     for rule in ("layout_tables", "fig_layouts"):
         assert f"rule {rule}:" in listed, rule
     assert "layout_family" not in dry()
+
+
+# ------------------------------------------------------------------ the pipeline's layouts target
+
+
+@background("layouts_run")
+def run_layouts(folder: Path, procs: Processes, earlier: dict) -> Path:
+    """`snakemake layouts` in a copy of the finished CI run (its final policies reused), after
+    the other scenarios on that copy when the session runs them (they would share 2 cores)."""
+    ci = earlier["ci_run"].result()
+    for other in ("variants_run", "formations_run"):
+        if other in earlier:
+            earlier[other].result()
+    return target_on_ci_copy("layouts", folder, procs, ci)
+
+
+@pytest.fixture(scope="session")
+def layouts_run(_background):
+    return _background["layouts_run"].result()
+
+
+def test_the_layouts_target_writes_its_tables_answer_and_figures(layouts_run):
+    config = load_config(CI_CONFIG)
+    out = layouts_run / "results/layouts"
+    for family in config.layouts.families:
+        rows = pd.read_csv(out / "rows" / f"{family}.csv")
+        assert len(rows) == 6 * 2 * 2 * 2  # methods x seeds x levels x layouts per level
+        assert len(pd.read_csv(out / f"{family}.csv")) == 6 * 2  # methods x levels
+    assert "43 %" in (out / "answer.md").read_text()
+    assert set(pd.read_csv(out / "degradation.csv").family) == set(config.layouts.families)
+    for figure in ("layouts.png", "layouts_examples.png"):
+        assert (layouts_run / "figures" / figure).stat().st_size > 10_000
+
+
+def test_a_plotting_edit_reruns_only_the_layouts_figures(layouts_run, tmp_path):
+    """The layouts rules carry their code param: editing plots/layouts.py reruns fig_layouts
+    and nothing else of the target; the default target does not hold them."""
+    src = tmp_path / "src"
+    shutil.copytree(PACKAGE_DIR, src / "auvpaper", ignore=shutil.ignore_patterns("__pycache__"))
+    path = src / "auvpaper" / "plots" / "layouts.py"
+    path.write_text(path.read_text() + "\n_EDITED = True\n")
+    proc = subprocess.run([*SNAKEMAKE, "-n", "--cores", "2", "layouts", "--configfile",
+                           "tests/config-ci.yaml"], cwd=layouts_run,
+                          env={**os.environ, "PYTHONPATH": str(src)}, capture_output=True,
+                          text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    rerun = {line.split()[1].rstrip(":") for line in proc.stdout.splitlines()
+             if line.startswith(("rule ", "localrule "))}
+    assert rerun == {"fig_layouts", "layouts"}, rerun
