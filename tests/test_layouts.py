@@ -256,12 +256,15 @@ def layouts_run(_background):
     return _background["layouts_run"].result()
 
 
-def test_the_layouts_target_writes_its_tables_answer_and_figures(layouts_run):
+def test_the_layouts_target_writes_its_tables_answer_and_figures(ci_run, layouts_run):
     config = load_config(CI_CONFIG)
     out = layouts_run / "results/layouts"
+    finals = {(p.parts[-3], int(p.parts[-2][4:])) for p in
+              (q.relative_to(ci_run) for q in ci_run.glob("results/runs/*/seed*/final.pt"))}
     for family in config.layouts.families:
         rows = pd.read_csv(out / "rows" / f"{family}.csv")
         assert len(rows) == 6 * 2 * 2 * 2  # methods x seeds x levels x layouts per level
+        assert set(zip(rows.method, rows.seed, strict=True)) == finals  # the CI run's policies
         assert len(pd.read_csv(out / f"{family}.csv")) == 6 * 2  # methods x levels
     assert "43 %" in (out / "answer.md").read_text()
     assert set(pd.read_csv(out / "degradation.csv").family) == set(config.layouts.families)
@@ -269,9 +272,9 @@ def test_the_layouts_target_writes_its_tables_answer_and_figures(layouts_run):
         assert (layouts_run / "figures" / figure).stat().st_size > 10_000
 
 
-def test_a_plotting_edit_reruns_only_the_layouts_figures(layouts_run, tmp_path):
+def test_a_plotting_edit_reruns_only_the_layouts_figures(ci_run, layouts_run, tmp_path):
     """The layouts rules carry their code param: editing plots/layouts.py reruns fig_layouts
-    and nothing else of the target; the default target does not hold them."""
+    and nothing else of the target (``ci_run``: the scenario's input, started first)."""
     src = tmp_path / "src"
     shutil.copytree(PACKAGE_DIR, src / "auvpaper", ignore=shutil.ignore_patterns("__pycache__"))
     path = src / "auvpaper" / "plots" / "layouts.py"
