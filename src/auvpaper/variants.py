@@ -91,3 +91,14 @@ FORMATIONS_PREFIX = "results/formations"
 def formation_prefix(name: str) -> str:
     """The folder a trained formation's study writes into (issue 20 §3)."""
     return f"{FORMATIONS_PREFIX}/{name}"
+
+
+def formation_length(formation: Variant, zero_shot: list[int]) -> int:
+    """The column length of a trained formation's study, which the zero-shot columns
+    (``zero_shot``, config key columns.followers) must hold to be compared with it."""
+    n = int(formation.config["formation"]["followers"])
+    if n not in zero_shot:
+        raise ConfigError(f"formation file {formation.path} (config key formations): {n} "
+                          f"followers, but the zero-shot columns (config key columns.followers) "
+                          f"are {list(zero_shot)}: add {n} there to compare the two")
+    return n

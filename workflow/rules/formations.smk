@@ -5,23 +5,13 @@
 # with them. `snakemake --cores 2 formations` runs them all, `formation_{name}` one; the default
 # target does not.
 
-from auvpaper.variants import formation_prefix
+from auvpaper.variants import formation_length, formation_prefix
 
 FORMATIONS = read_variants(config["formations"], config, key="formations")
 # what a formation's study is run for: the learning curves, Table 3, the column evaluation
 FORMATION_OUTPUTS = ["results/eval/summary.csv", "results/summary/training.csv",
                      "results/summary/experts.csv", "results/table3.csv", "figures/fig08.png",
                      "results/columns/table.csv", "results/columns/slopes.csv"]
-
-
-def formation_length(formation):
-    """The column length of a formation study, which the nominal zero-shot columns must hold."""
-    n = int(formation.config["formation"]["followers"])
-    if n not in COLUMN_LENGTHS:
-        raise ValueError(f"formation file {formation.path}: {n} followers, but the zero-shot "
-                         f"columns (config key columns.followers) are {COLUMN_LENGTHS}: add "
-                         f"{n} there to compare the two")
-    return n
 
 
 for _formation in FORMATIONS:
@@ -40,9 +30,10 @@ for _formation in FORMATIONS:
 
 rule formations_comparison:
     input:
-        zero_shot=[f"results/columns/followers{formation_length(f)}.csv" for f in FORMATIONS],
-        trained=[f"{formation_prefix(f.name)}/results/columns/followers{formation_length(f)}.csv"
-                 for f in FORMATIONS],
+        zero_shot=[f"results/columns/followers{formation_length(f, COLUMN_LENGTHS)}.csv"
+                   for f in FORMATIONS],
+        trained=[f"{formation_prefix(f.name)}/results/columns/"
+                 f"followers{formation_length(f, COLUMN_LENGTHS)}.csv" for f in FORMATIONS],
     output:
         csv="results/formations/comparison.csv",
         md="results/formations/comparison.md",
