@@ -48,7 +48,7 @@ def test_the_trained_formation_is_compared_with_the_zero_shot_column(formations_
     assert set(table.verdict) <= {"trained better", "zero-shot better", "inconclusive"}
     assert len(set(table.method)) == 6
     text = (formations_run / "results/formations/comparison.md").read_text()
-    assert "tracking error, follower 2" in text and "ci_column2" in text
+    assert "tracking error e_t, follower 2" in text and "ci_column2" in text
 
 
 def test_the_default_pipeline_evaluates_zero_shot_columns(ci_run):

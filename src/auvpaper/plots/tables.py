@@ -163,20 +163,25 @@ def formations_markdown(table: pd.DataFrame, reasons: dict[str, str],
     """Trained formations against the zero-shot columns (``eval.columns.compare_trained``):
     a row per formation, method and quantity, each side's mean (95 % CI over seeds) and
     trained - zero-shot with its CI and verdict."""
-    def cell(mean, low, high, scale=1.0, unit=""):
-        return f"{scale * mean:.3g}{unit} ({scale * low:.3g}–{scale * high:.3g})"
+    def cell(r, side: str, success: bool) -> str:
+        mean, low, high = (getattr(r, side if side else "difference"),
+                           getattr(r, f"{side}_low" if side else "low"),
+                           getattr(r, f"{side}_high" if side else "high"))
+        if success:  # rates in %, their difference in points
+            return f"{100 * mean:+.1f} [{100 * low:+.1f}, {100 * high:+.1f}] points" if not side \
+                else f"{100 * mean:.1f} % [{100 * low:.1f}, {100 * high:.1f}]"
+        sign = "+" if not side else ""
+        return f"{mean:{sign}.4f} [{low:{sign}.4f}, {high:{sign}.4f}]"
 
     lines = ["| formation | method | quantity | zero-shot | trained | trained − zero-shot | "
              "verdict |", "|---|---|---|---:|---:|---:|---|"]
     for r in table.itertuples():
-        pct = 100.0 if r.quantity == "success_rate" else 1.0
-        unit = " %" if r.quantity == "success_rate" else ""
-        what = ("success of the formation" if r.quantity == "success_rate"
-                else f"tracking error, follower {r.position}")
+        success = r.quantity == "success_rate"
+        what = ("success of the formation" if success
+                else f"tracking error e_t, follower {r.position}")
         lines.append(f"| {r.formation} | {method_label(r.method)} | {what} | "
-                     f"{cell(r.zero_shot, r.zero_shot_low, r.zero_shot_high, pct, unit)} | "
-                     f"{cell(r.trained, r.trained_low, r.trained_high, pct, unit)} | "
-                     f"{cell(r.difference, r.low, r.high, pct, unit)} | {r.verdict} |")
+                     f"{cell(r, 'zero_shot', success)} | {cell(r, 'trained', success)} | "
+                     f"{cell(r, '', success)} | {r.verdict} |")
     lines += ["", "All evaluation tasks; mean over seeds (95 % percentile bootstrap CI). "
               "Zero-shot: the one-follower policies of the nominal study with the follower "
               "network copied to every position; trained: the formation's own chain.", "",
