@@ -181,7 +181,9 @@ def rules_to_rerun(root: Path, override: str, tmp_path: Path) -> set[str]:
 REPORTS = {"training_summary", "evaluation_summary", "fig08", "scores", "table3", "claims",
            "benchmarks_table"}
 MAGAIL_FIGURES = {"fig_episodes", "fig14"}  # read MAGAIL-optimal's traces and delay sweep
-ROBUSTNESS = {"robustness_world", "robustness_tables", "fig_robustness"}  # every final policy
+# read every final policy: the robustness sweeps and the zero-shot columns
+ROBUSTNESS = {"robustness_world", "robustness_tables", "fig_robustness",
+              "column_length", "column_tables", "fig_columns"}
 
 
 @pytest.mark.parametrize("override, expected", [
@@ -208,7 +210,9 @@ ROBUSTNESS = {"robustness_world", "robustness_tables", "fig_robustness"}  # ever
     ("runs: {seeds_per_job: 1}\n", set()),
     # a sweep's values: its world job (not the others, see test_robustness), tables and figure
     ("robustness: {sweeps: {packet_loss: {key: world.packet_loss, values: [0.0, 0.3]}}}\n",
-     ROBUSTNESS),
+     {"robustness_world", "robustness_tables", "fig_robustness"}),
+    # the zero-shot columns' episodes: their jobs, tables and figures only
+    ("columns: {episodes: 3}\n", {"column_length", "column_tables", "fig_columns"}),
 ])
 def test_a_config_edit_reruns_exactly_what_reads_it(ci_run, tmp_path, override, expected):
     rerun = rules_to_rerun(ci_run, override, tmp_path)
