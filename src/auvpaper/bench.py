@@ -151,19 +151,19 @@ def _bench_demos(config: Config, pairs: int = 4096, seed: int = 0):
     obs = []
     while sum(len(o) for o in obs) < pairs:
         obs.append(out.obs)
-        out = env.step(rng.integers(0, env.num_actions[0], 16),
-                       rng.integers(0, env.num_actions[1], 16))
+        out = env.step(*[rng.integers(0, k, 16) for k in env.num_actions])
         if out.done.any():
             out = env.reset_done()
     flat = np.concatenate(obs)[:pairs]  # (M, A, obs)
     m = len(flat)
     return Demonstrations(
         path=Path("<benchmark demonstrations>"),
-        obs={a: flat[:, k] for k, a in enumerate(AGENTS)},
-        actions={a: rng.integers(0, env.num_actions[k], m) for k, a in enumerate(AGENTS)},
-        rewards={a: np.zeros(m) for a in AGENTS},
-        obstacle_detected={a: np.arange(m) % 2 == 0 for a in AGENTS},
-        episode=np.zeros(m, dtype=int), returns=np.zeros((1, 2)), success=np.zeros(1, bool),
+        obs={a: flat[:, k] for k, a in enumerate(env.agents)},
+        actions={a: rng.integers(0, env.num_actions[k], m) for k, a in enumerate(env.agents)},
+        rewards={a: np.zeros(m) for a in env.agents},
+        obstacle_detected={a: np.arange(m) % 2 == 0 for a in env.agents},
+        episode=np.zeros(m, dtype=int), returns=np.zeros((1, env.num_agents)),
+        success=np.zeros(1, bool),
         lengths=np.array([m]), attrs={})
 
 
@@ -235,19 +235,21 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         "ppo_update_gflop_per_s": flop * timing["run_updates"] / timing["seconds"] / 1e9,
         "ppo_update_ms_per_run_update": 1e3 * timing["seconds"] / timing["run_updates"],
         "env_steps_per_run": steps / seeds,
-        **{f"late_return_{agent}": float(np.mean([late_returns(c)[agent] for c in curves]))
-           for agent in AGENTS},
+        **{f"late_return_{agent}": float(np.mean([late_returns(c, config.agents)[agent]
+                                                  for c in curves]))
+           for agent in config.agents},
     }
 
 
 LATE_WINDOW = 6000  # env steps: one batch of BenchMARL's default on-policy collection
 
 
-def late_returns(curve: pd.DataFrame, window: int = LATE_WINDOW) -> dict[str, float]:
+def late_returns(curve: pd.DataFrame, agents: tuple[str, ...] = AGENTS,
+                 window: int = LATE_WINDOW) -> dict[str, float]:
     """Mean return per agent of a learning curve's episodes that ended in its last ``window``
     env steps (what BenchMARL logs as the last iteration's mean episode reward)."""
     late = curve[curve["env_steps"] > curve["env_steps"].max() - window]
-    return {agent: float(late[f"return_{agent}"].mean()) for agent in AGENTS}
+    return {agent: float(late[f"return_{agent}"].mean()) for agent in agents}
 
 
 def bench_benchmarl(config_path: str | None, frames: int, path: str = "batched",
