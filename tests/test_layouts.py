@@ -223,7 +223,7 @@ def test_tables_answer_and_figures(tiny, tmp_path):
         assert (tmp_path / name).stat().st_size > 10_000
 
 
-def test_the_layouts_target_has_its_own_rules_outside_the_default_target():
+def test_the_layouts_are_a_target_of_their_own_and_part_of_the_default_one():
     def dry(*target):
         proc = subprocess.run([*SNAKEMAKE, "-n", "--forceall", "--cores", "2", *target,
                                "--configfile", "tests/config-ci.yaml"], cwd=ROOT,
@@ -234,7 +234,7 @@ def test_the_layouts_target_has_its_own_rules_outside_the_default_target():
     assert listed.count("rule layout_family:") == 4
     for rule in ("layout_tables", "fig_layouts"):
         assert f"rule {rule}:" in listed, rule
-    assert "layout_family" not in dry()
+    assert dry().count("rule layout_family:") == 4
 
 
 # ------------------------------------------------------------------ the pipeline's layouts target

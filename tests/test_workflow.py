@@ -181,9 +181,10 @@ def rules_to_rerun(root: Path, override: str, tmp_path: Path) -> set[str]:
 REPORTS = {"training_summary", "evaluation_summary", "fig08", "scores", "table3", "claims",
            "benchmarks_table"}
 MAGAIL_FIGURES = {"fig_episodes", "fig14"}  # read MAGAIL-optimal's traces and delay sweep
-# read every final policy: the robustness sweeps and the zero-shot columns
+# read every final policy: the robustness sweeps, the zero-shot columns and the unseen layouts
 ROBUSTNESS = {"robustness_world", "robustness_tables", "fig_robustness",
-              "column_length", "column_tables", "fig_columns"}
+              "column_length", "column_tables", "fig_columns",
+              "layout_family", "layout_tables", "fig_layouts"}
 
 
 @pytest.mark.parametrize("override, expected", [

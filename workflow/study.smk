@@ -17,3 +17,4 @@ include: "rules/layouts.smk"
 rule study:
     input:
         FINAL_OUTPUTS,
+        LAYOUT_OUTPUTS,  # the unseen layouts (rules/layouts.smk): part of the default run

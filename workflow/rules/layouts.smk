@@ -1,8 +1,8 @@
 # Unseen layouts (config layouts, SPEC §12, issue 18 §2-3; auvpaper.sim.layouts,
 # auvpaper.eval.layouts): every method's final policies (all seeds) on generated layouts never
 # used in training or tuning. A job per family (every level and layout, every policy in one batch
-# per layout), then the tables and the answer, then the figures. `snakemake --cores 2 layouts`
-# runs it; it is not part of the default target (FINAL_OUTPUTS), which is at its time budget.
+# per layout), then the tables and the answer, then the figures. Part of the default run (rule
+# study in workflow/study.smk); `snakemake --cores 2 layouts` runs it alone.
 
 # LAYOUT_FAMILIES and layout_family_params live in common.smk (checked with the config there).
 
