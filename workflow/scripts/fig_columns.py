@@ -5,7 +5,8 @@ import pandas as pd
 
 from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
-from auvpaper.plots.columns import plot_column_trajectories, plot_columns, read_examples
+from auvpaper.plots.columns import plot_column_trajectories, plot_columns
+from auvpaper.plots.episodes import read_examples
 
 with redirect_output(snakemake.log[0]):
     config = from_dict(snakemake.config, source="snakemake config")

@@ -7,7 +7,8 @@ import pandas as pd
 
 from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
-from auvpaper.plots.layouts import plot_layout_examples, plot_layouts, read_examples
+from auvpaper.plots.episodes import read_examples
+from auvpaper.plots.layouts import plot_layout_examples, plot_layouts
 
 with redirect_output(snakemake.log[0]):
     config = from_dict(snakemake.config, source="snakemake config")

@@ -4,10 +4,8 @@ in the continuous and dense-closure tasks (from its examples file, like Fig 12).
 
 from __future__ import annotations
 
-import json
 import os
 
-import h5py
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
@@ -68,20 +66,6 @@ def plot_columns(table: pd.DataFrame, path: str | os.PathLike) -> None:
                  "every position (all tasks; mean over seeds, 95 % bootstrap CI)", y=1.02)
     fig.tight_layout()
     save_figure(fig, path)
-
-
-def read_examples(path: str | os.PathLike) -> list[tuple[dict, dict[str, np.ndarray], bool]]:
-    """The example episodes of a column's examples file: (label: method, seed, task; positions
-    per agent; success), in file order."""
-    out = []
-    with h5py.File(path, "r") as f:
-        agents = [str(a) for a in f.attrs["agents"]]
-        labels = json.loads(f.attrs["examples"])
-        for k, label in enumerate(labels):
-            g = f[f"episode_{k}"]
-            out.append((label, {a: g[f"positions/{a}"][()] for a in agents},
-                        bool(g.attrs["success"])))
-    return out
 
 
 def follower_colours(n: int) -> list:

@@ -8,6 +8,7 @@ run learned from) on the same episode.
 
 from __future__ import annotations
 
+import json
 import os
 
 import h5py
@@ -79,3 +80,18 @@ def plot_trajectories(config: Config, panels: list[tuple[str, dict[str, dict]]],
         ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8)
     fig.tight_layout()
     save_figure(fig, path)
+
+
+def read_examples(path: str | os.PathLike) -> list[tuple[dict, dict[str, np.ndarray], bool]]:
+    """The example episodes of an examples file (the zero-shot columns', the layouts'): its
+    attribute ``examples`` labels episode k (method, seed, task or layout); each as (label,
+    positions per agent, success), in file order."""
+    out = []
+    with h5py.File(path, "r") as f:
+        agents = [str(a) for a in f.attrs["agents"]]
+        labels = json.loads(f.attrs["examples"])
+        for k, label in enumerate(labels):
+            g = f[f"episode_{k}"]
+            out.append((label, {a: g[f"positions/{a}"][()] for a in agents},
+                        bool(g.attrs["success"])))
+    return out

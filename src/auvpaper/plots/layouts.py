@@ -3,12 +3,10 @@ family; and a few example layouts with the trajectories of the compared methods.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from collections.abc import Mapping
 
-import h5py
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
@@ -72,20 +70,6 @@ def plot_layouts(tables: Mapping[str, pd.DataFrame], path: str | os.PathLike) ->
                  "95 % bootstrap CI band", y=1.01)
     fig.tight_layout()
     save_figure(fig, path)
-
-
-def read_examples(path: str | os.PathLike) -> list[tuple[dict, dict[str, np.ndarray], bool]]:
-    """The example episodes of a family's examples file: (label: method, seed, family, value,
-    index, obstacles; positions per agent; success), in file order."""
-    out = []
-    with h5py.File(path, "r") as f:
-        agents = [str(a) for a in f.attrs["agents"]]
-        labels = json.loads(f.attrs["examples"])
-        for k, label in enumerate(labels):
-            g = f[f"episode_{k}"]
-            out.append((label, {a: g[f"positions/{a}"][()] for a in agents},
-                        bool(g.attrs["success"])))
-    return out
 
 
 def plot_layout_examples(config: Config, examples: list, methods: list[str],
