@@ -118,6 +118,18 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
                     g.create_dataset(f"{name}/{agent}", data=arr, **kwargs)
 
 
+def write_examples(path: str | os.PathLike, shown: list[tuple[dict, Any]], config: Config,
+                   seed: int, kind: str) -> None:
+    """A few example episodes (traced ``Episode``s) with a label each, in the demonstration
+    layout: renumbered 0..k-1, the labels as the JSON list of attribute ``examples`` in episode
+    order (``plots.episodes.read_examples`` reads them back), ``kind`` as attribute."""
+    from dataclasses import replace
+
+    episodes = [replace(e, index=k) for k, (_, e) in enumerate(shown)]
+    write_demos(path, episodes, config, seed=seed,
+                metadata={"kind": kind, "examples": json.dumps([label for label, _ in shown])})
+
+
 @dataclass
 class Demonstrations:
     """Demonstration pairs per agent, flattened over episodes (raw observations); the dicts

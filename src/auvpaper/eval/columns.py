@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from auvpaper.config import Config, with_followers
-from auvpaper.data.demos import write_demos
+from auvpaper.data.demos import write_examples
 from auvpaper.env import equations as eq
 from auvpaper.eval.evaluate import mean_tracking_error
 from auvpaper.eval.stats import difference, estimate
@@ -74,23 +74,10 @@ def evaluate_column(config: Config, followers: int,
                              "followers": followers, "position": position,
                              "episodes": len(eps), "greedy": ev.greedy, **m.to_dict()})
             if task in EXAMPLE_TASKS and seed == first[method]:
-                shown.append((method, seed, task, eps[0]))
+                shown.append(({"method": method, "seed": seed, "task": task}, eps[0]))
     if examples is not None:
-        write_examples(world, shown, examples)
+        write_examples(examples, shown, world, world.columns.seed, "column_examples")
     return pd.DataFrame(rows)
-
-
-def write_examples(world: Config, shown: list[tuple[str, int, str, Episode]],
-                   path: str | os.PathLike) -> None:
-    """The example episodes, renumbered 0..k-1, each labelled with its method, seed and task
-    (attribute ``examples``: a JSON list in episode order)."""
-    import json
-    from dataclasses import replace
-
-    episodes = [replace(e, index=k) for k, (_, _, _, e) in enumerate(shown)]
-    labels = [{"method": m, "seed": s, "task": t} for m, s, t, _ in shown]
-    write_demos(path, episodes, world, seed=world.columns.seed,
-                metadata={"kind": "column_examples", "examples": json.dumps(labels)})
 
 
 def with_all_tasks(rows: pd.DataFrame) -> pd.DataFrame:

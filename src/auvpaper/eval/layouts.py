@@ -18,16 +18,14 @@ at which ring radius IPPO's success falls to the paper's 43 %.
 
 from __future__ import annotations
 
-import json
 import os
 from collections.abc import Mapping
-from dataclasses import replace
 
 import numpy as np
 import pandas as pd
 
 from auvpaper.config import Config
-from auvpaper.data.demos import write_demos
+from auvpaper.data.demos import write_examples
 from auvpaper.env.equations import start_positions
 from auvpaper.eval.evaluate import path_length
 from auvpaper.eval.stats import difference, estimate
@@ -36,7 +34,6 @@ from auvpaper.rl.networks import ActorCritic, stack_runs
 from auvpaper.rl.policy import policy_from_state
 from auvpaper.rl.rollout import Episode, rollout_runs
 from auvpaper.sim import layouts
-from auvpaper.sim.layouts import Layout
 
 METRICS = ("success_rate", "path_length_leader", "mean_route_distance_leader")
 # C9's route keeping, compared over each family's grid (smaller is better)
@@ -83,21 +80,12 @@ def evaluate_family(config: Config, family: str, policies: Mapping[tuple[str, in
                          "obstacles": len(layout.obstacles), "draws": layout.draws,
                          "episodes": len(eps), "greedy": ev.greedy, **run_metrics(eps)})
             if layout.index == 0 and layout.value in shown_levels and seed == first[method]:
-                shown.append((method, seed, layout, eps[0]))
+                shown.append(({"method": method, "seed": seed, "family": layout.family,
+                               "value": layout.value, "index": layout.index,
+                               "obstacles": layout.obstacles.tolist()}, eps[0]))
     if examples is not None:
-        write_examples(config, shown, examples)
+        write_examples(examples, shown, config, config.layouts.seed, "layout_examples")
     return pd.DataFrame(rows)
-
-
-def write_examples(config: Config, shown: list[tuple[str, int, Layout, Episode]],
-                   path: str | os.PathLike) -> None:
-    """The example episodes, renumbered 0..k-1, each labelled with its method, seed, family,
-    level, index and obstacles (attribute ``examples``, a JSON list in episode order)."""
-    episodes = [replace(e, index=k) for k, (_, _, _, e) in enumerate(shown)]
-    labels = [{"method": m, "seed": s, "family": lo.family, "value": lo.value,
-               "index": lo.index, "obstacles": lo.obstacles.tolist()} for m, s, lo, _ in shown]
-    write_demos(path, episodes, config, seed=config.layouts.seed,
-                metadata={"kind": "layout_examples", "examples": json.dumps(labels)})
 
 
 def per_seed(rows: pd.DataFrame) -> pd.DataFrame:
