@@ -30,7 +30,8 @@ delay_sweep:
   episodes: 2
 robustness:
   episodes: 2  # every sweep and value, two episodes per task and run
-variants: [tests/variants/ci_period.yaml, tests/variants/ci_current.yaml]  # two tiny variants
+variants: [tests/variants/ci_period.yaml, tests/variants/ci_current.yaml,
+           tests/variants/ci_closure.yaml]  # tiny variants; ci_closure shares the training
 columns:
   followers: [1, 2, 3]
   episodes: 2  # two episodes per length, task and run

@@ -10,7 +10,7 @@ import pytest
 
 from auvpaper.config import ConfigError, load_config
 from auvpaper.eval.matrix import verdict_matrix
-from auvpaper.variants import read_variant, read_variants
+from auvpaper.variants import read_variant, read_variants, shares_training, training_view
 from conftest import Processes, background, target_on_ci_copy
 
 BASE = load_config().merged
@@ -54,6 +54,34 @@ def test_a_missing_variant_file_and_a_repeated_name_are_errors(tmp_path):
         read_variants([str(a), str(b)], BASE)
 
 
+@pytest.mark.parametrize("overlay, shared", [
+    # evaluation keys: the training chain reads none of them
+    ("tasks: {dense_closure: {rings: [{centre: [85.0, 0.0], radius: 15.0, slots: 32, "
+     "cylinder_radius: 1.5, open_slots: [31, 0, 1, 15, 16, 17]}]}}\n", True),
+    ("evaluation: {episodes: 50}\ndelay_sweep: {delays: [0.0, 1.0]}\n", True),
+    ("claims: {table3_points: 0.2}\nlayouts: {per_level: 5}\n", True),
+    # how seeds are grouped into jobs changes no run
+    ("runs: {seeds_per_job: 2}\nexperts: {seeds_per_job: 1}\n", True),
+    # what the training reads
+    ("sim: {control_period_s: 0.8}\n", False),
+    ("tasks: {original: {obstacles: []}}\n", False),
+    ("current: {speed_max: 0.6}\n", False),
+    ("runs: {seeds: [1, 2, 3, 4, 5]}\n", False),
+    ("experts: {targets: {optimal: [190.0, 190.0]}}\n", False),
+    ("bc: {epochs: 31}\n", False),
+])
+def test_a_variant_shares_the_nominal_training_exactly_when_its_training_reads_the_same(
+        tmp_path, overlay, shared):
+    v = read_variant(write(tmp_path, "v.yaml", "# r\n" + overlay), BASE)
+    assert shares_training(v, BASE) is shared
+    assert (training_view(v.config) == training_view(BASE)) is shared
+
+
+def test_the_shipped_variants_share_training_only_where_they_change_evaluation():
+    shipped = read_variants(BASE["variants"], BASE)
+    assert {v.name for v in shipped if shares_training(v, BASE)} == {"tight_closure"}
+
+
 def claims(verdicts: dict[str, str]) -> tuple[pd.DataFrame, pd.DataFrame]:
     table = pd.DataFrame({"claim": list(verdicts), "statement": list(verdicts),
                           "verdict": list(verdicts.values()), "detectable": ""})
@@ -88,6 +116,7 @@ def test_the_nominal_claims_gain_the_robustness_of_each_verdict():
 # ------------------------------------------------------------------ the CI config's variants
 
 VARIANT_CONFIG = ["--configfile", "tests/config-ci.yaml"]
+CI_VARIANTS = ("ci_period", "ci_current", "ci_closure")  # ci_closure shares the training
 
 
 @background("variants_run")
@@ -105,7 +134,7 @@ def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
     out = variants_run / "results/variants"
     matrix = pd.read_csv(out / "claims_matrix.csv")
     assert list(matrix.claim) == [f"C{i}" for i in range(1, 12)]
-    for study in ("nominal", "ci_period", "ci_current"):
+    for study in ("nominal", *CI_VARIANTS):
         assert set(matrix[f"{study}_verdict"]) <= {"supported", "not supported", "inconclusive"}
     nominal = pd.read_csv(variants_run / "results/claims.csv")
     assert list(matrix.nominal_verdict) == list(nominal.verdict)
@@ -117,7 +146,7 @@ def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
     assert list(robust.verdict) == list(nominal.verdict)
     assert list(robust.robust) == list(matrix.robust)
     for r in robust.itertuples():
-        disagree = {s for s in ("ci_period", "ci_current")
+        disagree = {s for s in CI_VARIANTS
                     if matrix.set_index("claim").loc[r.claim, f"{s}_verdict"] != r.verdict}
         assert set(str(r.differs_in).split()) - {"nan"} == disagree
 
@@ -148,3 +177,68 @@ def test_editing_one_variant_reruns_only_that_variant(variants_run, tmp_path):
     assert "variant_ci_current_train_ippo_seeds1-2" in rules
     assert rules - {"variants", "claims_matrix", "variant_ci_current"} == {
         r for r in rules if r.startswith("variant_ci_current_")}
+
+
+def test_an_evaluation_only_variant_evaluates_the_nominal_training(variants_run):
+    """ci_closure changes the dense closure only: its folder holds the nominal study's experts,
+    demonstrations and runs as hard links (no training job of its own ran), and its evaluation
+    of those policies equals the nominal one on the tasks it did not change."""
+    variant = variants_run / "results/variants/ci_closure"
+    shared = ["results/experts/e1/train/snapshots.pt", "results/experts/e0/selection.csv",
+              "results/demos/e1/suboptimal.h5", "results/runs/magail_optimal/seed2/final.pt",
+              "results/runs/ippo/seed1/curve.csv"]
+    for f in shared:
+        assert (variant / f).samefile(variants_run / f), f
+    assert not (variant / "logs/train").exists()
+    assert not (variant / "benchmarks/train_expert").exists()
+    assert "nominal training files linked" in (
+        variants_run / "logs/variants/ci_closure_training.log").read_text()
+    for method, seed in (("magail_optimal", 1), ("ippo", 2), ("bc", 1)):
+        ours = pd.read_csv(variant / f"results/eval/{method}/seed{seed}/metrics.csv")
+        nominal = pd.read_csv(variants_run / f"results/eval/{method}/seed{seed}/metrics.csv")
+        same = ours.task != "dense_closure"
+        pd.testing.assert_frame_equal(ours[same].reset_index(drop=True),
+                                      nominal[same].reset_index(drop=True), check_exact=True)
+    # its dense closure is the tighter ring (the CI's untrained policies may fail before they
+    # meet it, so the metrics need not differ; the traces record the layout they ran on)
+    with h5py.File(variant / "results/eval/ippo/seed1/dense_closure.h5") as f:
+        ring = json.loads(f["config"][()])["tasks"]["dense_closure"]["rings"][0]
+    assert ring["radius"] == 15.0
+
+
+def test_an_edit_of_the_nominal_training_reaches_a_variant_that_shares_it(variants_run,
+                                                                          tmp_path):
+    from test_workflow import snakemake
+
+    override = tmp_path / "override.yaml"
+    override.write_text("bc: {epochs: 3}\n")
+    proc = snakemake("-n", "--cores", "2", "variants", *VARIANT_CONFIG, str(override),
+                     cwd=variants_run)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    rules = {line.split()[1].rstrip(":") for line in proc.stdout.splitlines()
+             if line.startswith(("rule ", "localrule "))}
+    # the nominal BC runs retrain; the variant that shares them links and evaluates them again;
+    # the variants with their own training retrain their own BC runs
+    assert {"train_bc_seeds1-2", "variant_ci_closure_training",
+            "variant_ci_closure_evaluate_bc_seeds1-2", "variant_ci_period_train_bc_seeds1-2",
+            "variant_ci_current_train_bc_seeds1-2"} <= rules
+    assert not {r for r in rules if r.startswith("variant_ci_closure_train_")}
+
+
+def test_editing_an_evaluation_only_variant_reruns_its_evaluation_only(variants_run):
+    from test_workflow import snakemake
+
+    path = variants_run / "tests/variants/ci_closure.yaml"
+    original = path.read_text()
+    try:
+        path.write_text(original.replace("radius: 15.0", "radius: 16.0"))
+        proc = snakemake("-n", "--cores", "2", "variants", *VARIANT_CONFIG, cwd=variants_run)
+    finally:
+        path.write_text(original)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    rules = {line.split()[1].rstrip(":") for line in proc.stdout.splitlines()
+             if line.startswith(("rule ", "localrule "))}
+    assert "variant_ci_closure_evaluate_ippo_seeds1-2" in rules
+    assert rules - {"variants", "claims_matrix", "variant_ci_closure"} == {
+        r for r in rules if r.startswith("variant_ci_closure_")}
+    assert not {r for r in rules if "train" in r}  # neither its own training nor the links

@@ -212,6 +212,14 @@ ROBUSTNESS = {"robustness_world", "robustness_tables", "fig_robustness",
     # a sweep's values: its world job (not the others, see test_robustness), tables and figure
     ("robustness: {sweeps: {packet_loss: {key: world.packet_loss, values: [0.0, 0.3]}}}\n",
      {"robustness_world", "robustness_tables", "fig_robustness"}),
+    # a layout only evaluation sees (the dense closure's ring): every evaluation and what reads
+    # it, no training (the training chain's environment holds the original task only)
+    ("tasks: {dense_closure: {rings: [{centre: [85.0, 0.0], radius: 16.0, slots: 32, "
+     "cylinder_radius: 1.5, open_slots: [31, 0, 1, 15, 16, 17]}]}}\n",
+     {f"evaluate_{m}_seeds1-2" for m in ("ippo", "ippo_tuned", "magail_optimal",
+                                         "magail_suboptimal", "magail_uniform", "bc")}
+     | {"evaluate_expert", "expert_summary", "evaluation_summary", "delay_sweep", "scenarios"}
+     | (REPORTS - {"training_summary", "fig08", "scores"}) | MAGAIL_FIGURES | ROBUSTNESS),
     # the zero-shot columns' episodes: their jobs, tables and figures only
     ("columns: {episodes: 3}\n", {"column_length", "column_tables", "fig_columns"}),
 ])

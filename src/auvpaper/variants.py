@@ -3,7 +3,9 @@
 A variant is a YAML file merged over the study's config like ``--configfile``; its name is the
 file's stem and its first line, a comment, says why it exists. The workflow runs each variant's
 study into ``results/variants/{name}/`` (a Snakemake module with that prefix) and compares the
-verdicts of every study in one matrix (``auvpaper.eval.matrix``).
+verdicts of every study in one matrix (``auvpaper.eval.matrix``). A variant whose training
+would be the nominal study's (``shares_training``: it changes evaluation keys only) reuses the
+nominal training instead of repeating it.
 """
 
 from __future__ import annotations
@@ -20,6 +22,19 @@ from auvpaper.config import ConfigError, deep_merge, from_dict
 NAME = re.compile(r"[a-z][a-z0-9_]*")
 PREFIX = "results/variants"
 
+# The config sections that define the environment (vehicle, world, tasks, rewards, what the
+# policies see): every rule that rolls the environment out takes them as params (its rerun
+# trigger).
+ENVIRONMENT_SECTIONS = ("sim", "vehicle", "current", "sensors", "world", "formation", "tasks",
+                        "actions", "rewards", "termination", "tracking_error",
+                        "observation_scale")
+TRAINING_TASK = "original"  # the one task experts and runs train on (SPEC §7; rl.train)
+# What the training chain (experts, their selection and demonstrations, every run) reads besides
+# the environment; the seed-grouping keys are left out (no run depends on its group).
+TRAINING_SECTIONS = ("ppo", "networks", "training", "experts", "demos", "magail", "methods",
+                     "runs", "bc")
+GROUPING_KEYS = ("seeds_per_job",)
+
 
 @dataclass(frozen=True)
 class Variant:
@@ -27,6 +42,37 @@ class Variant:
     path: str
     reason: str
     config: dict[str, Any]  # the merged config its study runs with (no variants of its own)
+
+
+def environment_params(config: dict[str, Any]) -> dict[str, Any]:
+    """The environment sections of ``config``: the params of every rule that rolls it out."""
+    return {key: config[key] for key in ENVIRONMENT_SECTIONS}
+
+
+def training_environment(config: dict[str, Any]) -> dict[str, Any]:
+    """The environment the training chain sees: every section, but of the tasks only the one it
+    trains on, so that a layout seen only in evaluation (the dense closure) is no rerun trigger
+    of the training."""
+    env = environment_params(config)
+    env["tasks"] = {TRAINING_TASK: config["tasks"][TRAINING_TASK]}
+    return env
+
+
+def training_view(config: dict[str, Any]) -> dict[str, Any]:
+    """Everything the training chain's jobs read (a superset of their params): two studies
+    whose views are equal train the same experts and runs, bit for bit."""
+    view = {"environment": training_environment(config)}
+    for key in TRAINING_SECTIONS:
+        section = config[key]
+        view[key] = ({k: v for k, v in section.items() if k not in GROUPING_KEYS}
+                     if isinstance(section, dict) else section)
+    return view
+
+
+def shares_training(variant: Variant, nominal: dict[str, Any]) -> bool:
+    """Whether ``variant`` changes only keys its training does not read, so that its study can
+    use the nominal study's experts, demonstrations and runs (the same seeds and replicates)."""
+    return training_view(variant.config) == training_view(nominal)
 
 
 def variant_prefix(name: str) -> str:

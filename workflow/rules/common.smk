@@ -8,6 +8,7 @@ from auvpaper.provenance import code_digest
 from auvpaper.sim.layouts import check_layouts
 from auvpaper.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.sweeps import axis_label, check_sweeps
+from auvpaper.variants import environment_params, training_environment
 
 CONFIG_SOURCE = "snakemake config (config.yaml + --configfile)"
 STUDY_CONFIG = check_sweeps(from_dict(config, source=CONFIG_SOURCE))
@@ -56,14 +57,25 @@ def run_demos(method, seed):
     demos = config["methods"][method].get("demos")
     return demos_path(expert_of(seed, EXPERT_SEEDS), demos) if demos else None
 
-# The config sections that define the environment (vehicle, world, tasks, rewards, what the
-# policies see). Every rule that rolls the environment out takes them as params, so editing one
-# of them in config.yaml reruns it (Snakemake's params rerun trigger).
-ENVIRONMENT = {
-    key: config[key]
-    for key in ("sim", "vehicle", "current", "sensors", "world", "formation", "tasks", "actions",
-                "rewards", "termination", "tracking_error", "observation_scale")
-}
+# The config sections that define the environment (auvpaper.variants.ENVIRONMENT_SECTIONS).
+# Every rule that rolls the environment out takes them as params, so editing one of them in
+# config.yaml reruns it (Snakemake's params rerun trigger); the training chain takes them with
+# the one task it trains on (a layout seen only in evaluation does not retrain anything).
+ENVIRONMENT = environment_params(config)
+TRAINING_ENVIRONMENT = training_environment(config)
+
+# The training chain's rules and every file they write (experts.smk, train.smk fill them in as
+# they define the rules): a study variant that shares the nominal training (variants.smk) runs
+# none of these rules and links their files instead.
+TRAINING_RULES = []
+TRAINING_OUTPUTS = []
+
+
+def training_rule(name, outputs):
+    """Register rule ``name`` of the training chain and the files it writes; returns ``name``."""
+    TRAINING_RULES.append(name)
+    TRAINING_OUTPUTS.extend(outputs)
+    return name
 
 
 # The robustness sweeps (robustness.smk), checked with the config above.
@@ -99,7 +111,7 @@ def method_params(method):
     """The config sections a run of ``method`` reads, by its kind (the rerun triggers)."""
     m = config["methods"][method]
     out = {"method": m, "training": config["training"], "networks": config["networks"],
-           "environment": ENVIRONMENT}
+           "environment": TRAINING_ENVIRONMENT}
     if m["kind"] in ("ippo", "magail"):
         out["runs"] = RUN_BUDGET
         out["ppo"] = config["ppo"][m["ppo"]]

@@ -6,15 +6,17 @@
 EXPERT_TRAINING = {key: config["experts"][key] for key in ("ppo", "episodes", "checkpoint_every")}
 
 for _seeds in seed_groups(EXPERT_SEEDS, config["experts"]["seeds_per_job"]):
+    _outputs = {out: [f"{expert_dir(k)}/train/{name}" for k in _seeds]
+                for out, name in (("curves", "curve.csv"), ("finals", "final.pt"),
+                                  ("snapshots", "snapshots.pt"),
+                                  ("diagnostics", "diagnostics.csv"))}
 
     rule:
         name:
-            f"train_expert_{group_label(_seeds)}"
+            training_rule(f"train_expert_{group_label(_seeds)}",
+                          [f for files in _outputs.values() for f in files])
         output:
-            curves=[f"{expert_dir(k)}/train/curve.csv" for k in _seeds],
-            finals=[f"{expert_dir(k)}/train/final.pt" for k in _seeds],
-            snapshots=[f"{expert_dir(k)}/train/snapshots.pt" for k in _seeds],
-            diagnostics=[f"{expert_dir(k)}/train/diagnostics.csv" for k in _seeds],
+            **_outputs,
         params:
             code=script_code("train_expert.py"),
             # exactly the config the result depends on (a change reruns the rule)
@@ -22,7 +24,7 @@ for _seeds in seed_groups(EXPERT_SEEDS, config["experts"]["seeds_per_job"]):
             ppo=config["ppo"][config["experts"]["ppo"]],
             training=config["training"],
             networks=config["networks"],
-            environment=ENVIRONMENT,
+            environment=TRAINING_ENVIRONMENT,
         log:
             f"logs/train_expert/{group_label(_seeds)}.log",
         benchmark:
@@ -36,17 +38,25 @@ for _seeds in seed_groups(EXPERT_SEEDS, config["experts"]["seeds_per_job"]):
             "../scripts/train_expert.py"
 
 
+SELECTION_OUTPUTS = {"selection": "results/experts/e{replicate}/selection.csv",
+                     "candidates": "results/experts/e{replicate}/candidates.csv"}
+DEMOS_OUTPUT = "results/demos/e{replicate}/{selection}.h5"  # auvpaper.study.demos_path
+training_rule("select_experts", [f.format(replicate=k) for k in EXPERT_SEEDS
+                                 for f in SELECTION_OUTPUTS.values()])
+training_rule("export_demos", [DEMOS_OUTPUT.format(replicate=k, selection=s)
+                               for k in EXPERT_SEEDS for s in ("optimal", "suboptimal")])
+
+
 rule select_experts:
     input:
         snapshots="results/experts/e{replicate}/train/snapshots.pt",
     output:
-        selection="results/experts/e{replicate}/selection.csv",
-        candidates="results/experts/e{replicate}/candidates.csv",
+        **SELECTION_OUTPUTS,
     params:
         code=script_code("select_experts.py"),
         experts={k: v for k, v in config["experts"].items() if k not in EXPERT_TRAINING},
         networks=config["networks"],
-        environment=ENVIRONMENT,
+        environment=TRAINING_ENVIRONMENT,
     wildcard_constraints:
         replicate=r"\d+",
     log:
@@ -67,13 +77,13 @@ rule export_demos:
         snapshots="results/experts/e{replicate}/train/snapshots.pt",
         selection="results/experts/e{replicate}/selection.csv",
     output:
-        demos="results/demos/e{replicate}/{selection}.h5",
+        demos=DEMOS_OUTPUT,
     params:
         code=script_code("export_demos.py"),
         demos=config["demos"],
         greedy=config["experts"]["greedy"],
         networks=config["networks"],
-        environment=ENVIRONMENT,
+        environment=TRAINING_ENVIRONMENT,
     wildcard_constraints:
         replicate=r"\d+",
         selection="optimal|suboptimal",

@@ -11,19 +11,21 @@ RUN_TABLES = {"ippo": ["diagnostics"], "magail": ["diagnostics", "discriminator"
 
 for _method in METHODS:
     for _seeds in seed_groups(SEEDS, config["runs"]["seeds_per_job"]):
+        _outputs = {"curves": run_files("curve.csv", [_method], _seeds),
+                    "finals": run_files("final.pt", [_method], _seeds),
+                    **{table: run_files(f"{table}.csv", [_method], _seeds)
+                       for table in RUN_TABLES[config["methods"][_method]["kind"]]}}
 
         rule:
             name:
-                f"train_{_method}_{group_label(_seeds)}"
+                training_rule(f"train_{_method}_{group_label(_seeds)}",
+                              [f for files in _outputs.values() for f in files])
             input:
                 # the demonstrations of every seed of the method, not only of this group's: the
                 # set is then the same however the seeds are grouped (no rerun on regrouping)
                 demos=sorted({d for s in SEEDS if (d := run_demos(_method, s))}),
             output:
-                curves=run_files("curve.csv", [_method], _seeds),
-                finals=run_files("final.pt", [_method], _seeds),
-                **{table: run_files(f"{table}.csv", [_method], _seeds)
-                   for table in RUN_TABLES[config["methods"][_method]["kind"]]},
+                **_outputs,
             params:
                 code=script_code("train_run.py"),
                 name=_method,

@@ -2,11 +2,15 @@
 # simulator assumption, each a module of workflow/study.smk with its config merged from its file
 # and every path under results/variants/{name}/; then the verdict matrix over all studies.
 # `snakemake --cores 2 variants` runs them all, `variant_{name}` one; the default target runs
-# the nominal study only.
+# the nominal study only. A variant that changes only keys its training does not read
+# (auvpaper.variants.shares_training) runs none of the training rules: rule
+# variant_{name}_training links the nominal study's training files into its folder instead,
+# so the params and the mtimes of the nominal training decide when its evaluation reruns.
 
-from auvpaper.variants import read_variants, variant_prefix
+from auvpaper.variants import read_variants, shares_training, variant_prefix
 
 VARIANTS = read_variants(config["variants"], config)
+SHARED_TRAINING = [v.name for v in VARIANTS if shares_training(v, config)]
 # what a variant's study is run for: its claims, Table 3 and what they rest on
 VARIANT_OUTPUTS = ["results/claims.csv", "results/claims_parts.csv", "results/table3.csv",
                    "results/calibration/vehicle.csv", "results/summary/experts.csv",
@@ -19,7 +23,34 @@ for _variant in VARIANTS:
     workflow.module(_module, snakefile="../study.smk", config=_variant.config,
                     prefix=variant_prefix(_variant.name))
     _alias = f"variant_{_variant.name}_"
-    use rule * from _module as _alias*
+    _shared = _variant.name in SHARED_TRAINING
+    # `use rule * from _module [exclude the training rules] as _alias*`, written as the call the
+    # parser makes of it, since the rules to exclude are known only here
+    workflow.userule(rules=["*"], from_module=_module,
+                     exclude_rules=TRAINING_RULES if _shared else [],
+                     name_modifier=f"{_alias}*")(None)
+
+    if _shared:
+
+        rule:
+            name:
+                f"variant_{_variant.name}_training"
+            input:
+                TRAINING_OUTPUTS,
+            output:
+                [f"{variant_prefix(_variant.name)}/{f}" for f in TRAINING_OUTPUTS],
+            params:
+                code=script_code("share_training.py"),
+                variant=_variant.name,
+            log:
+                f"logs/variants/{_variant.name}_training.log",
+            localrule: True
+            threads: 1
+            resources:
+                mem_mb=200,
+                runtime=5,
+            script:
+                "../scripts/share_training.py"
 
     rule:
         name:
@@ -45,7 +76,10 @@ rule claims_matrix:
     params:
         code=script_code("claims_matrix.py"),
         studies=["nominal", *[v.name for v in VARIANTS]],
-        reasons=["the study as configured", *[v.reason for v in VARIANTS]],
+        reasons=["the study as configured",
+                 *[v.reason + (" Shares the nominal training: its claims about learning are the "
+                               "nominal ones by construction." if v.name in SHARED_TRAINING
+                               else "") for v in VARIANTS]],
     log:
         "logs/claims_matrix.log",
     localrule: True
