@@ -156,6 +156,13 @@ def run_ci_config(folder: Path, procs: Processes, earlier: dict) -> Path:
     return path
 
 
+@background("variants_run")
+def run_variants(folder: Path, procs: Processes, earlier: dict) -> Path:
+    """`snakemake variants` in a copy of the finished CI run (its nominal study reused); here
+    beside ci_run, as test_variants and test_slurm compare against it."""
+    return target_on_ci_copy("variants", folder, procs, earlier["ci_run"].result())
+
+
 def pytest_collection_modifyitems(items):
     """The tests that wait for a background scenario run last (in their order), so that the unit
     tests fill the time the scenarios take instead of waiting for them."""
@@ -183,6 +190,13 @@ def ci_run(_background):
     once per session and shared by the tests that check its outputs or compare against them
     (they must not change it)."""
     return _background["ci_run"].result()
+
+
+@pytest.fixture(scope="session")
+def variants_run(_background):
+    """A copy of the CI run after `snakemake variants` too (the CI config's two variants and the
+    claims matrix): shared like ci_run (tests must not change its results)."""
+    return _background["variants_run"].result()
 
 
 def result_tables(root: Path, only: list[str] | None = None) -> dict[str, pd.DataFrame]:

@@ -44,19 +44,30 @@ def slurm_job_ids(output: str) -> list[str]:
     return re.findall(r"has been submitted with SLURM jobid (\d+)", output)
 
 
-def finished_jobs(job_ids: list[str]) -> dict[str, tuple[str, str]]:
-    """State and working directory of the given jobs, from squeue's memory of finished jobs."""
+def finished_jobs(job_ids: list[str]) -> dict[str, tuple[str, str, str]]:
+    """State, working directory and comment (``rule_<name>...``, the plugin's: the rule of the
+    job, or of a group job's first job) of the given jobs, from squeue's memory of finished jobs."""
     proc = subprocess.run(["squeue", "--noheader", "--states=all", "--jobs", ",".join(job_ids),
-                           "--format=%i %T %Z"], capture_output=True, text=True, check=True)
-    rows = (line.split(maxsplit=2) for line in proc.stdout.splitlines() if line.strip())
-    return {job: (state, workdir) for job, state, workdir in rows}
+                           "--format=%i|%T|%Z|%k"], capture_output=True, text=True, check=True)
+    rows = (line.split("|", maxsplit=3) for line in proc.stdout.splitlines() if line.strip())
+    return {job: (state, workdir, comment) for job, state, workdir, comment in rows}
 
 
-def test_ci_config_through_slurm_matches_the_local_run(tmp_path, ci_run):
+def local_rules(output: str) -> set[str]:
+    """The rules whose jobs Snakemake ran itself (``localrule NAME:``), not through Slurm."""
+    return set(re.findall(r"^localrule (\S+):", output, flags=re.MULTILINE))
+
+
+CI_VARIANTS = ("ci_period", "ci_current")  # tests/config-ci.yaml's variants
+
+
+def test_ci_config_through_slurm_matches_the_local_run(tmp_path, ci_run, variants_run):
+    """The nominal study and the CI config's two variants (targets all and variants)."""
     work = copy_pipeline(tmp_path / "cluster")
-    proc = run_snakemake("--profile", "profiles/slurm", "--configfile", "tests/config-ci.yaml",
-                         *LOCAL_SLURM, cwd=work, timeout=1800)
+    proc = run_snakemake("--profile", "profiles/slurm", "all", "variants", "--configfile",
+                         "tests/config-ci.yaml", *LOCAL_SLURM, cwd=work, timeout=2700)
     output = proc.stdout + proc.stderr
+    (tmp_path / "cluster.log").write_text(output)  # for a failure's post-mortem
     assert proc.returncode == 0, output[-3000:]
     assert "Using profiles profiles/slurm and workflow specific profile" in output
     # every job that is not a local rule went through Slurm, and Slurm ran it to completion here
@@ -64,12 +75,28 @@ def test_ci_config_through_slurm_matches_the_local_run(tmp_path, ci_run):
     assert len(job_ids) >= 8, output[-3000:]
     jobs = finished_jobs(job_ids)
     assert set(jobs) == set(job_ids)
-    assert {state for state, _ in jobs.values()} == {"COMPLETED"}
-    assert {workdir for _, workdir in jobs.values()} == {str(work)}
+    assert {state for state, _, _ in jobs.values()} == {"COMPLETED"}
+    assert {workdir for _, workdir, _ in jobs.values()} == {str(work)}
     # the small jobs were bundled (groups in the profile)
     assert "group_evaluation" in output
-    # same layout and the same numbers as `snakemake --cores 2` on this machine
-    assert_same_results(result_tables(work), result_tables(ci_run))
+    # each variant's study trained and evaluated in Slurm jobs of its own, and it ran locally
+    # only what the nominal study runs locally (its summaries, figures, tables)
+    local = local_rules(output)
+    for name in CI_VARIANTS:
+        prefix = f"variant_{name}_"
+        slurm_rules = {c.removeprefix("rule_") for _, _, c in jobs.values()
+                       if c.startswith(f"rule_{prefix}")}
+        assert any(r.startswith(f"{prefix}train_expert_") for r in slurm_rules), slurm_rules
+        assert any(r.startswith(f"{prefix}train_magail_") for r in slurm_rules), slurm_rules
+        ran_here = {r.removeprefix(prefix) for r in local if r.startswith(prefix)}
+        assert ran_here and ran_here <= local, (name, ran_here - local)
+    assert "claims_matrix" in local
+    # same layout and the same numbers as `snakemake --cores 2` (then `variants`) on this machine
+    tables = result_tables(work)
+    for name in CI_VARIANTS:
+        assert f"results/variants/{name}/results/claims.csv" in tables
+    assert "results/variants/claims_matrix.csv" in tables
+    assert_same_results(tables, result_tables(variants_run))
     assert (work / "results/demos/e0/optimal.h5").stat().st_size > 0
 
 

@@ -11,7 +11,6 @@ import pytest
 from auvpaper.config import ConfigError, load_config
 from auvpaper.eval.matrix import verdict_matrix
 from auvpaper.variants import read_variant, read_variants, shares_training, training_view
-from conftest import Processes, background, target_on_ci_copy
 
 BASE = load_config().merged
 
@@ -119,15 +118,7 @@ VARIANT_CONFIG = ["--configfile", "tests/config-ci.yaml"]
 CI_VARIANTS = ("ci_period", "ci_current", "ci_closure")  # ci_closure shares the training
 
 
-@background("variants_run")
-def run_variants(folder: Path, procs: Processes, earlier: dict) -> Path:
-    """`snakemake variants` in a copy of the finished CI run (its nominal study reused)."""
-    return target_on_ci_copy("variants", folder, procs, earlier["ci_run"].result())
-
-
-@pytest.fixture(scope="session")
-def variants_run(_background):
-    return _background["variants_run"].result()
+# variants_run (conftest): `snakemake variants` in a copy of the finished CI run
 
 
 def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
