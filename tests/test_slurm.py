@@ -15,8 +15,9 @@ import pytest
 from conftest import ROOT, assert_same_results, copy_pipeline, result_tables, run_snakemake
 
 # The local test cluster has no accounting database, so job states come from squeue (finished
-# jobs stay there for MinJobAge, 10 min in local-slurm.sh); a short wait before the first check
-# keeps the tests quick.
+# jobs stay there for MinJobAge, 1 h in local-slurm.sh: a loaded run of the CI config and its
+# variants took 13.5 min, and with 10 min its first jobs were gone when the test asked); a short
+# wait before the first check keeps the tests quick.
 LOCAL_SLURM = ["--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks",
                "5"]
 

@@ -75,13 +75,13 @@ SchedulerType=sched/backfill
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core_Memory
 DefMemPerCPU=1000
-# no slurmdbd: sacct has nothing to read; finished jobs stay in squeue for 10 min (the
+# no slurmdbd: sacct has nothing to read; finished jobs stay in squeue for 1 h (the
 # Snakemake plugin's squeue status check needs at least 2) and are recorded in the jobcomp log
 AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
 JobCompType=jobcomp/filetxt
 JobCompLoc=$LOGDIR/jobcomp.log
-MinJobAge=600
+MinJobAge=3600
 NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus SocketsPerBoard=${sockets:-1} CoresPerSocket=${cores:-$cpus} ThreadsPerCore=${threads:-1} RealMemory=$memory State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONFEOF
