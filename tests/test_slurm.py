@@ -59,7 +59,7 @@ def local_rules(output: str) -> set[str]:
     return set(re.findall(r"^localrule (\S+):", output, flags=re.MULTILINE))
 
 
-CI_VARIANTS = ("ci_period", "ci_current")  # tests/config-ci.yaml's variants
+TRAINING_VARIANTS = ("ci_period", "ci_current")  # CI variants that train (ci_closure shares)
 
 
 def test_ci_config_through_slurm_matches_the_local_run(tmp_path, ci_run, variants_run):
@@ -83,7 +83,7 @@ def test_ci_config_through_slurm_matches_the_local_run(tmp_path, ci_run, variant
     # each variant's study trained and evaluated in Slurm jobs of its own, and it ran locally
     # only what the nominal study runs locally (its summaries, figures, tables)
     local = local_rules(output)
-    for name in CI_VARIANTS:
+    for name in TRAINING_VARIANTS:
         prefix = f"variant_{name}_"
         slurm_rules = {c.removeprefix("rule_") for _, _, c in jobs.values()
                        if c.startswith(f"rule_{prefix}")}
@@ -94,7 +94,7 @@ def test_ci_config_through_slurm_matches_the_local_run(tmp_path, ci_run, variant
     assert "claims_matrix" in local
     # same layout and the same numbers as `snakemake --cores 2` (then `variants`) on this machine
     tables = result_tables(work)
-    for name in CI_VARIANTS:
+    for name in TRAINING_VARIANTS:
         assert f"results/variants/{name}/results/claims.csv" in tables
     assert "results/variants/claims_matrix.csv" in tables
     assert_same_results(tables, result_tables(variants_run))
