@@ -193,6 +193,28 @@ def columns_block(run: Path) -> str:
     return "\n".join(lines)
 
 
+def variants_block(run: Path) -> str:
+    """Which verdicts hold in every study, and IPPO's dense-closure success in each (the
+    matrix and Table 3 of results/variants/)."""
+    matrix = pd.read_csv(run / "results/variants/claims_matrix.csv")
+    studies = [c.removesuffix("_verdict") for c in matrix.columns if c.endswith("_verdict")]
+    robust = matrix[matrix.robust.astype(bool)]
+    lines = [f"- Robust (the same verdict in all {len(studies)} studies): "
+             f"{', '.join(robust.claim)}."]
+    for r in matrix[~matrix.robust.astype(bool)].itertuples():
+        verdicts = ", ".join(f"{getattr(r, f'{s}_verdict')} ({s})" for s in studies)
+        lines.append(f"- Not robust: {r.claim}: {verdicts}.")
+    dense = []
+    for study in studies:
+        folder = run / ("results" if study == "nominal" else f"results/variants/{study}/results")
+        t3 = pd.read_csv(folder / "table3.csv").set_index(["task", "algorithm"])
+        ippo, magail = (t3.loc[("dense_closure", a)] for a in ("IPPO", "MAGAIL"))
+        dense.append(f"{study} {100 * ippo.success_rate:.1f} % "
+                     f"(MAGAIL {100 * magail.success_rate:.1f} %)")
+    lines.append("- Dense closure, IPPO's success (paper 43 %): " + "; ".join(dense) + ".")
+    return "\n".join(lines)
+
+
 def bench_block(run: Path, wall: str) -> str:
     rules = pd.read_csv(run / "results/benchmarks_per_rule.csv")
     lines = [f"The whole pipeline, `snakemake --cores 2` from a fresh clone on this machine "
@@ -219,6 +241,11 @@ def main() -> None:
         shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
     for name in ("table3", "claims"):
         shutil.copy(run / "results" / f"{name}.md", docs / f"{name}.md")
+    variants = (run / "results/variants/claims_matrix.csv").exists()  # `snakemake variants` ran
+    if variants:
+        for name in ("claims_matrix.md", "table3.md"):
+            shutil.copy(run / "results/variants" / name, docs / "variants" / name)
+        shutil.copy(run / "figures/variants/claims_matrix.png", docs / "variants/claims_matrix.png")
     pages = {path: path.read_text() for path in [ROOT / "README.md", *sorted(docs.glob("*.md"))]}
     wall = args.wall
     if wall is None:
@@ -230,6 +257,8 @@ def main() -> None:
               "claims": claims_block(run), "robustness": robustness_block(run),
               "columns": columns_block(run),
               "bench": bench_block(run, wall)}
+    if variants:
+        blocks["variants"] = variants_block(run)
     for name, text in blocks.items():  # each block lives in one page: the README or a docs page
         holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
         if len(holders) != 1:

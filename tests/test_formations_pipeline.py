@@ -15,10 +15,8 @@ from conftest import Processes, background, target_on_ci_copy
 @background("formations_run")
 def run_formations(folder: Path, procs: Processes, earlier: dict) -> Path:
     """`snakemake formations` in a copy of the finished CI run (its nominal study reused),
-    after the variants scenario when the session runs it (the two would share 2 cores)."""
+    beside the variants scenario (as measured: the two leave cores idle between their jobs)."""
     ci = earlier["ci_run"].result()
-    if "variants_run" in earlier:
-        earlier["variants_run"].result()
     return target_on_ci_copy("formations", folder, procs, ci)
 
 

@@ -244,11 +244,10 @@ def test_the_layouts_are_a_target_of_their_own_and_part_of_the_default_one():
 @background("layouts_run")
 def run_layouts(folder: Path, procs: Processes, earlier: dict) -> Path:
     """`snakemake layouts` in a copy of the finished CI run (its final policies reused), after
-    the other scenarios on that copy when the session runs them (they would share 2 cores)."""
+    the formations scenario when the session runs it (they would share 2 cores)."""
     ci = earlier["ci_run"].result()
-    for other in ("variants_run", "formations_run"):
-        if other in earlier:
-            earlier[other].result()
+    if "formations_run" in earlier:
+        earlier["formations_run"].result()
     return target_on_ci_copy("layouts", folder, procs, ci)
 
 
