@@ -22,11 +22,16 @@ default-resources:
   slurm_partition: ""
 
 # Small jobs (5-15 s each, README "On a cluster") would flood the scheduler one Slurm job each:
-# the rules name their group (`group:` in evaluate_expert and delay_sweep: evaluation,
-# export_demos: demos, calibration and scenarios: simulator; a study variant's copies of these
-# rules inherit it; local runs ignore groups). `group-components` bundles that many independent
-# jobs of a group into one Slurm job, which runs them with the CPUs it asks for (the group's
-# largest layer, limited by `cores` below). `--groups RULE=GROUP` on the command line regroups.
+# group them (the runs' evaluations are one job per seed group already). `groups` names the
+# group of each rule; `group-components` bundles that many independent jobs of a group into one
+# Slurm job, which runs them with the CPUs it asks for (the group's largest layer, limited by
+# `cores` below).
+groups:
+  evaluate_expert: evaluation
+  delay_sweep: evaluation
+  export_demos: demos
+  calibration: simulator
+  scenarios: simulator
 group-components:
   evaluation: 4
   demos: 2

@@ -60,8 +60,6 @@ rule evaluate_expert:
         "logs/eval/expert_e{replicate}.log",
     benchmark:
         "benchmarks/evaluate_expert/e{replicate}.tsv"
-    group:
-        "evaluation"  # small jobs bundled on a cluster (profiles/slurm); ignored locally
     threads: 1
     resources:
         # measured: 440 MB peak, 5-15 s
@@ -129,8 +127,6 @@ rule delay_sweep:
         "logs/delay_sweep.log",
     benchmark:
         "benchmarks/delay_sweep.tsv"
-    group:
-        "evaluation"  # small jobs bundled on a cluster (profiles/slurm); ignored locally
     threads: 1
     resources:
         # measured: 419 MB peak, 7 s

@@ -91,8 +91,6 @@ rule export_demos:
         "logs/export_demos/e{replicate}_{selection}.log",
     benchmark:
         "benchmarks/export_demos/e{replicate}_{selection}.tsv"
-    group:
-        "demos"  # small jobs bundled on a cluster (profiles/slurm); ignored locally
     threads: 1
     priority: 10
     resources:

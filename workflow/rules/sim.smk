@@ -20,8 +20,6 @@ rule calibration:
         "logs/calibration.log",
     benchmark:
         "benchmarks/calibration.tsv"
-    group:
-        "simulator"  # small jobs bundled on a cluster (profiles/slurm); ignored locally
     threads: 1
     resources:
         # measured: 298 MB peak, 6-14 s (README "On a cluster")
@@ -45,8 +43,6 @@ rule scenarios:
         world=config["world"],
     log:
         "logs/scenarios.log",
-    group:
-        "simulator"  # small jobs bundled on a cluster (profiles/slurm); ignored locally
     threads: 1
     resources:
         # measured: 130 MB peak, 2 s
