@@ -3,6 +3,7 @@
 # Reduced CI run:   snakemake --cores 2 --configfile tests/config-ci.yaml
 # Study variants:   snakemake --cores 2 variants   (README "Study variants")
 # Formations:       snakemake --cores 2 formations (README "Formations")
+# Second draws:     snakemake --cores 2 draws      (README "A second draw")
 # All logic lives in the installed package `auvpaper`; rules call thin scripts.
 
 from snakemake.utils import min_version
@@ -19,6 +20,7 @@ report: "workflow/report/workflow.rst"
 include: "workflow/study.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/formations.smk"
+include: "workflow/rules/draws.smk"
 
 
 rule all:

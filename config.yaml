@@ -364,6 +364,15 @@ variants:                    # study variants (README "Study variants"): `snakem
   - variants/sluggish.yaml
   - variants/tight_closure.yaml
 
+draws:                       # a second draw of the study (README "A second draw"): `snakemake
+                             # --cores 2 draws` runs experts to claims again under other seeds
+                             # into results/draws/{k}/ and sets the draws side by side; not part
+                             # of the default run
+  count: 1                   # draws beside the nominal study (k = 1 .. count)
+  seed_step: 100             # draw k: run seeds and expert replicates + k x 100 (seeds 101-110)
+  rollout_seed_step: 1000000 # draw k: every rollout seed (selection, demonstrations, evaluation,
+                             # delay sweep, robustness, columns, layouts) + k x 10^6
+
 formations:                  # trained formations (README "Formations"): `snakemake --cores 2
                              # formations` runs the paper's chain again with n followers; not part
                              # of the default run

@@ -128,7 +128,8 @@ def claims_block(run: Path) -> str:
     stable = c[c.stable.astype(bool)]
     differ = c[~c.replicates_agree.astype(bool)]
     return ("Claims (`results/claims.md`, copy [docs/claims.md](docs/claims.md)): "
-            + "; ".join(parts) + f". Stable on both halves of the seeds: {len(stable)} of "
+            + "; ".join(parts) + f". Stable when each expert replicate is left out in turn "
+            f"(two-level intervals, docs/evaluation.md): {len(stable)} of "
             f"{len(c)} ({', '.join(stable.claim) or 'none'}); verdicts that differ between "
             f"expert replicates: {', '.join(differ.claim) or 'none'}.")
 
@@ -215,10 +216,26 @@ def variants_block(run: Path) -> str:
     return "\n".join(lines)
 
 
+def cpu_of(run: Path) -> str:
+    """The CPU the run's jobs ran on (results/benchmarks_per_rule.csv)."""
+    rules = pd.read_csv(run / "results/benchmarks_per_rule.csv")
+    return str(rules.cpu.iloc[0]) if "cpu" in rules else "CPU not recorded"
+
+
+def draws_block(run: Path) -> str:
+    """Which verdicts and Table 3 cells hold in every draw (results/draws/table.csv)."""
+    from auvpaper.plots.tables import draws_summary_lines
+
+    table = pd.read_csv(run / "results/draws/table.csv")
+    return "\n".join([f"On {cpu_of(run)}, the nominal study and `snakemake draws` (every seed "
+                      "moved):", *draws_summary_lines(table), "",
+                      "Side by side: [docs/draws.md](docs/draws.md)."])
+
+
 def bench_block(run: Path, wall: str) -> str:
     rules = pd.read_csv(run / "results/benchmarks_per_rule.csv")
     lines = [f"The whole pipeline, `snakemake --cores 2` from a fresh clone on this machine "
-             f"(2-core Intel Xeon VM): **{wall}**. Where the time goes "
+             f"(2 cores, {cpu_of(run)}): **{wall}**. Where the time goes "
              "(`results/benchmarks_per_rule.csv`, from the rules' `benchmark:` files; two jobs "
              "run at a time):", "",
              "| rule | jobs | total wall time (s) | longest job (s) | peak memory (MB) |",
@@ -246,10 +263,13 @@ def main() -> None:
         for name in ("claims_matrix.md", "table3.md"):
             shutil.copy(run / "results/variants" / name, docs / "variants" / name)
         shutil.copy(run / "figures/variants/claims_matrix.png", docs / "variants/claims_matrix.png")
+    draws = (run / "results/draws/table.csv").exists()  # `snakemake draws` ran
+    if draws:
+        shutil.copy(run / "results/draws/table.md", docs / "draws.md")
     pages = {path: path.read_text() for path in [ROOT / "README.md", *sorted(docs.glob("*.md"))]}
     wall = args.wall
     if wall is None:
-        m = re.search(r"this machine \(2-core Intel Xeon VM\): \*\*(.+?)\*\*",
+        m = re.search(r"this machine \(2 cores, [^)]*\): \*\*(.+?)\*\*",
                       "\n".join(pages.values()))
         wall = m.group(1) if m else "not measured"
     blocks = {"table3": (run / "results/table3.md").read_text(), "experts": experts_block(run),
@@ -259,6 +279,8 @@ def main() -> None:
               "bench": bench_block(run, wall)}
     if variants:
         blocks["variants"] = variants_block(run)
+    if draws:
+        blocks["draws"] = draws_block(run)
     for name, text in blocks.items():  # each block lives in one page: the README or a docs page
         holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
         if len(holders) != 1:

@@ -9,6 +9,7 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
+import hashlib  # noqa: E402
 import shutil  # noqa: E402
 import signal  # noqa: E402
 import subprocess  # noqa: E402
@@ -55,15 +56,37 @@ def copy_pipeline(dst: Path) -> Path:
     return dst
 
 
+def study_files(folder: Path) -> dict[str, tuple[int, str]]:
+    """Every file of the study in ``folder`` (results/, figures/): its mtime in ns and a digest
+    of its content, by path."""
+    files = {}
+    for top in ("results", "figures"):
+        for path in sorted((folder / top).rglob("*")):
+            if path.is_file():
+                digest = hashlib.blake2b(path.read_bytes(), digest_size=16).hexdigest()
+                files[path.relative_to(folder).as_posix()] = (path.stat().st_mtime_ns, digest)
+    return files
+
+
 def target_on_ci_copy(target: str, folder: Path, procs: "Processes", ci: Path) -> Path:
     """`snakemake --cores 2 <target>` with the CI config in ``folder``, a copy of the finished
-    CI run ``ci`` (its nominal study reused, not rerun: asserted)."""
+    CI run ``ci``: its nominal study is reused, not rerun, and running the target changes no
+    nominal file, neither its content nor its mtime, so the default target still has nothing
+    to do (asserted)."""
     shutil.copytree(ci, folder, dirs_exist_ok=True, symlinks=True)
+    nominal = study_files(folder)
     code, log = procs.run([*SNAKEMAKE, "--cores", "2", target, "--configfile",
                            "tests/config-ci.yaml"],
                           cwd=folder, log=folder.parent / f"{folder.name}.log")
     assert code == 0, log[-3000:]
     assert "rule train_ippo" not in log  # the nominal study was reused, not rerun
+    after = study_files(folder)
+    changed = sorted(f for f, stamp in nominal.items() if after.get(f) != stamp)
+    assert not changed, f"snakemake {target} changed {len(changed)} nominal files: {changed[:5]}"
+    dry = run_snakemake("-n", "--cores", "2", "--configfile", "tests/config-ci.yaml",
+                        cwd=folder)
+    assert dry.returncode == 0, dry.stderr[-2000:]
+    assert "Nothing to be done" in dry.stdout + dry.stderr, (dry.stdout + dry.stderr)[-3000:]
     return folder
 
 

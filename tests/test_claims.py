@@ -46,9 +46,14 @@ def test_paper_like_results_support_every_claim_stably(paper_like):
     assert (table.verdict == SUPPORTED).all(), table[["claim", "verdict"]]
     assert table.stable.all() and table.replicates_agree.all()
     assert (table.detectable == "").all()  # nothing open
-    assert table.verdict_first_half.eq(SUPPORTED).all()
-    assert table.first_half.iloc[0] == "1 2 3 4 5" and table.second_half.iloc[0] == "6 7 8 9 10"
-    assert set(parts.subset) == {"all", "first_half", "second_half", "e0", "e1", "e2"}
+    assert table.replication.iloc[0] == "without e0; without e1; without e2"
+    assert table.verdicts_replication.iloc[0] == ("without e0: supported; without e1: "
+                                                  "supported; without e2: supported")
+    assert set(parts.subset) == {"all", "without_e0", "without_e1", "without_e2",
+                                 "e0", "e1", "e2"}
+    # leaving out e1 leaves out its imitation seeds 1, 4, 7, 10 and keeps every IPPO seed
+    w1 = parts[(parts.subset == "without_e1") & (parts.claim == "C1")].iloc[0]
+    assert w1.n_a == 6 and w1.n_b == 10
     # replicate e1 holds the seeds s with s % 3 == 1 of the imitation methods
     e1 = parts[(parts.subset == "e1") & (parts.claim == "C1")].iloc[0]
     assert e1.n_a == 4 and e1.n_b == 10  # seeds 1, 4, 7, 10 vs every IPPO seed
@@ -90,24 +95,57 @@ def test_overlapping_methods_are_inconclusive_with_a_detectable_difference():
     assert f"leader normalised AUC: +-{half_width.iloc[0]:.3g}" in c1.detectable
 
 
-def test_a_claim_carried_by_half_the_seeds_is_unstable():
-    """First half far ahead, second half slightly behind: supported on all seeds (mean), but
-    the second half's estimate lies on the other side."""
+def test_a_claim_carried_by_one_expert_is_unstable():
+    """The seeds of e0 far ahead, the others slightly behind: the study without e0 lies on the
+    other side."""
     tables = list(syn.scenario(paper_like=True))
     final = {m: (0.8, 0.8) for m in syn.METHODS}
     auc = {m: (0.5, 0.5) for m in syn.METHODS}
     boost = {}
     for seed in syn.SEEDS:
-        boost["magail_optimal", seed] = 0.3 if seed <= 5 else -0.02
+        boost["magail_optimal", seed] = (0.3 if syn.replicate("magail_optimal", seed) == 0
+                                         else -0.02)
     tables[0] = syn.training(final, auc, spread=0.001, per_seed=boost)
     mean_stat = Thresholds(0.95, 2.0, 0.10, 0.05, 0.05, statistic="mean",
                            bootstrap=Bootstrap(resamples=1000))
     table, _ = claims_tables(CLAIMS, study(tables, mean_stat))
     c1 = table.set_index("claim").loc["C1"]
-    assert c1.verdict == SUPPORTED
-    assert c1.verdict_first_half == SUPPORTED and c1.verdict_second_half == NOT_SUPPORTED
+    assert "without e0: not supported" in c1.verdicts_replication
     assert not c1.stable
+    # one expert ahead is one draw: the two-level interval over three experts does not
+    # support the claim (the flat one over ten seeds would, narrowly)
+    assert c1.verdict == INCONCLUSIVE
     assert "**no**" in claims_markdown(table, mean_stat)
+
+
+def test_with_one_expert_the_replication_check_splits_the_seeds():
+    tables = list(syn.scenario(paper_like=True))
+    one = Study(*tables, syn.ROLES, syn.DEMOS, "magail_optimal", FAST).subset(replicate=1)
+    table, parts = claims_tables(CLAIMS, one)
+    assert table.replication.iloc[0] == "seeds 1 2 3 4 5; seeds 6 7 8 9 10"
+    assert {"first_half", "second_half", "e1"} <= set(parts.subset)
+
+
+def test_the_claims_intervals_resample_experts_for_imitation_and_seeds_for_ippo():
+    """A big spread between experts: MAGAIL's interval is wider than the flat bootstrap over
+    its seeds would be, IPPO's (no expert) is the flat one."""
+    from auvpaper.eval.stats import estimate
+
+    tables = list(syn.scenario(paper_like=True))
+    final = {m: (0.8, 0.8) for m in syn.METHODS}
+    auc = {m: (0.5, 0.5) for m in syn.METHODS}
+    boost = {("magail_optimal", s): 0.1 * syn.replicate("magail_optimal", s) for s in syn.SEEDS}
+    tables[0] = syn.training(final, auc, spread=0.01, per_seed=boost)
+    s = study(tables)
+    _, parts = claims_tables(CLAIMS, s)
+    c4 = parts[(parts.subset == "all") & (parts.claim == "C4")
+               & (parts.part.str.startswith("leader magail_optimal final"))].iloc[0]
+    values = np.array(c4.values_a.split(), dtype=float)
+    flat = estimate(values, FAST.bootstrap, FAST.statistic)
+    assert c4.high - c4.low > 1.5 * (flat.high - flat.low)
+    ippo = s.replicate_of("ippo", syn.SEEDS)
+    assert np.isnan(ippo).all()
+    assert list(s.replicate_of("magail_optimal", [1, 2, 3])) == [1.0, 2.0, 0.0]
 
 
 def test_a_claim_that_rests_on_one_expert_replicate_is_flagged():

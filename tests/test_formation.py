@@ -145,3 +145,35 @@ def test_step_takes_one_action_array_per_agent():
         env.step([0, 0], [0, 0])
     with pytest.raises(ValueError, match="follower_2 action 10 is out of range.*actions.follower"):
         env.step([0, 0], [0, 0], [0, 10])
+
+
+def test_the_trained_formation_is_grouped_by_its_own_experts():
+    """compare_trained resamples each side by its own study's expert replicates: the trained
+    formation of one expert has no expert level (its interval is the flat one over seeds),
+    while the same rows read as the nominal study's three replicates would get one."""
+    import pandas as pd
+
+    from auvpaper.config import load_config
+    from auvpaper.eval.columns import METRICS, compare_trained
+    from auvpaper.eval.stats import estimate
+
+    nominal = load_config()
+    one_expert = load_config(overrides={"experts": {"seeds": [0]}})
+    rng = np.random.default_rng(0)
+    rows = []
+    for side, shift in (("zero", 0.0), ("trained", 0.1)):
+        for seed in range(1, 11):
+            for position in (1, 2):
+                values = dict.fromkeys(METRICS, 0.5)
+                values["success_rate"] = shift + 0.3 * (seed % 3) + rng.normal(0, 0.01)
+                rows.append({"side": side, "method": "magail_optimal", "seed": seed,
+                             "followers": 2, "position": position, "task": "original",
+                             **values})
+    frame = pd.DataFrame(rows)
+    zero = frame[frame.side == "zero"].drop(columns="side")
+    trained = frame[frame.side == "trained"].drop(columns="side")
+    ours = compare_trained(nominal, zero, trained, one_expert).iloc[0]
+    wrong = compare_trained(nominal, zero, trained).iloc[0]
+    flat = estimate(trained[trained.position == 1].success_rate, nominal.claims.bootstrap, "mean")
+    assert (ours.trained_low, ours.trained_high) == (flat.low, flat.high)
+    assert wrong.trained_high - wrong.trained_low > ours.trained_high - ours.trained_low

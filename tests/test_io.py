@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from auvpaper import _jit
-from auvpaper.io import link_file, write_csv
+from auvpaper.io import write_csv
 from conftest import ROOT
 
 
@@ -44,24 +44,3 @@ def test_numba_cache_key_follows_kernel_sources_only(tmp_path):
     assert _jit._source_hash(package) != before
 
 
-def test_link_file_shares_the_file_and_replaces_an_old_target(tmp_path):
-    source, target = tmp_path / "a.pt", tmp_path / "variant" / "a.pt"
-    source.write_text("nominal")
-    target.parent.mkdir()
-    target.write_text("stale")
-    assert link_file(source, target) == "link"
-    assert target.samefile(source) and target.read_text() == "nominal"
-    assert sorted(p.name for p in target.parent.iterdir()) == ["a.pt"]  # no temporary left
-
-
-def test_link_file_copies_where_hard_links_fail(tmp_path, monkeypatch):
-    import os
-
-    def no_links(*args):
-        raise OSError(18, "Invalid cross-device link")
-
-    monkeypatch.setattr(os, "link", no_links)
-    source, target = tmp_path / "a.csv", tmp_path / "b.csv"
-    source.write_text("x")
-    assert link_file(source, target) == "copy"
-    assert target.read_text() == "x" and not target.samefile(source)

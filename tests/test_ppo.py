@@ -1,5 +1,7 @@
 """PPO correctness: GAE by hand (with a truncation and a termination) and a solved small problem."""
 
+import copy
+
 import numpy as np
 import pytest
 import torch
@@ -98,27 +100,34 @@ def test_agents_do_not_share_parameters():
 
 
 @pytest.mark.parametrize("agent", [0, 1])
-def test_an_agents_loss_moves_only_its_own_parameters(agent):
+def test_an_agents_data_moves_only_its_own_parameters(agent):
+    """The agents' losses are separate terms of separate networks: two updates whose batches
+    differ only in one agent's rows (its advantages and returns) leave the other agent's
+    parameters bit for bit the same, and move the agent's own. (Not "a zero advantage gives a
+    zero step": the kernel's value of a row differs from ``model.value``'s in the last bits on
+    some CPUs, and Adam scales such a tiny gradient up to a full step.)"""
     torch.manual_seed(1)
     model = ActorCritic(obs_size=3, num_actions=(4, 8), hidden=(16, 16), activation="relu")
-    before = {k: v.clone() for k, v in model.state_dict().items()}
     obs = torch.randn(2, 64, 3)
     actions, logp = model.act(obs)
-    adv = torch.zeros(2, 64)
-    adv[agent] = torch.randn(64)
-    returns = model.value(obs).detach()
-    returns[agent] += 1.0
-    settings = PPOSettings(**{**SETTINGS.__dict__, "normalize_advantages": False})
-    ppo.update(model, ppo.make_optimizer(model, settings),
-               ppo.Batch(obs, actions, logp, adv, returns), settings, [3],
-               [torch.Generator().manual_seed(0)])
+    adv, returns = torch.randn(2, 64), torch.randn(2, 64)
+    after = []
+    for draw in (0, 1):
+        adv_d, ret_d = adv.clone(), returns.clone()
+        g = torch.Generator().manual_seed(10 + draw)
+        adv_d[agent] = torch.randn(64, generator=g)
+        ret_d[agent] = torch.randn(64, generator=g)
+        m = copy.deepcopy(model)
+        ppo.update(m, ppo.make_optimizer(m, SETTINGS), ppo.Batch(obs, actions, logp, adv_d,
+                                                               ret_d),
+                   SETTINGS, [3], [torch.Generator().manual_seed(0)])
+        after.append(m.state_dict())
     other = 1 - agent
-    for key, value in model.state_dict().items():
+    for key, value in after[0].items():
         if key == "logit_mask":
             continue
-        rows = [other, 2 + other]
-        torch.testing.assert_close(value[rows], before[key][rows])
-        assert not torch.equal(value[[agent, 2 + agent]], before[key][[agent, 2 + agent]])
+        assert torch.equal(value[[other, 2 + other]], after[1][key][[other, 2 + other]]), key
+        assert not torch.equal(value[[agent, 2 + agent]], after[1][key][[agent, 2 + agent]])
 
 
 def test_a_masked_run_keeps_its_parameters_and_optimiser_state():

@@ -50,7 +50,9 @@ def _world_rows(world, values, methods=("a", "b"), seeds=(1, 2, 3), tasks=("t1",
 
 
 def test_sweep_tables_and_summary(tmp_path):
-    cfg = load_config(overrides={"evaluation": {"tasks": ["original", "continuous"]}})
+    base = load_config().merged["methods"]  # the rows' methods: a a MAGAIL, b an IPPO
+    cfg = load_config(overrides={"evaluation": {"tasks": ["original", "continuous"]},
+                                 "methods": {"a": base["magail_optimal"], "b": base["ippo"]}})
     nominal = _world_rows("nominal", [None], tasks=("original", "continuous"))
     packet = _world_rows("packet_loss", [0.1, 0.25, 0.5], tasks=("original", "continuous"))
     table = rb.sweep_table(cfg, "packet_loss", nominal, packet)
@@ -77,10 +79,8 @@ def test_sweep_tables_and_summary(tmp_path):
     assert radius.is_monotonic_decreasing and 5 < radius[1.0] < 9  # SPEC §3: 5-9 m at 0.364
     worlds = {name: _world_rows(name, rb.world_values(cfg, name), tasks=("original", "continuous"))
               for name in cfg.robustness.sweeps} | {"nominal": nominal}
-    methods = cfg.merged["methods"]  # a role names a method of its kind: a MAGAIL, b IPPO
     roles = load_config(overrides={"evaluation": {"tasks": ["original", "continuous"]},
-                                   "methods": {"a": methods["magail_optimal"],
-                                               "b": methods["ippo"]},
+                                   "methods": {"a": base["magail_optimal"], "b": base["ippo"]},
                                    "roles": {"imitation_optimal": "a", "baseline": "b",
                                              "strong_baseline": None}})
     d = rb.degradation(roles, worlds).set_index("sweep")

@@ -10,7 +10,10 @@ from auvpaper.eval.stats import (
     estimate,
     iqm,
     probability_of_improvement,
+    resample_counts,
+    sample,
     statistic_function,
+    weighted_statistic,
 )
 
 B = Bootstrap(resamples=2000, seed=3)
@@ -70,3 +73,112 @@ def test_band_is_a_per_column_mean_and_ci():
 def test_unknown_statistic_is_named():
     with pytest.raises(ValueError, match="unknown statistic 'median'"):
         statistic_function("median")
+
+
+# ---------------------------------------------------------------- runs nested in experts
+
+EXPERT_OF_SEED = np.arange(1, 11) % 3  # seeds 1-10 over three replicates, as the study assigns
+
+
+def test_weighted_statistics_equal_the_statistic_of_the_expanded_sample():
+    rng = np.random.default_rng(0)
+    v = rng.normal(size=7)
+    counts = rng.integers(0, 4, size=(50, 7))
+    counts[:, 0] += 1  # no empty resample
+    for name, f in (("mean", np.mean), ("iqm", iqm)):
+        got = weighted_statistic(v, counts, name)
+        want = [f(np.repeat(v, c)) for c in counts]
+        np.testing.assert_allclose(got, want, rtol=1e-12)
+
+
+def test_two_level_resamples_draw_whole_experts_then_their_seeds():
+    rng = np.random.default_rng(1)
+    groups = np.array([0, 0, 0, 1, 1, 2], dtype=float)
+    c = resample_counts(6, groups, 4000, rng)
+    # each resample draws three experts, each with its own number of seeds
+    per_expert = np.stack([c[:, groups == k].sum(axis=1) for k in (0, 1, 2)], axis=1)
+    assert set(np.unique(per_expert[:, 0])) <= {0, 3, 6, 9}
+    assert set(np.unique(per_expert[:, 2])) <= {0, 1, 2, 3}
+    # an expert is left out of about (2/3)^3 of the resamples
+    assert abs((per_expert[:, 1] == 0).mean() - (2 / 3) ** 3) < 0.03
+    flat = resample_counts(6, None, 10, rng)
+    assert (flat.sum(axis=1) == 6).all()
+
+
+def _coverage(between_sd: float, nested: bool, experts: int = 3, studies: int = 300
+              ) -> tuple[float, float]:
+    """Share of simulated studies whose 95 % interval of the mean covers the true mean (0), and
+    the intervals' mean width: ten seeds, seed s learning from expert s mod ``experts``, each
+    expert offset by N(0, between_sd), seeds N(0, 1)."""
+    rng = np.random.default_rng(7)
+    settings = Bootstrap(resamples=1000, seed=0)
+    groups = np.arange(1, 11) % experts
+    covered, width = 0, 0.0
+    for _ in range(studies):
+        values = rng.normal(0, between_sd, size=experts)[groups] + rng.normal(0, 1, size=10)
+        e = estimate(values, settings, "mean", groups=groups if nested else None)
+        covered += e.low <= 0 <= e.high
+        width += e.high - e.low
+    return covered / studies, width / studies
+
+
+def test_the_two_level_interval_covers_where_the_flat_one_does_not():
+    """A large between-expert variance (sd 3, seeds sd 1): the flat bootstrap over seeds
+    covers the true mean in 60 % of studies with three experts, the two-level one in 77 %, and
+    with five experts 68 % against 84 %. Neither reaches 95 %: a bootstrap over three or five
+    experts cannot see their spread well (docs/evaluation.md, "What is resampled")."""
+    for experts, nested_at_least, flat_at_most in ((3, 0.72, 0.65), (5, 0.80, 0.72)):
+        nested, flat = _coverage(3.0, True, experts)[0], _coverage(3.0, False, experts)[0]
+        assert nested >= nested_at_least and flat <= flat_at_most, (experts, nested, flat)
+        assert nested - flat >= 0.1
+
+
+def test_without_between_expert_variance_the_two_intervals_agree():
+    """No between-expert variance: both cover (the percentile bootstrap's 87 % at ten seeds,
+    the two-level one a little more, being up to a quarter wider); with one expert per seed
+    the two are the same bootstrap."""
+    (nested, wide), (flat, narrow) = _coverage(0.0, True), _coverage(0.0, False)
+    assert nested >= 0.85 and flat >= 0.83 and 1.0 <= wide / narrow < 1.35
+    v = np.random.default_rng(2).normal(size=10)
+    settings = Bootstrap(resamples=4000, seed=0)
+    a = estimate(v, settings, "mean")
+    b = estimate(v, settings, "mean", groups=np.arange(10))
+    assert a.point == b.point and abs((b.high - b.low) / (a.high - a.low) - 1) < 0.1
+
+
+def test_a_method_without_experts_keeps_the_plain_bootstrap():
+    v = np.arange(10.0)
+    assert estimate(v, B, groups=[np.nan] * 10) == estimate(v, B)
+    assert difference(v, v + 1, B, groups_a=[None] * 10) == difference(v, v + 1, B)
+    assert sample(v, [np.nan] * 10)[1] is None
+    assert estimate(v, B, groups=[4] * 10) == estimate(v, B)  # one expert: no expert level
+    with pytest.raises(ValueError, match="some values name an expert replicate"):
+        estimate(v, B, groups=[0, 1] + [np.nan] * 8)
+    with pytest.raises(ValueError, match="10 values but 3 replicates"):
+        estimate(v, B, groups=[0, 1, 2])
+
+
+def test_a_difference_of_two_nested_methods_resamples_both_at_both_levels():
+    rng = np.random.default_rng(5)
+    offsets = np.array([-2.0, 0.0, 2.0])
+    a = offsets[EXPERT_OF_SEED] + rng.normal(0, 0.1, 10)
+    b = offsets[EXPERT_OF_SEED] + rng.normal(0, 0.1, 10) - 1.0
+    settings = Bootstrap(resamples=4000, seed=0)
+    flat = difference(a, b, settings, "mean")
+    one = difference(a, b, settings, "mean", groups_a=EXPERT_OF_SEED)
+    both = difference(a, b, settings, "mean", EXPERT_OF_SEED, EXPERT_OF_SEED)
+    assert flat.point == one.point == both.point
+    # each nested side adds its experts' spread: the intervals widen in that order
+    assert (flat.high - flat.low) < (one.high - one.low) < (both.high - both.low)
+    p = probability_of_improvement(a, b, settings, EXPERT_OF_SEED, EXPERT_OF_SEED)
+    assert p.low < p.point < p.high
+    assert p.point == probability_of_improvement(a, b, settings).point
+
+
+def test_a_band_of_nested_seeds_is_wider_than_the_flat_band():
+    rng = np.random.default_rng(6)
+    m = np.array([-3.0, 0.0, 3.0])[EXPERT_OF_SEED][:, None] + rng.normal(0, 0.2, (10, 4))
+    mean, low, high = band(m, B)
+    mean2, low2, high2 = band(m, B, groups=EXPERT_OF_SEED)
+    np.testing.assert_array_equal(mean, mean2)
+    assert ((high2 - low2) > (high - low)).all()

@@ -171,19 +171,20 @@ def test_editing_one_variant_reruns_only_that_variant(variants_run, tmp_path):
 
 
 def test_an_evaluation_only_variant_evaluates_the_nominal_training(variants_run):
-    """ci_closure changes the dense closure only: its folder holds the nominal study's experts,
-    demonstrations and runs as hard links (no training job of its own ran), and its evaluation
-    of those policies equals the nominal one on the tasks it did not change."""
+    """ci_closure changes the dense closure only: it reads the nominal study's experts,
+    demonstrations and runs in place (no training job of its own ran, no file of its own
+    shares them, no link to them), and its evaluation of those policies equals the nominal one
+    on the tasks it did not change."""
     variant = variants_run / "results/variants/ci_closure"
-    shared = ["results/experts/e1/train/snapshots.pt", "results/experts/e0/selection.csv",
-              "results/demos/e1/suboptimal.h5", "results/runs/magail_optimal/seed2/final.pt",
-              "results/runs/ippo/seed1/curve.csv"]
-    for f in shared:
-        assert (variant / f).samefile(variants_run / f), f
+    for shared in ("results/experts", "results/demos", "results/runs"):
+        assert not (variant / shared).exists(), shared
     assert not (variant / "logs/train").exists()
     assert not (variant / "benchmarks/train_expert").exists()
-    assert "nominal training files linked" in (
-        variants_run / "logs/variants/ci_closure_training.log").read_text()
+    nominal = {(p.stat().st_dev, p.stat().st_ino) for top in ("results", "figures")
+               for p in (variants_run / top).rglob("*")
+               if p.is_file() and "variants" not in p.relative_to(variants_run).parts}
+    ours = [p for p in variant.rglob("*") if p.is_file()]
+    assert ours and not [p for p in ours if (p.stat().st_dev, p.stat().st_ino) in nominal]
     for method, seed in (("magail_optimal", 1), ("ippo", 2), ("bc", 1)):
         ours = pd.read_csv(variant / f"results/eval/{method}/seed{seed}/metrics.csv")
         nominal = pd.read_csv(variants_run / f"results/eval/{method}/seed{seed}/metrics.csv")
@@ -208,11 +209,10 @@ def test_an_edit_of_the_nominal_training_reaches_a_variant_that_shares_it(varian
     assert proc.returncode == 0, proc.stderr[-2000:]
     rules = {line.split()[1].rstrip(":") for line in proc.stdout.splitlines()
              if line.startswith(("rule ", "localrule "))}
-    # the nominal BC runs retrain; the variant that shares them links and evaluates them again;
-    # the variants with their own training retrain their own BC runs
-    assert {"train_bc_seeds1-2", "variant_ci_closure_training",
-            "variant_ci_closure_evaluate_bc_seeds1-2", "variant_ci_period_train_bc_seeds1-2",
-            "variant_ci_current_train_bc_seeds1-2"} <= rules
+    # the nominal BC runs retrain; the variant that shares them evaluates them again; the
+    # variants with their own training retrain their own BC runs
+    assert {"train_bc_seeds1-2", "variant_ci_closure_evaluate_bc_seeds1-2",
+            "variant_ci_period_train_bc_seeds1-2", "variant_ci_current_train_bc_seeds1-2"} <= rules
     assert not {r for r in rules if r.startswith("variant_ci_closure_train_")}
 
 
@@ -232,4 +232,27 @@ def test_editing_an_evaluation_only_variant_reruns_its_evaluation_only(variants_
     assert "variant_ci_closure_evaluate_ippo_seeds1-2" in rules
     assert rules - {"variants", "claims_matrix", "variant_ci_closure"} == {
         r for r in rules if r.startswith("variant_ci_closure_")}
-    assert not {r for r in rules if "train" in r}  # neither its own training nor the links
+    assert not {r for r in rules if "train" in r}  # no training, its own or the nominal
+
+
+def test_the_variants_write_only_under_their_own_folders():
+    """Every job that `snakemake variants` adds to the nominal study's writes under
+    results/variants/ or figures/variants/ only (the shared training's files are read in place,
+    never rewritten, linked or touched), so running the variants never makes the nominal study
+    stale, however many files a variant shares and however coarse the file-time clock."""
+    from test_workflow import job_outputs, snakemake
+
+    proc = snakemake("-n", "--cores", "2", "variants", *VARIANT_CONFIG)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    jobs = job_outputs(proc.stdout)
+    nominal = job_outputs(snakemake("-n", "--cores", "2", *VARIANT_CONFIG).stdout)
+    added = {rule: outs for rule, outs in jobs.items() if rule not in nominal}
+    assert any(r.startswith("variant_ci_closure_evaluate_") for r in added)
+    stray = {rule: [f for f in outs if not f.startswith(("results/variants/",
+                                                          "figures/variants/"))]
+             for rule, outs in added.items()}
+    assert not {rule: outs for rule, outs in stray.items() if outs}
+    # ci_closure's evaluation takes the nominal runs as inputs, under their own paths
+    closure = proc.stdout.split("rule variant_ci_closure_evaluate_ippo_seeds1-2:")[1]
+    assert closure.split("\n")[1].strip() == ("input: results/runs/ippo/seed1/final.pt, "
+                                              "results/runs/ippo/seed2/final.pt")

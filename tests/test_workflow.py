@@ -271,3 +271,24 @@ def test_a_run_evaluates_the_same_alone_and_in_a_group(ci_run, tmp_path):
         assert alone.pop("@config_sha256") != grouped.pop("@config_sha256")
         for name, value in grouped.items():
             assert np.array_equal(alone[name], value), (task, name)
+
+
+def test_the_benchmarks_table_waits_for_every_output_of_the_default_target():
+    """benchmarks_table reads every job's benchmark file, so it must come after every other
+    output the default target asks for (the unseen layouts' included)."""
+    proc = snakemake("-n", "--cores", "2", "--configfile", "tests/config-ci.yaml")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    found, rule = {}, None
+    for line in proc.stdout.splitlines():
+        if line.startswith(("rule ", "localrule ")):
+            rule = line.split()[1].rstrip(":")
+        elif rule and line.strip().startswith("input:"):
+            found[rule] = {f.strip() for f in line.split(":", 1)[1].split(",")}
+            rule = None
+
+    def inputs(rule: str) -> set[str]:
+        return found[rule]
+
+    wanted = inputs("all") - {"results/benchmarks.csv"}
+    assert "results/layouts/answer.csv" in wanted
+    assert inputs("benchmarks_table") == wanted

@@ -334,12 +334,15 @@ def benchmark_tables(root, jobs_csv, rules_csv):
     """Write the per-job and per-rule tables (atomically); return both frames.
 
     The rule of a job is its folder under ``root`` (``benchmarks/{rule}/{wildcards}.tsv``) or
-    the file's name for rules without wildcards.
+    the file's name for rules without wildcards. Both name the CPU (``cpu``): the times are
+    that machine's, and so is the draw of the study (docs/evaluation.md).
     """
     from auvpaper.io import write_csv
+    from auvpaper.provenance import cpu_name
 
-    jobs = collect(root)
-    rules = per_rule(jobs)
+    cpu = cpu_name()
+    jobs = collect(root).assign(cpu=cpu)
+    rules = per_rule(jobs).assign(cpu=cpu)
     for frame, path in ((jobs, jobs_csv), (rules, rules_csv)):
         write_csv(frame, path)
     return jobs, rules

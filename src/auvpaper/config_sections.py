@@ -504,6 +504,15 @@ class LayoutsConfig:
 
 
 @dataclass(frozen=True)
+class DrawsConfig:
+    """Config ``draws``: second draws of the study (``auvpaper.variants.draw_config``)."""
+
+    count: int = 0  # draws beside the nominal study
+    seed_step: int = 100  # run seeds and expert replicates move by k x this in draw k
+    rollout_seed_step: int = 1_000_000  # every rollout seed moves by k x this in draw k
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole validated configuration, one field per top-level section of config.yaml."""
 
@@ -539,6 +548,7 @@ class Config:
     claims: Thresholds
     variants: tuple[str, ...] = ()  # study variant files (auvpaper.variants)
     formations: tuple[str, ...] = ()  # trained formation study files (auvpaper.variants)
+    draws: DrawsConfig = DrawsConfig()
     source: str = "config"
     merged: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 

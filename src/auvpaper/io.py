@@ -31,23 +31,6 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
             tmp_path.unlink()
 
 
-def link_file(source: str | os.PathLike, target: str | os.PathLike) -> str:
-    """Make ``target`` a hard link to ``source`` (a copy where the file system has none),
-    atomically; returns ``"link"`` or ``"copy"``. Safe to share because every writer here
-    replaces a file by renaming, never rewrites it in place."""
-    import shutil
-
-    with atomic_path(target) as tmp:
-        tmp.unlink()
-        try:
-            os.link(source, tmp)
-            how = "link"
-        except OSError:  # another file system, or one without hard links
-            shutil.copy2(source, tmp)
-            how = "copy"
-    return how
-
-
 def write_text(path: str | os.PathLike, text: str) -> None:
     """Atomically write a text file."""
     with atomic_path(path) as tmp:

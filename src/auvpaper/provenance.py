@@ -119,3 +119,17 @@ def code_digest(script: str | Path, root: Path = PACKAGE_DIR) -> str:
         name = path.name if path == script else str(path.relative_to(root))
         h.update(f"{name}\0{_module(path, root)[1]}\n".encode())
     return h.hexdigest()[:16]
+
+
+def cpu_name() -> str:
+    """The CPU's model name (``/proc/cpuinfo``; ``platform.processor()`` elsewhere): part of
+    the record, since another CPU kind's floating-point path gives another draw of the study."""
+    import platform
+
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine() or "unknown CPU"

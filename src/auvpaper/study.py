@@ -11,6 +11,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 if TYPE_CHECKING:
     from auvpaper.config import Config
 
@@ -30,6 +32,13 @@ def run_expert(config: Config, method: str, seed: int) -> int | None:
     if config.methods[method].kind not in IMITATION_KINDS:
         return None
     return expert_of(seed, config.experts.seeds)
+
+
+def run_replicates(config: Config, method: str, seeds) -> np.ndarray:
+    """The expert replicate of each run (``method``, seed) as floats, NaN for a method that
+    learns from no expert: the groups of the two-level bootstrap (``auvpaper.eval.stats``)."""
+    experts = (run_expert(config, method, int(s)) for s in seeds)
+    return np.array([np.nan if k is None else k for k in experts], dtype=float)
 
 
 def expert_dir(replicate: int | str) -> str:

@@ -34,6 +34,10 @@ TRAINING_TASK = "original"  # the one task experts and runs train on (SPEC §7; 
 TRAINING_SECTIONS = ("ppo", "networks", "training", "experts", "demos", "magail", "methods",
                      "runs", "bc")
 GROUPING_KEYS = ("seeds_per_job",)
+# Set in the module config of a variant that shares the nominal training, and removed by the
+# workflow (workflow/rules/common.smk) before the config is validated: its study then reads the
+# nominal training files in place instead of training its own.
+READS_NOMINAL_TRAINING = "_reads_nominal_training"
 
 
 @dataclass(frozen=True)
@@ -73,6 +77,12 @@ def shares_training(variant: Variant, nominal: dict[str, Any]) -> bool:
     """Whether ``variant`` changes only keys its training does not read, so that its study can
     use the nominal study's experts, demonstrations and runs (the same seeds and replicates)."""
     return training_view(variant.config) == training_view(nominal)
+
+
+def module_config(variant: Variant, shared: bool) -> dict[str, Any]:
+    """The config a variant's study module is loaded with: its merged config, marked when it
+    reads the nominal training (a fresh dict each time: the workflow removes the mark)."""
+    return {**variant.config, **({READS_NOMINAL_TRAINING: True} if shared else {})}
 
 
 def variant_prefix(name: str) -> str:
@@ -148,3 +158,41 @@ def formation_length(formation: Variant, zero_shot: list[int]) -> int:
                           f"followers, but the zero-shot columns (config key columns.followers) "
                           f"are {list(zero_shot)}: add {n} there to compare the two")
     return n
+
+
+DRAWS_PREFIX = "results/draws"
+# The rollout seeds a draw moves (config section, key): every stream of episodes the study draws
+# besides the training runs' own (those follow the run seeds and expert replicates).
+ROLLOUT_SEEDS = (("experts", "select_seed"), ("demos", "seed"), ("evaluation", "seed"),
+                 ("delay_sweep", "seed"), ("robustness", "seed"), ("columns", "seed"),
+                 ("layouts", "seed"))
+
+
+def draw_prefix(k: int) -> str:
+    """The folder draw ``k`` of the study writes into."""
+    return f"{DRAWS_PREFIX}/{k}"
+
+
+def draw_config(config: dict[str, Any], k: int) -> dict[str, Any]:
+    """The config of draw ``k`` (config key ``draws``): the study as configured, every seed
+    moved (run seeds and expert replicates by k x ``seed_step``, every rollout seed by k x
+    ``rollout_seed_step``), so that it shares no random stream with the nominal study or
+    another draw; no variants, formations or draws of its own."""
+    steps = config["draws"]
+    where = f"draw {k} (config key draws)"
+    out = deep_merge(config, {})
+    moved = {key: [int(s) + k * steps["seed_step"] for s in config[key]["seeds"]]
+             for key in ("experts", "runs")}
+    for key, seeds in moved.items():
+        clash = sorted(set(seeds) & {int(s) for s in config[key]["seeds"]})
+        if clash:
+            raise ConfigError(f"{where}: draws.seed_step = {steps['seed_step']} moves {key}.seeds "
+                              f"onto seeds {clash} of the nominal study; take a step larger "
+                              "than the largest seed")
+        out[key]["seeds"] = seeds
+    for section, key in ROLLOUT_SEEDS:
+        out[section][key] = int(config[section][key]) + k * steps["rollout_seed_step"]
+    out["variants"], out["formations"] = [], []
+    out["draws"] = {**steps, "count": 0}
+    from_dict(out, source=where)
+    return out

@@ -8,8 +8,15 @@ from auvpaper.provenance import code_digest
 from auvpaper.sim.layouts import check_layouts
 from auvpaper.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.sweeps import axis_label, check_sweeps
-from auvpaper.variants import environment_params, training_environment
+from auvpaper.variants import READS_NOMINAL_TRAINING, environment_params, training_environment
 
+# A study variant that shares the nominal training (variants.smk) reads the nominal study's
+# training files in place, under their own paths: `trained` flags them local(), which the
+# module's path prefix leaves as they are, so the variant's jobs take the nominal files as inputs
+# and the nominal training rules as their producers. The variant writes, links or touches none
+# of them (Snakemake touches a job's outputs, never its inputs), so running it never makes the
+# nominal study stale. The key is set by variants.smk only and removed before validation.
+SHARES_NOMINAL_TRAINING = bool(config.pop(READS_NOMINAL_TRAINING, False))
 CONFIG_SOURCE = "snakemake config (config.yaml + --configfile)"
 STUDY_CONFIG = check_sweeps(from_dict(config, source=CONFIG_SOURCE))
 TASKS = list(config["tasks"])
@@ -26,6 +33,13 @@ def script_code(script):
     return code_digest(f"{workflow.basedir}/workflow/scripts/{script}")
 
 
+def trained(path):
+    """``path``, a file the training chain writes (experts, selections, demonstrations, runs),
+    as this study reads it: the nominal study's own file in a variant that shares the nominal
+    training, else this study's."""
+    return local(path) if SHARES_NOMINAL_TRAINING else path
+
+
 def seed_groups(seeds, per_job):
     """``seeds`` split into training jobs of ``per_job`` seeds (0: all in one job)."""
     return [list(g) for g in split_seeds(seeds, per_job)]
@@ -38,7 +52,7 @@ def group_label(seeds):
 
 def run_files(name, methods=METHODS, seeds=SEEDS):
     """File ``name`` of every run (``run_dir``), method-major as the scripts pair them."""
-    return [f"{run_dir(m, s)}/{name}" for m in methods for s in seeds]
+    return [trained(f"{run_dir(m, s)}/{name}") for m in methods for s in seeds]
 
 
 def eval_files(name, methods=METHODS, seeds=SEEDS):
@@ -51,11 +65,16 @@ def expert_eval_files(name, replicates=EXPERT_SEEDS):
     return eval_files(name, ["expert"], replicates)
 
 
+def expert_files(name, replicates=EXPERT_SEEDS):
+    """File ``name`` of every expert replicate's folder (``expert_dir``), e.g. selection.csv."""
+    return [trained(f"{expert_dir(k)}/{name}") for k in replicates]
+
+
 def run_demos(method, seed):
     """The demonstration file run (method, seed) learns from, or None (IPPO): the optimal or
     sub-optimal file of expert replicate ``expert_of(seed, experts.seeds)``."""
     demos = config["methods"][method].get("demos")
-    return demos_path(expert_of(seed, EXPERT_SEEDS), demos) if demos else None
+    return trained(demos_path(expert_of(seed, EXPERT_SEEDS), demos)) if demos else None
 
 # The config sections that define the environment (auvpaper.variants.ENVIRONMENT_SECTIONS).
 # Every rule that rolls the environment out takes them as params, so editing one of them in
@@ -64,17 +83,25 @@ def run_demos(method, seed):
 ENVIRONMENT = environment_params(config)
 TRAINING_ENVIRONMENT = training_environment(config)
 
-# The training chain's rules and every file they write (experts.smk, train.smk fill them in as
-# they define the rules): a study variant that shares the nominal training (variants.smk) runs
-# none of these rules and links their files instead.
+# The training chain's rules (experts.smk, train.smk fill the list in as they define the rules):
+# a study variant that shares the nominal training (variants.smk) runs none of them and reads
+# their files in place (`trained`).
 TRAINING_RULES = []
-TRAINING_OUTPUTS = []
 
 
-def training_rule(name, outputs):
-    """Register rule ``name`` of the training chain and the files it writes; returns ``name``."""
+def load_study(module, study_config, prefix, exclude=()):
+    """workflow/study.smk again as module ``module`` with its own config and every path under
+    ``prefix``, its rules named ``{module}_{rule}`` (the rules in ``exclude`` left out):
+    `use rule * from module [exclude ...] as module_*`, written as the call the parser makes
+    of it, since the module's name is known only at run time (variants.smk, draws.smk)."""
+    workflow.module(module, snakefile="../study.smk", config=study_config, prefix=prefix)
+    workflow.userule(rules=["*"], from_module=module, exclude_rules=list(exclude),
+                     name_modifier=f"{module}_*")(None)
+
+
+def training_rule(name):
+    """Register rule ``name`` of the training chain; returns ``name``."""
     TRAINING_RULES.append(name)
-    TRAINING_OUTPUTS.extend(outputs)
     return name
 
 
@@ -127,8 +154,8 @@ FINAL_OUTPUTS = [
     "results/calibration/vehicle.csv",
     "figures/vehicle_calibration.png",
     "figures/scenarios.png",
-    *[f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS],
-    *[demos_path(k, s) for k in EXPERT_SEEDS for s in ("optimal", "suboptimal")],
+    *expert_files("selection.csv"),
+    *[trained(demos_path(k, s)) for k in EXPERT_SEEDS for s in ("optimal", "suboptimal")],
     "results/summary/training.csv",
     "results/summary/experts.csv",
     "results/eval/summary.csv",

@@ -43,8 +43,8 @@ for _method in METHODS:
 
 rule evaluate_expert:
     input:
-        snapshots="results/experts/e{replicate}/train/snapshots.pt",
-        selection="results/experts/e{replicate}/selection.csv",
+        snapshots=trained("results/experts/e{replicate}/train/snapshots.pt"),
+        selection=trained("results/experts/e{replicate}/selection.csv"),
     output:
         metrics=f"{eval_dir('expert', '{replicate}')}/metrics.csv",
         traces=[f"{eval_dir('expert', '{replicate}')}/{task}.h5" for task in EVAL_TASKS],
@@ -92,7 +92,7 @@ rule evaluation_summary:
 
 rule expert_summary:
     input:
-        selections=[f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS],
+        selections=expert_files("selection.csv"),
         metrics=expert_eval_files("metrics.csv"),
     output:
         csv="results/summary/experts.csv",

@@ -13,8 +13,7 @@ for _seeds in seed_groups(EXPERT_SEEDS, config["experts"]["seeds_per_job"]):
 
     rule:
         name:
-            training_rule(f"train_expert_{group_label(_seeds)}",
-                          [f for files in _outputs.values() for f in files])
+            training_rule(f"train_expert_{group_label(_seeds)}")
         output:
             **_outputs,
         params:
@@ -41,10 +40,8 @@ for _seeds in seed_groups(EXPERT_SEEDS, config["experts"]["seeds_per_job"]):
 SELECTION_OUTPUTS = {"selection": "results/experts/e{replicate}/selection.csv",
                      "candidates": "results/experts/e{replicate}/candidates.csv"}
 DEMOS_OUTPUT = "results/demos/e{replicate}/{selection}.h5"  # auvpaper.study.demos_path
-training_rule("select_experts", [f.format(replicate=k) for k in EXPERT_SEEDS
-                                 for f in SELECTION_OUTPUTS.values()])
-training_rule("export_demos", [DEMOS_OUTPUT.format(replicate=k, selection=s)
-                               for k in EXPERT_SEEDS for s in ("optimal", "suboptimal")])
+training_rule("select_experts")
+training_rule("export_demos")
 
 
 rule select_experts:

@@ -2,7 +2,7 @@
 
 # The expert replicates' selection tables (results/experts/e{k}/selection.csv, experts.seeds).
 _REPLICATES = EXPERT_SEEDS
-_SELECTIONS = [f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS]
+_SELECTIONS = expert_files("selection.csv")
 
 
 rule fig08:
@@ -171,7 +171,10 @@ rule fig_episodes:
 
 rule benchmarks_table:
     input:
-        [f for f in FINAL_OUTPUTS if f != "results/benchmarks.csv"],
+        # every other output of the default target (rule study), so that every job with a
+        # benchmark file has finished; a function, since later rule files add to the list
+        lambda wildcards: [f for f in [*FINAL_OUTPUTS, *LAYOUT_OUTPUTS]
+                           if f != "results/benchmarks.csv"],
     output:
         jobs="results/benchmarks.csv",
         rules="results/benchmarks_per_rule.csv",

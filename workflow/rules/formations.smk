@@ -42,6 +42,7 @@ rule formations_comparison:
         names=[f.name for f in FORMATIONS],
         reasons=[f.reason for f in FORMATIONS],
         bootstrap=config["claims"]["bootstrap"],
+        configs=[f.config for f in FORMATIONS],  # whose experts each trained run learned from
     log:
         "logs/formations_comparison.log",
     localrule: True

@@ -18,8 +18,7 @@ for _method in METHODS:
 
         rule:
             name:
-                training_rule(f"train_{_method}_{group_label(_seeds)}",
-                              [f for files in _outputs.values() for f in files])
+                training_rule(f"train_{_method}_{group_label(_seeds)}")
             input:
                 # the demonstrations of every seed of the method, not only of this group's: the
                 # set is then the same however the seeds are grouped (no rerun on regrouping)
@@ -45,7 +44,7 @@ for _method in METHODS:
 rule training_summary:
     input:
         curves=run_files("curve.csv"),
-        selections=[f"{expert_dir(k)}/selection.csv" for k in EXPERT_SEEDS],
+        selections=expert_files("selection.csv"),
     output:
         summary="results/summary/training.csv",
     params:

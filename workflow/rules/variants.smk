@@ -3,11 +3,12 @@
 # and every path under results/variants/{name}/; then the verdict matrix over all studies.
 # `snakemake --cores 2 variants` runs them all, `variant_{name}` one; the default target runs
 # the nominal study only. A variant that changes only keys its training does not read
-# (auvpaper.variants.shares_training) runs none of the training rules: rule
-# variant_{name}_training links the nominal study's training files into its folder instead,
-# so the params and the mtimes of the nominal training decide when its evaluation reruns.
+# (auvpaper.variants.shares_training) runs none of the training rules: its jobs read the
+# nominal study's training files in place (common.smk, `trained`), so the nominal training
+# rules, their params and their files' mtimes decide when its evaluation reruns, and running the
+# variant changes no nominal file.
 
-from auvpaper.variants import read_variants, shares_training, variant_prefix
+from auvpaper.variants import module_config, read_variants, shares_training, variant_prefix
 
 VARIANTS = read_variants(config["variants"], config)
 SHARED_TRAINING = [v.name for v in VARIANTS if shares_training(v, config)]
@@ -17,40 +18,9 @@ VARIANT_OUTPUTS = ["results/claims.csv", "results/claims_parts.csv", "results/ta
                    "figures/fig08.png"]
 
 for _variant in VARIANTS:
-    # a module per variant, named at run time (Snakemake resolves `from _module` and the alias
-    # from these variables: its dynamic module names)
-    _module = f"variant_{_variant.name}"
-    workflow.module(_module, snakefile="../study.smk", config=_variant.config,
-                    prefix=variant_prefix(_variant.name))
-    _alias = f"variant_{_variant.name}_"
     _shared = _variant.name in SHARED_TRAINING
-    # `use rule * from _module [exclude the training rules] as _alias*`, written as the call the
-    # parser makes of it, since the rules to exclude are known only here
-    workflow.userule(rules=["*"], from_module=_module,
-                     exclude_rules=TRAINING_RULES if _shared else [],
-                     name_modifier=f"{_alias}*")(None)
-
-    if _shared:
-
-        rule:
-            name:
-                f"variant_{_variant.name}_training"
-            input:
-                TRAINING_OUTPUTS,
-            output:
-                [f"{variant_prefix(_variant.name)}/{f}" for f in TRAINING_OUTPUTS],
-            params:
-                code=script_code("share_training.py"),
-                variant=_variant.name,
-            log:
-                f"logs/variants/{_variant.name}_training.log",
-            localrule: True
-            threads: 1
-            resources:
-                mem_mb=200,
-                runtime=5,
-            script:
-                "../scripts/share_training.py"
+    load_study(f"variant_{_variant.name}", module_config(_variant, _shared),
+               variant_prefix(_variant.name), TRAINING_RULES if _shared else ())
 
     rule:
         name:

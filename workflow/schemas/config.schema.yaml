@@ -7,7 +7,7 @@ additionalProperties: false
 required: [sim, vehicle, current, sensors, world, formation, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
            experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, robustness,
-           columns, layouts, roles, claims, variants, formations]
+           columns, layouts, roles, claims, variants, formations, draws]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -606,3 +606,14 @@ properties:
       trained formation studies (YAML overlays like variants, README "Formations"): `snakemake
       formations` runs the whole chain under each into results/formations/{stem}/
     items: {type: string, pattern: "\\.ya?ml$"}
+  draws:
+    type: object
+    additionalProperties: false
+    description: >-
+      second draws of the study (README "A second draw"): `snakemake draws` runs the study's
+      claims chain again under other seeds into results/draws/{k}/ and compares the draws
+    required: [count, seed_step, rollout_seed_step]
+    properties:
+      count: {type: integer, minimum: 0}
+      seed_step: {type: integer, minimum: 1}
+      rollout_seed_step: {type: integer, minimum: 1}

@@ -28,5 +28,4 @@ with redirect_output(snakemake.log[0]):
     for frame, path in ((table, out.csv), (parts, out.parts)):
         write_csv(frame, path)
     write_text(out.md, claims_markdown(table, config.claims, pd.read_csv(i.experts)))
-    print(table[["claim", "verdict", "verdict_first_half", "verdict_second_half", "stable",
-                 "replicates_agree"]])
+    print(table[["claim", "verdict", "verdicts_replication", "stable", "replicates_agree"]])

@@ -10,19 +10,24 @@ import pandas as pd
 from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.plots.learning_curves import plot_learning_curves
-from auvpaper.study import run_of
+from auvpaper.study import run_of, run_replicates
 
 with redirect_output(snakemake.log[0]):
     config = from_dict(snakemake.config, source="snakemake config")
     i, out = snakemake.input, snakemake.output
     roles, settings = config.roles, config.claims.bootstrap
     curves = {run_of(f): pd.read_csv(f) for f in i.curves}
+
+    def replicates(method, seeds):
+        return run_replicates(config, method, seeds)
+
     selections = dict(enumerate(pd.read_csv(f) for f in i.selections))
     for path in (out.png, out.pdf):
         plot_learning_curves(curves, selections, roles.paper_methods(), path, settings=settings,
-                             agents=config.agents)
+                             agents=config.agents, replicates=replicates)
     finals = [roles.cloning] if roles.cloning else []
     for path in (out.extra_png, out.extra_pdf):
         plot_learning_curves(curves, selections, roles.extra_methods(), path, finals=finals,
                              per_seed=True, settings=settings, agents=config.agents,
+                             replicates=replicates,
                              title="Beyond the paper: uniform expert sampling, tuned IPPO, BC")

@@ -10,10 +10,12 @@ import pandas as pd
 from auvpaper.config import from_dict
 from auvpaper.io import redirect_output
 from auvpaper.plots.delay import plot_delay
+from auvpaper.study import run_replicates
 
 with redirect_output(snakemake.log[0]):
     config = from_dict(snakemake.config, source="snakemake config")
     i, claims = snakemake.input, config.claims
     frames = [pd.read_csv(f) for f in (i.example, i.steps, i.episodes)]
     for path in snakemake.output:
-        plot_delay(*frames, path, config.delay_sweep.method, claims.bootstrap, claims.statistic)
+        plot_delay(*frames, path, config.delay_sweep.method, claims.bootstrap, claims.statistic,
+                   lambda m, seeds: run_replicates(config, m, seeds))

@@ -1,6 +1,7 @@
 """Rule formations_comparison: each trained formation against the zero-shot column of its
 length (the one-follower policies copied down the column), per method: success and each
-position's tracking error, trained - zero-shot with bootstrap CIs (``auvpaper.eval.columns``)."""
+position's tracking error, trained - zero-shot with bootstrap CIs (``auvpaper.eval.columns``;
+each side grouped by its own study's expert replicates: params.configs, each formation's)."""
 
 import pandas as pd
 
@@ -12,10 +13,12 @@ from auvpaper.plots.tables import formations_markdown
 with redirect_output(snakemake.log[0]):
     config = from_dict(snakemake.config, source="snakemake config")
     frames = []
-    for name, zero, trained in zip(snakemake.params.names, snakemake.input.zero_shot,
-                                   snakemake.input.trained, strict=True):
-        frames.append(compare_trained(config, pd.read_csv(zero), pd.read_csv(trained))
-                      .assign(formation=name))
+    for name, zero, trained, own in zip(snakemake.params.names, snakemake.input.zero_shot,
+                                        snakemake.input.trained, snakemake.params.configs,
+                                        strict=True):
+        formation = from_dict(own, source=f"formation {name} (config key formations)")
+        frames.append(compare_trained(config, pd.read_csv(zero), pd.read_csv(trained),
+                                      formation).assign(formation=name))
     table = pd.concat(frames, ignore_index=True)
     write_csv(table, snakemake.output.csv)
     formations_markdown(table, dict(zip(snakemake.params.names, snakemake.params.reasons,

@@ -31,6 +31,7 @@ from auvpaper.io import write_csv
 from auvpaper.rl.networks import ActorCritic, stack_runs
 from auvpaper.rl.policy import column_policy, policy_from_state
 from auvpaper.rl.rollout import Episode, rollout_runs
+from auvpaper.study import run_replicates
 
 ALL_TASKS = "all"  # the task label of the mean over the evaluation tasks
 METRICS = ("success_rate", "collision_rate", "failure_rate", "mean_tracking_error",
@@ -96,7 +97,7 @@ def column_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     for key, g in with_all_tasks(rows).groupby(keys, sort=False):
         row = dict(zip(keys, key, strict=True)) | {"seeds": len(g)}
         for metric in METRICS:
-            e = estimate(g[metric], settings, "mean")
+            e = estimate(g[metric], settings, "mean", run_replicates(config, key[0], g.seed))
             row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
         out.append(row)
     order = {t: i for i, t in enumerate([*config.evaluation.tasks, ALL_TASKS])}
@@ -112,9 +113,10 @@ def error_slopes(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     t = t[(t.task == ALL_TASKS) & (t.followers >= 2)]
     out = []
     for (method, n), g in t.groupby(["method", "followers"], sort=True):
-        slopes = [np.polyfit(s.position, s.mean_tracking_error, 1)[0]
-                  for _, s in g.groupby("seed")]
-        e = estimate(pd.Series(slopes), config.claims.bootstrap, "mean")
+        by_seed = list(g.groupby("seed"))
+        slopes = [np.polyfit(s.position, s.mean_tracking_error, 1)[0] for _, s in by_seed]
+        e = estimate(pd.Series(slopes), config.claims.bootstrap, "mean",
+                     run_replicates(config, method, [seed for seed, _ in by_seed]))
         out.append({"method": method, "followers": n, "seeds": len(slopes),
                     "slope_per_position": e.mean, "low": e.low, "high": e.high,
                     "grows": bool(e.low > 0)})
@@ -129,13 +131,15 @@ def write_tables(config: Config, rows: pd.DataFrame, table_path: str | os.PathLi
     return table, slopes
 
 
-def compare_trained(config: Config, zero_shot: pd.DataFrame, trained: pd.DataFrame
-                    ) -> pd.DataFrame:
+def compare_trained(config: Config, zero_shot: pd.DataFrame, trained: pd.DataFrame,
+                    trained_config: Config | None = None) -> pd.DataFrame:
     """Does training in the column beat the copied follower (issue 20 §3)? Per method in both
     and per quantity (the formation's success rate; each position's tracking error), over all
     tasks: the zero-shot and the trained mean over seeds with CIs, and trained - zero-shot with
     its bootstrap CI (``claims.bootstrap``, the mean; seeds resampled on each side); both row
-    sets are ``evaluate_column`` rows of the same column length."""
+    sets are ``evaluate_column`` rows of the same column length. ``trained_config``: the
+    formation study's config (its expert replicates group the trained runs; default
+    ``config``)."""
     lengths = set(zero_shot.followers) | set(trained.followers)
     if len(lengths) != 1:
         raise ValueError(f"the zero-shot and the trained rows have column lengths "
@@ -147,10 +151,13 @@ def compare_trained(config: Config, zero_shot: pd.DataFrame, trained: pd.DataFra
     out = []
     for method in [m for m in dict.fromkeys(tr.method) if m in set(z.method)]:
         for metric, position in quantities:
-            a = z[(z.method == method) & (z.position == position)][metric]
-            b = tr[(tr.method == method) & (tr.position == position)][metric]
-            ea, eb = estimate(a, settings, "mean"), estimate(b, settings, "mean")
-            d = difference(b, a, settings, "mean")
+            za = z[(z.method == method) & (z.position == position)]
+            tb = tr[(tr.method == method) & (tr.position == position)]
+            a, b = za[metric], tb[metric]
+            ga = run_replicates(config, method, za.seed)
+            gb = run_replicates(trained_config or config, method, tb.seed)
+            ea, eb = estimate(a, settings, "mean", ga), estimate(b, settings, "mean", gb)
+            d = difference(b, a, settings, "mean", gb, ga)
             out.append({"method": method, "followers": int(next(iter(lengths))),
                         "quantity": metric,
                         "position": "formation" if metric == "success_rate" else position,

@@ -34,6 +34,7 @@ from auvpaper.rl.networks import ActorCritic, stack_runs
 from auvpaper.rl.policy import policy_from_state
 from auvpaper.rl.rollout import Episode, rollout_runs
 from auvpaper.sim import layouts
+from auvpaper.study import run_replicates
 
 METRICS = ("success_rate", "path_length_leader", "mean_route_distance_leader")
 # C9's route keeping, compared over each family's grid (smaller is better)
@@ -106,7 +107,7 @@ def family_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
                "opening_width_m": np.nan if width is None else width,
                "layouts": int(layouts_per[(family, value)]), "seeds": len(g)}
         for metric in METRICS:
-            e = estimate(g[metric], settings, "mean")
+            e = estimate(g[metric], settings, "mean", run_replicates(config, method, g.seed))
             row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
         out.append(row)
     return pd.DataFrame(out)
@@ -140,11 +141,16 @@ def degradation(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
         for b in dict.fromkeys(m for m in (roles.baseline, roles.strong_baseline) if m):
             if a not in methods or b not in methods:
                 continue
-            dg = difference(grid[a].values, grid[b].values, th.bootstrap, th.statistic)
-            dd = difference(drop[b].values, drop[a].values, th.bootstrap, th.statistic)
+            def diff(x, y, m, n):  # x of method m minus y of method n, each at its levels
+                return difference(x.values, y.values, th.bootstrap, th.statistic,
+                                  run_replicates(config, m, x.index),
+                                  run_replicates(config, n, y.index))
+
+            dg = diff(grid[a], grid[b], a, b)
+            dd = diff(drop[b], drop[a], b, a)
             kept = {}
             for k, v in route.items():
-                dk = difference(v[a].values, v[b].values, th.bootstrap, th.statistic)
+                dk = diff(v[a], v[b], a, b)
                 kept |= {f"{k}_a_minus_b": dk.point, f"{k}_low": dk.low, f"{k}_high": dk.high,
                          f"{k}_verdict": _verdict(dk, f"{b} smaller", f"{a} smaller")}
             out.append({

@@ -32,6 +32,7 @@ from auvpaper.rl.networks import ActorCritic, stack_runs
 from auvpaper.rl.policy import policy_from_state
 from auvpaper.rl.rollout import rollout_runs
 from auvpaper.sim.calibration import calibrate
+from auvpaper.study import run_replicates
 from auvpaper.sweeps import check_sweeps
 
 NOMINAL = "nominal"  # the world name of the unperturbed world
@@ -159,7 +160,7 @@ def sweep_table(config: Config, name: str, nominal: pd.DataFrame,
         if radius:
             row["turning_radius_m"] = radius[value]
         for metric in METRICS:
-            e = estimate(g[metric], settings, "mean")
+            e = estimate(g[metric], settings, "mean", run_replicates(config, method, g.seed))
             row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
         out.append(row)
     order = {t: i for i, t in enumerate([*config.evaluation.tasks, ALL_TASKS])}
@@ -205,15 +206,16 @@ def degradation(config: Config, worlds: Mapping[str, pd.DataFrame]) -> pd.DataFr
         for b in dict.fromkeys(m for m in (roles.baseline, roles.strong_baseline) if m):
             if a not in drop.index.get_level_values(0) or b not in drop.index:
                 continue
-            d = difference(drop[b].values, drop[a].values, th.bootstrap, th.statistic)
+            ga, gb = (run_replicates(config, m, drop[m].index) for m in (a, b))
+            d = difference(drop[b].values, drop[a].values, th.bootstrap, th.statistic, gb, ga)
             verdict = (f"{a} degrades less" if d.low > 0 else f"{b} degrades less"
                        if d.high < 0 else "inconclusive")
             rows.append({"sweep": name, "method_a": a, "method_b": b,
                          "statistic": th.statistic,
                          "degradation_a": float(estimate(drop[a], th.bootstrap,
-                                                         th.statistic).point),
+                                                         th.statistic, ga).point),
                          "degradation_b": float(estimate(drop[b], th.bootstrap,
-                                                         th.statistic).point),
+                                                         th.statistic, gb).point),
                          "difference_b_minus_a": d.point, "low": d.low, "high": d.high,
                          "verdict": verdict})
     return pd.DataFrame(rows)

@@ -13,12 +13,19 @@ when its CI lies inside its region, is *contradicted* when its CI lies wholly ou
 contradicted, else ``inconclusive``; then the table gives the CI half-width of the open parts,
 the difference the study could have detected.
 
-Replication check (Henderson et al. 2018): every claim is judged again on the first and the
-second half of the sorted seeds, and on the runs of each expert replicate (IPPO runs, which
-have no expert, are kept whole). A verdict is ``stable`` when neither half contradicts the whole:
-no half's CI lies on the other side of a part's region from the whole's point estimate, and both
-halves' point estimates lie on the whole's side. ``replicates_agree`` applies the same test to
-the expert replicates.
+Every part's CI resamples each method's runs at their own levels (:mod:`auvpaper.eval.stats`):
+the expert replicates, then the seeds within each, for a method that learns from an expert; the
+seeds for one that does not (IPPO).
+
+Replication check (Henderson et al. 2018), by expert: every claim is judged again on the study
+without each expert replicate in turn (its imitation runs left out; IPPO runs, which have no
+expert, are kept whole), and on the runs of each replicate alone. Seeds of one expert are not
+independent draws, so halves of the seeds would replicate the expert, not the study; with a
+single replicate there is none to leave out, and the check falls back to the two halves of the
+sorted seeds. A verdict is ``stable`` when no such subset contradicts the whole: no subset's CI
+lies on the other side of a part's region from the whole's point estimate, and every subset's
+point estimate lies on the whole's side. ``replicates_agree`` applies the same test to the
+expert replicates alone.
 """
 
 from __future__ import annotations
@@ -37,8 +44,8 @@ from auvpaper.eval.stats import probability_of_improvement as p_improvement
 SUPPORTED, NOT_SUPPORTED, INCONCLUSIVE = "supported", "not supported", "inconclusive"
 RESULTS = {1: "holds", -1: "contradicted", 0: "open"}  # of one part
 CLAIM_COLUMNS = ["claim", "statement", "statistic", "ours", "ci", "p_improvement", "detectable",
-                 "paper", "verdict", "seeds", "first_half", "verdict_first_half", "second_half",
-                 "verdict_second_half", "stable", "replicates", "replicates_agree"]
+                 "paper", "verdict", "seeds", "replication", "verdicts_replication", "stable",
+                 "replicates", "replicates_agree"]
 PART_COLUMNS = ["subset", "claim", "part", "unit", "method_a", "method_b", "n_a", "n_b",
                 "mean_a", "iqm_a", "mean_b", "iqm_b", "point", "low", "high", "lower", "upper",
                 "p_improvement", "p_low", "p_high", "result", "values_a", "values_b"]
@@ -128,16 +135,29 @@ class Study:
     def seeds(self) -> list[int]:
         return sorted(int(s) for s in self.training.seed.unique())
 
+    def replicate_of(self, method: str, seeds) -> np.ndarray:
+        """The expert replicate each run (``method``, seed) learned from, NaN for a method
+        that learns from no expert: what the two-level bootstrap groups the runs by."""
+        t = self.training[self.training.method == method].drop_duplicates("seed")
+        experts = pd.to_numeric(t.expert, errors="coerce").astype(float).to_numpy(na_value=np.nan)
+        by_seed = dict(zip(t.seed.astype(float), experts, strict=True))
+        return np.array([by_seed.get(float(x), np.nan) for x in seeds], dtype=float)
+
     def replicates(self) -> list[int]:
         return sorted(int(k) for k in self.training.expert.dropna().unique())
 
-    def subset(self, seeds: list[int] | None = None, replicate: int | None = None) -> Study:
+    def subset(self, seeds: list[int] | None = None, replicate: int | None = None,
+               without: int | None = None) -> Study:
+        """The study on some ``seeds`` (every method), on the runs of expert ``replicate``
+        only, or ``without`` one replicate's runs (IPPO runs kept whole in both)."""
         def keep(t: pd.DataFrame) -> pd.DataFrame:
             m = pd.Series(True, index=t.index)
             if seeds is not None:
                 m &= t.seed.isin(seeds) | (t.method == EXPERT_METHOD)
             if replicate is not None:
                 m &= t.expert.isna() | (t.expert == replicate)
+            if without is not None:
+                m &= t.expert.isna() | (t.expert != without)
             return t[m]
 
         out = copy.copy(self)  # the tables already carry the expert column
@@ -145,6 +165,8 @@ class Study:
                                                     (self.training, self.evaluation, self.delays))
         if replicate is not None:
             out.selections = {replicate: self.selections[replicate]}
+        if without is not None:
+            out.selections = {k: v for k, v in self.selections.items() if k != without}
         return out
 
 
@@ -178,16 +200,18 @@ def _with_expert(table: pd.DataFrame, experts: pd.DataFrame, what: str) -> pd.Da
 
 def compare(s: Study, name: str, unit: str, a: str, b: str,
             values: Callable[[str], pd.DataFrame], larger_is_better: bool = True) -> Part:
-    """Method ``a`` better than ``b``: their difference (a - b) > 0, or < 0 if smaller wins."""
+    """Method ``a`` better than ``b``: their difference (a - b) > 0, or < 0 if smaller wins;
+    each side's runs resampled at their own levels (experts, then seeds; or seeds)."""
     th = s.thresholds
     va, vb = values(a), values(b)
+    ga, gb = s.replicate_of(a, va.seed), s.replicate_of(b, vb.seed)
     sign = 1.0 if larger_is_better else -1.0
-    p = p_improvement(sign * va.value, sign * vb.value, th.bootstrap)
+    p = p_improvement(sign * va.value, sign * vb.value, th.bootstrap, ga, gb)
     lower, upper = (0.0, np.inf) if larger_is_better else (-np.inf, 0.0)
-    return Part(name, unit, estimate(va.value, th.bootstrap, th.statistic),
-                estimate(vb.value, th.bootstrap, th.statistic),
-                difference(va.value, vb.value, th.bootstrap, th.statistic), lower, upper,
-                a, b, p, tuple(va.value), tuple(vb.value))
+    return Part(name, unit, estimate(va.value, th.bootstrap, th.statistic, ga),
+                estimate(vb.value, th.bootstrap, th.statistic, gb),
+                difference(va.value, vb.value, th.bootstrap, th.statistic, ga, gb), lower,
+                upper, a, b, p, tuple(va.value), tuple(vb.value))
 
 
 def comparable(s: Study, name: str, unit: str, a: str, b: str,
@@ -199,9 +223,10 @@ def comparable(s: Study, name: str, unit: str, a: str, b: str,
 
 def threshold(s: Study, name: str, unit: str, method: str, values: pd.DataFrame,
               lower: float = -np.inf, upper: float = np.inf, statistic: str | None = None) -> Part:
-    """A method's statistic over seeds inside (lower, upper)."""
+    """A method's statistic over its runs inside (lower, upper)."""
     th = s.thresholds
-    est = estimate(values.value, th.bootstrap, statistic or th.statistic)
+    est = estimate(values.value, th.bootstrap, statistic or th.statistic,
+                   s.replicate_of(method, values.seed))
     return Part(name, unit, est, None, Interval(est.point, est.low, est.high), lower, upper,
                 method, "", None, tuple(values.value))
 
@@ -276,23 +301,35 @@ def _part_rows(subset: str, claim: str, parts: list[Part]) -> list[dict]:
     return rows
 
 
+def replication_subsets(study: Study) -> dict[str, tuple[str, Study]]:
+    """The subsets the replication check judges each claim on, by name, with what they hold:
+    the study without each expert replicate, or with fewer than two replicates the two halves
+    of the sorted seeds."""
+    replicates = study.replicates()
+    if len(replicates) >= 2:
+        return {f"without_e{k}": (f"without e{k}", study.subset(without=k)) for k in replicates}
+    first, second = halves(study.seeds())
+    return {"first_half": (f"seeds {' '.join(map(str, first))}", study.subset(seeds=first)),
+            "second_half": (f"seeds {' '.join(map(str, second))}", study.subset(seeds=second))}
+
+
 def claims_tables(claims: list[Claim], study: Study) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The claims table (one row per claim) and the parts table (one row per claim part and
-    subset: all seeds, each half, each expert replicate) of ``claims`` judged on ``study``."""
+    subset: all runs, each replication subset, each expert replicate) of ``claims`` judged on
+    ``study``."""
     seeds = study.seeds()
-    first, second = halves(seeds)
     whole = judge(claims, study)
-    subsets = {"all": whole,
-               "first_half": judge(claims, study.subset(seeds=first)),
-               "second_half": judge(claims, study.subset(seeds=second))}
+    replication = {name: (what, judge(claims, sub))
+                   for name, (what, sub) in replication_subsets(study).items()}
+    subsets = {"all": whole, **{name: judged for name, (_, judged) in replication.items()}}
     for k in study.replicates():
         subsets[f"e{k}"] = judge(claims, study.subset(replicate=k))
     rows, part_rows = [], []
     for c in claims:
         parts = whole[c.claim]
         verdict = combine([p.result for p in parts])
-        stable = not any(contradicts(parts, subsets[h][c.claim])
-                         for h in ("first_half", "second_half"))
+        stable = not any(contradicts(parts, judged[c.claim])
+                         for _, judged in replication.values())
         reps = [k for k in subsets if k.startswith("e")]
         agree = not any(contradicts(parts, subsets[k][c.claim]) for k in reps)
         replicate_text = "; ".join(
@@ -311,10 +348,10 @@ def claims_tables(claims: list[Claim], study: Study) -> tuple[pd.DataFrame, pd.D
             "detectable": "; ".join(f"{p.name}: +-{_g(p.value.half_width)}"
                                     for p in open_parts),
             "paper": c.paper, "verdict": verdict, "seeds": " ".join(map(str, seeds)),
-            "first_half": " ".join(map(str, first)),
-            "verdict_first_half": combine([p.result for p in subsets["first_half"][c.claim]]),
-            "second_half": " ".join(map(str, second)),
-            "verdict_second_half": combine([p.result for p in subsets["second_half"][c.claim]]),
+            "replication": "; ".join(what for what, _ in replication.values()),
+            "verdicts_replication": "; ".join(
+                f"{what}: {combine([p.result for p in judged[c.claim]])}"
+                for what, judged in replication.values()),
             "stable": stable, "replicates": replicate_text, "replicates_agree": agree,
         })
         for name, judged in subsets.items():

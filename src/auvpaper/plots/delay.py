@@ -18,17 +18,20 @@ SLOPE_TITLE = "(c) claim C10: growth of e_t with delay, per seed"
 
 
 def _slope_panel(ax, episodes: pd.DataFrame, method: str, settings: Bootstrap,
-                 statistic: str) -> None:
+                 statistic: str, replicates=None) -> None:
     """Per-seed slopes (points), their mean and IQM (lines) and the bootstrap CI of
     ``statistic`` (band): the numbers claim C10 is judged on (``auvpaper.eval.claims``)."""
     slopes = delay_slopes(episodes).sort_values("seed")
-    e = estimate(slopes.value, settings, statistic)
+    groups = replicates(method, slopes.seed) if replicates is not None else None
+    e = estimate(slopes.value, settings, statistic, groups)
     colour = method_colour(method)
     x = np.arange(len(slopes))
     if np.isfinite(e.low):
         ax.axhspan(e.low, e.high, color=colour, alpha=0.15, lw=0,
                    label=f"{100 * settings.confidence:.0f} % bootstrap CI of the "
-                         f"{statistic.upper()}: [{e.low:.2g}, {e.high:.2g}] 1/s")
+                         f"{statistic.upper()}" + (" (experts, then seeds)" if groups is not None
+                                                   and np.unique(groups).size > 1 else "")
+                         + f": [{e.low:.2g}, {e.high:.2g}] 1/s")
     ax.axhline(e.mean, color="k", lw=1.2, ls="--", label=f"mean {e.mean:.2g} 1/s")
     ax.axhline(e.iqm, color=colour, lw=1.6, label=f"IQM {e.iqm:.2g} 1/s")
     ax.axhline(0.0, color="grey", lw=1, ls=":", label="no growth (C10 needs > 0)")
@@ -46,11 +49,11 @@ def _slope_panel(ax, episodes: pd.DataFrame, method: str, settings: Bootstrap,
 
 def plot_delay(example: pd.DataFrame, steps: pd.DataFrame, episodes: pd.DataFrame,
                path: str | os.PathLike, method: str, settings: Bootstrap,
-               statistic: str = "iqm") -> None:
+               statistic: str = "iqm", replicates=None) -> None:
     """(a) one episode and (b) every episode's e_t over time per delay, for ``method``; (c) the
     per-seed slope of the mean e_t against the delay with its ``statistic`` and bootstrap CI
     (``settings`` and ``statistic``: config claims.bootstrap and claims.statistic), as claim C10
-    judges it."""
+    judges it; ``replicates(method, seeds)``: each seed's expert replicate, as there)."""
     apply_style()
     fig = plt.figure(figsize=(17, 4.6))
     outer = fig.add_gridspec(1, 2, width_ratios=[2, 0.85], wspace=0.17)
@@ -76,7 +79,7 @@ def plot_delay(example: pd.DataFrame, steps: pd.DataFrame, episodes: pd.DataFram
         ax.legend(fontsize=8)
     ax_a.set_ylabel(f"tracking error {E_T}")
     ax_b.tick_params(labelleft=False)
-    _slope_panel(ax_c, episodes, method, settings, statistic)
+    _slope_panel(ax_c, episodes, method, settings, statistic, replicates)
     fig.suptitle(f"Follower tracking error with communication delay ({method_label(method)})",
                  y=1.02)
     save_figure(fig, path)

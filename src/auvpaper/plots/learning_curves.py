@@ -2,8 +2,9 @@
 in a trained formation, every follower of the column).
 
 Each seed's curve is smoothed with a trailing mean over ``window`` episodes; the line is the
-mean over seeds and the band its 95 % bootstrap CI over seeds (:func:`auvpaper.eval.stats.band`,
-seeded). ``per_seed`` adds each seed's smoothed curve as a thin line. Red lines mark every expert
+mean over seeds and the band its 95 % bootstrap CI (:func:`auvpaper.eval.stats.band`, seeded;
+two-level over expert replicates and their seeds for the methods that learn from an expert).
+``per_seed`` adds each seed's smoothed curve as a thin line. Red lines mark every expert
 replicate's optimal (solid) and sub-optimal (dotted) return (their ``selection.csv``).
 """
 
@@ -53,10 +54,12 @@ def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
                          path: str | os.PathLike, window: int = 50, every: int = 10,
                          finals: list[str] | None = None, title: str | None = None,
                          per_seed: bool = False, settings: Bootstrap | None = None,
-                         agents: tuple[str, ...] = AGENTS) -> None:
+                         agents: tuple[str, ...] = AGENTS, replicates=None) -> None:
     """Draw ``methods``' curves, a panel per agent of ``agents`` (``config.agents``);
     ``finals`` are methods shown only by their final return (the mean over seeds of the last
-    10 % of training, a dashed line: BC's curve is per epoch)."""
+    10 % of training, a dashed line: BC's curve is per epoch). ``replicates(method, seeds)``:
+    each run's expert replicate, which the bands' two-level bootstrap groups by (None: every
+    run independent)."""
     apply_style()
     settings = settings or Bootstrap(resamples=2000)
     data = smoothed({k: v for k, v in curves.items() if k[0] in methods}, window, every, agents)
@@ -68,7 +71,9 @@ def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
             if sub.empty:
                 continue
             x, m = seed_matrix(sub)
-            mean, low, high = band(m, settings)
+            seeds = sorted(sub.seed.unique())  # the matrix's rows (pivot_table sorts them)
+            groups = replicates(method, seeds) if replicates is not None else None
+            mean, low, high = band(m, settings, groups)
             colour = method_colour(method)
             if per_seed:
                 for row in m:
@@ -99,7 +104,9 @@ def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
     fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 4), frameon=False,
                bbox_to_anchor=(0.5, -0.1))
     seeds = sorted({s for (m, s) in curves if m in methods})
-    what = "thin lines: each seed" if per_seed else "band: 95 % bootstrap CI over seeds"
+    what = "thin lines: each seed" if per_seed else (
+        "band: 95 % bootstrap CI, over expert replicates then seeds for MAGAIL, over seeds for "
+        "IPPO" if replicates is not None else "band: 95 % bootstrap CI over seeds")
     fig.suptitle(title or "Evaluation-reward return during training", y=1.04)
     fig.text(0.5, 0.975, f"mean of {len(seeds)} seeds ({what})", ha="center", fontsize=9)
     fig.tight_layout()

@@ -34,7 +34,7 @@ def plot_scores(training: pd.DataFrame, roles: Roles, methods: list[str],
         ax = fig.add_subplot(grid[0, j])
         for y, m in enumerate(order):
             t = training[(training.method == m) & (training.agent == agent)]
-            e = estimate(t[column], settings, statistic)
+            e = estimate(t[column], settings, statistic, t.expert)
             _interval(ax, y, e.low, e.point, e.high, method_colour(m))
         ax.axvline(1.0, color="grey", ls=":", lw=1)
         ax.set_yticks(range(len(order)), [method_label(m) for m in order] if j == 0 else [])
@@ -49,9 +49,10 @@ def plot_scores(training: pd.DataFrame, roles: Roles, methods: list[str],
     for a, b in pairs:
         for agent in AGENTS:
             for column, label in SCORES:
-                va = training[(training.method == a) & (training.agent == agent)][column]
-                vb = training[(training.method == b) & (training.agent == agent)][column]
-                p = probability_of_improvement(va, vb, settings)
+                ta = training[(training.method == a) & (training.agent == agent)]
+                tb = training[(training.method == b) & (training.agent == agent)]
+                p = probability_of_improvement(ta[column], tb[column], settings, ta.expert,
+                                               tb.expert)
                 _interval(ax, len(labels), p.low, p.point, p.high, method_colour(a))
                 labels.append(f"{method_label(a)} > {method_label(b)}: {agent}, {label}")
     ax.axvline(0.5, color="grey", ls=":", lw=1)

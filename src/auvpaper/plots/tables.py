@@ -9,6 +9,7 @@ import os
 import pandas as pd
 
 from auvpaper.config import Roles, Thresholds  # config keys roles, claims
+from auvpaper.eval.draws import summary as draws_summary
 from auvpaper.eval.experts import experts_markdown
 from auvpaper.eval.stats import Bootstrap
 from auvpaper.eval.table3 import PAPER_ALGORITHMS, PAPER_TABLE3, paper_rate, success_cell
@@ -19,8 +20,9 @@ from auvpaper.study import eval_dir, expert_dir
 TABLE3_COLUMNS = ["task", "algorithm", "method", "success_rate", "success_rate_low",
                   "success_rate_high", "episodes", "paper_success_rate", "success_rate_min",
                   "success_rate_max", "seeds", "greedy"]
-__all__ = ["PAPER_TABLE3", "TABLE3_COLUMNS", "claims_markdown", "formations_markdown", "table3",
-           "write_matrix", "write_table3", "write_table3_studies"]
+__all__ = ["PAPER_TABLE3", "TABLE3_COLUMNS", "claims_markdown", "draws_summary_lines",
+           "formations_markdown", "table3", "write_draws", "write_matrix", "write_table3",
+           "write_table3_studies"]
 
 
 def table3(evaluation: pd.DataFrame, tasks: list[str], roles: Roles,
@@ -62,8 +64,9 @@ def write_table3(table: pd.DataFrame, csv_path: str | os.PathLike,
                       dict(zip(table.algorithm, table.method, strict=False)).items())
     lines.append("")
     lines.append(f"Final policies of seeds {table.seeds.iloc[0]}, actions {greedy}; {names}. "
-                 "Rate: mean over seeds; CI: 95 % percentile bootstrap over seeds. Paper: Fang "
-                 "et al. (2022), Table 3.")
+                 "Rate: mean over seeds; CI: 95 % percentile bootstrap, over the expert replicates "
+                 "and then their seeds for a method that learns from an expert, over seeds for "
+                 "IPPO (docs/evaluation.md). Paper: Fang et al. (2022), Table 3.")
     write_text(md_path, "\n".join(lines) + "\n")
 
 
@@ -79,8 +82,9 @@ def write_table3_studies(tables: dict[str, pd.DataFrame], md_path: str | os.Path
             m = list(t[(t.task == r.task) & (t.algorithm == r.algorithm)].itertuples())
             cells.append(f"{100 * m[0].success_rate:.1f} % ({_ci(m[0])})" if m else "")
         lines.append(f"| {r.task} | {r.algorithm} | " + " | ".join(cells) + f" | {_paper(r)} |")
-    lines += ["", "Success rate, mean over seeds (95 % percentile bootstrap CI over seeds) of "
-              "each study's final policies; the studies' seeds differ (see their table3.csv)."]
+    lines += ["", "Success rate, mean over seeds (95 % percentile bootstrap CI: two-level for "
+              "MAGAIL, over seeds for IPPO) of each study's final policies; the studies' seeds "
+              "differ (see their table3.csv)."]
     write_text(md_path, "\n".join(lines) + "\n")
 
 
@@ -123,24 +127,26 @@ def claims_markdown(table: pd.DataFrame, thresholds: Thresholds,
         lines.append(f"| {r.claim} | {cell(r.statement)} | {cell(r.ours)} | {cell(r.ci)} | "
                      f"{cell(r.p_improvement)} | {cell(r.paper)} | **{r.verdict}** |")
     seeds = table.seeds.iloc[0] if len(table) else ""
-    lines += ["", f"Replication check: seeds {seeds}; first half "
-              f"{table.first_half.iloc[0] if len(table) else ''}, second half "
-              f"{table.second_half.iloc[0] if len(table) else ''}.", "",
-              "| claim | verdict | first half | second half | stable | per expert replicate "
+    subsets = table.replication.iloc[0] if len(table) else ""
+    lines += ["", f"Replication check: seeds {seeds}; each claim judged again on: {subsets}.",
+              "", "| claim | verdict | replication subsets | stable | per expert replicate "
               "(first part's estimate, verdict) | replicates agree | detectable difference "
-              "(open parts: CI half-width) |", "|---|---|---|---|---|---|---|---|"]
+              "(open parts: CI half-width) |", "|---|---|---|---|---|---|---|"]
     for r in table.itertuples():
-        lines.append(f"| {r.claim} | {r.verdict} | {r.verdict_first_half} | "
-                     f"{r.verdict_second_half} | {'yes' if r.stable else '**no**'} | "
+        lines.append(f"| {r.claim} | {r.verdict} | {cell(r.verdicts_replication)} | "
+                     f"{'yes' if r.stable else '**no**'} | "
                      f"{cell(r.replicates)} | {'yes' if r.replicates_agree else '**no**'} | "
                      f"{cell(r.detectable)} |")
     b = thresholds.bootstrap
     lines += ["", f"Verdict rule: each part of a claim has a {100 * b.confidence:.0f} % "
-              f"percentile bootstrap CI over seeds ({b.resamples} resamples, seed {b.seed}) of "
-              f"the {thresholds.statistic} (Table 3 cells: the mean); a claim is supported when "
+              f"percentile bootstrap CI ({b.resamples} resamples, seed {b.seed}) of the "
+              f"{thresholds.statistic} (Table 3 cells: the mean), resampling the expert "
+              "replicates and then the seeds within each for MAGAIL and BC, the seeds for IPPO "
+              "(docs/evaluation.md); a claim is supported when "
               "every part's CI lies on the claim's side, not supported when some part's CI lies "
-              "wholly on the other side, inconclusive otherwise. Stable: neither half of the "
-              "seeds has a CI or a point estimate on the other side from the whole's estimate. "
+              "wholly on the other side, inconclusive otherwise. Stable: no replication subset "
+              "(the study without one expert replicate; with one replicate, a half of the "
+              "seeds) has a CI or a point estimate on the other side from the whole's estimate. "
               f"Thresholds (config claims): success rate > {thresholds.success_rate}, mean "
               f"|g_F - 15| < {thresholds.follower_distance_error_m} m, Table 3 within "
               f"{100 * thresholds.table3_points:.0f} points, at most "
@@ -186,4 +192,55 @@ def formations_markdown(table: pd.DataFrame, reasons: dict[str, str],
               "Zero-shot: the one-follower policies of the nominal study with the follower "
               "network copied to every position; trained: the formation's own chain.", "",
               "Formations:", ""] + [f"- `{n}`: {why}" for n, why in reasons.items()]
+    write_text(md_path, "\n".join(lines) + "\n")
+
+
+def draws_summary_lines(table: pd.DataFrame) -> list[str]:
+    """What holds in every draw and what does not (``auvpaper.eval.draws.summary``), as
+    markdown bullets: the end of results/draws/table.md and the README's draws block."""
+    s = draws_summary(table)
+
+    def listed(items) -> str:
+        return ", ".join(items) or "none"
+
+    return [f"- Verdicts the same in every draw: {listed(s['claims_same_verdict'])}.",
+            f"- Verdicts that moved: {listed(s['claims_verdict_moved'])}; supported in one "
+            f"draw and not supported in another: {listed(s['claims_contradicted'])}.",
+            f"- Table 3 cells with disjoint CIs: {listed(s['cells_disjoint'])}; with a point "
+            f"outside another draw's CI: {listed(s['cells_point_outside'])}."]
+
+
+def write_draws(table: pd.DataFrame, seeds: dict[str, str], cpu: str,
+                csv_path: str | os.PathLike, md_path: str | os.PathLike) -> None:
+    """The draws side by side (``auvpaper.eval.draws``) as CSV and markdown; ``seeds``: each
+    draw (nominal first) and the run seeds it trained; ``cpu``: the machine's CPU."""
+    names = list(seeds)
+    write_text(csv_path, table.to_csv(index=False, float_format="%.6g"))
+
+    def interval(r, name, percent: bool) -> str:
+        f = (lambda x: f"{100 * x:.1f}") if percent else (lambda x: f"{x:+.3g}")
+        ci = "" if pd.isna(r[f"{name}_low"]) else f" [{f(r[f'{name}_low'])}, " \
+                                                   f"{f(r[f'{name}_high'])}]"
+        return f"{f(r[f'{name}_point'])}{ci}"
+
+    def yes(flag) -> str:
+        return "yes" if bool(flag) else "**no**"
+
+    cells, claims = table[table.kind == "table3"], table[table.kind == "claim"]
+    lines = [f"Draws of the study on {cpu}: "
+             + "; ".join(f"`{n}` (seeds {s})" for n, s in seeds.items()) + ".", "",
+             "Table 3, success rate in % (95 % CI: two-level for MAGAIL, over seeds for IPPO):",
+             "", "| cell | " + " | ".join(names) + " | points inside the other's CI | "
+             "CIs overlap |", "|---|" + "---:|" * len(names) + "---|---|"]
+    for _, r in cells.iterrows():
+        lines.append(f"| {r['item']} | " + " | ".join(interval(r, n, True) for n in names)
+                     + f" | {yes(r.points_inside)} | {yes(r.overlap)} |")
+    lines += ["", "Claims: verdict and key part (its first part, all runs) with its 95 % CI:", "",
+              "| claim | " + " | ".join(names) + " | same verdict | points inside the other's "
+              "CI |", "|---|" + "---|" * len(names) + "---|---|"]
+    for _, r in claims.iterrows():
+        lines.append(f"| {r['item']} | " + " | ".join(
+            f"**{r[f'{n}_verdict']}** {interval(r, n, False)}" for n in names)
+            + f" | {yes(r.same_verdict)} | {yes(r.points_inside)} |")
+    lines += ["", *draws_summary_lines(table)]
     write_text(md_path, "\n".join(lines) + "\n")

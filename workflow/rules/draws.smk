@@ -1,0 +1,49 @@
+# Draws of the study (config key draws; auvpaper.variants.draw_config): the claims chain again,
+# experts to claims, with every seed moved, each a module of workflow/study.smk with its paths
+# under results/draws/{k}/, then the draws side by side (results/draws/table.md).
+# `snakemake --cores 2 draws` runs them all, `draw_{k}` one; the default target does not. A draw
+# shares nothing with the nominal study: it reads none of its files.
+
+from auvpaper.variants import draw_config, draw_prefix
+
+DRAWS = list(range(1, config["draws"]["count"] + 1))
+# what a draw is run for: Table 3 and the claims, and what they rest on
+DRAW_OUTPUTS = ["results/claims.csv", "results/claims_parts.csv", "results/table3.csv",
+                "results/summary/experts.csv", "figures/fig08.png"]
+
+for _k in DRAWS:
+    load_study(f"draw_{_k}", draw_config(config, _k), draw_prefix(_k))
+
+    rule:
+        name:
+            f"draw_{_k}"
+        input:
+            [f"{draw_prefix(_k)}/{f}" for f in DRAW_OUTPUTS],
+
+
+rule draws_table:
+    input:
+        table3=["results/table3.csv", *[f"{draw_prefix(k)}/results/table3.csv" for k in DRAWS]],
+        claims=["results/claims.csv", *[f"{draw_prefix(k)}/results/claims.csv" for k in DRAWS]],
+        parts=["results/claims_parts.csv",
+               *[f"{draw_prefix(k)}/results/claims_parts.csv" for k in DRAWS]],
+    output:
+        csv="results/draws/table.csv",
+        md="results/draws/table.md",
+    params:
+        code=script_code("draws_table.py"),
+        draws=["nominal", *[f"draw{k}" for k in DRAWS]],
+    log:
+        "logs/draws_table.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/draws_table.py"
+
+
+rule draws:
+    input:
+        rules.draws_table.output,
