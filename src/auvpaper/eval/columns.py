@@ -25,15 +25,23 @@ import pandas as pd
 from auvpaper.config import Config, with_followers
 from auvpaper.data.demos import write_examples
 from auvpaper.env import equations as eq
-from auvpaper.eval.evaluate import mean_tracking_error
+from auvpaper.eval.evaluate import distance_error, mean_tracking_error
 from auvpaper.eval.stats import difference, estimate
+from auvpaper.eval.worlds import (
+    ALL_TASKS,
+    World,
+    ci_table,
+    evaluate,
+    sort_by_task,
+    stacked_model,
+    with_all_tasks,
+)
 from auvpaper.io import write_csv
-from auvpaper.rl.networks import ActorCritic, stack_runs
-from auvpaper.rl.policy import column_policy, policy_from_state
-from auvpaper.rl.rollout import Episode, rollout_runs
+from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.policy import column_policy
+from auvpaper.rl.rollout import Episode
 from auvpaper.study import run_replicates
 
-ALL_TASKS = "all"  # the task label of the mean over the evaluation tasks
 METRICS = ("success_rate", "collision_rate", "failure_rate", "mean_tracking_error",
            "mean_distance_error")
 EXAMPLE_TASKS = ("continuous", "dense_closure")  # the trajectories figure's tasks (like Fig 12)
@@ -41,14 +49,13 @@ EXAMPLE_TASKS = ("continuous", "dense_closure")  # the trajectories figure's tas
 
 def position_metrics(e: Episode, position: int, distance_target: float) -> dict[str, float]:
     """One episode's numbers for follower ``position`` (1 = behind the leader)."""
-    g = e.trace["obs"][position, 1:, 0]
     own = int(e.trace["agent_reason"][position])
     return {"success_rate": float(e.success),
             "collision_rate": float(any(int(r) & eq.VEHICLE_COLLISION
                                         for r in e.trace["agent_reason"])),
             "failure_rate": float(own & eq.OWN_FAILURES != 0),
             "mean_tracking_error": mean_tracking_error(e, position),
-            "mean_distance_error": float(np.abs(g - distance_target).mean())}
+            "mean_distance_error": distance_error(e, position, distance_target)}
 
 
 def evaluate_column(config: Config, followers: int,
@@ -59,57 +66,36 @@ def evaluate_column(config: Config, followers: int,
     ``EXAMPLE_TASKS`` is written there (HDF5, the demonstration layout, one file)."""
     c, ev = config.columns, config.evaluation
     world = with_followers(config, followers, "config key columns.followers")
-    runs = sorted(policies)
-    stacked = stack_runs([column_policy(world, policies[r]).state_dict() for r in runs])
-    model = policy_from_state(world, stacked, "the final policies as a column", runs=len(runs))
     target = world.rewards.follower.distance_target
-    rows, shown = [], []
-    first = {m: min(s for mm, s in runs if mm == m) for m, _ in runs}
-    for task in ev.tasks:
-        per_run = rollout_runs(world, model, len(runs), c.episodes, c.seed, ev.greedy,
-                               task=task, record=True)
-        for (method, seed), eps in zip(runs, per_run, strict=True):
-            for position in range(1, followers + 1):
-                m = pd.DataFrame([position_metrics(e, position, target) for e in eps]).mean()
-                rows.append({"method": method, "seed": seed, "task": task,
-                             "followers": followers, "position": position,
-                             "episodes": len(eps), "greedy": ev.greedy, **m.to_dict()})
-            if task in EXAMPLE_TASKS and seed == first[method]:
-                shown.append(({"method": method, "seed": seed, "task": task}, eps[0]))
+
+    def summary(eps):
+        return [({"position": p}, pd.DataFrame([position_metrics(e, p, target) for e in eps])
+                 .mean().to_dict()) for p in range(1, followers + 1)]
+
+    worlds = [World(world, c.episodes, c.seed, task, labels={"task": task, "followers": followers},
+                    example={"task": task} if task in EXAMPLE_TASKS else None)
+              for task in ev.tasks]
+    rows, shown = evaluate(policies, worlds, summary, ev.greedy, model_for=lambda w: stacked_model(
+        w, policies, lambda p: column_policy(w, p), "the final policies as a column"))
     if examples is not None:
         write_examples(examples, shown, world, world.columns.seed, "column_examples")
-    return pd.DataFrame(rows)
-
-
-def with_all_tasks(rows: pd.DataFrame) -> pd.DataFrame:
-    """The rows and their mean over the tasks per run, position and length (task ``all``)."""
-    keys = ["method", "seed", "followers", "position"]
-    return pd.concat([rows, rows.groupby(keys, as_index=False)[list(METRICS)].mean()
-                      .assign(task=ALL_TASKS)], ignore_index=True)
+    return rows
 
 
 def column_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     """Per method, column length, position and task: each metric's mean over seeds with its
     bootstrap CI."""
-    settings = config.claims.bootstrap
-    out = []
     keys = ["method", "followers", "position", "task"]
-    for key, g in with_all_tasks(rows).groupby(keys, sort=False):
-        row = dict(zip(keys, key, strict=True)) | {"seeds": len(g)}
-        for metric in METRICS:
-            e = estimate(g[metric], settings, "mean", run_replicates(config, key[0], g.seed))
-            row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
-        out.append(row)
-    order = {t: i for i, t in enumerate([*config.evaluation.tasks, ALL_TASKS])}
-    return pd.DataFrame(out).sort_values(
-        keys, key=lambda c: c.map(order) if c.name == "task" else c, ignore_index=True)
+    table = ci_table(config, with_all_tasks(rows, ["method", "seed", "followers", "position"],
+                                            METRICS), keys, METRICS)
+    return sort_by_task(table, keys, config.evaluation.tasks)
 
 
 def error_slopes(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     """Per method and column length (n >= 2), over all tasks: the slope (per position) of the
     mean tracking error down the column, each seed's least-squares fit, the mean over seeds
     with its bootstrap CI, and whether the CI says it grows (``grows``: low > 0)."""
-    t = with_all_tasks(rows)
+    t = with_all_tasks(rows, ["method", "seed", "followers", "position"], METRICS)
     t = t[(t.task == ALL_TASKS) & (t.followers >= 2)]
     out = []
     for (method, n), g in t.groupby(["method", "followers"], sort=True):
@@ -145,7 +131,8 @@ def compare_trained(config: Config, zero_shot: pd.DataFrame, trained: pd.DataFra
         raise ValueError(f"the zero-shot and the trained rows have column lengths "
                          f"{sorted(lengths)}; compare one length")
     settings = config.claims.bootstrap
-    z, tr = (with_all_tasks(r).query("task == @ALL_TASKS") for r in (zero_shot, trained))
+    z, tr = (with_all_tasks(r, ["method", "seed", "followers", "position"], METRICS)
+             .query("task == @ALL_TASKS") for r in (zero_shot, trained))
     quantities = [("success_rate", 1)] + [("mean_tracking_error", k)
                                           for k in sorted(set(tr.position))]
     out = []

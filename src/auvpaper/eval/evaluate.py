@@ -51,6 +51,16 @@ def mean_tracking_error(e: Episode, follower: int = 1) -> float:
     return float(e.trace["tracking_error"][follower - 1, 1:].mean())
 
 
+def route_distance(e: Episode) -> float:
+    """The leader's mean distance g_L to the route over the states after each step (m)."""
+    return float(e.trace["obs"][0, 1:, 0].mean())
+
+
+def distance_error(e: Episode, follower: int, distance_target: float) -> float:
+    """Follower ``follower``'s mean |g_F - target| to its predecessor after each step (m)."""
+    return float(np.abs(e.trace["obs"][follower, 1:, 0] - distance_target).mean())
+
+
 def episode_metrics(e: Episode, distance_target: float,
                     agents: tuple[str, ...] = AGENTS) -> dict[str, float]:
     """Metrics of one traced episode of the formation's ``agents``: path lengths, closest
@@ -66,10 +76,9 @@ def episode_metrics(e: Episode, distance_target: float,
         out[f"path_length_{agent}"] = path_length(t["position"][k])
     for k, agent in enumerate(agents):
         out[f"min_obstacle_distance_{agent}"] = float(d[k].min()) if d.shape[1] else np.nan
-    out["mean_route_distance_leader"] = float(obs[0, 1:, 0].mean())
+    out["mean_route_distance_leader"] = route_distance(e)
     for k, agent in enumerate(agents[1:], start=1):
-        out[f"mean_{agent}_distance_error"] = float(np.abs(obs[k, 1:, 0] - distance_target)
-                                                    .mean())
+        out[f"mean_{agent}_distance_error"] = distance_error(e, k, distance_target)
     for k, agent in enumerate(agents):
         out[f"heading_spread_{agent}"] = float(obs[k, 1:, 1].std())
     return out

@@ -27,19 +27,20 @@ import pandas as pd
 from auvpaper.config import Config
 from auvpaper.data.demos import write_examples
 from auvpaper.env.equations import start_positions
-from auvpaper.eval.evaluate import path_length
+from auvpaper.eval.evaluate import path_length, route_distance
 from auvpaper.eval.stats import difference, estimate
+from auvpaper.eval.table3 import PAPER_TABLE3
+from auvpaper.eval.worlds import World, ci_table, evaluate
 from auvpaper.io import write_csv, write_text
-from auvpaper.rl.networks import ActorCritic, stack_runs
-from auvpaper.rl.policy import policy_from_state
-from auvpaper.rl.rollout import Episode, rollout_runs
+from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.rollout import Episode
 from auvpaper.sim import layouts
 from auvpaper.study import run_replicates
 
 METRICS = ("success_rate", "path_length_leader", "mean_route_distance_leader")
 # C9's route keeping, compared over each family's grid (smaller is better)
 ROUTE_METRICS = {"path_length_leader": "path", "mean_route_distance_leader": "route"}
-PAPER_IPPO_DENSE_CLOSURE = 0.43  # the paper's Table 3: IPPO's dense-closure success rate
+PAPER_IPPO_DENSE_CLOSURE = PAPER_TABLE3[("dense_closure", "IPPO")]  # the paper's 43 %
 QUESTION_FAMILY = "dense_closure"
 
 
@@ -54,7 +55,7 @@ def run_metrics(episodes: list[Episode]) -> dict[str, float]:
     mean route distance g_L (m; C9's two measures of route keeping)."""
     won = [e for e in episodes if e.success]
     paths = [path_length(e.trace["position"][0]) for e in won]
-    route = [float(e.trace["obs"][0, 1:, 0].mean()) for e in won]
+    route = [route_distance(e) for e in won]
     return {"success_rate": float(np.mean([e.success for e in episodes])),
             "path_length_leader": float(np.mean(paths)) if won else float("nan"),
             "mean_route_distance_leader": float(np.mean(route)) if won else float("nan")}
@@ -66,27 +67,18 @@ def evaluate_family(config: Config, family: str, policies: Mapping[tuple[str, in
     each method's first seed on layout 0 of the ``example_levels`` is written there (HDF5, the
     demonstration layout; attribute ``examples``: each one's label and obstacles)."""
     lay, ev = layouts.check_layouts(config).layouts, config.evaluation
-    runs = sorted(policies)
-    model = policy_from_state(config, stack_runs([policies[r].state_dict() for r in runs]),
-                              "the final policies", runs=len(runs))
-    first = {m: min(s for mm, s in runs if mm == m) for m, _ in runs}
     shown_levels = example_levels(lay.families[family].values, family)
-    rows, shown = [], []
-    for layout in layouts.family_layouts(config, family, start_positions(config)):
-        per_run = rollout_runs(config, model, len(runs), lay.episodes, layout.seed, ev.greedy,
-                               record=True, obstacles=layout.obstacles)
-        for (method, seed), eps in zip(runs, per_run, strict=True):
-            rows.append({"method": method, "seed": seed, "family": family,
-                         "value": layout.value, "index": layout.index,
-                         "obstacles": len(layout.obstacles), "draws": layout.draws,
-                         "episodes": len(eps), "greedy": ev.greedy, **run_metrics(eps)})
-            if layout.index == 0 and layout.value in shown_levels and seed == first[method]:
-                shown.append(({"method": method, "seed": seed, "family": layout.family,
-                               "value": layout.value, "index": layout.index,
-                               "obstacles": layout.obstacles.tolist()}, eps[0]))
+    worlds = [World(config, lay.episodes, layout.seed, obstacles=layout.obstacles,
+                    labels={"family": family, "value": layout.value, "index": layout.index,
+                            "obstacles": len(layout.obstacles), "draws": layout.draws},
+                    example=({"family": layout.family, "value": layout.value,
+                              "index": layout.index, "obstacles": layout.obstacles.tolist()}
+                             if layout.index == 0 and layout.value in shown_levels else None))
+              for layout in layouts.family_layouts(config, family, start_positions(config))]
+    rows, shown = evaluate(policies, worlds, lambda eps: [({}, run_metrics(eps))], ev.greedy)
     if examples is not None:
         write_examples(examples, shown, config, config.layouts.seed, "layout_examples")
-    return pd.DataFrame(rows)
+    return rows
 
 
 def per_seed(rows: pd.DataFrame) -> pd.DataFrame:
@@ -98,19 +90,15 @@ def per_seed(rows: pd.DataFrame) -> pd.DataFrame:
 def family_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     """Per family, method and level: each metric's mean over seeds with its bootstrap CI, the
     level's opening width (wall, dense closure) and the layouts behind it."""
-    settings, out = config.claims.bootstrap, []
     layouts_per = rows.groupby(["family", "value"])["index"].nunique()
-    for (family, method, value), g in per_seed(rows).groupby(["family", "method", "value"],
-                                                              sort=True):
-        width = layouts.opening_width(config, family, value)
-        row = {"family": family, "method": method, "value": value,
-               "opening_width_m": np.nan if width is None else width,
-               "layouts": int(layouts_per[(family, value)]), "seeds": len(g)}
-        for metric in METRICS:
-            e = estimate(g[metric], settings, "mean", run_replicates(config, method, g.seed))
-            row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
-        out.append(row)
-    return pd.DataFrame(out)
+
+    def describe(key: dict, g: pd.DataFrame) -> dict:
+        width = layouts.opening_width(config, key["family"], key["value"])
+        return {"opening_width_m": np.nan if width is None else width,
+                "layouts": int(layouts_per[(key["family"], key["value"])]), "seeds": len(g)}
+
+    return ci_table(config, per_seed(rows), ["family", "method", "value"], METRICS, describe,
+                    sort=True)
 
 
 def _verdict(d, better: str, worse: str) -> str:

@@ -25,18 +25,25 @@ import pandas as pd
 
 from auvpaper import sweeps
 from auvpaper.config import Config, from_dict
-from auvpaper.eval.evaluate import episode_metrics, mean_tracking_error
+from auvpaper.eval.evaluate import mean_tracking_error, route_distance
 from auvpaper.eval.stats import difference, estimate
+from auvpaper.eval.worlds import (
+    ALL_TASKS,
+    World,
+    ci_table,
+    evaluate,
+    mean_summary,
+    sort_by_task,
+    with_all_tasks,
+)
 from auvpaper.io import write_csv
-from auvpaper.rl.networks import ActorCritic, stack_runs
-from auvpaper.rl.policy import policy_from_state
-from auvpaper.rl.rollout import rollout_runs
+from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.rollout import Episode
 from auvpaper.sim.calibration import calibrate
 from auvpaper.study import run_replicates
 from auvpaper.sweeps import check_sweeps
 
 NOMINAL = "nominal"  # the world name of the unperturbed world
-ALL_TASKS = "all"  # the task label of the mean over the evaluation tasks
 # each metric and its worst case over a sweep's values
 METRICS = {"success_rate": "min", "mean_tracking_error": "max",
            "mean_route_distance_leader": "max"}
@@ -47,11 +54,6 @@ def _sweep(config: Config, name: str) -> dict:
         raise ValueError(f"unknown sweep {name!r} (config key robustness.sweeps; known: "
                          f"{', '.join(config.robustness.sweeps)})")
     return config.merged["robustness"]["sweeps"][name]
-
-
-def world_names(config: Config) -> list[str]:
-    """The nominal world and one entry per sweep (its non-nominal values)."""
-    return [NOMINAL, *config.robustness.sweeps]
 
 
 def nominal_value(config: Config, name: str) -> float:
@@ -73,28 +75,18 @@ def world_config(config: Config, name: str, value: float) -> Config:
     return from_dict(data, source=f"{config.source} with robustness.sweeps.{name} at {value!r}")
 
 
+def episode_numbers(e: Episode) -> dict[str, float]:
+    """One episode's numbers in a perturbed world (the evaluation's own metrics)."""
+    return {"success_rate": float(e.success), "mean_tracking_error": mean_tracking_error(e),
+            "mean_route_distance_leader": route_distance(e)}
+
+
 def evaluate_world(world: Config, policies: Mapping[tuple[str, int], ActorCritic],
-                   tasks: list[str], episodes: int, seed: int, greedy: bool) -> list[dict]:
+                   tasks: list[str], episodes: int, seed: int, greedy: bool) -> pd.DataFrame:
     """One row per run (method, seed) and task: the means of the metrics over the episodes.
     Every run plays the same episodes; all of them act through one stacked network."""
-    runs = sorted(policies)
-    model = policy_from_state(world, stack_runs([policies[r].state_dict() for r in runs]),
-                              "the final policies", runs=len(runs))
-    target = world.rewards.follower.distance_target
-    rows = []
-    for task in tasks:
-        per_run = rollout_runs(world, model, len(runs), episodes, seed, greedy, task=task,
-                               record=True)
-        for (method, run_seed), eps in zip(runs, per_run, strict=True):
-            m = pd.DataFrame([{**episode_metrics(e, target),
-                               "mean_tracking_error": mean_tracking_error(e)}
-                              for e in eps]).mean()
-            rows.append({"method": method, "seed": run_seed, "task": task,
-                         "episodes": len(eps), "greedy": greedy,
-                         "success_rate": m["success"],
-                         "mean_tracking_error": m["mean_tracking_error"],
-                         "mean_route_distance_leader": m["mean_route_distance_leader"]})
-    return rows
+    worlds = [World(world, episodes, seed, task, labels={"task": task}) for task in tasks]
+    return evaluate(policies, worlds, mean_summary(episode_numbers), greedy)[0]
 
 
 def run_world(config: Config, name: str, policies: Mapping[tuple[str, int], ActorCritic],
@@ -103,13 +95,14 @@ def run_world(config: Config, name: str, policies: Mapping[tuple[str, int], Acto
     evaluation tasks; write one row per value, run and task to ``path`` and return them."""
     r, ev = check_sweeps(config).robustness, config.evaluation
     values = [None] if name == NOMINAL else world_values(config, name)
-    rows = []
+    frames = []
     for value in values:
         world = config if value is None else world_config(config, name, value)
-        for row in evaluate_world(world, policies, list(ev.tasks), r.episodes, r.seed,
-                                  ev.greedy):
-            rows.append({"world": name, "value": value, **row})
-    frame = pd.DataFrame(rows)
+        rows = evaluate_world(world, policies, list(ev.tasks), r.episodes, r.seed, ev.greedy)
+        rows.insert(0, "value", [value] * len(rows))
+        rows.insert(0, "world", name)
+        frames.append(rows)
+    frame = pd.concat(frames, ignore_index=True)
     write_csv(frame, path)
     return frame
 
@@ -136,8 +129,7 @@ def per_seed(config: Config, name: str, nominal: pd.DataFrame,
     nominal value, and the mean over the tasks as task ``all``."""
     rows = pd.concat([nominal.assign(value=nominal_value(config, name)), perturbed],
                      ignore_index=True)
-    return pd.concat([rows, rows.groupby(["method", "seed", "value"], as_index=False)
-                      [list(METRICS)].mean().assign(task=ALL_TASKS)], ignore_index=True)
+    return with_all_tasks(rows, ["method", "seed", "value"], METRICS)
 
 
 def sweep_table(config: Config, name: str, nominal: pd.DataFrame,
@@ -145,28 +137,23 @@ def sweep_table(config: Config, name: str, nominal: pd.DataFrame,
     """Sweep ``name``'s table: per method, task (and ``all``) and value, the mean of each
     metric over seeds with its bootstrap CI; ``nominal`` and ``perturbed`` are ``run_world``
     rows of the nominal world and of the sweep's world."""
-    sweep, settings = _sweep(config, name), config.claims.bootstrap
+    sweep = _sweep(config, name)
     nominal_v = nominal_value(config, name)
     seeds = per_seed(config, name, nominal, perturbed)
     radius = ({v: turning_radius(world_config(config, name, v))
                for v in config.robustness.sweeps[name].values}
               if _touches_vehicle(config, name) else {})
-    out = []
-    for (method, task, value), g in seeds.groupby(["method", "task", "value"], sort=False):
-        row = {"sweep": name, "method": method, "task": task, "value": value,
-               "nominal": sweeps.is_nominal(value, nominal_v),
-               "extrapolation": sweeps.is_extrapolation(config.merged, sweep, value),
-               "seeds": len(g)}
-        if radius:
-            row["turning_radius_m"] = radius[value]
-        for metric in METRICS:
-            e = estimate(g[metric], settings, "mean", run_replicates(config, method, g.seed))
-            row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
-        out.append(row)
-    order = {t: i for i, t in enumerate([*config.evaluation.tasks, ALL_TASKS])}
-    table = pd.DataFrame(out)
-    return table.sort_values(["method", "task", "value"], key=lambda c: c.map(order)
-                             if c.name == "task" else c, ignore_index=True)
+
+    def describe(key: dict, g: pd.DataFrame) -> dict:
+        value = key["value"]
+        return {"sweep": name, "nominal": sweeps.is_nominal(value, nominal_v),
+                "extrapolation": sweeps.is_extrapolation(config.merged, sweep, value),
+                "seeds": len(g)} | ({"turning_radius_m": radius[value]} if radius else {})
+
+    keys = ["method", "task", "value"]
+    table = ci_table(config, seeds, keys, METRICS, describe)
+    table = table[["sweep", *[c for c in table.columns if c != "sweep"]]]
+    return sort_by_task(table, keys, config.evaluation.tasks)
 
 
 def summary(tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:

@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 
 from auvpaper.config import Config, with_followers
+from auvpaper.eval.worlds import ALL_TASKS
 from auvpaper.plots.scenarios import TASK_TITLES, draw_world
 from auvpaper.plots.style import (
     LEADER_COLOUR,
@@ -19,8 +20,6 @@ from auvpaper.plots.style import (
     method_label,
     save_figure,
 )
-
-ALL_TASKS = "all"  # auvpaper.eval.columns.ALL_TASKS (plots read files, not the evaluator)
 
 
 def _line_band(ax, x, y, low, high, colour, label, marker="o-") -> None:

@@ -12,11 +12,12 @@ import numpy as np
 import pandas as pd
 
 from auvpaper.config import Config
+from auvpaper.eval.table3 import PAPER_TABLE3
 from auvpaper.plots.scenarios import draw_world
 from auvpaper.plots.style import apply_style, method_colour, method_label, save_figure
 from auvpaper.sim.layouts import HARDER, PARAMETERS
 
-PAPER_IPPO_DENSE_CLOSURE = 0.43  # auvpaper.eval.layouts (plots read files, not the evaluator)
+PAPER_IPPO_DENSE_CLOSURE = PAPER_TABLE3[("dense_closure", "IPPO")]  # the paper's 43 %
 
 
 def _ticks(t: pd.DataFrame) -> list[str]:
@@ -48,7 +49,8 @@ def plot_layouts(tables: Mapping[str, pd.DataFrame], path: str | os.PathLike) ->
                                 alpha=0.15, lw=0)
         if family == "dense_closure":
             ax.axhline(PAPER_IPPO_DENSE_CLOSURE, color="k", ls=":", lw=1.2)
-            ax.text(0.02, PAPER_IPPO_DENSE_CLOSURE + 0.015, "paper's IPPO, dense closure (43 %)",
+            ax.text(0.02, PAPER_IPPO_DENSE_CLOSURE + 0.015, "paper's IPPO, dense closure "
+                    f"({100 * PAPER_IPPO_DENSE_CLOSURE:.0f} %)",
                     transform=ax.get_yaxis_transform(), fontsize=8)
         ax.set_xticks(sorted(t.value.unique()), _ticks(t))
         if HARDER[family] < 0:

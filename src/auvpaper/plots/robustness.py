@@ -15,9 +15,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from auvpaper.eval.worlds import ALL_TASKS
 from auvpaper.plots.style import apply_style, method_colour, method_label, save_figure
 
-ALL_TASKS = "all"  # auvpaper.eval.robustness.ALL_TASKS (plots read files, not the evaluator)
 EXTRAPOLATION_COLOUR = "#d9d9d9"
 
 

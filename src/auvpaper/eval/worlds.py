@@ -1,0 +1,122 @@
+"""One evaluator for final policies in other worlds: columns of followers, generated layouts,
+perturbed worlds and the studies built on them.
+
+A ``World`` is what one batch of episodes is played in: a config (a column length, a
+perturbation), a task, obstacles (a generated layout), its episodes and rollout seed, and the
+columns that name it in the rows. ``evaluate`` plays every policy (method x seed) in every world,
+all policies in one batch per world through one stacked network (``rollout_runs``), and returns
+one row per policy and world (or several: one per follower position) with the caller's
+per-episode summary; ``ci_table`` is the one table of means over seeds with their two-level
+bootstrap CIs (``auvpaper.eval.stats``, grouped by expert replicate as ``run_replicates`` says).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from auvpaper.config import Config
+from auvpaper.eval.stats import estimate
+from auvpaper.rl.networks import ActorCritic, stack_runs
+from auvpaper.rl.policy import policy_from_state
+from auvpaper.rl.rollout import Episode, rollout_runs
+from auvpaper.study import run_replicates
+
+ALL_TASKS = "all"  # the task label of a row that is the mean over the evaluation tasks
+
+Run = tuple[str, int]  # (method, seed)
+# a run's episodes in one world -> its rows: (labels of the row, e.g. a position; metrics)
+Summary = Callable[[list[Episode]], list[tuple[dict, dict]]]
+
+
+@dataclass(frozen=True)
+class World:
+    """One batch of episodes: ``config``'s world and ``task``, ``episodes`` episodes from rollout
+    seed ``seed``, optional ``obstacles`` (a generated layout); ``labels`` are the row's columns
+    that name the world; with ``example``, episode 0 of each method's first seed is kept, labelled
+    with it."""
+
+    config: Config
+    episodes: int
+    seed: int
+    task: str = "original"
+    obstacles: np.ndarray | None = None
+    labels: Mapping[str, object] = field(default_factory=dict)
+    example: Mapping[str, object] | None = None
+
+
+def stacked_model(config: Config, policies: Mapping[Run, ActorCritic],
+                  transform: Callable[[ActorCritic], ActorCritic] | None = None,
+                  what: str = "the final policies") -> ActorCritic:
+    """The policies of ``sorted(policies)`` as one stacked network for ``config``'s formation,
+    each first passed through ``transform`` (e.g. copied into a column)."""
+    runs = sorted(policies)
+    states = [(transform(policies[r]) if transform else policies[r]).state_dict() for r in runs]
+    return policy_from_state(config, stack_runs(states), what, runs=len(runs))
+
+
+def mean_summary(metrics: Callable[[Episode], dict]) -> Summary:
+    """The summary that is one row: the mean over the episodes of ``metrics`` per episode."""
+    return lambda eps: [({}, pd.DataFrame([metrics(e) for e in eps]).mean().to_dict())]
+
+
+def evaluate(policies: Mapping[Run, ActorCritic], worlds: Sequence[World], summary: Summary,
+             greedy: bool, model_for: Callable[[Config], ActorCritic] | None = None
+             ) -> tuple[pd.DataFrame, list[tuple[dict, Episode]]]:
+    """Every policy in every world: the rows (method, seed, the world's labels, the summary's
+    labels, episodes, greedy, the summary's metrics) and the kept examples (label, episode).
+
+    ``model_for(config)`` gives the stacked network for a world's config (default:
+    ``stacked_model``; built once per config)."""
+    runs = sorted(policies)
+    first = {m: min(s for mm, s in runs if mm == m) for m, _ in runs}
+    models: dict[int, ActorCritic] = {}
+    rows, shown = [], []
+    for w in worlds:
+        key = id(w.config)
+        if key not in models:
+            models[key] = (model_for or (lambda c: stacked_model(c, policies)))(w.config)
+        per_run = rollout_runs(w.config, models[key], len(runs), w.episodes, w.seed, greedy,
+                               task=w.task, record=True, obstacles=w.obstacles)
+        for (method, seed), eps in zip(runs, per_run, strict=True):
+            for labels, metrics in summary(eps):
+                rows.append({"method": method, "seed": seed, **w.labels, **labels,
+                             "episodes": len(eps), "greedy": greedy, **metrics})
+            if w.example is not None and seed == first[method]:
+                shown.append(({"method": method, "seed": seed, **w.example}, eps[0]))
+    return pd.DataFrame(rows), shown
+
+
+def with_all_tasks(rows: pd.DataFrame, keys: list[str], metrics: Sequence[str]) -> pd.DataFrame:
+    """The rows and, per ``keys``, their mean over the tasks as task ``ALL_TASKS``."""
+    return pd.concat([rows, rows.groupby(keys, as_index=False)[list(metrics)].mean()
+                      .assign(task=ALL_TASKS)], ignore_index=True)
+
+
+def ci_table(config: Config, rows: pd.DataFrame, keys: list[str], metrics: Sequence[str],
+             describe: Callable[[dict, pd.DataFrame], dict] | None = None,
+             sort: bool = False) -> pd.DataFrame:
+    """Per ``keys`` (``method`` among them): each metric's mean over the seeds of ``rows`` with
+    its bootstrap CI (config ``claims.bootstrap``; two levels for a method that learns from an
+    expert). ``describe(key, group)`` gives the columns between the keys and the metrics
+    (default: the number of seeds)."""
+    settings, out = config.claims.bootstrap, []
+    for key, g in rows.groupby(keys, sort=sort):
+        named = dict(zip(keys, key, strict=True))
+        row = named | (describe(named, g) if describe else {"seeds": len(g)})
+        for metric in metrics:
+            e = estimate(g[metric], settings, "mean",
+                         run_replicates(config, named["method"], g.seed))
+            row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def sort_by_task(table: pd.DataFrame, keys: list[str], tasks: Sequence[str]) -> pd.DataFrame:
+    """``table`` sorted by ``keys``, the tasks in evaluation order and ``ALL_TASKS`` last."""
+    order = {t: i for i, t in enumerate([*tasks, ALL_TASKS])}
+    return table.sort_values(keys, key=lambda c: c.map(order) if c.name == "task" else c,
+                             ignore_index=True)
