@@ -265,6 +265,8 @@ evaluation:                  # final policies on the three tasks (SPEC §8, Tabl
   seed: 2000                 # rollout seed: the same episodes (currents) for every method
   greedy: false              # actions sampled from the policies (written into every output)
   tasks: [original, continuous, dense_closure]
+  trace_dtype: float32       # evaluation traces' floats (the demonstrations stay float64): half
+                             # the size of results/; the metrics are computed before writing
 
 delay_sweep:                 # SPEC §6, Fig 14: MAGAIL-optimal policies with delayed leader positions
   delays: [0.0, 0.2, 0.6, 1.0]  # s, the paper's

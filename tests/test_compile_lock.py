@@ -29,3 +29,39 @@ def test_two_jobs_starting_together_compile_a_kernel_once(tmp_path):
     assert all(p.returncode == 0 for p in procs), [err[-2000:] for _, err in outs]
     counts = sorted(tuple(map(int, out.split())) for out, _ in outs)
     assert counts == [(0, 1), (1, 0)], counts  # one compiled, the other loaded from the cache
+
+
+# A NUMBA_* variable set after import makes numba re-read its settings at the next compile
+# (config.reload_config), which resets CACHE_DIR; kernels made afterwards must still cache, and
+# lock, in our folder, never beside their source file or in the working directory.
+LATE = """
+import os, sys
+from pathlib import Path
+from auvpaper.sim.fastmath import atan2
+os.environ["NUMBA_NUM_THREADS"] = "1"
+atan2(1.0, 2.0)  # a compile after the change: numba reloads its config here
+sys.path.insert(0, sys.argv[1])
+from late_kernel import twice  # a dispatcher made after the reload
+print(twice(2.0))
+"""
+
+
+def test_kernels_made_after_numba_reloads_its_config_cache_in_our_folder(tmp_path):
+    source = tmp_path / "src"
+    source.mkdir()
+    (source / "late_kernel.py").write_text(
+        "from auvpaper._jit import learner_kernel\n\n"
+        "@learner_kernel\ndef twice(x):\n    return 2.0 * x\n")
+    work = tmp_path / "work"
+    work.mkdir()
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
+    env["XDG_CACHE_HOME"] = str(tmp_path / "cache")  # our folder: cache/auvpaper/numba-<hash>
+    done = subprocess.run([sys.executable, "-c", LATE, str(source)], cwd=work, env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split() == ["4.0"]
+    assert not list(work.iterdir())  # no compile.lock in the working directory
+    assert not list(source.rglob("*.nbi"))  # no cache index beside the source
+    ours = tmp_path / "cache" / "auvpaper"
+    index = [p.relative_to(ours).parts[0] for p in ours.rglob("late_kernel*.nbi")]
+    assert len(index) == 1 and index[0].startswith("numba-")  # auvpaper/numba-<hash>/...

@@ -52,6 +52,10 @@ def test_round_trip(demo_file, episodes):
         assert json.loads(f["config"][()])["sim"]["control_period_s"] == 0.4
         assert f["episode_0/observations/leader"].shape[0] == eps[0].length + 1
         assert f.attrs["config_sha256"] == config.sha256()
+        # demonstrations keep the simulator's float64 (training reads them)
+        assert f.attrs["float_dtype"] == "float64"
+        assert {f[f"episode_0/{n}/leader"].dtype for n in (
+            "observations", "rewards", "positions", "headings")} == {np.dtype("float64")}
 
 
 def test_inspect_cli(demo_file):

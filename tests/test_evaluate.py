@@ -66,6 +66,17 @@ def test_evaluate_writes_traces_and_metrics(tmp_path):
     o = load_demos(traces["original"])
     assert o.attrs["seed"] == d.attrs["seed"]
     assert not math.isnan(frame.path_length_leader.iloc[0])
+    # evaluation traces store floats as evaluation.trace_dtype (float32 by default): the
+    # metrics above come from the float64 episodes, before writing
+    assert config.evaluation.trace_dtype == "float32" and d.attrs["float_dtype"] == "float32"
+    assert d.obs["leader"].dtype == np.float32 and d.rewards["leader"].dtype == np.float32
+
+
+def test_trace_dtype_is_checked_with_the_config():
+    from auvpaper.config import ConfigError, load_config
+
+    with pytest.raises(ConfigError, match="evaluation.trace_dtype"):
+        load_config(CI_CONFIG, overrides={"evaluation": {"trace_dtype": "float16"}})
 
 
 def test_delay_sweep_writes_the_paths_it_is_given(tmp_path, ci_config_for_delay):

@@ -55,7 +55,8 @@ def _cache_dir() -> Path:
     return Path(root) / f"numba-{_source_hash()}"
 
 
-numba.config.CACHE_DIR = str(_cache_dir())
+CACHE_DIR = _cache_dir()  # fixed at import: numba's config.reload_config() forgets it (below)
+numba.config.CACHE_DIR = str(CACHE_DIR)
 
 _held = threading.local()  # how deep this thread is in compile calls (kernels compile kernels)
 
@@ -71,7 +72,7 @@ def compile_lock():
         finally:
             _held.depth = depth
         return
-    folder = Path(numba.config.CACHE_DIR)
+    folder = CACHE_DIR
     folder.mkdir(parents=True, exist_ok=True)
     with open(folder / "compile.lock", "a") as handle:
         fcntl.flock(handle, fcntl.LOCK_EX)
@@ -98,7 +99,16 @@ def _locked(dispatcher):
 
 def _jit(**options):
     decorate = njit(**options)
-    return lambda fn: _locked(decorate(fn))
+
+    def wrap(fn):
+        # numba re-reads its settings from the environment (config.reload_config) whenever a
+        # NUMBA_* variable changed since import, e.g. NUMBA_NUM_THREADS set by the CLI, and that
+        # resets CACHE_DIR to "": a dispatcher made afterwards would cache beside its source file.
+        # So every dispatcher is made with our folder set.
+        numba.config.CACHE_DIR = str(CACHE_DIR)
+        return _locked(decorate(fn))
+
+    return wrap
 
 
 kernel = _jit(cache=True, error_model="numpy", fastmath=FASTMATH, inline="always")

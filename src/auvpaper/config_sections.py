@@ -380,6 +380,9 @@ class EvaluationConfig:
     seed: int
     greedy: bool
     tasks: tuple[str, ...]
+    # floats of the evaluation traces (observations, rewards, positions, headings): the metrics
+    # are computed before writing, so this sets only the files' size (demonstrations: float64)
+    trace_dtype: str = "float32"
 
 
 @dataclass(frozen=True)

@@ -458,6 +458,7 @@ properties:
       seed: {type: integer, minimum: 0}
       greedy: {type: boolean}
       tasks: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+      trace_dtype: {enum: [float32, float64]}
 
   delay_sweep:
     type: object

@@ -59,8 +59,13 @@ def git_commit() -> str:
 
 
 def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: int,
-                metadata: dict[str, Any] | None = None) -> None:
-    """Write rolled-out episodes (``auvpaper.rl.rollout.Episode`` with traces) to ``path``."""
+                metadata: dict[str, Any] | None = None, float_dtype: str = "float64") -> None:
+    """Write rolled-out episodes (``auvpaper.rl.rollout.Episode`` with traces) to ``path``.
+
+    ``float_dtype`` is the type of the float datasets (observations, rewards, positions,
+    headings): float64 for demonstrations, which training reads; evaluation traces, read only
+    by the figures, may be float32 (``evaluation.trace_dtype``)."""
+    floats = np.dtype(float_dtype)
     rng, agents = config.sensors.range, config.agents
     for e in episodes:
         if len(e.returns) != len(agents):
@@ -89,6 +94,7 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
         f.attrs["seed"] = int(seed)
         f.attrs["git_commit"] = git_commit()
         f.attrs["package_version"] = __version__
+        f.attrs["float_dtype"] = floats.name
         for key, value in (metadata or {}).items():
             f.attrs[key] = value
         f.create_dataset("config", data=config.to_json())
@@ -104,13 +110,13 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
             for k, agent in enumerate(agents):
                 obs = t["obs"][k]
                 data = {
-                    "observations": obs,
+                    "observations": obs.astype(floats, copy=False),
                     "actions": t["actions"][k],
-                    "rewards": t["rewards"][k],
+                    "rewards": t["rewards"][k].astype(floats, copy=False),
                     "terminations": t["terminations"],
                     "truncations": t["truncations"],
-                    "positions": t["position"][k],
-                    "headings": t["heading"][k],
+                    "positions": t["position"][k].astype(floats, copy=False),
+                    "headings": t["heading"][k].astype(floats, copy=False),
                     "obstacle_detected": (obs[:-1, 2:] < rng).any(axis=1),
                 }
                 for name, arr in data.items():

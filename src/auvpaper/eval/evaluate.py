@@ -109,7 +109,8 @@ def evaluate(config: Config, model: ActorCritic, method: str, seed: int | None,
                            record=True)
         write_demos(path, episodes, config, seed=ev.seed, metadata={
             "kind": "evaluation", "method": method, "run_seed": -1 if seed is None else seed,
-            "task": task, "greedy": ev.greedy, **(metadata or {})})
+            "task": task, "greedy": ev.greedy, **(metadata or {})},
+            float_dtype=ev.trace_dtype)
         rows.append(summarise_task(episodes, config, method, seed, task))
     frame = pd.DataFrame(rows, columns=metric_columns(config.agents))
     write_csv(frame, metrics_csv)

@@ -36,14 +36,29 @@ def limit_blas_threads(threads: int):
 @learner_kernel
 def _forward(ws, bs, net, x, activation):
     """Activations of MLP ``net`` on x (B, in): [x, h1, ..., out]; hidden layers ReLU
-    (``activation`` 0) or tanh (1)."""
+    (``activation`` 0) or tanh (1). The bias and the activation are applied in place in one
+    pass over the product (no temporaries); the same arithmetic as ``h @ W + b`` then ReLU."""
     hs = [x]
     h = x
     last = len(ws) - 1
     for k in range(len(ws)):
-        z = np.dot(h, ws[k][net]) + bs[k][net]
-        if k < last:
-            z = np.maximum(z, np.float32(0.0)) if activation == 0 else np.tanh(z)
+        z = np.dot(h, ws[k][net])
+        b = bs[k][net][0]
+        n, m = z.shape
+        if k == last:
+            for i in range(n):
+                for j in range(m):
+                    z[i, j] += b[j]
+        elif activation == 0:
+            zero = np.float32(0.0)
+            for i in range(n):
+                for j in range(m):
+                    v = z[i, j] + b[j]
+                    z[i, j] = v if v > zero else zero
+        else:
+            for i in range(n):
+                for j in range(m):
+                    z[i, j] = np.tanh(z[i, j] + b[j])
         hs.append(z)
         h = z
     return hs
@@ -52,21 +67,32 @@ def _forward(ws, bs, net, x, activation):
 @learner_kernel
 def _backward(ws, net, hs, g, activation):
     """Gradients of the weights and biases of MLP ``net`` from dLoss/dOut ``g`` (B, out), given
-    its activations ``hs``; returns (weight grads, bias grads, squared norm)."""
+    its activations ``hs``; returns (weight grads, bias grads, squared norm). ReLU's mask is a
+    select, not a branch (a branch on the sign of random activations mispredicts half the time:
+    measured, that pass cost as much as a matrix product); bias gradients are summed row by
+    row, in the order of ``g.sum(axis=0)``."""
     gws = []
     gbs = []
+    zero = np.float32(0.0)
     for k in range(len(ws) - 1, -1, -1):
         gws.append(np.dot(hs[k].T, g))
-        gbs.append(g.sum(axis=0))
+        n, m = g.shape
+        gb = np.zeros(m, dtype=np.float32)
+        for i in range(n):
+            for j in range(m):
+                gb[j] += g[i, j]
+        gbs.append(gb)
         if k > 0:
             g = np.dot(g, ws[k][net].T)
             h = hs[k]
-            for i in range(g.shape[0]):  # 2-D loops: ravel() here costs 10x the products
-                for j in range(g.shape[1]):
-                    if activation == 0:
-                        if h[i, j] <= 0.0:
-                            g[i, j] = 0.0
-                    else:
+            n, m = g.shape
+            if activation == 0:
+                for i in range(n):
+                    for j in range(m):
+                        g[i, j] = g[i, j] if h[i, j] > zero else zero
+            else:
+                for i in range(n):
+                    for j in range(m):
                         g[i, j] *= np.float32(1.0) - h[i, j] * h[i, j]
     gws.reverse()
     gbs.reverse()
