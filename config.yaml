@@ -239,6 +239,10 @@ magail:                      # Algorithm 1 (SPEC §7)
     adam_betas: [0.9, 0.999] # Adam defaults
     updates_per_episode: 3   # paper: 3 discriminator updates per episode
     batch_size: 256          # paper: 256 policy pairs and 256 expert pairs per update
+  reward_form: positive      # the policy's reward from D: positive -log(1-D) (Eq. 11, >= 0: every
+                             # step alive pays), negative log D (<= 0), logit log D - log(1-D)
+  reward_epsilon: 0.0        # D clipped to [eps, 1 - eps] for every form; 0: none (each form is
+                             # computed from D's logit, finite without a clip)
 
 methods:                     # the training runs of Fig 8 and beyond; kind: ippo | magail | bc
   magail_optimal: {kind: magail, demos: optimal, sampling: balanced, ppo: paper}
@@ -296,14 +300,14 @@ robustness:                  # SPEC §12: every method's final policies (all see
     packet_loss: {key: world.packet_loss, values: [0.0, 0.1, 0.25, 0.5]}
     control_period: {key: sim.control_period_s, values: [0.3, 0.35, 0.4, 0.45, 0.5]}  # s
 
-columns:                     # issue 20 §2: zero-shot columns, the final one-follower policies (all
+columns:                     # docs/formations.md: zero-shot columns, the final one-follower policies (all
                              # methods and seeds) with the follower network copied to every position
   followers: [1, 2, 3, 4]    # column lengths n (formation.followers of each evaluation)
   episodes: 12               # per length, task and run: 10 seeds x 3 tasks x 12 = 360 episodes per
                              # method and length (README "Formations" gives the cost and CI widths)
   seed: 5000                 # rollout seed: the same episodes for every method and length
 
-layouts:                     # SPEC §12, issue 18 §2: generated layouts, never used in training or
+layouts:                     # SPEC §12, docs/robustness.md: generated layouts, never used in training or
                              # tuning; `snakemake --cores 2 layouts` (not part of the default run).
                              # Each layout is drawn from (seed, family, level, index) and redrawn
                              # from the same stream until passable (auvpaper.sim.layouts)

@@ -172,8 +172,7 @@ def columns_block(run: Path) -> str:
     s = pd.read_csv(run / "results/columns/slopes.csv")
     lengths = sorted(t.followers.unique())
     longest = max(lengths)
-    lines = ["![zero-shot columns](docs/columns.png)", "",
-             "All tasks, mean over seeds [95 % bootstrap CI] (`results/columns/table.csv`, "
+    lines = ["All tasks, mean over seeds [95 % bootstrap CI] (`results/columns/table.csv`, "
              "`slopes.csv`): the formation's success rate with n followers; in the column of "
              f"{longest}, each position's mean tracking error e_t and the slope of e_t per "
              "position (grows: yes when its CI lies above 0, no when below, else open).", "",
@@ -232,6 +231,14 @@ def draws_block(run: Path) -> str:
                       "Side by side: [docs/draws.md](docs/draws.md)."])
 
 
+def rulegraph(run: Path) -> str:
+    """The default target's rule graph as Mermaid (``snakemake --rulegraph mermaid-js`` in the
+    run's folder: the rules as they are there, whatever has run)."""
+    out = subprocess.run([sys.executable, "-m", "snakemake", "--rulegraph", "mermaid-js",
+                          "--quiet", "all"], cwd=run, capture_output=True, text=True, check=True)
+    return out.stdout.strip()
+
+
 def bench_block(run: Path, wall: str) -> str:
     rules = pd.read_csv(run / "results/benchmarks_per_rule.csv")
     lines = [f"The whole pipeline, `snakemake --cores 2` from a fresh clone on this machine "
@@ -246,14 +253,10 @@ def bench_block(run: Path, wall: str) -> str:
     return "\n".join(lines)
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--wall", help='measured wall time of the run, e.g. "18 min 11 s"')
-    ap.add_argument("--run", type=Path, default=ROOT,
-                    help="the folder the pipeline ran in (a fresh clone; default: here)")
-    args = ap.parse_args()
-    run = args.run.resolve()
-    docs = ROOT / "docs"
+def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
+    """Copy run's figures and tables into root/docs and rewrite every generated block of
+    root/README.md and root/docs/*.md from run's results (``wall``: kept from the docs if None)."""
+    docs = root / "docs"
     for name in FIGURES:
         shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
     for name in ("table3", "claims"):
@@ -266,8 +269,7 @@ def main() -> None:
     draws = (run / "results/draws/table.csv").exists()  # `snakemake draws` ran
     if draws:
         shutil.copy(run / "results/draws/table.md", docs / "draws.md")
-    pages = {path: path.read_text() for path in [ROOT / "README.md", *sorted(docs.glob("*.md"))]}
-    wall = args.wall
+    pages = {path: path.read_text() for path in [root / "README.md", *sorted(docs.glob("*.md"))]}
     if wall is None:
         m = re.search(r"this machine \(2 cores, [^)]*\): \*\*(.+?)\*\*",
                       "\n".join(pages.values()))
@@ -277,6 +279,9 @@ def main() -> None:
               "claims": claims_block(run), "robustness": robustness_block(run),
               "columns": columns_block(run),
               "bench": bench_block(run, wall)}
+    graph = rulegraph(run)
+    (docs / "rulegraph.mmd").write_text(graph + "\n")
+    blocks["rulegraph"] = f"```mermaid\n{graph}\n```"
     if variants:
         blocks["variants"] = variants_block(run)
     if draws:
@@ -288,6 +293,15 @@ def main() -> None:
         pages[holders[0]] = block(pages[holders[0]], name, text)
     for path, page in pages.items():
         path.write_text(page)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--wall", help='measured wall time of the run, e.g. "18 min 11 s"')
+    ap.add_argument("--run", type=Path, default=ROOT,
+                    help="the folder the pipeline ran in (a fresh clone; default: here)")
+    args = ap.parse_args()
+    refresh(args.run.resolve(), ROOT, args.wall)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-# A leader and two followers trained as a column (issue 20 §3): the paper's whole chain with three agents, to compare with the zero-shot column.
+# A leader and two followers trained as a column (docs/formations.md): the paper's whole chain with three agents, to compare with the zero-shot column.
 formation:
   followers: 2
 experts:

@@ -58,6 +58,13 @@ def test_round_trip(demo_file, episodes):
             "observations", "rewards", "positions", "headings")} == {np.dtype("float64")}
 
 
+def test_files_are_written_in_the_hdf5_1_10_format(demo_file):
+    # superblock version 3 is the format of HDF5 1.10 (compact headers: ~2.5x smaller files of
+    # many small datasets than the default's version 0); byte 8, after the 8-byte signature
+    head = demo_file.read_bytes()[:9]
+    assert head[:8] == b"\x89HDF\r\n\x1a\n" and head[8] == 3
+
+
 def test_inspect_cli(demo_file):
     proc = subprocess.run([sys.executable, "-m", "auvpaper.cli", "demos", "inspect",
                            str(demo_file), "--json"], capture_output=True, text=True)

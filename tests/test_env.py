@@ -220,7 +220,7 @@ def test_delay_uses_the_leader_position_of_delay_s_earlier():
     outs = [start] + [env.step(rng.integers(0, 5, 1), [4]) for _ in range(40)]
     lead = np.array([o.position[0, 0] for o in outs])
     foll = np.array([o.position[0, 1] for o in outs])
-    recv = np.array([o.leader_received[0] for o in outs])
+    recv = np.array([o.received[0, 0] for o in outs])
     np.testing.assert_allclose(recv[5:], lead[:-5], atol=1e-12)
     g = np.hypot(*(recv - foll).T)
     np.testing.assert_allclose([o.obs[0, 1, 0] for o in outs], g, atol=1e-12)
@@ -240,7 +240,7 @@ def test_fractional_delay_interpolates_in_the_physics_history():
     env = FormationBatch(1, task="empty", config=cfg)
     outs = [env.reset(seed=0)] + [env.step([LEFT1], [4]) for _ in range(12)]
     lead = np.array([o.position[0, 0] for o in outs])
-    recv = np.array([o.leader_received[0] for o in outs])
+    recv = np.array([o.received[0, 0] for o in outs])
     np.testing.assert_allclose(recv[3:], 0.5 * (lead[1:-2] + lead[:-3]), atol=1e-12)
 
 
@@ -248,7 +248,7 @@ def test_no_delay_observes_the_true_leader(config):
     env = FormationBatch(4, config=config)
     env.reset(seed=0)
     for out in _random_rollout(env, 2, 30):
-        np.testing.assert_array_equal(out.leader_received[out.active],
+        np.testing.assert_array_equal(out.received[out.active, 0],
                                       out.position[out.active, 0])
 
 

@@ -1,4 +1,4 @@
-"""The learners and data for a leader and a column of n followers (issue 20 §2-3): agent counts
+"""The learners and data for a leader and a column of n followers (docs/formations.md): agent counts
 from the config, one HDF5 group and one discriminator per agent, the zero-shot column policy."""
 
 import json
@@ -99,8 +99,6 @@ def test_expert_selection_and_demonstrations_of_a_column(column, expert_dir, dem
         assert g.target.tolist() == [leader, follower, follower]  # every follower: its target
     chosen = experts.read_selection(expert_dir / "selection.csv")["optimal"]
     assert len(chosen.episodes) == 3
-    with pytest.raises(ValueError, match="2 followers"):
-        chosen.follower_episode  # noqa: B018
     with h5py.File(demo_file) as f:
         assert list(f.attrs["agents"]) == list(COLUMN_AGENTS)
         assert set(f["episode_0/observations"]) == set(COLUMN_AGENTS)

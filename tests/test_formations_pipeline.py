@@ -1,5 +1,5 @@
-"""Trained formations (issue 20 §3): the CI config's tiny two-follower chain run as a Snakemake
-module, its demonstrations of every agent, its evaluation and the comparison with the
+"""Trained formations (docs/formations.md): the CI config's tiny two-follower chain run as a
+Snakemake module, its demonstrations of every agent, its evaluation and the comparison with the
 zero-shot column; and the zero-shot columns of the default pipeline."""
 
 import json

@@ -1,14 +1,17 @@
 """MAGAIL pieces: the discriminator, its reward, the balanced sampler; BC on a tiny demo set."""
 
+import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
+import torch.nn.functional as F
 
+from auvpaper.config import ConfigError, load_config
 from auvpaper.data.demos import DemoFileError, Demonstrations
 from auvpaper.rl.bc import accuracy, fit_epoch
-from auvpaper.rl.discriminator import Discriminators, ExpertSampler, gail_reward
+from auvpaper.rl.discriminator import REWARD_FORMS, Discriminators, ExpertSampler, gail_reward
 from auvpaper.rl.networks import ActorCritic
 
 SCALE = np.ones((2, 8))
@@ -37,6 +40,40 @@ def test_reward_is_finite_and_monotone_in_d():
     assert (r[1:] >= r[:-1]).all() and (r[2:] > r[1:-1]).all()
     d = torch.sigmoid(torch.tensor([-1.0, 0.0, 2.0]))
     torch.testing.assert_close(gail_reward(torch.tensor([-1.0, 0.0, 2.0])), -torch.log(1 - d))
+
+
+@pytest.mark.parametrize("form, formula, sign", [
+    ("positive", lambda d: -torch.log(1 - d), 1),
+    ("negative", lambda d: torch.log(d), -1),
+    ("logit", lambda d: torch.log(d) - torch.log(1 - d), 0),
+])
+def test_each_reward_form_gives_the_formula_it_names(form, formula, sign):
+    logits = torch.tensor([-3.0, -1.0, 0.0, 0.5, 2.0], dtype=torch.float64)
+    r = gail_reward(logits, form)
+    torch.testing.assert_close(r, formula(torch.sigmoid(logits)))
+    half = float(gail_reward(torch.zeros(1, dtype=torch.float64), form))  # D = 0.5
+    assert half == pytest.approx({1: math.log(2), -1: -math.log(2), 0: 0.0}[sign])
+    if sign:  # never below (positive) or above (negative) zero, however far the logit
+        wide = gail_reward(torch.tensor([-1e4, -50.0, 50.0, 1e4]), form)
+        assert torch.isfinite(wide).all() and (sign * wide >= 0).all()
+    assert (r[1:] > r[:-1]).all()  # every form increases with D
+
+
+def test_reward_epsilon_clips_d_for_every_form():
+    eps = 1e-3
+    logits = torch.tensor([-100.0, 0.3, 100.0], dtype=torch.float64)
+    for form in REWARD_FORMS:
+        d = torch.sigmoid(logits).clamp(eps, 1 - eps)
+        expected = {"positive": -torch.log(1 - d), "negative": torch.log(d),
+                    "logit": torch.log(d) - torch.log(1 - d)}[form]
+        torch.testing.assert_close(gail_reward(logits, form, eps), expected)
+    torch.testing.assert_close(gail_reward(logits), F.softplus(logits))  # default: no clip
+
+
+def test_reward_form_is_checked_with_the_config():
+    with pytest.raises(ConfigError, match="magail.reward_form"):
+        load_config(overrides={"magail": {"reward_form": "exp"}})
+    assert load_config().magail.reward_form == "positive"
 
 
 def test_discriminator_separates_two_pair_sets():

@@ -112,7 +112,7 @@ def _same_world(outs, exempt=()):
         for name in ("position", "heading", "reward", "terminated", "truncated", "success",
                      "reason", "tracking_error", "clearance", "active"):
             np.testing.assert_array_equal(getattr(c, name), getattr(p, name), err_msg=name)
-        for name in ("leader_received",):
+        for name in ("received",):
             if name not in exempt:
                 np.testing.assert_array_equal(getattr(c, name), getattr(p, name), err_msg=name)
 
@@ -148,16 +148,16 @@ def test_packet_loss_keeps_the_last_received_position_in_about_p_of_the_steps(de
     for k in range(1, len(outs)):
         (_, p), (_, prev), (_, r) = outs[k], outs[k - 1], ref[k]
         rows = p.active
-        lost = np.all(p.leader_received == prev.leader_received, axis=1) & rows
-        got = np.all(p.leader_received == r.leader_received, axis=1) & rows
+        lost = np.all(p.received[:, 0] == prev.received[:, 0], axis=1) & rows
+        got = np.all(p.received[:, 0] == r.received[:, 0], axis=1) & rows
         assert np.all(lost | got | ~rows)  # either the last one kept or the (delayed) new one
         stale += lost.sum()
         fresh += (got & ~lost).sum()
     rate = stale / (stale + fresh)
     assert abs(rate - p_loss) < 4 * math.sqrt(p_loss * (1 - p_loss) / (stale + fresh)), rate
-    np.testing.assert_array_equal(outs[0][1].leader_received, ref[0][1].leader_received)
-    _same_world(ref, exempt=("leader_received",))  # a delay alone changes no judgement
-    _same_world(outs, exempt=("leader_received",))  # nor does the loss
+    np.testing.assert_array_equal(outs[0][1].received, ref[0][1].received)
+    _same_world(ref, exempt=("received",))  # a delay alone changes no judgement
+    _same_world(outs, exempt=("received",))  # nor does the loss
 
 
 def test_perturbation_keys_obey_their_schema():

@@ -336,6 +336,10 @@ class DiscriminatorConfig:
 @dataclass(frozen=True)
 class MagailConfig:
     discriminator: DiscriminatorConfig
+    # the policy's reward from D = P(expert | pair) (auvpaper.rl.discriminator.REWARD_FORMS):
+    # positive -log(1-D) (the paper's, >= 0), negative log D (<= 0), logit log D - log(1-D)
+    reward_form: str = "positive"
+    reward_epsilon: float = 0.0  # D clipped to [eps, 1 - eps] for every form; 0: no clip
 
 
 @dataclass(frozen=True)

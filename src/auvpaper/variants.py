@@ -145,7 +145,7 @@ FORMATIONS_PREFIX = "results/formations"
 
 
 def formation_prefix(name: str) -> str:
-    """The folder a trained formation's study writes into (issue 20 §3)."""
+    """The folder a trained formation's study writes into (docs/formations.md)."""
     return f"{FORMATIONS_PREFIX}/{name}"
 
 

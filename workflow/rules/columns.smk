@@ -1,4 +1,4 @@
-# Zero-shot columns (config columns, issue 20 §2, SPEC §12): every method's final one-follower
+# Zero-shot columns (config columns, docs/formations.md, SPEC §12): every method's final one-follower
 # policies (all seeds) in columns of n followers, the follower network copied to every position,
 # on the evaluation tasks. A job per column length (each runs every policy on the same episodes
 # in one batch per task), then the tables and the figures.
@@ -27,7 +27,7 @@ rule column_length:
         "benchmarks/column_length/followers{n}.tsv"
     threads: 1
     resources:
-        # measured (default config, README "Formations"): ~20-60 s per length
+        # measured (default config, docs/formations.md): ~20-60 s per length
         mem_mb=1500,
         runtime=10,
     script:

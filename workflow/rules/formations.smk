@@ -1,4 +1,4 @@
-# Trained formations (config key formations, issue 20 §3): the paper's whole chain again with a
+# Trained formations (config key formations, docs/formations.md): the paper's whole chain again with a
 # column of n followers (experts, demonstrations of every agent, MAGAIL with a discriminator per
 # agent, IPPO, BC), each a module of workflow/study.smk with its config merged from its file and
 # every path under results/formations/{name}/, evaluated like the zero-shot columns and compared

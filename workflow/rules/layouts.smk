@@ -1,4 +1,4 @@
-# Unseen layouts (config layouts, SPEC §12, issue 18 §2-3; auvpaper.sim.layouts,
+# Unseen layouts (config layouts, SPEC §12, docs/robustness.md; auvpaper.sim.layouts,
 # auvpaper.eval.layouts): every method's final policies (all seeds) on generated layouts never
 # used in training or tuning. A job per family (every level and layout, every policy in one batch
 # per layout), then the tables and the answer, then the figures. Part of the default run (rule

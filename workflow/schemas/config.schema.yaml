@@ -405,6 +405,8 @@ properties:
     additionalProperties: false
     required: [discriminator]
     properties:
+      reward_form: {enum: [positive, negative, logit]}
+      reward_epsilon: {type: number, minimum: 0, exclusiveMaximum: 0.5}
       discriminator:
         type: object
         additionalProperties: false
@@ -597,14 +599,14 @@ properties:
     type: array
     uniqueItems: true
     description: >-
-      study variant files (YAML overlays merged over this config; README "Study variants"):
+      study variant files (YAML overlays merged over this config; docs/variants.md):
       `snakemake variants` runs the whole study under each into results/variants/{stem}/
     items: {type: string, pattern: "\\.ya?ml$"}
   formations:
     type: array
     uniqueItems: true
     description: >-
-      trained formation studies (YAML overlays like variants, README "Formations"): `snakemake
+      trained formation studies (YAML overlays like variants, docs/formations.md): `snakemake
       formations` runs the whole chain under each into results/formations/{stem}/
     items: {type: string, pattern: "\\.ya?ml$"}
   draws:

@@ -115,11 +115,6 @@ class StepOutput:
         """(N, A) the agent's own terminating condition holds (it received the failure reward)."""
         return (self.agent_reason & eq.OWN_FAILURES) != 0
 
-    @property
-    def leader_received(self) -> np.ndarray:
-        """(N, 2) the leader position follower 1 observed (``received[:, 0]``)."""
-        return self.received[:, 0]
-
 
 @kernel
 def _received_position(hist, head, i, p, delay_steps):

@@ -1,4 +1,4 @@
-"""Zero-shot columns (issue 20 §2, SPEC §12): the final one-follower policies in columns of n
+"""Zero-shot columns (docs/formations.md, SPEC §12): the final one-follower policies in columns of n
 followers, the follower network copied to every position (``rl.policy.column_policy``).
 
 For each column length n of ``columns.followers``, every run (method x seed) plays the same
@@ -119,7 +119,7 @@ def write_tables(config: Config, rows: pd.DataFrame, table_path: str | os.PathLi
 
 def compare_trained(config: Config, zero_shot: pd.DataFrame, trained: pd.DataFrame,
                     trained_config: Config | None = None) -> pd.DataFrame:
-    """Does training in the column beat the copied follower (issue 20 §3)? Per method in both
+    """Does training in the column beat the copied follower (docs/formations.md)? Per method in both
     and per quantity (the formation's success rate; each position's tracking error), over all
     tasks: the zero-shot and the trained mean over seeds with CIs, and trained - zero-shot with
     its bootstrap CI (``claims.bootstrap``, the mean; seeds resampled on each side); both row

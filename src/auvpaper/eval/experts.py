@@ -1,4 +1,4 @@
-"""The expert replicates' spread (``results/summary/experts.csv``, issue 11 §1).
+"""The expert replicates' spread (``results/summary/experts.csv``, docs/learning.md).
 
 One row per replicate k (an ``experts.seeds`` value, files ``results/experts/e{k}/``):
 - from its ``selection.csv`` (joint rollouts of the chosen pairs, ``experts.select_episodes``):

@@ -1,4 +1,4 @@
-"""Unseen layouts (SPEC §12, issue 18 §2-3; config ``layouts``): every final policy on every
+"""Unseen layouts (SPEC §12, docs/robustness.md; config ``layouts``): every final policy on every
 generated layout (``auvpaper.sim.layouts``).
 
 Per family, every run (method x seed) plays the same ``layouts.episodes`` episodes on every
@@ -11,7 +11,7 @@ episodes keep their traces for the figure.
 
 Tables: per family, method and level the mean over seeds (each seed's mean over the level's
 layouts) with its bootstrap CI (``claims.bootstrap``); per family, which method degrades less
-(beyond the paper, issue 18 §3): MAGAIL-optimal against each IPPO baseline by the claims'
+(beyond the paper, docs/robustness.md): MAGAIL-optimal against each IPPO baseline by the claims'
 statistic and bootstrap; and the answer to the issue's question for the dense-closure family:
 at which ring radius IPPO's success falls to the paper's 43 %.
 """
@@ -106,7 +106,7 @@ def _verdict(d, better: str, worse: str) -> str:
 
 
 def degradation(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
-    """Beyond the paper (issue 18 §3): per family, MAGAIL-optimal (``roles.imitation_optimal``)
+    """Beyond the paper: per family, MAGAIL-optimal (``roles.imitation_optimal``)
     against each IPPO baseline (``roles.baseline``, ``roles.strong_baseline``). A seed's
     degradation is its success at the easiest level minus its mean over the others; its grid
     mean, the mean over all levels. Both compared by ``claims.statistic`` with the claims'

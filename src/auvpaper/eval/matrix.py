@@ -52,7 +52,7 @@ def claims_with_robustness(claims: pd.DataFrame, matrix: pd.DataFrame,
                            studies: list[str]) -> pd.DataFrame:
     """The nominal claims table with the matrix's ``robust`` column and ``differs_in``: the
     studies (variants) whose verdict differs from the nominal one, or that did not judge the
-    claim (issue 19: the nominal claims table gains the robustness of each verdict)."""
+    claim (docs/variants.md: the nominal claims table gains the robustness of each verdict)."""
     m = matrix.set_index("claim")
     out = claims.copy()
     nominal, variants = studies[0], studies[1:]

@@ -174,7 +174,7 @@ def summary(tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
 
 
 def degradation(config: Config, worlds: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
-    """Beyond the paper (issue 18 §3): per sweep, which method degrades less. A seed's
+    """Beyond the paper (docs/robustness.md): per sweep, which method degrades less. A seed's
     degradation is its nominal success rate (all tasks) minus its mean over the sweep's other
     values; MAGAIL-optimal (``roles.imitation_optimal``) is compared with each IPPO baseline
     (``roles.baseline``, ``roles.strong_baseline``) by the claims' statistic and bootstrap

@@ -1,6 +1,6 @@
-"""Zero-shot column figures (issue 20 §2): success against column length and the tracking error
-per position (from ``results/columns/table.csv``), and the trajectories of the longest column
-in the continuous and dense-closure tasks (from its examples file, like Fig 12)."""
+"""Zero-shot column figures (docs/formations.md): success against column length and the
+tracking error per position (from ``results/columns/table.csv``), and the trajectories of the
+longest column in the continuous and dense-closure tasks (from its examples file, like Fig 12)."""
 
 from __future__ import annotations
 

@@ -7,7 +7,11 @@ trained with Adam on binary cross-entropy (expert 1, policy 0), and the policy's
 
     r = -log(1 - D) = softplus(logit)        (Eq. 11 with E3's labels)
 
-which is finite for every logit and increasing in D.
+which is finite for every logit and increasing in D. It is never negative, so every step alive
+pays whatever D says (Kostrikov et al. 2019 on this survival bias when episodes end early);
+``magail.reward_form`` offers the other two forms of SPEC §13, each increasing in D and computed
+from the logit s: negative log D = -softplus(-s) (<= 0: ending early pays) and logit
+log D - log(1 - D) = s (sign-neutral, AIRL's form).
 
 The update of a rollout, for K runs stacked like their policies (``auvpaper.rl.ppo``'s layout):
 run j's discriminators make ``num_updates[j]`` Adam steps, each on ``batch_size`` expert pairs and
@@ -18,6 +22,7 @@ the reference the kernel is tested against.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,9 +39,22 @@ from auvpaper.rl.optim import StackedAdam
 STAT_NAMES = ("loss", "accuracy_expert", "accuracy_policy")
 
 
-def gail_reward(logits: torch.Tensor) -> torch.Tensor:
-    """-log(1 - sigmoid(logit)) in a stable form: softplus(logit) (>= 0, finite)."""
-    return F.softplus(logits)
+REWARD_FORMS = {  # config magail.reward_form -> the reward as a function of D's logit s
+    "positive": F.softplus,                  # -log(1 - D) >= 0, the paper's Eq. 11
+    "negative": lambda s: -F.softplus(-s),   # log D <= 0
+    "logit": lambda s: s,                    # log D - log(1 - D)
+}
+
+
+def gail_reward(logits: torch.Tensor, form: str = "positive",
+                epsilon: float = 0.0) -> torch.Tensor:
+    """The policy's reward of each pair from its discriminator logit, in a stable form (finite
+    for every logit): ``form`` of ``REWARD_FORMS``, D first clipped to [epsilon, 1 - epsilon]
+    (as the logit to +-log((1 - epsilon) / epsilon)) when epsilon > 0."""
+    if epsilon > 0:
+        bound = math.log((1.0 - epsilon) / epsilon)
+        logits = logits.clamp(-bound, bound)
+    return REWARD_FORMS[form](logits)
 
 
 class Discriminators(nn.Module):

@@ -41,18 +41,6 @@ class Choice:
     selection: str  # "optimal" or "suboptimal"
     episodes: tuple[int, ...]  # the chosen snapshot of each agent, leader first
 
-    @property
-    def leader_episode(self) -> int:
-        return self.episodes[0]
-
-    @property
-    def follower_episode(self) -> int:
-        """The follower's snapshot (a formation of one follower)."""
-        if len(self.episodes) != 2:
-            raise ValueError(f"the {self.selection} choice has {len(self.episodes) - 1} "
-                             "followers: use Choice.episodes")
-        return self.episodes[1]
-
 
 def agent_targets(config: Config, selection: str) -> tuple[float, ...]:
     """Each agent's target return of a selection: the leader's, or the follower's for every

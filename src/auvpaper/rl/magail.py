@@ -4,8 +4,8 @@ Per episode of experience (so per rollout: ``updates_per_episode`` x episodes fi
 for each run of a group (stacked like the policies, see ``auvpaper.rl.train``), each AUV's
 discriminator (one per agent of the formation) takes ``updates_per_episode`` Adam steps on
 ``batch_size`` policy pairs from the rollout and ``batch_size`` expert pairs (balanced or uniform
-sampling); then the rollout's pairs are scored with r = -log(1 - D) and the same PPO as the
-experts updates the policies. The
+sampling); then the rollout's pairs are scored with r = -log(1 - D) (or the other
+``magail.reward_form``) and the same PPO as the experts updates the policies. The
 evaluation rewards are never used for training: they are only logged, beside the diagnostics
 (``discriminator.csv``: loss, accuracy on expert and on policy pairs, mean reward, and the
 correlation of discriminator-reward returns with evaluation-reward returns over the last 100
@@ -58,6 +58,7 @@ class MagailHook(RewardHook):
                 raise ValueError(f"{d.path} demonstrates agents {d.agents}, but the config's "
                                  f"formation has {self.agents} (config key formation)")
         self.settings = config.magail.discriminator  # config key magail.discriminator
+        self.reward_form = config.magail.reward_form, config.magail.reward_epsilon
         self.runs = len(seeds)
         self.seeds = list(seeds)
         obs_size = policy_obs_size(config)
@@ -89,7 +90,7 @@ class MagailHook(RewardHook):
         stats = discriminator.update(self.disc, self.opt, rollout.obs, rollout.actions, counts,
                                      self.generators, self.samplers, s.batch_size)
         with torch.no_grad():
-            reward = gail_reward(self.disc(rollout.obs, rollout.actions))
+            reward = gail_reward(self.disc(rollout.obs, rollout.actions), *self.reward_form)
         for j in range(self.runs):
             if not rollout.training[j]:
                 continue

@@ -77,10 +77,10 @@ def load_policy(config: Config, path: str | Path, key: str = "model",
 
 
 def column_policy(config: Config, model: ActorCritic) -> ActorCritic:
-    """The zero-shot column (issue 20 §2): from a policy trained with one follower (2 agents),
-    the policy of ``config``'s formation with the leader's networks unchanged and the follower's
-    actor and critic copied to every follower position. A policy trained in ``config``'s
-    formation itself (a trained column) is returned as it is."""
+    """The zero-shot column (docs/formations.md): from a policy trained with one follower
+    (2 agents), the policy of ``config``'s formation with the leader's networks unchanged and
+    the follower's actor and critic copied to every follower position. A policy trained in
+    ``config``'s formation itself (a trained column) is returned as it is."""
     if model.num_agents == len(config.agents):
         return model
     if model.num_agents != len(AGENTS):

@@ -1,5 +1,5 @@
-"""Generated layouts (SPEC §12, issue 18 §2; config ``layouts``): obstacle fields never used in
-training or tuning, in families with one difficulty parameter each.
+"""Generated layouts (SPEC §12, docs/robustness.md; config ``layouts``): obstacle fields never
+used in training or tuning, in families with one difficulty parameter each.
 
 - ``forest``: cylinders at uniform random places in the route region, radii drawn in
   ``radius``; the parameter is the density, cylinders per 1000 m^2 of the route region

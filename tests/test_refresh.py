@@ -1,0 +1,41 @@
+"""docs/refresh.py on the CI run with its variants: every generated block of the README and
+docs/ is rewritten from the run's results, and the figures shown are copied."""
+
+import importlib.util
+import re
+import shutil
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _refresh_module():
+    spec = importlib.util.spec_from_file_location("refresh", ROOT / "docs/refresh.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_refresh_rewrites_every_block_from_the_run(variants_run, tmp_path):
+    refresh = _refresh_module()
+    shutil.copy(ROOT / "README.md", tmp_path / "README.md")
+    shutil.copytree(ROOT / "docs", tmp_path / "docs")
+    refresh.refresh(variants_run, tmp_path, wall="1 min 2 s")
+    readme = (tmp_path / "README.md").read_text()
+    table3 = (variants_run / "results/table3.md").read_text().rstrip()
+    assert f"<!-- BEGIN table3 -->\n{table3}\n<!-- END table3 -->" in readme
+    pages = [readme] + [p.read_text() for p in (tmp_path / "docs").glob("*.md")]
+    names = {n for page in pages for n in re.findall(r"<!-- BEGIN (\w+) -->", page)}
+    assert {"table3", "claims", "columns", "variants", "bench", "robustness", "rulegraph"} <= names
+    pipeline = (tmp_path / "docs/pipeline.md").read_text()
+    assert "**1 min 2 s**" in pipeline  # the measured wall time, as given
+    # the rule graph is the run's own, every rule of the default target in it
+    graph = (tmp_path / "docs/rulegraph.mmd").read_text()
+    assert graph in pipeline and "[robustness_world]" in graph and "[layout_family]" in graph
+    variants = (tmp_path / "docs/variants.md").read_text()
+    studies = [p.stem for p in (variants_run / "results/variants").iterdir()
+               if (p / "results/table3.csv").exists()]
+    assert studies and all(f"({s})" in variants or f"{s} " in variants for s in studies)
+    for name in refresh.FIGURES:
+        assert (tmp_path / "docs" / f"{name}.png").read_bytes() == (
+            variants_run / "figures" / f"{name}.png").read_bytes()
