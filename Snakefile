@@ -4,6 +4,7 @@
 # Study variants:   snakemake --cores 2 variants   (README "Study variants")
 # Formations:       snakemake --cores 2 formations (README "Formations")
 # Second draws:     snakemake --cores 2 draws      (README "A second draw")
+# The 43 % gap:     snakemake --cores 2 mechanism  (docs/mechanism.md)
 # All logic lives in the installed package `auvpaper`; rules call thin scripts.
 
 from snakemake.utils import min_version
@@ -21,6 +22,7 @@ include: "workflow/study.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/formations.smk"
 include: "workflow/rules/draws.smk"
+include: "workflow/rules/mechanism.smk"
 
 
 rule all:

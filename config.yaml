@@ -383,3 +383,33 @@ formations:                  # trained formations (README "Formations"): `snakem
                              # formations` runs the paper's chain again with n followers; not part
                              # of the default run
   - formations/column2.yaml
+
+mechanism:                   # where the paper's 43 % could come from (docs/mechanism.md): `snakemake
+                             # --cores 2 mechanism` plays every final policy in the dense closure
+                             # under each level; not part of the default run
+  reproduces:                # the paper's pattern in the dense closure, a rule fixed on 2026-12-20
+    magail_min: 0.90         # before any level ran: MAGAIL-optimal >= 90 %,
+    ippo_max: 0.55           # IPPO <= 55 %,
+    gap_low_min: 0.30        # and the lower 95 % bound of MAGAIL - IPPO above 30 points
+  episodes: 100              # per run and level (the paper's 100 per task)
+  seed: 4000                 # rollout seed: the same episodes at every level
+  levels:                    # evaluation-only: an overlay of the world or the evaluation each
+    nominal: {what: the world as configured, changes: {}}
+    greedy:
+      what: greedy (arg-max) actions instead of sampled ones
+      changes: {evaluation: {greedy: true}}
+    openings_2:              # the ring's openings: 2 of 32 slots open per side (gap 8.6 m, not 12.3)
+      what: 2 open slots per side (gap 8.6 m)
+      changes: {tasks: {dense_closure: {rings: [{centre: [85.0, 0.0], radius: 20.0, slots: 32,
+                                                 cylinder_radius: 1.5, open_slots: [0, 1, 16, 17]}]}}}
+    openings_1:              # 1 open slot per side (gap 4.8 m: 2.4 m to each cylinder at the middle)
+      what: 1 open slot per side (gap 4.8 m)
+      changes: {tasks: {dense_closure: {rings: [{centre: [85.0, 0.0], radius: 20.0, slots: 32,
+                                                 cylinder_radius: 1.5, open_slots: [0, 16]}]}}}
+    time_limit_120s:         # a definition the paper may have used: 120 s instead of our 180 s
+      what: time limit 120 s (300 steps) instead of 180 s
+      changes: {world: {time_limit_steps: 300}}
+    obstacle_min_3m:         # another: an obstacle closer than 3 m fails (ours 2 m)
+      what: obstacle failure distance 3 m instead of 2 m
+      changes: {termination: {obstacle_min: 3.0}}
+

@@ -43,3 +43,5 @@ layouts:  # every family at two levels, two layouts each, one episode per layout
     wall: {values: [8.0, 16.0]}
     dense_closure: {values: [14.0, 20.0]}
 formations: [tests/formations/ci_column2.yaml]  # a tiny trained two-follower formation
+mechanism:
+  episodes: 2  # every level, two dense-closure episodes per run

@@ -207,7 +207,9 @@ def test_typed_sections_mirror_the_yaml(config):
     raw = yaml.safe_load((ROOT / "config.yaml").read_text())
 
     def walk(node, obj, path):
-        if isinstance(node, dict):
+        if path.endswith(".changes"):  # a mechanism level's overlay: raw config, kept as given
+            assert obj == node, path
+        elif isinstance(node, dict):
             for k, v in node.items():
                 child = obj[k] if isinstance(obj, dict) else getattr(obj, k)
                 walk(v, child, f"{path}.{k}")

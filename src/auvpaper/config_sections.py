@@ -520,6 +520,35 @@ class DrawsConfig:
 
 
 @dataclass(frozen=True)
+class ReproducesRule:
+    """The paper's dense-closure pattern (config ``mechanism.reproduces``, docs/mechanism.md),
+    fixed before any hypothesis level ran."""
+
+    magail_min: float  # MAGAIL-optimal's success rate at least this
+    ippo_max: float  # IPPO's at most this
+    gap_low_min: float  # the lower 95 % bound of MAGAIL - IPPO above this
+
+
+@dataclass(frozen=True)
+class MechanismLevel:
+    """One hypothesis level: ``changes``, a config overlay of the world or the evaluation."""
+
+    name: str
+    what: str  # what the level changes, in words (the table's column)
+    changes: Any  # deep-merged over the study's config (auvpaper.eval.mechanism.level_config)
+
+
+@dataclass(frozen=True)
+class MechanismConfig:
+    """Config ``mechanism``: the hypothesis study of the dense-closure gap (target mechanism)."""
+
+    reproduces: ReproducesRule
+    episodes: int  # dense-closure episodes per run and level
+    seed: int  # rollout seed: the same episodes at every level
+    levels: dict[str, MechanismLevel]
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole validated configuration, one field per top-level section of config.yaml."""
 
@@ -556,6 +585,7 @@ class Config:
     variants: tuple[str, ...] = ()  # study variant files (auvpaper.variants)
     formations: tuple[str, ...] = ()  # trained formation study files (auvpaper.variants)
     draws: DrawsConfig = DrawsConfig()
+    mechanism: MechanismConfig | None = None  # always set by the loader (config.yaml has it)
     source: str = "config"
     merged: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 

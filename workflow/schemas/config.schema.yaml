@@ -7,7 +7,7 @@ additionalProperties: false
 required: [sim, vehicle, current, sensors, world, formation, tasks, actions, rewards, termination,
            tracking_error, observation_scale, calibration, bench, ppo, networks, training,
            experts, demos, magail, methods, runs, bc, evaluation, delay_sweep, robustness,
-           columns, layouts, roles, claims, variants, formations, draws]
+           columns, layouts, roles, claims, variants, formations, draws, mechanism]
 
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
@@ -620,3 +620,31 @@ properties:
       count: {type: integer, minimum: 0}
       seed_step: {type: integer, minimum: 1}
       rollout_seed_step: {type: integer, minimum: 1}
+  mechanism:
+    type: object
+    additionalProperties: false
+    description: >-
+      the hypothesis study of the dense-closure gap (docs/mechanism.md): `snakemake mechanism`
+      plays every final policy in the dense closure under each level; not part of the default run
+    required: [reproduces, episodes, seed, levels]
+    properties:
+      reproduces:
+        type: object
+        additionalProperties: false
+        required: [magail_min, ippo_max, gap_low_min]
+        properties:
+          magail_min: {type: number, minimum: 0, maximum: 1}
+          ippo_max: {type: number, minimum: 0, maximum: 1}
+          gap_low_min: {type: number, minimum: -1, maximum: 1}
+      episodes: {type: integer, minimum: 1}
+      seed: {type: integer, minimum: 0}
+      levels:
+        type: object
+        minProperties: 1
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [what, changes]
+          properties:
+            what: {type: string, minLength: 1}
+            changes: {type: object}

@@ -1,0 +1,59 @@
+"""The hypothesis study's figure (``auvpaper.eval.mechanism``): per level, MAGAIL-optimal's and
+IPPO's dense-closure success, and the gap between them against the paper's 53 points."""
+
+from __future__ import annotations
+
+import os
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from auvpaper.config import Config
+from auvpaper.eval.mechanism import PAPER_GAP, TASK
+from auvpaper.eval.table3 import PAPER_TABLE3
+from auvpaper.plots.style import apply_style, method_colour, method_label, save_figure
+
+
+def _bars(ax, y, point, low, high, colour, label, offset=0.0):
+    err = np.vstack([point - low, high - point])
+    ax.errorbar(point, y + offset, xerr=np.nan_to_num(err), fmt="o", color=colour, ms=5,
+                capsize=3, lw=1.3, label=label)
+
+
+def plot_mechanism(config: Config, table: pd.DataFrame, path: str | os.PathLike) -> None:
+    """(a) success of the two methods per level with 95 % CIs, the paper's cells marked;
+    (b) the gap MAGAIL - IPPO per level with its CI, the paper's gap and the rule's bound."""
+    apply_style()
+    a, b = config.roles.imitation_optimal, config.roles.baseline
+    y = np.arange(len(table))[::-1]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11.0, 0.55 * len(table) + 2.2), sharey=True)
+    _bars(ax1, y, table.magail, table.magail_low, table.magail_high, method_colour(a),
+          method_label(a), 0.12)
+    _bars(ax1, y, table.ippo, table.ippo_low, table.ippo_high, method_colour(b),
+          method_label(b), -0.12)
+    for key, colour in (("MAGAIL", method_colour(a)), ("IPPO", method_colour(b))):
+        v = PAPER_TABLE3[(TASK, key)]
+        ax1.axvline(v, color=colour, ls=":", lw=1.2)
+        ax1.text(v, 1.0, f"paper {key} {100 * v:.0f} %", color=colour, fontsize=8,
+                 rotation=90, va="top", ha="right", transform=ax1.get_xaxis_transform())
+    ax1.set_xlim(-0.02, 1.02)
+    ax1.set_xlabel("dense-closure success rate (mean over seeds, 95 % CI)")
+    ax1.set_yticks(y, [f"{r.level}\n{r.what}" for r in table.itertuples()], fontsize=8)
+    ax1.legend(loc="lower left", fontsize=8)
+    ax1.set_title("(a) success per hypothesis level", loc="left")
+    colours = ["#2a9d5c" if r else "0.35" for r in table.reproduces]
+    for yy, r, c in zip(y, table.itertuples(), colours, strict=True):
+        _bars(ax2, np.array([yy]), np.array([100 * r.gap]), np.array([100 * r.gap_low]),
+              np.array([100 * r.gap_high]), c, None)
+    ax2.axvline(100 * PAPER_GAP, color="k", ls=":", lw=1.2)
+    ax2.text(100 * PAPER_GAP, 1.0, f"paper {100 * PAPER_GAP:.0f} points", fontsize=8,
+             rotation=90, va="top", ha="right", transform=ax2.get_xaxis_transform())
+    bound = 100 * config.mechanism.reproduces.gap_low_min
+    ax2.axvline(bound, color="#2a9d5c", ls="--", lw=1.0)
+    ax2.text(bound, 0.0, f" rule: lower bound > {bound:.0f}", fontsize=8, color="#2a9d5c",
+             va="bottom", transform=ax2.get_xaxis_transform())
+    ax2.axvline(0, color="0.6", lw=0.8)
+    ax2.set_xlabel(f"gap {method_label(a)} − {method_label(b)} (points, 95 % CI)")
+    ax2.set_title("(b) the gap; green: the level reproduces the paper's pattern", loc="left")
+    save_figure(fig, path)

@@ -1,0 +1,70 @@
+"""The hypothesis study of the dense-closure gap (auvpaper.eval.mechanism): levels, the rule
+'reproduces', the tables and the figure on random policies of the CI config."""
+
+import copy
+
+import pandas as pd
+import pytest
+import torch
+
+from auvpaper.config import ConfigError, from_dict, load_config
+from auvpaper.eval import mechanism as mech
+from auvpaper.rl.policy import build_policy
+from conftest import CI_CONFIG
+
+
+@pytest.fixture(scope="module")
+def ci():
+    return load_config(CI_CONFIG)
+
+
+def test_the_rule_needs_all_three_parts(ci):
+    rule = ci.mechanism.reproduces
+    assert (rule.magail_min, rule.ippo_max, rule.gap_low_min) == (0.90, 0.55, 0.30)
+    assert mech.reproduces(0.96, 0.43, 0.40, ci)
+    assert not mech.reproduces(0.89, 0.43, 0.40, ci)  # MAGAIL too low
+    assert not mech.reproduces(0.96, 0.56, 0.35, ci)  # IPPO too high
+    assert not mech.reproduces(0.96, 0.43, 0.30, ci)  # the gap's lower bound not above 30
+
+
+def test_levels_overlay_the_world_and_refuse_the_training(ci):
+    assert mech.level_config(ci, "nominal") is ci
+    assert mech.level_config(ci, "greedy").evaluation.greedy is True
+    ring = mech.level_config(ci, "openings_1").tasks["dense_closure"].rings[0]
+    assert ring.open_slots == (0, 16) and ring.radius == 20.0
+    assert mech.level_config(ci, "time_limit_120s").world.time_limit_steps == 300
+    bad = load_config(CI_CONFIG, overrides={"mechanism": {"levels": {
+        "faster": {"what": "more PPO", "changes": {"ppo": {"paper": {"clip": 0.2}}}}}}})
+    with pytest.raises(ConfigError, match=r"mechanism.levels.faster.changes.*\['ppo'\]"):
+        mech.level_config(bad, "faster")
+
+
+def test_levels_tables_and_figure_on_random_policies(ci, tmp_path):
+    roles = ci.roles
+    policies = {(m, s): build_policy(ci, generator=torch.Generator().manual_seed(10 * s + k))
+                for k, m in enumerate((roles.imitation_optimal, roles.baseline))
+                for s in ci.runs.seeds}
+    rows = mech.run_levels(ci, policies, tmp_path / "rows.csv", ["nominal", "openings_1"])
+    assert set(rows.level) == {"nominal", "openings_1"} and len(rows) == 2 * len(policies)
+    assert pd.read_csv(tmp_path / "rows.csv").shape == rows.shape
+    routes = rows[[f"route_{r}" for r in mech.ROUTES]].sum(axis=1)
+    assert (routes.round(9) == 1.0).all()  # every episode has exactly one route
+    assert (rows.route_failed == 1 - rows.success_rate).all()
+    with pytest.raises(ValueError, match="no rows of mechanism levels"):
+        mech.gap_table(ci, rows)  # the other levels have no rows
+    data = copy.deepcopy(ci.merged)
+    data["mechanism"]["levels"] = {k: v for k, v in data["mechanism"]["levels"].items()
+                                   if k in ("nominal", "openings_1")}
+    ci_two = from_dict(data)
+    table = mech.write_tables(ci_two, rows, tmp_path / "t.csv", tmp_path / "t.md",
+                              tmp_path / "m.csv")
+    assert table.level.tolist() == ["nominal", "openings_1"]
+    assert table.reproduces.dtype == bool
+    nominal = rows[(rows.level == "nominal") & (rows.method == roles.baseline)]
+    assert table.ippo.iloc[0] == pytest.approx(nominal.success_rate.mean())
+    text = (tmp_path / "t.md").read_text()
+    assert "| nominal | the world as configured |" in text and "53 points" in text
+    from auvpaper.plots.mechanism import plot_mechanism
+
+    plot_mechanism(ci_two, table, tmp_path / "mechanism.png")
+    assert (tmp_path / "mechanism.png").stat().st_size > 10_000
