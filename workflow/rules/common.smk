@@ -131,6 +131,17 @@ def layout_family_params(wildcards):
             "family": lay["families"][wildcards.family]}
 
 
+# The hypothesis levels of the dense-closure gap (mechanism.smk, docs/mechanism.md).
+MECHANISM_LEVELS = list(config["mechanism"]["levels"])
+
+
+def mechanism_level_params(wildcards):
+    """A level job's own config: its level's entry, the episodes and the seed, so that editing
+    one level reruns that level's job (and the table), not the others."""
+    m = config["mechanism"]
+    return {"level": m["levels"][wildcards.level], "episodes": m["episodes"], "seed": m["seed"]}
+
+
 RUN_BUDGET = {key: config["runs"][key] for key in ("episodes", "checkpoint_every")}
 
 

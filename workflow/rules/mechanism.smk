@@ -4,15 +4,7 @@
 # run: `snakemake --cores 2 mechanism`. The levels change the world or the evaluation only, so
 # they play the nominal study's policies (no training of their own).
 
-MECHANISM_LEVELS = list(config["mechanism"]["levels"])
-
-
-def mechanism_level_params(wildcards):
-    """A level job's own config: its level's entry, the episodes and the seed, so that editing
-    one level reruns that level's job (and the table), not the others."""
-    m = config["mechanism"]
-    return {"level": m["levels"][wildcards.level], "episodes": m["episodes"], "seed": m["seed"]}
-
+# MECHANISM_LEVELS and mechanism_level_params live in common.smk.
 
 rule mechanism_level:
     input:
