@@ -269,6 +269,9 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
     draws = (run / "results/draws/table.csv").exists()  # `snakemake draws` ran
     if draws:
         shutil.copy(run / "results/draws/table.md", docs / "draws.md")
+    mechanism = (run / "results/mechanism/table.md").exists()  # `snakemake mechanism` ran
+    if mechanism:
+        shutil.copy(run / "figures/mechanism.png", docs / "mechanism.png")
     pages = {path: path.read_text() for path in [root / "README.md", *sorted(docs.glob("*.md"))]}
     if wall is None:
         m = re.search(r"this machine \(2 cores, [^)]*\): \*\*(.+?)\*\*",
@@ -286,6 +289,9 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
         blocks["variants"] = variants_block(run)
     if draws:
         blocks["draws"] = draws_block(run)
+    if mechanism:
+        blocks["mechanism"] = (f"On {cpu_of(run)} (`results/mechanism/table.md`):\n\n"
+                               + (run / "results/mechanism/table.md").read_text())
     for name, text in blocks.items():  # each block lives in one page: the README or a docs page
         holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
         if len(holders) != 1:
