@@ -173,7 +173,9 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     (``auvpaper.rl.train.train_group``), ``episodes`` episodes each, from scratch.
 
     Episodes are short early in training, so episodes/s depends on the budget: compare group
-    sizes at the same budget, in one run. Kernel compilation is excluded, as in ``bench_env``.
+    sizes at the same budget, in one run. Kernel compilation is excluded, as in ``bench_env``:
+    the environment's and the learner's kernels are compiled (or loaded) first, by one run of
+    a few episodes that is not timed.
     """
     import tempfile
 
@@ -186,6 +188,8 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     if m.kind not in ("ippo", "magail"):
         raise ValueError(f"bench train times IPPO and MAGAIL methods; {method!r} is {m.kind}")
     _warm_up(FormationBatch(1, config=config))
+    if episodes > 2:  # the learner's kernels (ppo_update, discriminator_update), untimed
+        bench_train(config, 1, method, episodes=2, threads=threads)
     run_seeds = list(range(1, seeds + 1))
     specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo], episodes=episodes,
                      checkpoint_every=episodes + 1) for s in run_seeds]
