@@ -231,11 +231,13 @@ def draws_block(run: Path) -> str:
                       "Side by side: [docs/draws.md](docs/draws.md)."])
 
 
-def rulegraph(run: Path) -> str:
+def rulegraph(checkout: Path = ROOT) -> str:
     """The default target's rule graph as Mermaid (``snakemake --rulegraph mermaid-js`` in the
-    run's folder: the rules as they are there, whatever has run)."""
+    checkout: the workflow as the code defines it, whatever has run)."""
     out = subprocess.run([sys.executable, "-m", "snakemake", "--rulegraph", "mermaid-js",
-                          "--quiet", "all"], cwd=run, capture_output=True, text=True, check=True)
+                          "--quiet", "all"], cwd=checkout, capture_output=True, text=True)
+    if out.returncode:
+        raise SystemExit(f"snakemake --rulegraph failed in {checkout}:\n{out.stderr[-2000:]}")
     return out.stdout.strip()
 
 
@@ -282,7 +284,7 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
               "claims": claims_block(run), "robustness": robustness_block(run),
               "columns": columns_block(run),
               "bench": bench_block(run, wall)}
-    graph = rulegraph(run)
+    graph = rulegraph()
     (docs / "rulegraph.mmd").write_text(graph + "\n")
     blocks["rulegraph"] = f"```mermaid\n{graph}\n```"
     if variants:

@@ -16,7 +16,7 @@ def _refresh_module():
     return module
 
 
-def test_refresh_rewrites_every_block_from_the_run(variants_run, tmp_path):
+def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_path):
     refresh = _refresh_module()
     shutil.copy(ROOT / "README.md", tmp_path / "README.md")
     shutil.copytree(ROOT / "docs", tmp_path / "docs")
@@ -29,7 +29,7 @@ def test_refresh_rewrites_every_block_from_the_run(variants_run, tmp_path):
     assert {"table3", "claims", "columns", "variants", "bench", "robustness", "rulegraph"} <= names
     pipeline = (tmp_path / "docs/pipeline.md").read_text()
     assert "**1 min 2 s**" in pipeline  # the measured wall time, as given
-    # the rule graph is the run's own, every rule of the default target in it
+    # the rule graph is the workflow's, every rule of the default target in it
     graph = (tmp_path / "docs/rulegraph.mmd").read_text()
     assert graph in pipeline and "[robustness_world]" in graph and "[layout_family]" in graph
     variants = (tmp_path / "docs/variants.md").read_text()
