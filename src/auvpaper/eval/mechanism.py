@@ -23,7 +23,7 @@ from auvpaper.env.equations import REASON_NAMES
 from auvpaper.eval.routes import ROUTES, classify_route
 from auvpaper.eval.stats import difference, estimate
 from auvpaper.eval.table3 import PAPER_TABLE3
-from auvpaper.eval.worlds import World, ci_table, evaluate
+from auvpaper.eval.worlds import World, ci_table, evaluate, mean_summary
 from auvpaper.io import write_csv, write_text
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode
@@ -72,8 +72,7 @@ def run_levels(config: Config, policies: Mapping[tuple[str, int], ActorCritic],
         world = level_config(config, name)
         rows, _ = evaluate(policies, [World(world, m.episodes, m.seed, TASK,
                                             labels={"level": name})],
-                           lambda eps, w=world: [({}, pd.DataFrame(
-                               [episode_metrics(e, w) for e in eps]).mean().to_dict())],
+                           mean_summary(lambda e, w=world: episode_metrics(e, w)),
                            world.evaluation.greedy)
         frames.append(rows)
     frame = pd.concat(frames, ignore_index=True)

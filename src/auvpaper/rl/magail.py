@@ -58,7 +58,7 @@ class MagailHook(RewardHook):
                 raise ValueError(f"{d.path} demonstrates agents {d.agents}, but the config's "
                                  f"formation has {self.agents} (config key formation)")
         self.settings = config.magail.discriminator  # config key magail.discriminator
-        self.reward_form = config.magail.reward_form, config.magail.reward_epsilon
+        self.reward_args = config.magail.reward_form, config.magail.reward_epsilon
         self.runs = len(seeds)
         self.seeds = list(seeds)
         obs_size = policy_obs_size(config)
@@ -90,7 +90,7 @@ class MagailHook(RewardHook):
         stats = discriminator.update(self.disc, self.opt, rollout.obs, rollout.actions, counts,
                                      self.generators, self.samplers, s.batch_size)
         with torch.no_grad():
-            reward = gail_reward(self.disc(rollout.obs, rollout.actions), *self.reward_form)
+            reward = gail_reward(self.disc(rollout.obs, rollout.actions), *self.reward_args)
         for j in range(self.runs):
             if not rollout.training[j]:
                 continue
