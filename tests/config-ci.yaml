@@ -31,7 +31,8 @@ delay_sweep:
 robustness:
   episodes: 2  # every sweep and value, two episodes per task and run
 variants: [tests/variants/ci_period.yaml, tests/variants/ci_current.yaml,
-           tests/variants/ci_closure.yaml]  # tiny variants; ci_closure shares the training
+           tests/variants/ci_closure.yaml, tests/variants/ci_reward.yaml]
+# tiny variants; ci_closure shares all of the training, ci_reward all but the MAGAIL runs
 columns:
   followers: [1, 2, 3]
   episodes: 2  # two episodes per length, task and run

@@ -8,6 +8,9 @@ import os
 # NumPy and torch load; a job of the pipeline sets its own threads.
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
+# Every pipeline the suite runs checks that each job reads only the config it declares
+# (auvpaper.pipeline.reads): an undeclared read fails that job, and so the run.
+os.environ["AUVPAPER_CHECK_READS"] = "1"
 
 import hashlib  # noqa: E402
 import shutil  # noqa: E402

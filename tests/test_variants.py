@@ -10,7 +10,7 @@ import pytest
 
 from auvpaper.config import ConfigError, load_config
 from auvpaper.eval.matrix import verdict_matrix
-from auvpaper.variants import read_variant, read_variants, shares_training, training_view
+from auvpaper.variants import read_variant, read_variants, shared_training
 
 BASE = load_config().merged
 
@@ -53,32 +53,46 @@ def test_a_missing_variant_file_and_a_repeated_name_are_errors(tmp_path):
         read_variants([str(a), str(b)], BASE)
 
 
-@pytest.mark.parametrize("overlay, shared", [
+ALL = ("magail_optimal", "magail_suboptimal", "magail_uniform", "ippo", "ippo_tuned", "bc")
+PPO = ("ippo", "ippo_tuned")  # the methods that learn from no demonstrations
+MAGAIL = ("magail_optimal", "magail_suboptimal", "magail_uniform")
+
+
+@pytest.mark.parametrize("overlay, experts, methods", [
     # evaluation keys: the training chain reads none of them
     ("tasks: {dense_closure: {rings: [{centre: [85.0, 0.0], radius: 15.0, slots: 32, "
-     "cylinder_radius: 1.5, open_slots: [31, 0, 1, 15, 16, 17]}]}}\n", True),
-    ("evaluation: {episodes: 50}\ndelay_sweep: {delays: [0.0, 1.0]}\n", True),
-    ("claims: {table3_points: 0.2}\nlayouts: {per_level: 5}\n", True),
+     "cylinder_radius: 1.5, open_slots: [31, 0, 1, 15, 16, 17]}]}}\n", True, ALL),
+    ("evaluation: {episodes: 50}\ndelay_sweep: {delays: [0.0, 1.0]}\n", True, ALL),
+    ("claims: {table3_points: 0.2}\nlayouts: {per_level: 5}\n", True, ALL),
     # how seeds are grouped into jobs changes no run
-    ("runs: {seeds_per_job: 2}\nexperts: {seeds_per_job: 1}\n", True),
-    # what the training reads
-    ("sim: {control_period_s: 0.8}\n", False),
-    ("tasks: {original: {obstacles: []}}\n", False),
-    ("current: {speed_max: 0.6}\n", False),
-    ("runs: {seeds: [1, 2, 3, 4, 5]}\n", False),
-    ("experts: {targets: {optimal: [190.0, 190.0]}}\n", False),
-    ("bc: {epochs: 31}\n", False),
+    ("runs: {seeds_per_job: 2}\nexperts: {seeds_per_job: 1}\n", True, ALL),
+    # fewer seeds: a run depends on its own seed only; a seed the nominal study lacks: its own
+    ("runs: {seeds: [1, 2, 3, 4, 5]}\n", True, ALL),
+    ("runs: {seeds: [1, 11]}\n", True, ()),
+    # the environment the training sees: nothing shared
+    ("sim: {control_period_s: 0.8}\n", False, ()),
+    ("tasks: {original: {obstacles: []}}\n", False, ()),
+    ("current: {speed_max: 0.6}\n", False, ()),
+    # the experts' selection: the runs that learn from no demonstrations only
+    ("experts: {targets: {optimal: [190.0, 190.0]}}\n", False, PPO),
+    # one method's or one kind's settings: the rest is shared
+    ("bc: {epochs: 31}\n", True, (*MAGAIL, *PPO)),
+    ("magail: {reward_form: negative}\n", True, (*PPO, "bc")),
 ])
-def test_a_variant_shares_the_nominal_training_exactly_when_its_training_reads_the_same(
-        tmp_path, overlay, shared):
+def test_a_variant_shares_each_training_job_whose_reads_are_the_nominal_ones(
+        tmp_path, overlay, experts, methods):
     v = read_variant(write(tmp_path, "v.yaml", "# r\n" + overlay), BASE)
-    assert shares_training(v, BASE) is shared
-    assert (training_view(v.config) == training_view(BASE)) is shared
+    shared = shared_training(v.config, BASE)
+    assert shared.experts is experts
+    assert set(shared.methods) == set(methods)
+    assert shared.everything is (experts and set(methods) == set(ALL))
 
 
 def test_the_shipped_variants_share_training_only_where_they_change_evaluation():
-    shipped = read_variants(BASE["variants"], BASE)
-    assert {v.name for v in shipped if shares_training(v, BASE)} == {"tight_closure"}
+    shipped = {v.name: shared_training(v.config, BASE) for v in read_variants(BASE["variants"],
+                                                                               BASE)}
+    assert {n for n, s in shipped.items() if s.everything} == {"tight_closure"}
+    assert all(s.nothing for n, s in shipped.items() if n != "tight_closure")
 
 
 def claims(verdicts: dict[str, str]) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -115,7 +129,8 @@ def test_the_nominal_claims_gain_the_robustness_of_each_verdict():
 # ------------------------------------------------------------------ the CI config's variants
 
 VARIANT_CONFIG = ["--configfile", "tests/config-ci.yaml"]
-CI_VARIANTS = ("ci_period", "ci_current", "ci_closure")  # ci_closure shares the training
+# ci_closure shares all of the training, ci_reward all but the MAGAIL runs
+CI_VARIANTS = ("ci_period", "ci_current", "ci_closure", "ci_reward")
 
 
 # variants_run (conftest): `snakemake variants` in a copy of the finished CI run
@@ -214,6 +229,37 @@ def test_an_edit_of_the_nominal_training_reaches_a_variant_that_shares_it(varian
     assert {"train_bc_seeds1-2", "variant_ci_closure_evaluate_bc_seeds1-2",
             "variant_ci_period_train_bc_seeds1-2", "variant_ci_current_train_bc_seeds1-2"} <= rules
     assert not {r for r in rules if r.startswith("variant_ci_closure_train_")}
+    # the variant that shares the BC runs and their evaluation retrains and re-evaluates none
+    # of them: it reads the nominal ones again
+    assert "variant_ci_reward_evaluation_summary" in rules
+    assert not {r for r in rules if r.startswith(("variant_ci_reward_train_",
+                                                  "variant_ci_reward_evaluate_"))}
+
+
+def test_a_variant_trains_only_the_jobs_whose_reads_differ(variants_run):
+    """ci_reward changes MAGAIL's reward form: it trains and evaluates its own MAGAIL runs
+    from the nominal demonstrations and reads the nominal experts, IPPO and BC runs and their
+    evaluation in place."""
+    variant = variants_run / "results/variants/ci_reward"
+    for shared in ("results/experts", "results/demos", "results/runs/ippo", "results/runs/bc"):
+        assert not (variant / shared).exists(), shared
+    for method in ("magail_optimal", "magail_suboptimal", "magail_uniform"):
+        assert (variant / f"results/runs/{method}/seed1/final.pt").exists(), method
+    assert not (variant / "benchmarks/train_expert").exists()
+    ours = pd.read_csv(variant / "results/runs/magail_optimal/seed1/discriminator.csv")
+    nominal = pd.read_csv(variants_run / "results/runs/magail_optimal/seed1/discriminator.csv")
+    assert not ours.equals(nominal)  # another reward, another run
+    log = (variant / "logs/train/magail_optimal_seeds1-2.log").read_text()
+    assert "config reads checked" in log
+    # its evaluation is the nominal one: the shared runs' evaluation is read in place too
+    for shared in ("results/eval/ippo", "results/eval/bc", "results/eval/expert"):
+        assert not (variant / shared).exists(), shared
+    ours = pd.read_csv(variant / "results/eval/summary.csv")
+    nominal = pd.read_csv(variants_run / "results/eval/summary.csv")
+    for method in ("ippo", "bc", "expert"):
+        pd.testing.assert_frame_equal(ours[ours.method == method].reset_index(drop=True),
+                                      nominal[nominal.method == method].reset_index(drop=True),
+                                      check_exact=True)
 
 
 def test_editing_an_evaluation_only_variant_reruns_its_evaluation_only(variants_run):

@@ -19,6 +19,7 @@ import functools
 import math
 import types
 import typing
+from collections.abc import Callable
 from dataclasses import fields, is_dataclass
 from importlib import resources
 from pathlib import Path
@@ -30,13 +31,20 @@ import yaml
 from auvpaper.config_sections import *  # noqa: F403 (every section dataclass, re-exported)
 from auvpaper.config_sections import ROLE_KINDS, Config, ConfigError, Named
 
+# The sections that define the environment (vehicle, world, tasks, rewards, what the policies
+# see): a job that rolls it out reads them, a world of another study changes only them.
+ENVIRONMENT_SECTIONS = ("sim", "vehicle", "current", "sensors", "world", "formation", "tasks",
+                        "actions", "rewards", "termination", "tracking_error",
+                        "observation_scale")
+TRAINING_TASK = "original"  # the one task experts and runs train on (SPEC §7)
 
-def _resource(name: str) -> Path:
+
+def resource_path(name: str) -> Path:
     return Path(str(resources.files("auvpaper") / "resources" / name))
 
 
-DEFAULT_CONFIG_PATH = _resource("config.yaml")
-SCHEMA_PATH = _resource("config.schema.yaml")
+DEFAULT_CONFIG_PATH = resource_path("config.yaml")
+SCHEMA_PATH = resource_path("config.schema.yaml")
 
 
 # --------------------------------------------------------------------------- building
@@ -249,8 +257,16 @@ def with_followers(config: Config, followers: int | None,
                      source=config.source)
 
 
+# Called on every Config ``from_dict`` builds, in order (auvpaper.pipeline.reads: a job's configs
+# record what it reads of them); empty outside such a job.
+BUILD_HOOKS: list[Callable[[Config], Config]] = []
+
+
 def from_dict(data: dict[str, Any], source: str = "config") -> Config:
     """Validate an already-merged config dict (e.g. Snakemake's ``config``) and build a Config."""
     data = copy.deepcopy(dict(data))
     validate_dict(data, source)
-    return _build(Config, data, "", source, source=source, merged=data)
+    config = _build(Config, data, "", source, source=source, merged=data)
+    for hook in BUILD_HOOKS:
+        config = hook(config)
+    return config

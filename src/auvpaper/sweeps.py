@@ -102,12 +102,14 @@ def is_extrapolation(data: dict[str, Any], sweep: dict[str, Any], value: float) 
     return not (lo - 1e-12 <= value <= hi + 1e-12)
 
 
-def check_sweeps(config: Config) -> Config:
+def check_sweeps(config: Config, only: str | None = None) -> Config:
     """Refuse a sweep of an unknown or non-numeric key, or whose values are not increasing
     numbers, miss the nominal value or make an invalid world; the error names the sweep and the
-    config's source. Returns ``config``."""
+    config's source. With ``only``, that sweep alone (a job of one world reads no other).
+    Returns ``config``."""
     data, source = config.merged, config.source
-    for name, sweep in data["robustness"]["sweeps"].items():
+    sweeps = data["robustness"]["sweeps"]
+    for name, sweep in (sweeps.items() if only is None else [(only, sweeps[only])]):
         where = f"{source}: config key robustness.sweeps.{name}"
 
         def fail(why: str, where: str = where) -> None:

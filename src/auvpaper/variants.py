@@ -4,8 +4,8 @@ A variant is a YAML file merged over the study's config like ``--configfile``; i
 file's stem and its first line, a comment, says why it exists. The workflow runs each variant's
 study into ``results/variants/{name}/`` (a Snakemake module with that prefix) and compares the
 verdicts of every study in one matrix (``auvpaper.eval.matrix``). A variant whose training
-would be the nominal study's (``shares_training``: it changes evaluation keys only) reuses the
-nominal training instead of repeating it.
+would be the nominal study's, job by job (``shared_training``: the job's declared reads,
+auvpaper.pipeline.reads, are the nominal's), reads the nominal files instead of repeating them.
 """
 
 from __future__ import annotations
@@ -18,24 +18,13 @@ from typing import Any
 import yaml
 
 from auvpaper.config import ConfigError, deep_merge, from_dict
+from auvpaper.pipeline.reads import declared, entry_of
 
 NAME = re.compile(r"[a-z][a-z0-9_]*")
 PREFIX = "results/variants"
 
-# The config sections that define the environment (vehicle, world, tasks, rewards, what the
-# policies see): every rule that rolls the environment out takes them as params (its rerun
-# trigger).
-ENVIRONMENT_SECTIONS = ("sim", "vehicle", "current", "sensors", "world", "formation", "tasks",
-                        "actions", "rewards", "termination", "tracking_error",
-                        "observation_scale")
-TRAINING_TASK = "original"  # the one task experts and runs train on (SPEC §7; rl.train)
-# What the training chain (experts, their selection and demonstrations, every run) reads besides
-# the environment; the seed-grouping keys are left out (no run depends on its group).
-TRAINING_SECTIONS = ("ppo", "networks", "training", "experts", "demos", "magail", "methods",
-                     "runs", "bc")
-GROUPING_KEYS = ("seeds_per_job",)
-# Set in the module config of a variant that shares the nominal training, and removed by the
-# workflow (workflow/rules/common.smk) before the config is validated: its study then reads the
+# Set in the module config of a variant (``SharedTraining.as_mark``), and removed by the workflow
+# (workflow/rules/common.smk) before the config is validated: its study then reads the shared
 # nominal training files in place instead of training its own.
 READS_NOMINAL_TRAINING = "_reads_nominal_training"
 
@@ -48,41 +37,76 @@ class Variant:
     config: dict[str, Any]  # the merged config its study runs with (no variants of its own)
 
 
-def environment_params(config: dict[str, Any]) -> dict[str, Any]:
-    """The environment sections of ``config``: the params of every rule that rolls it out."""
-    return {key: config[key] for key in ENVIRONMENT_SECTIONS}
+EXPERT_ENTRIES = ("train_expert", "select_experts", "export_demos")  # the experts' chain
+EVALUATION_ENTRIES = ("evaluate_runs", "evaluate_expert")  # a run's and an expert's evaluation
 
 
-def training_environment(config: dict[str, Any]) -> dict[str, Any]:
-    """The environment the training chain sees: every section, but of the tasks only the one it
-    trains on, so that a layout seen only in evaluation (the dense closure) is no rerun trigger
-    of the training."""
-    env = environment_params(config)
-    env["tasks"] = {TRAINING_TASK: config["tasks"][TRAINING_TASK]}
-    return env
+@dataclass(frozen=True)
+class SharedTraining:
+    """What of the nominal study's training a study reads in place instead of training: the
+    experts' chain (every replicate's expert, selection and demonstrations) and the runs of
+    the methods in ``methods``; the rest it trains itself. With ``evaluation``, it reads the
+    nominal evaluation of what it shares too."""
+
+    experts: bool
+    methods: tuple[str, ...]
+    all_methods: tuple[str, ...]  # the study's own methods
+    evaluation: bool = False  # it evaluates as the nominal study: the shared runs' evaluation too
+
+    @property
+    def everything(self) -> bool:
+        return self.experts and set(self.methods) == set(self.all_methods)
+
+    @property
+    def nothing(self) -> bool:
+        return not self.experts and not self.methods
+
+    def reason(self) -> str:
+        """What is shared, in words, appended to a variant's reason in the claims matrix."""
+        if self.everything:
+            return (" Shares the nominal training: its claims about learning are the nominal "
+                    "ones by construction.")
+        parts = (["experts and demonstrations"] if self.experts else []) + (
+            [f"runs of {', '.join(self.methods)}"] if self.methods else [])
+        return f" Shares the nominal {' and '.join(parts)}." if parts else ""
+
+    def as_mark(self) -> dict[str, Any]:
+        return {"experts": self.experts, "methods": list(self.methods),
+                "evaluation": self.evaluation}
 
 
-def training_view(config: dict[str, Any]) -> dict[str, Any]:
-    """Everything the training chain's jobs read (a superset of their params): two studies
-    whose views are equal train the same experts and runs, bit for bit."""
-    view = {"environment": training_environment(config)}
-    for key in TRAINING_SECTIONS:
-        section = config[key]
-        view[key] = ({k: v for k, v in section.items() if k not in GROUPING_KEYS}
-                     if isinstance(section, dict) else section)
-    return view
+def _same_reads(entry: str, config: dict[str, Any], nominal: dict[str, Any],
+                **names: str) -> bool:
+    try:
+        return declared(entry, config, **names) == declared(entry, nominal, **names)
+    except ConfigError:  # a path the nominal study lacks (a method of the variant only)
+        return False
 
 
-def shares_training(variant: Variant, nominal: dict[str, Any]) -> bool:
-    """Whether ``variant`` changes only keys its training does not read, so that its study can
-    use the nominal study's experts, demonstrations and runs (the same seeds and replicates)."""
-    return training_view(variant.config) == training_view(nominal)
+def shared_training(config: dict[str, Any], nominal: dict[str, Any]) -> SharedTraining:
+    """Which training jobs of the study ``config`` would be the nominal study's, bit for bit:
+    those whose declared reads (auvpaper.pipeline.reads) are the nominal's, whose inputs are
+    shared too (an imitation run needs the nominal demonstrations), and whose seeds or
+    replicates the nominal study trains (a subset of them: a run depends on its own seed only)."""
+    def subset(key: str) -> bool:
+        return set(config[key]["seeds"]) <= set(nominal[key]["seeds"])
+
+    experts = subset("experts") and all(_same_reads(e, config, nominal) for e in EXPERT_ENTRIES)
+    methods = tuple(
+        m for m in config["methods"]
+        if m in nominal["methods"] and subset("runs")
+        and entry_of("train_run", config, m) == entry_of("train_run", nominal, m)
+        and _same_reads(entry_of("train_run", config, m), config, nominal, method=m)
+        and (experts or not config["methods"][m].get("demos")))
+    evaluation = all(_same_reads(e, config, nominal) for e in EVALUATION_ENTRIES) \
+        and set(config["evaluation"]["tasks"]) == set(nominal["evaluation"]["tasks"])
+    return SharedTraining(experts, methods, tuple(config["methods"]), evaluation)
 
 
-def module_config(variant: Variant, shared: bool) -> dict[str, Any]:
-    """The config a variant's study module is loaded with: its merged config, marked when it
-    reads the nominal training (a fresh dict each time: the workflow removes the mark)."""
-    return {**variant.config, **({READS_NOMINAL_TRAINING: True} if shared else {})}
+def module_config(variant: Variant, shared: SharedTraining) -> dict[str, Any]:
+    """The config a variant's study module is loaded with: its merged config, marked with what
+    it reads of the nominal training (a fresh dict each time: the workflow removes the mark)."""
+    return {**variant.config, READS_NOMINAL_TRAINING: shared.as_mark()}
 
 
 def variant_prefix(name: str) -> str:

@@ -15,10 +15,7 @@ rule column_length:
         examples="results/columns/followers{n}_examples.h5",
     params:
         code=script_code("column_length.py"),
-        columns={k: config["columns"][k] for k in ("episodes", "seed")},
-        evaluation={k: config["evaluation"][k] for k in ("tasks", "greedy")},
-        networks=config["networks"],
-        environment=ENVIRONMENT,
+        reads=job_reads("column_length"),
     wildcard_constraints:
         n="|".join(map(str, COLUMN_LENGTHS)),
     log:
@@ -42,8 +39,7 @@ rule column_tables:
         slopes="results/columns/slopes.csv",
     params:
         code=script_code("column_tables.py"),
-        bootstrap=config["claims"]["bootstrap"],
-        tasks=config["evaluation"]["tasks"],
+        reads=job_reads("column_tables"),
     log:
         "logs/column_tables.log",
     localrule: True
@@ -65,7 +61,7 @@ rule fig_columns:
                             caption="../report/columns.rst", category="Figures"),
     params:
         code=script_code("fig_columns.py"),
-        roles=config["roles"],
+        reads=job_reads("fig_columns"),
     log:
         "logs/fig_columns.log",
     localrule: True

@@ -4,19 +4,27 @@
 # naming its key; each job's script builds the same typed config from snakemake.config (auvpaper.config.from_dict).
 
 from auvpaper.config import from_dict, split_seeds
+from auvpaper.pipeline.reads import declared, entry_of
 from auvpaper.provenance import code_digest
 from auvpaper.sim.layouts import check_layouts
 from auvpaper.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.sweeps import axis_label, check_sweeps
-from auvpaper.variants import READS_NOMINAL_TRAINING, environment_params, training_environment
+from auvpaper.variants import READS_NOMINAL_TRAINING
 
-# A study variant that shares the nominal training (variants.smk) reads the nominal study's
-# training files in place, under their own paths: `trained` flags them local(), which the
-# module's path prefix leaves as they are, so the variant's jobs take the nominal files as inputs
-# and the nominal training rules as their producers. The variant writes, links or touches none
-# of them (Snakemake touches a job's outputs, never its inputs), so running it never makes the
-# nominal study stale. The key is set by variants.smk only and removed before validation.
-SHARES_NOMINAL_TRAINING = bool(config.pop(READS_NOMINAL_TRAINING, False))
+# A study variant (variants.smk) reads the training files it shares with the nominal study
+# (auvpaper.variants.shared_training: the experts' chain, the runs of some methods) in place,
+# under their own paths: `trained_expert` and `trained_run` flag them local(), which the
+# module's path prefix leaves as they are, so its jobs take the nominal files as inputs and the
+# nominal training rules as their producers, and the module defines no rule of its own for them
+# (experts.smk, train.smk). It writes, links or touches none of them (Snakemake touches a job's
+# outputs, never its inputs), so running it never makes the nominal study stale. Where its
+# evaluation reads what the nominal one reads, it shares the shared runs' evaluation the same
+# way (`evaluated`, evaluate.smk). The key is set by variants.smk only and removed before
+# validation.
+_SHARED = config.pop(READS_NOMINAL_TRAINING, None) or {"experts": False, "methods": []}
+SHARED_EXPERTS = bool(_SHARED["experts"])
+SHARED_METHODS = frozenset(_SHARED["methods"])
+SHARED_EVALUATION = bool(_SHARED.get("evaluation"))  # the shared runs' evaluation too
 CONFIG_SOURCE = "snakemake config (config.yaml + --configfile)"
 STUDY_CONFIG = check_sweeps(from_dict(config, source=CONFIG_SOURCE))
 TASKS = list(config["tasks"])
@@ -33,11 +41,22 @@ def script_code(script):
     return code_digest(f"{workflow.basedir}/workflow/scripts/{script}")
 
 
-def trained(path):
-    """``path``, a file the training chain writes (experts, selections, demonstrations, runs),
-    as this study reads it: the nominal study's own file in a variant that shares the nominal
-    training, else this study's."""
-    return local(path) if SHARES_NOMINAL_TRAINING else path
+def job_reads(entry, **names):
+    """The ``reads`` param of a job of entry point ``entry``: what it reads of the config, path
+    by path (auvpaper.pipeline.reads.READS), so editing any of those keys reruns it (the params
+    rerun trigger) and editing another key does not; ``names`` fill the paths' ``{name}``."""
+    return declared(entry, config, **names)
+
+
+def trained_expert(path):
+    """``path``, a file of the experts' chain (expert, selection, demonstrations), as this
+    study reads it: the nominal study's own file where it shares them, else this study's."""
+    return local(path) if SHARED_EXPERTS else path
+
+
+def trained_run(method, path):
+    """``path``, a file of a run of ``method``, as this study reads it (``trained_expert``)."""
+    return local(path) if method in SHARED_METHODS else path
 
 
 def seed_groups(seeds, per_job):
@@ -52,12 +71,25 @@ def group_label(seeds):
 
 def run_files(name, methods=METHODS, seeds=SEEDS):
     """File ``name`` of every run (``run_dir``), method-major as the scripts pair them."""
-    return [trained(f"{run_dir(m, s)}/{name}") for m in methods for s in seeds]
+    return [trained_run(m, f"{run_dir(m, s)}/{name}") for m in methods for s in seeds]
+
+
+def shares_evaluation(method):
+    """Whether this study reads the nominal evaluation of ``method``'s runs (or of the
+    experts, ``method`` "expert"): it shares those runs and evaluates as the nominal study."""
+    shared = SHARED_EXPERTS if method == "expert" else method in SHARED_METHODS
+    return SHARED_EVALUATION and shared
+
+
+def evaluated(method, path):
+    """``path``, a file of the evaluation of ``method``'s runs, as this study reads it: the
+    nominal study's own file where it shares that evaluation, else this study's."""
+    return local(path) if shares_evaluation(method) else path
 
 
 def eval_files(name, methods=METHODS, seeds=SEEDS):
     """File ``name`` of every run's evaluation (``eval_dir``), method-major."""
-    return [f"{eval_dir(m, s)}/{name}" for m in methods for s in seeds]
+    return [evaluated(m, f"{eval_dir(m, s)}/{name}") for m in methods for s in seeds]
 
 
 def expert_eval_files(name, replicates=EXPERT_SEEDS):
@@ -67,42 +99,23 @@ def expert_eval_files(name, replicates=EXPERT_SEEDS):
 
 def expert_files(name, replicates=EXPERT_SEEDS):
     """File ``name`` of every expert replicate's folder (``expert_dir``), e.g. selection.csv."""
-    return [trained(f"{expert_dir(k)}/{name}") for k in replicates]
+    return [trained_expert(f"{expert_dir(k)}/{name}") for k in replicates]
 
 
 def run_demos(method, seed):
     """The demonstration file run (method, seed) learns from, or None (IPPO): the optimal or
     sub-optimal file of expert replicate ``expert_of(seed, experts.seeds)``."""
     demos = config["methods"][method].get("demos")
-    return trained(demos_path(expert_of(seed, EXPERT_SEEDS), demos)) if demos else None
-
-# The config sections that define the environment (auvpaper.variants.ENVIRONMENT_SECTIONS).
-# Every rule that rolls the environment out takes them as params, so editing one of them in
-# config.yaml reruns it (Snakemake's params rerun trigger); the training chain takes them with
-# the one task it trains on (a layout seen only in evaluation does not retrain anything).
-ENVIRONMENT = environment_params(config)
-TRAINING_ENVIRONMENT = training_environment(config)
-
-# The training chain's rules (experts.smk, train.smk fill the list in as they define the rules):
-# a study variant that shares the nominal training (variants.smk) runs none of them and reads
-# their files in place (`trained`).
-TRAINING_RULES = []
+    return trained_expert(demos_path(expert_of(seed, EXPERT_SEEDS), demos)) if demos else None
 
 
-def load_study(module, study_config, prefix, exclude=()):
+def load_study(module, study_config, prefix):
     """workflow/study.smk again as module ``module`` with its own config and every path under
-    ``prefix``, its rules named ``{module}_{rule}`` (the rules in ``exclude`` left out):
-    `use rule * from module [exclude ...] as module_*`, written as the call the parser makes
-    of it, since the module's name is known only at run time (variants.smk, draws.smk)."""
+    ``prefix``, its rules named ``{module}_{rule}``: `use rule * from module as module_*`,
+    written as the call the parser makes of it, since the module's name is known only at run
+    time (variants.smk, draws.smk)."""
     workflow.module(module, snakefile="../study.smk", config=study_config, prefix=prefix)
-    workflow.userule(rules=["*"], from_module=module, exclude_rules=list(exclude),
-                     name_modifier=f"{module}_*")(None)
-
-
-def training_rule(name):
-    """Register rule ``name`` of the training chain; returns ``name``."""
-    TRAINING_RULES.append(name)
-    return name
+    workflow.userule(rules=["*"], from_module=module, name_modifier=f"{module}_*")(None)
 
 
 # The robustness sweeps (robustness.smk), checked with the config above.
@@ -111,53 +124,13 @@ ROBUSTNESS_WORLDS = ["nominal", *SWEEPS]  # the nominal world is shared by every
 SWEEP_LABELS = {name: axis_label(s) for name, s in STUDY_CONFIG.robustness.sweeps.items()}
 
 
-def robustness_world_params(wildcards):
-    """A world job's own config: its sweep (none for the nominal world), episodes and seed."""
-    r = config["robustness"]
-    return {"sweep": r["sweeps"].get(wildcards.world), "episodes": r["episodes"],
-            "seed": r["seed"]}
-
-
 # The generated-layout families (layouts.smk), checked with the config above.
 check_layouts(STUDY_CONFIG)
 LAYOUT_FAMILIES = list(config["layouts"]["families"])
 
 
-def layout_family_params(wildcards):
-    """A layout family job's own config: the shared layouts settings and its family's entry
-    only, so editing one family reruns that family's job (and the tables), not the others."""
-    lay = config["layouts"]
-    return {**{k: v for k, v in lay.items() if k != "families"},
-            "family": lay["families"][wildcards.family]}
-
-
 # The hypothesis levels of the dense-closure gap (mechanism.smk, docs/mechanism.md).
 MECHANISM_LEVELS = list(config["mechanism"]["levels"])
-
-
-def mechanism_level_params(wildcards):
-    """A level job's own config: its level's entry, the episodes and the seed, so that editing
-    one level reruns that level's job (and the table), not the others."""
-    m = config["mechanism"]
-    return {"level": m["levels"][wildcards.level], "episodes": m["episodes"], "seed": m["seed"]}
-
-
-RUN_BUDGET = {key: config["runs"][key] for key in ("episodes", "checkpoint_every")}
-
-
-def method_params(method):
-    """The config sections a run of ``method`` reads, by its kind (the rerun triggers)."""
-    m = config["methods"][method]
-    out = {"method": m, "training": config["training"], "networks": config["networks"],
-           "environment": TRAINING_ENVIRONMENT}
-    if m["kind"] in ("ippo", "magail"):
-        out["runs"] = RUN_BUDGET
-        out["ppo"] = config["ppo"][m["ppo"]]
-    if m["kind"] == "magail":
-        out["magail"] = config["magail"]
-    if m["kind"] == "bc":
-        out["bc"] = config["bc"]
-    return out
 
 
 # Every artifact the pipeline produces so far (rule all).
@@ -166,7 +139,7 @@ FINAL_OUTPUTS = [
     "figures/vehicle_calibration.png",
     "figures/scenarios.png",
     *expert_files("selection.csv"),
-    *[trained(demos_path(k, s)) for k in EXPERT_SEEDS for s in ("optimal", "suboptimal")],
+    *[trained_expert(demos_path(k, s)) for k in EXPERT_SEEDS for s in ("optimal", "suboptimal")],
     "results/summary/training.csv",
     "results/summary/experts.csv",
     "results/eval/summary.csv",

@@ -32,6 +32,7 @@ rule draws_table:
         md="results/draws/table.md",
     params:
         code=script_code("draws_table.py"),
+        reads=job_reads("draws_table"),
         draws=["nominal", *[f"draw{k}" for k in DRAWS]],
     log:
         "logs/draws_table.log",

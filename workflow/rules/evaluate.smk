@@ -8,7 +8,9 @@
 # not a rerun trigger: the seeds come from the output folders, not from params, and the inputs
 # are the final policies of all the method's seeds (the same set however the seeds are grouped).
 
-for _method in METHODS:
+# A study that shares a method's runs and their evaluation (common.smk, `evaluated`) defines
+# no evaluation rule of its own for them.
+for _method in [m for m in METHODS if not shares_evaluation(m)]:
     for _seeds in seed_groups(SEEDS, config["runs"]["seeds_per_job"]):
 
         rule:
@@ -23,10 +25,7 @@ for _method in METHODS:
             params:
                 code=script_code("evaluate_runs.py"),
                 name=_method,
-                evaluation=config["evaluation"],
-                tasks=EVAL_TASKS,
-                networks=config["networks"],
-                environment=ENVIRONMENT,
+                reads=job_reads("evaluate_runs"),
             log:
                 f"logs/eval/{_method}_{group_label(_seeds)}.log",
             benchmark:
@@ -41,32 +40,31 @@ for _method in METHODS:
                 "../scripts/evaluate_runs.py"
 
 
-rule evaluate_expert:
-    input:
-        snapshots=trained("results/experts/e{replicate}/train/snapshots.pt"),
-        selection=trained("results/experts/e{replicate}/selection.csv"),
-    output:
-        metrics=f"{eval_dir('expert', '{replicate}')}/metrics.csv",
-        traces=[f"{eval_dir('expert', '{replicate}')}/{task}.h5" for task in EVAL_TASKS],
-    params:
-        code=script_code("evaluate_expert.py"),
-        evaluation=config["evaluation"],
-        tasks=EVAL_TASKS,
-        networks=config["networks"],
-        environment=ENVIRONMENT,
-    wildcard_constraints:
-        replicate=r"\d+",
-    log:
-        "logs/eval/expert_e{replicate}.log",
-    benchmark:
-        "benchmarks/evaluate_expert/e{replicate}.tsv"
-    threads: 1
-    resources:
-        # measured: 440 MB peak, 5-15 s
-        mem_mb=1000,
-        runtime=5,
-    script:
-        "../scripts/evaluate_expert.py"
+if not shares_evaluation("expert"):  # else it reads the nominal experts' evaluation
+
+    rule evaluate_expert:
+        input:
+            snapshots=trained_expert("results/experts/e{replicate}/train/snapshots.pt"),
+            selection=trained_expert("results/experts/e{replicate}/selection.csv"),
+        output:
+            metrics=f"{eval_dir('expert', '{replicate}')}/metrics.csv",
+            traces=[f"{eval_dir('expert', '{replicate}')}/{task}.h5" for task in EVAL_TASKS],
+        params:
+            code=script_code("evaluate_expert.py"),
+            reads=job_reads("evaluate_expert"),
+        wildcard_constraints:
+            replicate=r"\d+",
+        log:
+            "logs/eval/expert_e{replicate}.log",
+        benchmark:
+            "benchmarks/evaluate_expert/e{replicate}.tsv"
+        threads: 1
+        resources:
+            # measured: 440 MB peak, 5-15 s
+            mem_mb=1000,
+            runtime=5,
+        script:
+            "../scripts/evaluate_expert.py"
 
 
 rule evaluation_summary:
@@ -77,8 +75,7 @@ rule evaluation_summary:
         summary="results/eval/summary.csv",
     params:
         code=script_code("evaluation_summary.py"),
-        methods=config["methods"],
-        expert_seeds=EXPERT_SEEDS,
+        reads=job_reads("evaluation_summary"),
     log:
         "logs/evaluation_summary.log",
     localrule: True
@@ -98,7 +95,7 @@ rule expert_summary:
         csv="results/summary/experts.csv",
     params:
         code=script_code("expert_summary.py"),
-        expert_seeds=EXPERT_SEEDS,
+        reads=job_reads("expert_summary"),
     log:
         "logs/expert_summary.log",
     localrule: True
@@ -119,10 +116,7 @@ rule delay_sweep:
         example="results/delay/example.csv",
     params:
         code=script_code("delay_sweep.py"),
-        delay_sweep=config["delay_sweep"],
-        seeds=SEEDS,
-        greedy=config["evaluation"]["greedy"],
-        environment=ENVIRONMENT,
+        reads=job_reads("delay_sweep"),
     log:
         "logs/delay_sweep.log",
     benchmark:

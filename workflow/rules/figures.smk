@@ -1,7 +1,6 @@
 # Figures and tables of the paper, drawn from the pipeline's files only.
 
 # The expert replicates' selection tables (results/experts/e{k}/selection.csv, experts.seeds).
-_REPLICATES = EXPERT_SEEDS
 _SELECTIONS = expert_files("selection.csv")
 
 
@@ -17,11 +16,7 @@ rule fig08:
         extra_pdf="figures/fig08_extra.pdf",
     params:
         code=script_code("fig08.py"),
-        methods=METHODS,
-        seeds=SEEDS,
-        roles=config["roles"],
-        method_settings=config["methods"],
-        claims=config["claims"],
+        reads=job_reads("fig08"),
     log:
         "logs/fig08.log",
     localrule: True
@@ -41,9 +36,7 @@ rule scores:
         pdf="figures/scores.pdf",
     params:
         code=script_code("scores.py"),
-        roles=config["roles"],
-        methods=config["methods"],
-        claims=config["claims"],
+        reads=job_reads("scores"),
     log:
         "logs/scores.log",
     localrule: True
@@ -63,10 +56,7 @@ rule table3:
         md="results/table3.md",
     params:
         code=script_code("table3.py"),
-        tasks=EVAL_TASKS,
-        roles=config["roles"],
-        methods=config["methods"],
-        claims=config["claims"],
+        reads=job_reads("table3"),
     log:
         "logs/table3.log",
     localrule: True
@@ -88,10 +78,7 @@ rule fig14:
         pdf="figures/fig14.pdf",
     params:
         code=script_code("fig14.py"),
-        method=config["delay_sweep"]["method"],
-        # only how C10's slope interval is computed (a claims threshold does not redraw it)
-        statistic=config["claims"]["statistic"],
-        bootstrap=config["claims"]["bootstrap"],
+        reads=job_reads("fig14"),
     log:
         "logs/fig14.log",
     localrule: True
@@ -116,11 +103,7 @@ rule claims:
         parts="results/claims_parts.csv",
     params:
         code=script_code("claims.py"),
-        roles=config["roles"],
-        methods=config["methods"],
-        claims=config["claims"],
-        expert_seeds=_REPLICATES,
-        delay_method=config["delay_sweep"]["method"],
+        reads=job_reads("claims"),
     log:
         "logs/claims.log",
     localrule: True
@@ -132,14 +115,18 @@ rule claims:
         "../scripts/claims.py"
 
 
+_IMITATION, _BASELINE = config["roles"]["imitation_optimal"], config["roles"]["baseline"]
+_FIRST_EXPERT = expert_of(SEEDS[0], EXPERT_SEEDS)
+
+
 rule fig_episodes:
     input:
-        imitation=[f"{eval_dir(config['roles']['imitation_optimal'], SEEDS[0])}/{task}.h5"
+        imitation=[evaluated(_IMITATION, f"{eval_dir(_IMITATION, SEEDS[0])}/{task}.h5")
                    for task in EVAL_TASKS],
-        baseline=[f"{eval_dir(config['roles']['baseline'], SEEDS[0])}/{task}.h5"
+        baseline=[evaluated(_BASELINE, f"{eval_dir(_BASELINE, SEEDS[0])}/{task}.h5")
                   for task in EVAL_TASKS],
         # the expert replicate the first seed's imitation run learnt from, on the same episode
-        expert=[f"{eval_dir('expert', expert_of(SEEDS[0], EXPERT_SEEDS))}/{task}.h5"
+        expert=[evaluated("expert", f"{eval_dir('expert', _FIRST_EXPERT)}/{task}.h5")
                 for task in EVAL_TASKS],
     output:
         fig09=report("figures/fig09.png", caption="../report/fig09.rst", category="Figures"),
@@ -154,10 +141,7 @@ rule fig_episodes:
         fig13_pdf="figures/fig13.pdf",
     params:
         code=script_code("fig_episodes.py"),
-        tasks=EVAL_TASKS,
-        roles=config["roles"],
-        methods=config["methods"],
-        environment=ENVIRONMENT,
+        reads=job_reads("fig_episodes"),
     log:
         "logs/fig_episodes.log",
     localrule: True
@@ -180,6 +164,7 @@ rule benchmarks_table:
         rules="results/benchmarks_per_rule.csv",
     params:
         code=script_code("benchmarks_table.py"),
+        reads=job_reads("benchmarks_table"),
     log:
         "logs/benchmarks_table.log",
     localrule: True

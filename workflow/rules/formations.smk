@@ -41,7 +41,7 @@ rule formations_comparison:
         code=script_code("formations_comparison.py"),
         names=[f.name for f in FORMATIONS],
         reasons=[f.reason for f in FORMATIONS],
-        bootstrap=config["claims"]["bootstrap"],
+        reads=job_reads("formations_comparison"),
         configs=[f.config for f in FORMATIONS],  # whose experts each trained run learned from
     log:
         "logs/formations_comparison.log",

@@ -14,10 +14,7 @@ rule layout_family:
         examples="results/layouts/examples/{family}.h5",
     params:
         code=script_code("layout_family.py"),
-        layouts=layout_family_params,
-        evaluation={k: config["evaluation"][k] for k in ("greedy",)},
-        networks=config["networks"],
-        environment=ENVIRONMENT,
+        reads=lambda w: job_reads("layout_family", family=w.family),
     wildcard_constraints:
         family="|".join(LAYOUT_FAMILIES),
     log:
@@ -43,11 +40,7 @@ rule layout_tables:
         answer_md="results/layouts/answer.md",
     params:
         code=script_code("layout_tables.py"),
-        layouts=config["layouts"],
-        bootstrap=config["claims"]["bootstrap"],
-        statistic=config["claims"]["statistic"],  # the degradation comparison, as the claims
-        roles=config["roles"],
-        environment=ENVIRONMENT,  # the opening widths (vehicle, termination, tasks)
+        reads=job_reads("layout_tables"),
     log:
         "logs/layout_tables.log",
     localrule: True
@@ -69,7 +62,7 @@ rule fig_layouts:
                         category="Figures"),
     params:
         code=script_code("fig_layouts.py"),
-        roles=config["roles"],
+        reads=job_reads("fig_layouts"),
     log:
         "logs/fig_layouts.log",
     localrule: True

@@ -13,10 +13,7 @@ rule mechanism_level:
         csv="results/mechanism/levels/{level}.csv",
     params:
         code=script_code("mechanism_level.py"),
-        level=mechanism_level_params,
-        greedy=config["evaluation"]["greedy"],
-        networks=config["networks"],
-        environment=ENVIRONMENT,
+        reads=lambda w: job_reads("mechanism_level", level=w.level),
     wildcard_constraints:
         level="|".join(MECHANISM_LEVELS),
     log:
@@ -42,10 +39,7 @@ rule mechanism_table:
                    category="Figures"),
     params:
         code=script_code("mechanism_table.py"),
-        mechanism={k: v for k, v in config["mechanism"].items() if k != "episodes"},
-        bootstrap=config["claims"]["bootstrap"],
-        roles=config["roles"],
-        seeds=SEEDS,
+        reads=job_reads("mechanism_table"),
     log:
         "logs/mechanism_table.log",
     localrule: True

@@ -14,10 +14,7 @@ rule robustness_world:
         csv="results/robustness/worlds/{world}.csv",
     params:
         code=script_code("robustness_world.py"),
-        world=robustness_world_params,
-        evaluation={k: config["evaluation"][k] for k in ("tasks", "greedy")},
-        networks=config["networks"],
-        environment=ENVIRONMENT,
+        reads=lambda w: job_reads("robustness_world", world=w.world),
     wildcard_constraints:
         world="|".join(ROBUSTNESS_WORLDS),
     log:
@@ -42,12 +39,7 @@ rule robustness_tables:
         degradation="results/robustness/degradation.csv",
     params:
         code=script_code("robustness_tables.py"),
-        robustness=config["robustness"],
-        bootstrap=config["claims"]["bootstrap"],
-        statistic=config["claims"]["statistic"],  # the degradation comparison, as the claims
-        roles=config["roles"],
-        calibration=config["calibration"],  # the turning radius of the vehicle sweeps
-        environment=ENVIRONMENT,
+        reads=job_reads("robustness_tables"),
     log:
         "logs/robustness_tables.log",
     benchmark:
@@ -70,6 +62,7 @@ rule fig_robustness:
         code=script_code("fig_robustness.py"),
         sweeps=SWEEPS,
         labels=SWEEP_LABELS,
+        reads=job_reads("fig_robustness"),
     log:
         "logs/fig_robustness.log",
     localrule: True

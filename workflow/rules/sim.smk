@@ -11,11 +11,7 @@ rule calibration:
         ),
     params:
         code=script_code("calibration.py"),
-        # the config sections the result depends on (a change reruns the rule)
-        sim=config["sim"],
-        vehicle=config["vehicle"],
-        actions=config["actions"],
-        calibration=config["calibration"],
+        reads=job_reads("calibration"),
     log:
         "logs/calibration.log",
     benchmark:
@@ -38,9 +34,7 @@ rule scenarios:
         ),
     params:
         code=script_code("scenarios.py"),
-        tasks=TASKS,
-        layouts=config["tasks"],
-        world=config["world"],
+        reads=job_reads("scenarios"),
     log:
         "logs/scenarios.log",
     threads: 1

@@ -9,7 +9,7 @@
 # diagnostics; auvpaper.rl.magail: the discriminator's); BC writes neither.
 RUN_TABLES = {"ippo": ["diagnostics"], "magail": ["diagnostics", "discriminator"], "bc": []}
 
-for _method in METHODS:
+for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: common.smk
     for _seeds in seed_groups(SEEDS, config["runs"]["seeds_per_job"]):
         _outputs = {"curves": run_files("curve.csv", [_method], _seeds),
                     "finals": run_files("final.pt", [_method], _seeds),
@@ -18,7 +18,7 @@ for _method in METHODS:
 
         rule:
             name:
-                training_rule(f"train_{_method}_{group_label(_seeds)}")
+                f"train_{_method}_{group_label(_seeds)}"
             input:
                 # the demonstrations of every seed of the method, not only of this group's: the
                 # set is then the same however the seeds are grouped (no rerun on regrouping)
@@ -28,7 +28,7 @@ for _method in METHODS:
             params:
                 code=script_code("train_run.py"),
                 name=_method,
-                **method_params(_method),
+                reads=job_reads(entry_of("train_run", config, _method), method=_method),
             log:
                 f"logs/train/{_method}_{group_label(_seeds)}.log",
             benchmark:
@@ -49,9 +49,7 @@ rule training_summary:
         summary="results/summary/training.csv",
     params:
         code=script_code("training_summary.py"),
-        methods=config["methods"],
-        seeds=SEEDS,
-        expert_seeds=EXPERT_SEEDS,
+        reads=job_reads("training_summary"),
     log:
         "logs/training_summary.log",
     localrule: True

@@ -2,25 +2,26 @@
 # simulator assumption, each a module of workflow/study.smk with its config merged from its file
 # and every path under results/variants/{name}/; then the verdict matrix over all studies.
 # `snakemake --cores 2 variants` runs them all, `variant_{name}` one; the default target runs
-# the nominal study only. A variant that changes only keys its training does not read
-# (auvpaper.variants.shares_training) runs none of the training rules: its jobs read the
-# nominal study's training files in place (common.smk, `trained`), so the nominal training
-# rules, their params and their files' mtimes decide when its evaluation reruns, and running the
-# variant changes no nominal file.
+# the nominal study only. A variant runs only the training jobs whose declared reads differ
+# from the nominal study's (auvpaper.variants.shared_training: the experts' chain, each
+# method's runs): for the others its jobs read the nominal study's files in place (common.smk,
+# `trained_expert`, `trained_run`), so the nominal training rules, their params and their
+# files' mtimes decide when its evaluation reruns, and running the variant changes no nominal
+# file.
 
-from auvpaper.variants import module_config, read_variants, shares_training, variant_prefix
+from auvpaper.variants import module_config, read_variants, shared_training, variant_prefix
 
 VARIANTS = read_variants(config["variants"], config)
-SHARED_TRAINING = [v.name for v in VARIANTS if shares_training(v, config)]
+SHARED_TRAINING = {v.name: shared_training(v.config, config) for v in VARIANTS}
 # what a variant's study is run for: its claims, Table 3 and what they rest on
 VARIANT_OUTPUTS = ["results/claims.csv", "results/claims_parts.csv", "results/table3.csv",
                    "results/calibration/vehicle.csv", "results/summary/experts.csv",
                    "figures/fig08.png"]
 
 for _variant in VARIANTS:
-    _shared = _variant.name in SHARED_TRAINING
-    load_study(f"variant_{_variant.name}", module_config(_variant, _shared),
-               variant_prefix(_variant.name), TRAINING_RULES if _shared else ())
+    load_study(f"variant_{_variant.name}",
+               module_config(_variant, SHARED_TRAINING[_variant.name]),
+               variant_prefix(_variant.name))
 
     rule:
         name:
@@ -45,11 +46,10 @@ rule claims_matrix:
         claims="results/variants/claims.csv",  # the nominal claims table with column robust
     params:
         code=script_code("claims_matrix.py"),
+        reads=job_reads("claims_matrix"),
         studies=["nominal", *[v.name for v in VARIANTS]],
         reasons=["the study as configured",
-                 *[v.reason + (" Shares the nominal training: its claims about learning are the "
-                               "nominal ones by construction." if v.name in SHARED_TRAINING
-                               else "") for v in VARIANTS]],
+                 *[v.reason + SHARED_TRAINING[v.name].reason() for v in VARIANTS]],
     log:
         "logs/claims_matrix.log",
     localrule: True

@@ -10,14 +10,13 @@ Outputs: ``csv`` (one row per claim), ``md``, ``parts`` (one row per claim part 
 
 import pandas as pd
 
-from auvpaper.config import from_dict
 from auvpaper.eval.claims import CLAIMS
 from auvpaper.eval.verdicts import Study, claims_tables
-from auvpaper.io import redirect_output, write_csv, write_text
+from auvpaper.io import write_csv, write_text
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.tables import claims_markdown
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     i, out = snakemake.input, snakemake.output
     selections = {k: pd.read_csv(f)
                   for k, f in zip(config.experts.seeds, i.selections, strict=True)}

@@ -8,11 +8,12 @@ order). Params: ``studies`` (names), ``reasons`` (why each study exists)."""
 import pandas as pd
 
 from auvpaper.eval.matrix import claims_with_robustness, verdict_matrix
-from auvpaper.io import redirect_output, write_csv
+from auvpaper.io import write_csv
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.matrix import plot_matrix
 from auvpaper.plots.tables import write_matrix, write_table3_studies
 
-with redirect_output(snakemake.log[0]):
+with job_config(snakemake):
     i, o, p = snakemake.input, snakemake.output, snakemake.params
     studies = list(p.studies)
     matrix = verdict_matrix({s: (pd.read_csv(c), pd.read_csv(q))

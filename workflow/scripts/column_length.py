@@ -4,15 +4,14 @@ every position (``auvpaper.eval.columns``)."""
 
 import torch
 
-from auvpaper.config import from_dict
 from auvpaper.eval.columns import evaluate_column
-from auvpaper.io import redirect_output, write_csv
+from auvpaper.io import write_csv
+from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.policy import load_policy
 from auvpaper.study import run_of
 
-with redirect_output(snakemake.log[0]):
+with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)
-    config = from_dict(snakemake.config, source="snakemake config")
     policies = {run_of(f): load_policy(config, f) for f in snakemake.input.finals}
     rows = evaluate_column(config, int(snakemake.wildcards.n), policies,
                            examples=snakemake.output.examples)

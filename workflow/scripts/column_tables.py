@@ -3,12 +3,10 @@ its bootstrap CI, and the tracking error's slope down the column (``auvpaper.eva
 
 import pandas as pd
 
-from auvpaper.config import from_dict
 from auvpaper.eval.columns import write_tables
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     rows = pd.concat([pd.read_csv(f) for f in snakemake.input.lengths], ignore_index=True)
     table, slopes = write_tables(config, rows, snakemake.output.table, snakemake.output.slopes)
     print(table[table.task == "all"].to_string())

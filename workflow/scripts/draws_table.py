@@ -6,11 +6,11 @@ Inputs: ``table3``, ``claims``, ``parts``: one file per draw, nominal first (par
 import pandas as pd
 
 from auvpaper.eval.draws import compare_draws
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.tables import write_draws
 from auvpaper.provenance import cpu_name
 
-with redirect_output(snakemake.log[0]):
+with job_config(snakemake):
     i, o, names = snakemake.input, snakemake.output, list(snakemake.params.draws)
     tables = {n: pd.read_csv(t) for n, t in zip(names, i.table3, strict=True)}
     claims = {n: (pd.read_csv(c), pd.read_csv(p))

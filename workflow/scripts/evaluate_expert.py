@@ -3,14 +3,12 @@ task."""
 
 import torch
 
-from auvpaper.config import from_dict
 from auvpaper.eval.evaluate import evaluate
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.experts import load_snapshots, pair_model, read_selection
 
-with redirect_output(snakemake.log[0]):
+with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)
-    config = from_dict(snakemake.config, source="snakemake config")
     choice = read_selection(snakemake.input.selection)["optimal"]
     model = pair_model(config, load_snapshots(snakemake.input.snapshots, config),
                        *choice.episodes)

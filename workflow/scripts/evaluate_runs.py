@@ -9,14 +9,12 @@ from evaluation.seed, not from the process)."""
 
 import torch
 
-from auvpaper.config import from_dict
 from auvpaper.eval.evaluate import evaluate, group_runs
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.policy import load_policy
 
-with redirect_output(snakemake.log[0]):
+with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)
-    config = from_dict(snakemake.config, source="snakemake config")
     p, out = snakemake.params, snakemake.output
     tasks = config.evaluation.tasks
     for run in group_runs(snakemake.input.finals, out.metrics, out.traces, tasks):

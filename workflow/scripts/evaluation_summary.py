@@ -1,12 +1,10 @@
 """Rule evaluation_summary: every metrics table in one (results/eval/summary.csv), with the
 expert replicate each run learnt from (``auvpaper.eval.evaluate.write_evaluation_summary``)."""
 
-from auvpaper.config import from_dict
 from auvpaper.eval.evaluate import write_evaluation_summary
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     metrics = [*snakemake.input.runs, *snakemake.input.experts]
     frame = write_evaluation_summary(config, metrics, snakemake.output.summary)
     print(frame.groupby(["method", "task"])["success_rate"].mean())

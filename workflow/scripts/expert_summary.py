@@ -3,12 +3,10 @@
 Inputs: ``selections`` (every replicate's selection.csv) and ``metrics`` (its evaluation
 metrics.csv), both in experts.seeds order."""
 
-from auvpaper.config import from_dict
 from auvpaper.eval.experts import write_expert_table
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     i, seeds = snakemake.input, config.experts.seeds
     table = write_expert_table(dict(zip(seeds, i.selections, strict=True)),
                                dict(zip(seeds, i.metrics, strict=True)),

@@ -2,13 +2,11 @@
 
 import torch
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.experts import export, read_selection
 
-with redirect_output(snakemake.log[0]):
+with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)
-    config = from_dict(snakemake.config, source="snakemake config")
     choice = read_selection(snakemake.input.selection)[snakemake.wildcards.selection]
     summary = export(config, snakemake.input.snapshots, choice, snakemake.output.demos)
     print(choice, summary)

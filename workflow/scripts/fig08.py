@@ -7,13 +7,11 @@ seed), ``selections`` (every expert replicate's selection.csv). Config: ``roles`
 
 import pandas as pd
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.learning_curves import plot_learning_curves
 from auvpaper.study import run_of, run_replicates
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     i, out = snakemake.input, snakemake.output
     roles, settings = config.roles, config.claims.bootstrap
     curves = {run_of(f): pd.read_csv(f) for f in i.curves}

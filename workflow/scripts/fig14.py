@@ -7,13 +7,11 @@ slopes' interval, as the claims compute it).
 
 import pandas as pd
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.delay import plot_delay
 from auvpaper.study import run_replicates
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     i, claims = snakemake.input, config.claims
     frames = [pd.read_csv(f) for f in (i.example, i.steps, i.episodes)]
     for path in snakemake.output:

@@ -3,13 +3,11 @@ column's trajectories in the continuous and dense-closure tasks, for the compare
 
 import pandas as pd
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.columns import plot_column_trajectories, plot_columns
 from auvpaper.plots.episodes import read_examples
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     plot_columns(pd.read_csv(snakemake.input.table), snakemake.output.png)
     roles = config.roles
     methods = [roles.imitation_optimal, roles.baseline]

@@ -7,12 +7,10 @@ traces, same order). Config: ``evaluation.tasks``, ``roles``; the environment se
 obstacles drawn in Fig 10 and 12).
 """
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.episodes import episode_trace, plot_time_series, plot_trajectories
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     i, out, roles = snakemake.input, snakemake.output, config.roles
     period = config.sim.control_period_s
     files = {name: dict(zip(config.evaluation.tasks, i[key], strict=True))

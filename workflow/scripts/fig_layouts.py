@@ -5,13 +5,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.episodes import read_examples
 from auvpaper.plots.layouts import plot_layout_examples, plot_layouts
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     plot_layouts({Path(f).stem: pd.read_csv(f) for f in snakemake.input.tables},
                  snakemake.output.png)
     examples = [e for f in snakemake.input.examples for e in read_examples(f)]

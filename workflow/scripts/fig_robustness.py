@@ -4,13 +4,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.robustness import plot_robustness
 from auvpaper.sweeps import axis_label
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     sweeps = config.robustness.sweeps
     tables = {Path(f).stem: pd.read_csv(f) for f in snakemake.input.tables}
     plot_robustness({name: tables[name] for name in sweeps},

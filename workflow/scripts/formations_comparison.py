@@ -7,11 +7,11 @@ import pandas as pd
 
 from auvpaper.config import from_dict
 from auvpaper.eval.columns import compare_trained
-from auvpaper.io import redirect_output, write_csv
+from auvpaper.io import write_csv
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.tables import formations_markdown
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     frames = []
     for name, zero, trained, own in zip(snakemake.params.names, snakemake.input.zero_shot,
                                         snakemake.input.trained, snakemake.params.configs,

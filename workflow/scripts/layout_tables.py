@@ -5,12 +5,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvpaper.config import from_dict
 from auvpaper.eval.layouts import write_tables
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     rows = pd.concat([pd.read_csv(f) for f in snakemake.input.rows], ignore_index=True)
     outputs = {Path(f).stem: f for f in snakemake.output.tables}
     write_tables(config, rows, outputs, snakemake.output.degradation, snakemake.output.answer,

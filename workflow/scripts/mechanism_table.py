@@ -6,13 +6,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvpaper.config import from_dict
 from auvpaper.eval.mechanism import write_tables
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.mechanism import plot_mechanism
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     rows = pd.concat([pd.read_csv(f) for f in snakemake.input.rows], ignore_index=True)
     o = snakemake.output
     table = write_tables(config, rows, o.table, o.table_md, o.methods)

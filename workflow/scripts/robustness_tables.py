@@ -6,12 +6,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvpaper.config import from_dict
 from auvpaper.eval.robustness import degradation, write_tables
-from auvpaper.io import redirect_output, write_csv
+from auvpaper.io import write_csv
+from auvpaper.pipeline.reads import job_config
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     worlds = {Path(f).stem: pd.read_csv(f) for f in snakemake.input.worlds}
     outputs = {Path(f).stem: f for f in snakemake.output.tables}
     write_tables(config, worlds, outputs, snakemake.output.summary)

@@ -4,15 +4,13 @@ sweeps (wildcard world: nominal, or a sweep's other values)."""
 
 import torch
 
-from auvpaper.config import from_dict
 from auvpaper.eval.robustness import run_world
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.policy import load_policy
 from auvpaper.study import run_of
 
-with redirect_output(snakemake.log[0]):
+with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)
-    config = from_dict(snakemake.config, source="snakemake config")
     policies = {run_of(f): load_policy(config, f) for f in snakemake.input.finals}
     frame = run_world(config, snakemake.wildcards.world, policies,
                       snakemake.output.csv)

@@ -1,10 +1,8 @@
 """Rule scenarios: the task layouts to scale -> figure."""
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.scenarios import plot_scenarios
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     plot_scenarios(config, list(config.tasks), snakemake.output.figure)
     print("drew", list(config.tasks))

@@ -6,12 +6,10 @@ Input: ``training`` (results/summary/training.csv). Config: ``roles``, ``methods
 
 import pandas as pd
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.scores import plot_scores
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     claims = config.claims
     training = pd.read_csv(snakemake.input.training)
     methods = [m for m in config.methods if m in set(training.method)]

@@ -2,13 +2,11 @@
 
 import torch
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.experts import select
 
-with redirect_output(snakemake.log[0]):
+with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)
-    config = from_dict(snakemake.config, source="snakemake config")
     choices = select(config, snakemake.input.snapshots,
                      snakemake.output.selection, snakemake.output.candidates)
     for choice in choices.values():

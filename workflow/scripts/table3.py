@@ -6,12 +6,10 @@ Input: ``evaluation`` (results/eval/summary.csv). Config: ``evaluation.tasks``, 
 
 import pandas as pd
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.tables import table3, write_table3
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     table = table3(pd.read_csv(snakemake.input.evaluation), list(config.evaluation.tasks),
                    config.roles, config.claims.bootstrap)
     write_table3(table, snakemake.output.csv, snakemake.output.md)

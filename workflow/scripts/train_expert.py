@@ -4,13 +4,11 @@ read from that folder, output.curves)."""
 
 from pathlib import Path
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.train import RunSpec, train_group
 from auvpaper.study import replicate_of_dir
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     e = config.experts
     out_dirs = [Path(c).parent for c in snakemake.output.curves]
     seeds = [replicate_of_dir(d) for d in out_dirs]

@@ -6,12 +6,10 @@ regrouping the seeds changes no param); input.demos: the demonstration files of 
 seeds (none for IPPO), among which each seed finds its expert replicate's
 (``auvpaper.rl.runs.train_outputs``)."""
 
-from auvpaper.config import from_dict
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.runs import train_outputs
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     name = snakemake.params.name
     curves = train_outputs(config, name, snakemake.output.curves, snakemake.input.demos,
                            threads=snakemake.threads)

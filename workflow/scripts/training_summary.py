@@ -4,11 +4,9 @@ Inputs: ``curves`` (curve.csv of every run, each in its run folder), ``selection
 (selection.csv of every expert replicate, in experts.seeds order); the package's
 ``auvpaper.eval.summary.write_training_summary`` says how runs are normalised."""
 
-from auvpaper.config import from_dict
 from auvpaper.eval.summary import write_training_summary
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 
-with redirect_output(snakemake.log[0]):
-    config = from_dict(snakemake.config, source="snakemake config")
+with job_config(snakemake) as config:
     i = snakemake.input
     print(write_training_summary(config, i.curves, i.selections, snakemake.output.summary))

@@ -18,7 +18,7 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-from auvpaper.config import Config, ConfigError, deep_merge, from_dict
+from auvpaper.config import ENVIRONMENT_SECTIONS, Config, ConfigError, deep_merge, from_dict
 from auvpaper.env.equations import REASON_NAMES
 from auvpaper.eval.routes import ROUTES, classify_route
 from auvpaper.eval.stats import difference, estimate
@@ -28,7 +28,6 @@ from auvpaper.io import write_csv, write_text
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode
 from auvpaper.study import run_replicates
-from auvpaper.variants import ENVIRONMENT_SECTIONS
 
 TASK = "dense_closure"
 # what an evaluation-only level may change: the world and the evaluation, nothing the training

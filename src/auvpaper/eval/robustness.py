@@ -93,7 +93,9 @@ def run_world(config: Config, name: str, policies: Mapping[tuple[str, int], Acto
               path: str | os.PathLike) -> pd.DataFrame:
     """Evaluate world ``name`` (``NOMINAL`` or a sweep: each of its non-nominal values) on the
     evaluation tasks; write one row per value, run and task to ``path`` and return them."""
-    r, ev = check_sweeps(config).robustness, config.evaluation
+    if name != NOMINAL:
+        check_sweeps(config, name)
+    r, ev = config.robustness, config.evaluation
     values = [None] if name == NOMINAL else world_values(config, name)
     frames = []
     for value in values:

@@ -34,7 +34,7 @@ import pandas as pd
 import torch
 
 from auvpaper import __version__
-from auvpaper.config import AGENTS, Config, PPOSettings
+from auvpaper.config import AGENTS, TRAINING_TASK, Config, PPOSettings
 from auvpaper.env.batch import FormationBatch
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
@@ -66,7 +66,7 @@ class RunSpec:
     ppo: PPOSettings
     episodes: int
     checkpoint_every: int
-    task: str = "original"
+    task: str = TRAINING_TASK
 
 
 @dataclass

@@ -251,11 +251,13 @@ def family_layouts(config: Config, family: str, starts: np.ndarray) -> list[Layo
 # ------------------------------------------------------------------ config checks
 
 
-def check_layouts(config: Config) -> Config:
+def check_layouts(config: Config, family: str | None = None) -> Config:
     """Refuse a layouts section that cannot give passable layouts of what it says: values not
     increasing, a route region outside the area or not ahead of the starts, walls with holes
     a vehicle passes, openings narrower than the channel, a dense-closure template task without
-    a ring. The error names the config key and the config's source. Returns ``config``."""
+    a ring. The error names the config key and the config's source. With ``family``, the
+    shared keys and that family's entry only (a job of one family reads no other). Returns
+    ``config``."""
     lay, source = config.layouts, config.source
     w, t = config.world, config.termination
     channel = channel_width(config)
@@ -272,7 +274,8 @@ def check_layouts(config: Config) -> Config:
              "termination.leader_route_max")
     if lay.wall_spacing - 2 * lay.cylinder_radius >= 2 * t.obstacle_min + channel:
         fail("wall_spacing", lay.wall_spacing, "leaves holes in a wall wide enough to pass")
-    for name, fam in lay.families.items():
+    checked = lay.families.items() if family is None else [(family, lay.families[family])]
+    for name, fam in checked:
         key = f"families.{name}.values"
         values = list(fam.values)
         if any(b <= a for a, b in zip(values, values[1:], strict=False)):

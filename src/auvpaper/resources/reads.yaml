@@ -1,0 +1,77 @@
+# What each job reads of the configuration (auvpaper.pipeline.reads; docs/pipeline.md, "Rerun
+# triggers"). A rule takes its entry, resolved against the config, as its param `reads`: an
+# edit of a key listed here reruns the rule, an edit of any other key does not. The table is
+# data, not code: editing it changes the params of the rules whose entries change, not the
+# code digest of every rule. With AUVPAPER_CHECK_READS=1 a job that reads a key its entry
+# does not list fails, naming the key and the line that read it (the test suite sets it).
+#
+# A path is dotted (`runs.episodes`; a section alone means all of it); `{name}` is filled from
+# the rule (`methods.{method}`); `[key.path]` is the name held at that config path
+# (`ppo[experts.ppo]` is `ppo.expert` when experts.ppo is `expert`); a trailing `?` lets the
+# path be absent. `@group` stands for the paths of a group below; `@environment` is the
+# sections that define the environment (auvpaper.config.ENVIRONMENT_SECTIONS) and
+# `@training_environment` the same with the one task the training chain sees.
+
+groups:
+  expert_training: [experts.ppo, experts.episodes, experts.checkpoint_every]
+  run: ["@training_environment", "methods.{method}", training, networks]
+  ppo_run: ["@run", runs.episodes, runs.checkpoint_every, "ppo[methods.{method}.ppo]"]
+  tables: [roles, methods, claims]
+  # which expert replicate each run learned from (auvpaper.study.run_replicates)
+  replicates: [experts.seeds, methods]
+  agents: [formation.followers]  # the agents of the formation (Config.agents)
+
+entries:
+  # the vehicle and the scenarios (sim.smk)
+  calibration: [sim, vehicle, actions, calibration]
+  scenarios: [tasks, world, formation]
+  # the training chain (experts.smk, train.smk)
+  train_expert: ["@training_environment", "@expert_training", "ppo[experts.ppo]", training,
+                 networks]
+  select_experts: ["@training_environment", experts.select_episodes, experts.select_seed,
+                   experts.pair_candidates, experts.greedy, experts.targets, networks]
+  export_demos: ["@training_environment", demos, experts.greedy, networks]
+  "train_run:ippo": ["@ppo_run"]
+  # an imitation run learns from the demonstrations of its expert replicate (study.expert_of)
+  "train_run:magail": ["@ppo_run", magail, experts.seeds]
+  "train_run:bc": ["@run", bc, experts.seeds]
+  training_summary: [methods, runs.seeds, experts.seeds, "@agents"]
+  # evaluation (evaluate.smk)
+  evaluate_runs: ["@environment", evaluation, networks]
+  evaluate_expert: ["@environment", evaluation, networks]
+  evaluation_summary: [methods, experts.seeds]
+  expert_summary: [experts.seeds, "@agents"]
+  delay_sweep: ["@environment", delay_sweep, runs.seeds, evaluation.greedy, networks]
+  # figures and tables (figures.smk)
+  fig08: ["@tables", "@replicates", runs.seeds, "@agents"]
+  scores: ["@tables"]
+  table3: ["@tables", evaluation.tasks]
+  fig14: [delay_sweep.method, claims.statistic, claims.bootstrap, experts.seeds,
+          "methods[delay_sweep.method].kind"]
+  claims: ["@tables", experts.seeds, delay_sweep.method]
+  fig_episodes: ["@environment", roles, methods, evaluation.tasks]
+  benchmarks_table: []
+  # robustness, columns, layouts, mechanism
+  robustness_world: ["@environment", "robustness.sweeps.{world}?", robustness.episodes,
+                     robustness.seed, evaluation.tasks, evaluation.greedy, networks]
+  robustness_tables: ["@environment", robustness, claims.bootstrap, claims.statistic, roles,
+                      calibration, evaluation.tasks, "@replicates"]
+  fig_robustness: [robustness.sweeps]
+  column_length: ["@environment", columns.episodes, columns.seed, evaluation.tasks,
+                  evaluation.greedy, networks]
+  column_tables: [claims.bootstrap, evaluation.tasks, "@replicates"]
+  fig_columns: [roles, tasks, world, "@agents"]  # the example trajectories' scenes
+  layout_family: ["@environment", layouts.per_level, layouts.episodes, layouts.seed,
+                  layouts.region_x, layouts.corridor, layouts.margin, layouts.start_clearance,
+                  layouts.cylinder_radius, layouts.wall_spacing, layouts.max_draws,
+                  "layouts.families.{family}", evaluation.greedy, networks]
+  layout_tables: ["@environment", layouts, claims.bootstrap, claims.statistic, roles,
+                  "@replicates"]
+  fig_layouts: [roles, world, "@agents"]  # the example layouts' scenes
+  mechanism_level: ["@environment", "mechanism.levels.{level}", mechanism.episodes,
+                    mechanism.seed, evaluation.greedy, networks]
+  mechanism_table: [mechanism, claims.bootstrap, roles, runs.seeds, "@replicates"]
+  # across studies (variants.smk, formations.smk, draws.smk)
+  claims_matrix: []
+  formations_comparison: [claims.bootstrap, "@replicates"]
+  draws_table: []
