@@ -412,4 +412,12 @@ mechanism:                   # where the paper's 43 % could come from (docs/mech
     obstacle_min_3m:         # another: an obstacle closer than 3 m fails (ours 2 m)
       what: obstacle failure distance 3 m instead of 2 m
       changes: {termination: {obstacle_min: 3.0}}
+  retrained:                 # a study each (results/mechanism/studies/{name}/): it retrains what
+                             # its overlay changes (here the MAGAIL runs) and shares the rest
+    reward_negative:         # log D <= 0: every step alive costs (the survival bonus reversed)
+      what: "MAGAIL's reward log D (negative) instead of -log(1 - D)"
+      changes: {magail: {reward_form: negative}}
+    reward_logit:            # log D - log(1 - D): sign-neutral (AIRL's form)
+      what: "MAGAIL's reward log D - log(1 - D) (sign-neutral)"
+      changes: {magail: {reward_form: logit}}
 

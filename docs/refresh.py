@@ -294,6 +294,9 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
     if mechanism:
         blocks["mechanism"] = (f"On {cpu_of(run)} (`results/mechanism/table.md`):\n\n"
                                + (run / "results/mechanism/table.md").read_text())
+        blocks["mechanism_claims"] = (
+            f"On {cpu_of(run)} (`results/mechanism/claims_matrix.md`):\n\n"
+            + (run / "results/mechanism/claims_matrix.md").read_text())
     for name, text in blocks.items():  # each block lives in one page: the README or a docs page
         holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
         if len(holders) != 1:

@@ -10,7 +10,7 @@ import torch
 from auvpaper.config import ConfigError, from_dict, load_config
 from auvpaper.eval import mechanism as mech
 from auvpaper.rl.policy import build_policy
-from conftest import CI_CONFIG
+from conftest import CI_CONFIG, Processes, background, target_on_ci_copy
 
 
 @pytest.fixture(scope="module")
@@ -44,8 +44,10 @@ def test_levels_tables_and_figure_on_random_policies(ci, tmp_path):
     policies = {(m, s): build_policy(ci, generator=torch.Generator().manual_seed(10 * s + k))
                 for k, m in enumerate((roles.imitation_optimal, roles.baseline))
                 for s in ci.runs.seeds}
-    rows = mech.run_levels(ci, policies, tmp_path / "rows.csv", ["nominal", "openings_1"])
-    assert set(rows.level) == {"nominal", "openings_1"} and len(rows) == 2 * len(policies)
+    rows = mech.run_levels(ci, policies, tmp_path / "rows.csv",
+                           ["nominal", "openings_1", "reward_negative"])
+    assert set(rows.level) == {"nominal", "openings_1", "reward_negative"}
+    assert len(rows) == 3 * len(policies)
     assert pd.read_csv(tmp_path / "rows.csv").shape == rows.shape
     routes = rows[[f"route_{r}" for r in mech.ROUTES]].sum(axis=1)
     assert (routes.round(9) == 1.0).all()  # every episode has exactly one route
@@ -55,16 +57,73 @@ def test_levels_tables_and_figure_on_random_policies(ci, tmp_path):
     data = copy.deepcopy(ci.merged)
     data["mechanism"]["levels"] = {k: v for k, v in data["mechanism"]["levels"].items()
                                    if k in ("nominal", "openings_1")}
+    data["mechanism"]["retrained"] = {k: v for k, v in data["mechanism"]["retrained"].items()
+                                      if k == "reward_negative"}
     ci_two = from_dict(data)
     table = mech.write_tables(ci_two, rows, tmp_path / "t.csv", tmp_path / "t.md",
                               tmp_path / "m.csv")
-    assert table.level.tolist() == ["nominal", "openings_1"]
+    assert table.level.tolist() == ["nominal", "openings_1", "reward_negative"]
+    assert table.retrained.tolist() == [False, False, True]
     assert table.reproduces.dtype == bool
     nominal = rows[(rows.level == "nominal") & (rows.method == roles.baseline)]
     assert table.ippo.iloc[0] == pytest.approx(nominal.success_rate.mean())
     text = (tmp_path / "t.md").read_text()
     assert "| nominal | the world as configured |" in text and "53 points" in text
+    assert "| reward_negative (retrained) |" in text
     from auvpaper.plots.mechanism import plot_mechanism
 
     plot_mechanism(ci_two, table, tmp_path / "mechanism.png")
     assert (tmp_path / "mechanism.png").stat().st_size > 10_000
+
+
+def test_a_retrained_level_is_a_study_that_changes_the_training_only(ci):
+    """A retrained level trains what its overlay changes (MAGAIL's reward form: the MAGAIL
+    runs) and shares the nominal experts, the other runs and their evaluation; it may not
+    change the world, the evaluation or the seeds, nor take an evaluation-only level's name."""
+    from auvpaper.variants import retrained_variants, shared_training
+
+    studies = retrained_variants(ci.merged)
+    assert [v.name for v in studies] == ["reward_negative", "reward_logit"]
+    assert [v.config["magail"]["reward_form"] for v in studies] == ["negative", "logit"]
+    shared = shared_training(studies[0].config, ci.merged)
+    assert shared.experts and shared.evaluation
+    assert set(shared.methods) == {"ippo", "ippo_tuned", "bc"}
+    assert mech.level_config(ci, "reward_negative") is ci  # it plays the nominal world
+    for name, changes, message in [
+            ("bad", {"world": {"x_goal": 100.0}}, r"bad.changes: \['world'\] may not change"),
+            ("bad", {"runs": {"seeds": [1]}}, r"bad.changes: \['runs.seeds'\] may not change"),
+            ("greedy", {"bc": {"epochs": 3}}, r"mechanism.retrained.greedy: the name")]:
+        data = copy.deepcopy(ci.merged)
+        data["mechanism"]["retrained"] = {name: {"what": "x", "changes": changes}}
+        with pytest.raises(ConfigError, match=message):
+            retrained_variants(data)
+
+
+@background("mechanism_run")
+def run_mechanism(folder, procs: Processes, earlier: dict):
+    """`snakemake mechanism` on a copy of the finished CI run (its nominal study unchanged)."""
+    return target_on_ci_copy("mechanism", folder, procs, earlier["ci_run"].result())
+
+
+@pytest.fixture(scope="session")
+def mechanism_run(_background):
+    return _background["mechanism_run"].result()
+
+
+def test_the_mechanism_target_runs_every_level_and_retrains_only_magail(mechanism_run, ci):
+    table = pd.read_csv(mechanism_run / "results/mechanism/table.csv")
+    assert table.level.tolist() == [*ci.mechanism.levels, *ci.mechanism.retrained]
+    assert table.retrained.tolist() == [False] * len(ci.mechanism.levels) + [True] * 2
+    study = mechanism_run / "results/mechanism/studies/reward_negative"
+    assert sorted(p.name for p in (study / "results/runs").iterdir()) == [
+        "magail_optimal", "magail_suboptimal", "magail_uniform"]
+    for shared in ("results/experts", "results/demos", "results/eval/ippo"):
+        assert not (study / shared).exists(), shared
+    matrix = pd.read_csv(mechanism_run / "results/mechanism/claims_matrix.csv")
+    assert list(matrix.claim) == [f"C{i}" for i in range(1, 12)]
+    assert {"nominal_verdict", "reward_negative_verdict", "reward_logit_verdict"} <= set(
+        matrix.columns)
+    text = (mechanism_run / "results/mechanism/claims_matrix.md").read_text()
+    assert "Shares the nominal experts and demonstrations and runs of ippo, ippo_tuned, bc" \
+        in text
+    assert (mechanism_run / "figures/mechanism.png").stat().st_size > 10_000

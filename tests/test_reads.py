@@ -68,7 +68,7 @@ def test_every_scripted_rule_takes_its_reads_param():
             assert re.search(r"reads=(job_reads\(|lambda w: job_reads\()", match.group(2)), \
                 f"{smk.name}: the rule of {match.group(1)}.py takes no reads param"
             rules += 1
-    assert rules == len(list(SCRIPTS.glob("*.py")))  # one rule (or rule loop) per script
+    assert rules >= len(list(SCRIPTS.glob("*.py")))  # a rule (or rule loop) per script at least
 
 
 def test_the_recorder_sees_leaves_entries_names_and_derived_configs(config):

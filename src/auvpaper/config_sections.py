@@ -546,6 +546,8 @@ class MechanismConfig:
     episodes: int  # dense-closure episodes per run and level
     seed: int  # rollout seed: the same episodes at every level
     levels: dict[str, MechanismLevel]
+    # retrained levels: an overlay of the training, a study of its own that shares the rest
+    retrained: dict[str, MechanismLevel] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

@@ -139,6 +139,13 @@ def read_variant(path: str | Path, base: dict[str, Any], key: str = "variants") 
     if not isinstance(overlay, dict):
         raise ConfigError(f"{where}: must be a mapping of config keys, got "
                           f"{type(overlay).__name__}")
+    return overlay_variant(name, where, first.lstrip("# ").strip(), overlay, base, str(path))
+
+
+def overlay_variant(name: str, where: str, reason: str, overlay: dict[str, Any],
+                    base: dict[str, Any], path: str = "") -> Variant:
+    """The study ``overlay`` merged over the config ``base`` makes (a variant file's, or a
+    retrained mechanism level's); errors name ``where``."""
     for own in ("variants", "formations"):
         if own in overlay:
             raise ConfigError(f"{where}: a variant cannot list {own} of its own")
@@ -150,7 +157,7 @@ def read_variant(path: str | Path, base: dict[str, Any], key: str = "variants") 
     if "sweeps" not in overlay.get("robustness", {}):
         merged["robustness"]["sweeps"] = {}
     from_dict(merged, source=where)  # the schema and the cross-field checks, naming the file
-    return Variant(name, str(path), first.lstrip("# ").strip(), merged)
+    return Variant(name, path or where, reason, merged)
 
 
 def read_variants(paths: list[str], base: dict[str, Any], key: str = "variants"
@@ -182,6 +189,41 @@ def formation_length(formation: Variant, zero_shot: list[int]) -> int:
                           f"followers, but the zero-shot columns (config key columns.followers) "
                           f"are {list(zero_shot)}: add {n} there to compare the two")
     return n
+
+
+MECHANISM_PREFIX = "results/mechanism/studies"
+# what a retrained level may not change: the world and the evaluation (its policies are played
+# in the nominal world, beside the nominal ones) and the seeds (the same runs, retrained)
+RETRAINED_FIXED = ("sim", "vehicle", "current", "sensors", "world", "formation", "tasks",
+                   "actions", "rewards", "termination", "tracking_error", "observation_scale",
+                   "evaluation", "variants", "formations", "draws", "mechanism")
+
+
+def mechanism_prefix(name: str) -> str:
+    """The folder the study of retrained mechanism level ``name`` writes into."""
+    return f"{MECHANISM_PREFIX}/{name}"
+
+
+def retrained_variants(base: dict[str, Any]) -> list[Variant]:
+    """The studies of the retrained mechanism levels (config ``mechanism.retrained``): each
+    level's ``changes`` merged over ``base``; an overlay of the world, the evaluation or the
+    seeds, or a name an evaluation-only level also has, is an error naming the level."""
+    m = base["mechanism"]
+    out = []
+    for name, level in m.get("retrained", {}).items():
+        where = f"config key mechanism.retrained.{name}"
+        if not NAME.fullmatch(name) or name in m["levels"]:
+            raise ConfigError(f"{where}: the name must be lower-case letters, digits and _ "
+                              "(it names rules) and differ from every mechanism.levels name")
+        changes = level["changes"]
+        fixed = sorted(set(changes) & set(RETRAINED_FIXED))
+        seeds = [k for k in ("runs", "experts") if "seeds" in changes.get(k, {})]
+        if fixed or seeds:
+            raise ConfigError(f"{where}.changes: {fixed + [f'{k}.seeds' for k in seeds]} may "
+                              "not change: a retrained level changes the training only, its "
+                              "seeds are the nominal ones and it plays in the nominal world")
+        out.append(overlay_variant(name, where, level["what"], changes, base))
+    return out
 
 
 DRAWS_PREFIX = "results/draws"

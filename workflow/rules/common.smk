@@ -133,6 +133,13 @@ LAYOUT_FAMILIES = list(config["layouts"]["families"])
 MECHANISM_LEVELS = list(config["mechanism"]["levels"])
 
 
+def study_finals(prefix, shared):
+    """The final policies of another study under ``prefix`` (a retrained mechanism level),
+    method-major: its own runs, or the nominal ones it shares (``shared``, a SharedTraining)."""
+    return [f"{run_dir(m, s)}/final.pt" if m in shared.methods
+            else f"{prefix}/{run_dir(m, s)}/final.pt" for m in METHODS for s in SEEDS]
+
+
 # Every artifact the pipeline produces so far (rule all).
 FINAL_OUTPUTS = [
     "results/calibration/vehicle.csv",

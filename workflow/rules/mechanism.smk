@@ -1,10 +1,27 @@
 # Where the paper's 43 % could come from (config mechanism, docs/mechanism.md; SPEC §13): every
 # method's final policies (all seeds) in the dense closure under hypothesis levels, a job per
 # level, then the gap table judged by the rule fixed before any level ran. Not in the default
-# run: `snakemake --cores 2 mechanism`. The levels change the world or the evaluation only, so
-# they play the nominal study's policies (no training of their own).
+# run: `snakemake --cores 2 mechanism`. The evaluation-only levels (mechanism.levels) change
+# the world or the evaluation, so they play the nominal study's policies. A retrained level
+# (mechanism.retrained) is a study of its own, a module of workflow/study.smk under
+# results/mechanism/studies/{name}/ like a variant: it trains what its overlay changes and
+# reads every other nominal training job's files in place (auvpaper.variants.shared_training),
+# and its runs play the nominal world beside the nominal ones; its claims join the nominal's
+# in a verdict matrix.
 
-# MECHANISM_LEVELS and mechanism_level_params live in common.smk.
+from auvpaper.variants import mechanism_prefix, module_config, retrained_variants, shared_training
+
+# MECHANISM_LEVELS and study_finals live in common.smk.
+RETRAINED = retrained_variants(config)
+RETRAINED_SHARED = {v.name: shared_training(v.config, config) for v in RETRAINED}
+RETRAINED_LEVELS = [v.name for v in RETRAINED]
+# what a retrained level's study is run for: its claims and Table 3
+RETRAINED_OUTPUTS = ["results/claims.csv", "results/claims_parts.csv", "results/table3.csv"]
+
+for _v in RETRAINED:
+    load_study(f"mechanism_{_v.name}", module_config(_v, RETRAINED_SHARED[_v.name]),
+               mechanism_prefix(_v.name))
+
 
 rule mechanism_level:
     input:
@@ -28,18 +45,50 @@ rule mechanism_level:
         "../scripts/mechanism_level.py"
 
 
+rule mechanism_retrained:
+    input:
+        finals=lambda w: study_finals(mechanism_prefix(w.level), RETRAINED_SHARED[w.level]),
+    output:
+        csv="results/mechanism/levels/{level}.csv",
+    params:
+        code=script_code("mechanism_level.py"),
+        reads=lambda w: job_reads("mechanism_level", level=w.level),
+    wildcard_constraints:
+        level="|".join(RETRAINED_LEVELS) or "no-retrained-level",
+    log:
+        "logs/mechanism/{level}.log",
+    benchmark:
+        "benchmarks/mechanism_level/{level}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=10,
+    script:
+        "../scripts/mechanism_level.py"
+
+
 rule mechanism_table:
     input:
-        rows=expand("results/mechanism/levels/{level}.csv", level=MECHANISM_LEVELS),
+        rows=expand("results/mechanism/levels/{level}.csv",
+                    level=[*MECHANISM_LEVELS, *RETRAINED_LEVELS]),
+        claims=["results/claims.csv",
+                *[f"{mechanism_prefix(n)}/results/claims.csv" for n in RETRAINED_LEVELS]],
+        parts=["results/claims_parts.csv",
+               *[f"{mechanism_prefix(n)}/results/claims_parts.csv" for n in RETRAINED_LEVELS]],
     output:
         table="results/mechanism/table.csv",
         table_md="results/mechanism/table.md",
         methods="results/mechanism/methods.csv",
+        claims="results/mechanism/claims_matrix.csv",
+        claims_md="results/mechanism/claims_matrix.md",
         png=report("figures/mechanism.png", caption="../report/mechanism.rst",
                    category="Figures"),
     params:
         code=script_code("mechanism_table.py"),
         reads=job_reads("mechanism_table"),
+        studies=["nominal", *RETRAINED_LEVELS],
+        reasons=["the study as configured",
+                 *[v.reason + RETRAINED_SHARED[v.name].reason() for v in RETRAINED]],
     log:
         "logs/mechanism_table.log",
     localrule: True

@@ -648,3 +648,15 @@ properties:
           properties:
             what: {type: string, minLength: 1}
             changes: {type: object}
+      retrained:
+        type: object
+        description: >-
+          retrained levels: each an overlay of what the training reads, run as a study of its
+          own that shares every nominal training job it does not change (docs/mechanism.md)
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [what, changes]
+          properties:
+            what: {type: string, minLength: 1}
+            changes: {type: object, minProperties: 1}

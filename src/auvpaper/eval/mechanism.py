@@ -1,14 +1,17 @@
-"""Where the paper's 43 % could come from (SPEC §13, docs/mechanism.md; config ``mechanism``):
-the final policies of every method in the dense closure under hypothesis levels.
+"""Where the paper's 43 % could come from (SPEC §13, docs/mechanism.md; config ``mechanism``): the
+final policies of every method in the dense closure under hypothesis levels.
 
 A level is a config overlay of the world or the evaluation (``mechanism.levels``: the closure's
 openings, greedy actions, a shorter time limit, a larger obstacle failure distance), played by
 every run (method x seed) on the same ``mechanism.episodes`` episodes; the nominal level is the
-world as configured. Each run and level gives its success rate, the share of episodes that list
-each failure reason, and the share of the leader's routes past the ring (``eval.routes``). The
-table gives, per level, MAGAIL-optimal's and IPPO's success (``roles``) with their 95 % CIs, the
-gap between them (two-level intervals), and whether the level ``reproduces`` the paper's pattern
-by the rule of ``mechanism.reproduces``, fixed before any level was run.
+world as configured. A retrained level (``mechanism.retrained``: MAGAIL's reward form) is a
+study of its own that trains what its overlay changes and shares the rest of the nominal
+training (auvpaper.variants.retrained_variants); its runs play the nominal world. Each run and
+level gives its success rate, the share of episodes that list each failure reason, and the share
+of the leader's routes past the ring (``eval.routes``). The table gives, per level,
+MAGAIL-optimal's and IPPO's success (``roles``) with their 95 % CIs, the gap between them (two-level
+intervals), and whether the level ``reproduces`` the paper's pattern by the rule of
+``mechanism.reproduces``, fixed before any level was run.
 """
 
 from __future__ import annotations
@@ -40,7 +43,10 @@ PAPER_GAP = PAPER_TABLE3[(TASK, "MAGAIL")] - PAPER_TABLE3[(TASK, "IPPO")]  # 0.5
 
 def level_config(config: Config, name: str) -> Config:
     """The config of level ``name``: ``mechanism.levels.{name}.changes`` deep-merged over the
-    study's config; an overlay of a section the training reads is an error naming the level."""
+    study's config; an overlay of a section the training reads is an error naming the level.
+    A retrained level (``mechanism.retrained``) plays in the study's world."""
+    if name in config.mechanism.retrained:  # its own policies, in the nominal world
+        return config
     where = f"{config.source}: config key mechanism.levels.{name}.changes"
     changes = config.mechanism.levels[name].changes or {}
     bad = sorted(set(changes) - set(LEVEL_SECTIONS))
@@ -88,15 +94,21 @@ def reproduces(magail: float, ippo: float, gap_low: float, config: Config) -> bo
                 and gap_low > rule.gap_low_min)
 
 
+def all_levels(config: Config) -> dict:
+    """Every level, evaluation-only (``mechanism.levels``) then retrained, by name."""
+    return {**config.mechanism.levels, **config.mechanism.retrained}
+
+
 def gap_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     """Per level: what it changes, MAGAIL-optimal's and IPPO's success with CIs, their gap with
     its CI, the leader's share of routes through the ring, and ``reproduces``."""
     a, b = config.roles.imitation_optimal, config.roles.baseline
     settings, out = config.claims.bootstrap, []
-    missing = [n for n in config.mechanism.levels if n not in set(rows.level)]
+    missing = [n for n in all_levels(config) if n not in set(rows.level)]
     if missing:
-        raise ValueError(f"no rows of mechanism levels {missing} (config mechanism.levels)")
-    for name, level in config.mechanism.levels.items():
+        raise ValueError(f"no rows of mechanism levels {missing} (config mechanism.levels, "
+                         "mechanism.retrained)")
+    for name, level in all_levels(config).items():
         g = rows[rows.level == name]
         ga, gb = g[g.method == a], g[g.method == b]
         ea = estimate(ga.success_rate, settings, "mean", run_replicates(config, a, ga.seed))
@@ -104,6 +116,7 @@ def gap_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
         gap = difference(ga.success_rate, gb.success_rate, settings, "mean",
                          run_replicates(config, a, ga.seed), run_replicates(config, b, gb.seed))
         out.append({"level": name, "what": level.what,
+                    "retrained": name in config.mechanism.retrained,
                     "magail": ea.mean, "magail_low": ea.low, "magail_high": ea.high,
                     "ippo": eb.mean, "ippo_low": eb.low, "ippo_high": eb.high,
                     "gap": gap.point, "gap_low": gap.low, "gap_high": gap.high,
@@ -123,7 +136,8 @@ def markdown(config: Config, table: pd.DataFrame) -> str:
              "|---|---|---:|---:|---:|---:|---|"]
     for r in table.itertuples():
         lines.append(
-            f"| {r.level} | {r.what} | {pct(r.magail)} % [{pct(r.magail_low)}, "
+            f"| {r.level}{' (retrained)' if r.retrained else ''} | {r.what} | "
+            f"{pct(r.magail)} % [{pct(r.magail_low)}, "
             f"{pct(r.magail_high)}] | {pct(r.ippo)} % [{pct(r.ippo_low)}, {pct(r.ippo_high)}] | "
             f"{100 * r.gap:+.1f} [{100 * r.gap_low:+.1f}, {100 * r.gap_high:+.1f}] | "
             f"{pct(r.magail_through)} / {pct(r.ippo_through)} % | "
@@ -145,7 +159,7 @@ def write_tables(config: Config, rows: pd.DataFrame, table_csv, table_md,
     table = gap_table(config, rows)
     write_csv(table, table_csv)
     write_text(table_md, markdown(config, table))
-    order = {name: i for i, name in enumerate(config.mechanism.levels)}
+    order = {name: i for i, name in enumerate(all_levels(config))}
     per_method = ci_table(config, rows, ["level", "method"], METRICS)
     per_method = per_method.sort_values(["level", "method"], key=lambda c: c.map(order)
                                         if c.name == "level" else c, ignore_index=True)

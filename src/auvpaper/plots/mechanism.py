@@ -39,7 +39,8 @@ def plot_mechanism(config: Config, table: pd.DataFrame, path: str | os.PathLike)
                  rotation=90, va="top", ha="right", transform=ax1.get_xaxis_transform())
     ax1.set_xlim(-0.02, 1.02)
     ax1.set_xlabel("dense-closure success rate (mean over seeds, 95 % CI)")
-    ax1.set_yticks(y, [f"{r.level}\n{r.what}" for r in table.itertuples()], fontsize=8)
+    ax1.set_yticks(y, [f"{r.level}{' (retrained)' if r.retrained else ''}\n{r.what}"
+                       for r in table.itertuples()], fontsize=8)
     ax1.legend(loc="lower left", fontsize=8)
     ax1.set_title("(a) success per hypothesis level", loc="left")
     colours = ["#2a9d5c" if r else "0.35" for r in table.reproduces]

@@ -68,8 +68,10 @@ entries:
   layout_tables: ["@environment", layouts, claims.bootstrap, claims.statistic, roles,
                   "@replicates"]
   fig_layouts: [roles, world, "@agents"]  # the example layouts' scenes
-  mechanism_level: ["@environment", "mechanism.levels.{level}", mechanism.episodes,
-                    mechanism.seed, evaluation.greedy, networks]
+  # an evaluation-only level or a retrained one (rules mechanism_level, mechanism_retrained)
+  mechanism_level: ["@environment", "mechanism.levels.{level}?",
+                    "mechanism.retrained.{level}?", mechanism.episodes, mechanism.seed,
+                    evaluation.greedy, networks]
   mechanism_table: [mechanism, claims.bootstrap, roles, runs.seeds, "@replicates"]
   # across studies (variants.smk, formations.smk, draws.smk)
   claims_matrix: []
