@@ -412,6 +412,23 @@ mechanism:                   # where the paper's 43 % could come from (docs/mech
     obstacle_min_3m:         # another: an obstacle closer than 3 m fails (ours 2 m)
       what: obstacle failure distance 3 m instead of 2 m
       changes: {termination: {obstacle_min: 3.0}}
+    budget_25:               # the training budget: each run's snapshot at 25 % of its episodes
+      what: the policies at 25 % of training
+      changes: {}
+      budget: 0.25
+    budget_50:
+      what: the policies at 50 % of training
+      changes: {}
+      budget: 0.5
+    budget_75:
+      what: the policies at 75 % of training
+      changes: {}
+      budget: 0.75
+  more_seeds:                # hypothesis 1, the draw at the paper's size (results/mechanism/more_seeds/)
+    baseline: 30             # IPPO seeds beyond runs.seeds (40 in all)
+    imitation_optimal: 10    # MAGAIL-optimal seeds beyond runs.seeds (20 in all, over the replicates)
+    studies: 10000           # paper-sized studies drawn: one expert, n seeds per method,
+    episodes: 100            # 100 episodes per method (the paper's)
   retrained:                 # a study each (results/mechanism/studies/{name}/): it retrains what
                              # its overlay changes (here the MAGAIL runs) and shares the rest
     reward_negative:         # log D <= 0: every step alive costs (the survival bonus reversed)

@@ -273,7 +273,8 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
         shutil.copy(run / "results/draws/table.md", docs / "draws.md")
     mechanism = (run / "results/mechanism/table.md").exists()  # `snakemake mechanism` ran
     if mechanism:
-        shutil.copy(run / "figures/mechanism.png", docs / "mechanism.png")
+        for name in ("mechanism", "mechanism_seeds"):
+            shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
     pages = {path: path.read_text() for path in [root / "README.md", *sorted(docs.glob("*.md"))]}
     if wall is None:
         m = re.search(r"this machine \(2 cores, [^)]*\): \*\*(.+?)\*\*",
@@ -297,6 +298,9 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
         blocks["mechanism_claims"] = (
             f"On {cpu_of(run)} (`results/mechanism/claims_matrix.md`):\n\n"
             + (run / "results/mechanism/claims_matrix.md").read_text())
+        blocks["mechanism_paper_sized"] = (
+            f"On {cpu_of(run)} (`results/mechanism/more_seeds/paper_sized.md`):\n\n"
+            + (run / "results/mechanism/more_seeds/paper_sized.md").read_text())
     for name, text in blocks.items():  # each block lives in one page: the README or a docs page
         holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
         if len(holders) != 1:

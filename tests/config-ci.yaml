@@ -46,3 +46,4 @@ layouts:  # every family at two levels, two layouts each, one episode per layout
 formations: [tests/formations/ci_column2.yaml]  # a tiny trained two-follower formation
 mechanism:
   episodes: 2  # every level, two dense-closure episodes per run
+  more_seeds: {baseline: 1, imitation_optimal: 1, studies: 200, episodes: 100}

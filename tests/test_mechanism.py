@@ -127,3 +127,66 @@ def test_the_mechanism_target_runs_every_level_and_retrains_only_magail(mechanis
     assert "Shares the nominal experts and demonstrations and runs of ippo, ippo_tuned, bc" \
         in text
     assert (mechanism_run / "figures/mechanism.png").stat().st_size > 10_000
+
+
+def test_a_budget_level_plays_the_snapshot_at_that_share_of_training():
+    from auvpaper.rl.policy import snapshot_at
+
+    saved = [1003, 2001, 3004, 4000]  # the first update past each boundary, then the final one
+    assert [snapshot_at(saved, s, 4000) for s in (0.25, 0.5, 0.75, 1.0)] == saved
+    assert snapshot_at(saved, 0.5, 4000) == 2001  # the one saved at half the budget
+    assert snapshot_at(saved, 0.1, 4000) == 1003
+    with pytest.raises(ValueError, match="no snapshot at or past episode 4000"):
+        snapshot_at([1003, 2001], 1.0, 4000)
+
+
+def test_the_budget_levels_play_each_runs_own_snapshot(mechanism_run, ci):
+    from auvpaper.rl.experts import load_snapshots
+
+    rows = pd.read_csv(mechanism_run / "results/mechanism/levels/budget_50.csv")
+    assert "bc" not in set(rows.method)  # BC keeps no snapshots
+    for r in rows.itertuples():
+        path = mechanism_run / f"results/runs/{r.method}/seed{r.seed}/snapshots.pt"
+        saved = sorted(load_snapshots(path))
+        assert r.policy_episode == min(e for e in saved if e >= ci.runs.episodes / 2)
+        assert r.policy_episode < saved[-1]  # not the final policy
+
+
+def test_paper_sized_studies_draw_one_expert_and_its_seeds(ci):
+    """Constructed seeds: MAGAIL's seeds of one expert always succeed, of the other never;
+    IPPO always fails. A paper-sized study prints the paper's cells exactly when it draws the
+    first expert, about half of them."""
+    from auvpaper.eval.paper_sized import paper_sized, per_seed
+
+    a, b = ci.roles.imitation_optimal, ci.roles.baseline
+    rows = pd.DataFrame({"method": [a] * 4 + [b] * 3, "seed": [1, 2, 3, 4, 1, 2, 3],
+                         "success_rate": [0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+                         "level": "nominal"})
+    evaluation = pd.DataFrame({"method": "expert", "task": "dense_closure", "seed": [0, 1],
+                               "success_rate": [0.5, 0.9]})
+    seeds = per_seed(ci, rows, evaluation)
+    magail = seeds[seeds.method == a]
+    assert list(magail.expert) == [1, 0, 1, 0]  # seed % 2 of the CI's two replicates
+    assert list(magail.expert_success) == [0.9, 0.5, 0.9, 0.5]
+    assert seeds[seeds.method == b].expert.isna().all()
+    table = paper_sized(ci, seeds, seed=0)
+    assert list(table.seeds_per_method) == [1, 3]
+    one = table.iloc[0]
+    assert one.paper_cells == one.magail_at_least_paper == pytest.approx(0.5, abs=0.15)
+    assert one.ippo_at_most_paper == 1.0
+    assert one.gap_p05 == 0.0 and one.gap_p95 == 1.0
+
+
+def test_the_more_seeds_are_trained_apart_and_drawn_from(mechanism_run, ci):
+    """Hypothesis 1 on the CI config: one more seed of each method, trained under
+    results/mechanism/more_seeds/ from the nominal demonstrations, played beside the study's."""
+    more = mechanism_run / "results/mechanism/more_seeds"
+    assert sorted(p.name for p in (more / "results/runs").iterdir()) == ["ippo", "magail_optimal"]
+    assert not (more / "results/experts").exists()
+    seeds = pd.read_csv(more / "seeds.csv")
+    for method in (ci.roles.baseline, ci.roles.imitation_optimal):
+        assert sorted(seeds[seeds.method == method].seed) == [1, 2, 3], method
+    table = pd.read_csv(more / "paper_sized.csv")
+    assert list(table.seeds_per_method) == [1, 3] and (table.studies == 200).all()
+    assert "the expert's own dense-closure success" in (more / "paper_sized.md").read_text()
+    assert (mechanism_run / "figures/mechanism_seeds.png").stat().st_size > 10_000

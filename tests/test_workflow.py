@@ -84,6 +84,8 @@ def test_training_jobs_declare_every_table_their_runs_write():
                             if f"{run}/{t}.csv" in declared}
             assert tables_there == tables, (method, seed, sorted(declared))
             assert {f"{run}/curve.csv", f"{run}/final.pt"} <= declared
+            # every PPO run's snapshots (the mechanism's budget levels play them)
+            assert (f"{run}/snapshots.pt" in declared) is (method != "bc"), method
     experts = outputs["train_expert_seeds0-1"]  # the experts are PPO runs too
     for k in (0, 1):
         assert {f"results/experts/e{k}/train/{f}" for f in (

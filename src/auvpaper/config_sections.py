@@ -536,6 +536,18 @@ class MechanismLevel:
     name: str
     what: str  # what the level changes, in words (the table's column)
     changes: Any  # deep-merged over the study's config (auvpaper.eval.mechanism.level_config)
+    budget: float = 1.0  # the share of training the policies had: 1 the final ones, else a snapshot
+
+
+@dataclass(frozen=True)
+class MoreSeeds:
+    """Hypothesis 1 (config ``mechanism.more_seeds``): seeds of the two methods trained beyond
+    ``runs.seeds``, and the paper-sized studies drawn from all of them."""
+
+    baseline: int  # more seeds of roles.baseline (IPPO), the next after runs.seeds
+    imitation_optimal: int  # more seeds of roles.imitation_optimal (MAGAIL-optimal)
+    studies: int  # paper-sized studies drawn
+    episodes: int  # per method and study (the paper's 100)
 
 
 @dataclass(frozen=True)
@@ -548,6 +560,7 @@ class MechanismConfig:
     levels: dict[str, MechanismLevel]
     # retrained levels: an overlay of the training, a study of its own that shares the rest
     retrained: dict[str, MechanismLevel] = field(default_factory=dict)
+    more_seeds: MoreSeeds | None = None
 
 
 @dataclass(frozen=True)

@@ -226,6 +226,33 @@ def retrained_variants(base: dict[str, Any]) -> list[Variant]:
     return out
 
 
+MORE_SEEDS_PREFIX = "results/mechanism/more_seeds"
+SEEDS_PER_JOB = 10  # the more seeds train in groups of ten: MAGAIL's first ten are one job
+
+
+def more_seeds(base: dict[str, Any]) -> dict[str, list[int]]:
+    """The seeds of hypothesis 1 (config ``mechanism.more_seeds``) beyond ``runs.seeds``, by
+    method (roles baseline and imitation_optimal): the next after the largest run seed."""
+    m, roles = base["mechanism"].get("more_seeds"), base["roles"]
+    if not m:
+        return {}
+    first = max(base["runs"]["seeds"]) + 1
+    return {roles[role]: list(range(first, first + m[role]))
+            for role in ("baseline", "imitation_optimal") if m[role]}
+
+
+def more_seeds_variant(base: dict[str, Any]) -> Variant | None:
+    """The study that trains hypothesis 1's seeds: the study with ``runs.seeds`` the more
+    seeds (of which only the two methods' runs are asked for), sharing the nominal experts and
+    demonstrations; None without ``mechanism.more_seeds``."""
+    seeds = sorted({s for ss in more_seeds(base).values() for s in ss})
+    if not seeds:
+        return None
+    return overlay_variant("more_seeds", "config key mechanism.more_seeds",
+                           "more seeds of IPPO and MAGAIL-optimal",
+                           {"runs": {"seeds": seeds, "seeds_per_job": SEEDS_PER_JOB}}, base)
+
+
 DRAWS_PREFIX = "results/draws"
 # The rollout seeds a draw moves (config section, key): every stream of episodes the study draws
 # besides the training runs' own (those follow the run seeds and expert replicates).

@@ -133,6 +133,19 @@ LAYOUT_FAMILIES = list(config["layouts"]["families"])
 MECHANISM_LEVELS = list(config["mechanism"]["levels"])
 
 
+# the methods whose runs keep snapshots (train.smk): the ones a budget level can play
+SNAPSHOT_KINDS = ("ippo", "magail")
+
+
+def mechanism_policies(level):
+    """What evaluation-only level ``level`` plays: every final policy, or at a budget level
+    (``budget`` < 1) the snapshots of every run that keeps them."""
+    if config["mechanism"]["levels"][level].get("budget", 1.0) >= 1:
+        return run_files("final.pt")
+    return run_files("snapshots.pt", [m for m in METHODS
+                                      if config["methods"][m]["kind"] in SNAPSHOT_KINDS])
+
+
 def study_finals(prefix, shared):
     """The final policies of another study under ``prefix`` (a retrained mechanism level),
     method-major: its own runs, or the nominal ones it shares (``shared``, a SharedTraining)."""

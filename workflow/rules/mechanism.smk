@@ -9,7 +9,8 @@
 # and its runs play the nominal world beside the nominal ones; its claims join the nominal's
 # in a verdict matrix.
 
-from auvpaper.variants import mechanism_prefix, module_config, retrained_variants, shared_training
+from auvpaper.variants import (MORE_SEEDS_PREFIX, mechanism_prefix, module_config, more_seeds,
+                               more_seeds_variant, retrained_variants, shared_training)
 
 # MECHANISM_LEVELS and study_finals live in common.smk.
 RETRAINED = retrained_variants(config)
@@ -23,9 +24,67 @@ for _v in RETRAINED:
                mechanism_prefix(_v.name))
 
 
+# Hypothesis 1: more seeds of IPPO and MAGAIL-optimal (mechanism.more_seeds), trained by a study
+# of the more seeds under results/mechanism/more_seeds/ (the nominal experts and demonstrations
+# shared, in groups of ten seeds; of its rules only the two methods' training runs), played in
+# the nominal dense closure, and the paper-sized studies drawn from every seed.
+MORE_SEEDS = more_seeds(config)
+_MORE = more_seeds_variant(config)
+if _MORE is not None:
+    load_study("mechanism_more_seeds",
+               module_config(_MORE, shared_training(_MORE.config, config)), MORE_SEEDS_PREFIX)
+MORE_SEEDS_OUTPUTS = ["results/mechanism/more_seeds/paper_sized.md",
+                      "figures/mechanism_seeds.png"] if MORE_SEEDS else []
+
+
+rule mechanism_more_seeds:
+    input:
+        policies=[f"{MORE_SEEDS_PREFIX}/{run_dir(m, s)}/final.pt"
+                  for m, seeds in MORE_SEEDS.items() for s in seeds],
+    output:
+        csv="results/mechanism/more_seeds/rows.csv",
+    params:
+        code=script_code("mechanism_level.py"),
+        reads=job_reads("mechanism_level", level="nominal"),
+    log:
+        "logs/mechanism/more_seeds.log",
+    benchmark:
+        "benchmarks/mechanism_level/more_seeds.tsv"
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=15,
+    script:
+        "../scripts/mechanism_level.py"
+
+
+rule mechanism_paper_sized:
+    input:
+        rows=["results/mechanism/levels/nominal.csv", "results/mechanism/more_seeds/rows.csv"],
+        evaluation="results/eval/summary.csv",
+    output:
+        seeds="results/mechanism/more_seeds/seeds.csv",
+        table="results/mechanism/more_seeds/paper_sized.csv",
+        md="results/mechanism/more_seeds/paper_sized.md",
+        png=report("figures/mechanism_seeds.png", caption="../report/mechanism_seeds.rst",
+                   category="Figures"),
+    params:
+        code=script_code("mechanism_paper_sized.py"),
+        reads=job_reads("mechanism_paper_sized"),
+    log:
+        "logs/mechanism_paper_sized.log",
+    localrule: True
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/mechanism_paper_sized.py"
+
+
 rule mechanism_level:
     input:
-        finals=run_files("final.pt"),
+        policies=lambda w: mechanism_policies(w.level),
     output:
         csv="results/mechanism/levels/{level}.csv",
     params:
@@ -47,7 +106,7 @@ rule mechanism_level:
 
 rule mechanism_retrained:
     input:
-        finals=lambda w: study_finals(mechanism_prefix(w.level), RETRAINED_SHARED[w.level]),
+        policies=lambda w: study_finals(mechanism_prefix(w.level), RETRAINED_SHARED[w.level]),
     output:
         csv="results/mechanism/levels/{level}.csv",
     params:
@@ -103,3 +162,4 @@ rule mechanism_table:
 rule mechanism:
     input:
         rules.mechanism_table.output,
+        MORE_SEEDS_OUTPUTS,

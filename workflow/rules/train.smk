@@ -11,10 +11,14 @@ RUN_TABLES = {"ippo": ["diagnostics"], "magail": ["diagnostics", "discriminator"
 
 for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: common.smk
     for _seeds in seed_groups(SEEDS, config["runs"]["seeds_per_job"]):
+        _kind = config["methods"][_method]["kind"]
         _outputs = {"curves": run_files("curve.csv", [_method], _seeds),
                     "finals": run_files("final.pt", [_method], _seeds),
+                    # every checkpoint_every episodes and the final policy (the budget levels)
+                    **({"snapshots": run_files("snapshots.pt", [_method], _seeds)}
+                       if _kind in SNAPSHOT_KINDS else {}),
                     **{table: run_files(f"{table}.csv", [_method], _seeds)
-                       for table in RUN_TABLES[config["methods"][_method]["kind"]]}}
+                       for table in RUN_TABLES[_kind]}}
 
         rule:
             name:

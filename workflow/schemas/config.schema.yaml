@@ -648,6 +648,27 @@ properties:
           properties:
             what: {type: string, minLength: 1}
             changes: {type: object}
+            budget:
+              type: number
+              exclusiveMinimum: 0
+              maximum: 1
+              description: >-
+                the share of training the played policies had: 1 (default) the final ones, else
+                each run's first snapshot at or past that share of its episodes (IPPO and
+                MAGAIL runs only: BC keeps none)
+      more_seeds:
+        type: object
+        additionalProperties: false
+        description: >-
+          hypothesis 1, the draw at the paper's size: more seeds of IPPO and MAGAIL-optimal
+          (the next after runs.seeds), played in the dense closure, and paper-sized studies
+          (one expert, one or three seeds per method, `episodes` episodes) drawn from them
+        required: [baseline, imitation_optimal, studies, episodes]
+        properties:
+          baseline: {type: integer, minimum: 0}
+          imitation_optimal: {type: integer, minimum: 0}
+          studies: {type: integer, minimum: 1}
+          episodes: {type: integer, minimum: 1}
       retrained:
         type: object
         description: >-

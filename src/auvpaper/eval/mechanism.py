@@ -68,9 +68,11 @@ def episode_metrics(e: Episode, world: Config) -> dict[str, float]:
 
 
 def run_levels(config: Config, policies: Mapping[tuple[str, int], ActorCritic],
-               path: str | os.PathLike, levels: list[str] | None = None) -> pd.DataFrame:
+               path: str | os.PathLike, levels: list[str] | None = None,
+               policy_episodes: Mapping[tuple[str, int], int] | None = None) -> pd.DataFrame:
     """The ``levels`` (default: every level), every run: one row per run and level (means over
-    the episodes), to ``path``."""
+    the episodes), to ``path``; with ``policy_episodes``, the training episode each run's
+    policy was saved at (column ``policy_episode``: a budget level's snapshots)."""
     m = config.mechanism
     frames = []
     for name in levels or list(m.levels):
@@ -81,8 +83,17 @@ def run_levels(config: Config, policies: Mapping[tuple[str, int], ActorCritic],
                            world.evaluation.greedy)
         frames.append(rows)
     frame = pd.concat(frames, ignore_index=True)
+    if policy_episodes is not None:
+        frame["policy_episode"] = [policy_episodes[(m, s)]
+                                   for m, s in zip(frame.method, frame.seed, strict=True)]
     write_csv(frame, path)
     return frame
+
+
+def level_budget(config: Config, name: str) -> float:
+    """The share of training level ``name``'s policies had (1: the final ones)."""
+    m = config.mechanism  # this level's entry only (a job of one level reads no other)
+    return (m.levels[name] if name in m.levels else m.retrained[name]).budget
 
 
 def reproduces(magail: float, ippo: float, gap_low: float, config: Config) -> bool:

@@ -58,3 +58,37 @@ def plot_mechanism(config: Config, table: pd.DataFrame, path: str | os.PathLike)
     ax2.set_xlabel(f"gap {method_label(a)} − {method_label(b)} (points, 95 % CI)")
     ax2.set_title("(b) the gap; green: the level reproduces the paper's pattern", loc="left")
     save_figure(fig, path)
+
+
+def plot_seeds(config: Config, seeds: pd.DataFrame, path: str | os.PathLike) -> None:
+    """Hypothesis 1: every seed's dense-closure success, IPPO's in one column and MAGAIL's by
+    the expert replicate it imitates, each expert's own success marked, the paper's cells as
+    lines."""
+    apply_style()
+    a, b = config.roles.imitation_optimal, config.roles.baseline
+    ippo, magail = seeds[seeds.method == b], seeds[seeds.method == a]
+    replicates = sorted(int(k) for k in magail.expert.unique())
+    fig, ax = plt.subplots(figsize=(1.6 * (len(replicates) + 1) + 2.5, 4.2))
+    rng = np.random.default_rng(0)  # horizontal jitter only
+    ax.scatter(rng.uniform(-0.15, 0.15, len(ippo)), 100 * ippo.success_rate, s=22,
+               color=method_colour(b), label=f"{method_label(b)} seeds ({len(ippo)})")
+    colours = plt.get_cmap("tab10")
+    for i, k in enumerate(replicates, start=1):
+        g = magail[magail.expert == k]
+        ax.scatter(i + rng.uniform(-0.15, 0.15, len(g)), 100 * g.success_rate, s=22,
+                   color=colours(i + 1), label=f"{method_label(a)} seeds of expert e{k}")
+        ax.scatter([i + 0.32], [100 * g.expert_success.iloc[0]], marker="*", s=150,
+                   color=colours(i + 1), edgecolor="k", linewidth=0.6)
+    ax.scatter([], [], marker="*", s=150, color="w", edgecolor="k", label="the expert itself")
+    for key, colour in (("MAGAIL", method_colour(a)), ("IPPO", method_colour(b))):
+        v = 100 * PAPER_TABLE3[(TASK, key)]
+        ax.axhline(v, color=colour, ls=":", lw=1.2)
+        ax.text(len(replicates) + 0.45, v, f"paper {key} {v:.0f} %", color=colour, fontsize=8,
+                va="bottom", ha="right")
+    ax.set_xticks(range(len(replicates) + 1),
+                  [method_label(b)] + [f"{method_label(a)}\nexpert e{k}" for k in replicates])
+    ax.set_ylim(-2, 102)
+    ax.set_ylabel("dense-closure success per seed (%)")
+    ax.set_title("Hypothesis 1: the spread of seeds a paper-sized study draws from", loc="left")
+    ax.legend(fontsize=7, loc="lower left")
+    save_figure(fig, path)

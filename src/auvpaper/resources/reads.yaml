@@ -73,6 +73,8 @@ entries:
                     "mechanism.retrained.{level}?", mechanism.episodes, mechanism.seed,
                     evaluation.greedy, networks]
   mechanism_table: [mechanism, claims.bootstrap, roles, runs.seeds, "@replicates"]
+  mechanism_paper_sized: [mechanism.more_seeds, mechanism.episodes, mechanism.seed,
+                          mechanism.reproduces, roles, "@replicates"]
   # across studies (variants.smk, formations.smk, draws.smk)
   claims_matrix: []
   formations_comparison: [claims.bootstrap, "@replicates"]

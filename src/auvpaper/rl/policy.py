@@ -3,6 +3,7 @@ into an ActorCritic, and checks that the checkpoint was trained on what the conf
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import torch
@@ -74,6 +75,27 @@ def load_policy(config: Config, path: str | Path, key: str = "model",
     data = ckpt.load(path, required=(key,))
     check_policy_meta(config, data.get("meta", {}), path)
     return policy_from_state(config, data[key], path).to(device)
+
+
+def snapshot_at(episodes: list[int], share: float, budget: int) -> int:
+    """The episode of the first snapshot at or past ``share`` of a run's ``budget`` episodes
+    (``episodes``: those its snapshots were saved at, the final one last)."""
+    due = math.ceil(share * budget - 1e-9)
+    later = sorted(e for e in episodes if e >= due)
+    if not later:
+        raise ValueError(f"no snapshot at or past episode {due} ({share:.0%} of {budget}); "
+                         f"saved at {sorted(episodes)}")
+    return later[0]
+
+
+def load_policy_at(config: Config, path: str | Path, share: float) -> tuple[ActorCritic, int]:
+    """The policy a run had at ``share`` of its training, from its ``snapshots.pt`` (one every
+    ``checkpoint_every`` episodes and the final one), and that snapshot's episode."""
+    data = ckpt.load(path, required=("snapshots", "meta"))
+    check_policy_meta(config, data["meta"], path)
+    by_episode = {int(s["episode"]): s["model"] for s in data["snapshots"]}
+    episode = snapshot_at(list(by_episode), share, int(data["meta"]["episodes"]))
+    return policy_from_state(config, by_episode[episode], path), episode
 
 
 def column_policy(config: Config, model: ActorCritic) -> ActorCritic:
