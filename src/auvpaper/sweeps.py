@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from auvpaper.config import Config, ConfigError, Sweep, check_value, check_world
+from auvpaper.config import Config, ConfigError, Sweep, check_value, check_world, lookup
 
 RESERVED = ("nominal", "summary", "worlds")  # names of the pipeline's other robustness files
 SWEEPABLE = ("sim", "vehicle", "current", "sensors", "world")  # the sections of the world
@@ -38,15 +38,6 @@ def axis_label(sweep: Sweep) -> str:
     return sweep.key if sweep.key is not None else AXIS_LABELS[sweep.perturbation]
 
 
-def _get(data: dict[str, Any], key: str) -> Any:
-    node: Any = data
-    for part in key.split("."):
-        if not isinstance(node, dict) or part not in node:
-            raise KeyError(key)
-        node = node[part]
-    return node
-
-
 def _replaced(data: dict[str, Any], key: str, value: Any) -> dict[str, Any]:
     """A copy of ``data`` with ``key`` set to ``value`` (only the mappings on its path copied)."""
     head, _, rest = key.partition(".")
@@ -64,7 +55,7 @@ def nominal_value(data: dict[str, Any], sweep: dict[str, Any]) -> float:
     if "perturbation" in sweep:
         p = sweep["perturbation"]
         return float(data["current"]["speed_max"]) if p == "current_speed" else 1.0
-    return float(_get(data, sweep["key"]))
+    return float(lookup(data, sweep["key"]))
 
 
 def is_nominal(value: float, nominal: float) -> bool:
@@ -123,7 +114,7 @@ def check_sweeps(config: Config, only: str | None = None) -> Config:
         if "key" in sweep:
             key = sweep["key"]
             try:
-                current = _get(data, key)
+                current = lookup(data, key)
             except KeyError:
                 fail(f"unknown config key {key!r}")
             if key.split(".")[0] not in SWEEPABLE:

@@ -31,6 +31,7 @@ from auvpaper.config import (
     Config,
     ConfigError,
     from_dict,
+    lookup,
     resource_path,
 )
 from auvpaper.config_sections import Named
@@ -78,16 +79,6 @@ READS: dict[str, tuple[str, ...]] = load_table()
 _REFERENCE = re.compile(r"\[([a-z0-9_.]+)\]")  # ``[key.path]``: the name held at that path
 
 
-def declared_value(config: Mapping[str, Any], path: str) -> Any:
-    """The value at dotted ``path`` of the raw ``config`` (KeyError naming the missing key)."""
-    value: Any = config
-    for part in path.split("."):
-        if not isinstance(value, Mapping) or part not in value:
-            raise KeyError(part)
-        value = value[part]
-    return value
-
-
 def resolve(template: str, config: Mapping[str, Any], entry: str = "", **names: str) -> str:
     """The dotted config path ``template`` names in ``config`` (rule names ``names``)."""
     try:
@@ -95,7 +86,7 @@ def resolve(template: str, config: Mapping[str, Any], entry: str = "", **names: 
     except KeyError as exc:
         raise ConfigError(f"reads of {entry}: path {template!r} needs the name {exc} from its "
                           "rule") from None
-    return _REFERENCE.sub(lambda m: "." + str(declared_value(config, m.group(1))), path)
+    return _REFERENCE.sub(lambda m: "." + str(lookup(config, m.group(1))), path)
 
 
 def declared(entry: str, config: Mapping[str, Any], **names: str) -> dict[str, Any]:
@@ -108,7 +99,7 @@ def declared(entry: str, config: Mapping[str, Any], **names: str) -> dict[str, A
     for template in READS[entry]:
         try:
             path = resolve(template, config, entry, **names)
-            out[path] = declared_value(config, path)
+            out[path] = lookup(config, path)
         except KeyError as exc:
             if not template.endswith("?"):
                 raise ConfigError(f"reads of {entry}: path {template!r} names config key {exc},"
