@@ -68,7 +68,7 @@ def plot_seeds(config: Config, seeds: pd.DataFrame, path: str | os.PathLike) -> 
     a, b = config.roles.imitation_optimal, config.roles.baseline
     ippo, magail = seeds[seeds.method == b], seeds[seeds.method == a]
     replicates = sorted(int(k) for k in magail.expert.unique())
-    fig, ax = plt.subplots(figsize=(1.6 * (len(replicates) + 1) + 2.5, 4.2))
+    fig, ax = plt.subplots(figsize=(1.6 * (len(replicates) + 1) + 4.5, 4.2))
     rng = np.random.default_rng(0)  # horizontal jitter only
     ax.scatter(rng.uniform(-0.15, 0.15, len(ippo)), 100 * ippo.success_rate, s=22,
                color=method_colour(b), label=f"{method_label(b)} seeds ({len(ippo)})")
@@ -76,7 +76,7 @@ def plot_seeds(config: Config, seeds: pd.DataFrame, path: str | os.PathLike) -> 
     for i, k in enumerate(replicates, start=1):
         g = magail[magail.expert == k]
         ax.scatter(i + rng.uniform(-0.15, 0.15, len(g)), 100 * g.success_rate, s=22,
-                   color=colours(i + 1), label=f"{method_label(a)} seeds of expert e{k}")
+                   color=colours(i + 1), label=f"{method_label(a)}: seeds of e{k} ({len(g)})")
         ax.scatter([i + 0.32], [100 * g.expert_success.iloc[0]], marker="*", s=150,
                    color=colours(i + 1), edgecolor="k", linewidth=0.6)
     ax.scatter([], [], marker="*", s=150, color="w", edgecolor="k", label="the expert itself")
@@ -90,5 +90,5 @@ def plot_seeds(config: Config, seeds: pd.DataFrame, path: str | os.PathLike) -> 
     ax.set_ylim(-2, 102)
     ax.set_ylabel("dense-closure success per seed (%)")
     ax.set_title("Hypothesis 1: the spread of seeds a paper-sized study draws from", loc="left")
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     save_figure(fig, path)
