@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Roles
-from auvpaper.study import expert_of
+from auvpaper.config import AGENTS, Roles
+from auvpaper.pipeline.study import expert_of
 
 SEEDS = list(range(1, 11))
 EXPERT_SEEDS = [0, 1, 2]
@@ -195,7 +195,7 @@ def write_files(root: Path) -> dict:
         selections[k] = p
     experts = {key: replicate(*key) for key in curves}
     training_csv = root / "summary" / "training.csv"
-    write_summary(curves, selections, experts, training_csv)
+    write_summary(curves, selections, experts, training_csv, AGENTS)
     _, ev, dl, _ = scenario(True)
     evaluation_csv = root / "eval" / "summary.csv"
     evaluation_csv.parent.mkdir(parents=True, exist_ok=True)

@@ -69,7 +69,8 @@ def test_late_returns_average_the_episodes_of_the_last_window():
     curve = pd.DataFrame({"env_steps": [100, 5000, 6500, 9000, 12000],
                           "return_leader": [1.0, 2.0, 3.0, 4.0, 5.0],
                           "return_follower": [-1.0, -2.0, -3.0, -4.0, -8.0]})
-    assert late_returns(curve, window=6000) == {"leader": 4.0, "follower": -5.0}
+    assert late_returns(curve, ("leader", "follower"), window=6000) == {"leader": 4.0,
+                                                                        "follower": -5.0}
 
 
 def test_bad_config_is_a_clear_error(tmp_path, capsys):

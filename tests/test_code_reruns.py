@@ -1,5 +1,5 @@
 """Code-aware reruns: a rule's outputs go out of date when the package code its job runs changes
-(auvpaper.provenance, the rules' ``code`` param), and only then."""
+(auvpaper.pipeline.provenance, the rules' ``code`` param), and only then."""
 
 import os
 import shutil
@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 
-from auvpaper.provenance import PACKAGE_DIR, code_digest, package_modules
+from auvpaper.pipeline.provenance import PACKAGE_DIR, code_digest, package_modules
 from conftest import SNAKEMAKE
 
 # ------------------------------------------------------------------ the digest, on a toy package
@@ -113,7 +113,7 @@ def test_a_comment_or_docstring_edit_reruns_nothing(ci_run, tmp_path):
 
 
 def test_editing_a_module_no_rule_imports_reruns_nothing(ci_run, tmp_path):
-    assert rules_after_editing(ci_run, tmp_path, "resume.py") == set()
+    assert rules_after_editing(ci_run, tmp_path, "pipeline/resume.py") == set()
 
 
 def test_every_rule_reruns_when_the_package_root_changes(ci_run, tmp_path):

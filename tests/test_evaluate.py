@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 import torch
 
-from auvpaper.config import load_config
+from auvpaper.config import AGENTS, load_config
 from auvpaper.data import load_demos
 from auvpaper.eval.evaluate import (
     METRIC_COLUMNS,
@@ -39,7 +39,7 @@ def test_episode_metrics_by_hand():
     pos[:, :, 0] = np.arange(t + 1) * 0.5
     e = Episode(index=0, seed=1, success=True, reasons=["goal"], returns=np.array([3.0, 2.0]),
                 length=t, trace={"obs": obs, "position": pos})
-    m = episode_metrics(e, 15.0)
+    m = episode_metrics(e, 15.0, AGENTS)
     assert m["path_length_leader"] == pytest.approx(2.0)
     assert m["min_obstacle_distance_leader"] == 6.0
     assert m["min_obstacle_distance_follower"] == 25.0

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 import synthetic as syn
 
-from auvpaper.config import Thresholds
+from auvpaper.config import AGENTS, Thresholds
 from auvpaper.eval.claims import CLAIMS
 from auvpaper.eval.experts import AGGREGATES, expert_table, experts_markdown, write_expert_table
 from auvpaper.eval.stats import Bootstrap
@@ -35,7 +35,7 @@ def evaluations():
 
 @pytest.fixture(scope="module")
 def table():
-    return expert_table(selections(), evaluations())
+    return expert_table(selections(), evaluations(), agents=AGENTS)
 
 
 def test_one_row_per_replicate_then_mean_min_max_std(table):
@@ -68,11 +68,12 @@ def test_written_table_reads_back_and_one_replicate_has_no_std(tmp_path):
         sel[k], ev[k] = tmp_path / f"sel{k}.csv", tmp_path / f"eval{k}.csv"
         selections()[k].to_csv(sel[k], index=False)
         evaluations()[k].to_csv(ev[k], index=False)
-    write_expert_table(sel, ev, tmp_path / "experts.csv")
+    write_expert_table(sel, ev, tmp_path / "experts.csv", AGENTS)
     back = pd.read_csv(tmp_path / "experts.csv").set_index("replicate")
     assert back.loc["mean", "optimal_return_follower"] == pytest.approx(190.5)
     assert back.loc["e1", "optimal_follower_episode"] == 1020
-    one = expert_table({0: selections()[0]}, {0: evaluations()[0]}).set_index("replicate")
+    one = expert_table({0: selections()[0]}, {0: evaluations()[0]},
+                       agents=AGENTS).set_index("replicate")
     assert pd.isna(one.loc["std", "optimal_return_leader"])
     assert one.loc["mean", "optimal_return_leader"] == 200.0
 
@@ -82,18 +83,18 @@ def test_bad_inputs_name_the_file_and_the_value(tmp_path):
     sel[1] = sel[1][~((sel[1].selection == "suboptimal") & (sel[1].agent == "follower"))]
     with pytest.raises(ValueError, match="sel1.csv: expert replicate 1 needs one 'suboptimal' "
                                          "row per agent"):
-        expert_table(sel, evaluations(), {1: ("sel1.csv", "ev1.csv")})
+        expert_table(sel, evaluations(), {1: ("sel1.csv", "ev1.csv")}, agents=AGENTS)
     ev = evaluations()
     ev[2] = syn.expert_evaluation(0)  # replicate 0's rows in replicate 2's file
     with pytest.raises(ValueError, match="ev2.csv: expected the rows of method 'expert', seed 2"):
-        expert_table(selections(), ev, {2: ("sel2.csv", "ev2.csv")})
+        expert_table(selections(), ev, {2: ("sel2.csv", "ev2.csv")}, agents=AGENTS)
     with pytest.raises(ValueError, match=r"with a selection \[0, 1, 2\] differ from those with "
                                          r"an evaluation \[0, 1\]"):
-        expert_table(selections(), {k: evaluations()[k] for k in (0, 1)})
+        expert_table(selections(), {k: evaluations()[k] for k in (0, 1)}, agents=AGENTS)
     ev = evaluations()
     ev[1] = syn.expert_evaluation(1, tasks=("original",))
     with pytest.raises(ValueError, match="evaluated on different tasks"):
-        expert_table(selections(), ev)
+        expert_table(selections(), ev, agents=AGENTS)
 
 
 def test_markdown_shows_each_replicate_and_the_spread(table):

@@ -5,14 +5,14 @@ import pandas as pd
 import pytest
 import synthetic as syn
 
-from auvpaper.config import load_config
+from auvpaper.config import AGENTS, load_config
 from auvpaper.eval.stats import Bootstrap
 from auvpaper.eval.summary import final_count, final_mean, write_summary, write_training_summary
+from auvpaper.pipeline.study import run_dir
 from auvpaper.plots.learning_curves import plot_learning_curves, smoothed
 from auvpaper.plots.scores import plot_scores
 from auvpaper.plots.style import METHOD_STYLES, method_colour, method_label
 from auvpaper.plots.tables import PAPER_TABLE3, table3, write_table3
-from auvpaper.study import run_dir
 from conftest import CI_CONFIG
 
 FAST = Bootstrap(resamples=500)
@@ -35,7 +35,7 @@ def fake_curve(method, seed, n=120, level=100.0):
 
 def test_smoothed_is_a_trailing_mean():
     c = fake_curve("ippo", 1, n=20)
-    s = smoothed({("ippo", 1): c}, window=5, every=1)
+    s = smoothed({("ippo", 1): c}, window=5, every=1, agents=AGENTS)
     lead = s[s.agent == "leader"]["return"].to_numpy()
     np.testing.assert_allclose(lead[4], c.return_leader[:5].mean())
 
@@ -61,7 +61,7 @@ def test_training_summary_normalises_by_the_runs_own_expert(tmp_path):
             curves[m, seed] = tmp_path / f"{m}{seed}.csv"
             c.to_csv(curves[m, seed], index=False)
     experts = {(m, s): (s % 2 if m != "ippo" else None) for m, s in curves}
-    t = write_summary(curves, selections, experts, tmp_path / "training.csv")
+    t = write_summary(curves, selections, experts, tmp_path / "training.csv", AGENTS)
     lead = t[t.agent == "leader"].set_index(["method", "seed"])
     assert lead.loc[("magail_optimal", 2), "expert"] == 0
     assert lead.loc[("magail_optimal", 2), "normalised_final"] == pytest.approx(90 / 200)
@@ -73,7 +73,8 @@ def test_training_summary_normalises_by_the_runs_own_expert(tmp_path):
     back = pd.read_csv(tmp_path / "training.csv")
     assert back.expert.dropna().tolist() == [1, 1, 0, 0]
     with pytest.raises(ValueError, match="replicate 5, which has no selection.csv"):
-        write_summary(curves, selections, {**experts, ("ippo", 1): 5}, tmp_path / "x.csv")
+        write_summary(curves, selections, {**experts, ("ippo", 1): 5}, tmp_path / "x.csv",
+                      AGENTS)
 
     # the rule's way: each curve in its run folder (a variant's prefix allowed), each run's
     # replicate from the config (the CI config: experts.seeds 0, 1, so seed s imitates s % 2)
@@ -101,10 +102,10 @@ def test_learning_curve_figures(study_files, tmp_path):
     selections = {k: pd.read_csv(p) for k, p in study_files["selections"].items()}
     for name in ("f.png", "f.pdf"):
         plot_learning_curves(curves, selections, syn.ROLES.paper_methods(), tmp_path / name,
-                             settings=FAST)
+                             settings=FAST, agents=AGENTS)
         assert (tmp_path / name).stat().st_size > 10_000
     plot_learning_curves(curves, selections, syn.ROLES.extra_methods(), tmp_path / "x.png",
-                         finals=["bc"], per_seed=True, settings=FAST)
+                         finals=["bc"], per_seed=True, settings=FAST, agents=AGENTS)
     assert (tmp_path / "x.png").stat().st_size > 10_000
 
 

@@ -1,4 +1,5 @@
-"""The package's layering (STYLE.md): data flows config -> sim -> env -> rl -> eval -> plots."""
+"""The package's layering (STYLE.md): data flows config -> sim -> env -> rl -> eval -> plots;
+the workflow's support (pipeline) sits on config and io only, so every layer may use it."""
 
 import ast
 
@@ -15,6 +16,7 @@ FORBIDDEN = {
     "rl": ("eval", "plots"),
     "data": ("rl", "eval", "plots"),
     "marl": ("rl", "eval", "plots", "data"),  # TorchRL/BenchMARL adapters over env (torch here)
+    "pipeline": ("sim", "env", "rl", "eval", "plots", "data", "marl", "torch"),
 }
 
 

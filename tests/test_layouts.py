@@ -15,9 +15,9 @@ from auvpaper.config import ConfigError, deep_merge, from_dict, load_config
 from auvpaper.env.batch import FormationBatch
 from auvpaper.env.equations import start_positions
 from auvpaper.eval import layouts as ev
+from auvpaper.pipeline.provenance import PACKAGE_DIR
 from auvpaper.plots.episodes import read_examples
 from auvpaper.plots.layouts import plot_layout_examples, plot_layouts
-from auvpaper.provenance import PACKAGE_DIR
 from auvpaper.rl.policy import build_policy
 from auvpaper.rl.rollout import rollout_runs
 from auvpaper.sim import layouts as lay

@@ -80,7 +80,7 @@ def test_a_retrained_level_is_a_study_that_changes_the_training_only(ci):
     """A retrained level trains what its overlay changes (MAGAIL's reward form: the MAGAIL
     runs) and shares the nominal experts, the other runs and their evaluation; it may not
     change the world, the evaluation or the seeds, nor take an evaluation-only level's name."""
-    from auvpaper.variants import retrained_variants, shared_training
+    from auvpaper.pipeline.variants import retrained_variants, shared_training
 
     studies = retrained_variants(ci.merged)
     assert [v.name for v in studies] == ["reward_negative", "reward_logit"]

@@ -125,8 +125,8 @@ def test_every_job_of_the_ci_run_checked_its_reads(ci_run):
 def test_the_table_is_data_and_its_groups_are_checked(tmp_path):
     """Editing resources/reads.yaml changes no rule's code digest (it is no module), and a
     bad group names the table and the entry."""
+    from auvpaper.pipeline.provenance import package_modules
     from auvpaper.pipeline.reads import load_table
-    from auvpaper.provenance import package_modules
 
     modules = {p.name for p in package_modules(SCRIPTS / "train_run.py")}
     assert "reads.py" in modules and not any(m.endswith(".yaml") for m in modules)

@@ -14,7 +14,7 @@ import h5py
 import numpy as np
 import pytest
 
-from auvpaper.resume import ATOMIC_TMP, stale_temporary_files
+from auvpaper.pipeline.resume import ATOMIC_TMP, stale_temporary_files
 from conftest import (
     SNAKEMAKE,
     Processes,
@@ -135,7 +135,7 @@ def killed_and_resumed(_background):
 
 
 def test_resume_refuses_while_snakemake_still_runs_here(tmp_path):
-    from auvpaper.resume import StillRunning, check_idle
+    from auvpaper.pipeline.resume import StillRunning, check_idle
 
     # a stand-in with snakemake's name, working in tmp_path
     fake = tmp_path / "bin" / "snakemake"

@@ -5,9 +5,9 @@ import subprocess
 import pytest
 import yaml
 
-from auvpaper import sweeps
 from auvpaper.config import ConfigError, from_dict, load_config
-from auvpaper.sweeps import check_sweeps
+from auvpaper.pipeline import sweeps
+from auvpaper.pipeline.sweeps import check_sweeps
 from conftest import CI_CONFIG, ROOT, SNAKEMAKE
 
 

@@ -4,8 +4,8 @@ starts."""
 import pytest
 
 from auvpaper.config import ConfigError, load_config
+from auvpaper.pipeline.study import demos_path, run_dir
 from auvpaper.rl.runs import run_group, train_outputs
-from auvpaper.study import demos_path, run_dir
 from conftest import CI_CONFIG
 
 

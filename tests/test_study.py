@@ -1,8 +1,9 @@
-"""The study's layout (auvpaper.study): the folders rules write and scripts find among inputs."""
+"""The study's layout (auvpaper.pipeline.study): the folders rules write and scripts find among
+inputs."""
 
 import pytest
 
-from auvpaper.study import eval_dir, run_dir, run_of, run_seed, study_input
+from auvpaper.pipeline.study import eval_dir, run_dir, run_of, run_seed, study_input
 
 
 def test_run_and_evaluation_folders_name_method_and_seed():

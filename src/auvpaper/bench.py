@@ -248,7 +248,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
 LATE_WINDOW = 6000  # env steps: one batch of BenchMARL's default on-policy collection
 
 
-def late_returns(curve: pd.DataFrame, agents: tuple[str, ...] = AGENTS,
+def late_returns(curve: pd.DataFrame, agents: tuple[str, ...],
                  window: int = LATE_WINDOW) -> dict[str, float]:
     """Mean return per agent of a learning curve's episodes that ended in its last ``window``
     env steps (what BenchMARL logs as the last iteration's mean episode reward)."""
@@ -342,7 +342,7 @@ def benchmark_tables(root, jobs_csv, rules_csv):
     that machine's, and so is the draw of the study (docs/evaluation.md).
     """
     from auvpaper.io import write_csv
-    from auvpaper.provenance import cpu_name
+    from auvpaper.pipeline.provenance import cpu_name
 
     cpu = cpu_name()
     jobs = collect(root).assign(cpu=cpu)

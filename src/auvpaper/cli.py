@@ -181,7 +181,7 @@ def _config_and_json(parser: argparse.ArgumentParser, json_help: str = "print on
 def _cmd_resume(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from auvpaper.resume import StillRunning, resume
+    from auvpaper.pipeline.resume import StillRunning, resume
 
     extra = args.snakemake_args[1:] if args.snakemake_args[:1] == ["--"] else args.snakemake_args
     try:

@@ -458,12 +458,13 @@ class DelaySweepConfig:
 
 @dataclass(frozen=True)
 class Sweep:
-    """One robustness sweep (config key robustness.sweeps.<name>; ``auvpaper.sweeps``)."""
+    """One robustness sweep (config key robustness.sweeps.<name>; ``auvpaper.pipeline.sweeps``)."""
 
     name: str
     values: tuple[float, ...]
     key: str | None = None  # a numeric config key of the world, dotted
-    perturbation: str | None = None  # or a named perturbation (auvpaper.sweeps.PERTURBATIONS)
+    # or a named perturbation (auvpaper.pipeline.sweeps.PERTURBATIONS)
+    perturbation: str | None = None
     trained: tuple[float, float] | None = None  # values training saw; None: the nominal only
 
 
@@ -512,7 +513,7 @@ class LayoutsConfig:
 
 @dataclass(frozen=True)
 class DrawsConfig:
-    """Config ``draws``: second draws of the study (``auvpaper.variants.draw_config``)."""
+    """Config ``draws``: second draws of the study (``auvpaper.pipeline.variants.draw_config``)."""
 
     count: int = 0  # draws beside the nominal study
     seed_step: int = 100  # run seeds and expert replicates move by k x this in draw k
@@ -597,8 +598,8 @@ class Config:
     layouts: LayoutsConfig
     roles: Roles
     claims: Thresholds
-    variants: tuple[str, ...] = ()  # study variant files (auvpaper.variants)
-    formations: tuple[str, ...] = ()  # trained formation study files (auvpaper.variants)
+    variants: tuple[str, ...] = ()  # study variant files (auvpaper.pipeline.variants)
+    formations: tuple[str, ...] = ()  # trained formation study files (auvpaper.pipeline.variants)
     draws: DrawsConfig = DrawsConfig()
     mechanism: MechanismConfig | None = None  # always set by the loader (config.yaml has it)
     source: str = "config"

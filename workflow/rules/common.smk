@@ -5,14 +5,14 @@
 
 from auvpaper.config import from_dict, split_seeds
 from auvpaper.pipeline.reads import declared, entry_of
-from auvpaper.provenance import code_digest
+from auvpaper.pipeline.provenance import code_digest
 from auvpaper.sim.layouts import check_layouts
-from auvpaper.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
-from auvpaper.sweeps import axis_label, check_sweeps
-from auvpaper.variants import READS_NOMINAL_TRAINING
+from auvpaper.pipeline.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
+from auvpaper.pipeline.sweeps import axis_label, check_sweeps
+from auvpaper.pipeline.variants import READS_NOMINAL_TRAINING
 
 # A study variant (variants.smk) reads the training files it shares with the nominal study
-# (auvpaper.variants.shared_training: the experts' chain, the runs of some methods) in place,
+# (auvpaper.pipeline.variants.shared_training: the experts' chain, the runs of some methods) in place,
 # under their own paths: `trained_expert` and `trained_run` flag them local(), which the
 # module's path prefix leaves as they are, so its jobs take the nominal files as inputs and the
 # nominal training rules as their producers, and the module defines no rule of its own for them
@@ -36,7 +36,7 @@ EXPERT_SEEDS = list(config["experts"]["seeds"])
 
 def script_code(script):
     """The ``code`` param of the jobs running ``workflow/scripts/{script}``, a digest of the
-    script and every auvpaper module it imports (auvpaper.provenance): editing that code reruns
+    script and every auvpaper module it imports (auvpaper.pipeline.provenance): editing that code reruns
     them (the params rerun trigger)."""
     return code_digest(f"{workflow.basedir}/workflow/scripts/{script}")
 

@@ -36,7 +36,7 @@ for _seeds in _EXPERT_GROUPS:
 
 SELECTION_OUTPUTS = {"selection": "results/experts/e{replicate}/selection.csv",
                      "candidates": "results/experts/e{replicate}/candidates.csv"}
-DEMOS_OUTPUT = "results/demos/e{replicate}/{selection}.h5"  # auvpaper.study.demos_path
+DEMOS_OUTPUT = "results/demos/e{replicate}/{selection}.h5"  # auvpaper.pipeline.study.demos_path
 
 
 if not SHARED_EXPERTS:

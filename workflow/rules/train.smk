@@ -3,7 +3,7 @@
 # (runs.seeds_per_job; 0: all seeds of a method in one job); every run keeps its own outputs in
 # results/runs/{method}/seed{s}/ and is bit-identical whatever group it was trained in, so
 # runs.seeds_per_job is not a rerun trigger. MAGAIL and BC runs read the demonstrations of
-# their expert replicate (auvpaper.study.expert_of).
+# their expert replicate (auvpaper.pipeline.study.expert_of).
 
 # The per-run tables each kind writes beside curve.csv and final.pt (auvpaper.rl.train: PPO
 # diagnostics; auvpaper.rl.magail: the discriminator's); BC writes neither.

@@ -474,7 +474,7 @@ properties:
 
   robustness:
     type: object
-    description: "final policies in perturbed worlds, one sweep at a time (auvpaper.sweeps)"
+    description: "final policies in perturbed worlds, one sweep at a time (auvpaper.pipeline.sweeps)"
     additionalProperties: false
     required: [episodes, seed, sweeps]
     properties:

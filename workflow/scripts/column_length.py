@@ -1,14 +1,14 @@
 """Rule column_length: every final one-follower policy (input.finals, each in its run folder
-``auvpaper.study.run_dir``) in a column of wildcard n followers, the follower network copied to
-every position (``auvpaper.eval.columns``)."""
+``auvpaper.pipeline.study.run_dir``) in a column of wildcard n followers, the follower network
+copied to every position (``auvpaper.eval.columns``)."""
 
 import torch
 
 from auvpaper.eval.columns import evaluate_column
 from auvpaper.io import write_csv
 from auvpaper.pipeline.reads import job_config
+from auvpaper.pipeline.study import run_of
 from auvpaper.rl.policy import load_policy
-from auvpaper.study import run_of
 
 with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)

@@ -4,8 +4,8 @@ import torch
 
 from auvpaper.eval.delay import TABLES, delay_sweep
 from auvpaper.pipeline.reads import job_config
+from auvpaper.pipeline.study import run_of
 from auvpaper.rl.policy import load_policy
-from auvpaper.study import run_of
 
 with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)

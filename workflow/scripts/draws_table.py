@@ -6,9 +6,9 @@ Inputs: ``table3``, ``claims``, ``parts``: one file per draw, nominal first (par
 import pandas as pd
 
 from auvpaper.eval.draws import compare_draws
+from auvpaper.pipeline.provenance import cpu_name
 from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.tables import write_draws
-from auvpaper.provenance import cpu_name
 
 with job_config(snakemake):
     i, o, names = snakemake.input, snakemake.output, list(snakemake.params.draws)

@@ -2,8 +2,8 @@
 the other in one process, on every evaluation task.
 
 output.metrics[j] and output.traces: each run's metrics.csv and {task}.h5 in its evaluation
-folder (``auvpaper.study.eval_dir``; the seed is read from that folder, so regrouping the seeds
-changes no param); input.finals: the final.pt of every seed of the method, of which each run
+folder (``auvpaper.pipeline.study.eval_dir``; the seed is read from that folder, so regrouping the
+seeds changes no param); input.finals: the final.pt of every seed of the method, of which each run
 reads its own. A run's outputs are the same as when it is evaluated alone (rollout seeds come
 from evaluation.seed, not from the process)."""
 

@@ -8,8 +8,8 @@ seed), ``selections`` (every expert replicate's selection.csv). Config: ``roles`
 import pandas as pd
 
 from auvpaper.pipeline.reads import job_config
+from auvpaper.pipeline.study import run_of, run_replicates
 from auvpaper.plots.learning_curves import plot_learning_curves
-from auvpaper.study import run_of, run_replicates
 
 with job_config(snakemake) as config:
     i, out = snakemake.input, snakemake.output

@@ -8,8 +8,8 @@ slopes' interval, as the claims compute it).
 import pandas as pd
 
 from auvpaper.pipeline.reads import job_config
+from auvpaper.pipeline.study import run_replicates
 from auvpaper.plots.delay import plot_delay
-from auvpaper.study import run_replicates
 
 with job_config(snakemake) as config:
     i, claims = snakemake.input, config.claims

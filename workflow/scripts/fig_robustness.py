@@ -5,8 +5,8 @@ from pathlib import Path
 import pandas as pd
 
 from auvpaper.pipeline.reads import job_config
+from auvpaper.pipeline.sweeps import axis_label
 from auvpaper.plots.robustness import plot_robustness
-from auvpaper.sweeps import axis_label
 
 with job_config(snakemake) as config:
     sweeps = config.robustness.sweeps

@@ -1,14 +1,14 @@
 """Rule layout_family: every final policy (input.finals, each in its run folder
-``auvpaper.study.run_dir``, which names its method and seed) on every generated layout of the
-wildcard family (``auvpaper.eval.layouts``)."""
+``auvpaper.pipeline.study.run_dir``, which names its method and seed) on every generated layout of
+the wildcard family (``auvpaper.eval.layouts``)."""
 
 import torch
 
 from auvpaper.eval.layouts import evaluate_family
 from auvpaper.io import write_csv
 from auvpaper.pipeline.reads import job_config
+from auvpaper.pipeline.study import run_of
 from auvpaper.rl.policy import load_policy
-from auvpaper.study import run_of
 
 with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)

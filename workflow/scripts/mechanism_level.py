@@ -8,8 +8,8 @@ import torch
 
 from auvpaper.eval.mechanism import level_budget, run_levels
 from auvpaper.pipeline.reads import job_config
+from auvpaper.pipeline.study import run_of
 from auvpaper.rl.policy import load_policy, load_policy_at
-from auvpaper.study import run_of
 
 with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)

@@ -1,13 +1,13 @@
 """Rule robustness_world: every final policy (input.finals, each in its run folder
-``auvpaper.study.run_dir``, which names its method and seed) in one world of the robustness
+``auvpaper.pipeline.study.run_dir``, which names its method and seed) in one world of the robustness
 sweeps (wildcard world: nominal, or a sweep's other values)."""
 
 import torch
 
 from auvpaper.eval.robustness import run_world
 from auvpaper.pipeline.reads import job_config
+from auvpaper.pipeline.study import run_of
 from auvpaper.rl.policy import load_policy
-from auvpaper.study import run_of
 
 with job_config(snakemake) as config:
     torch.set_num_threads(snakemake.threads)

@@ -5,8 +5,8 @@ read from that folder, output.curves)."""
 from pathlib import Path
 
 from auvpaper.pipeline.reads import job_config
+from auvpaper.pipeline.study import replicate_of_dir
 from auvpaper.rl.train import RunSpec, train_group
-from auvpaper.study import replicate_of_dir
 
 with job_config(snakemake) as config:
     e = config.experts

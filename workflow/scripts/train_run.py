@@ -1,9 +1,9 @@
 """Rules train_{method}_seeds*: one method with a group of seeds, trained together.
 
 params.name: the method; output.curves[j]: run j's curve.csv in its run folder
-(``auvpaper.study.run_dir``; its other outputs beside it; the seed is read from that folder, so
-regrouping the seeds changes no param); input.demos: the demonstration files of the method's
-seeds (none for IPPO), among which each seed finds its expert replicate's
+(``auvpaper.pipeline.study.run_dir``; its other outputs beside it; the seed is read from that
+folder, so regrouping the seeds changes no param); input.demos: the demonstration files of
+the method's seeds (none for IPPO), among which each seed finds its expert replicate's
 (``auvpaper.rl.runs.train_outputs``)."""
 
 from auvpaper.pipeline.reads import job_config

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import scipy.stats
 
-from auvpaper.config import AGENTS
+from auvpaper.config import AGENTS  # the paper's claims are about its leader and its follower
 from auvpaper.eval.stats import estimate
 from auvpaper.eval.table3 import paper_rate, success_values
 from auvpaper.eval.verdicts import Claim, Part, Study, comparable, compare, threshold
@@ -92,7 +92,7 @@ def suboptimal_leader_faster_follower_comparable(s: Study) -> list[Part]:
         s.thresholds.comparable_margin)]
 
 
-def episodes_to_90_note(s: Study, methods: list[str], agents=AGENTS) -> str:
+def episodes_to_90_note(s: Study, methods: list[str], agents: tuple[str, ...]) -> str:
     """Episodes to 90 % of the expert's return per method and agent (shown, not judged)."""
     parts = []
     for agent in agents:
@@ -264,5 +264,6 @@ CLAIMS = [
     Claim("C11", "Balanced expert sampling learns faster than uniform sampling (original MAGAIL) "
           "(§3.2).", "normalised AUC per seed", "faster (§3.2, no numbers given)",
           balanced_sampling_learns_faster,
-          lambda s: episodes_to_90_note(s, [s.roles.imitation_optimal, s.roles.ablation])),
+          lambda s: episodes_to_90_note(s, [s.roles.imitation_optimal, s.roles.ablation],
+                                        AGENTS)),
 ]

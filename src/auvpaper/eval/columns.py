@@ -37,10 +37,10 @@ from auvpaper.eval.worlds import (
     with_all_tasks,
 )
 from auvpaper.io import write_csv
+from auvpaper.pipeline.study import run_replicates
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.policy import column_policy
 from auvpaper.rl.rollout import Episode
-from auvpaper.study import run_replicates
 
 METRICS = ("success_rate", "collision_rate", "failure_rate", "mean_tracking_error",
            "mean_distance_error")

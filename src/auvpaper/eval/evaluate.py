@@ -17,9 +17,9 @@ import pandas as pd
 from auvpaper.config import AGENTS, Config
 from auvpaper.data.demos import write_demos
 from auvpaper.io import write_csv
+from auvpaper.pipeline.study import run_expert, run_seed
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode, rollout
-from auvpaper.study import run_expert, run_seed
 
 PER_AGENT = ("return_{agent}", "path_length_{agent}", "min_obstacle_distance_{agent}")
 PER_FOLLOWER = ("mean_{agent}_distance_error",)
@@ -62,7 +62,7 @@ def distance_error(e: Episode, follower: int, distance_target: float) -> float:
 
 
 def episode_metrics(e: Episode, distance_target: float,
-                    agents: tuple[str, ...] = AGENTS) -> dict[str, float]:
+                    agents: tuple[str, ...]) -> dict[str, float]:
     """Metrics of one traced episode of the formation's ``agents``: path lengths, closest
     sensed obstacle, mean g_L, each follower's mean |g_F - 15| (to its predecessor) and the
     spread (standard deviation) of each agent's heading deviation a."""
@@ -122,8 +122,8 @@ class RunOutputs:
     """One run's evaluation job: its seed, final policy and output files."""
 
     seed: int
-    final: Path  # final.pt in its run folder (auvpaper.study.run_dir)
-    metrics: Path  # metrics.csv in its evaluation folder (auvpaper.study.eval_dir)
+    final: Path  # final.pt in its run folder (auvpaper.pipeline.study.run_dir)
+    metrics: Path  # metrics.csv in its evaluation folder (auvpaper.pipeline.study.eval_dir)
     traces: dict[str, Path]  # task -> {task}.h5 beside metrics.csv
 
 
@@ -155,7 +155,7 @@ def group_runs(finals: list, metrics: list, traces: list, tasks: list[str]) -> l
 
 def write_evaluation_summary(config: Config, metrics: list, path: str | Path) -> pd.DataFrame:
     """Every evaluation's metrics.csv in one table (results/eval/summary.csv), with ``expert``:
-    the replicate a run learnt from (``auvpaper.study.run_expert``; empty for IPPO); the
+    the replicate a run learnt from (``auvpaper.pipeline.study.run_expert``; empty for IPPO); the
     experts' own rows have method ``expert`` and seed = their replicate."""
     frame = pd.concat([pd.read_csv(f) for f in metrics], ignore_index=True)
     replicates = [int(r.seed) if r.method == "expert" else run_expert(config, r.method, int(r.seed))

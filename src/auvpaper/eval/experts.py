@@ -21,7 +21,6 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvpaper.config import AGENTS
 from auvpaper.io import write_csv
 
 SELECTIONS = ("optimal", "suboptimal")
@@ -66,7 +65,7 @@ def _evaluation_cells(replicate: int, table: pd.DataFrame, where: str,
 
 def expert_table(selections: Mapping[int, pd.DataFrame], evaluations: Mapping[int, pd.DataFrame],
                  sources: Mapping[int, tuple[str, str]] | None = None,
-                 agents: tuple[str, ...] = AGENTS) -> pd.DataFrame:
+                 *, agents: tuple[str, ...]) -> pd.DataFrame:
     """The replicates' rows (sorted by replicate) and the ``AGGREGATES`` rows over them.
 
     ``selections`` / ``evaluations``: replicate -> its ``selection.csv`` / evaluation
@@ -101,13 +100,14 @@ def expert_table(selections: Mapping[int, pd.DataFrame], evaluations: Mapping[in
 
 
 def write_expert_table(selections: Mapping[int, str | Path], evaluations: Mapping[int, str | Path],
-                       path: str | Path, agents: tuple[str, ...] = AGENTS) -> pd.DataFrame:
+                       path: str | Path, agents: tuple[str, ...]) -> pd.DataFrame:
     """Read every replicate's ``selection.csv`` and evaluation ``metrics.csv`` (replicate ->
     path), write :func:`expert_table` of the formation's ``agents`` to ``path`` and return
     it."""
     sources = {k: (str(selections[k]), str(evaluations.get(k, "?"))) for k in selections}
     table = expert_table({k: pd.read_csv(p) for k, p in selections.items()},
-                         {k: pd.read_csv(p) for k, p in evaluations.items()}, sources, agents)
+                         {k: pd.read_csv(p) for k, p in evaluations.items()}, sources,
+                         agents=agents)
     write_csv(table, path)
     return table
 

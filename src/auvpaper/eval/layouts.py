@@ -32,10 +32,10 @@ from auvpaper.eval.stats import difference, estimate
 from auvpaper.eval.table3 import PAPER_TABLE3
 from auvpaper.eval.worlds import World, ci_table, evaluate
 from auvpaper.io import write_csv, write_text
+from auvpaper.pipeline.study import run_replicates
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode
 from auvpaper.sim import layouts
-from auvpaper.study import run_replicates
 
 METRICS = ("success_rate", "path_length_leader", "mean_route_distance_leader")
 # C9's route keeping, compared over each family's grid (smaller is better)

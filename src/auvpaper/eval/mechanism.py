@@ -6,11 +6,11 @@ openings, greedy actions, a shorter time limit, a larger obstacle failure distan
 every run (method x seed) on the same ``mechanism.episodes`` episodes; the nominal level is the
 world as configured. A retrained level (``mechanism.retrained``: MAGAIL's reward form) is a
 study of its own that trains what its overlay changes and shares the rest of the nominal
-training (auvpaper.variants.retrained_variants); its runs play the nominal world. Each run and
-level gives its success rate, the share of episodes that list each failure reason, and the share
-of the leader's routes past the ring (``eval.routes``). The table gives, per level,
-MAGAIL-optimal's and IPPO's success (``roles``) with their 95 % CIs, the gap between them (two-level
-intervals), and whether the level ``reproduces`` the paper's pattern by the rule of
+training (auvpaper.pipeline.variants.retrained_variants); its runs play the nominal world. Each
+run and level gives its success rate, the share of episodes that list each failure reason, and
+the share of the leader's routes past the ring (``eval.routes``). The table gives, per level,
+MAGAIL-optimal's and IPPO's success (``roles``) with their 95 % CIs, the gap between them
+(two-level intervals), and whether the level ``reproduces`` the paper's pattern by the rule of
 ``mechanism.reproduces``, fixed before any level was run.
 """
 
@@ -28,9 +28,9 @@ from auvpaper.eval.stats import difference, estimate
 from auvpaper.eval.table3 import PAPER_TABLE3
 from auvpaper.eval.worlds import World, ci_table, evaluate, mean_summary
 from auvpaper.io import write_csv, write_text
+from auvpaper.pipeline.study import run_replicates
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode
-from auvpaper.study import run_replicates
 
 TASK = "dense_closure"
 # what an evaluation-only level may change: the world and the evaluation, nothing the training

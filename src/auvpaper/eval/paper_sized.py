@@ -21,7 +21,7 @@ from auvpaper.config import Config
 from auvpaper.eval.mechanism import TASK
 from auvpaper.eval.table3 import PAPER_TABLE3
 from auvpaper.io import write_csv, write_text
-from auvpaper.study import run_expert
+from auvpaper.pipeline.study import run_expert
 
 PAPER_MAGAIL = PAPER_TABLE3[(TASK, "MAGAIL")]  # 0.96
 PAPER_IPPO = PAPER_TABLE3[(TASK, "IPPO")]  # 0.43

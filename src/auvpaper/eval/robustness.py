@@ -1,7 +1,7 @@
 """Robustness sweeps (SPEC §12, config ``robustness``): every final policy in perturbed worlds.
 
 The worlds are the nominal one and, for each sweep, each of its other values
-(``auvpaper.sweeps``). In a world every policy (method x seed) runs the same
+(``auvpaper.pipeline.sweeps``). In a world every policy (method x seed) runs the same
 ``robustness.episodes`` episodes (``robustness.seed``) on every evaluation task, all policies in
 one batch per task through one stacked network (``rollout_runs``: one environment of policies x
 episodes rows, not a rollout per policy with its per-step overheads). Each run and task keeps
@@ -23,7 +23,6 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from auvpaper import sweeps
 from auvpaper.config import Config, from_dict
 from auvpaper.eval.evaluate import mean_tracking_error, route_distance
 from auvpaper.eval.stats import difference, estimate
@@ -37,11 +36,12 @@ from auvpaper.eval.worlds import (
     with_all_tasks,
 )
 from auvpaper.io import write_csv
+from auvpaper.pipeline import sweeps
+from auvpaper.pipeline.study import run_replicates
+from auvpaper.pipeline.sweeps import check_sweeps
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode
 from auvpaper.sim.calibration import calibrate
-from auvpaper.study import run_replicates
-from auvpaper.sweeps import check_sweeps
 
 NOMINAL = "nominal"  # the world name of the unperturbed world
 # each metric and its worst case over a sweep's values

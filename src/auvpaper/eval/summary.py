@@ -24,9 +24,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import AGENTS, Config
+from auvpaper.config import Config
 from auvpaper.io import write_csv
-from auvpaper.study import run_expert, run_of
+from auvpaper.pipeline.study import run_expert, run_of
 
 SUMMARY_COLUMNS = ["method", "seed", "agent", "expert", "final_return", "expert_return",
                    "normalised_final", "auc_normalised", "episodes_to_90pct", "episodes"]
@@ -79,7 +79,7 @@ def summarise_run(curve: pd.DataFrame, method: str, expert: dict[str, float],
 
 
 def expert_returns(selection_csv: str | Path,
-                   agents: tuple[str, ...] = AGENTS) -> dict[str, float]:
+                   agents: tuple[str, ...]) -> dict[str, float]:
     """Optimal expert return per agent (in ``agents`` order) of one replicate's
     ``selection.csv``."""
     table = pd.read_csv(selection_csv)
@@ -93,7 +93,7 @@ def expert_returns(selection_csv: str | Path,
 def write_summary(curves: Mapping[tuple[str, int], str | Path],
                   selections: Mapping[int, str | Path],
                   expert_of: Mapping[tuple[str, int], int | None],
-                  path: str | Path, agents: tuple[str, ...] = AGENTS) -> pd.DataFrame:
+                  path: str | Path, agents: tuple[str, ...]) -> pd.DataFrame:
     """``curves``: (method, seed) -> curve.csv; ``selections``: replicate -> selection.csv;
     ``expert_of``: (method, seed) -> the replicate the run learned from (None: no expert)."""
     experts = {k: expert_returns(p, agents) for k, p in selections.items()}
@@ -117,8 +117,9 @@ def write_summary(curves: Mapping[tuple[str, int], str | Path],
 def write_training_summary(config: Config, curves: list, selections: list,
                            path: str | Path) -> pd.DataFrame:
     """The training summary from every run's curve.csv (each in its run folder, which names its
-    method and seed: ``auvpaper.study.run_of``) and every expert replicate's selection.csv (in
-    ``experts.seeds`` order); each run normalised by the replicate it learnt from."""
+    method and seed: ``auvpaper.pipeline.study.run_of``) and every expert replicate's
+    selection.csv (in ``experts.seeds`` order); each run normalised by the replicate it
+    learnt from."""
     runs = {run_of(f): f for f in curves}
     return write_summary(runs, dict(zip(config.experts.seeds, selections, strict=True)),
                          {key: run_expert(config, *key) for key in runs}, path, config.agents)

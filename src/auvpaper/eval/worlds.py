@@ -20,10 +20,10 @@ import pandas as pd
 
 from auvpaper.config import Config
 from auvpaper.eval.stats import estimate
+from auvpaper.pipeline.study import run_replicates
 from auvpaper.rl.networks import ActorCritic, stack_runs
 from auvpaper.rl.policy import policy_from_state
 from auvpaper.rl.rollout import Episode, rollout_runs
-from auvpaper.study import run_replicates
 
 ALL_TASKS = "all"  # the task label of a row that is the mean over the evaluation tasks
 

@@ -16,7 +16,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import AGENTS
 from auvpaper.eval.stats import Bootstrap, band
 from auvpaper.eval.summary import final_mean
 from auvpaper.plots.style import (
@@ -31,7 +30,7 @@ Y_LIMITS = (-220, 230)  # returns lie in about [-200, 210] (failure penalty -200
 
 
 def smoothed(curves: dict[tuple[str, int], pd.DataFrame], window: int, every: int,
-             agents: tuple[str, ...] = AGENTS) -> pd.DataFrame:
+             agents: tuple[str, ...]) -> pd.DataFrame:
     """Long table (method, seed, episode, agent, return) of trailing means, every ``every``."""
     parts = []
     for (method, seed), c in curves.items():
@@ -54,7 +53,7 @@ def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
                          path: str | os.PathLike, window: int = 50, every: int = 10,
                          finals: list[str] | None = None, title: str | None = None,
                          per_seed: bool = False, settings: Bootstrap | None = None,
-                         agents: tuple[str, ...] = AGENTS, replicates=None) -> None:
+                         *, agents: tuple[str, ...], replicates=None) -> None:
     """Draw ``methods``' curves, a panel per agent of ``agents`` (``config.agents``);
     ``finals`` are methods shown only by their final return (the mean over seeds of the last
     10 % of training, a dashed line: BC's curve is per epoch). ``replicates(method, seeds)``:

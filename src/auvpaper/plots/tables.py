@@ -14,8 +14,8 @@ from auvpaper.eval.experts import experts_markdown
 from auvpaper.eval.stats import Bootstrap
 from auvpaper.eval.table3 import PAPER_ALGORITHMS, PAPER_TABLE3, paper_rate, success_cell
 from auvpaper.io import write_text
+from auvpaper.pipeline.study import eval_dir, expert_dir
 from auvpaper.plots.style import method_label
-from auvpaper.study import eval_dir, expert_dir
 
 TABLE3_COLUMNS = ["task", "algorithm", "method", "success_rate", "success_rate_low",
                   "success_rate_high", "episodes", "paper_success_rate", "success_rate_min",

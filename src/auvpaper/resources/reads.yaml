@@ -17,7 +17,7 @@ groups:
   run: ["@training_environment", "methods.{method}", training, networks]
   ppo_run: ["@run", runs.episodes, runs.checkpoint_every, "ppo[methods.{method}.ppo]"]
   tables: [roles, methods, claims]
-  # which expert replicate each run learned from (auvpaper.study.run_replicates)
+  # which expert replicate each run learned from (auvpaper.pipeline.study.run_replicates)
   replicates: [experts.seeds, methods]
   agents: [formation.followers]  # the agents of the formation (Config.agents)
 

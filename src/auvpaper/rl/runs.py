@@ -9,10 +9,10 @@ import pandas as pd
 
 from auvpaper.config import Config, ConfigError, MethodConfig
 from auvpaper.data.demos import load_demos
+from auvpaper.pipeline.study import demos_path, expert_of, run_seed, study_input
 from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook
 from auvpaper.rl.train import RunSpec, train_group
-from auvpaper.study import demos_path, expert_of, run_seed, study_input
 
 
 def method_spec(config: Config, method: str) -> MethodConfig:
@@ -53,8 +53,8 @@ def train_outputs(config: Config, method: str, curves: list, demos: list,
                   threads: int = 1) -> dict[int, pd.DataFrame]:
     """Train the runs of ``method`` whose curve.csv files a job writes (rules
     train_{method}_seeds*): each seed read from its run folder, its demonstrations its own
-    expert replicate's file (``auvpaper.study.expert_of``) found among the inputs ``demos``.
-    Returns each seed's learning curve."""
+    expert replicate's file (``auvpaper.pipeline.study.expert_of``) found among the inputs
+    ``demos``. Returns each seed's learning curve."""
     out_dirs = [Path(c).parent for c in curves]
     seeds = [run_seed(d) for d in out_dirs]
     selection = method_spec(config, method).demos

@@ -19,7 +19,7 @@ import hashlib
 from pathlib import Path
 
 PACKAGE = "auvpaper"
-PACKAGE_DIR = Path(__file__).resolve().parent
+PACKAGE_DIR = Path(__file__).resolve().parent.parent  # src/auvpaper
 
 
 def _module_file(name: str, root: Path) -> Path | None:
