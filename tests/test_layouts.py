@@ -31,7 +31,7 @@ def _with(config, layouts):
 
 @pytest.fixture(scope="module")
 def ci():
-    return lay.check_layouts(load_config(CI_CONFIG))
+    return load_config(CI_CONFIG)
 
 
 @pytest.mark.parametrize("family", lay.FAMILIES)
@@ -124,8 +124,8 @@ def test_the_dense_closure_family_at_the_task_radius_is_the_task(config):
     ({"wall_spacing": 12.0}, "layouts.wall_spacing"),
 ])
 def test_a_bad_layouts_section_is_refused_naming_the_key(config, layouts, match):
-    with pytest.raises(ConfigError, match=match):
-        lay.check_layouts(_with(config, layouts))
+    with pytest.raises(ConfigError, match=match):  # building the config checks it whole
+        _with(config, layouts)
 
 
 def test_a_level_that_never_passes_is_an_error(config):
@@ -287,3 +287,21 @@ def test_a_plotting_edit_reruns_only_the_layouts_figures(ci_run, layouts_run, tm
     rerun = {line.split()[1].rstrip(":") for line in proc.stdout.splitlines()
              if line.startswith(("rule ", "localrule "))}
     assert rerun == {"fig_layouts", "layouts"}, rerun
+
+
+def test_the_loader_refuses_a_config_file_with_a_bad_layouts_section(tmp_path):
+    """What the command line and the environments load is checked whole (from_dict), not only
+    what the workflow checks."""
+    path = tmp_path / "bad.yaml"
+    path.write_text("layouts:\n  families:\n    wall:\n      values: [5.0, 8.0]\n")
+    with pytest.raises(ConfigError, match=rf"{path}: config key layouts.families.wall.values"):
+        load_config(path)
+
+
+def test_a_derived_world_is_not_checked_against_the_studies_it_does_not_run(config):
+    """A mechanism level's larger failure distance narrows the wall family's openings below
+    the channel: refused as a study's config, built as a world derived from a checked study."""
+    data = deep_merge(config.merged, {"termination": {"obstacle_min": 3.0}})
+    with pytest.raises(ConfigError, match="layouts.families.wall.values"):
+        from_dict(data)
+    assert from_dict(data, derived=True).termination.obstacle_min == 3.0

@@ -6,14 +6,14 @@ import pytest
 import yaml
 
 from auvpaper.config import ConfigError, from_dict, load_config
+from auvpaper.config_checks import check_sweeps
 from auvpaper.pipeline import sweeps
-from auvpaper.pipeline.sweeps import check_sweeps
 from conftest import CI_CONFIG, ROOT, SNAKEMAKE
 
 
 def load(path):
-    """What the workflow and the robustness evaluation do with a config file."""
-    return check_sweeps(load_config(path))
+    """What the workflow, the command line and the environment do with a config file."""
+    return load_config(path)
 
 
 def with_sweep(tmp_path, sweep, name="mine"):

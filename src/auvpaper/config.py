@@ -265,7 +265,7 @@ def with_followers(config: Config, followers: int | None,
         return config
     check_value("formation.followers", followers, source)
     return from_dict(deep_merge(config.merged, {"formation": {"followers": int(followers)}}),
-                     source=config.source)
+                     source=config.source, derived=True)
 
 
 # Called on every Config ``from_dict`` builds, in order (auvpaper.pipeline.reads: a job's configs
@@ -273,11 +273,17 @@ def with_followers(config: Config, followers: int | None,
 BUILD_HOOKS: list[Callable[[Config], Config]] = []
 
 
-def from_dict(data: dict[str, Any], source: str = "config") -> Config:
-    """Validate an already-merged config dict (e.g. Snakemake's ``config``) and build a Config."""
+def from_dict(data: dict[str, Any], source: str = "config", derived: bool = False) -> Config:
+    """Validate an already-merged config dict (e.g. Snakemake's ``config``) and build a Config:
+    the schema, the cross-field rules and, for a study's config, the checks across its sections
+    (``auvpaper.config_checks``: sweeps, layouts). A world ``derived`` from a checked study (a
+    robustness world, a mechanism level, a column) skips the last: it runs no sweep or layout."""
     data = copy.deepcopy(dict(data))
     validate_dict(data, source)
     config = _build(Config, data, "", source, source=source, merged=data)
+    if not derived:
+        from auvpaper.config_checks import check_study  # it imports this module
+        check_study(config)
     for hook in BUILD_HOOKS:
         config = hook(config)
     return config

@@ -3,7 +3,7 @@
 # on the evaluation tasks. A job per column length (each runs every policy on the same episodes
 # in one batch per task), then the tables and the figures.
 
-COLUMN_LENGTHS = [int(n) for n in config["columns"]["followers"]]
+COLUMN_LENGTHS = list(STUDY_CONFIG.columns.followers)
 LONGEST_COLUMN = max(COLUMN_LENGTHS)
 
 

@@ -1,14 +1,13 @@
 # Helpers shared by all the workflow files. The configuration is validated once here, when the
-# workflow is read (the package's loader: the JSON schema, the cross-field checks, the
+# workflow is read (auvpaper.config.from_dict: the JSON schema, the cross-field checks, the
 # robustness sweeps and the layout families), so a bad config stops every snakemake command
-# naming its key; each job's script builds the same typed config from snakemake.config (auvpaper.config.from_dict).
+# naming its key; each job's script builds the same typed config from snakemake.config.
 
 from auvpaper.config import from_dict, split_seeds
 from auvpaper.pipeline.reads import declared, entry_of
 from auvpaper.pipeline.provenance import code_digest
-from auvpaper.sim.layouts import check_layouts
 from auvpaper.pipeline.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
-from auvpaper.pipeline.sweeps import axis_label, check_sweeps
+from auvpaper.pipeline.sweeps import axis_label
 from auvpaper.pipeline.variants import READS_NOMINAL_TRAINING
 
 # A study variant (variants.smk) reads the training files it shares with the nominal study
@@ -26,12 +25,12 @@ SHARED_EXPERTS = bool(_SHARED["experts"])
 SHARED_METHODS = frozenset(_SHARED["methods"])
 SHARED_EVALUATION = bool(_SHARED.get("evaluation"))  # the shared runs' evaluation too
 CONFIG_SOURCE = "snakemake config (config.yaml + --configfile)"
-STUDY_CONFIG = check_sweeps(from_dict(config, source=CONFIG_SOURCE))
-TASKS = list(config["tasks"])
-METHODS = list(config["methods"])
-SEEDS = list(config["runs"]["seeds"])
-EVAL_TASKS = list(config["evaluation"]["tasks"])
-EXPERT_SEEDS = list(config["experts"]["seeds"])
+STUDY_CONFIG = from_dict(config, source=CONFIG_SOURCE)
+TASKS = list(STUDY_CONFIG.tasks)
+METHODS = list(STUDY_CONFIG.methods)
+SEEDS = list(STUDY_CONFIG.runs.seeds)
+EVAL_TASKS = list(STUDY_CONFIG.evaluation.tasks)
+EXPERT_SEEDS = list(STUDY_CONFIG.experts.seeds)
 
 
 def script_code(script):
@@ -105,7 +104,7 @@ def expert_files(name, replicates=EXPERT_SEEDS):
 def run_demos(method, seed):
     """The demonstration file run (method, seed) learns from, or None (IPPO): the optimal or
     sub-optimal file of expert replicate ``expert_of(seed, experts.seeds)``."""
-    demos = config["methods"][method].get("demos")
+    demos = STUDY_CONFIG.methods[method].demos
     return trained_expert(demos_path(expert_of(seed, EXPERT_SEEDS), demos)) if demos else None
 
 
@@ -119,18 +118,17 @@ def load_study(module, study_config, prefix):
 
 
 # The robustness sweeps (robustness.smk), checked with the config above.
-SWEEPS = list(config["robustness"]["sweeps"])
+SWEEPS = list(STUDY_CONFIG.robustness.sweeps)
 ROBUSTNESS_WORLDS = ["nominal", *SWEEPS]  # the nominal world is shared by every sweep
 SWEEP_LABELS = {name: axis_label(s) for name, s in STUDY_CONFIG.robustness.sweeps.items()}
 
 
 # The generated-layout families (layouts.smk), checked with the config above.
-check_layouts(STUDY_CONFIG)
-LAYOUT_FAMILIES = list(config["layouts"]["families"])
+LAYOUT_FAMILIES = list(STUDY_CONFIG.layouts.families)
 
 
 # The hypothesis levels of the dense-closure gap (mechanism.smk, docs/mechanism.md).
-MECHANISM_LEVELS = list(config["mechanism"]["levels"])
+MECHANISM_LEVELS = list(STUDY_CONFIG.mechanism.levels)
 
 
 # the methods whose runs keep snapshots (train.smk): the ones a budget level can play
@@ -140,10 +138,10 @@ SNAPSHOT_KINDS = ("ippo", "magail")
 def mechanism_policies(level):
     """What evaluation-only level ``level`` plays: every final policy, or at a budget level
     (``budget`` < 1) the snapshots of every run that keeps them."""
-    if config["mechanism"]["levels"][level].get("budget", 1.0) >= 1:
+    if STUDY_CONFIG.mechanism.levels[level].budget >= 1:
         return run_files("final.pt")
     return run_files("snapshots.pt", [m for m in METHODS
-                                      if config["methods"][m]["kind"] in SNAPSHOT_KINDS])
+                                      if STUDY_CONFIG.methods[m].kind in SNAPSHOT_KINDS])
 
 
 def study_finals(prefix, shared):

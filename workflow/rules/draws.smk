@@ -6,7 +6,7 @@
 
 from auvpaper.pipeline.variants import draw_config, draw_prefix
 
-DRAWS = list(range(1, config["draws"]["count"] + 1))
+DRAWS = list(range(1, STUDY_CONFIG.draws.count + 1))
 # what a draw is run for: Table 3 and the claims, and what they rest on
 DRAW_OUTPUTS = ["results/claims.csv", "results/claims_parts.csv", "results/table3.csv",
                 "results/summary/experts.csv", "figures/fig08.png"]

@@ -11,7 +11,7 @@
 # A study that shares a method's runs and their evaluation (common.smk, `evaluated`) defines
 # no evaluation rule of its own for them.
 for _method in [m for m in METHODS if not shares_evaluation(m)]:
-    for _seeds in seed_groups(SEEDS, config["runs"]["seeds_per_job"]):
+    for _seeds in seed_groups(SEEDS, STUDY_CONFIG.runs.seeds_per_job):
 
         rule:
             name:
@@ -109,7 +109,7 @@ rule expert_summary:
 
 rule delay_sweep:
     input:
-        finals=run_files("final.pt", [config["delay_sweep"]["method"]]),
+        finals=run_files("final.pt", [STUDY_CONFIG.delay_sweep.method]),
     output:
         episodes="results/delay/episodes.csv",
         steps="results/delay/steps.csv",

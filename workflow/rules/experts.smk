@@ -6,7 +6,7 @@
 # A study that shares the nominal experts (common.smk, SHARED_EXPERTS) defines none of these
 # rules: it reads the nominal files in place.
 _EXPERT_GROUPS = [] if SHARED_EXPERTS else seed_groups(EXPERT_SEEDS,
-                                                       config["experts"]["seeds_per_job"])
+                                                       STUDY_CONFIG.experts.seeds_per_job)
 for _seeds in _EXPERT_GROUPS:
     _outputs = {out: [f"{expert_dir(k)}/train/{name}" for k in _seeds]
                 for out, name in (("curves", "curve.csv"), ("finals", "final.pt"),

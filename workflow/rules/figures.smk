@@ -115,7 +115,7 @@ rule claims:
         "../scripts/claims.py"
 
 
-_IMITATION, _BASELINE = config["roles"]["imitation_optimal"], config["roles"]["baseline"]
+_IMITATION, _BASELINE = STUDY_CONFIG.roles.imitation_optimal, STUDY_CONFIG.roles.baseline
 _FIRST_EXPERT = expert_of(SEEDS[0], EXPERT_SEEDS)
 
 

@@ -10,8 +10,8 @@
 RUN_TABLES = {"ippo": ["diagnostics"], "magail": ["diagnostics", "discriminator"], "bc": []}
 
 for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: common.smk
-    for _seeds in seed_groups(SEEDS, config["runs"]["seeds_per_job"]):
-        _kind = config["methods"][_method]["kind"]
+    for _seeds in seed_groups(SEEDS, STUDY_CONFIG.runs.seeds_per_job):
+        _kind = STUDY_CONFIG.methods[_method].kind
         _outputs = {"curves": run_files("curve.csv", [_method], _seeds),
                     "finals": run_files("final.pt", [_method], _seeds),
                     # every checkpoint_every episodes and the final policy (the budget levels)

@@ -66,7 +66,7 @@ def evaluate_family(config: Config, family: str, policies: Mapping[tuple[str, in
     """One row per run (method, seed) and layout of ``family``; with ``examples``, episode 0 of
     each method's first seed on layout 0 of the ``example_levels`` is written there (HDF5, the
     demonstration layout; attribute ``examples``: each one's label and obstacles)."""
-    lay, ev = layouts.check_layouts(config, family).layouts, config.evaluation
+    lay, ev = config.layouts, config.evaluation
     shown_levels = example_levels(lay.families[family].values, family)
     worlds = [World(config, lay.episodes, layout.seed, obstacles=layout.obstacles,
                     labels={"family": family, "value": layout.value, "index": layout.index,

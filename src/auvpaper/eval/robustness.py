@@ -23,6 +23,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
+from auvpaper import config_checks
 from auvpaper.config import Config, from_dict
 from auvpaper.eval.evaluate import mean_tracking_error, route_distance
 from auvpaper.eval.stats import difference, estimate
@@ -38,7 +39,6 @@ from auvpaper.eval.worlds import (
 from auvpaper.io import write_csv
 from auvpaper.pipeline import sweeps
 from auvpaper.pipeline.study import run_replicates
-from auvpaper.pipeline.sweeps import check_sweeps
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.rollout import Episode
 from auvpaper.sim.calibration import calibrate
@@ -57,14 +57,14 @@ def _sweep(config: Config, name: str) -> dict:
 
 
 def nominal_value(config: Config, name: str) -> float:
-    return sweeps.nominal_value(config.merged, _sweep(config, name))
+    return config_checks.nominal_value(config.merged, _sweep(config, name))
 
 
 def world_values(config: Config, name: str) -> list[float]:
     """The values of sweep ``name`` other than the nominal one (the nominal world is shared)."""
     nominal = nominal_value(config, name)
     return [v for v in config.robustness.sweeps[name].values
-            if not sweeps.is_nominal(v, nominal)]
+            if not config_checks.is_nominal(v, nominal)]
 
 
 def world_config(config: Config, name: str, value: float) -> Config:
@@ -72,7 +72,8 @@ def world_config(config: Config, name: str, value: float) -> Config:
     data = sweeps.perturbed(config.merged, _sweep(config, name), value)
     if data is config.merged:
         return config
-    return from_dict(data, source=f"{config.source} with robustness.sweeps.{name} at {value!r}")
+    return from_dict(data, source=f"{config.source} with robustness.sweeps.{name} at {value!r}",
+                     derived=True)
 
 
 def episode_numbers(e: Episode) -> dict[str, float]:
@@ -93,8 +94,6 @@ def run_world(config: Config, name: str, policies: Mapping[tuple[str, int], Acto
               path: str | os.PathLike) -> pd.DataFrame:
     """Evaluate world ``name`` (``NOMINAL`` or a sweep: each of its non-nominal values) on the
     evaluation tasks; write one row per value, run and task to ``path`` and return them."""
-    if name != NOMINAL:
-        check_sweeps(config, name)
     r, ev = config.robustness, config.evaluation
     values = [None] if name == NOMINAL else world_values(config, name)
     frames = []
@@ -121,7 +120,7 @@ def turning_radius(world: Config) -> float:
 
 def _touches_vehicle(config: Config, name: str) -> bool:
     sweep = _sweep(config, name)
-    keys = sweeps.changes(config.merged, sweep, nominal_value(config, name))
+    keys = config_checks.changes(config.merged, sweep, nominal_value(config, name))
     return any(k.startswith("vehicle.") for k in keys)
 
 
@@ -148,7 +147,7 @@ def sweep_table(config: Config, name: str, nominal: pd.DataFrame,
 
     def describe(key: dict, g: pd.DataFrame) -> dict:
         value = key["value"]
-        return {"sweep": name, "nominal": sweeps.is_nominal(value, nominal_v),
+        return {"sweep": name, "nominal": config_checks.is_nominal(value, nominal_v),
                 "extrapolation": sweeps.is_extrapolation(config.merged, sweep, value),
                 "seeds": len(g)} | ({"turning_radius_m": radius[value]} if radius else {})
 
@@ -189,7 +188,7 @@ def degradation(config: Config, worlds: Mapping[str, pd.DataFrame]) -> pd.DataFr
         s = per_seed(config, name, worlds[NOMINAL], worlds[name])
         s = s[s.task == ALL_TASKS]
         nominal_v = nominal_value(config, name)
-        at_nominal = s.value.map(lambda v, n=nominal_v: sweeps.is_nominal(v, n))
+        at_nominal = s.value.map(lambda v, n=nominal_v: config_checks.is_nominal(v, n))
         drop = (s[at_nominal].set_index(["method", "seed"]).success_rate
                 - s[~at_nominal].groupby(["method", "seed"]).success_rate.mean())
         for b in dict.fromkeys(m for m in (roles.baseline, roles.strong_baseline) if m):
@@ -215,7 +214,7 @@ def write_tables(config: Config, worlds: Mapping[str, pd.DataFrame],
                  ) -> dict[str, pd.DataFrame]:
     """Write every sweep's table (``outputs[name]``) and the summary from the ``run_world``
     rows of each world (``worlds[name]``, with ``worlds[NOMINAL]``)."""
-    tables = {name: sweep_table(check_sweeps(config), name, worlds[NOMINAL], worlds[name])
+    tables = {name: sweep_table(config, name, worlds[NOMINAL], worlds[name])
               for name in config.robustness.sweeps}
     for name, table in tables.items():
         write_csv(table, outputs[name])

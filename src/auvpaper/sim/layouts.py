@@ -33,6 +33,7 @@ import numpy as np
 import scipy.ndimage
 
 from auvpaper.config import Config, ConfigError, LayoutFamily
+from auvpaper.config_checks import channel_width, opening_width, template_ring  # noqa: F401
 
 FAMILIES = ("forest", "slalom", "wall", "dense_closure")
 PARAMETERS = {"forest": "density (cylinders per 1000 m²)",
@@ -132,12 +133,8 @@ def ring_slots(slots: int, open_per_side: int) -> tuple[float, list[int]]:
     return rotation, sorted({*around_0, *((k + slots // 2) % slots for k in around_0)})
 
 
-def _template_ring(config: Config, family: LayoutFamily):
-    return config.tasks[family.task].rings[0]
-
-
 def _dense_closure(config: Config, family: LayoutFamily, value: float, rng) -> np.ndarray:
-    ring = _template_ring(config, family)
+    ring = template_ring(config, family)
     rotation, open_slots = ring_slots(ring.slots, family.open_per_side)
     cx, cy = np.asarray(ring.centre, float) + rng.uniform(-family.shift, family.shift, 2)
     angles = rotation + 2 * np.pi * np.array([k for k in range(ring.slots)
@@ -149,27 +146,8 @@ def _dense_closure(config: Config, family: LayoutFamily, value: float, rng) -> n
 DRAW = {"forest": _forest, "slalom": _slalom, "wall": _wall, "dense_closure": _dense_closure}
 
 
-def opening_width(config: Config, family: str, value: float) -> float | None:
-    """The free width (m) of the narrowest opening on the route beyond the failure distance on
-    both sides (wall: the gap; dense closure: each opening of the ring), or None for the
-    families without one; a channel needs ``vehicle.length + layouts.margin``."""
-    clear = 2 * config.termination.obstacle_min
-    if family == "wall":
-        return value - clear
-    if family == "dense_closure":
-        fam = config.layouts.families[family]
-        ring = _template_ring(config, fam)
-        chord = 2 * value * math.sin((fam.open_per_side + 1) * math.pi / ring.slots)
-        return chord - 2 * ring.cylinder_radius - clear
-    return None
-
 
 # ------------------------------------------------------------------ passability
-
-
-def channel_width(config: Config) -> float:
-    """The width (m) a passable layout's channel has beyond the failure distance."""
-    return config.vehicle.length + config.layouts.margin
 
 
 def start_clear(obstacles: np.ndarray, starts: np.ndarray, clearance: float) -> bool:
@@ -248,64 +226,3 @@ def family_layouts(config: Config, family: str, starts: np.ndarray) -> list[Layo
             for v in _family(config, family).values for k in range(config.layouts.per_level)]
 
 
-# ------------------------------------------------------------------ config checks
-
-
-def check_layouts(config: Config, family: str | None = None) -> Config:
-    """Refuse a layouts section that cannot give passable layouts of what it says: values not
-    increasing, a route region outside the area or not ahead of the starts, walls with holes
-    a vehicle passes, openings narrower than the channel, a dense-closure template task without
-    a ring. The error names the config key and the config's source. With ``family``, the
-    shared keys and that family's entry only (a job of one family reads no other). Returns
-    ``config``."""
-    lay, source = config.layouts, config.source
-    w, t = config.world, config.termination
-    channel = channel_width(config)
-
-    def fail(key: str, value, why: str) -> None:
-        raise ConfigError(f"{source}: config key layouts.{key}: bad value {value!r} ({why})")
-
-    x0, x1 = lay.region_x
-    if not (w.start.leader[0] < x0 < x1 <= w.x_goal):
-        fail("region_x", list(lay.region_x), "must be an increasing range between the leader's "
-             f"start x {w.start.leader[0]} and world.x_goal {w.x_goal}")
-    if not lay.corridor < min(-w.area.y[0], w.area.y[1], t.leader_route_max):
-        fail("corridor", lay.corridor, "must lie inside the task area and "
-             "termination.leader_route_max")
-    if lay.wall_spacing - 2 * lay.cylinder_radius >= 2 * t.obstacle_min + channel:
-        fail("wall_spacing", lay.wall_spacing, "leaves holes in a wall wide enough to pass")
-    checked = lay.families.items() if family is None else [(family, lay.families[family])]
-    for name, fam in checked:
-        key = f"families.{name}.values"
-        values = list(fam.values)
-        if any(b <= a for a, b in zip(values, values[1:], strict=False)):
-            fail(key, values, "must increase")
-        if name == "forest":
-            lo, hi = fam.radius
-            if not 0 < lo <= hi:
-                fail(f"families.{name}.radius", list(fam.radius), "need 0 < low <= high")
-            if values[0] < 0:
-                fail(key, values, "a density is not negative")
-        if name == "slalom" and values[-1] + t.obstacle_min + channel / 2 > lay.corridor:
-            fail(key, values, f"a wall reaching {values[-1]} m past the route leaves no "
-                 f"channel {channel} m wide inside layouts.corridor {lay.corridor}")
-        if name == "wall" and fam.shift > lay.corridor:
-            fail(f"families.{name}.shift", fam.shift, "beyond layouts.corridor")
-        if name == "dense_closure":
-            task = config.tasks.get(fam.task)
-            if task is None or not task.rings:
-                fail(f"families.{name}.task", fam.task, "not a task with a ring: "
-                     f"{', '.join(n for n, v in config.tasks.items() if v.rings)}")
-            ring = task.rings[0]
-            if ring.slots % 2 or not fam.open_per_side < ring.slots // 2:
-                fail(f"families.{name}.open_per_side", fam.open_per_side, "needs an even "
-                     f"number of slots and fewer than half of them ({ring.slots}) open")
-            if values[0] <= ring.cylinder_radius:
-                fail(key, values, "a ring's radius must exceed its cylinders'")
-        if name in ("wall", "dense_closure"):
-            narrowest = opening_width(config, name, values[0])
-            if narrowest < channel:
-                fail(key, values, f"level {values[0]} leaves an opening {narrowest:.2f} m wide "
-                     f"beyond the failure distance, below vehicle.length + layouts.margin "
-                     f"= {channel} m")
-    return config
