@@ -45,8 +45,7 @@ rule column_tables:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/column_tables.py"
 
@@ -67,7 +66,6 @@ rule fig_columns:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/fig_columns.py"

@@ -24,6 +24,8 @@ _SHARED = config.pop(READS_NOMINAL_TRAINING, None) or {"experts": False, "method
 SHARED_EXPERTS = bool(_SHARED["experts"])
 SHARED_METHODS = frozenset(_SHARED["methods"])
 SHARED_EVALUATION = bool(_SHARED.get("evaluation"))  # the shared runs' evaluation too
+# The resources of a table, figure or summary job (one core; most rules): under 1 GB, minutes.
+SMALL_JOB = {"mem_mb": 1000, "runtime": 5}
 CONFIG_SOURCE = "snakemake config (config.yaml + --configfile)"
 STUDY_CONFIG = from_dict(config, source=CONFIG_SOURCE)
 TASKS = list(STUDY_CONFIG.tasks)

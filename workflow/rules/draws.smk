@@ -39,8 +39,7 @@ rule draws_table:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/draws_table.py"
 

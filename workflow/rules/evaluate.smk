@@ -81,8 +81,7 @@ rule evaluation_summary:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/evaluation_summary.py"
 
@@ -101,8 +100,7 @@ rule expert_summary:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/expert_summary.py"
 

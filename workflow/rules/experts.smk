@@ -58,8 +58,7 @@ if not SHARED_EXPERTS:
         threads: 1
         priority: 10
         resources:
-            mem_mb=1000,
-            runtime=5,
+            **SMALL_JOB,
         script:
             "../scripts/select_experts.py"
 
@@ -83,7 +82,6 @@ if not SHARED_EXPERTS:
         threads: 1
         priority: 10
         resources:
-            mem_mb=1000,
-            runtime=5,
+            **SMALL_JOB,
         script:
             "../scripts/export_demos.py"

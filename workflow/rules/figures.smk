@@ -22,8 +22,7 @@ rule fig08:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/fig08.py"
 
@@ -42,8 +41,7 @@ rule scores:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/scores.py"
 
@@ -62,8 +60,7 @@ rule table3:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/table3.py"
 
@@ -84,8 +81,7 @@ rule fig14:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/fig14.py"
 
@@ -109,8 +105,7 @@ rule claims:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/claims.py"
 
@@ -147,8 +142,7 @@ rule fig_episodes:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/fig_episodes.py"
 
@@ -170,7 +164,6 @@ rule benchmarks_table:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/benchmarks_table.py"

@@ -48,8 +48,7 @@ rule formations_comparison:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/formations_comparison.py"
 

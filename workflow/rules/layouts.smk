@@ -46,8 +46,7 @@ rule layout_tables:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/layout_tables.py"
 
@@ -68,8 +67,7 @@ rule fig_layouts:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/fig_layouts.py"
 

@@ -76,8 +76,7 @@ rule mechanism_paper_sized:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/mechanism_paper_sized.py"
 
@@ -153,8 +152,7 @@ rule mechanism_table:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/mechanism_table.py"
 

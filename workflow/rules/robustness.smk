@@ -46,8 +46,7 @@ rule robustness_tables:
         "benchmarks/robustness_tables.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/robustness_tables.py"
 
@@ -68,7 +67,6 @@ rule fig_robustness:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/fig_robustness.py"

@@ -59,7 +59,6 @@ rule training_summary:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/training_summary.py"

@@ -55,8 +55,7 @@ rule claims_matrix:
     localrule: True
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        **SMALL_JOB,
     script:
         "../scripts/claims_matrix.py"
 

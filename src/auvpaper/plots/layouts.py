@@ -12,12 +12,10 @@ import numpy as np
 import pandas as pd
 
 from auvpaper.config import Config
-from auvpaper.eval.table3 import PAPER_TABLE3
+from auvpaper.eval.layouts import PAPER_IPPO_DENSE_CLOSURE
 from auvpaper.plots.scenarios import draw_world
 from auvpaper.plots.style import apply_style, method_colour, method_label, save_figure
 from auvpaper.sim.layouts import HARDER, PARAMETERS
-
-PAPER_IPPO_DENSE_CLOSURE = PAPER_TABLE3[("dense_closure", "IPPO")]  # the paper's 43 %
 
 
 def _ticks(t: pd.DataFrame) -> list[str]:
