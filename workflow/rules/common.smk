@@ -114,7 +114,8 @@ def load_study(module, study_config, prefix):
     """workflow/study.smk again as module ``module`` with its own config and every path under
     ``prefix``, its rules named ``{module}_{rule}``: `use rule * from module as module_*`,
     written as the call the parser makes of it, since the module's name is known only at run
-    time (variants.smk, draws.smk)."""
+    time. Every study of another config is wired by it: variants, formations, draws and the
+    mechanism's retrained levels and more seeds."""
     workflow.module(module, snakefile="../study.smk", config=study_config, prefix=prefix)
     workflow.userule(rules=["*"], from_module=module, name_modifier=f"{module}_*")(None)
 

@@ -15,11 +15,8 @@ FORMATION_OUTPUTS = ["results/eval/summary.csv", "results/summary/training.csv",
 
 
 for _formation in FORMATIONS:
-    _module = f"formation_{_formation.name}"
-    workflow.module(_module, snakefile="../study.smk", config=_formation.config,
-                    prefix=formation_prefix(_formation.name))
-    _alias = f"formation_{_formation.name}_"
-    use rule * from _module as _alias*
+    load_study(f"formation_{_formation.name}", _formation.config,
+               formation_prefix(_formation.name))
 
     rule:
         name:
