@@ -51,7 +51,7 @@ def test_a_failing_draw_is_redrawn_from_the_same_stream(ci, monkeypatch):
     family, value = "forest", 4.0
     rng = lay.layout_rng(ci.layouts.seed, family, value, 0)
     fam = ci.layouts.families[family]
-    first, second = (lay.DRAW[family](ci, fam, value, rng) for _ in range(2))
+    first, second = (lay.DRAW[family](ci, fam, value, rng)[0] for _ in range(2))
     calls = []
 
     def refuse_the_first(config, obstacles, starts):
@@ -100,6 +100,10 @@ def test_the_dense_closure_family_at_the_task_radius_is_the_task(config):
     task = task_obstacles(config, "dense_closure")
     order = np.lexsort(task.T[:2])
     assert np.allclose(layout.obstacles[np.lexsort(layout.obstacles.T[:2])], task[order])
+    ring = config.tasks["dense_closure"].rings[0]  # the layout's ring, as placed, is the task's
+    assert (layout.ring.centre, layout.ring.radius, set(layout.ring.open_slots), layout.rotation
+            ) == (ring.centre, ring.radius, set(ring.open_slots), 0.0)
+    assert lay.generate(config, "forest", 4.0, 0, start_positions(config)).ring is None
     # an even number of open slots is centred on the route by a half-slot rotation
     rotation, open_slots = lay.ring_slots(32, 2)
     assert rotation == pytest.approx(np.pi / 32) and open_slots == [0, 15, 16, 31]
@@ -200,8 +204,13 @@ def test_tables_answer_and_figures(tiny, tmp_path):
     families = list(config.layouts.families)
     outputs = {f: tmp_path / f"{f}.csv" for f in families}
     res = ev.write_tables(config, rows, outputs, tmp_path / "degradation.csv",
-                          tmp_path / "answer.csv", tmp_path / "answer.md")
+                          tmp_path / "answer.csv", tmp_path / "answer.md", tmp_path / "routes.csv")
     table = res["table"]
+    routes = pd.read_csv(tmp_path / "routes.csv")  # the ring family's only, every run's leader
+    assert set(routes.family) == {"dense_closure"} and len(routes) == 2 * 2  # methods x levels
+    shares = routes[[f"route_{r}" for r in ("through", "around", "failed", "other")]]
+    assert np.allclose(shares.sum(axis=1), 1.0) and (routes.seeds == 2).all()
+    assert "through / around" in (tmp_path / "answer.md").read_text()
     assert len(table) == 4 * 2 * 2  # families x methods x levels
     assert (table.seeds == 2).all() and table.success_rate_low.notna().all()
     wall = pd.read_csv(outputs["wall"])

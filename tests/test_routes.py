@@ -51,3 +51,16 @@ def test_openings_are_the_open_slots(ring):
     step = 2 * math.pi / ring.slots
     assert in_opening(0.0, ring) and in_opening(math.pi, ring) and in_opening(-step, ring)
     assert not in_opening(2 * step, ring) and not in_opening(math.pi / 2, ring)
+
+
+def test_a_rotated_ring_classifies_by_its_own_slots(ring):
+    """A generated ring with an even number open turns slot 0 by half a slot: a path through
+    the centre at 3 pi / 32 crosses in its open slots 1 and 17, which without the rotation
+    would be slots 2 and 18 (closed)."""
+    from dataclasses import replace
+    turned = replace(ring, open_slots=(1, 17))
+    direction = np.array([math.cos(3 * math.pi / 32), math.sin(3 * math.pi / 32)])
+    far = np.asarray(ring.centre) + np.outer(np.linspace(-30, 30, 400), direction)
+    path = far[::-1]  # from the +direction side to the other: in at 3 pi / 32, out opposite
+    assert classify_route(path, turned, True, rotation=math.pi / 32) == "through"
+    assert classify_route(path, turned, True) == "other"

@@ -17,7 +17,7 @@ def setting():
     return cfg, {("a", 1): models[0], ("a", 2): models[1], ("b", 5): models[2]}
 
 
-def _lengths(eps):
+def _lengths(eps, world):
     return [({}, {"length": float(np.mean([e.length for e in eps]))})]
 
 

@@ -38,6 +38,7 @@ rule layout_tables:
         degradation="results/layouts/degradation.csv",
         answer="results/layouts/answer.csv",
         answer_md="results/layouts/answer.md",
+        routes="results/layouts/routes.csv",
     params:
         code=script_code("layout_tables.py"),
         reads=job_reads("layout_tables"),

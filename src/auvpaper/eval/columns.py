@@ -68,7 +68,7 @@ def evaluate_column(config: Config, followers: int,
     world = with_followers(config, followers, "config key columns.followers")
     target = world.rewards.follower.distance_target
 
-    def summary(eps):
+    def summary(eps, _world):
         return [({"position": p}, pd.DataFrame([position_metrics(e, p, target) for e in eps])
                  .mean().to_dict()) for p in range(1, followers + 1)]
 

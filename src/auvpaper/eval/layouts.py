@@ -6,14 +6,16 @@ layout (the layout's own rollout seed), all runs in one batch per layout through
 network (``rollout_runs(..., obstacles=...)``). Each run and layout keeps numbers, not traces:
 the success rate and, over its successful episodes, the leader's mean path length
 (``eval.evaluate.path_length``) and mean route distance g_L (a failed episode's path stops where
-it failed). A few example
-episodes keep their traces for the figure.
+it failed); in a family with a ring (dense closure), the share of episodes whose leader went
+through the ring, around it, failed or other (``eval.routes``: a smaller ring may be passed
+around rather than through, so its level may not be harder). A few example episodes keep their
+traces for the figure.
 
 Tables: per family, method and level the mean over seeds (each seed's mean over the level's
-layouts) with its bootstrap CI (``claims.bootstrap``); per family, which method degrades less
-(beyond the paper, docs/robustness.md): MAGAIL-optimal against each IPPO baseline by the claims'
-statistic and bootstrap; and the answer to the issue's question for the dense-closure family:
-at which ring radius IPPO's success falls to the paper's 43 %.
+layouts) with its bootstrap CI (``claims.bootstrap``), and the same of the route shares; per
+family, which method degrades less (beyond the paper, docs/robustness.md): MAGAIL-optimal
+against each IPPO baseline by the claims' statistic and bootstrap; and the answer for the
+dense-closure family: at which ring radius IPPO's success falls to the paper's 43 %.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from auvpaper.config import Config
 from auvpaper.data.demos import write_examples
 from auvpaper.env.equations import start_positions
 from auvpaper.eval.evaluate import path_length, route_distance
+from auvpaper.eval.routes import ROUTES, classify_route
 from auvpaper.eval.stats import difference, estimate
 from auvpaper.eval.table3 import PAPER_TABLE3
 from auvpaper.eval.worlds import World, ci_table, evaluate
@@ -40,6 +43,7 @@ from auvpaper.sim import layouts
 METRICS = ("success_rate", "path_length_leader", "mean_route_distance_leader")
 # C9's route keeping, compared over each family's grid (smaller is better)
 ROUTE_METRICS = {"path_length_leader": "path", "mean_route_distance_leader": "route"}
+ROUTE_SHARES = tuple(f"route_{r}" for r in ROUTES)  # a ring family's routes past the ring
 PAPER_IPPO_DENSE_CLOSURE = PAPER_TABLE3[("dense_closure", "IPPO")]  # the paper's 43 %
 QUESTION_FAMILY = "dense_closure"
 
@@ -50,15 +54,21 @@ def example_levels(values: tuple[float, ...], family: str) -> list[float]:
     return list(dict.fromkeys([ordered[(len(ordered) - 1) // 2], ordered[-1]]))
 
 
-def run_metrics(episodes: list[Episode]) -> dict[str, float]:
+def run_metrics(episodes: list[Episode], world: World) -> dict[str, float]:
     """Success rate, and over the successful episodes the leader's mean path length (m) and
-    mean route distance g_L (m; C9's two measures of route keeping)."""
+    mean route distance g_L (m; C9's two measures of route keeping); in a world with a ring,
+    the share of each of the leader's routes past it (``ROUTE_SHARES``)."""
     won = [e for e in episodes if e.success]
     paths = [path_length(e.trace["position"][0]) for e in won]
     route = [route_distance(e) for e in won]
-    return {"success_rate": float(np.mean([e.success for e in episodes])),
-            "path_length_leader": float(np.mean(paths)) if won else float("nan"),
-            "mean_route_distance_leader": float(np.mean(route)) if won else float("nan")}
+    out = {"success_rate": float(np.mean([e.success for e in episodes])),
+           "path_length_leader": float(np.mean(paths)) if won else float("nan"),
+           "mean_route_distance_leader": float(np.mean(route)) if won else float("nan")}
+    if world.ring is not None:
+        passed = [classify_route(e.trace["position"][0], world.ring, e.success, world.rotation)
+                  for e in episodes]
+        out |= {f"route_{r}": float(np.mean([p == r for p in passed])) for r in ROUTES}
+    return out
 
 
 def evaluate_family(config: Config, family: str, policies: Mapping[tuple[str, int], ActorCritic],
@@ -73,9 +83,11 @@ def evaluate_family(config: Config, family: str, policies: Mapping[tuple[str, in
                             "obstacles": len(layout.obstacles), "draws": layout.draws},
                     example=({"family": layout.family, "value": layout.value,
                               "index": layout.index, "obstacles": layout.obstacles.tolist()}
-                             if layout.index == 0 and layout.value in shown_levels else None))
+                             if layout.index == 0 and layout.value in shown_levels else None),
+                    ring=layout.ring, rotation=layout.rotation)
               for layout in layouts.family_layouts(config, family, start_positions(config))]
-    rows, shown = evaluate(policies, worlds, lambda eps: [({}, run_metrics(eps))], ev.greedy)
+    rows, shown = evaluate(policies, worlds, lambda eps, w: [({}, run_metrics(eps, w))],
+                           ev.greedy)
     if examples is not None:
         write_examples(examples, shown, config, config.layouts.seed, "layout_examples")
     return rows
@@ -99,6 +111,18 @@ def family_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
 
     return ci_table(config, per_seed(rows), ["family", "method", "value"], METRICS, describe,
                     sort=True)
+
+
+def route_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
+    """Per family with a ring, method and level: each route's share of the episodes (each
+    seed's mean over the level's layouts), the mean over seeds with its bootstrap CI."""
+    keys = ["family", "method", "value"]
+    if ROUTE_SHARES[0] not in rows:  # no family with a ring
+        return pd.DataFrame(columns=[*keys, "seeds", *ROUTE_SHARES])
+    ring = rows.dropna(subset=[ROUTE_SHARES[0]])
+    per = ring.groupby(["family", "method", "seed", "value"], as_index=False)[
+        list(ROUTE_SHARES)].mean()
+    return ci_table(config, per, keys, ROUTE_SHARES, sort=True)
 
 
 def _verdict(d, better: str, worse: str) -> str:
@@ -212,22 +236,28 @@ def _pct(x: float) -> str:
 
 
 def answer_markdown(config: Config, table: pd.DataFrame, answered: pd.DataFrame,
-                    degraded: pd.DataFrame) -> str:
-    """The answer as markdown: the dense-closure table of the compared methods, where each
-    falls to 43 %, and the degradation verdicts of every family."""
+                    degraded: pd.DataFrame, routes: pd.DataFrame) -> str:
+    """The answer as markdown: the dense-closure table of the compared methods (with the
+    leader's routes past the ring), where each falls to 43 %, and the degradation verdicts of
+    every family."""
     roles = config.roles
     methods = [m for m in (roles.baseline, roles.imitation_optimal, roles.strong_baseline) if m]
     t = table[(table.family == QUESTION_FAMILY) & table.method.isin(methods)]
+    shares = routes[routes.family == QUESTION_FAMILY].set_index(["method", "value"])
     lines = [f"Dense-closure family ({layouts.PARAMETERS[QUESTION_FAMILY]}; opening width "
-             "beyond the failure distance): success rate, mean over seeds [95 % CI], and the "
-             "leader's path length and mean route distance g_L over successful episodes.", "",
-             "| method | radius (m) | opening (m) | success | leader path (m) | g_L (m) |",
-             "|---|---:|---:|---:|---:|---:|"]
+             "beyond the failure distance): success rate, mean over seeds [95 % CI], the "
+             "leader's path length and mean route distance g_L over successful episodes, and "
+             "the share of episodes in which the leader went through the ring or around it.", "",
+             "| method | radius (m) | opening (m) | success | leader path (m) | g_L (m) | "
+             "through / around |",
+             "|---|---:|---:|---:|---:|---:|---:|"]
     for _, r in t.sort_values(["method", "value"], ascending=[True, False]).iterrows():
+        s = shares.loc[(r.method, r.value)] if (r.method, r.value) in shares.index else None
+        passed = "–" if s is None else f"{_pct(s.route_through)} / {_pct(s.route_around)}"
         lines.append(f"| {r.method} | {r.value:g} | {r.opening_width_m:.1f} | "
                      f"{_pct(r.success_rate)} [{_pct(r.success_rate_low)}, "
                      f"{_pct(r.success_rate_high)}] | {r.path_length_leader:.1f} | "
-                     f"{r.mean_route_distance_leader:.2f} |")
+                     f"{r.mean_route_distance_leader:.2f} | {passed} |")
     lines.append("")
     for _, r in answered.iterrows():
         if r.radius_m is None or not np.isfinite(r.radius_m):
@@ -261,15 +291,19 @@ def answer_markdown(config: Config, table: pd.DataFrame, answered: pd.DataFrame,
 
 def write_tables(config: Config, rows: pd.DataFrame, outputs: Mapping[str, str | os.PathLike],
                  degradation_path: str | os.PathLike, answer_csv: str | os.PathLike,
-                 answer_md: str | os.PathLike) -> dict[str, pd.DataFrame]:
-    """Write each family's table (``outputs[family]``), the degradation comparison and the
-    answer (CSV and markdown) from the ``evaluate_family`` rows of every family."""
+                 answer_md: str | os.PathLike, routes_path: str | os.PathLike
+                 ) -> dict[str, pd.DataFrame]:
+    """Write each family's table (``outputs[family]``), the route shares of the families with a
+    ring, the degradation comparison and the answer (CSV and markdown) from the
+    ``evaluate_family`` rows of every family."""
     table = family_table(config, rows)
     for family, path in outputs.items():
         write_csv(table[table.family == family], path)
+    routes = route_table(config, rows)
+    write_csv(routes, routes_path)
     degraded = degradation(config, rows)
     write_csv(degraded, degradation_path)
     answered = answer(config, table, degraded)
     write_csv(answered, answer_csv)
-    write_text(answer_md, answer_markdown(config, table, answered, degraded))
-    return {"table": table, "degradation": degraded, "answer": answered}
+    write_text(answer_md, answer_markdown(config, table, answered, degraded, routes))
+    return {"table": table, "degradation": degraded, "answer": answered, "routes": routes}

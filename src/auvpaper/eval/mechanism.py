@@ -58,10 +58,9 @@ def level_config(config: Config, name: str) -> Config:
     return from_dict(deep_merge(config.merged, changes), source=where, derived=True)
 
 
-def episode_metrics(e: Episode, world: Config) -> dict[str, float]:
-    """One episode: success, the leader's route past the dense closure's ring, its reasons."""
-    ring = world.tasks[TASK].rings[0]
-    route = classify_route(e.trace["position"][0], ring, e.success)
+def episode_metrics(e: Episode, world: World) -> dict[str, float]:
+    """One episode: success, the leader's route past the world's ring, its reasons."""
+    route = classify_route(e.trace["position"][0], world.ring, e.success, world.rotation)
     return {"success_rate": float(e.success),
             **{f"route_{r}": float(route == r) for r in ROUTES},
             **{f"reason_{n}": float(n in e.reasons) for n in FAILURES}}
@@ -78,9 +77,9 @@ def run_levels(config: Config, policies: Mapping[tuple[str, int], ActorCritic],
     for name in levels or list(m.levels):
         world = level_config(config, name)
         rows, _ = evaluate(policies, [World(world, m.episodes, m.seed, TASK,
-                                            labels={"level": name})],
-                           mean_summary(lambda e, w=world: episode_metrics(e, w)),
-                           world.evaluation.greedy)
+                                            labels={"level": name},
+                                            ring=world.tasks[TASK].rings[0])],
+                           mean_summary(episode_metrics), world.evaluation.greedy)
         frames.append(rows)
     frame = pd.concat(frames, ignore_index=True)
     if policy_episodes is not None:

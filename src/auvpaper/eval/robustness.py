@@ -87,7 +87,7 @@ def evaluate_world(world: Config, policies: Mapping[tuple[str, int], ActorCritic
     """One row per run (method, seed) and task: the means of the metrics over the episodes.
     Every run plays the same episodes; all of them act through one stacked network."""
     worlds = [World(world, episodes, seed, task, labels={"task": task}) for task in tasks]
-    return evaluate(policies, worlds, mean_summary(episode_numbers), greedy)[0]
+    return evaluate(policies, worlds, mean_summary(lambda e, _: episode_numbers(e)), greedy)[0]
 
 
 def run_world(config: Config, name: str, policies: Mapping[tuple[str, int], ActorCritic],

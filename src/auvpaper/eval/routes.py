@@ -32,15 +32,16 @@ def crossings(path: np.ndarray, centre, radius: float) -> list[tuple[int, float]
     return out
 
 
-def in_opening(angle: float, ring: Ring) -> bool:
-    """The slot nearest ``angle`` is open (slot k sits at angle 2 pi k / slots from +x)."""
-    k = round(angle / (2 * math.pi / ring.slots)) % ring.slots
+def in_opening(angle: float, ring: Ring, rotation: float = 0.0) -> bool:
+    """The slot nearest ``angle`` is open (slot k sits at angle rotation + 2 pi k / slots from
+    +x; a task's ring has no rotation, a generated one may: ``sim.layouts.Layout``)."""
+    k = round((angle - rotation) / (2 * math.pi / ring.slots)) % ring.slots
     return k in ring.open_slots
 
 
-def classify_route(path: np.ndarray, ring: Ring, success: bool) -> str:
-    """One of ``ROUTES`` for a vehicle's path (T, 2) past ``ring`` in an episode that ended in
-    ``success`` or not."""
+def classify_route(path: np.ndarray, ring: Ring, success: bool, rotation: float = 0.0) -> str:
+    """One of ``ROUTES`` for a vehicle's path (T, 2) past ``ring`` (its slot 0 at ``rotation``
+    from +x) in an episode that ended in ``success`` or not."""
     if not success:
         return "failed"
     cross = crossings(path, ring.centre, ring.radius)
@@ -49,6 +50,6 @@ def classify_route(path: np.ndarray, ring: Ring, success: bool) -> str:
         covers = path[:, 0].min() <= x0 and path[:, 0].max() >= x1
         return "around" if covers else "other"
     directions = {d for d, _ in cross}
-    if directions == {1, -1} and all(in_opening(a, ring) for _, a in cross):
+    if directions == {1, -1} and all(in_opening(a, ring, rotation) for _, a in cross):
         return "through"
     return "other"

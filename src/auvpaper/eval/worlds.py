@@ -6,8 +6,9 @@ perturbation), a task, obstacles (a generated layout), its episodes and rollout 
 columns that name it in the rows. ``evaluate`` plays every policy (method x seed) in every world,
 all policies in one batch per world through one stacked network (``rollout_runs``), and returns
 one row per policy and world (or several: one per follower position) with the caller's
-per-episode summary; ``ci_table`` is the one table of means over seeds with their two-level
-bootstrap CIs (``auvpaper.eval.stats``, grouped by expert replicate as ``run_replicates`` says).
+summary of its episodes in that world; ``ci_table`` is the one table of means over seeds with
+their two-level bootstrap CIs (``auvpaper.eval.stats``, grouped by expert replicate as
+``run_replicates`` says).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Config
+from auvpaper.config import Config, Ring
 from auvpaper.eval.stats import estimate
 from auvpaper.pipeline.study import run_replicates
 from auvpaper.rl.networks import ActorCritic, stack_runs
@@ -28,8 +29,9 @@ from auvpaper.rl.rollout import Episode, rollout_runs
 ALL_TASKS = "all"  # the task label of a row that is the mean over the evaluation tasks
 
 Run = tuple[str, int]  # (method, seed)
-# a run's episodes in one world -> its rows: (labels of the row, e.g. a position; metrics)
-Summary = Callable[[list[Episode]], list[tuple[dict, dict]]]
+# a run's episodes in one world, and the world -> its rows: (labels of the row, e.g. a
+# position; metrics)
+Summary = Callable[[list[Episode], "World"], list[tuple[dict, dict]]]
 
 
 @dataclass(frozen=True)
@@ -37,7 +39,8 @@ class World:
     """One batch of episodes: ``config``'s world and ``task``, ``episodes`` episodes from rollout
     seed ``seed``, optional ``obstacles`` (a generated layout); ``labels`` are the row's columns
     that name the world; with ``example``, episode 0 of each method's first seed is kept, labelled
-    with it."""
+    with it; ``ring`` (its slot 0 at ``rotation`` from +x) is the ring whose routes a summary
+    classifies (``eval.routes``), if the world has one."""
 
     config: Config
     episodes: int
@@ -46,6 +49,8 @@ class World:
     obstacles: np.ndarray | None = None
     labels: Mapping[str, object] = field(default_factory=dict)
     example: Mapping[str, object] | None = None
+    ring: Ring | None = None
+    rotation: float = 0.0
 
 
 def stacked_model(config: Config, policies: Mapping[Run, ActorCritic],
@@ -58,9 +63,9 @@ def stacked_model(config: Config, policies: Mapping[Run, ActorCritic],
     return policy_from_state(config, stack_runs(states), what, runs=len(runs))
 
 
-def mean_summary(metrics: Callable[[Episode], dict]) -> Summary:
-    """The summary that is one row: the mean over the episodes of ``metrics`` per episode."""
-    return lambda eps: [({}, pd.DataFrame([metrics(e) for e in eps]).mean().to_dict())]
+def mean_summary(metrics: Callable[[Episode, World], dict]) -> Summary:
+    """The summary that is one row: the mean over the episodes of ``metrics(episode, world)``."""
+    return lambda eps, w: [({}, pd.DataFrame([metrics(e, w) for e in eps]).mean().to_dict())]
 
 
 def evaluate(policies: Mapping[Run, ActorCritic], worlds: Sequence[World], summary: Summary,
@@ -82,7 +87,7 @@ def evaluate(policies: Mapping[Run, ActorCritic], worlds: Sequence[World], summa
         per_run = rollout_runs(w.config, models[key], len(runs), w.episodes, w.seed, greedy,
                                task=w.task, record=True, obstacles=w.obstacles)
         for (method, seed), eps in zip(runs, per_run, strict=True):
-            for labels, metrics in summary(eps):
+            for labels, metrics in summary(eps, w):
                 rows.append({"method": method, "seed": seed, **w.labels, **labels,
                              "episodes": len(eps), "greedy": greedy, **metrics})
             if w.example is not None and seed == first[method]:

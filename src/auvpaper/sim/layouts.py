@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.ndimage
 
-from auvpaper.config import Config, ConfigError, LayoutFamily
+from auvpaper.config import Config, ConfigError, LayoutFamily, Ring
 from auvpaper.config_checks import channel_width, opening_width, template_ring  # noqa: F401
 
 FAMILIES = ("forest", "slalom", "wall", "dense_closure")
@@ -54,6 +54,13 @@ class Layout:
     obstacles: np.ndarray  # (K, 3) [x, y, radius], m
     draws: int  # draws until one was passable (1: the first)
     seed: int  # the rollout seed of its episodes (currents), from the same four numbers
+    # a ring family's ring as placed (centre as drawn, the level's radius, its open slots), whose
+    # routes through or around it are classified (auvpaper.eval.routes); None for the others
+    ring: Ring | None = None
+    rotation: float = 0.0  # rad, of the ring's slot 0 from +x (half a slot for an even number open)
+
+
+Drawn = tuple[np.ndarray, Ring | None, float]  # a draw's obstacles (K, 3), its ring and rotation
 
 
 def _entropy(seed: int, family: str, value: float, index: int) -> list[int]:
@@ -90,15 +97,15 @@ def _edges(config: Config) -> tuple[float, float]:
     return lo - config.layouts.cylinder_radius, hi + config.layouts.cylinder_radius
 
 
-def _forest(config: Config, family: LayoutFamily, value: float, rng) -> np.ndarray:
+def _forest(config: Config, family: LayoutFamily, value: float, rng) -> Drawn:
     lay = config.layouts
     (x0, x1), c = lay.region_x, lay.corridor
     count = int(round(value * (x1 - x0) * 2 * c / 1000.0))
     return np.column_stack([rng.uniform(x0, x1, count), rng.uniform(-c, c, count),
-                            rng.uniform(*family.radius, count)])
+                            rng.uniform(*family.radius, count)]), None, 0.0
 
 
-def _slalom(config: Config, family: LayoutFamily, value: float, rng) -> np.ndarray:
+def _slalom(config: Config, family: LayoutFamily, value: float, rng) -> Drawn:
     lay = config.layouts
     (x0, x1), r, n = lay.region_x, lay.cylinder_radius, family.walls
     part = (x1 - x0) / n
@@ -110,10 +117,10 @@ def _slalom(config: Config, family: LayoutFamily, value: float, rng) -> np.ndarr
         end = side * (value - r)  # the end cylinder's surface value m past the route
         rows += _column(x, end, lo if side > 0 else hi, lay.wall_spacing, r)
         side = -side
-    return np.asarray(rows, dtype=float)
+    return np.asarray(rows, dtype=float), None, 0.0
 
 
-def _wall(config: Config, family: LayoutFamily, value: float, rng) -> np.ndarray:
+def _wall(config: Config, family: LayoutFamily, value: float, rng) -> Drawn:
     lay = config.layouts
     (x0, x1), r = lay.region_x, lay.cylinder_radius
     x, centre = rng.uniform(x0, x1), rng.uniform(-family.shift, family.shift)
@@ -121,7 +128,7 @@ def _wall(config: Config, family: LayoutFamily, value: float, rng) -> np.ndarray
     half = value / 2 + r  # from the gap's centre to the first cylinder centre on each side
     rows = (_column(x, centre + half, hi, lay.wall_spacing, r)
             + _column(x, centre - half, lo, lay.wall_spacing, r))
-    return np.asarray(rows, dtype=float)
+    return np.asarray(rows, dtype=float), None, 0.0
 
 
 def ring_slots(slots: int, open_per_side: int) -> tuple[float, list[int]]:
@@ -133,14 +140,16 @@ def ring_slots(slots: int, open_per_side: int) -> tuple[float, list[int]]:
     return rotation, sorted({*around_0, *((k + slots // 2) % slots for k in around_0)})
 
 
-def _dense_closure(config: Config, family: LayoutFamily, value: float, rng) -> np.ndarray:
+def _dense_closure(config: Config, family: LayoutFamily, value: float, rng) -> Drawn:
     ring = template_ring(config, family)
     rotation, open_slots = ring_slots(ring.slots, family.open_per_side)
     cx, cy = np.asarray(ring.centre, float) + rng.uniform(-family.shift, family.shift, 2)
     angles = rotation + 2 * np.pi * np.array([k for k in range(ring.slots)
                                               if k not in open_slots]) / ring.slots
+    placed = Ring(centre=(float(cx), float(cy)), radius=float(value), slots=ring.slots,
+                  cylinder_radius=ring.cylinder_radius, open_slots=tuple(open_slots))
     return np.column_stack([cx + value * np.cos(angles), cy + value * np.sin(angles),
-                            np.full(angles.size, ring.cylinder_radius)])
+                            np.full(angles.size, ring.cylinder_radius)]), placed, rotation
 
 
 DRAW = {"forest": _forest, "slalom": _slalom, "wall": _wall, "dense_closure": _dense_closure}
@@ -211,10 +220,10 @@ def generate(config: Config, family: str, value: float, index: int,
     rng = layout_rng(lay.seed, family, value, index)
     starts = np.asarray(starts, dtype=float).reshape(-1, 2)
     for draw in range(1, lay.max_draws + 1):
-        obstacles = DRAW[family](config, fam, float(value), rng)
+        obstacles, ring, rotation = DRAW[family](config, fam, float(value), rng)
         if passable(config, obstacles, starts):
             return Layout(family, float(value), int(index), obstacles, draw,
-                          rollout_seed(lay.seed, family, value, index))
+                          rollout_seed(lay.seed, family, value, index), ring, rotation)
     raise ConfigError(f"{config.source}: config key layouts.families.{family}.values: level "
                       f"{value!r} gave no passable layout (index {index}) in "
                       f"layouts.max_draws = {lay.max_draws} draws")
