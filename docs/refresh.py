@@ -134,6 +134,18 @@ def claims_block(run: Path) -> str:
             f"expert replicates: {', '.join(differ.claim) or 'none'}.")
 
 
+def claims_words_block(run: Path) -> str:
+    """Each claim in a line: what the paper says, our verdict, and whether it is stable when
+    each expert replicate is left out (results/claims.csv)."""
+    c = pd.read_csv(run / "results/claims.csv")
+    lines = []
+    for r in c.itertuples():
+        stable = "stable" if bool(r.stable) else "not stable"
+        lines.append(f"- **{r.claim}** {r.statement} **{r.verdict}** ({stable} with each "
+                     "expert replicate left out)")
+    return "\n".join(lines)
+
+
 def robustness_block(run: Path) -> str:
     """Success rate per method and sweep: nominal, mean and worst case over the values."""
     s = pd.read_csv(run / "results/robustness/summary.csv")
@@ -282,7 +294,8 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
         wall = m.group(1) if m else "not measured"
     blocks = {"table3": (run / "results/table3.md").read_text(), "experts": experts_block(run),
               "expert_spread": expert_spread_block(run), "training": training_block(run),
-              "claims": claims_block(run), "robustness": robustness_block(run),
+              "claims": claims_block(run), "claims_words": claims_words_block(run),
+              "robustness": robustness_block(run),
               "columns": columns_block(run),
               "bench": bench_block(run, wall)}
     graph = rulegraph()

@@ -26,7 +26,11 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
     assert f"<!-- BEGIN table3 -->\n{table3}\n<!-- END table3 -->" in readme
     pages = [readme] + [p.read_text() for p in (tmp_path / "docs").glob("*.md")]
     names = {n for page in pages for n in re.findall(r"<!-- BEGIN (\w+) -->", page)}
-    assert {"table3", "claims", "columns", "variants", "bench", "robustness", "rulegraph"} <= names
+    assert {"table3", "claims", "claims_words", "columns", "variants", "bench", "robustness",
+            "rulegraph"} <= names
+    claims = __import__("pandas").read_csv(variants_run / "results/claims.csv")
+    for r in claims.itertuples():  # every claim's verdict, in words, from the run
+        assert f"- **{r.claim}** {r.statement} **{r.verdict}**" in readme
     pipeline = (tmp_path / "docs/pipeline.md").read_text()
     assert "**1 min 2 s**" in pipeline  # the measured wall time, as given
     # the rule graph is the workflow's, every rule of the default target in it

@@ -176,7 +176,9 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     sizes at the same budget, in one run. Kernel compilation is excluded, as in ``bench_env``:
     the environment's and the learner's kernels are compiled (or loaded) first, by one run of
     a few episodes that is not timed.
-    """
+
+    Long because it is a benchmark script's body: warm-up, timing and the report of one
+    measurement, read top to bottom."""
     import tempfile
 
     from auvpaper.rl import ppo

@@ -69,7 +69,10 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
 
     ``float_dtype`` is the type of the float datasets (observations, rewards, positions,
     headings): float64 for demonstrations, which training reads; evaluation traces, read only
-    by the figures, may be float32 (``evaluation.trace_dtype``)."""
+    by the figures, may be float32 (``evaluation.trace_dtype``).
+
+    Long because it writes the file's whole layout (docs/data.md) in one place, dataset by
+    dataset, as a reader of the file would look for it."""
     floats = np.dtype(float_dtype)
     rng, agents = config.sensors.range, config.agents
     for e in episodes:

@@ -237,7 +237,10 @@ def _step_rows(
 ):  # fmt: skip
     """Advance every row not done by one control step: its actions, the physics substeps, the
     observations, why the episode ends (``equations``: each agent's failures, collisions, the
-    area, ``episode_end``) and the rewards. ``rudder``, ``rotor`` (A,) are scratch."""
+    area, ``episode_end``) and the rewards. ``rudder``, ``rotor`` (A,) are scratch.
+
+    Long because it is the environment's one compiled step (numba): splitting it would pass
+    the same arrays to each piece in the innermost loop."""
     length = history.shape[2]
     agents = vehicles.shape[1]
     for i in range(vehicles.shape[0]):
@@ -359,7 +362,10 @@ class FormationBatch:
         obstacles: np.ndarray | None = None,
     ) -> None:
         """``obstacles``: a (K, 3) array of [x, y, radius] (m) that replaces ``task``'s layout,
-        e.g. a generated one (``auvpaper.sim.layouts``)."""
+        e.g. a generated one (``auvpaper.sim.layouts``).
+
+        Long because it allocates every state, parameter and output array of the batch in
+        one place, so that ``step`` and ``reset`` only fill them."""
         if int(num_envs) != num_envs or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         self.config = config if config is not None else load_config()

@@ -58,7 +58,9 @@ def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
     ``finals`` are methods shown only by their final return (the mean over seeds of the last
     10 % of training, a dashed line: BC's curve is per epoch). ``replicates(method, seeds)``:
     each run's expert replicate, which the bands' two-level bootstrap groups by (None: every
-    run independent)."""
+    run independent).
+
+    Long because it draws the figure's panels in one place, panel by panel."""
     apply_style()
     settings = settings or Bootstrap(resamples=2000)
     data = smoothed({k: v for k, v in curves.items() if k[0] in methods}, window, every, agents)

@@ -158,7 +158,9 @@ def ppo_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, draws, obs, actions, 
     ``draws[r, u]`` (a stable sort), Adam step counts ``steps[r] + 1, ...``, learning rate
     ``lrs[r]``. ``stats[r]`` gets the sums over its steps of: policy loss, value loss, entropy,
     clip fraction, approx-KL, actor and critic gradient norms before clipping.
-    """
+
+    Long because it is one compiled pass (numba): split into calls, every piece would take
+    the same two dozen arrays again."""
     rows = counts.size
     width = logit_mask.shape[1]
     for r in range(rows):

@@ -70,7 +70,10 @@ def rollout_runs(
     one batch: run r's rows are ``r * n ... (r + 1) * n``, and every run plays the same
     episodes (the same episode seeds) as it would alone. The sampled actions are drawn for the
     whole batch, so they differ from a rollout of the run alone (one run: the same draws).
-    ``obstacles`` (K, 3) replaces ``task``'s layout (``FormationBatch``)."""
+    ``obstacles`` (K, 3) replaces ``task``'s layout (``FormationBatch``).
+
+    Long because the step loop keeps its per-step buffers local: split, each piece would
+    take them all."""
     n = max(1, min(num_envs, episodes))
     rows = runs * n
     env = FormationBatch(rows, task=task, config=config, delay_s=delay_s, obstacles=obstacles)
