@@ -239,6 +239,11 @@ def _step_rows(
     observations, why the episode ends (``equations``: each agent's failures, collisions, the
     area, ``episode_end``) and the rewards. ``rudder``, ``rotor`` (A,) are scratch.
 
+    Flat arguments, not named tuples of them: numba dispatches a tuple of arrays more slowly
+    (one row, ``_reset_rows``: 7.1 us a call flat, 15.2 us with plain tuples, 18.6 us with
+    named ones; measured 2026-12-20 on a 2-core AMD EPYC under load), a quarter of a one-row
+    step; the names are ``StepOutput``'s where the kernel fills a field of it.
+
     Long because it is the environment's one compiled step (numba): splitting it would pass
     the same arrays to each piece in the innermost loop."""
     length = history.shape[2]
