@@ -16,7 +16,7 @@ F_LEFT4, F_SLOW, F_FAST, F_RIGHT4 = 3, 4, 5, 9  # follower, Table 2
 
 def make_config(**extra):
     over = deep_merge(CALM, {"tasks": {"empty": {"obstacles": []}}})
-    return load_config(overrides=deep_merge(over, extra))
+    return load_config(overrides=deep_merge(over, extra), study=False)  # a world only
 
 
 def rollout(env, lead, follow, steps):

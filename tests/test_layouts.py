@@ -307,10 +307,10 @@ def test_the_loader_refuses_a_config_file_with_a_bad_layouts_section(tmp_path):
         load_config(path)
 
 
-def test_a_derived_world_is_not_checked_against_the_studies_it_does_not_run(config):
+def test_a_world_only_is_not_checked_against_the_studies_it_does_not_run(config):
     """A mechanism level's larger failure distance narrows the wall family's openings below
     the channel: refused as a study's config, built as a world derived from a checked study."""
     data = deep_merge(config.merged, {"termination": {"obstacle_min": 3.0}})
     with pytest.raises(ConfigError, match="layouts.families.wall.values"):
         from_dict(data)
-    assert from_dict(data, derived=True).termination.obstacle_min == 3.0
+    assert from_dict(data, study=False).termination.obstacle_min == 3.0

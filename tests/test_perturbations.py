@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from auvpaper.config import ConfigError, deep_merge, load_config
+from auvpaper.config import ConfigError, deep_merge, from_dict, load_config
 from auvpaper.env import FormationBatch
 from auvpaper.sim import noise
 from auvpaper.sim.sensors import (
@@ -24,7 +24,10 @@ AHEAD = {"tasks": {"ahead": {"obstacles": [[30.0, 0.0, 1.5], [40.0, 6.0, 1.5]]}}
 
 
 def env_config(**extra):
-    return load_config(overrides=deep_merge(deep_merge(CALM, AHEAD), extra))
+    """A perturbed world derived from the default study (checked as such: its perturbation
+    need not be among the study's sweep values)."""
+    return from_dict(deep_merge(load_config().merged, deep_merge(deep_merge(CALM, AHEAD), extra)),
+                     source="perturbed world", study=False)
 
 
 def key(seed, stream=noise.RAY_DROPOUT):

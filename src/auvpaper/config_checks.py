@@ -2,12 +2,12 @@
 ``robustness.sweeps``) and the generated layouts' geometry (config ``layouts``).
 
 ``auvpaper.config.from_dict`` runs them on every study's config, so a config is checked whole
-however it is loaded (the workflow, the command line, PettingZoo, a variant). A world derived from
-a checked study (a robustness world, a mechanism level, a column of followers) is checked by the
-schema and the cross-field rules of its own sections (``check_world``), not against studies it
-does not run. What the checks need of the sweeps' meaning (the nominal value, the keys a value
-changes) and of the layouts' geometry (an opening's width, the channel a vehicle needs) is here,
-where both the checks and the code that uses it (``auvpaper.pipeline.sweeps``,
+however it is loaded (the workflow, the command line, PettingZoo, a variant). A world only
+(``study=False``: an environment of one's own, a robustness world, a mechanism level, a column
+of followers) is checked by the schema and the cross-field rules (``check_world``), not against
+studies it does not run. What the checks need of the sweeps' meaning (the nominal value, the
+keys a value changes) and of the layouts' geometry (an opening's width, the channel a vehicle
+needs) is here, where both the checks and the code that uses it (``auvpaper.pipeline.sweeps``,
 ``auvpaper.sim.layouts``) read it: an edit of the layout generator or of the sweeps' overlays
 reruns their own rules only, an edit here every rule.
 """
@@ -17,7 +17,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from auvpaper.config import Config, ConfigError, LayoutFamily, check_value, check_world, lookup
+from auvpaper.config_schema import check_value, check_world, lookup
+from auvpaper.config_sections import Config, ConfigError, LayoutFamily
 
 RESERVED = ("nominal", "summary", "worlds")  # names of the pipeline's other robustness files
 SWEEPABLE = ("sim", "vehicle", "current", "sensors", "world")  # the sections of the world
@@ -198,5 +199,10 @@ def check_layouts(config: Config) -> Config:
 
 
 def check_study(config: Config) -> Config:
-    """Every check above on a study's config (``from_dict``); returns ``config``."""
-    return check_layouts(check_sweeps(config))
+    """Every check above on a study's config (``from_dict``); returns ``config``. The error
+    says how to load a world only, which these checks do not concern."""
+    try:
+        return check_layouts(check_sweeps(config))
+    except ConfigError as exc:
+        raise ConfigError(f"{exc} [a check of the study's sweeps and layouts; for a world only, "
+                          "e.g. an environment of your own, load with study=False]") from None

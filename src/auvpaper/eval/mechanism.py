@@ -55,7 +55,7 @@ def level_config(config: Config, name: str) -> Config:
                           f"({', '.join(LEVEL_SECTIONS)}); a level replays the trained policies")
     if not changes:
         return config
-    return from_dict(deep_merge(config.merged, changes), source=where, derived=True)
+    return from_dict(deep_merge(config.merged, changes), source=where, study=False)
 
 
 def episode_metrics(e: Episode, world: World) -> dict[str, float]:

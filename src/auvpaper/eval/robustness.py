@@ -73,7 +73,7 @@ def world_config(config: Config, name: str, value: float) -> Config:
     if data is config.merged:
         return config
     return from_dict(data, source=f"{config.source} with robustness.sweeps.{name} at {value!r}",
-                     derived=True)
+                     study=False)
 
 
 def episode_numbers(e: Episode) -> dict[str, float]:

@@ -1,0 +1,189 @@
+"""The rules a raw config dict must meet: the JSON schema (``config.schema.yaml``, every bound
+lives there), finite numbers everywhere, and the cross-field rules the schema cannot express;
+reading YAML, looking up and merging raw dicts. Below ``auvpaper.config`` (which builds the
+dataclasses) and ``auvpaper.config_checks`` (the checks across sections), which both use it.
+Errors name the file, the key and the bad value.
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import math
+from collections.abc import Mapping
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+from auvpaper.config_sections import ROLE_KINDS, ConfigError
+
+
+def resource_path(name: str) -> Path:
+    return Path(str(resources.files("auvpaper") / "resources" / name))
+
+
+DEFAULT_CONFIG_PATH = resource_path("config.yaml")
+SCHEMA_PATH = resource_path("config.schema.yaml")
+
+
+# libyaml's parser when PyYAML has it (the same documents, about 10x faster: every pipeline job
+# and test reads config.yaml and the schema), else PyYAML's own
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def _read_yaml(path: Path) -> dict[str, Any]:
+    try:
+        text = Path(path).read_text()
+    except OSError as exc:
+        raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from None
+    try:
+        data = yaml.load(text, Loader=_YAML_LOADER)  # noqa: S506 (a safe loader)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"config file {path} is not valid YAML: {exc}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file {path} must hold a mapping, got {type(data).__name__}")
+    return data
+
+
+def lookup(data: Mapping[str, Any], path: str) -> Any:
+    """The value at dotted ``path`` (``vehicle.rudder.area``) of a raw config dict; KeyError
+    naming the first missing part."""
+    value: Any = data
+    for part in path.split("."):
+        if not isinstance(value, Mapping) or part not in value:
+            raise KeyError(part)
+        value = value[part]
+    return value
+
+
+def deep_merge(base: dict[str, Any], override: dict[str, Any]) -> dict[str, Any]:
+    """Merge ``override`` into a copy of ``base``: mappings merge, everything else replaces."""
+    out = copy.deepcopy(base)
+    for key, value in override.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = deep_merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+@functools.cache
+def _schema() -> dict[str, Any]:
+    """The config's JSON schema (read once per process; callers do not change it)."""
+    return yaml.load(SCHEMA_PATH.read_text(), Loader=_YAML_LOADER)  # noqa: S506 (a safe loader)
+
+
+def _key(path: Any) -> str:
+    parts = [str(p) for p in path]
+    return ".".join(parts) if parts else "(top level)"
+
+
+def _check_finite(value: Any, path: tuple, source: str) -> None:
+    """Reject NaN and infinities anywhere (JSON Schema's ``number`` admits them)."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            _check_finite(v, (*path, k), source)
+    elif isinstance(value, list | tuple):
+        for i, v in enumerate(value):
+            _check_finite(v, (*path, i), source)
+    elif isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(f"{source}: config key {_key(path)}: bad value {value!r} "
+                          "(not a finite number)")
+
+
+def _validate(data: Any, schema: dict[str, Any], source: str, path: tuple = ()) -> None:
+    _check_finite(data, path, source)
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(data), key=lambda e: list(map(str, e.path)))
+    if not errors:
+        return
+    err = errors[0]
+    where = (*path, *err.path)
+    if err.validator == "additionalProperties":
+        extra = sorted(set(err.instance) - set(err.schema.get("properties", {})))
+        msg = f"unknown key(s) {', '.join(map(repr, extra))}"
+        raise ConfigError(f"{source}: {msg}" + (f" under {_key(where)}" if where else ""))
+    raise ConfigError(f"{source}: config key {_key(where)}: bad value {err.instance!r} "
+                      f"({err.message})")
+
+
+def check_value(key: str, value: Any, source: str) -> None:
+    """Validate one value against the schema of config key ``key`` (dotted), e.g. an argument
+    that overrides that key; the error names ``source`` and the key."""
+    schema = _schema()
+    sub = schema
+    for part in key.split("."):
+        sub = sub["properties"][part]
+    _validate(value, {**sub, "$defs": schema["$defs"]}, source, tuple(key.split(".")))
+
+
+def validate_dict(data: dict[str, Any], source: str = "config") -> None:
+    """Validate a merged config dict against the schema and the cross-field rules."""
+    _validate(data, _schema(), source)
+    check_world(data, source)
+
+
+def check_world(d: dict[str, Any], source: str) -> None:
+    """The cross-field rules of a merged config dict (the schema cannot express them)."""
+    def fail(key: str, value: Any, why: str) -> None:
+        raise ConfigError(f"{source}: config key {key}: bad value {value!r} ({why})")
+
+    def known(section: str) -> str:
+        return f"not a key of {section} ({', '.join(d[section])})"
+
+    for key, (lo, hi) in [("world.area.x", d["world"]["area"]["x"]),
+                          ("world.area.y", d["world"]["area"]["y"]),
+                          ("termination.follower_distance", d["termination"]["follower_distance"])]:
+        if not lo < hi:
+            fail(key, [lo, hi], "the first bound must be below the second")
+    c = d["current"]
+    if c["speed_min"] > c["speed_max"]:
+        fail("current.speed_min", c["speed_min"], "above current.speed_max")
+    a, b = c["initial_speed"]
+    if not (c["speed_min"] <= a <= b <= c["speed_max"]):
+        fail("current.initial_speed", [a, b],
+             "must be an ordered range inside speed_min..speed_max")
+    for i, band in enumerate(d["rewards"]["obstacle_bands"]):
+        if not band["lower"] < band["upper"]:
+            fail(f"rewards.obstacle_bands.{i}", band, "lower must be below upper")
+    if d["sensors"]["rays"] % d["sensors"]["sectors"]:
+        fail("sensors.rays", d["sensors"]["rays"], "must be a multiple of sensors.sectors")
+    for name, task in d["tasks"].items():
+        for j, ring in enumerate(task.get("rings", [])):
+            bad = [s for s in ring["open_slots"] if s >= ring["slots"]]
+            if bad:
+                fail(f"tasks.{name}.rings.{j}.open_slots", bad, f"slots are 0..{ring['slots'] - 1}")
+        for j, obs in enumerate(task.get("obstacles", [])):
+            if obs[2] <= 0:
+                fail(f"tasks.{name}.obstacles.{j}", obs, "radius must be positive")
+    if d["delay_sweep"]["method"] not in d["methods"]:
+        fail("delay_sweep.method", d["delay_sweep"]["method"], "not a key of methods")
+    for task in d["evaluation"]["tasks"]:
+        if task not in d["tasks"]:
+            fail("evaluation.tasks", task, known("tasks"))
+    for name, method in d["methods"].items():
+        kind = method["kind"]
+        need = {"ippo": ("ppo",), "magail": ("ppo", "demos", "sampling"), "bc": ("demos",)}[kind]
+        for key in need:
+            if key not in method:
+                fail(f"methods.{name}", method, f"a {kind} method needs '{key}'")
+        if "ppo" in method and method["ppo"] not in d["ppo"]:
+            fail(f"methods.{name}.ppo", method["ppo"], known("ppo"))
+    for role, method in d["roles"].items():
+        if method is None:  # an optional role nobody plays
+            continue
+        if method not in d["methods"]:
+            fail(f"roles.{role}", method, known("methods"))
+        kind = d["methods"][method]["kind"]
+        if kind not in ROLE_KINDS[role]:
+            fail(f"roles.{role}", method, f"a method of kind {kind}; the role needs "
+                 f"{' or '.join(ROLE_KINDS[role])}")
+    if d["experts"]["ppo"] not in d["ppo"]:
+        fail("experts.ppo", d["experts"]["ppo"], known("ppo"))
+    if d["world"]["x_goal"] <= d["world"]["start"]["leader"][0]:
+        fail("world.x_goal", d["world"]["x_goal"], "must lie ahead of the leader's start")
