@@ -99,10 +99,11 @@ def markdown(config: Config, table: pd.DataFrame, seeds: pd.DataFrame) -> str:
                      f"{pct(r.rule_points_1_2)} | {100 * r.gap_median:+.1f} "
                      f"[{100 * r.gap_p05:+.1f}, {100 * r.gap_p95:+.1f}] points |")
     first = table.iloc[0]
-    lines += ["", f"Drawn from {first.magail_seeds} MAGAIL-optimal and {first.ippo_seeds} IPPO "
-              f"seeds, each played on {config.mechanism.episodes} dense-closure episodes; a "
-              f"study prints {first.episodes} episodes per method. Paper: MAGAIL 96 %, IPPO "
-              "43 %.", "", "| expert replicate | the expert's own dense-closure success | "
+    lines += ["", f"Drawn from {int(first.magail_seeds)} MAGAIL-optimal and "
+              f"{int(first.ippo_seeds)} IPPO seeds, each played on {config.mechanism.episodes} "
+              f"dense-closure episodes; a study prints {int(first.episodes)} episodes per method. "
+              "Paper: MAGAIL 96 %, IPPO 43 %.", "",
+              "| expert replicate | the expert's own dense-closure success | "
               "its MAGAIL-optimal seeds | their success: mean, min-max |",
               "|---:|---:|---:|---:|"]
     magail = seeds[seeds.method == a]
