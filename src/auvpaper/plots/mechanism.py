@@ -83,8 +83,8 @@ def plot_seeds(config: Config, seeds: pd.DataFrame, path: str | os.PathLike) -> 
     for key, colour in (("MAGAIL", method_colour(a)), ("IPPO", method_colour(b))):
         v = 100 * PAPER_TABLE3[(TASK, key)]
         ax.axhline(v, color=colour, ls=":", lw=1.2)
-        ax.text(len(replicates) + 0.45, v, f"paper {key} {v:.0f} %", color=colour, fontsize=8,
-                va="bottom", ha="right")
+        ax.text(0.5, v, f"paper {key} {v:.0f} %", color=colour, fontsize=8, ha="center",
+                va="top" if key == "MAGAIL" else "bottom")  # between the columns, off the seeds
     ax.set_xticks(range(len(replicates) + 1),
                   [method_label(b)] + [f"{method_label(a)}\nexpert e{k}" for k in replicates])
     ax.set_ylim(-2, 102)
