@@ -297,7 +297,9 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
               "claims": claims_block(run), "claims_words": claims_words_block(run),
               "robustness": robustness_block(run),
               "columns": columns_block(run),
-              "bench": bench_block(run, wall)}
+              "bench": bench_block(run, wall),
+              "layouts": (f"On {cpu_of(run)} (`results/layouts/answer.md`):\n\n"
+                          + (run / "results/layouts/answer.md").read_text())}
     graph = rulegraph()
     (docs / "rulegraph.mmd").write_text(graph + "\n")
     blocks["rulegraph"] = f"```mermaid\n{graph}\n```"

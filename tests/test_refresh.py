@@ -27,7 +27,9 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
     pages = [readme] + [p.read_text() for p in (tmp_path / "docs").glob("*.md")]
     names = {n for page in pages for n in re.findall(r"<!-- BEGIN (\w+) -->", page)}
     assert {"table3", "claims", "claims_words", "columns", "variants", "bench", "robustness",
-            "rulegraph"} <= names
+            "rulegraph", "layouts"} <= names
+    answer = (variants_run / "results/layouts/answer.md").read_text().rstrip()
+    assert answer in (tmp_path / "docs/robustness.md").read_text()
     claims = __import__("pandas").read_csv(variants_run / "results/claims.csv")
     for r in claims.itertuples():  # every claim's verdict, in words, from the run
         assert f"- **{r.claim}** {r.statement} **{r.verdict}**" in readme
