@@ -267,6 +267,11 @@ def bench_block(run: Path, wall: str) -> str:
     return "\n".join(lines)
 
 
+def copied_block(run: Path, table: str) -> str:
+    """A generated table of the run (``table``, relative to it), headed by the run's CPU."""
+    return f"On {cpu_of(run)} (`{table}`):\n\n" + (run / table).read_text()
+
+
 def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
     """Copy run's figures and tables into root/docs and rewrite every generated block of
     root/README.md and root/docs/*.md from run's results (``wall``: kept from the docs if None)."""
@@ -298,8 +303,7 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
               "robustness": robustness_block(run),
               "columns": columns_block(run),
               "bench": bench_block(run, wall),
-              "layouts": (f"On {cpu_of(run)} (`results/layouts/answer.md`):\n\n"
-                          + (run / "results/layouts/answer.md").read_text())}
+              "layouts": copied_block(run, "results/layouts/answer.md")}
     graph = rulegraph()
     (docs / "rulegraph.mmd").write_text(graph + "\n")
     blocks["rulegraph"] = f"```mermaid\n{graph}\n```"
@@ -308,14 +312,10 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
     if draws:
         blocks["draws"] = draws_block(run)
     if mechanism:
-        blocks["mechanism"] = (f"On {cpu_of(run)} (`results/mechanism/table.md`):\n\n"
-                               + (run / "results/mechanism/table.md").read_text())
-        blocks["mechanism_claims"] = (
-            f"On {cpu_of(run)} (`results/mechanism/claims_matrix.md`):\n\n"
-            + (run / "results/mechanism/claims_matrix.md").read_text())
-        blocks["mechanism_paper_sized"] = (
-            f"On {cpu_of(run)} (`results/mechanism/more_seeds/paper_sized.md`):\n\n"
-            + (run / "results/mechanism/more_seeds/paper_sized.md").read_text())
+        blocks["mechanism"] = copied_block(run, "results/mechanism/table.md")
+        blocks["mechanism_claims"] = copied_block(run, "results/mechanism/claims_matrix.md")
+        blocks["mechanism_paper_sized"] = copied_block(
+            run, "results/mechanism/more_seeds/paper_sized.md")
     for name, text in blocks.items():  # each block lives in one page: the README or a docs page
         holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
         if len(holders) != 1:

@@ -9,6 +9,7 @@ import torch
 
 from auvpaper.config import ConfigError, from_dict, load_config
 from auvpaper.eval import mechanism as mech
+from auvpaper.eval.routes import ROUTE_COLUMNS
 from auvpaper.rl.policy import build_policy
 from conftest import CI_CONFIG, Processes, background, target_on_ci_copy
 
@@ -49,7 +50,7 @@ def test_levels_tables_and_figure_on_random_policies(ci, tmp_path):
     assert set(rows.level) == {"nominal", "openings_1", "reward_negative"}
     assert len(rows) == 3 * len(policies)
     assert pd.read_csv(tmp_path / "rows.csv").shape == rows.shape
-    routes = rows[[f"route_{r}" for r in mech.ROUTES]].sum(axis=1)
+    routes = rows[list(ROUTE_COLUMNS)].sum(axis=1)
     assert (routes.round(9) == 1.0).all()  # every episode has exactly one route
     assert (rows.route_failed == 1 - rows.success_rate).all()
     with pytest.raises(ValueError, match="no rows of mechanism levels"):

@@ -30,7 +30,7 @@ from auvpaper.config import Config
 from auvpaper.data.demos import write_examples
 from auvpaper.env.equations import start_positions
 from auvpaper.eval.evaluate import path_length, route_distance
-from auvpaper.eval.routes import ROUTES, classify_route
+from auvpaper.eval.routes import ROUTE_COLUMNS, leader_route
 from auvpaper.eval.stats import difference, estimate
 from auvpaper.eval.table3 import PAPER_TABLE3
 from auvpaper.eval.worlds import World, ci_table, evaluate
@@ -43,7 +43,6 @@ from auvpaper.sim import layouts
 METRICS = ("success_rate", "path_length_leader", "mean_route_distance_leader")
 # C9's route keeping, compared over each family's grid (smaller is better)
 ROUTE_METRICS = {"path_length_leader": "path", "mean_route_distance_leader": "route"}
-ROUTE_SHARES = tuple(f"route_{r}" for r in ROUTES)  # a ring family's routes past the ring
 PAPER_IPPO_DENSE_CLOSURE = PAPER_TABLE3[("dense_closure", "IPPO")]  # the paper's 43 %
 QUESTION_FAMILY = "dense_closure"
 
@@ -57,7 +56,7 @@ def example_levels(values: tuple[float, ...], family: str) -> list[float]:
 def run_metrics(episodes: list[Episode], world: World) -> dict[str, float]:
     """Success rate, and over the successful episodes the leader's mean path length (m) and
     mean route distance g_L (m; C9's two measures of route keeping); in a world with a ring,
-    the share of each of the leader's routes past it (``ROUTE_SHARES``)."""
+    the share of each of the leader's routes past it (``eval.routes.ROUTE_COLUMNS``)."""
     won = [e for e in episodes if e.success]
     paths = [path_length(e.trace["position"][0]) for e in won]
     route = [route_distance(e) for e in won]
@@ -65,9 +64,8 @@ def run_metrics(episodes: list[Episode], world: World) -> dict[str, float]:
            "path_length_leader": float(np.mean(paths)) if won else float("nan"),
            "mean_route_distance_leader": float(np.mean(route)) if won else float("nan")}
     if world.ring is not None:
-        passed = [classify_route(e.trace["position"][0], world.ring, e.success, world.rotation)
-                  for e in episodes]
-        out |= {f"route_{r}": float(np.mean([p == r for p in passed])) for r in ROUTES}
+        out |= pd.DataFrame([leader_route(e.trace["position"][0], world.ring, e.success,
+                                          world.rotation) for e in episodes]).mean().to_dict()
     return out
 
 
@@ -117,12 +115,12 @@ def route_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     """Per family with a ring, method and level: each route's share of the episodes (each
     seed's mean over the level's layouts), the mean over seeds with its bootstrap CI."""
     keys = ["family", "method", "value"]
-    if ROUTE_SHARES[0] not in rows:  # no family with a ring
-        return pd.DataFrame(columns=[*keys, "seeds", *ROUTE_SHARES])
-    ring = rows.dropna(subset=[ROUTE_SHARES[0]])
+    if ROUTE_COLUMNS[0] not in rows:  # no family with a ring
+        return pd.DataFrame(columns=[*keys, "seeds", *ROUTE_COLUMNS])
+    ring = rows.dropna(subset=[ROUTE_COLUMNS[0]])
     per = ring.groupby(["family", "method", "seed", "value"], as_index=False)[
-        list(ROUTE_SHARES)].mean()
-    return ci_table(config, per, keys, ROUTE_SHARES, sort=True)
+        list(ROUTE_COLUMNS)].mean()
+    return ci_table(config, per, keys, ROUTE_COLUMNS, sort=True)
 
 
 def _verdict(d, better: str, worse: str) -> str:

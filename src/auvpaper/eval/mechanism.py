@@ -23,7 +23,7 @@ import pandas as pd
 
 from auvpaper.config import ENVIRONMENT_SECTIONS, Config, ConfigError, deep_merge, from_dict
 from auvpaper.env.equations import REASON_NAMES
-from auvpaper.eval.routes import ROUTES, classify_route
+from auvpaper.eval.routes import ROUTE_COLUMNS, leader_route
 from auvpaper.eval.stats import difference, estimate
 from auvpaper.eval.table3 import PAPER_TABLE3
 from auvpaper.eval.worlds import World, ci_table, evaluate, mean_summary
@@ -37,7 +37,7 @@ TASK = "dense_closure"
 # read (so the nominal policies are the ones to play)
 LEVEL_SECTIONS = (*ENVIRONMENT_SECTIONS, "evaluation")
 FAILURES = tuple(n for n in REASON_NAMES.values() if n != "goal")
-METRICS = ("success_rate", *(f"route_{r}" for r in ROUTES), *(f"reason_{n}" for n in FAILURES))
+METRICS = ("success_rate", *ROUTE_COLUMNS, *(f"reason_{n}" for n in FAILURES))
 PAPER_GAP = PAPER_TABLE3[(TASK, "MAGAIL")] - PAPER_TABLE3[(TASK, "IPPO")]  # 0.53
 
 
@@ -60,9 +60,8 @@ def level_config(config: Config, name: str) -> Config:
 
 def episode_metrics(e: Episode, world: World) -> dict[str, float]:
     """One episode: success, the leader's route past the world's ring, its reasons."""
-    route = classify_route(e.trace["position"][0], world.ring, e.success, world.rotation)
     return {"success_rate": float(e.success),
-            **{f"route_{r}": float(route == r) for r in ROUTES},
+            **leader_route(e.trace["position"][0], world.ring, e.success, world.rotation),
             **{f"reason_{n}": float(n in e.reasons) for n in FAILURES}}
 
 

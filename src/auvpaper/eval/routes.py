@@ -17,6 +17,7 @@ import numpy as np
 from auvpaper.config import Ring
 
 ROUTES = ("through", "around", "failed", "other")
+ROUTE_COLUMNS = tuple(f"route_{r}" for r in ROUTES)  # a table's columns: each route's share
 
 
 def crossings(path: np.ndarray, centre, radius: float) -> list[tuple[int, float]]:
@@ -53,3 +54,11 @@ def classify_route(path: np.ndarray, ring: Ring, success: bool, rotation: float 
     if directions == {1, -1} and all(in_opening(a, ring, rotation) for _, a in cross):
         return "through"
     return "other"
+
+
+def leader_route(path: np.ndarray, ring: Ring, success: bool, rotation: float = 0.0
+                 ) -> dict[str, float]:
+    """The leader's route (``classify_route``) as one 0/1 value per ``ROUTE_COLUMNS``: their
+    means over episodes are the routes' shares."""
+    route = classify_route(path, ring, success, rotation)
+    return {f"route_{r}": float(route == r) for r in ROUTES}
