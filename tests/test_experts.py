@@ -40,9 +40,9 @@ def test_choose_pair_uses_the_joint_rollout_not_the_single_agent_ranks():
 
 
 def test_stacked_policies_rolled_out_together_play_what_each_plays_alone(config):
-    """rollout_runs (expert selection's one batch of candidates): with arg-max actions, each
-    stacked run's episodes are those of its policy rolled out alone; sampled, the same episode
-    seeds in the same order."""
+    """rollout_runs (expert selection's and evaluation's one batch of policies): arg-max or
+    sampled, each stacked run's episodes are those of its policy rolled out alone (each run
+    draws its actions from its own generator)."""
     import torch
 
     from auvpaper.rl.networks import stack_runs
@@ -58,7 +58,5 @@ def test_stacked_policies_rolled_out_together_play_what_each_plays_alone(config)
             alone = rollout(config, policy_from_state(config, state, "test"), 5, seed=7,
                             greedy=greedy, num_envs=2)
             assert [e.seed for e in eps] == [e.seed for e in alone]
-            if greedy:
-                assert [e.length for e in eps] == [e.length for e in alone]
-                np.testing.assert_array_equal([e.returns for e in eps],
-                                              [e.returns for e in alone])
+            assert [e.length for e in eps] == [e.length for e in alone]
+            np.testing.assert_array_equal([e.returns for e in eps], [e.returns for e in alone])

@@ -118,3 +118,37 @@ def test_sampling_kernel_matches_torch():
     np.testing.assert_allclose(logp[same].numpy(), ref_logp[same].numpy(), rtol=1e-5, atol=1e-5)
     assert actions[0::2].max() <= 4 and actions[1::2].max() <= 9
     assert len(set(actions[0].tolist())) == 5  # all of the leader's actions occur
+
+
+def test_smallest_picks_what_a_stable_sort_picks():
+    """The minibatch pick: the same indices, in the same order, as a stable argsort's first
+    ``size``, with ties (coarse draws) and without, and when every entry is taken."""
+    from auvpaper.rl.kernels import smallest
+
+    g = np.random.default_rng(3)
+    for levels, size, m in ((None, 128, 512), (7, 128, 512), (3, 5, 40), (None, 40, 40)):
+        for _ in range(20):
+            draws = g.random(m).astype(np.float32)
+            if levels:
+                draws = np.floor(draws * levels).astype(np.float32)
+            expected = np.argsort(draws, kind="mergesort")[:size]
+            np.testing.assert_array_equal(smallest(draws, size), expected)
+
+
+def test_compiled_forward_passes_match_torch():
+    """The critics' values and the discriminators' logits computed in the kernels agree with
+    the torch networks, for every agent or a range of them."""
+    model = ActorCritic(8, (5, 10) * 2, (16, 16), "relu", torch.Generator().manual_seed(2))
+    g = torch.Generator().manual_seed(3)
+    obs = torch.randn(4, 300, 8, generator=g)
+    with torch.no_grad():
+        reference = model.forward(obs)[1]
+    np.testing.assert_allclose(model.value(obs).numpy(), reference.numpy(), rtol=1e-5, atol=1e-5)
+    np.testing.assert_allclose(model.value(obs[2:], slice(2, 4)).numpy(), reference[2:].numpy(),
+                               rtol=1e-5, atol=1e-5)
+    disc = Discriminators(8, (5, 10) * 2, (16, 16), generator=torch.Generator().manual_seed(4))
+    actions = torch.randint(0, 5, (4, 300), generator=g)
+    with torch.no_grad():
+        reference = disc(obs, actions)
+    np.testing.assert_allclose(disc.logits(obs, actions).numpy(), reference.numpy(),
+                               rtol=1e-5, atol=1e-5)

@@ -1,5 +1,6 @@
 """The IPPO training loop: curve format, outputs, threads and exact resume."""
 
+import numpy as np
 import pandas as pd
 import pytest
 import torch
@@ -170,3 +171,25 @@ def test_a_checkpoint_under_another_observation_scale_is_refused(ci_config, tmp_
         {"name": f"a{i}", "fin1": 0.1 * i, "rotor": -300.0} for i in range(5)]}})
     with pytest.raises(ckpt.CheckpointError, match="actions"):
         load_policy(turned, tmp_path / "final.pt")
+
+
+def test_next_values_reuse_the_next_steps_values(group_config, tmp_path):
+    """GAE's V(o_{t+1}): where an episode went on, the next observation is the next step's
+    observation (so its value is reused), and the values computed only for the final and
+    last observations agree with the critics run on every next observation."""
+    from auvpaper.rl.train import _next_values, _rollout, _start
+
+    specs = [spec(group_config, 50, 50, seed=s) for s in (1, 2)]
+    group = _start(group_config, specs, [tmp_path / "a", tmp_path / "b"])
+    ended_any = False
+    for _ in range(6):  # episodes end early in training: some rows end inside a rollout
+        _rollout(group)
+        buf = group.buffers
+        went_on = buf.ended[:-1] == 0  # (T-1, K*N)
+        np.testing.assert_array_equal(buf.next_obs[:-1][went_on], buf.obs[1:][went_on])
+        ended_any |= bool(buf.ended[:-1].any())
+        with torch.no_grad():
+            values = group.model.value(group.stacked(buf.obs)).numpy()
+            every = group.model.value(group.stacked(buf.next_obs)).numpy()
+        np.testing.assert_allclose(_next_values(group, values), every, rtol=1e-5, atol=1e-5)
+    assert ended_any

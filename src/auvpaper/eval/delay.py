@@ -42,7 +42,7 @@ def delay_sweep(config: Config, models: dict[int, ActorCritic],
         series = []
         for seed, model in sorted(models.items()):
             for e in rollout(config, model, d.episodes, d.seed, greedy, delay_s=delay,
-                             record=True):
+                             record=True, run_seeds=[seed]):
                 err = e.trace["tracking_error"][0]
                 series.append(err)
                 episode_rows.append({"delay_s": delay, "seed": seed, "episode": e.index,

@@ -106,7 +106,7 @@ def evaluate(config: Config, model: ActorCritic, method: str, seed: int | None,
     rows = []
     for task, path in traces.items():
         episodes = rollout(config, model, ev.episodes, ev.seed, ev.greedy, task=task,
-                           record=True)
+                           record=True, run_seeds=[0 if seed is None else seed])
         write_demos(path, episodes, config, seed=ev.seed, metadata={
             "kind": "evaluation", "method": method, "run_seed": -1 if seed is None else seed,
             "task": task, "greedy": ev.greedy, **(metadata or {})},

@@ -85,7 +85,8 @@ def evaluate(policies: Mapping[Run, ActorCritic], worlds: Sequence[World], summa
         if key not in models:
             models[key] = (model_for or (lambda c: stacked_model(c, policies)))(w.config)
         per_run = rollout_runs(w.config, models[key], len(runs), w.episodes, w.seed, greedy,
-                               task=w.task, record=True, obstacles=w.obstacles)
+                               task=w.task, record=True, obstacles=w.obstacles,
+                               run_seeds=[s for _, s in runs])
         for (method, seed), eps in zip(runs, per_run, strict=True):
             for labels, metrics in summary(eps, w):
                 rows.append({"method": method, "seed": seed, **w.labels, **labels,

@@ -75,6 +75,18 @@ class Discriminators(nn.Module):
         onehot = F.one_hot(actions, self.width).to(obs.dtype)
         return self.net(torch.cat([obs, onehot], dim=-1), rows).squeeze(-1)
 
+    @torch.no_grad()
+    def logits(self, obs: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        """``forward`` without gradients; on the CPU in one compiled call
+        (``kernels.discriminator_logits``)."""
+        if obs.device.type != "cpu":
+            return self(obs, actions)
+        out = np.empty(actions.shape, dtype=np.float32)
+        kernels.discriminator_logits(*self.net.layer_arrays(), np.ascontiguousarray(obs.numpy()),
+                                     np.ascontiguousarray(actions.numpy()), self.width,
+                                     self.net.activation_code, out)
+        return torch.from_numpy(out)
+
     def loss(self, expert_obs, expert_actions, policy_obs, policy_actions, rows=None):
         """Binary cross-entropy per agent (expert labelled 1, policy 0) and the accuracies."""
         b = expert_obs.shape[1]  # both halves through the networks in one batched call

@@ -98,11 +98,24 @@ def _backward(ws, net, hs, g, activation):
     gbs.reverse()
     square = 0.0
     for k in range(len(gws)):
-        for x in gws[k].ravel():
-            square += float(x) * float(x)
-        for x in gbs[k]:
-            square += float(x) * float(x)
+        square += _square_sum(gws[k].ravel()) + _square_sum(gbs[k])
     return gws, gbs, square
+
+
+@learner_kernel
+def _square_sum(x):
+    """Sum of x^2 in float64, in eight interleaved partial sums: one running sum waits on
+    every addition (measured: a third of a small network's backward pass)."""
+    acc = np.zeros(8)
+    full = x.size - x.size % 8
+    for i in range(0, full, 8):
+        for k in range(8):
+            v = np.float64(x[i + k])
+            acc[k] += v * v
+    for i in range(full, x.size):
+        v = np.float64(x[i])
+        acc[0] += v * v
+    return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
 
 
 @learner_kernel
@@ -147,6 +160,33 @@ def _adam(ws, bs, mw, vw, mb, vb, net, gws, gbs, scale, lr, step, b1, b2, eps):
 
 
 @learner_kernel
+def smallest(draws, size):
+    """``np.argsort(draws, kind="mergesort")[:size]`` without sorting all of ``draws``: the
+    indices of its ``size`` smallest entries by value, ties by index. A partition finds the
+    size-th smallest value, then only the picked entries are sorted (stably, gathered in index
+    order): the same indices in the same order at a third of the cost for 128 of 512."""
+    if size >= draws.size:
+        return np.argsort(draws, kind="mergesort")[:size]
+    kth = np.partition(draws, size - 1)[size - 1]
+    ties = size
+    for x in draws:
+        if x < kth:
+            ties -= 1
+    idx = np.empty(size, dtype=np.int64)
+    picked = np.empty(size, dtype=draws.dtype)
+    j = 0
+    for i in range(draws.size):
+        x = draws[i]
+        if x < kth or (x == kth and ties > 0):
+            if x == kth:
+                ties -= 1
+            idx[j] = i
+            picked[j] = x
+            j += 1
+    return idx[np.argsort(picked, kind="mergesort")]
+
+
+@learner_kernel
 def ppo_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, draws, obs, actions, old_logp,
                advantages, returns, logit_mask, size, clip, value_coef, entropy_coef,
                max_grad_norm, normalize, b1, b2, eps, activation, stats):
@@ -166,7 +206,7 @@ def ppo_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, draws, obs, actions, 
     for r in range(rows):
         mask = logit_mask[r]
         for u in range(counts[r]):
-            pick = np.argsort(draws[r, u], kind="mergesort")[:size]
+            pick = smallest(draws[r, u], size)
             x = np.empty((size, obs.shape[2]), dtype=np.float32)
             adv = np.empty(size, dtype=np.float32)
             for i in range(size):
@@ -234,6 +274,29 @@ def ppo_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, draws, obs, actions, 
 
 
 @learner_kernel
+def _pair_input(x, obs, action):
+    """A discriminator's input row x (zeros) from a pair: (observation, one-hot action)."""
+    o = obs.size
+    x[:o] = obs
+    x[o + action] = 1.0
+
+
+@learner_kernel
+def discriminator_logits(ws, bs, obs, actions, width, activation, out):
+    """out[r, i] = the logit of discriminator r for pair i (obs (R, M, o), actions (R, M)):
+    the policy's GAIL reward of a rollout, without autograd's copies and torch's slower
+    products for these shapes."""
+    o = obs.shape[2]
+    for r in range(obs.shape[0]):
+        x = np.zeros((obs.shape[1], o + width), dtype=np.float32)
+        for i in range(obs.shape[1]):
+            _pair_input(x[i], obs[r, i], actions[r, i])
+        logits = _forward(ws, bs, r, x, activation)[-1]
+        for i in range(obs.shape[1]):
+            out[r, i] = logits[i, 0]
+
+
+@learner_kernel
 def discriminator_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, policy_idx, policy_obs,
                          policy_actions, expert_obs, expert_actions, width, b1, b2, eps,
                          activation, stats):
@@ -251,11 +314,9 @@ def discriminator_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, policy_idx,
         for u in range(counts[r]):
             x = np.zeros((2 * b, o + width), dtype=np.float32)
             for i in range(b):
-                x[i, :o] = expert_obs[r, u, i]
-                x[i, o + expert_actions[r, u, i]] = 1.0
+                _pair_input(x[i], expert_obs[r, u, i], expert_actions[r, u, i])
                 j = policy_idx[r, u, i]
-                x[b + i, :o] = policy_obs[r, j]
-                x[b + i, o + policy_actions[r, j]] = 1.0
+                _pair_input(x[b + i], policy_obs[r, j], policy_actions[r, j])
             hs = _forward(ws, bs, r, x, activation)
             logits = hs[-1][:, 0]
             g = np.empty((2 * b, 1), dtype=np.float32)
@@ -281,6 +342,16 @@ def discriminator_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, policy_idx,
             stats[r, 0] += loss / b
             stats[r, 1] += right_e / b
             stats[r, 2] += right_p / b
+
+
+@learner_kernel
+def critic_values(ws, bs, first, obs, activation, out):
+    """out[r, i] = the first output of network ``first + r`` on obs[r, i] (obs (R, B, in)):
+    the critics' values of a rollout (an actor-critic's critics follow its R actors)."""
+    for r in range(obs.shape[0]):
+        v = _forward(ws, bs, first + r, obs[r], activation)[-1]
+        for i in range(obs.shape[1]):
+            out[r, i] = v[i, 0]
 
 
 @learner_kernel

@@ -89,8 +89,7 @@ class MagailHook(RewardHook):
                   for e, t in zip(rollout.episodes, rollout.training, strict=True)]
         stats = discriminator.update(self.disc, self.opt, rollout.obs, rollout.actions, counts,
                                      self.generators, self.samplers, s.batch_size)
-        with torch.no_grad():
-            reward = gail_reward(self.disc(rollout.obs, rollout.actions), *self.reward_args)
+        reward = gail_reward(self.disc.logits(rollout.obs, rollout.actions), *self.reward_args)
         for j in range(self.runs):
             if not rollout.training[j]:
                 continue

@@ -146,21 +146,32 @@ class ActorCritic(nn.Module):
         out = self.nets.forward_t(obs, self.actor_rows)
         return _log_softmax_t(out, self.logit_mask).transpose(1, 2)
 
-    def value(self, obs: torch.Tensor) -> torch.Tensor:
-        """(A, B) state values."""
-        return self.forward(obs)[1]
+    def value(self, obs: torch.Tensor, agents: slice | None = None) -> torch.Tensor:
+        """(A, B) state values: the critics only; with ``agents`` (a range of the A agents),
+        only theirs (obs (len(agents), B, obs)). On the CPU in one compiled call
+        (``kernels.critic_values``; torch's batched products are ~2x slower for these shapes)."""
+        n = self.num_agents
+        first = n + (0 if agents is None else agents.start)
+        if obs.device.type != "cpu":
+            return self.nets.forward(obs, slice(first, first + obs.shape[0]))[:, :, 0]
+        out = np.empty(obs.shape[:2], dtype=np.float32)
+        kernels.critic_values(*self.nets.layer_arrays(), first,
+                              np.ascontiguousarray(obs.numpy()), self.nets.activation_code, out)
+        return torch.from_numpy(out)
 
     @torch.no_grad()
-    def act(self, obs: torch.Tensor, greedy: bool = False, generator=None):
-        """Actions (A, B) and their log-probabilities (A, B) for observations (A, B, obs)."""
-        logp = self.log_probs(obs)
+    def act(self, obs: torch.Tensor, greedy: bool = False, generator=None,
+            uniform: torch.Tensor | None = None):
+        """Actions (A, B) and their log-probabilities (A, B) for observations (A, B, obs):
+        the arg-max, or sampled (``sample``) from ``uniform`` draws (A, B), by default drawn
+        from ``generator``."""
         if greedy:
+            logp = self.log_probs(obs)
             actions = logp.argmax(dim=-1)
-        else:
-            a, b, w = logp.shape
-            actions = torch.multinomial(logp.exp().reshape(a * b, w), 1, generator=generator)
-            actions = actions.reshape(a, b)
-        return actions, logp.gather(-1, actions.unsqueeze(-1)).squeeze(-1)
+            return actions, logp.gather(-1, actions.unsqueeze(-1)).squeeze(-1)
+        if uniform is None:
+            uniform = torch.rand(obs.shape[:2], generator=generator)
+        return self.sample(obs, uniform.to(obs.device))
 
     @torch.no_grad()
     def sample(self, obs: torch.Tensor, uniform: torch.Tensor):

@@ -11,6 +11,7 @@ policy or taken greedily (arg-max); which one is an argument and is recorded by 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,6 +22,8 @@ from auvpaper.env.batch import FormationBatch
 from auvpaper.env.equations import reason_names
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.sim.current import episode_seed
+
+ACTIONS = 1 << 40  # episode_seed(seed, run seed, ACTIONS) seeds a run's action draws
 
 
 @dataclass
@@ -43,7 +46,8 @@ def episode_seeds(seed: int, episodes: int) -> np.ndarray:
 def rollout(config: Config, model: ActorCritic, episodes: int, seed: int, greedy: bool,
             **options) -> list[Episode]:
     """Run ``episodes`` episodes; return them in episode order (with traces if ``record``).
-    ``options``: those of ``rollout_runs`` (task, delay_s, record, num_envs, obstacles).
+    ``options``: those of ``rollout_runs`` (task, delay_s, record, num_envs, obstacles,
+    run_seeds).
 
     A trace holds, per agent k (0 leader, 1 ... n the followers): ``obs`` (A, T+1, 2+q) raw,
     ``actions``, ``rewards`` (A, T), ``position`` (A, T+1, 2), ``heading`` (A, T+1), and
@@ -65,12 +69,14 @@ def rollout_runs(
     record: bool = False,
     num_envs: int = 128,
     obstacles: np.ndarray | None = None,
+    run_seeds: Sequence[int] | None = None,
 ) -> list[list[Episode]]:
     """``rollout`` of each of the ``runs`` stacked policies of ``model`` (``stack_runs``), all in
     one batch: run r's rows are ``r * n ... (r + 1) * n``, and every run plays the same
-    episodes (the same episode seeds) as it would alone. The sampled actions are drawn for the
-    whole batch, so they differ from a rollout of the run alone (one run: the same draws).
-    ``obstacles`` (K, 3) replaces ``task``'s layout (``FormationBatch``).
+    episodes (the same episode seeds and action draws, ``_Uniforms``) as it would alone.
+    ``obstacles`` (K, 3) replaces ``task``'s layout (``FormationBatch``). ``run_seeds[r]``
+    (default 0): the training seed of run r, which with ``seed`` seeds its action draws, so
+    one seed's runs of different methods are paired and different seeds draw independently.
 
     Long because the step loop keeps its per-step buffers local: split, each piece would
     take them all."""
@@ -78,7 +84,8 @@ def rollout_runs(
     rows = runs * n
     env = FormationBatch(rows, task=task, config=config, delay_s=delay_s, obstacles=obstacles)
     seeds = episode_seeds(seed, episodes)
-    generator = torch.Generator().manual_seed(seed)
+    draws = _Uniforms(seed, [0] * runs if run_seeds is None else list(run_seeds),
+                      env.num_agents, n)
     device = next(model.parameters()).device
     row_run = np.repeat(np.arange(runs), n)
     row_episode = np.tile(np.arange(n), runs)
@@ -91,7 +98,7 @@ def rollout_runs(
     done_eps: list[list[Episode]] = [[] for _ in range(runs)]
     obs = out.obs_norm
     while active.any():
-        actions = _act(model, obs, runs, n, greedy, generator, device)
+        actions = _act(model, obs, runs, n, greedy, draws, device)
         per_agent = actions.transpose(1, 0, 2).reshape(a_n, rows)
         out = env.step(*per_agent)
         returns += out.reward
@@ -126,8 +133,32 @@ def rollout_runs(
     return [sorted(eps, key=lambda e: e.index) for eps in done_eps]
 
 
+class _Uniforms:
+    """The uniform draws that sample the actions, (runs * A, n) per step: run r's from its own
+    generator, seeded with the rollout seed and ``run_seeds[r]``, so a run's actions do not
+    depend on the runs beside it. Drawn ``BLOCK`` steps at a time (one call per run and block,
+    not per step)."""
+
+    BLOCK = 64
+
+    def __init__(self, seed: int, run_seeds: list[int], agents: int, n: int) -> None:
+        self.shape = (self.BLOCK, agents, n)
+        self.generators = [torch.Generator().manual_seed(int(episode_seed(seed, s, ACTIONS)))
+                           for s in run_seeds]
+        self.block = torch.empty(0)
+        self.t = self.BLOCK
+
+    def next(self) -> torch.Tensor:
+        if self.t == self.BLOCK:
+            self.block = torch.cat([torch.rand(self.shape, generator=g)
+                                    for g in self.generators], dim=1)  # (BLOCK, runs*A, n)
+            self.t = 0
+        self.t += 1
+        return self.block[self.t - 1]
+
+
 def _act(model: ActorCritic, obs: np.ndarray, runs: int, n: int, greedy: bool,
-         generator: torch.Generator, device) -> np.ndarray:
+         draws: _Uniforms, device) -> np.ndarray:
     """Actions (runs, A, n) of the stacked policies for the batch's observations (runs * n, A,
     obs): the model's agent rows are (run, agent), each with its run's n rows."""
     a_n = obs.shape[1]
@@ -136,7 +167,8 @@ def _act(model: ActorCritic, obs: np.ndarray, runs: int, n: int, greedy: bool,
         obs_t = obs_t.transpose(0, 1)
     else:
         obs_t = obs_t.reshape(runs, n, a_n, -1).transpose(1, 2).reshape(a_n * runs, n, -1)
-    actions, _ = model.act(obs_t, greedy=greedy, generator=None if greedy else generator)
+    uniform = draws.next()
+    actions, _ = model.act(obs_t.contiguous(), greedy=greedy, uniform=uniform)
     return actions.cpu().numpy().reshape(runs, a_n, n)
 
 

@@ -365,10 +365,12 @@ def _advantages(group: _Group, finished: list[int], hook: RewardHook) -> ppo.Bat
     hook's training rewards, the critics' values and GAE advantages and returns."""
     g, buf, k_runs, a_n = group, group.buffers, len(group.runs), group.env.num_agents
     steps, n, settings = buf.steps, g.num_envs, g.settings
-    flat, flat_next = g.stacked(buf.obs), g.stacked(buf.next_obs)
+    flat = g.stacked(buf.obs)
     with torch.no_grad():
-        values = g.model.value(flat).reshape(k_runs, a_n, steps, n).cpu().numpy()
-        next_values = g.model.value(flat_next).reshape(k_runs, a_n, steps, n).cpu().numpy()
+        values = g.model.value(flat).cpu().numpy()  # (K*A, T*N)
+        next_values = _next_values(g, values)
+    values = values.reshape(k_runs, a_n, steps, n)
+    next_values = next_values.reshape(k_runs, a_n, steps, n)
     acts = g.stacked(buf.actions)
     env_rewards = g.stacked(buf.rewards.astype(np.float32))
     rewards = hook.rewards(Rollout(flat, acts, env_rewards, buf.ended.copy(), finished,
@@ -388,6 +390,27 @@ def _advantages(group: _Group, finished: list[int], hook: RewardHook) -> ppo.Bat
         returns=torch.as_tensor((adv + values).reshape(k_runs * a_n, -1), dtype=torch.float32,
                                 device=g.device),
     )
+
+
+def _next_values(group: _Group, values: np.ndarray) -> np.ndarray:
+    """V of the observation after each step, (K*A, T*N) like ``values``: the value of step t + 1
+    where the episode went on (the same observation); the critics run only on the final
+    observations of episodes that ended and on those after the rollout's last step, run by run
+    (so a run's numbers do not depend on which other runs share the group)."""
+    g, buf = group, group.buffers
+    steps, n, a_n = buf.steps, g.num_envs, g.env.num_agents
+    nxt = np.empty_like(values)
+    nxt[:, :-n] = values[:, n:]
+    ended = buf.ended.reshape(steps, len(g.runs), n)
+    for j in range(len(g.runs)):
+        fresh = ended[:, j] > 0  # (T, N)
+        fresh[-1] = True
+        at = np.flatnonzero(fresh)  # positions t * N + i
+        t, i = np.divmod(at, n)
+        obs = torch.as_tensor(buf.next_obs[t, j * n + i]).transpose(0, 1)  # (A, P, obs)
+        rows = slice(j * a_n, (j + 1) * a_n)
+        nxt[rows, at] = g.model.value(obs.contiguous().to(g.device), rows).cpu().numpy()
+    return nxt
 
 
 def _update(group: _Group, batch: ppo.Batch, finished: list[int]) -> None:
