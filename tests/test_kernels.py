@@ -68,9 +68,10 @@ class _Sampler:
     def __init__(self, generator):
         self.generator = generator
 
-    def sample(self, size, flags=False):
-        return (torch.randn(AGENTS, size, 8, generator=self.generator),
-                torch.randint(0, 5, (AGENTS, size), generator=self.generator))
+    def sample(self, size, flags=False, steps=None):
+        shape = (size,) if steps is None else (steps, size)
+        return (torch.randn(AGENTS, *shape, 8, generator=self.generator),
+                torch.randint(0, 5, (AGENTS, *shape), generator=self.generator))
 
 
 def test_discriminator_kernel_matches_autograd():

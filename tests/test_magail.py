@@ -108,6 +108,9 @@ def test_balanced_sampler_gives_equal_group_counts():
     assert obs.shape == (2, 256, 8) and actions.shape == (2, 256)
     assert (flags.sum(1) == 128).all()  # half obstacle-detected although only 10 % are
     assert torch.equal(flags, obs[..., 2] < 0.25)
+    obs, actions, flags = sampler.sample(256, steps=5)  # five batches in one draw
+    assert obs.shape == (2, 5, 256, 8) and actions.shape == (2, 5, 256)
+    assert (flags.sum(2) == 128).all() and torch.equal(flags, obs[..., 2] < 0.25)
     uniform = ExpertSampler(demos, SCALE, "uniform", torch.Generator().manual_seed(1))
     _, _, uflags = uniform.sample(2000)
     assert 0.05 < uflags.float().mean() < 0.15

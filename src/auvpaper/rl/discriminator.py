@@ -136,19 +136,22 @@ class ExpertSampler:
                             "so balanced expert sampling is impossible (use uniform)")
             self.groups.append(groups)
 
-    def sample(self, size: int, flags: bool = True):
+    def sample(self, size: int, flags: bool = True, steps: int | None = None):
         """(A, size, obs) observations, (A, size) actions and, with ``flags``, (A, size)
-        obstacle flags (training does without them: they cost ~4 % of a MAGAIL run)."""
+        obstacle flags; with ``steps``, that many batches at once, (A, steps, size, ...), in
+        one draw per group (training does without the flags: they cost ~4 % of a MAGAIL run)."""
+        shape = (size,) if steps is None else (steps, size)
         obs, actions, detected = [], [], []
         for k in range(len(self.obs)):
             if self.mode == "uniform":
-                idx = torch.randint(len(self.obs[k]), (size,), generator=self.generator)
+                idx = torch.randint(len(self.obs[k]), shape, generator=self.generator)
             else:
                 half = size // 2
                 parts = []
                 for g, count in zip(self.groups[k], (half, size - half), strict=True):
-                    parts.append(g[torch.randint(len(g), (count,), generator=self.generator)])
-                idx = torch.cat(parts)
+                    parts.append(g[torch.randint(len(g), (*shape[:-1], count),
+                                                 generator=self.generator)])
+                idx = torch.cat(parts, dim=-1)
             obs.append(self.obs[k][idx])
             actions.append(self.actions[k][idx])
             if flags:
@@ -170,17 +173,19 @@ class Minibatches:
 def minibatch_pairs(generators: list[torch.Generator], samplers: list[ExpertSampler],
                     num_updates: list[int], agents: int, pairs: int, obs_size: int,
                     batch_size: int) -> Minibatches:
-    """The pairs of every step, drawn per run in step order: run j's ``num_updates[j]`` steps
-    from its own generator (its policy pairs) and sampler (its expert pairs); the rest stay 0."""
+    """The pairs of every step, drawn per run: run j's ``num_updates[j]`` steps' policy pairs,
+    then its expert pairs, each in one draw from its own generator and sampler; the rest
+    stay 0."""
     runs, u_max = len(num_updates), max(num_updates, default=0)
     idx = torch.zeros(runs * agents, u_max, batch_size, dtype=torch.int64)
     e_obs = torch.zeros(runs * agents, u_max, batch_size, obs_size)
     e_act = torch.zeros(runs * agents, u_max, batch_size, dtype=torch.int64)
     for j, n in enumerate(num_updates):
+        if n == 0:
+            continue
         rows = slice(j * agents, (j + 1) * agents)
-        for u in range(n):
-            idx[rows, u] = torch.randint(pairs, (agents, batch_size), generator=generators[j])
-            e_obs[rows, u], e_act[rows, u] = samplers[j].sample(batch_size, flags=False)
+        idx[rows, :n] = torch.randint(pairs, (agents, n, batch_size), generator=generators[j])
+        e_obs[rows, :n], e_act[rows, :n] = samplers[j].sample(batch_size, False, steps=n)
     return Minibatches(idx, e_obs, e_act)
 
 

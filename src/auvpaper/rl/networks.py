@@ -56,9 +56,16 @@ class BatchedMLP(nn.Module):
 
     def layer_arrays(self) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
         """NumPy views (sharing memory, CPU) of the stacked weights and biases, as the compiled
-        kernels (``auvpaper.rl.kernels``) take them."""
-        return (tuple(w.detach().numpy() for w in self.weights),
-                tuple(b.detach().numpy() for b in self.biases))
+        kernels (``auvpaper.rl.kernels``) take them. Kept while the parameters' storage is the
+        same (updates and ``load_state_dict`` write in place): an evaluation asks every step."""
+        storage = tuple(p.data_ptr() for p in (*self.weights._parameters.values(),
+                                               *self.biases._parameters.values()))
+        cached = self.__dict__.get("_layer_arrays")
+        if cached is None or cached[0] != storage:
+            cached = (storage, (tuple(w.detach().numpy() for w in self.weights),
+                                tuple(b.detach().numpy() for b in self.biases)))
+            self.__dict__["_layer_arrays"] = cached
+        return cached[1]
 
     def forward(self, x: torch.Tensor, rows: torch.Tensor | slice | None = None) -> torch.Tensor:
         """(n, B, in) -> (n, B, out); with ``rows`` (indices or a slice), only those models:
