@@ -267,14 +267,56 @@ def bench_block(run: Path, wall: str) -> str:
     return "\n".join(lines)
 
 
+def _commit(checkout: Path) -> str:
+    out = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=checkout,
+                         capture_output=True, text=True)
+    return out.stdout.strip() or "unknown commit"
+
+
+def numerics_block(before: Path, run: Path) -> str:
+    """Two runs of the default study compared (an earlier commit ``before``, the same machine
+    kind): each claim's verdict, each Table 3 cell and each rule's job time."""
+    lines = [f"`{before.name}` at commit {_commit(before)} and `{run.name}` at commit "
+             f"{_commit(run)}, both on {cpu_of(run)}:", "",
+             "| claim | verdict before | verdict after | moved |", "|---|---|---|---|"]
+    claims = pd.read_csv(before / "results/claims.csv").merge(
+        pd.read_csv(run / "results/claims.csv"), on="claim", suffixes=("_b", "_a"))
+    for r in claims.itertuples():
+        moved = "**yes**" if r.verdict_b != r.verdict_a else "no"
+        lines.append(f"| {r.claim} | {r.verdict_b} | {r.verdict_a} | {moved} |")
+    lines += ["", "| task | method | success before | success after |", "|---|---|---:|---:|"]
+    table = pd.read_csv(before / "results/table3.csv").merge(
+        pd.read_csv(run / "results/table3.csv"), on=["task", "method"], suffixes=("_b", "_a"))
+
+    def cell(r, side: str) -> str:
+        rate, low, high = (100 * getattr(r, f"success_rate{k}_{side}") for k in ("", "_low",
+                                                                                  "_high"))
+        return f"{rate:.1f} % [{low:.1f}, {high:.1f}]"
+    for r in table.itertuples():
+        lines.append(f"| {r.task} | {r.method} | {cell(r, 'b')} | {cell(r, 'a')} |")
+    lines += ["", "| rule | jobs | job time before (s) | after (s) | after / before |",
+              "|---|---:|---:|---:|---:|"]
+    rules = pd.read_csv(before / "results/benchmarks_per_rule.csv").merge(
+        pd.read_csv(run / "results/benchmarks_per_rule.csv"), on="rule", suffixes=("_b", "_a"))
+    for r in rules.itertuples():
+        lines.append(f"| {r.rule} | {r.jobs_a} | {r.total_wall_s_b:.0f} | {r.total_wall_s_a:.0f} "
+                     f"| {r.total_wall_s_a / r.total_wall_s_b:.2f} |")
+    lines.append(f"| all benchmarked jobs | | {rules.total_wall_s_b.sum():.0f} | "
+                 f"{rules.total_wall_s_a.sum():.0f} | "
+                 f"{rules.total_wall_s_a.sum() / rules.total_wall_s_b.sum():.2f} |")
+    return "\n".join(lines)
+
+
 def copied_block(run: Path, table: str) -> str:
     """A generated table of the run (``table``, relative to it), headed by the run's CPU."""
     return f"On {cpu_of(run)} (`{table}`):\n\n" + (run / table).read_text()
 
 
-def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
+def refresh(run: Path, root: Path = ROOT, wall: str | None = None,
+            before: Path | None = None) -> None:
     """Copy run's figures and tables into root/docs and rewrite every generated block of
-    root/README.md and root/docs/*.md from run's results (``wall``: kept from the docs if None)."""
+    root/README.md and root/docs/*.md from run's results (``wall``: kept from the docs if None;
+    ``before``: an earlier commit's run to compare with, the ``numerics`` block)."""
     docs = root / "docs"
     for name in FIGURES:
         shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
@@ -307,6 +349,8 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None) -> None:
     graph = rulegraph()
     (docs / "rulegraph.mmd").write_text(graph + "\n")
     blocks["rulegraph"] = f"```mermaid\n{graph}\n```"
+    if before is not None:
+        blocks["numerics"] = numerics_block(before, run)
     if variants:
         blocks["variants"] = variants_block(run)
     if draws:
@@ -330,8 +374,11 @@ def main() -> None:
     ap.add_argument("--wall", help='measured wall time of the run, e.g. "18 min 11 s"')
     ap.add_argument("--run", type=Path, default=ROOT,
                     help="the folder the pipeline ran in (a fresh clone; default: here)")
+    ap.add_argument("--before", type=Path,
+                    help="an earlier commit's run on the same machine kind: the numerics block")
     args = ap.parse_args()
-    refresh(args.run.resolve(), ROOT, args.wall)
+    refresh(args.run.resolve(), ROOT, args.wall,
+            None if args.before is None else args.before.resolve())
 
 
 if __name__ == "__main__":

@@ -20,19 +20,24 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
     refresh = _refresh_module()
     shutil.copy(ROOT / "README.md", tmp_path / "README.md")
     shutil.copytree(ROOT / "docs", tmp_path / "docs")
-    refresh.refresh(variants_run, tmp_path, wall="1 min 2 s")
+    refresh.refresh(variants_run, tmp_path, wall="1 min 2 s", before=ci_run)
     readme = (tmp_path / "README.md").read_text()
     table3 = (variants_run / "results/table3.md").read_text().rstrip()
     assert f"<!-- BEGIN table3 -->\n{table3}\n<!-- END table3 -->" in readme
     pages = [readme] + [p.read_text() for p in (tmp_path / "docs").glob("*.md")]
     names = {n for page in pages for n in re.findall(r"<!-- BEGIN (\w+) -->", page)}
     assert {"table3", "claims", "claims_words", "columns", "variants", "bench", "robustness",
-            "rulegraph", "layouts"} <= names
+            "rulegraph", "layouts", "numerics"} <= names
     answer = (variants_run / "results/layouts/answer.md").read_text().rstrip()
     assert answer in (tmp_path / "docs/robustness.md").read_text()
     claims = __import__("pandas").read_csv(variants_run / "results/claims.csv")
     for r in claims.itertuples():  # every claim's verdict, in words, from the run
         assert f"- **{r.claim}** {r.statement} **{r.verdict}**" in readme
+    speed = (tmp_path / "docs/speed.md").read_text()  # the comparison with an earlier run
+    before = __import__("pandas").read_csv(ci_run / "results/claims.csv")
+    for r in before.merge(claims, on="claim", suffixes=("_b", "_a")).itertuples():
+        assert f"| {r.claim} | {r.verdict_b} | {r.verdict_a} |" in speed
+    assert "| all benchmarked jobs |" in speed
     pipeline = (tmp_path / "docs/pipeline.md").read_text()
     assert "**1 min 2 s**" in pipeline  # the measured wall time, as given
     # the rule graph is the workflow's, every rule of the default target in it
