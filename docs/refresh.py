@@ -276,8 +276,8 @@ def _commit(checkout: Path) -> str:
 def numerics_block(before: Path, run: Path) -> str:
     """Two runs of the default study compared (an earlier commit ``before``, the same machine
     kind): each claim's verdict, each Table 3 cell and each rule's job time."""
-    lines = [f"`{before.name}` at commit {_commit(before)} and `{run.name}` at commit "
-             f"{_commit(run)}, both on {cpu_of(run)}:", "",
+    lines = [f"The run of commit {_commit(before)} (before) and that of commit {_commit(run)} "
+             f"(after), both on {cpu_of(run)}:", "",
              "| claim | verdict before | verdict after | moved |", "|---|---|---|---|"]
     claims = pd.read_csv(before / "results/claims.csv").merge(
         pd.read_csv(run / "results/claims.csv"), on="claim", suffixes=("_b", "_a"))

@@ -20,8 +20,8 @@ Layout (``FORMAT`` version ``FORMAT_VERSION``):
 
 ``agents`` names the formation's agents in order (``leader``, then ``follower`` or
 ``follower_1`` ... ``follower_n``, as ``Config.agents``); readers take the names from it.
-Per-step arrays are gzip-compressed with the shuffle filter, one chunk each. A file is written to a temporary
-name and renamed when complete.
+Per-step arrays are gzip-compressed with the shuffle filter, one chunk each. A file is written
+to a temporary name and renamed when complete.
 """
 
 from __future__ import annotations
