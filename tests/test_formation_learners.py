@@ -116,7 +116,10 @@ def test_expert_selection_and_demonstrations_of_a_column(column, expert_dir, dem
 def test_magail_trains_one_discriminator_per_agent(column, demo_file, tmp_path):
     demos = load_demos(demo_file)
     seeds = [4, 6]
-    hook = MagailHook(column, [demos, demos], "balanced", seeds, column.training.num_envs)
+    # uniform expert sampling: a 12-episode expert's demonstrations need not show every
+    # follower an obstacle, which balanced sampling requires (its per-agent groups are
+    # tested in test_magail.py)
+    hook = MagailHook(column, [demos, demos], "uniform", seeds, column.training.num_envs)
     dirs = [tmp_path / f"seed{s}" for s in seeds]
     train_group(column, [spec(column, seed=s, episodes=8, every=4, run="magail")
                          for s in seeds], dirs, hook=hook)
