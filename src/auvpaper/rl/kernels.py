@@ -105,7 +105,7 @@ def _backward(ws, net, hs, g, activation):
 @learner_kernel
 def _square_sum(x):
     """Sum of x^2 in float64, in eight interleaved partial sums: one running sum waits on
-    every addition (measured: a third of a small network's backward pass)."""
+    every addition (with the cheaper minibatch pick, the PPO step 1.11x faster: docs/speed.md)."""
     acc = np.zeros(8)
     full = x.size - x.size % 8
     for i in range(0, full, 8):
@@ -291,9 +291,7 @@ def discriminator_logits(ws, bs, obs, actions, width, activation, out):
         x = np.zeros((obs.shape[1], o + width), dtype=np.float32)
         for i in range(obs.shape[1]):
             _pair_input(x[i], obs[r, i], actions[r, i])
-        logits = _forward(ws, bs, r, x, activation)[-1]
-        for i in range(obs.shape[1]):
-            out[r, i] = logits[i, 0]
+        _first_output(ws, bs, r, x, activation, out[r])
 
 
 @learner_kernel
@@ -349,9 +347,16 @@ def critic_values(ws, bs, first, obs, activation, out):
     """out[r, i] = the first output of network ``first + r`` on obs[r, i] (obs (R, B, in)):
     the critics' values of a rollout (an actor-critic's critics follow its R actors)."""
     for r in range(obs.shape[0]):
-        v = _forward(ws, bs, first + r, obs[r], activation)[-1]
-        for i in range(obs.shape[1]):
-            out[r, i] = v[i, 0]
+        _first_output(ws, bs, first + r, obs[r], activation, out[r])
+
+
+@learner_kernel
+def _first_output(ws, bs, net, x, activation, out):
+    """out[i] = the first output of MLP ``net`` on x[i] (a critic's value, a discriminator's
+    logit)."""
+    last = _forward(ws, bs, net, x, activation)[-1]
+    for i in range(x.shape[0]):
+        out[i] = last[i, 0]
 
 
 @learner_kernel

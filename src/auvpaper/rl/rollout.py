@@ -168,7 +168,7 @@ def _act(model: ActorCritic, obs: np.ndarray, runs: int, n: int, greedy: bool,
     else:
         obs_t = obs_t.reshape(runs, n, a_n, -1).transpose(1, 2).reshape(a_n * runs, n, -1)
     uniform = draws.next()
-    actions, _ = model.act(obs_t.contiguous(), greedy=greedy, uniform=uniform)
+    actions, _ = model.act(obs_t, greedy=greedy, uniform=uniform)
     return actions.cpu().numpy().reshape(runs, a_n, n)
 
 
