@@ -67,6 +67,31 @@ def job_outputs(stdout: str) -> dict[str, set[str]]:
     return out
 
 
+def job_priorities(stdout: str) -> dict[str, int]:
+    """rule name -> its jobs' priority (0 where the listing names none), from a dry run."""
+    out, rule = {}, None
+    for line in stdout.splitlines():
+        if line.startswith(("rule ", "localrule ")):
+            rule = line.split()[1].rstrip(":")
+            out.setdefault(rule, 0)
+        elif rule and line.strip().startswith("priority: "):
+            out[rule] = int(line.split(":")[1])
+    return out
+
+
+def test_the_longest_jobs_start_first():
+    # the experts gate every learner; then MAGAIL's jobs (the longest), IPPO's, BC's, and only
+    # then the evaluations: otherwise the last MAGAIL job starts late and the rules after the
+    # training run on one core (docs/speed.md)
+    proc = snakemake("-n", "--forceall", "--cores", "2")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    p = job_priorities(proc.stdout)
+    assert p["train_expert_seeds0-1"] > p["train_magail_optimal_seeds1-10"]
+    assert (p["train_magail_suboptimal_seeds1-10"] > p["train_ippo_seeds1-10"]
+            == p["train_ippo_tuned_seeds1-10"] > p["train_bc_seeds1-10"]
+            > p["evaluate_magail_optimal_seeds1-10"])
+
+
 def test_training_jobs_declare_every_table_their_runs_write():
     # diagnostics.csv (every PPO run, auvpaper.rl.train) and discriminator.csv (MAGAIL,
     # auvpaper.rl.magail) are outputs, so Snakemake removes them on a rerun; BC writes neither

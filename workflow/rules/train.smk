@@ -8,6 +8,10 @@
 # The per-run tables each kind writes beside curve.csv and final.pt (auvpaper.rl.train: PPO
 # diagnostics; auvpaper.rl.magail: the discriminator's); BC writes neither.
 RUN_TABLES = {"ippo": ["diagnostics"], "magail": ["diagnostics", "discriminator"], "bc": []}
+# Longest jobs first once they can start (below the experts' 10, above evaluations' 0): without
+# it the scheduler ran evaluations while the last MAGAIL job waited, and every rule after the
+# training ran on one core for ~5 min (docs/speed.md, the default run's time line).
+TRAIN_PRIORITY = {"magail": 3, "ippo": 2, "bc": 1}
 
 for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: common.smk
     for _seeds in seed_groups(SEEDS, STUDY_CONFIG.runs.seeds_per_job):
@@ -38,6 +42,7 @@ for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: commo
             benchmark:
                 f"benchmarks/train/{_method}_{group_label(_seeds)}.tsv"
             threads: 1
+            priority: TRAIN_PRIORITY[_kind]
             resources:
                 mem_mb=1000 + 200 * len(_seeds),
                 runtime=10 + 5 * len(_seeds),
