@@ -14,6 +14,9 @@ sim:
                              # tests/test_dynamics.py checks midpoint@0.05 s against rk4@0.005 s.
 
 vehicle:                     # Sailfish 210, planar 3-DOF Fossen model (SPEC §3, sheet §6)
+  model: planar              # planar: the study's 3-DOF model; six_dof: Fossen's 6-DOF equations
+                             # with a depth autopilot on the elevators (SPEC §13, docs/vehicle.md),
+                             # the keys of six_dof below added; policies see the planar projection
   rho: 1026.0                # kg/m^3, sea water (PVS)
   mass: 72.0                 # kg, paper §2.3; neutrally buoyant
   length: 2.3                # m, paper
@@ -49,6 +52,30 @@ vehicle:                     # Sailfish 210, planar 3-DOF Fossen model (SPEC §3
     k_t: 1.8e-4              # N/(rad/s)^2, thrust = -k_t w|w|, negative w = ahead (UUV Sim Basic, E6)
     time_constant_s: 0.1     # rotor lag (ECA A9 0.1 s)
     max_rotor: 510.0         # rad/s, where the steady speed is 5 kn = 2.57 m/s (paper's max speed)
+  six_dof:                   # read only when model is six_dof (docs/vehicle.md: every source)
+    ixx: 0.32                # kg m^2, roll inertia: prolate spheroid (2/5) m (D/2)^2 (PVS)
+    iyy: 24.0                # kg m^2, pitch inertia: izz (an axisymmetric hull)
+    added_mass:              # positive magnitudes, as vehicle.added_mass
+      heave: 75.0            # kg, = sway (axisymmetric)
+      roll: 0.096            # kg m^2, 0.3 ixx (PVS)
+      pitch: 20.0            # kg m^2, = yaw (axisymmetric)
+    metacentric_height: 0.02 # m, centre of buoyancy above the centre of gravity (PVS REMUS z_g)
+    roll_damping_ratio: 0.3  # linear roll damping as a ratio of critical (PVS zeta_roll)
+    heave_time_s: 20.0       # s, low-speed linear heave damping, as sway_time_s
+    pitch_time_s: 5.0        # s, low-speed linear pitch damping, as yaw_time_s
+    elevator:                # the two horizontal fins (paper §2.3), as the rudders; servo lag,
+      count: 2               # limit and stall angle of vehicle.rudder
+      area: 0.010            # m^2 each
+      lift_slope: 3.0        # 1/rad
+      x: -1.05               # m, tail position
+    depth: 5.0               # m, the depth every vehicle starts at and holds (chosen: the paper
+                             # gives none; far from surface and bottom, which are not modelled)
+    vertical_current: 0.0    # m/s, a constant upward current added to the horizontal field (0: none)
+    autopilot:               # elevator = pitch_gain (pitch_ref - pitch) - rate_gain pitch rate,
+      depth_gain: 0.3        # rad/m: pitch_ref = depth_gain (depth - depth_ref), nose up when deep,
+      max_pitch: 0.35        # rad, capped at +-20 deg
+      pitch_gain: 2.0        # rad/rad
+      rate_gain: 1.0         # rad/(rad/s)
 
 current:                     # bounded Gauss-Markov speed, UUV Simulator form (SPEC §2, sheet §2.4, E7)
   speed_min: 0.0             # m/s
@@ -369,6 +396,7 @@ variants:                    # study variants (README "Study variants"): `snakem
   - variants/current_0p6.yaml
   - variants/sluggish.yaml
   - variants/tight_closure.yaml
+  - variants/six_dof.yaml     # the 6-DOF vehicle (`snakemake --cores 2 six_dof`: + its figure)
 
 draws:                       # a second draw of the study (README "A second draw"): `snakemake
                              # --cores 2 draws` runs experts to claims again under other seeds

@@ -30,7 +30,7 @@ delay_sweep:
   episodes: 2
 robustness:
   episodes: 2  # every sweep and value, two episodes per task and run
-variants: [tests/variants/ci_period.yaml, tests/variants/ci_current.yaml,
+variants: [tests/variants/ci_period.yaml, tests/variants/ci_six_dof.yaml,
            tests/variants/ci_closure.yaml, tests/variants/ci_reward.yaml]
 # tiny variants; ci_closure shares all of the training, ci_reward all but the MAGAIL runs
 columns:

@@ -59,7 +59,7 @@ def local_rules(output: str) -> set[str]:
     return set(re.findall(r"^localrule (\S+):", output, flags=re.MULTILINE))
 
 
-TRAINING_VARIANTS = ("ci_period", "ci_current")  # CI variants that train (ci_closure shares)
+TRAINING_VARIANTS = ("ci_period", "ci_six_dof")  # CI variants that train (ci_closure shares)
 
 
 def test_ci_config_through_slurm_matches_the_local_run(tmp_path, ci_run, variants_run):

@@ -130,7 +130,7 @@ def test_the_nominal_claims_gain_the_robustness_of_each_verdict():
 
 VARIANT_CONFIG = ["--configfile", "tests/config-ci.yaml"]
 # ci_closure shares all of the training, ci_reward all but the MAGAIL runs
-CI_VARIANTS = ("ci_period", "ci_current", "ci_closure", "ci_reward")
+CI_VARIANTS = ("ci_period", "ci_six_dof", "ci_closure", "ci_reward")
 
 
 # variants_run (conftest): `snakemake variants` in a copy of the finished CI run
@@ -170,7 +170,7 @@ def test_a_variants_overlay_reaches_its_jobs(variants_run):
 def test_editing_one_variant_reruns_only_that_variant(variants_run, tmp_path):
     from test_workflow import snakemake
 
-    path = variants_run / "tests/variants/ci_current.yaml"
+    path = variants_run / "tests/variants/ci_six_dof.yaml"
     original = path.read_text()
     try:
         path.write_text(original.replace("[0.0, 0.6]", "[0.0, 0.5]"))
@@ -180,9 +180,9 @@ def test_editing_one_variant_reruns_only_that_variant(variants_run, tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     rules = {line.split()[1].rstrip(":") for line in proc.stdout.splitlines()
              if line.startswith(("rule ", "localrule "))}
-    assert "variant_ci_current_train_ippo_seeds1-2" in rules
-    assert rules - {"variants", "claims_matrix", "variant_ci_current"} == {
-        r for r in rules if r.startswith("variant_ci_current_")}
+    assert "variant_ci_six_dof_train_ippo_seeds1-2" in rules
+    assert rules - {"variants", "claims_matrix", "variant_ci_six_dof"} == {
+        r for r in rules if r.startswith("variant_ci_six_dof_")}
 
 
 def test_an_evaluation_only_variant_evaluates_the_nominal_training(variants_run):
@@ -227,7 +227,7 @@ def test_an_edit_of_the_nominal_training_reaches_a_variant_that_shares_it(varian
     # the nominal BC runs retrain; the variant that shares them evaluates them again; the
     # variants with their own training retrain their own BC runs
     assert {"train_bc_seeds1-2", "variant_ci_closure_evaluate_bc_seeds1-2",
-            "variant_ci_period_train_bc_seeds1-2", "variant_ci_current_train_bc_seeds1-2"} <= rules
+            "variant_ci_period_train_bc_seeds1-2", "variant_ci_six_dof_train_bc_seeds1-2"} <= rules
     assert not {r for r in rules if r.startswith("variant_ci_closure_train_")}
     # the variant that shares the BC runs and their evaluation retrains and re-evaluates none
     # of them: it reads the nominal ones again

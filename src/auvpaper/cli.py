@@ -7,7 +7,7 @@ import json
 import os
 import sys
 
-from auvpaper.config import ConfigError, load_config, with_followers
+from auvpaper.config import ConfigError, load_config, with_followers, with_model
 
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:
@@ -37,8 +37,9 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
     cfg = load_config(args.config)
     sizes = [args.num_envs] if args.num_envs else list(cfg.bench.num_envs)
     steps = args.steps or cfg.bench.steps
-    configs = [with_followers(cfg, n, "--followers") for n in
-               (args.followers or [cfg.formation.followers])]
+    configs = [with_model(with_followers(cfg, n, "--followers"), m, "--models")
+               for m in (args.models or [cfg.vehicle.model])
+               for n in (args.followers or [cfg.formation.followers])]
     if args.torchrl:
         if len(configs) > 1:
             print("auvpaper bench env --torchrl times one column length: pass one --followers",
@@ -46,17 +47,21 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
             return 2
         return _bench_torchrl(configs[0], sizes, steps, args)
     results = [bench_env(c, n, steps, task=args.task) for c in configs for n in sizes]
+    first = {(r["followers"], r["num_envs"]): r["agent_steps_per_s"] for r in results[::-1]}
+    for r in results:  # the speed relative to the first model timed at the same size
+        r["ratio_to_first_model"] = r["agent_steps_per_s"] / first[r["followers"], r["num_envs"]]
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results))
         return 0
     print(f"task {args.task}, {steps} steps, one thread, random actions, finished rows reset; "
           "an agent-step is one vehicle's control period")
-    print(f"{'followers':>9} {'num_envs':>9} {'steps/s':>11} {'agent-steps/s':>14} "
-          f"{'us/agent-step':>14} {'ms/step':>9} {'episodes':>9}")
+    print(f"{'model':>8} {'followers':>9} {'num_envs':>9} {'steps/s':>11} {'agent-steps/s':>14} "
+          f"{'us/agent-step':>14} {'ms/step':>9} {'episodes':>9} {'ratio':>6}")
     for r in results:
-        print(f"{r['followers']:>9} {r['num_envs']:>9} {r['env_steps_per_s']:>11,.0f} "
-              f"{r['agent_steps_per_s']:>14,.0f} {r['us_per_agent_step']:>14.3f} "
-              f"{1e3 * r['seconds'] / r['steps']:>9.3f} {r['episodes_finished']:>9}")
+        print(f"{r['model']:>8} {r['followers']:>9} {r['num_envs']:>9} "
+              f"{r['env_steps_per_s']:>11,.0f} {r['agent_steps_per_s']:>14,.0f} "
+              f"{r['us_per_agent_step']:>14.3f} {1e3 * r['seconds'] / r['steps']:>9.3f} "
+              f"{r['episodes_finished']:>9} {r['ratio_to_first_model']:>6.2f}")
     return 0
 
 
@@ -207,6 +212,9 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--task", default="original")
     env.add_argument("--followers", type=int, nargs="+", help="column lengths n to time, e.g. "
                      "1 2 3 4 (default: formation.followers)")
+    env.add_argument("--models", nargs="+", choices=["planar", "six_dof"], help="vehicle models "
+                     "to time (vehicle.model; default: the config's); the ratio column is each "
+                     "one's speed over the first's")
     env.add_argument("--torchrl", action="store_true", help="also time the batched TorchRL env "
                      "and TorchRL's PettingZooWrapper path (needs the benchmarl extra)")
     _config_and_json(env, "print JSON")

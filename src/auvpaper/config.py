@@ -110,6 +110,16 @@ def with_followers(config: Config, followers: int | None,
                      source=config.source, study=False)
 
 
+def with_model(config: Config, model: str | None, source: str = "model argument") -> Config:
+    """``config`` with ``vehicle.model = model`` (checked like that key, the error naming
+    ``source``); ``config`` itself for None or its own model."""
+    if model is None or model == config.vehicle.model:
+        return config
+    check_value("vehicle.model", model, source)
+    return from_dict(deep_merge(config.merged, {"vehicle": {"model": model}}),
+                     source=config.source, study=False)
+
+
 # Called on every Config ``from_dict`` builds, in order (auvpaper.pipeline.reads: a job's configs
 # record what it reads of them); empty outside such a job.
 BUILD_HOOKS: list[Callable[[Config], Config]] = []

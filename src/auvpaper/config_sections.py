@@ -86,7 +86,48 @@ class Thruster:
 
 
 @dataclass(frozen=True)
+class SixDofAddedMass:
+    heave: float
+    roll: float
+    pitch: float
+
+
+@dataclass(frozen=True)
+class Elevator:
+    count: int
+    area: float
+    lift_slope: float
+    x: float
+
+
+@dataclass(frozen=True)
+class Autopilot:
+    depth_gain: float
+    max_pitch: float
+    pitch_gain: float
+    rate_gain: float
+
+
+@dataclass(frozen=True)
+class SixDof:
+    """The 6-DOF model's keys beyond the planar ones (``vehicle.model: six_dof``)."""
+
+    ixx: float
+    iyy: float
+    added_mass: SixDofAddedMass
+    metacentric_height: float
+    roll_damping_ratio: float
+    heave_time_s: float
+    pitch_time_s: float
+    elevator: Elevator
+    depth: float
+    vertical_current: float
+    autopilot: Autopilot
+
+
+@dataclass(frozen=True)
 class VehicleConfig:
+    model: str
     rho: float
     mass: float
     length: float
@@ -100,6 +141,7 @@ class VehicleConfig:
     hull_lift: HullLift
     rudder: Rudder
     thruster: Thruster
+    six_dof: SixDof
 
 
 @dataclass(frozen=True)

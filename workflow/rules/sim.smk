@@ -44,3 +44,26 @@ rule scenarios:
         runtime=5,
     script:
         "../scripts/scenarios.py"
+
+
+rule vehicle_models:  # the 6-DOF model beside the planar one (docs/vehicle.md); target six_dof
+    output:
+        table="results/calibration/six_dof.csv",
+        figure=report(
+            "figures/vehicle_six_dof.png",
+            caption="../report/vehicle_six_dof.rst",
+            category="Simulator",
+        ),
+    params:
+        code=script_code("vehicle_models.py"),
+        reads=job_reads("vehicle_models"),
+    log:
+        "logs/vehicle_models.log",
+    benchmark:
+        "benchmarks/vehicle_models.tsv"
+    threads: 1
+    resources:
+        mem_mb=600,
+        runtime=5,
+    script:
+        "../scripts/vehicle_models.py"

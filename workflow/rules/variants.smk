@@ -30,6 +30,14 @@ for _variant in VARIANTS:
             [f"{variant_prefix(_variant.name)}/{f}" for f in VARIANT_OUTPUTS],
 
 
+if any(v.name == "six_dof" for v in VARIANTS):
+
+    rule six_dof:  # the 6-DOF vehicle: the two models side by side, and the study under it
+        input:
+            rules.vehicle_models.output,
+            rules.variant_six_dof.input,
+
+
 rule claims_matrix:
     input:
         claims=["results/claims.csv",

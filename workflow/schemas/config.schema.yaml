@@ -122,9 +122,10 @@ properties:
   vehicle:
     type: object
     additionalProperties: false
-    required: [rho, mass, length, diameter, izz, added_mass, munk_factor, surge_drag,
-               low_speed_damping, crossflow_cd, hull_lift, rudder, thruster]
+    required: [model, rho, mass, length, diameter, izz, added_mass, munk_factor, surge_drag,
+               low_speed_damping, crossflow_cd, hull_lift, rudder, thruster, six_dof]
     properties:
+      model: {enum: [planar, six_dof]}
       rho: {$ref: "#/$defs/positive"}
       mass: {$ref: "#/$defs/positive"}
       length: {$ref: "#/$defs/positive"}
@@ -178,6 +179,47 @@ properties:
           k_t: {$ref: "#/$defs/positive"}
           time_constant_s: {$ref: "#/$defs/positive"}
           max_rotor: {$ref: "#/$defs/positive"}
+      six_dof:
+        type: object
+        additionalProperties: false
+        required: [ixx, iyy, added_mass, metacentric_height, roll_damping_ratio, heave_time_s,
+                   pitch_time_s, elevator, depth, vertical_current, autopilot]
+        properties:
+          ixx: {$ref: "#/$defs/positive"}
+          iyy: {$ref: "#/$defs/positive"}
+          added_mass:
+            type: object
+            additionalProperties: false
+            required: [heave, roll, pitch]
+            properties:
+              heave: {$ref: "#/$defs/nonneg"}
+              roll: {$ref: "#/$defs/nonneg"}
+              pitch: {$ref: "#/$defs/nonneg"}
+          metacentric_height: {type: number, exclusiveMinimum: 0, maximum: 0.5,
+                               description: "m; 0 or below: no passive roll and pitch stability"}
+          roll_damping_ratio: {type: number, exclusiveMinimum: 0, maximum: 2}
+          heave_time_s: {$ref: "#/$defs/positive"}
+          pitch_time_s: {$ref: "#/$defs/positive"}
+          elevator:
+            type: object
+            additionalProperties: false
+            required: [count, area, lift_slope, x]
+            properties:
+              count: {type: integer, minimum: 1}
+              area: {$ref: "#/$defs/positive"}
+              lift_slope: {$ref: "#/$defs/positive"}
+              x: {type: number, exclusiveMaximum: 0, description: "behind the centre of gravity"}
+          depth: {type: number, exclusiveMinimum: 0}
+          vertical_current: {type: number, minimum: -0.5, maximum: 0.5}
+          autopilot:
+            type: object
+            additionalProperties: false
+            required: [depth_gain, max_pitch, pitch_gain, rate_gain]
+            properties:
+              depth_gain: {$ref: "#/$defs/nonneg"}
+              max_pitch: {type: number, exclusiveMinimum: 0, maximum: 0.7853981633974483}
+              pitch_gain: {$ref: "#/$defs/nonneg"}
+              rate_gain: {$ref: "#/$defs/nonneg"}
 
   current:
     type: object

@@ -17,6 +17,8 @@ Layout (``FORMAT`` version ``FORMAT_VERSION``):
         positions/{agent}          (T+1, 2) x, y in m
         headings/{agent}           (T+1,) rad
         obstacle_detected/{agent}  (T,) bool: some sector of o_t reads < range
+        attitudes/{agent}          (T+1, 3) depth (m, down), roll (rad, starboard down),
+                                   pitch (rad, nose up): vehicle.model six_dof only
 
 ``agents`` names the formation's agents in order (``leader``, then ``follower`` or
 ``follower_1`` ... ``follower_n``, as ``Config.agents``); readers take the names from it.
@@ -128,6 +130,8 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
                     "headings": t["heading"][k].astype(floats, copy=False),
                     "obstacle_detected": (obs[:-1, 2:] < rng).any(axis=1),
                 }
+                if "attitude" in t:
+                    data["attitudes"] = t["attitude"][k].astype(floats, copy=False)
                 for name, arr in data.items():
                     folder = g[name] if k else g.create_group(name)
                     _write_dataset(folder, agent, arr)

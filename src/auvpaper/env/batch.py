@@ -54,6 +54,7 @@ from auvpaper.env.equations import observation_scale
 from auvpaper.sim import current as gm
 from auvpaper.sim import dynamics as dyn
 from auvpaper.sim import noise
+from auvpaper.sim import six_dof as six
 from auvpaper.sim.scenarios import task_obstacles
 from auvpaper.sim.sensors import add_range_noise, sector_distances, sector_distances_dropout
 
@@ -78,8 +79,11 @@ EnvParams = namedtuple(
         "start_heading",
         "start_rotor",
         "start_speed",
+        "model",  # MODELS[vehicle.model]
+        "start_depth",  # m, six_dof only
     ],
 )
+MODELS = {"planar": 0, "six_dof": 1}  # vehicle.model -> the step kernel's code
 
 
 @dataclass
@@ -105,6 +109,8 @@ class StepOutput:
     steps: np.ndarray  # (N,) control steps taken in the current episode
     active: np.ndarray  # (N,) the row was advanced by this call
     episode_seed: np.ndarray  # (N,) uint64 seed of the row's current episode
+    attitude: np.ndarray | None = None  # (N, A, 3) depth (m, down), roll (rad, starboard
+    # down), pitch (rad, nose up): the six_dof model only (None for the planar one)
 
     @property
     def done(self) -> np.ndarray:
@@ -210,6 +216,8 @@ def _reset_rows(
             state[dyn.IPSI] = env.start_heading
             state[dyn.IU] = env.start_speed
             state[dyn.IOMEGA] = env.start_rotor
+            if env.model == 1:
+                state[six.IDEPTH] = env.start_depth
         # history: every predecessor cruised along its initial ground velocity before t = 0
         vx = env.start_speed * math.cos(env.start_heading) + current[i, 0] * current[i, 1]
         vy = env.start_speed * math.sin(env.start_heading) + current[i, 0] * current[i, 2]
@@ -264,8 +272,12 @@ def _step_rows(
         for _ in range(env.substeps):
             current_x, current_y = gm.step_current(rng, i, current, current_params)
             for agent in range(agents):
-                dyn.advance(vehicles[i, agent], rudder[agent], rotor[agent], current_x,
-                            current_y, vehicle_params, env.integrator)
+                if env.model == 1:
+                    six.advance(vehicles[i, agent], rudder[agent], rotor[agent], current_x,
+                                current_y, vehicle_params, env.integrator)
+                else:
+                    dyn.advance(vehicles[i, agent], rudder[agent], rotor[agent], current_x,
+                                current_y, vehicle_params.planar, env.integrator)
             newest = (head[i] + 1) % length
             head[i] = newest
             for p in range(history.shape[1]):
@@ -385,6 +397,10 @@ class FormationBatch:
         self.delay_s = delay
         sim = cfg.sim
         self.vehicle = dyn.vehicle_params(cfg.vehicle, sim.dt)
+        # the step kernel's parameters: the 6-DOF ones, whose ``planar`` field is self.vehicle
+        # (one kernel signature for both models; the planar model reads only that field)
+        self.motion = six.six_dof_params(cfg.vehicle, sim.dt)
+        self.model = cfg.vehicle.model
         self.current_params = gm.current_params(cfg.current, sim.dt)
         self.reward_params, self.bands = eq.reward_params(cfg)
         self.termination_params = eq.termination_params(cfg)
@@ -407,6 +423,8 @@ class FormationBatch:
             start_heading=w.start.heading,
             start_rotor=w.start.rotor,
             start_speed=dyn.steady_speed(self.vehicle, w.start.rotor),
+            model=MODELS[cfg.vehicle.model],
+            start_depth=cfg.vehicle.six_dof.depth,
         )
         self.agents = cfg.agents
         self.num_agents = a_n = len(self.agents)
@@ -417,7 +435,8 @@ class FormationBatch:
         self.obs_scale = observation_scale(cfg)  # (A, 2+q)
         n = self.num_envs
         history = int(math.floor(self.params.delay_steps)) + 2
-        self._veh = np.zeros((n, a_n, dyn.STATE_SIZE))
+        state_size = six.STATE_SIZE if self.model == "six_dof" else dyn.STATE_SIZE
+        self._veh = np.zeros((n, a_n, state_size))
         self._cur = np.zeros((n, 3))
         self._rng = np.zeros(n, dtype=np.uint64)
         self._hist = np.zeros((n, a_n - 1, history, 2))  # every predecessor's recent positions
@@ -518,7 +537,7 @@ class FormationBatch:
         active = np.zeros(n, bool)
         _step_rows(
             acts, self.tables, self._veh, self._cur, self._rng, self._seeds, self._hist,
-            self._head, self._tstep, self._done, self.obstacles, self.vehicle,
+            self._head, self._tstep, self._done, self.obstacles, self.motion,
             self.current_params, self.params, self.reward_params, self.bands,
             self.termination_params, self.tracking_params,
             self._obs, rew, term, trunc, succ, self._reason, self._agent_reason, self._recv,
@@ -614,4 +633,6 @@ class FormationBatch:
             steps=self._tstep.copy(),
             active=active,
             episode_seed=self._seeds.copy(),
+            attitude=(np.stack(list(six.attitude(v).values()), axis=-1)
+                      if self.model == "six_dof" else None),
         )

@@ -24,6 +24,7 @@ groups:
 entries:
   # the vehicle and the scenarios (sim.smk)
   calibration: [sim, vehicle, actions, calibration]
+  vehicle_models: [sim, vehicle, calibration]
   scenarios: [tasks, world, formation]
   # the training chain (experts.smk, train.smk)
   train_expert: ["@training_environment", "@expert_training", "ppo[experts.ppo]", training,

@@ -52,7 +52,9 @@ def rollout(config: Config, model: ActorCritic, episodes: int, seed: int, greedy
     A trace holds, per agent k (0 leader, 1 ... n the followers): ``obs`` (A, T+1, 2+q) raw,
     ``actions``, ``rewards`` (A, T), ``position`` (A, T+1, 2), ``heading`` (A, T+1), and
     ``terminations``, ``truncations`` (T,), ``tracking_error`` (n, T+1) per follower,
-    ``clearance`` (T+1, A), ``agent_reason`` (A,) the bits each agent met at the end.
+    ``clearance`` (T+1, A), ``agent_reason`` (A,) the bits each agent met at the end; with
+    the six_dof vehicle model also ``attitude`` (A, T+1, 3): depth, roll and pitch
+    (``StepOutput.attitude``).
     """
     return rollout_runs(config, model, 1, episodes, seed, greedy, **options)[0]
 
@@ -182,7 +184,8 @@ class _Traces:
     def __init__(self, out, capacity: int):
         n = out.obs.shape[0]
         self.steps = np.zeros(n, dtype=np.int64)
-        self.states = {k: self._buffer(getattr(out, k), capacity + 1) for k in self.STATES}
+        self.fields = self.STATES + (("attitude",) if out.attitude is not None else ())
+        self.states = {k: self._buffer(getattr(out, k), capacity + 1) for k in self.fields}
         self.actions = np.empty((n, capacity, out.reward.shape[1]), dtype=np.int64)
         self.rewards = self._buffer(out.reward, capacity)
         self.terminations = np.empty((n, capacity), dtype=bool)
@@ -205,7 +208,7 @@ class _Traces:
     def start(self, out, rows: np.ndarray) -> None:
         """New episodes in ``rows``: their first states."""
         self.steps[rows] = 0
-        for k in self.STATES:
+        for k in self.fields:
             self.states[k][rows, 0] = getattr(out, k)[rows]
 
     def extend(self, out, rows: np.ndarray, actions: np.ndarray) -> None:
@@ -213,7 +216,7 @@ class _Traces:
         t = self.steps[rows]
         while t.size and t.max() >= self.rewards.shape[1]:
             self._grow()
-        for k in self.STATES:
+        for k in self.fields:
             self.states[k][rows, t + 1] = getattr(out, k)[rows]
         self.actions[rows, t] = actions[:, rows].T
         self.rewards[rows, t] = out.reward[rows]
@@ -225,7 +228,9 @@ class _Traces:
         """Row ``i``'s episode; per-agent arrays get the agent as their first axis."""
         t = int(self.steps[i])
         s = {k: v[i, :t + 1] for k, v in self.states.items()}
-        return {
+        extra = ({"attitude": s["attitude"].transpose(1, 0, 2).copy()}  # (A, T+1, 3)
+                 if "attitude" in s else {})
+        return extra | {
             "obs": s["obs"].transpose(1, 0, 2).copy(),  # (A, T+1, 2+q)
             "position": s["position"].transpose(1, 0, 2).copy(),  # (A, T+1, 2)
             "heading": s["heading"].T.copy(),  # (A, T+1)

@@ -14,6 +14,7 @@ import numpy as np
 
 from auvpaper.config import Config
 from auvpaper.sim import dynamics as dyn
+from auvpaper.sim import six_dof as six
 
 
 @dataclass(frozen=True)
@@ -130,3 +131,47 @@ def write_table(cal: Calibration, path) -> None:
     from auvpaper.io import write_csv
 
     write_csv(pd.DataFrame(cal.rows()), path)
+
+
+# ------------------------------------------------------------------ the 6-DOF model beside it
+
+COMPARE_RUDDERS = (0.25, 0.364, math.pi / 4)  # rad: the tables' two angles and full rudder
+
+
+def compare_models(config: Config, rotor: float = -300.0) -> tuple[list[dict], dict]:
+    """The planar and 6-DOF models (``vehicle.six_dof``) in the same manoeuvres at ``rotor``:
+    the straight run and a counter-clockwise turn at each of ``COMPARE_RUDDERS``, each from the
+    planar model's steady straight speed for ``calibration.duration_s`` with no current. Rows:
+    steady speed and turning radius of both, and for the 6-DOF model the largest depth
+    excursion from its autopilot's depth, |roll| and |pitch| over the manoeuvre. Traces:
+    rudder -> {"planar": (K, 8) states, "six_dof": (K, 15) states}."""
+    sim = config.sim
+    p = dyn.vehicle_params(config.vehicle, sim.dt)
+    sp = six.six_dof_params(config.vehicle, sim.dt)
+    steps = int(round(config.calibration.duration_s / sim.dt))
+    window = max(1, int(round(config.calibration.fit_window_s / sim.dt)))
+    integrator = dyn.INTEGRATORS[sim.integrator]
+    depth = config.vehicle.six_dof.depth
+    u0 = dyn.steady_speed(p, rotor)
+    rows, traces = [], {}
+    for rudder in (0.0, *COMPARE_RUDDERS):
+        cmd, rot = np.array([rudder]), np.array([rotor])
+        planar = dyn.simulate(dyn.initial_state(0, 0, 0, u0, rotor), cmd, rot, steps, p,
+                              integrator, 0.0, 0.0)
+        full = six.simulate(six.initial_state(0, 0, 0, u0, rotor, depth), cmd, rot, steps, sp,
+                            integrator, 0.0, 0.0)
+        row = {"manoeuvre": "straight" if rudder == 0 else "turn", "rudder": rudder,
+               "rotor": rotor}
+        for name, traj in (("planar", planar), ("six_dof", full)):
+            tail = traj[-window:]
+            speed = float(np.hypot(tail[:, dyn.IU], tail[:, dyn.IV]).mean())
+            yaw = float(tail[:, dyn.IR].mean())
+            row[f"speed_{name}"] = speed
+            row[f"radius_m_{name}"] = speed / abs(yaw) if rudder != 0 and yaw != 0 else math.inf
+        att = six.attitude(full)
+        row["depth_excursion_m"] = float(np.abs(att["depth"] - depth).max())
+        row["max_roll_deg"] = float(np.degrees(np.abs(att["roll"]).max()))
+        row["max_pitch_deg"] = float(np.degrees(np.abs(att["pitch"]).max()))
+        rows.append(row)
+        traces[rudder] = {"planar": planar, "six_dof": full}
+    return rows, traces
