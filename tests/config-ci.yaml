@@ -24,6 +24,9 @@ runs:
 bc:
   epochs: 2
   eval_episodes: 2
+methods:  # the example plug-in method (docs/methods.md) beside the built-in ones, end to end
+  bc_quarter: {kind: "examples/bc_share.py:train", demos: optimal,
+               options: {share: 0.25, epochs: 2, learning_rate: 1.0e-3, minibatch_size: 64}}
 evaluation:
   episodes: 3
 delay_sweep:

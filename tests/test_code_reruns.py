@@ -112,6 +112,18 @@ def test_a_comment_or_docstring_edit_reruns_nothing(ci_run, tmp_path):
     assert rules_after_editing(ci_run, tmp_path, "rl/ppo.py", reworded) == set()
 
 
+def test_editing_a_plug_in_method_reruns_its_runs_only(ci_run, tmp_path):
+    plugin = ci_run / "examples/bc_share.py"
+    original = plugin.read_text()
+    try:
+        plugin.write_text(append_code(original))
+        rerun = rules_after_editing(ci_run, tmp_path, None)
+    finally:
+        plugin.write_text(original)
+    assert {"train_bc_quarter_seeds1-2", "evaluate_bc_quarter_seeds1-2", "table3"} <= rerun
+    assert not {r for r in rerun if r.startswith("train_") and "bc_quarter" not in r}
+
+
 def test_editing_a_module_no_rule_imports_reruns_nothing(ci_run, tmp_path):
     assert rules_after_editing(ci_run, tmp_path, "pipeline/resume.py") == set()
 

@@ -44,7 +44,7 @@ def test_the_trained_formation_is_compared_with_the_zero_shot_column(formations_
     assert set(table.formation) == {"ci_column2"} and set(table.followers) == {2}
     assert set(table.position) == {"formation", "1", "2"}
     assert set(table.verdict) <= {"trained better", "zero-shot better", "inconclusive"}
-    assert len(set(table.method)) == 6
+    assert len(set(table.method)) == 7  # the six methods and the CI's plug-in
     text = (formations_run / "results/formations/comparison.md").read_text()
     assert "tracking error e_t, follower 2" in text and "ci_column2" in text
 

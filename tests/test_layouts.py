@@ -272,9 +272,9 @@ def test_the_layouts_target_writes_its_tables_answer_and_figures(ci_run, layouts
               (q.relative_to(ci_run) for q in ci_run.glob("results/runs/*/seed*/final.pt"))}
     for family in config.layouts.families:
         rows = pd.read_csv(out / "rows" / f"{family}.csv")
-        assert len(rows) == 6 * 2 * 2 * 2  # methods x seeds x levels x layouts per level
+        assert len(rows) == 7 * 2 * 2 * 2  # methods (6 + the plug-in) x seeds x levels x layouts
         assert set(zip(rows.method, rows.seed, strict=True)) == finals  # the CI run's policies
-        assert len(pd.read_csv(out / f"{family}.csv")) == 6 * 2  # methods x levels
+        assert len(pd.read_csv(out / f"{family}.csv")) == 7 * 2  # methods x levels
     assert "43 %" in (out / "answer.md").read_text()
     assert set(pd.read_csv(out / "degradation.csv").family) == set(config.layouts.families)
     for figure in ("layouts.png", "layouts_examples.png"):

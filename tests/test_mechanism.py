@@ -88,7 +88,7 @@ def test_a_retrained_level_is_a_study_that_changes_the_training_only(ci):
     assert [v.config["magail"]["reward_form"] for v in studies] == ["negative", "logit"]
     shared = shared_training(studies[0].config, ci.merged)
     assert shared.experts and shared.evaluation
-    assert set(shared.methods) == {"ippo", "ippo_tuned", "bc"}
+    assert set(shared.methods) == {"ippo", "ippo_tuned", "bc", "bc_quarter"}  # + the plug-in
     assert mech.level_config(ci, "reward_negative") is ci  # it plays the nominal world
     for name, changes, message in [
             ("bad", {"world": {"x_goal": 100.0}}, r"bad.changes: \['world'\] may not change"),
@@ -125,8 +125,8 @@ def test_the_mechanism_target_runs_every_level_and_retrains_only_magail(mechanis
     assert {"nominal_verdict", "reward_negative_verdict", "reward_logit_verdict"} <= set(
         matrix.columns)
     text = (mechanism_run / "results/mechanism/claims_matrix.md").read_text()
-    assert "Shares the nominal experts and demonstrations and runs of ippo, ippo_tuned, bc" \
-        in text
+    assert ("Shares the nominal experts and demonstrations and runs of bc_quarter, ippo, "
+            "ippo_tuned, bc") in text  # bc_quarter: the CI's plug-in method
     assert (mechanism_run / "figures/mechanism.png").stat().st_size > 10_000
 
 

@@ -173,3 +173,12 @@ def test_an_unknown_model_is_refused_by_its_key(config):
 
     with pytest.raises(ConfigError, match="vehicle.model"):
         from_dict(deep_merge(config.merged, {"vehicle": {"model": "nine_dof"}}), study=False)
+
+
+def test_the_calibration_runs_the_configured_model(config):
+    from auvpaper.sim.calibration import calibrate
+
+    planar, full = calibrate(config), calibrate(with_model(config, "six_dof"))
+    pairs = list(zip(planar.turns, full.turns, strict=True))
+    assert all(b.radius_m == pytest.approx(a.radius_m, rel=0.01) for a, b in pairs)
+    assert any(b.radius_m != a.radius_m for a, b in pairs)  # the 6-DOF model did run

@@ -49,10 +49,11 @@ def test_dry_run(configfile):
                  "benchmarks_table"):
         assert f"rule {rule}" in proc.stdout, rule
     # one training job per method (all seeds in one job); experts {0, 1} and {2} by default
-    assert proc.stdout.count("rule train_") == (6 + 2 if configfile is None else 6 + 1)
+    # (the CI config adds the example plug-in method, docs/methods.md)
+    assert proc.stdout.count("rule train_") == (6 + 2 if configfile is None else 7 + 1)
     # and one evaluation job per method, grouped like the training
     evaluations = proc.stdout.count("rule evaluate_") - proc.stdout.count("rule evaluate_expert:")
-    assert evaluations == 6
+    assert evaluations == (6 if configfile is None else 7)
     assert proc.stdout.count("rule select_experts:") == (3 if configfile is None else 2)
 
 
@@ -162,7 +163,7 @@ def test_ci_config_runs_the_pipeline(ci_run):
     demos = load_demos(tmp_path / "results/demos/e1/suboptimal.h5")
     assert demos.attrs["selection"] == "suboptimal" and len(demos.lengths) == 16
     summary = pd.read_csv(tmp_path / "results/summary/training.csv")
-    assert len(summary) == 2 * 2 * 6  # (method, seed, agent) rows: 6 methods, 2 seeds in CI
+    assert len(summary) == 2 * 2 * 7  # (method, seed, agent): 6 methods and the plug-in, 2 seeds
     # imitation run s learns from replicate experts.seeds[s % 2]; IPPO from none
     magail = summary[summary.method == "magail_optimal"].groupby("seed").expert.first()
     assert magail.to_dict() == {1: 1, 2: 0}
@@ -171,7 +172,13 @@ def test_ci_config_runs_the_pipeline(ci_run):
     assert experts.replicate.tolist() == ["e0", "e1", "mean", "min", "max", "std"]
     assert "Expert replicates" in (tmp_path / "results/claims.md").read_text()
     evaluation = pd.read_csv(tmp_path / "results/eval/summary.csv")
-    assert len(evaluation) == (12 + 2) * 3  # (12 runs + 2 expert replicates) x 3 tasks
+    assert len(evaluation) == (14 + 2) * 3  # (14 runs + 2 expert replicates) x 3 tasks
+    # the example plug-in method (docs/methods.md), end to end: its expert replicates as BC's,
+    # its rows in Table 3 and its bar in the scores' training summary
+    plugin = summary[summary.method == "bc_quarter"].groupby("seed").expert.first()
+    assert plugin.to_dict() == {1: 1, 2: 0}
+    table3 = pd.read_csv(tmp_path / "results/table3.csv")
+    assert (table3.algorithm == "bc_quarter").sum() == 3 and table3.paper_success_rate.isna().any()
     claims = pd.read_csv(tmp_path / "results/claims.csv")
     assert claims.claim.tolist() == [f"C{i}" for i in range(1, 12)]
     assert set(claims.verdict) <= {"supported", "not supported", "inconclusive"}
@@ -225,7 +232,10 @@ ROBUSTNESS = {"robustness_world", "robustness_tables", "fig_robustness",
       "train_magail_suboptimal_seeds1-2", "train_magail_uniform_seeds1-2", "train_bc_seeds1-2",
       "evaluate_ippo_tuned_seeds1-2", "evaluate_magail_optimal_seeds1-2",
       "evaluate_magail_suboptimal_seeds1-2", "evaluate_magail_uniform_seeds1-2",
-      "evaluate_bc_seeds1-2", "delay_sweep"} | REPORTS | MAGAIL_FIGURES | ROBUSTNESS),
+      "evaluate_bc_seeds1-2", "delay_sweep",
+      # the CI's plug-in method learns from the demonstrations too (docs/methods.md)
+      "train_bc_quarter_seeds1-2", "evaluate_bc_quarter_seeds1-2"}
+     | REPORTS | MAGAIL_FIGURES | ROBUSTNESS),
     # the discriminators: the MAGAIL runs only (and what reads them)
     ("magail: {discriminator: {learning_rate: 0.0002}}\n",
      {"train_magail_optimal_seeds1-2", "train_magail_suboptimal_seeds1-2",
@@ -244,7 +254,8 @@ ROBUSTNESS = {"robustness_world", "robustness_tables", "fig_robustness",
     ("tasks: {dense_closure: {rings: [{centre: [85.0, 0.0], radius: 16.0, slots: 32, "
      "cylinder_radius: 1.5, open_slots: [31, 0, 1, 15, 16, 17]}]}}\n",
      {f"evaluate_{m}_seeds1-2" for m in ("ippo", "ippo_tuned", "magail_optimal",
-                                         "magail_suboptimal", "magail_uniform", "bc")}
+                                         "magail_suboptimal", "magail_uniform", "bc",
+                                         "bc_quarter")}
      | {"evaluate_expert", "expert_summary", "evaluation_summary", "delay_sweep", "scenarios"}
      | (REPORTS - {"training_summary", "fig08", "scores"}) | MAGAIL_FIGURES | ROBUSTNESS),
     # the zero-shot columns' episodes: their jobs, tables and figures only

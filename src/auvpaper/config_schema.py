@@ -168,7 +168,8 @@ def check_world(d: dict[str, Any], source: str) -> None:
             fail("evaluation.tasks", task, known("tasks"))
     for name, method in d["methods"].items():
         kind = method["kind"]
-        need = {"ippo": ("ppo",), "magail": ("ppo", "demos", "sampling"), "bc": ("demos",)}[kind]
+        need = {"ippo": ("ppo",), "magail": ("ppo", "demos", "sampling"),
+                "bc": ("demos",)}.get(kind, ())  # a plug-in asks for what it needs
         for key in need:
             if key not in method:
                 fail(f"methods.{name}", method, f"a {kind} method needs '{key}'")

@@ -8,6 +8,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -387,10 +388,11 @@ class MagailConfig:
 @dataclass(frozen=True)
 class MethodConfig:
     name: str
-    kind: str  # ippo | magail | bc
+    kind: str  # ippo | magail | bc | a plug-in 'module:function' (auvpaper.rl.methods)
     ppo: str | None = None
     demos: str | None = None
     sampling: str | None = None
+    options: Mapping[str, Any] | None = None  # a plug-in's own settings, passed as they are
 
 
 def split_seeds(seeds, per_job: int) -> tuple[tuple[int, ...], ...]:

@@ -9,6 +9,7 @@ from auvpaper.pipeline.provenance import code_digest
 from auvpaper.pipeline.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.pipeline.sweeps import axis_label
 from auvpaper.pipeline.variants import READS_NOMINAL_TRAINING
+from auvpaper.rl.methods import is_plugin, plugin_source
 
 # A study variant (variants.smk) reads the training files it shares with the nominal study
 # (auvpaper.pipeline.variants.shared_training: the experts' chain, the runs of some methods) in place,
@@ -40,6 +41,15 @@ def script_code(script):
     script and every auvpaper module it imports (auvpaper.pipeline.provenance): editing that code reruns
     them (the params rerun trigger)."""
     return code_digest(f"{workflow.basedir}/workflow/scripts/{script}")
+
+
+def method_code(method):
+    """The ``code`` param of a method's training jobs: the training script's digest and, for a
+    plug-in kind, its trainer's file and what that imports of the package (an edit of the
+    plug-in reruns its runs)."""
+    kind = STUDY_CONFIG.methods[method].kind
+    code = script_code("train_run.py")
+    return f"{code}+{code_digest(plugin_source(kind))}" if is_plugin(kind) else code
 
 
 def job_reads(entry, **names):

@@ -22,7 +22,7 @@ for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: commo
                     **({"snapshots": run_files("snapshots.pt", [_method], _seeds)}
                        if _kind in SNAPSHOT_KINDS else {}),
                     **{table: run_files(f"{table}.csv", [_method], _seeds)
-                       for table in RUN_TABLES[_kind]}}
+                       for table in RUN_TABLES.get(_kind, [])}}  # a plug-in: none
 
         rule:
             name:
@@ -34,7 +34,7 @@ for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: commo
             output:
                 **_outputs,
             params:
-                code=script_code("train_run.py"),
+                code=method_code(_method),
                 name=_method,
                 reads=job_reads(entry_of("train_run", config, _method), method=_method),
             log:
@@ -42,7 +42,7 @@ for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: commo
             benchmark:
                 f"benchmarks/train/{_method}_{group_label(_seeds)}.tsv"
             threads: 1
-            priority: TRAIN_PRIORITY[_kind]
+            priority: TRAIN_PRIORITY.get(_kind, 1)
             resources:
                 mem_mb=1000 + 200 * len(_seeds),
                 runtime=10 + 5 * len(_seeds),

@@ -89,8 +89,12 @@ $defs:
     additionalProperties: false
     required: [kind]
     properties:
-      kind: {enum: [ippo, magail, bc]}
+      kind:
+        type: string
+        pattern: "^(ippo|magail|bc|[^:]+:[A-Za-z_][A-Za-z0-9_]*)$"
+        description: "ippo | magail | bc | a plug-in 'module:function' or 'file.py:function'"
       ppo: {type: string, description: "a key of ppo (ippo and magail)"}
+      options: {type: object, description: "a plug-in's own settings (docs/methods.md)"}
       demos: {enum: [optimal, suboptimal]}
       sampling: {enum: [balanced, uniform]}
   return_pair:

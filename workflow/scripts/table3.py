@@ -8,9 +8,11 @@ import pandas as pd
 
 from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.tables import table3, write_table3
+from auvpaper.rl.methods import is_plugin
 
 with job_config(snakemake) as config:
+    plugins = tuple(m for m, spec in config.methods.items() if is_plugin(spec.kind))
     table = table3(pd.read_csv(snakemake.input.evaluation), list(config.evaluation.tasks),
-                   config.roles, config.claims.bootstrap)
+                   config.roles, config.claims.bootstrap, plugins)
     write_table3(table, snakemake.output.csv, snakemake.output.md)
     print(table)

@@ -28,8 +28,9 @@ def expert_of(seed: int, expert_seeds: Sequence[int]) -> int:
 
 def run_expert(config: Config, method: str, seed: int) -> int | None:
     """The expert replicate run (method, seed) learns from; None for a method of a kind that
-    learns from no expert (IPPO)."""
-    if config.methods[method].kind not in IMITATION_KINDS:
+    learns from no expert (IPPO, a plug-in that asks for no ``demos``)."""
+    spec = config.methods[method]
+    if spec.kind not in IMITATION_KINDS and not spec.demos:
         return None
     return expert_of(seed, config.experts.seeds)
 

@@ -26,12 +26,14 @@ __all__ = ["PAPER_TABLE3", "TABLE3_COLUMNS", "claims_markdown", "draws_summary_l
 
 
 def table3(evaluation: pd.DataFrame, tasks: list[str], roles: Roles,
-           settings: Bootstrap) -> pd.DataFrame:
-    """One row per (task, paper algorithm): the success rate over seeds with its CI."""
+           settings: Bootstrap, plugins: tuple[str, ...] = ()) -> pd.DataFrame:
+    """One row per (task, paper algorithm): the success rate over seeds with its CI; then one
+    per plug-in method (``plugins``, auvpaper.rl.methods), named as in ``methods``."""
     rows = []
+    columns = [(role, name, getattr(roles, role)) for role, name in PAPER_ALGORITHMS.items()]
+    columns += [(None, m, m) for m in plugins]
     for task in tasks:
-        for role, name in PAPER_ALGORITHMS.items():
-            method = getattr(roles, role)
+        for role, name, method in columns:
             cell = success_cell(evaluation, method, task, settings)
             e = evaluation[(evaluation.method == method) & (evaluation.task == task)]
             rows.append({"task": task, "algorithm": name, "method": method,

@@ -36,6 +36,8 @@ entries:
   # an imitation run learns from the demonstrations of its expert replicate (study.expert_of)
   "train_run:magail": ["@ppo_run", magail, experts.seeds]
   "train_run:bc": ["@run", bc, experts.seeds]
+  # a plug-in method (auvpaper.rl.methods): its spec and options, the budget, its demonstrations
+  train_run: ["@run", runs.episodes, runs.checkpoint_every, experts.seeds]
   training_summary: [methods, runs.seeds, experts.seeds, "@agents"]
   # evaluation (evaluate.smk)
   evaluate_runs: ["@environment", evaluation, networks]

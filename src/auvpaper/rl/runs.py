@@ -12,6 +12,7 @@ from auvpaper.data.demos import load_demos
 from auvpaper.pipeline.study import demos_path, expert_of, run_seed, study_input
 from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook
+from auvpaper.rl.methods import Trainee, is_plugin, run_plugin
 from auvpaper.rl.train import RunSpec, train_group
 
 
@@ -33,8 +34,12 @@ def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str 
     if len(demos_paths) != len(seeds) or len(out_dirs) != len(seeds):
         raise ValueError(f"{len(seeds)} seeds need as many output folders and demonstration "
                          f"files, got {len(out_dirs)} and {len(demos_paths)}")
-    if m.kind in ("magail", "bc") and any(p is None for p in demos_paths):
+    if (m.kind in ("magail", "bc") or m.demos) and any(p is None for p in demos_paths):
         raise ConfigError(f"method {method!r} (kind {m.kind}) needs demonstrations")
+    if is_plugin(m.kind):
+        demos = tuple(load_demos(p) for p in demos_paths) if m.demos else None
+        return run_plugin(Trainee(config, method, m, tuple(seeds),
+                                  tuple(Path(d) for d in out_dirs), demos, threads))
     if m.kind == "bc":  # supervised and cheap: the seeds one after the other
         return [train_bc(config, load_demos(p), s, d, run=method, threads=threads)
                 for s, d, p in zip(seeds, out_dirs, demos_paths, strict=True)]

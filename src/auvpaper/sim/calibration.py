@@ -1,4 +1,5 @@
-"""Vehicle calibration: steady straight speeds and steady turning circles of the action tables.
+"""Vehicle calibration: steady straight speeds and steady turning circles of the action tables,
+in the config's vehicle model (``vehicle.model``); and the two models side by side.
 
 Each manoeuvre starts at the steady straight speed of its rotor setting, holds one command for
 ``calibration.duration_s`` with no current, and averages the last ``calibration.fit_window_s``.
@@ -72,14 +73,23 @@ def _rotor_key(rotor: float) -> str:
     return str(int(rotor)) if float(rotor).is_integer() else repr(float(rotor))
 
 
+def _start(config: Config, speed: float, rotor: float) -> np.ndarray:
+    """A manoeuvre's first state in the config's vehicle model (the 6-DOF one at its depth)."""
+    if config.vehicle.model == "six_dof":
+        return six.initial_state(0, 0, 0, speed, rotor, config.vehicle.six_dof.depth)
+    return dyn.initial_state(0, 0, 0, speed, rotor)
+
+
 def _run(config: Config, s0: np.ndarray, rudder: float, rotor: float) -> np.ndarray:
+    """One manoeuvre in the config's vehicle model: its states (its first 8 the planar ones)."""
     sim = config.sim
-    p = dyn.vehicle_params(config.vehicle, sim.dt)
     steps = int(round(config.calibration.duration_s / sim.dt))
-    return dyn.simulate(
-        s0, np.array([rudder]), np.array([rotor]), steps, p, dyn.INTEGRATORS[sim.integrator],
-        0.0, 0.0,
-    )
+    cmd, rot, integrator = np.array([rudder]), np.array([rotor]), dyn.INTEGRATORS[sim.integrator]
+    if config.vehicle.model == "six_dof":
+        sp = six.six_dof_params(config.vehicle, sim.dt)
+        return six.simulate(s0, cmd, rot, steps, sp, integrator, 0.0, 0.0)
+    p = dyn.vehicle_params(config.vehicle, sim.dt)
+    return dyn.simulate(s0, cmd, rot, steps, p, integrator, 0.0, 0.0)
 
 
 def calibrate(config: Config) -> Calibration:
@@ -91,7 +101,7 @@ def calibrate(config: Config) -> Calibration:
     rotors = sorted({a.rotor for a in actions}, key=abs)
     straight, base_speed = [], {}
     for rotor in rotors:
-        traj = _run(config, dyn.initial_state(0, 0, 0, 0.0, 0.0), 0.0, rotor)
+        traj = _run(config, _start(config, 0.0, 0.0), 0.0, rotor)
         u = traj[:, dyn.IU]
         steady = float(u[-window:].mean())
         reach = np.flatnonzero(u >= 0.9 * steady)
@@ -103,8 +113,7 @@ def calibrate(config: Config) -> Calibration:
                     key=lambda c: (abs(c[1]), c[0]))
     for fin1, rotor in combos:
         rudder = config.vehicle.rudder.fin1_sign * fin1
-        s0 = dyn.initial_state(0, 0, 0, dyn.steady_speed(p, rotor), rotor)
-        traj = _run(config, s0, rudder, rotor)
+        traj = _run(config, _start(config, dyn.steady_speed(p, rotor), rotor), rudder, rotor)
         tail = traj[-window:]
         speed = float(np.hypot(tail[:, dyn.IU], tail[:, dyn.IV]).mean())
         yaw = float(tail[:, dyn.IR].mean())
