@@ -8,7 +8,8 @@ import pytest
 
 from auvpaper.config import ConfigError, from_dict
 from auvpaper.config_schema import deep_merge
-from auvpaper.rl.methods import RunContractError, check_run, plugin_source, resolve_plugin
+from auvpaper.pipeline.provenance import plugin_source
+from auvpaper.rl.methods import RunContractError, check_run, resolve_plugin
 from auvpaper.rl.policy import load_policy
 from auvpaper.rl.runs import run_group
 

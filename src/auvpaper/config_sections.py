@@ -385,6 +385,14 @@ class MagailConfig:
     reward_epsilon: float = 0.0  # D clipped to [eps, 1 - eps] for every form; 0: no clip
 
 
+BUILTIN_KINDS = ("ippo", "magail", "bc")  # the package's own trainers (auvpaper.rl.runs)
+
+
+def is_plugin(kind: str) -> bool:
+    """A method kind that names a trainer outside the package (auvpaper.rl.methods)."""
+    return kind not in BUILTIN_KINDS
+
+
 @dataclass(frozen=True)
 class MethodConfig:
     name: str
@@ -667,4 +675,5 @@ class Config:
 __all__ = [name for name, obj in dict(globals()).items()
            if isinstance(obj, type) and obj.__module__ == __name__] + ["split_seeds", "AGENTS",
                                                                 "agent_names", "agent_role",
-                                                                "ROLE_KINDS"]
+                                                                "ROLE_KINDS", "BUILTIN_KINDS",
+                                                                "is_plugin"]

@@ -3,13 +3,12 @@
 # robustness sweeps and the layout families), so a bad config stops every snakemake command
 # naming its key; each job's script builds the same typed config from snakemake.config.
 
-from auvpaper.config import from_dict, split_seeds
+from auvpaper.config import from_dict, is_plugin, split_seeds
 from auvpaper.pipeline.reads import declared, entry_of
-from auvpaper.pipeline.provenance import code_digest
+from auvpaper.pipeline.provenance import code_digest, plugin_source
 from auvpaper.pipeline.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.pipeline.sweeps import axis_label
 from auvpaper.pipeline.variants import READS_NOMINAL_TRAINING
-from auvpaper.rl.methods import is_plugin, plugin_source
 
 # A study variant (variants.smk) reads the training files it shares with the nominal study
 # (auvpaper.pipeline.variants.shared_training: the experts' chain, the runs of some methods) in place,

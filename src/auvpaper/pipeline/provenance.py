@@ -16,7 +16,11 @@ from __future__ import annotations
 import ast
 import functools
 import hashlib
+import importlib.util
+import os
 from pathlib import Path
+
+from auvpaper.config import ConfigError
 
 PACKAGE = "auvpaper"
 PACKAGE_DIR = Path(__file__).resolve().parent.parent  # src/auvpaper
@@ -83,19 +87,59 @@ def _imported_names(tree: ast.Module, path: Path, root: Path) -> set[str]:
     return {n for n in names if n.split(".")[0] == PACKAGE}
 
 
+def _tree_state(root: Path) -> tuple:
+    """Every source file under ``root`` with its size and mtime (ns): the key of the cached
+    import graph, so an edit (in this process or another) rebuilds it."""
+    state = []
+    for folder, dirs, files in os.walk(root):
+        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+        for name in sorted(files):
+            if name.endswith(".py"):
+                st = os.stat(os.path.join(folder, name))
+                state.append((folder, name, st.st_size, st.st_mtime_ns))
+    return tuple(state)
+
+
+@functools.cache
+def _import_graph(root: Path, state: tuple) -> dict[Path, frozenset[Path]]:
+    """Each package file under ``root`` -> the package files importing it runs (its imports
+    and their parent packages), for the tree ``state``."""
+    return {path: _imported_files(path, root)
+            for path in (Path(folder) / name for folder, name, _, _ in state)}
+
+
+def _imported_files(path: Path, root: Path) -> frozenset[Path]:
+    """The package files that ``path``'s imports run directly (parents included)."""
+    found = (_module_file(module, root) for name in _module(path, root)[0]
+             for module in _with_parents(name))
+    return frozenset(f for f in found if f is not None)
+
+
 def package_modules(script: str | Path, root: Path = PACKAGE_DIR) -> list[Path]:
-    """Every package source file that running ``script`` executes, sorted."""
+    """Every package source file that running ``script`` executes, sorted. The package's
+    import graph is built once per state of its files (a workflow asks for ~50 scripts'
+    digests, ~470 times: walking the imports each time took 18 s of a 30 s dry run)."""
+    graph = _import_graph(root, _tree_state(root))
     seen: set[Path] = set()
-    todo = [Path(script)]
+    todo = list(_imported_files(Path(script), root))
     while todo:
         path = todo.pop()
-        for name in _module(path, root)[0]:
-            for module in _with_parents(name):
-                found = _module_file(module, root)
-                if found is not None and found not in seen:
-                    seen.add(found)
-                    todo.append(found)
+        if path not in seen:
+            seen.add(path)
+            todo.extend(graph[path] if path in graph else _imported_files(path, root))
     return sorted(seen)
+
+
+def plugin_source(kind: str) -> Path:
+    """The file that defines a plug-in method kind's trainer (``file.py:function`` or an
+    importable ``module:function``; auvpaper.rl.methods), for its code digest."""
+    target, _, _ = kind.rpartition(":")
+    if target.endswith(".py"):
+        return Path(target)
+    spec = importlib.util.find_spec(target)
+    if spec is None or spec.origin is None:
+        raise ConfigError(f"method kind {kind!r}: module {target!r} is not importable")
+    return Path(spec.origin)
 
 
 def _without_docstrings(tree: ast.Module) -> ast.Module:
@@ -114,6 +158,13 @@ def code_digest(script: str | Path, root: Path = PACKAGE_DIR) -> str:
     script = Path(script)
     if not script.is_file():
         raise FileNotFoundError(f"{script}: no such script (a rule's code digest)")
+    st = script.stat()
+    return _code_digest(script, (st.st_size, st.st_mtime_ns), root, _tree_state(root))
+
+
+@functools.cache
+def _code_digest(script: Path, script_state: tuple, root: Path, state: tuple) -> str:
+    """``code_digest`` for one state of the script and the package's files."""
     h = hashlib.sha256()
     for path in [script, *package_modules(script, root)]:
         name = path.name if path == script else str(path.relative_to(root))

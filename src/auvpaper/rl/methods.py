@@ -26,15 +26,13 @@ import pandas as pd
 import torch
 
 from auvpaper import __version__
-from auvpaper.config import Config, ConfigError, MethodConfig
+from auvpaper.config import BUILTIN_KINDS, Config, ConfigError, MethodConfig
 from auvpaper.data.demos import Demonstrations
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.policy import load_policy, policy_meta
 from auvpaper.rl.train import curve_columns
-
-BUILTIN_KINDS = ("ippo", "magail", "bc")
 
 
 class RunContractError(RuntimeError):
@@ -54,21 +52,6 @@ class Trainee:
     out_dirs: tuple[Path, ...]
     demos: tuple[Demonstrations, ...] | None
     threads: int = 1
-
-
-def is_plugin(kind: str) -> bool:
-    return kind not in BUILTIN_KINDS
-
-
-def plugin_source(kind: str) -> Path:
-    """The file that defines a plug-in kind's trainer (for its code digest)."""
-    target, _, _ = kind.rpartition(":")
-    if target.endswith(".py"):
-        return Path(target)
-    spec = importlib.util.find_spec(target)
-    if spec is None or spec.origin is None:
-        raise ConfigError(f"method kind {kind!r}: module {target!r} is not importable")
-    return Path(spec.origin)
 
 
 def resolve_plugin(kind: str, where: str) -> Callable[[Trainee], list[pd.DataFrame]]:

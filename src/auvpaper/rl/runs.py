@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvpaper.config import Config, ConfigError, MethodConfig
+from auvpaper.config import Config, ConfigError, MethodConfig, is_plugin
 from auvpaper.data.demos import load_demos
 from auvpaper.pipeline.study import demos_path, expert_of, run_seed, study_input
 from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook
-from auvpaper.rl.methods import Trainee, is_plugin, run_plugin
+from auvpaper.rl.methods import Trainee, run_plugin
 from auvpaper.rl.train import RunSpec, train_group
 
 
