@@ -8,6 +8,7 @@ torch = pytest.importorskip("torch")
 pytest.importorskip("torchrl", reason="optional: pip install -e '.[benchmarl]'")
 
 from tensordict import TensorDict  # noqa: E402
+from torchrl.envs import EnvBase  # noqa: E402
 from torchrl.envs.utils import check_env_specs  # noqa: E402
 
 from auvpaper.config import load_config  # noqa: E402
@@ -128,6 +129,46 @@ def test_every_env_has_its_own_episode_seed_and_restarts_in_place():
     np.testing.assert_array_equal(after["follower", "observation"][~keep, 0].numpy(),
                                   replay.obs_norm[~keep.numpy(), 1].astype(np.float32))
     assert not after["done"].any()
+
+
+class _GenericReset(FormationTorchEnv):
+    """The environment with TorchRL's own ``maybe_reset`` (its generic ``where`` merge)."""
+
+    maybe_reset = EnvBase.maybe_reset
+
+
+@pytest.mark.parametrize("group_map", [
+    None, {"leader": ["leader"], "followers": ["follower_2", "follower_1"]}])
+def test_the_fast_reset_path_equals_torchrls_own(group_map):
+    """Same seeds and actions: ``step_and_maybe_reset`` through our ``maybe_reset`` and through
+    EnvBase's give the same data, step for step, infos and a policy's extra root entry (zeroed
+    where an env restarts) included; some steps restart a few envs, some none."""
+    config = load_config(overrides={"world": {"time_limit_steps": 40}})
+    n, steps = 16, 70
+    envs = [cls(n, task="dense_closure", config=config, infos=True, group_map=group_map,
+                followers=2 if group_map else None) for cls in (FormationTorchEnv, _GenericReset)]
+    rng = np.random.default_rng(3)
+    tds = []
+    for env in envs:
+        env.set_seed(5)
+        tds.append(env.reset())
+    restarts = []
+    for _ in range(steps):
+        actions = {g: torch.from_numpy(rng.integers(0, spec["action"].n, (n, *spec.shape[1:])))
+                   for g, spec in envs[0].full_action_spec.items()}
+        hidden = torch.from_numpy(rng.normal(size=(n, 3)).astype(np.float32))
+        outs = []
+        for env, td in zip(envs, tds, strict=True):
+            for g, a in actions.items():
+                td.set((g, "action"), a)
+            td.set("hidden", hidden.clone())
+            outs.append(env.step_and_maybe_reset(td))
+        (data, fast), (ref_data, ref) = outs
+        assert (data == ref_data).all() and (fast == ref).all()
+        assert set(fast.keys(True, True)) == set(ref.keys(True, True))
+        restarts.append(int(data["next", "done"].sum()))
+        tds = [fast, ref]
+    assert any(0 < r < n for r in restarts) and 0 in restarts
 
 
 def test_infos_are_numeric_and_only_there_when_asked():

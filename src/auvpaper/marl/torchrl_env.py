@@ -70,6 +70,8 @@ class FormationTorchEnv(EnvBase):
         self.group_map = _checked_group_map(group_map, self.agents, batch.num_actions)
         # agent indices of each group, in the (N, A, ...) arrays of StepOutput
         self._members = {g: [self.agents.index(a) for a in m] for g, m in self.group_map.items()}
+        self._picks = {g: _index(m) for g, m in self._members.items()}  # views where adjacent
+        self._done_keys = ("done", "terminated", "truncated")
         self.max_steps = self.config.world.time_limit_steps
         self._pending_seed: int | None = None
         self._started = False  # the batch has had its first reset(seed)
@@ -152,6 +154,48 @@ class FormationTorchEnv(EnvBase):
                 actions[k] = chosen[:, j]
         return self._pack(self.batch.step(*actions), rewards=True)
 
+    def maybe_reset(self, tensordict: TensorDictBase) -> TensorDictBase:
+        """Restart the finished envs of ``tensordict`` (a ``step_mdp`` output) in place, as
+        ``EnvBase.maybe_reset`` does, without its generic merge: TorchRL's ``where`` over every
+        entry cost ~1 ms a call at 64 envs, more than a step of the batch itself, and at 64 envs
+        under random actions an env finishes almost every step (docs/marl.md). The finished rows
+        get the reset's entries and every other entry of theirs is zeroed (``where``'s
+        ``pad=0``); the other rows are untouched. Anything unusual (a pending ``set_seed``, no
+        root ``done``, every env finished) takes TorchRL's own path."""
+        done = tensordict.get("done", None)
+        if (self._pending_seed is not None or done is None
+                or tuple(done.shape) != (self.batch.num_envs, 1)):
+            return super().maybe_reset(tensordict)
+        rows = done[:, 0].clone()  # a copy: done itself is written below
+        if not rows.any():
+            return tensordict
+        if rows.all():
+            return super().maybe_reset(tensordict)
+        out = self.batch.reset_done(rows=rows.cpu().numpy())
+        self.__dict__["_last"] = out
+        # whole entries where the reset's output holds every env's value (the other envs'
+        # observations are those of the step; none of them is done), masked writes elsewhere
+        whole = {key: torch.zeros_like(tensordict.get(key)) for key in self._done_keys}
+        obs = torch.from_numpy(out.obs_norm.astype(np.float32))
+        info = self._info(out) if self.infos else None
+        masked = {}
+        for name, pick in self._picks.items():
+            whole[name, "observation"] = obs[:, pick]
+            for j, key in enumerate(INFO_KEYS if info is not None else ()):
+                masked[name, "info", key] = info[:, pick, j : j + 1]
+        rows = rows.to(self.device)
+        for key in list(tensordict.keys(include_nested=True, leaves_only=True)):
+            if key in whole:
+                tensordict.set(key, whole[key].to(self.device))
+                continue
+            # new tensors, not writes into the old ones: step_mdp's output shares its tensors
+            # with the step's "next" entries, which a rollout keeps
+            value = tensordict.get(key).clone()
+            new = masked.get(key, None)  # the reset's entry; any other entry is zeroed (pad=0)
+            value[rows] = 0 if new is None else new[rows.cpu()].to(self.device)
+            tensordict.set(key, value)
+        return tensordict
+
     def render(self, mode: str = "rgb_array", env_index: int = 0) -> torch.Tensor:
         """(H, W, 3) uint8 frame of env ``env_index``'s current state (``auvpaper.env.render``),
         what BenchMARL's videos record."""
@@ -168,8 +212,8 @@ class FormationTorchEnv(EnvBase):
 
     def _pack(self, out: StepOutput, rewards: bool) -> TensorDict:
         """One TensorDict of ``out``: every NumPy array converted once, groups as views."""
-        self._last = out
-        n, dev = self.batch.num_envs, self.device  # tensors made on the CPU, moved if needed
+        self.__dict__["_last"] = out  # for render(); a plain attribute, past nn.Module's setattr
+        n = self.batch.num_envs
         obs = torch.from_numpy(out.obs_norm.astype(np.float32))  # (N, A, 2+q)
         terminated = torch.from_numpy(out.terminated).unsqueeze(-1)  # (N, 1)
         truncated = torch.from_numpy(out.truncated).unsqueeze(-1)
@@ -177,17 +221,17 @@ class FormationTorchEnv(EnvBase):
         info = self._info(out) if self.infos else None  # (N, A, keys)
         source: dict = {"done": terminated | truncated, "terminated": terminated,
                         "truncated": truncated}
-        for name, members in self._members.items():
-            pick = _index(members)
+        for name, pick in self._picks.items():
+            shape = torch.Size((n, obs[:, pick].shape[1]))
             group = {"observation": obs[:, pick]}
             if rewards:
                 group["reward"] = reward[:, pick, None]
             if info is not None:
-                group["info"] = TensorDict(
-                    {key: info[:, pick, j : j + 1] for j, key in enumerate(INFO_KEYS)},
-                    batch_size=(n, len(members)), device=dev)
-            source[name] = TensorDict(group, batch_size=(n, len(members)), device=dev)
-        return TensorDict(source, batch_size=(n,), device=dev)
+                group["info"] = _tensordict(
+                    {key: info[:, pick, j : j + 1] for j, key in enumerate(INFO_KEYS)}, shape)
+            source[name] = _tensordict(group, shape)
+        packed = _tensordict(source, torch.Size((n,)))
+        return packed if self.device.type == "cpu" else packed.to(self.device)
 
     def _info(self, out: StepOutput) -> torch.Tensor:
         """(N, A, len(INFO_KEYS)) float32 numeric infos, in ``INFO_KEYS`` order."""
@@ -196,6 +240,15 @@ class FormationTorchEnv(EnvBase):
                            np.broadcast_to(out.reason[:, None], shape),
                            agent_tracking_error(out), out.clearance, out.agent_reason], axis=-1)
         return torch.from_numpy(values.astype(np.float32))
+
+
+def _tensordict(source: dict, batch_size: torch.Size) -> TensorDict:
+    """A CPU TensorDict of ``source`` (moved to the env's device, if another, once at the root;
+    building it without validation, ``TensorDict._new_unsafe``, gained < 10 %: docs/marl.md)."""
+    return TensorDict(source, batch_size=batch_size, device=_CPU)
+
+
+_CPU = torch.device("cpu")
 
 
 def _index(members: list[int]) -> slice | list[int]:
