@@ -5,6 +5,7 @@
 # Formations:       snakemake --cores 2 formations (README "Formations")
 # Second draws:     snakemake --cores 2 draws      (README "A second draw")
 # The 43 % gap:     snakemake --cores 2 mechanism  (docs/mechanism.md)
+# More methods:     snakemake --cores 2 methods    (docs/methods.md: MAPPO, MAGAIL from BC)
 # All logic lives in the installed package `auvpaper`; rules call thin scripts.
 
 from snakemake.utils import min_version
@@ -21,6 +22,7 @@ report: "workflow/report/workflow.rst"
 include: "workflow/study.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/formations.smk"
+include: "workflow/rules/methods.smk"
 include: "workflow/rules/draws.smk"
 include: "workflow/rules/mechanism.smk"
 

@@ -407,6 +407,10 @@ draws:                       # a second draw of the study (README "A second draw
   rollout_seed_step: 1000000 # draw k: every rollout seed (selection, demonstrations, evaluation,
                              # delay sweep, robustness, columns, layouts) + k x 10^6
 
+more_methods: methods/more_methods.yaml  # beyond the paper's methods (README "More methods"):
+                             # `snakemake --cores 2 methods` trains MAPPO and MAGAIL from BC
+                             # beside the nominal runs; not part of the default run
+
 formations:                  # trained formations (README "Formations"): `snakemake --cores 2
                              # formations` runs the paper's chain again with n followers; not part
                              # of the default run

@@ -166,6 +166,8 @@ def _nested(path, value):
     """An override dict that sets ``path`` (list indices replace the whole list)."""
     raw = yaml.safe_load((ROOT / "config.yaml").read_text())
     top = path[0]
+    if len(path) == 1:  # a top-level value (more_methods)
+        return {top: value}
     section = copy.deepcopy(raw[top])
     node = section
     for p in path[1:-1]:

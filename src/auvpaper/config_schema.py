@@ -168,13 +168,23 @@ def check_world(d: dict[str, Any], source: str) -> None:
             fail("evaluation.tasks", task, known("tasks"))
     for name, method in d["methods"].items():
         kind = method["kind"]
-        need = {"ippo": ("ppo",), "magail": ("ppo", "demos", "sampling"),
+        need = {"ippo": ("ppo",), "mappo": ("ppo",), "magail": ("ppo", "demos", "sampling"),
                 "bc": ("demos",)}.get(kind, ())  # a plug-in asks for what it needs
         for key in need:
             if key not in method:
                 fail(f"methods.{name}", method, f"a {kind} method needs '{key}'")
         if "ppo" in method and method["ppo"] not in d["ppo"]:
             fail(f"methods.{name}.ppo", method["ppo"], known("ppo"))
+        init = method.get("init")
+        if init is not None:
+            if kind not in ("ippo", "mappo", "magail"):
+                fail(f"methods.{name}.init", init, f"a {kind} method cannot start from another "
+                     "method's policy (ippo, mappo and magail can)")
+            if init == name or init not in d["methods"]:
+                fail(f"methods.{name}.init", init, "not another key of methods")
+            if d["methods"][init].get("init") is not None:
+                fail(f"methods.{name}.init", init, "a method that itself starts from another "
+                     "(one level only)")
     for role, method in d["roles"].items():
         if method is None:  # an optional role nobody plays
             continue

@@ -385,7 +385,8 @@ class MagailConfig:
     reward_epsilon: float = 0.0  # D clipped to [eps, 1 - eps] for every form; 0: no clip
 
 
-BUILTIN_KINDS = ("ippo", "magail", "bc")  # the package's own trainers (auvpaper.rl.runs)
+BUILTIN_KINDS = ("ippo", "mappo", "magail", "bc")  # the package's own trainers (rl.runs)
+PPO_KINDS = ("ippo", "mappo", "magail")  # trained by PPO (auvpaper.rl.train)
 
 
 def is_plugin(kind: str) -> bool:
@@ -401,6 +402,7 @@ class MethodConfig:
     demos: str | None = None
     sampling: str | None = None
     options: Mapping[str, Any] | None = None  # a plug-in's own settings, passed as they are
+    init: str | None = None  # a method whose final policy of the same seed starts the actors
 
 
 def split_seeds(seeds, per_job: int) -> tuple[tuple[int, ...], ...]:
@@ -652,6 +654,7 @@ class Config:
     claims: Thresholds
     variants: tuple[str, ...] = ()  # study variant files (auvpaper.pipeline.variants)
     formations: tuple[str, ...] = ()  # trained formation study files (auvpaper.pipeline.variants)
+    more_methods: str | None = None  # methods beyond the paper's (docs/methods.md)
     draws: DrawsConfig = DrawsConfig()
     mechanism: MechanismConfig | None = None  # always set by the loader (config.yaml has it)
     source: str = "config"
@@ -676,4 +679,4 @@ __all__ = [name for name, obj in dict(globals()).items()
            if isinstance(obj, type) and obj.__module__ == __name__] + ["split_seeds", "AGENTS",
                                                                 "agent_names", "agent_role",
                                                                 "ROLE_KINDS", "BUILTIN_KINDS",
-                                                                "is_plugin"]
+                                                                "PPO_KINDS", "is_plugin"]

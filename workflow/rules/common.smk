@@ -3,7 +3,7 @@
 # robustness sweeps and the layout families), so a bad config stops every snakemake command
 # naming its key; each job's script builds the same typed config from snakemake.config.
 
-from auvpaper.config import from_dict, is_plugin, split_seeds
+from auvpaper.config import PPO_KINDS, from_dict, is_plugin, split_seeds
 from auvpaper.pipeline.reads import declared, entry_of
 from auvpaper.pipeline.provenance import code_digest, plugin_source
 from auvpaper.pipeline.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
@@ -119,6 +119,13 @@ def run_demos(method, seed):
     return trained_expert(demos_path(expert_of(seed, EXPERT_SEEDS), demos)) if demos else None
 
 
+def init_files(method, seeds):
+    """The final policies the actors of ``method``'s runs of ``seeds`` start from
+    (``methods.{method}.init``: that method's runs of the same seeds), or none."""
+    init = STUDY_CONFIG.methods[method].init
+    return run_files("final.pt", [init], seeds) if init else []
+
+
 def load_study(module, study_config, prefix):
     """workflow/study.smk again as module ``module`` with its own config and every path under
     ``prefix``, its rules named ``{module}_{rule}``: `use rule * from module as module_*`,
@@ -144,7 +151,7 @@ MECHANISM_LEVELS = list(STUDY_CONFIG.mechanism.levels)
 
 
 # the methods whose runs keep snapshots (train.smk): the ones a budget level can play
-SNAPSHOT_KINDS = ("ippo", "magail")
+SNAPSHOT_KINDS = PPO_KINDS
 
 
 def mechanism_policies(level):

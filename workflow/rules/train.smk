@@ -7,11 +7,12 @@
 
 # The per-run tables each kind writes beside curve.csv and final.pt (auvpaper.rl.train: PPO
 # diagnostics; auvpaper.rl.magail: the discriminator's); BC writes neither.
-RUN_TABLES = {"ippo": ["diagnostics"], "magail": ["diagnostics", "discriminator"], "bc": []}
+RUN_TABLES = {"ippo": ["diagnostics"], "mappo": ["diagnostics"],
+              "magail": ["diagnostics", "discriminator"], "bc": []}
 # Longest jobs first once they can start (below the experts' 10, above evaluations' 0): without
 # it the scheduler ran evaluations while the last MAGAIL job waited, and every rule after the
 # training ran on one core for ~5 min (docs/speed.md, the default run's time line).
-TRAIN_PRIORITY = {"magail": 3, "ippo": 2, "bc": 1}
+TRAIN_PRIORITY = {"magail": 3, "ippo": 2, "mappo": 2, "bc": 1}
 
 for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: common.smk
     for _seeds in seed_groups(SEEDS, STUDY_CONFIG.runs.seeds_per_job):
@@ -31,6 +32,8 @@ for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: commo
                 # the demonstrations of every seed of the method, not only of this group's: the
                 # set is then the same however the seeds are grouped (no rerun on regrouping)
                 demos=sorted({d for s in SEEDS if (d := run_demos(_method, s))}),
+                # the policies the actors start from (methods.{method}.init), this group's seeds
+                inits=init_files(_method, _seeds),
             output:
                 **_outputs,
             params:

@@ -91,9 +91,12 @@ $defs:
     properties:
       kind:
         type: string
-        pattern: "^(ippo|magail|bc|[^:]+:[A-Za-z_][A-Za-z0-9_]*)$"
-        description: "ippo | magail | bc | a plug-in 'module:function' or 'file.py:function'"
-      ppo: {type: string, description: "a key of ppo (ippo and magail)"}
+        pattern: "^(ippo|mappo|magail|bc|[^:]+:[A-Za-z_][A-Za-z0-9_]*)$"
+        description: "ippo | mappo | magail | bc | a plug-in 'module:function' or 'file.py:function'"
+      ppo: {type: string, description: "a key of ppo (ippo, mappo and magail)"}
+      init:
+        type: string
+        description: "a key of methods: the actors start from that method's final policy of the same seed (ippo, mappo, magail)"
       options: {type: object, description: "a plug-in's own settings (docs/methods.md)"}
       demos: {enum: [optimal, suboptimal]}
       sampling: {enum: [balanced, uniform]}
@@ -648,6 +651,12 @@ properties:
       study variant files (YAML overlays merged over this config; docs/variants.md):
       `snakemake variants` runs the whole study under each into results/variants/{stem}/
     items: {type: string, pattern: "\\.ya?ml$"}
+  more_methods:
+    type: string
+    pattern: "\\.ya?ml$"
+    description: >-
+      methods beyond the paper's (a YAML overlay of methods, docs/methods.md): `snakemake
+      methods` trains and evaluates them beside the nominal runs into results/methods/
   formations:
     type: array
     uniqueItems: true

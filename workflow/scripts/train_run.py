@@ -12,7 +12,7 @@ from auvpaper.rl.runs import train_outputs
 with job_config(snakemake) as config:
     name = snakemake.params.name
     curves = train_outputs(config, name, snakemake.output.curves, snakemake.input.demos,
-                           threads=snakemake.threads)
+                           threads=snakemake.threads, inits=snakemake.input.inits)
     for s, curve in curves.items():
         tail = curve.tail(max(1, len(curve) // 10))[[f"return_{a}" for a in config.agents]]
         print(f"{name} seed {s}, last 10 %:", tail.mean().round(2).to_dict())

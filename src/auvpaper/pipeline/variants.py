@@ -146,12 +146,13 @@ def overlay_variant(name: str, where: str, reason: str, overlay: dict[str, Any],
                     base: dict[str, Any], path: str = "") -> Variant:
     """The study ``overlay`` merged over the config ``base`` makes (a variant file's, or a
     retrained mechanism level's); errors name ``where``."""
-    for own in ("variants", "formations"):
+    for own in ("variants", "formations", "more_methods"):
         if own in overlay:
             raise ConfigError(f"{where}: a variant cannot list {own} of its own")
     merged = deep_merge(base, overlay)
     merged["variants"] = []
     merged["formations"] = []
+    merged.pop("more_methods", None)
     # the robustness sweeps perturb the nominal world (each lists the nominal value), so a
     # variant's study runs none unless its file lists its own
     if "sweeps" not in overlay.get("robustness", {}):
@@ -192,11 +193,13 @@ def formation_length(formation: Variant, zero_shot: list[int]) -> int:
 
 
 MECHANISM_PREFIX = "results/mechanism/studies"
+METHODS_PREFIX = "results/methods"  # the methods beyond the paper's (config key more_methods)
 # what a retrained level may not change: the world and the evaluation (its policies are played
 # in the nominal world, beside the nominal ones) and the seeds (the same runs, retrained)
 RETRAINED_FIXED = ("sim", "vehicle", "current", "sensors", "world", "formation", "tasks",
                    "actions", "rewards", "termination", "tracking_error", "observation_scale",
-                   "evaluation", "variants", "formations", "draws", "mechanism")
+                   "evaluation", "variants", "formations", "draws", "mechanism",
+                   "more_methods")
 
 
 def mechanism_prefix(name: str) -> str:

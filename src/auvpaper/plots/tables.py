@@ -21,7 +21,8 @@ TABLE3_COLUMNS = ["task", "algorithm", "method", "success_rate", "success_rate_l
                   "success_rate_high", "episodes", "paper_success_rate", "success_rate_min",
                   "success_rate_max", "seeds", "greedy"]
 __all__ = ["PAPER_TABLE3", "TABLE3_COLUMNS", "claims_markdown", "draws_summary_lines",
-           "formations_markdown", "table3", "write_draws", "write_matrix", "write_table3",
+           "formations_markdown", "table3", "write_draws", "write_matrix", "write_methods_table",
+           "write_table3",
            "write_table3_studies"]
 
 
@@ -245,4 +246,31 @@ def write_draws(table: pd.DataFrame, seeds: dict[str, str], cpu: str,
             f"**{r[f'{n}_verdict']}** {interval(r, n, False)}" for n in names)
             + f" | {yes(r.same_verdict)} | {yes(r.points_inside)} |")
     lines += ["", *draws_summary_lines(table)]
+    write_text(md_path, "\n".join(lines) + "\n")
+
+
+def write_methods_table(table: pd.DataFrame, new: list[str], agents: tuple[str, ...],
+                        tasks: list[str], csv_path: str | os.PathLike,
+                        md_path: str | os.PathLike) -> None:
+    """The table as CSV and Markdown; the methods in ``new`` (beyond the paper's) marked."""
+    write_text(csv_path, table.to_csv(index=False, float_format="%.4g"))
+
+    def cell(r: dict, key: str, scale: float, unit: str) -> str:
+        low, high = r[f"{key}_low"], r[f"{key}_high"]
+        ci = "" if pd.isna(low) else f" ({scale * low:.2f}-{scale * high:.2f})"
+        return f"{scale * r[key]:.2f}{ci}{unit}"
+
+    head = ([f"normalised return, {a}" for a in agents]
+            + [f"success, {t}" for t in tasks] + ["seeds"])
+    lines = ["| method | " + " | ".join(head) + " |", "|---|" + "---:|" * len(head)]
+    for r in table.to_dict("records"):
+        name = method_label(r["method"]) + (" (beyond the paper)" if r["method"] in new else "")
+        cells = ([cell(r, f"normalised_{a}", 1.0, "") for a in agents]
+                 + [cell(r, f"success_{t}", 100.0, " %") for t in tasks] + [str(r["seeds"])])
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines += ["", "Means over seeds with 95 % percentile-bootstrap intervals (over the expert "
+              "replicates and then their seeds for a method that learns from an expert, over "
+              "seeds otherwise); normalised return: the final return over the expert's, per "
+              "agent (the scores figure); success: final policies on each evaluation task, as "
+              "in Table 3."]
     write_text(md_path, "\n".join(lines) + "\n")

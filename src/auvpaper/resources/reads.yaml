@@ -33,6 +33,7 @@ entries:
                    experts.pair_candidates, experts.greedy, experts.targets, networks]
   export_demos: ["@training_environment", demos, experts.greedy, networks]
   "train_run:ippo": ["@ppo_run"]
+  "train_run:mappo": ["@ppo_run"]
   # an imitation run learns from the demonstrations of its expert replicate (study.expert_of)
   "train_run:magail": ["@ppo_run", magail, experts.seeds]
   "train_run:bc": ["@run", bc, experts.seeds]
@@ -81,4 +82,5 @@ entries:
   # across studies (variants.smk, formations.smk, draws.smk)
   claims_matrix: []
   formations_comparison: [claims.bootstrap, "@replicates"]
+  methods_table: [evaluation.tasks, claims.bootstrap, "@agents"]
   draws_table: []

@@ -189,11 +189,13 @@ def smallest(draws, size):
 @learner_kernel
 def ppo_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, draws, obs, actions, old_logp,
                advantages, returns, logit_mask, size, clip, value_coef, entropy_coef,
-               max_grad_norm, normalize, b1, b2, eps, activation, stats):
+               max_grad_norm, normalize, b1, b2, eps, activation, actor_inputs, stats):
     """Every minibatch step of one rollout for the stacked actor-critics.
 
     Row r < R = counts.size is an actor (agent r % A of run r // A; ``logit_mask[r]`` adds
-    -1e9 to the actions it lacks); its critic is row R + r.
+    -1e9 to the actions it lacks); its critic is row R + r. The actors see the first
+    ``actor_inputs`` entries of an observation, the rest as zeros (a centralised critic's
+    joint observation, MAPPO: the actors' weights on the rest then get no gradient).
     Row r makes ``counts[r]`` steps; step u takes the pairs at the ``size`` smallest of
     ``draws[r, u]`` (a stable sort), Adam step counts ``steps[r] + 1, ...``, learning rate
     ``lrs[r]``. ``stats[r]`` gets the sums over its steps of: policy loss, value loss, entropy,
@@ -216,7 +218,11 @@ def ppo_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, draws, obs, actions, 
                 mean = adv.mean()
                 std = np.sqrt(((adv - mean) ** 2).sum() / np.float32(size - 1))
                 adv = (adv - mean) / (std + np.float32(1e-8))
-            ha = _forward(ws, bs, r, x, activation)
+            xa = x
+            if actor_inputs < x.shape[1]:
+                xa = x.copy()
+                xa[:, actor_inputs:] = np.float32(0.0)
+            ha = _forward(ws, bs, r, xa, activation)
             hc = _forward(ws, bs, rows + r, x, activation)
             logits = ha[-1]
             values = hc[-1]

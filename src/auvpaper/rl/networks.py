@@ -102,16 +102,21 @@ class ActorCritic(nn.Module):
     """Actors and critics of the A AUVs (agent 0 the leader, then the followers).
 
     The 2A networks (A actors, then A critics; same hidden sizes) run as one batched MLP whose
-    output is as wide as the largest action table; a critic uses its first output.
+    output is as wide as the largest action table; a critic uses its first output. With
+    ``actor_inputs`` < ``obs_size`` (MAPPO's centralised critics: ``joint_observations``) the
+    actors see only the first ``actor_inputs`` entries of their input (the agent's own
+    observation) and the critics all of it.
     """
 
     def __init__(self, obs_size: int, num_actions: tuple[int, ...], hidden: tuple[int, ...],
-                 activation: str, generator: torch.Generator | None = None) -> None:
+                 activation: str, generator: torch.Generator | None = None,
+                 actor_inputs: int | None = None) -> None:
         super().__init__()
         n = len(num_actions)
         width = max(num_actions)
         self.num_agents = n
         self.num_actions = tuple(num_actions)
+        self.actor_inputs = obs_size if actor_inputs is None else actor_inputs
         self.nets = BatchedMLP([obs_size, *hidden, width], activation,
                                out_gains=[0.01] * n + [1.0] * n, generator=generator)
         self.register_buffer("last_action", torch.tensor(num_actions).reshape(n, 1) - 1,
@@ -124,9 +129,9 @@ class ActorCritic(nn.Module):
 
     @classmethod
     def from_config(cls, config: Config, obs_size: int, num_actions: tuple[int, ...],
-                    generator: torch.Generator | None = None):
+                    generator: torch.Generator | None = None, actor_inputs: int | None = None):
         return cls(obs_size, num_actions, config.networks.hidden, config.networks.activation,
-                   generator)
+                   generator, actor_inputs)
 
     def forward_t(self, obs: torch.Tensor, agents: torch.Tensor | None = None
                   ) -> tuple[torch.Tensor, torch.Tensor]:
@@ -137,8 +142,11 @@ class ActorCritic(nn.Module):
         n = self.num_agents
         rows = None if agents is None else torch.cat([agents, agents + n])
         mask = self.logit_mask if agents is None else self.logit_mask.index_select(0, agents)
-        out = self.nets.forward_t(obs.repeat(2, 1, 1), rows)
         k = obs.shape[0]
+        inputs = obs.repeat(2, 1, 1)
+        if self.actor_inputs < obs.shape[2]:  # the actors' copy: their own observation only
+            inputs[:k, :, self.actor_inputs:] = 0.0
+        out = self.nets.forward_t(inputs, rows)
         return _log_softmax_t(out[:k], mask), out[k:, 0, :]
 
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -207,6 +215,51 @@ class ActorCritic(nn.Module):
         actions = torch.minimum(actions, self.last_action)  # rounding: cdf[-1] may be < 1
         return actions, logp.gather(1, actions.unsqueeze(1)).squeeze(1)
 
+
+
+def joint_observations(obs: np.ndarray) -> np.ndarray:
+    """(..., A, q) local observations -> (..., A, A*q) MAPPO critic inputs: agent a's row is
+    its own observation, then the others' in agent order (so its first q entries are what its
+    actor sees)."""
+    agents = obs.shape[-2]
+    order = [[a, *(b for b in range(agents) if b != a)] for a in range(agents)]
+    return obs[..., order, :].reshape(*obs.shape[:-2], agents, agents * obs.shape[-1])
+
+
+def with_actors(state: dict, source: dict, agents: int) -> dict:
+    """``state`` (one run of ``agents`` agents) with its actors' parameters taken from
+    ``source``'s (a policy of the same networks): a run that starts from another method's
+    policy (config ``methods.{name}.init``) keeps its own freshly drawn critics."""
+    out = {k: v.clone() for k, v in state.items()}
+    for key, value in out.items():
+        if key.startswith("nets."):
+            value[:agents] = source[key][:agents]
+    return out
+
+
+def centralised_state(state: dict, agents: int, joint_size: int,
+                      generator: torch.Generator | None = None) -> dict:
+    """A MAPPO run's state dict (input ``joint_size`` = A*q) from a freshly initialised or
+    cloned decentralised one (input q): the actors' first layers padded with zero rows (their
+    own observation's weights kept), the critics' first layers drawn anew over the joint input
+    (orthogonal, gain sqrt 2, as ``BatchedMLP``)."""
+    out = dict(state)
+    w = state["nets.weights.0"]
+    wide = w.new_zeros((w.shape[0], joint_size, w.shape[2]))
+    wide[:agents, : w.shape[1]] = w[:agents]
+    for i in range(agents, w.shape[0]):
+        nn.init.orthogonal_(wide[i].T, gain=math.sqrt(2.0), generator=generator)
+    out["nets.weights.0"] = wide
+    return out
+
+
+def decentralised_state(state: dict, agents: int, obs_size: int) -> dict:
+    """The executable policy of a MAPPO state dict: every network's first layer cut to the
+    agent's own observation (exact for the actors, whose other weights are zero; the critics'
+    cut is no value function: the trained critics stay in the centralised state)."""
+    out = dict(state)
+    out["nets.weights.0"] = state["nets.weights.0"][:, :obs_size].contiguous()
+    return out
 
 
 def run_slices(leading: int, runs: int, run: int, agents: int) -> list[slice]:

@@ -22,12 +22,16 @@ def obs_size(config: Config) -> int:
 num_actions = action_counts  # the size of each agent's action table (the environment's)
 
 
-def build_policy(config: Config, runs: int = 1,
-                 generator: torch.Generator | None = None) -> ActorCritic:
+def build_policy(config: Config, runs: int = 1, generator: torch.Generator | None = None,
+                 centralised: bool = False) -> ActorCritic:
     """The actor-critics of ``runs`` stacked runs (every AUV of the formation each), freshly
-    initialised."""
-    return ActorCritic.from_config(config, obs_size(config), num_actions(config) * runs,
-                                    generator)
+    initialised; ``centralised``: MAPPO's, whose critics see every agent's observation
+    (``networks.joint_observations``; initialise them with ``networks.centralised_state``)."""
+    q = obs_size(config)
+    if centralised:
+        return ActorCritic.from_config(config, q * len(config.agents),
+                                        num_actions(config) * runs, generator, actor_inputs=q)
+    return ActorCritic.from_config(config, q, num_actions(config) * runs, generator)
 
 
 def policy_meta(config: Config) -> dict:

@@ -118,7 +118,7 @@ def update(model: ActorCritic, optimizer: StackedAdam, batch: Batch, settings: P
         min(settings.minibatch_size, m), settings.clip, settings.value_coef,
         settings.entropy_coef, settings.max_grad_norm, settings.normalize_advantages,
         optimizer.betas[0], optimizer.betas[1], optimizer.eps,
-        model.nets.activation_code, stats)
+        model.nets.activation_code, model.actor_inputs, stats)
     optimizer.advance(num_updates)
     counts = torch.tensor(num_updates, dtype=torch.float64).repeat_interleave(agents)
     return (torch.from_numpy(stats) / counts.unsqueeze(1)).float()  # 0/0 = NaN: no step

@@ -9,10 +9,11 @@ import pandas as pd
 
 from auvpaper.config import Config, ConfigError, MethodConfig, is_plugin
 from auvpaper.data.demos import load_demos
-from auvpaper.pipeline.study import demos_path, expert_of, run_seed, study_input
+from auvpaper.pipeline.study import demos_path, expert_of, run_dir, run_seed, study_input
 from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook
 from auvpaper.rl.methods import Trainee, run_plugin
+from auvpaper.rl.policy import load_policy
 from auvpaper.rl.train import RunSpec, train_group
 
 
@@ -25,10 +26,11 @@ def method_spec(config: Config, method: str) -> MethodConfig:
 
 
 def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str | Path],
-              demos_paths: list[str | Path | None] | None = None,
-              threads: int = 1) -> list[pd.DataFrame]:
+              demos_paths: list[str | Path | None] | None = None, threads: int = 1,
+              init_paths: list[str | Path] | None = None) -> list[pd.DataFrame]:
     """Train ``method`` with every seed of ``seeds`` (run j's outputs in ``out_dirs[j]``, its
-    demonstrations, for MAGAIL and BC, in ``demos_paths[j]``)."""
+    demonstrations, for MAGAIL and BC, in ``demos_paths[j]``; with ``methods.{method}.init``,
+    its actors start from the policy in ``init_paths[j]``)."""
     m = method_spec(config, method)
     demos_paths = demos_paths or [None] * len(seeds)
     if len(demos_paths) != len(seeds) or len(out_dirs) != len(seeds):
@@ -45,17 +47,24 @@ def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str 
                 for s, d, p in zip(seeds, out_dirs, demos_paths, strict=True)]
     runs = config.runs
     specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo],
-                     episodes=runs.episodes, checkpoint_every=runs.checkpoint_every)
+                     episodes=runs.episodes, checkpoint_every=runs.checkpoint_every,
+                     critic="centralised" if m.kind == "mappo" else "local")
              for s in seeds]
+    initial = None
+    if m.init is not None:
+        if init_paths is None or len(init_paths) != len(seeds):
+            raise ConfigError(f"method {method!r} starts from {m.init!r} (config key "
+                              f"methods.{method}.init): pass one policy per seed")
+        initial = [load_policy(config, p).state_dict() for p in init_paths]
     hook = None
     if m.kind == "magail":
         hook = MagailHook(config, [load_demos(p) for p in demos_paths], m.sampling,
                           list(seeds), config.training.num_envs)
-    return train_group(config, specs, out_dirs, threads=threads, hook=hook)
+    return train_group(config, specs, out_dirs, threads=threads, hook=hook, initial=initial)
 
 
 def train_outputs(config: Config, method: str, curves: list, demos: list,
-                  threads: int = 1) -> dict[int, pd.DataFrame]:
+                  threads: int = 1, inits: list | None = None) -> dict[int, pd.DataFrame]:
     """Train the runs of ``method`` whose curve.csv files a job writes (rules
     train_{method}_seeds*): each seed read from its run folder, its demonstrations its own
     expert replicate's file (``auvpaper.pipeline.study.expert_of``) found among the inputs
@@ -67,5 +76,10 @@ def train_outputs(config: Config, method: str, curves: list, demos: list,
     if selection:
         paths = [study_input(demos, demos_path(expert_of(s, config.experts.seeds), selection))
                  for s in seeds]
-    frames = run_group(config, method, seeds, out_dirs, paths, threads=threads)
+    init = method_spec(config, method).init
+    init_paths = None
+    if init:
+        init_paths = [study_input(inits or [], f"{run_dir(init, s)}/final.pt") for s in seeds]
+    frames = run_group(config, method, seeds, out_dirs, paths, threads=threads,
+                       init_paths=init_paths)
     return dict(zip(seeds, frames, strict=True))

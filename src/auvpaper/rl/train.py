@@ -39,7 +39,16 @@ from auvpaper.env.batch import FormationBatch
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import kernels, ppo
-from auvpaper.rl.networks import ActorCritic, resolve_device, run_state, stack_runs
+from auvpaper.rl.networks import (
+    ActorCritic,
+    centralised_state,
+    decentralised_state,
+    joint_observations,
+    resolve_device,
+    run_state,
+    stack_runs,
+    with_actors,
+)
 from auvpaper.rl.optim import StackedAdam
 from auvpaper.rl.policy import build_policy, policy_meta
 
@@ -67,6 +76,7 @@ class RunSpec:
     episodes: int
     checkpoint_every: int
     task: str = TRAINING_TASK
+    critic: str = "local"  # "centralised": MAPPO's critics on every agent's observation
 
 
 @dataclass
@@ -170,6 +180,20 @@ class _Group:
     start: float = 0.0  # perf_counter at the start of this call's training
 
     @property
+    def centralised(self) -> bool:
+        return self.runs[0].spec.critic == "centralised"
+
+    def inputs(self, obs: np.ndarray) -> np.ndarray:
+        """The networks' input for local observations (..., A, q): MAPPO's joint ones."""
+        return joint_observations(obs) if self.centralised else obs
+
+    def exported(self, state: dict) -> dict:
+        """A run's state as the policy evaluation loads (MAPPO's: decentralised)."""
+        if not self.centralised:
+            return state
+        return decentralised_state(state, self.env.num_agents, self.env.obs_size)
+
+    @property
     def budget(self) -> int:
         return self.runs[0].spec.episodes
 
@@ -214,8 +238,9 @@ def _check_group(specs: list[RunSpec], out_dirs: list) -> None:
         raise ValueError(f"{len(specs)} runs but {len(out_dirs)} output folders")
     first = specs[0]
     for s in specs[1:]:
-        if (s.run, s.ppo, s.episodes, s.checkpoint_every, s.task) != (
-                first.run, first.ppo, first.episodes, first.checkpoint_every, first.task):
+        if (s.run, s.ppo, s.episodes, s.checkpoint_every, s.task, s.critic) != (
+                first.run, first.ppo, first.episodes, first.checkpoint_every, first.task,
+                first.critic):
             raise ValueError(f"runs of one group must share method, PPO settings, budget and "
                              f"task: {s.run!r} seed {s.seed} differs from {first.run!r}")
     seeds = [s.seed for s in specs]
@@ -230,15 +255,17 @@ def train_group(
     threads: int = 1,
     hook: RewardHook | None = None,
     on_checkpoint: Callable[[RunSpec], None] | None = None,
+    initial: list[dict] | None = None,
 ) -> list[pd.DataFrame]:
     """Train K runs of one method at once; return their learning curves (also written to each
-    run's ``curve.csv``). ``on_checkpoint(spec)`` is called after each resume state is written
-    (the resume tests raise KeyboardInterrupt from it to cut a group short)."""
+    run's ``curve.csv``). ``initial[j]``: a policy state dict whose actors run j starts from
+    (its critics are its own fresh ones). ``on_checkpoint(spec)`` is called after each resume
+    state is written (the resume tests raise KeyboardInterrupt from it to cut a group short)."""
     _check_group(specs, out_dirs)
     torch.set_num_threads(threads)
     kernels.limit_blas_threads(threads)  # the compiled updates' BLAS, like torch's threads
     hook = hook or RewardHook()
-    group = _start(config, specs, out_dirs)
+    group = _start(config, specs, out_dirs, initial)
     for j, r in enumerate(group.runs):
         if r.paths["resume"].exists():
             _resume(group, j, hook)
@@ -266,9 +293,10 @@ def train_group(
     return [frames[j] for j in range(len(specs))]
 
 
-def _start(config: Config, specs: list[RunSpec], out_dirs: list[str | Path]) -> _Group:
-    """A group from scratch: each run's initial weights from its own generator, stacked; the
-    environments reset with the runs' seeds."""
+def _start(config: Config, specs: list[RunSpec], out_dirs: list[str | Path],
+           initial: list[dict] | None = None) -> _Group:
+    """A group from scratch: each run's initial weights from its own generator (its actors
+    from ``initial[j]`` if given), stacked; the environments reset with the runs' seeds."""
     tr = config.training
     device = resolve_device(tr.device)
     k_runs, n, a_n = len(specs), tr.num_envs, len(config.agents)
@@ -278,7 +306,13 @@ def _start(config: Config, specs: list[RunSpec], out_dirs: list[str | Path]) -> 
         r.out_dir.mkdir(parents=True, exist_ok=True)
     env = FormationBatch(k_runs * n, task=specs[0].task, config=config)
     singles = [build_policy(config, generator=r.generator).state_dict() for r in runs]
-    model = build_policy(config, runs=k_runs)
+    if initial is not None:
+        singles = [with_actors(s, init, a_n) for s, init in zip(singles, initial, strict=True)]
+    centralised = specs[0].critic == "centralised"
+    if centralised:
+        singles = [centralised_state(s, a_n, a_n * env.obs_size, r.generator)
+                   for s, r in zip(singles, runs, strict=True)]
+    model = build_policy(config, runs=k_runs, centralised=centralised)
     model.load_state_dict(stack_runs(singles))
     model.to(device)
     optimizer = ppo.make_optimizer(model, specs[0].ppo, runs=k_runs)
@@ -327,7 +361,7 @@ def _rollout(group: _Group) -> list[int]:
     for t in range(buf.steps):
         uniform = torch.cat([torch.rand(a_n, n, generator=r.generator) if r.training else idle
                              for r in runs])  # (K*A, N)
-        obs_t = torch.as_tensor(g.obs_now, dtype=torch.float32).reshape(
+        obs_t = torch.as_tensor(g.inputs(g.obs_now), dtype=torch.float32).reshape(
             k_runs, n, a_n, -1).transpose(1, 2).reshape(k_runs * a_n, n, -1)
         actions, logp = g.model.sample(obs_t.to(g.device), uniform.to(g.device))
         actions_np = actions.cpu().numpy().reshape(k_runs, a_n, n).transpose(1, 0, 2)
@@ -366,8 +400,9 @@ def _advantages(group: _Group, finished: list[int], hook: RewardHook) -> ppo.Bat
     g, buf, k_runs, a_n = group, group.buffers, len(group.runs), group.env.num_agents
     steps, n, settings = buf.steps, g.num_envs, g.settings
     flat = g.stacked(buf.obs)
+    inputs = g.stacked(g.inputs(buf.obs)) if g.centralised else flat
     with torch.no_grad():
-        values = g.model.value(flat).cpu().numpy()  # (K*A, T*N)
+        values = g.model.value(inputs).cpu().numpy()  # (K*A, T*N)
         next_values = _next_values(g, values)
     values = values.reshape(k_runs, a_n, steps, n)
     next_values = next_values.reshape(k_runs, a_n, steps, n)
@@ -382,7 +417,7 @@ def _advantages(group: _Group, finished: list[int], hook: RewardHook) -> ppo.Bat
                   next_values.transpose(per_t), *ends, settings.gamma,
                   settings.gae_lambda).transpose(1, 2, 0, 3)  # (K, A, T, N)
     return ppo.Batch(
-        obs=flat,
+        obs=inputs,
         actions=acts,
         logp=g.stacked(buf.logp),
         advantages=torch.as_tensor(adv.reshape(k_runs * a_n, -1), dtype=torch.float32,
@@ -407,7 +442,7 @@ def _next_values(group: _Group, values: np.ndarray) -> np.ndarray:
         fresh[-1] = True
         at = np.flatnonzero(fresh)  # positions t * N + i
         t, i = np.divmod(at, n)
-        obs = torch.as_tensor(buf.next_obs[t, j * n + i]).transpose(0, 1)  # (A, P, obs)
+        obs = torch.as_tensor(g.inputs(buf.next_obs[t, j * n + i])).transpose(0, 1)  # (A, P, .)
         rows = slice(j * a_n, (j + 1) * a_n)
         nxt[rows, at] = g.model.value(obs.contiguous().to(g.device), rows).cpu().numpy()
     return nxt
@@ -446,7 +481,7 @@ def _checkpoint(group: _Group, j: int, hook: RewardHook, wall: float) -> None:
     r, rows = group.runs[j], group.rows(j)
     model_j = run_state(group.model.state_dict(), len(group.runs), j)
     r.snapshots.append({"episode": len(r.curve), "env_steps": r.env_steps,
-                        "model": {k: v.cpu() for k, v in model_j.items()}})
+                        "model": {k: v.cpu() for k, v in group.exported(model_j).items()}})
     ckpt.save(r.paths["resume"], {
         "run": r.spec.run, "seed": r.spec.seed, "model": model_j,
         "optimizer": group.optimizer.run_state(j), "generator": r.generator.get_state(),
@@ -485,11 +520,15 @@ def _finish(group: _Group, j: int, wall: float) -> pd.DataFrame:
             "episodes": len(frame), "env_steps": r.env_steps, "wall_s": wall,
             "package_version": __version__, "config_sha256": config.sha256(),
             "policy": policy_meta(config)}
-    final_state = {k: v.cpu() for k, v in final_state.items()}
+    trained = {k: v.cpu() for k, v in final_state.items()}
+    final_state = group.exported(trained)
+    if group.centralised:  # the trained critics, which the executable policy lacks
+        meta["critic"] = "centralised: the trained model under key 'centralised'"
     snapshots = r.snapshots + [{"episode": len(frame), "env_steps": r.env_steps,
                                 "model": final_state}]
     ckpt.save(r.paths["snapshots"], {"meta": meta, "snapshots": snapshots})
-    ckpt.save(r.paths["final"], {"meta": meta, "model": final_state})
+    ckpt.save(r.paths["final"], {"meta": meta, "model": final_state,
+                                 **({"centralised": trained} if group.centralised else {})})
     write_csv(pd.DataFrame(r.diagnostics, columns=DIAGNOSTIC_COLUMNS), r.paths["diagnostics"])
     write_csv(frame, r.paths["curve"])
     return frame
