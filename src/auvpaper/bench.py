@@ -185,17 +185,19 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     from auvpaper.rl import ppo
     from auvpaper.rl.magail import MagailHook
     from auvpaper.rl.policy import obs_size
-    from auvpaper.rl.train import RunSpec, train_group
+    from auvpaper.rl.train import RunSpec, critic_of, train_group
 
     m = config.methods[method]
-    if m.kind not in ("ippo", "magail"):
-        raise ValueError(f"bench train times IPPO and MAGAIL methods; {method!r} is {m.kind}")
+    if m.kind not in ("ippo", "mappo", "magail"):
+        raise ValueError(f"bench train times IPPO, MAPPO and MAGAIL methods; {method!r} is "
+                         f"{m.kind}")
     _warm_up(FormationBatch(1, config=config))
     if episodes > 2:  # the learner's kernels (ppo_update, discriminator_update), untimed
         bench_train(config, 1, method, episodes=2, threads=threads)
     run_seeds = list(range(1, seeds + 1))
     specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo], episodes=episodes,
-                     checkpoint_every=episodes + 1) for s in run_seeds]
+                     checkpoint_every=episodes + 1,
+                     critic=critic_of(m.kind)) for s in run_seeds]
     hook = None
     if m.kind == "magail":
         demos = _bench_demos(config)
@@ -260,8 +262,9 @@ def late_returns(curve: pd.DataFrame, agents: tuple[str, ...],
 
 
 def bench_benchmarl(config_path: str | None, frames: int, path: str = "batched",
-                    task: str = "original", seed: int = 0) -> dict:
-    """BenchMARL's default IPPO (its default experiment and MLP settings, evaluation off) on the
+                    task: str = "original", seed: int = 0, algorithm: str = "ippo") -> dict:
+    """BenchMARL's default IPPO or MAPPO (``algorithm``; its default experiment and MLP settings,
+    evaluation off) on the
     formation task for ``frames`` env steps, one thread, through the batched TorchRL environment
     (``path="batched"``) or TorchRL's PettingZooWrapper over the PettingZoo view
     (``"pettingzoo"``, minimal infos); env-steps/s with and without the updates, and the last
@@ -269,7 +272,7 @@ def bench_benchmarl(config_path: str | None, frames: int, path: str = "batched",
     import tempfile
 
     import torch
-    from benchmarl.algorithms import IppoConfig
+    from benchmarl.algorithms import IppoConfig, MappoConfig
     from benchmarl.experiment import Experiment, ExperimentConfig
     from benchmarl.models.mlp import MlpConfig
 
@@ -290,7 +293,9 @@ def bench_benchmarl(config_path: str | None, frames: int, path: str = "batched",
         experiment_config.save_folder = tmp
         experiment_config.checkpoint_at_end = False
         experiment_config.create_json = False
-        experiment = Experiment(task=benchmarl_task, algorithm_config=IppoConfig.get_from_yaml(),
+        algorithms = {"ippo": IppoConfig, "mappo": MappoConfig}
+        experiment = Experiment(task=benchmarl_task,
+                                algorithm_config=algorithms[algorithm].get_from_yaml(),
                                 model_config=MlpConfig.get_from_yaml(),
                                 critic_model_config=MlpConfig.get_from_yaml(), seed=seed,
                                 config=experiment_config)

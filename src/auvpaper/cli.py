@@ -113,19 +113,24 @@ def _cmd_bench_benchmarl(args: argparse.Namespace) -> int:
         return 2
     from auvpaper.bench import LATE_WINDOW, bench_benchmarl, bench_train
 
+    algorithm = args.algorithm
     cfg = load_config(args.config)
-    ours = bench_train(cfg, seeds=1, method="ippo", episodes=args.episodes)
+    if algorithm not in cfg.methods:  # mappo: the one of methods/more_methods.yaml
+        cfg = load_config(args.config, overrides={"methods": {
+            algorithm: {"kind": algorithm, "ppo": "paper"}}})
+    ours = bench_train(cfg, seeds=1, method=algorithm, episodes=args.episodes)
     frames = args.frames or int(-(-ours["env_steps_per_run"] // LATE_WINDOW) * LATE_WINDOW)
-    rows = [{"path": "auvpaper trainer (ippo)", "frames": ours["env_steps_per_run"],
+    rows = [{"path": f"auvpaper trainer ({algorithm})", "frames": ours["env_steps_per_run"],
              "env_steps_per_s": ours["env_steps_per_s"], "collection_env_steps_per_s": None,
              "late_return_leader": ours["late_return_leader"],
              "late_return_follower": ours["late_return_follower"]}]
-    rows += [bench_benchmarl(args.config, frames, path=p) for p in args.paths]
+    rows += [bench_benchmarl(args.config, frames, path=p, algorithm=algorithm)
+             for p in args.paths]
     if args.json:
         print(json.dumps(rows))
         return 0
-    print(f"IPPO, one seed, one thread; return = mean episode return of the last {LATE_WINDOW} "
-          "env steps")
+    print(f"{algorithm.upper()}, one seed, one thread; return = mean episode return of the last "
+          f"{LATE_WINDOW} env steps")
     print(f"{'path':<26} {'env steps':>10} {'steps/s':>9} {'collect/s':>10} "
           f"{'return leader':>14} {'return follower':>16}")
     for r in rows:
@@ -237,6 +242,8 @@ def build_parser() -> argparse.ArgumentParser:
     bml.add_argument("--frames", type=int, help="BenchMARL's env steps instead")
     bml.add_argument("--paths", nargs="+", default=["batched", "pettingzoo"],
                      choices=["batched", "pettingzoo"])
+    bml.add_argument("--algorithm", default="ippo", choices=["ippo", "mappo"],
+                     help="ours and BenchMARL's IPPO, or both MAPPOs (centralised critics)")
     _config_and_json(bml, "print JSON")
     bml.set_defaults(func=_cmd_bench_benchmarl)
 

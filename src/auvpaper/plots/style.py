@@ -27,6 +27,8 @@ METHOD_STYLES = {
     "ippo": ("IPPO", "#ff7f0e"),
     "ippo_tuned": ("IPPO, experts' PPO settings", "#8c564b"),
     "bc": ("BC", "#7f7f7f"),
+    "mappo": ("MAPPO", "#bcbd22"),  # beyond the paper's methods (methods/more_methods.yaml)
+    "magail_bc_init": ("MAGAIL, optimal demos, from BC", "#17becf"),
     "expert": ("expert", EXPERT_COLOUR),
 }
 _SPARE_COLOURS = ("#17becf", "#bcbd22", "#e377c2", "#393b79", "#637939")

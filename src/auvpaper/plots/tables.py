@@ -255,18 +255,18 @@ def write_methods_table(table: pd.DataFrame, new: list[str], agents: tuple[str, 
     """The table as CSV and Markdown; the methods in ``new`` (beyond the paper's) marked."""
     write_text(csv_path, table.to_csv(index=False, float_format="%.4g"))
 
-    def cell(r: dict, key: str, scale: float, unit: str) -> str:
+    def cell(r: dict, key: str, scale: float, digits: int) -> str:
         low, high = r[f"{key}_low"], r[f"{key}_high"]
-        ci = "" if pd.isna(low) else f" ({scale * low:.2f}-{scale * high:.2f})"
-        return f"{scale * r[key]:.2f}{ci}{unit}"
+        ci = "" if pd.isna(low) else f" ({scale * low:.{digits}f}-{scale * high:.{digits}f})"
+        return f"{scale * r[key]:.{digits}f}{ci}"
 
     head = ([f"normalised return, {a}" for a in agents]
-            + [f"success, {t}" for t in tasks] + ["seeds"])
+            + [f"success %, {t}" for t in tasks] + ["seeds"])
     lines = ["| method | " + " | ".join(head) + " |", "|---|" + "---:|" * len(head)]
     for r in table.to_dict("records"):
         name = method_label(r["method"]) + (" (beyond the paper)" if r["method"] in new else "")
-        cells = ([cell(r, f"normalised_{a}", 1.0, "") for a in agents]
-                 + [cell(r, f"success_{t}", 100.0, " %") for t in tasks] + [str(r["seeds"])])
+        cells = ([cell(r, f"normalised_{a}", 1.0, 2) for a in agents]
+                 + [cell(r, f"success_{t}", 100.0, 1) for t in tasks] + [str(r["seeds"])])
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     lines += ["", "Means over seeds with 95 % percentile-bootstrap intervals (over the expert "
               "replicates and then their seeds for a method that learns from an expert, over "

@@ -14,7 +14,7 @@ from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook
 from auvpaper.rl.methods import Trainee, run_plugin
 from auvpaper.rl.policy import load_policy
-from auvpaper.rl.train import RunSpec, train_group
+from auvpaper.rl.train import RunSpec, critic_of, train_group
 
 
 def method_spec(config: Config, method: str) -> MethodConfig:
@@ -48,7 +48,7 @@ def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str 
     runs = config.runs
     specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo],
                      episodes=runs.episodes, checkpoint_every=runs.checkpoint_every,
-                     critic="centralised" if m.kind == "mappo" else "local")
+                     critic=critic_of(m.kind))
              for s in seeds]
     initial = None
     if m.init is not None:
