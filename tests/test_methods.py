@@ -90,4 +90,4 @@ def test_a_bad_plug_in_is_an_error_naming_the_key(config, plugin_file, kind, mes
 
 def test_a_kind_that_is_neither_built_in_nor_a_plug_in_is_refused_by_the_schema(config):
     with pytest.raises(ConfigError, match="methods.mine.kind"):
-        plugin_config(config, "mappo")
+        plugin_config(config, "sac")
