@@ -154,3 +154,17 @@ def test_the_methods_target_trains_only_the_new_methods_beside_the_nominal_runs(
     block = log[log.index("rule more_methods_train_magail_bc_init"):]
     inputs = block[: block.index("\n    output:")]
     assert "results/runs/bc/seed1/final.pt" in inputs and "results/methods/" not in inputs
+
+
+def test_mappo_trains_a_column_of_two_followers(tmp_path):
+    """With n followers every critic sees all n + 1 observations; the policy loads as the
+    column's."""
+    from auvpaper.config import with_followers
+
+    config = with_followers(load_config(overrides=SMALL), 2)
+    spec = RunSpec(run="mappo", seed=1, ppo=config.ppo["paper"], episodes=12,
+                   checkpoint_every=6, critic="centralised")
+    train_group(config, [spec], [tmp_path / "run"])
+    data = ckpt.load(tmp_path / "run" / "final.pt", required=("centralised",))
+    assert data["centralised"]["nets.weights.0"].shape[1] == 3 * obs_size(config)
+    assert load_policy(config, tmp_path / "run" / "final.pt").num_agents == 3
