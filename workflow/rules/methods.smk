@@ -38,4 +38,3 @@ if config.get("more_methods"):
         input:
             rules.methods_table.output,
             f"{METHODS_PREFIX}/figures/scores.png",
-            f"{METHODS_PREFIX}/figures/fig08.png",
