@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import AGENTS, Config
+from auvpaper.config import AGENTS, PPO_KINDS, Config
 from auvpaper.env.batch import FormationBatch
 
 
@@ -188,7 +188,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     from auvpaper.rl.train import RunSpec, critic_of, train_group
 
     m = config.methods[method]
-    if m.kind not in ("ippo", "mappo", "magail"):
+    if m.kind not in PPO_KINDS:
         raise ValueError(f"bench train times IPPO, MAPPO and MAGAIL methods; {method!r} is "
                          f"{m.kind}")
     _warm_up(FormationBatch(1, config=config))

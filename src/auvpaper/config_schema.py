@@ -18,7 +18,7 @@ from typing import Any
 import jsonschema
 import yaml
 
-from auvpaper.config_sections import ROLE_KINDS, ConfigError
+from auvpaper.config_sections import PPO_KINDS, ROLE_KINDS, ConfigError
 
 
 def resource_path(name: str) -> Path:
@@ -177,9 +177,9 @@ def check_world(d: dict[str, Any], source: str) -> None:
             fail(f"methods.{name}.ppo", method["ppo"], known("ppo"))
         init = method.get("init")
         if init is not None:
-            if kind not in ("ippo", "mappo", "magail"):
+            if kind not in PPO_KINDS:
                 fail(f"methods.{name}.init", init, f"a {kind} method cannot start from another "
-                     "method's policy (ippo, mappo and magail can)")
+                     f"method's policy ({', '.join(PPO_KINDS)} can)")
             if init == name or init not in d["methods"]:
                 fail(f"methods.{name}.init", init, "not another key of methods")
             if d["methods"][init].get("init") is not None:

@@ -43,6 +43,7 @@ from auvpaper.env import render as drawing
 from auvpaper.env.pettingzoo_env import agent_tracking_error
 
 INFO_KEYS = ("success", "reason", "tracking_error", "clearance", "agent_reason")
+DONE_KEYS = ("done", "terminated", "truncated")  # shared by the agents, at the root
 
 
 class FormationTorchEnv(EnvBase):
@@ -71,7 +72,6 @@ class FormationTorchEnv(EnvBase):
         # agent indices of each group, in the (N, A, ...) arrays of StepOutput
         self._members = {g: [self.agents.index(a) for a in m] for g, m in self.group_map.items()}
         self._picks = {g: _index(m) for g, m in self._members.items()}  # views where adjacent
-        self._done_keys = ("done", "terminated", "truncated")
         self.max_steps = self.config.world.time_limit_steps
         self._pending_seed: int | None = None
         self._started = False  # the batch has had its first reset(seed)
@@ -175,7 +175,7 @@ class FormationTorchEnv(EnvBase):
         self.__dict__["_last"] = out
         # whole entries where the reset's output holds every env's value (the other envs'
         # observations are those of the step; none of them is done), masked writes elsewhere
-        whole = {key: torch.zeros_like(tensordict.get(key)) for key in self._done_keys}
+        whole = {key: torch.zeros_like(tensordict.get(key)) for key in DONE_KEYS}
         obs = torch.from_numpy(out.obs_norm.astype(np.float32))
         info = self._info(out) if self.infos else None
         masked = {}

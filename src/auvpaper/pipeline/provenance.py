@@ -119,14 +119,19 @@ def package_modules(script: str | Path, root: Path = PACKAGE_DIR) -> list[Path]:
     """Every package source file that running ``script`` executes, sorted. The package's
     import graph is built once per state of its files (a workflow asks for ~50 scripts'
     digests, ~470 times: walking the imports each time took 18 s of a 30 s dry run)."""
-    graph = _import_graph(root, _tree_state(root))
+    return _reachable(Path(script), root, _tree_state(root))
+
+
+def _reachable(script: Path, root: Path, state: tuple) -> list[Path]:
+    """``package_modules`` for the tree ``state`` (every file reached lies under ``root``)."""
+    graph = _import_graph(root, state)
     seen: set[Path] = set()
-    todo = list(_imported_files(Path(script), root))
+    todo = list(_imported_files(script, root))
     while todo:
         path = todo.pop()
         if path not in seen:
             seen.add(path)
-            todo.extend(graph[path] if path in graph else _imported_files(path, root))
+            todo.extend(graph.get(path, ()))
     return sorted(seen)
 
 
@@ -166,7 +171,7 @@ def code_digest(script: str | Path, root: Path = PACKAGE_DIR) -> str:
 def _code_digest(script: Path, script_state: tuple, root: Path, state: tuple) -> str:
     """``code_digest`` for one state of the script and the package's files."""
     h = hashlib.sha256()
-    for path in [script, *package_modules(script, root)]:
+    for path in [script, *_reachable(script, root, state)]:
         name = path.name if path == script else str(path.relative_to(root))
         h.update(f"{name}\0{_module(path, root)[1]}\n".encode())
     return h.hexdigest()[:16]

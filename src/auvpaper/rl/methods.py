@@ -1,9 +1,10 @@
 """Method kinds: the built-in trainers and plug-ins, and the run-folder contract every trainer
 writes (docs/methods.md).
 
-A method's ``kind`` (config ``methods.{name}.kind``) is ``ippo``, ``magail`` or ``bc``, or a
-plug-in: ``package.module:function`` (importable) or ``path/to/file.py:function`` (relative to
-the working directory, the pipeline's root). A plug-in trainer is called as
+A method's ``kind`` (config ``methods.{name}.kind``) is a built-in (``BUILTIN_KINDS``: ``ippo``,
+``mappo``, ``magail``, ``bc``) or a plug-in: ``package.module:function`` (importable) or
+``path/to/file.py:function`` (relative to the working directory, the pipeline's root). A plug-in
+trainer is called as
 
     trainer(Trainee) -> list[pandas.DataFrame]      # one learning curve per seed
 
