@@ -1,5 +1,7 @@
 """Rule calibration: steady speeds and turning circles -> CSV table and figure."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.calibration import plot_calibration
 from auvpaper.sim.calibration import calibrate, write_table

@@ -8,6 +8,8 @@ replicates' spread, shown in the markdown). Config: ``roles``, ``methods``, ``cl
 Outputs: ``csv`` (one row per claim), ``md``, ``parts`` (one row per claim part and subset).
 """
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.eval.claims import CLAIMS

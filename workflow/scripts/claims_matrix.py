@@ -5,6 +5,8 @@ verdict's robustness (results/variants/claims.csv).
 Inputs: ``claims``, ``parts``, ``table3``: one file per study, nominal first (params.studies
 order). Params: ``studies`` (names), ``reasons`` (why each study exists)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.eval.matrix import claims_with_robustness, verdict_matrix

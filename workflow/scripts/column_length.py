@@ -2,6 +2,8 @@
 ``auvpaper.pipeline.study.run_dir``) in a column of wildcard n followers, the follower network
 copied to every position (``auvpaper.eval.columns``)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import torch
 
 from auvpaper.eval.columns import evaluate_column

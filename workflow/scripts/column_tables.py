@@ -1,6 +1,8 @@
 """Rule column_tables: per method, column length, position and task the mean over seeds with
 its bootstrap CI, and the tracking error's slope down the column (``auvpaper.eval.columns``)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.eval.columns import write_tables

@@ -1,5 +1,7 @@
 """Rule delay_sweep: MAGAIL-optimal final policies with delayed leader positions."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import torch
 
 from auvpaper.eval.delay import TABLES, delay_sweep

@@ -3,6 +3,8 @@ the CPU the draws ran on (results/draws/table.csv and .md).
 
 Inputs: ``table3``, ``claims``, ``parts``: one file per draw, nominal first (params.draws)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.eval.draws import compare_draws

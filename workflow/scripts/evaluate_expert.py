@@ -1,6 +1,8 @@
 """Rule evaluate_expert: the optimal expert (each agent's selected snapshot) on every evaluation
 task."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import torch
 
 from auvpaper.eval.evaluate import evaluate

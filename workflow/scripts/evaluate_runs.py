@@ -7,6 +7,8 @@ seeds changes no param); input.finals: the final.pt of every seed of the method,
 reads its own. A run's outputs are the same as when it is evaluated alone (rollout seeds come
 from evaluation.seed, not from the process)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import torch
 
 from auvpaper.eval.evaluate import evaluate, group_runs

@@ -1,6 +1,8 @@
 """Rule evaluation_summary: every metrics table in one (results/eval/summary.csv), with the
 expert replicate each run learnt from (``auvpaper.eval.evaluate.write_evaluation_summary``)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from auvpaper.eval.evaluate import write_evaluation_summary
 from auvpaper.pipeline.reads import job_config
 

@@ -3,6 +3,8 @@
 Inputs: ``selections`` (every replicate's selection.csv) and ``metrics`` (its evaluation
 metrics.csv), both in experts.seeds order."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from auvpaper.eval.experts import write_expert_table
 from auvpaper.pipeline.reads import job_config
 

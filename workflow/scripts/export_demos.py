@@ -1,5 +1,7 @@
 """Rule export_demos: roll out one selection and write its demonstrations to HDF5."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import torch
 
 from auvpaper.pipeline.reads import job_config

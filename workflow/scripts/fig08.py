@@ -5,6 +5,8 @@ seed), ``selections`` (every expert replicate's selection.csv). Config: ``roles`
 ``claims.bootstrap``.
 """
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.pipeline.reads import job_config

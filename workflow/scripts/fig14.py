@@ -5,6 +5,8 @@ Inputs: ``example``, ``steps``, ``episodes`` (results/delay/*.csv). Config:
 slopes' interval, as the claims compute it).
 """
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.pipeline.reads import job_config

@@ -1,6 +1,8 @@
 """Rule fig_columns: success against column length and the error per position; the longest
 column's trajectories in the continuous and dense-closure tasks, for the compared methods."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.pipeline.reads import job_config

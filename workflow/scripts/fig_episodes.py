@@ -7,6 +7,8 @@ traces, same order). Config: ``evaluation.tasks``, ``roles``; the environment se
 obstacles drawn in Fig 10 and 12).
 """
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from auvpaper.pipeline.reads import job_config
 from auvpaper.plots.episodes import episode_trace, plot_time_series, plot_trajectories
 

@@ -1,6 +1,8 @@
 """Rule fig_layouts: success against difficulty, a panel per family; example layouts with the
 trajectories of MAGAIL-optimal and IPPO (``auvpaper.plots.layouts``)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from pathlib import Path
 
 import pandas as pd

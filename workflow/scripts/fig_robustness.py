@@ -1,5 +1,7 @@
 """Rule fig_robustness: a panel per sweep, success rate against the value per method."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from pathlib import Path
 
 import pandas as pd

@@ -3,6 +3,8 @@ length (the one-follower policies copied down the column), per method: success a
 position's tracking error, trained - zero-shot with bootstrap CIs (``auvpaper.eval.columns``;
 each side grouped by its own study's expert replicates: params.configs, each formation's)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.config import from_dict

@@ -2,6 +2,8 @@
 ``auvpaper.pipeline.study.run_dir``, which names its method and seed) on every generated layout of
 the wildcard family (``auvpaper.eval.layouts``)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import torch
 
 from auvpaper.eval.layouts import evaluate_family

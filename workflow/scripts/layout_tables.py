@@ -2,6 +2,8 @@
 leader's routes past the ring of each family with one, which method degrades less, and the
 answer for the dense-closure family (``auvpaper.eval.layouts``)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from pathlib import Path
 
 import pandas as pd

@@ -4,6 +4,8 @@ under one hypothesis level (wildcard level, else the nominal one; ``auvpaper.eva
 at a budget level, each run's snapshot at that share of its training (input.policies: its
 snapshots.pt)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import torch
 
 from auvpaper.eval.mechanism import level_budget, run_levels

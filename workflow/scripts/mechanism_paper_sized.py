@@ -3,6 +3,8 @@ and MAGAIL-optimal in the dense closure (input.rows: the nominal level's rows an
 seeds'), the experts' own success (input.evaluation), and the paper-sized studies drawn from
 them (``auvpaper.eval.paper_sized``), with the per-seed figure."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from pathlib import Path
 
 import pandas as pd

@@ -4,6 +4,8 @@ method's per-level means (``auvpaper.eval.mechanism``), the figure, and the clai
 nominal study and of each retrained level's study side by side (params.studies, nominal first;
 ``auvpaper.eval.matrix``)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from pathlib import Path
 
 import pandas as pd

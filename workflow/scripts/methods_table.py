@@ -5,6 +5,8 @@ Params: ``methods`` (the study's, in order), ``new`` (those beyond the paper's).
 ``evaluation.tasks``, ``claims.bootstrap``, ``formation``.
 """
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.eval.methods_table import methods_table

@@ -2,6 +2,8 @@
 the summary (per method and sweep: nominal, mean and worst case) and which method degrades less
 per sweep (MAGAIL against the IPPO baselines), from the world tables."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from pathlib import Path
 
 import pandas as pd

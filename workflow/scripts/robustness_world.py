@@ -2,6 +2,8 @@
 ``auvpaper.pipeline.study.run_dir``, which names its method and seed) in one world of the robustness
 sweeps (wildcard world: nominal, or a sweep's other values)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import torch
 
 from auvpaper.eval.robustness import run_world

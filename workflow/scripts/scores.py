@@ -4,6 +4,8 @@ Input: ``training`` (results/summary/training.csv). Config: ``roles``, ``methods
 (``statistic`` and ``bootstrap``).
 """
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.pipeline.reads import job_config

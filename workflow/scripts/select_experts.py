@@ -1,5 +1,7 @@
 """Rule select_experts: measure the snapshots, choose optimal and sub-optimal experts."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import torch
 
 from auvpaper.pipeline.reads import job_config

@@ -4,6 +4,8 @@ Input: ``evaluation`` (results/eval/summary.csv). Config: ``evaluation.tasks``, 
 ``claims.bootstrap``.
 """
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.config import is_plugin

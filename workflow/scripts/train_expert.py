@@ -2,6 +2,8 @@
 replicates, trained together; replicate k's outputs in results/experts/e{k}/train/ (the seed is
 read from that folder, output.curves)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from pathlib import Path
 
 from auvpaper.pipeline.reads import job_config

@@ -6,6 +6,8 @@ folder, so regrouping the seeds changes no param); input.demos: the demonstratio
 the method's seeds (none for IPPO), among which each seed finds its expert replicate's
 (``auvpaper.rl.runs.train_outputs``)."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.runs import train_outputs
 

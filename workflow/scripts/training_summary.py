@@ -4,6 +4,8 @@ Inputs: ``curves`` (curve.csv of every run, each in its run folder), ``selection
 (selection.csv of every expert replicate, in experts.seeds order); the package's
 ``auvpaper.eval.summary.write_training_summary`` says how runs are normalised."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 from auvpaper.eval.summary import write_training_summary
 from auvpaper.pipeline.reads import job_config
 

@@ -1,5 +1,7 @@
 """Rule vehicle_models: the planar and 6-DOF models in the same manoeuvres -> table, figure."""
 
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
+
 import pandas as pd
 
 from auvpaper.io import write_csv

@@ -273,10 +273,14 @@ def undeclared(paths: dict[str, str] | set[str], declared_paths: list[str]) -> l
 
 @contextlib.contextmanager
 def job_config(snakemake: Any) -> Iterator[Config]:
-    """A workflow script's job: its output sent to its log, its typed config; with
+    """A workflow script's job: the garbage collector back on (``auvpaper.pipeline.start``),
+    its output sent to its log, its typed config; with
     ``AUVPAPER_CHECK_READS=1``, the config records what the job reads and the job fails at the
     end on any path its rule's ``reads`` param does not declare."""
     log = snakemake.log[0] if len(snakemake.log) else None
+    start = sys.modules.get("auvpaper.pipeline.start")  # the script's first import
+    if start is not None:
+        start.resume_collection()
     with redirect_output(log):
         config = from_dict(snakemake.config, source="snakemake config")
         if os.environ.get(CHECK_ENV) != "1":
