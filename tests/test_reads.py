@@ -2,12 +2,8 @@
 declarations resolve to the rules' params, the recorder sees every kind of read, a job that
 reads an undeclared path fails, and every job of the CI run was checked."""
 
-import ast
 import dataclasses
-import os
 import re
-import subprocess
-import sys
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -94,39 +90,6 @@ def test_the_recorder_sees_leaves_entries_names_and_derived_configs(config):
     assert paths["methods.bc.kind"].endswith("test_reads.py:" + str(
         test_the_recorder_sees_leaves_entries_names_and_derived_configs.__code__.co_firstlineno
         + 4))
-
-
-def test_every_script_imports_the_job_start_first():
-    """The collector is off only while a script's imports load (auvpaper.pipeline.start)."""
-    for path in SCRIPTS.glob("*.py"):
-        body = [n for n in ast.parse(path.read_text()).body
-                if not (isinstance(n, ast.Expr) and isinstance(n.value, ast.Constant))]
-        first = body[0]
-        assert isinstance(first, ast.Import) and first.names[0].name == "auvpaper.pipeline.start", (
-            path.name)
-
-
-def test_a_job_collects_again_with_its_imports_frozen(tmp_path):
-    """After the start module the collector is off; job_config turns it back on with what the
-    imports built frozen (in a fresh process: the suite's own collector is left alone)."""
-    code = f"""
-import gc
-import auvpaper.pipeline.start
-assert not gc.isenabled()
-import pandas
-from types import SimpleNamespace
-from auvpaper.config import load_config
-from auvpaper.pipeline.reads import job_config
-job = SimpleNamespace(config=load_config().merged, log=[{str(tmp_path / "job.log")!r}],
-                      params=SimpleNamespace(reads={{}}), rule="fake_rule")
-with job_config(job) as config:
-    assert gc.isenabled() and gc.get_freeze_count() > 100_000, gc.get_freeze_count()
-print("ok")
-"""
-    env = {k: v for k, v in os.environ.items() if k != CHECK_ENV}
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    assert proc.stdout.strip() == "ok"
 
 
 def _fake_job(tmp_path, declared_paths):

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -38,9 +39,10 @@ from auvpaper.eval.worlds import (
 )
 from auvpaper.io import write_csv
 from auvpaper.pipeline.study import run_replicates
-from auvpaper.rl.networks import ActorCritic
-from auvpaper.rl.policy import column_policy
-from auvpaper.rl.rollout import Episode
+
+if TYPE_CHECKING:  # the rollout code (torch, numba) loads only where episodes are played
+    from auvpaper.rl.networks import ActorCritic
+    from auvpaper.rl.rollout import Episode
 
 METRICS = ("success_rate", "collision_rate", "failure_rate", "mean_tracking_error",
            "mean_distance_error")
@@ -64,6 +66,8 @@ def evaluate_column(config: Config, followers: int,
     """One row per run (method, seed), task and follower position of a column of
     ``followers``; with ``examples``, episode 0 of each method's first seed on the
     ``EXAMPLE_TASKS`` is written there (HDF5, the demonstration layout, one file)."""
+    from auvpaper.rl.policy import column_policy
+
     c, ev = config.columns, config.evaluation
     world = with_followers(config, followers, "config key columns.followers")
     target = world.rewards.follower.distance_target

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -18,8 +19,10 @@ from auvpaper.config import AGENTS, Config
 from auvpaper.data.demos import write_demos
 from auvpaper.io import write_csv
 from auvpaper.pipeline.study import run_expert, run_seed
-from auvpaper.rl.networks import ActorCritic
-from auvpaper.rl.rollout import Episode, rollout
+
+if TYPE_CHECKING:  # the rollout code (torch, numba) loads only where episodes are played
+    from auvpaper.rl.networks import ActorCritic
+    from auvpaper.rl.rollout import Episode
 
 PER_AGENT = ("return_{agent}", "path_length_{agent}", "min_obstacle_distance_{agent}")
 PER_FOLLOWER = ("mean_{agent}_distance_error",)
@@ -102,6 +105,8 @@ def evaluate(config: Config, model: ActorCritic, method: str, seed: int | None,
              metadata: dict | None = None) -> pd.DataFrame:
     """Roll out ``model`` on every task of ``traces`` (task -> HDF5 path); write the traces and
     one metrics row per task."""
+    from auvpaper.rl.rollout import rollout
+
     ev = config.evaluation
     rows = []
     for task, path in traces.items():

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -36,9 +37,11 @@ from auvpaper.eval.table3 import PAPER_TABLE3
 from auvpaper.eval.worlds import World, ci_table, evaluate
 from auvpaper.io import write_csv, write_text
 from auvpaper.pipeline.study import run_replicates
-from auvpaper.rl.networks import ActorCritic
-from auvpaper.rl.rollout import Episode
 from auvpaper.sim import layouts
+
+if TYPE_CHECKING:  # the rollout code (torch, numba) loads only where episodes are played
+    from auvpaper.rl.networks import ActorCritic
+    from auvpaper.rl.rollout import Episode
 
 METRICS = ("success_rate", "path_length_leader", "mean_route_distance_leader")
 # C9's route keeping, compared over each family's grid (smaller is better)

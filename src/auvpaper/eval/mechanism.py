@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
@@ -29,8 +30,10 @@ from auvpaper.eval.table3 import PAPER_TABLE3
 from auvpaper.eval.worlds import World, ci_table, evaluate, mean_summary
 from auvpaper.io import write_csv, write_text
 from auvpaper.pipeline.study import run_replicates
-from auvpaper.rl.networks import ActorCritic
-from auvpaper.rl.rollout import Episode
+
+if TYPE_CHECKING:  # the rollout code (torch, numba) loads only where episodes are played
+    from auvpaper.rl.networks import ActorCritic
+    from auvpaper.rl.rollout import Episode
 
 TASK = "dense_closure"
 # what an evaluation-only level may change: the world and the evaluation, nothing the training

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -39,9 +40,11 @@ from auvpaper.eval.worlds import (
 from auvpaper.io import write_csv
 from auvpaper.pipeline import sweeps
 from auvpaper.pipeline.study import run_replicates
-from auvpaper.rl.networks import ActorCritic
-from auvpaper.rl.rollout import Episode
 from auvpaper.sim.calibration import calibrate
+
+if TYPE_CHECKING:  # the rollout code (torch, numba) loads only where episodes are played
+    from auvpaper.rl.networks import ActorCritic
+    from auvpaper.rl.rollout import Episode
 
 NOMINAL = "nominal"  # the world name of the unperturbed world
 # each metric and its worst case over a sweep's values

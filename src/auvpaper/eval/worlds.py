@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -22,16 +23,18 @@ import pandas as pd
 from auvpaper.config import Config, Ring
 from auvpaper.eval.stats import estimate
 from auvpaper.pipeline.study import run_replicates
-from auvpaper.rl.networks import ActorCritic, stack_runs
-from auvpaper.rl.policy import policy_from_state
-from auvpaper.rl.rollout import Episode, rollout_runs
+
+if TYPE_CHECKING:  # the rollout code (torch, numba) loads where episodes are played, so that
+    # the table jobs of these evaluations start without it (docs/speed.md)
+    from auvpaper.rl.networks import ActorCritic
+    from auvpaper.rl.rollout import Episode
 
 ALL_TASKS = "all"  # the task label of a row that is the mean over the evaluation tasks
 
 Run = tuple[str, int]  # (method, seed)
 # a run's episodes in one world, and the world -> its rows: (labels of the row, e.g. a
 # position; metrics)
-Summary = Callable[[list[Episode], "World"], list[tuple[dict, dict]]]
+Summary = Callable[[list["Episode"], "World"], list[tuple[dict, dict]]]
 
 
 @dataclass(frozen=True)
@@ -58,6 +61,9 @@ def stacked_model(config: Config, policies: Mapping[Run, ActorCritic],
                   what: str = "the final policies") -> ActorCritic:
     """The policies of ``sorted(policies)`` as one stacked network for ``config``'s formation,
     each first passed through ``transform`` (e.g. copied into a column)."""
+    from auvpaper.rl.networks import stack_runs
+    from auvpaper.rl.policy import policy_from_state
+
     runs = sorted(policies)
     states = [(transform(policies[r]) if transform else policies[r]).state_dict() for r in runs]
     return policy_from_state(config, stack_runs(states), what, runs=len(runs))
@@ -76,6 +82,8 @@ def evaluate(policies: Mapping[Run, ActorCritic], worlds: Sequence[World], summa
 
     ``model_for(config)`` gives the stacked network for a world's config (default:
     ``stacked_model``; built once per config)."""
+    from auvpaper.rl.rollout import rollout_runs
+
     runs = sorted(policies)
     first = {m: min(s for mm, s in runs if mm == m) for m, _ in runs}
     models: dict[int, ActorCritic] = {}
