@@ -221,7 +221,7 @@ def ci_run(_background):
 
 @pytest.fixture(scope="session")
 def variants_run(_background):
-    """A copy of the CI run after `snakemake variants` too (the CI config's two variants and the
+    """A copy of the CI run after `snakemake variants` too (the CI config's variants and the
     claims matrix): shared like ci_run (tests must not change its results)."""
     return _background["variants_run"].result()
 

@@ -59,11 +59,11 @@ def local_rules(output: str) -> set[str]:
     return set(re.findall(r"^localrule (\S+):", output, flags=re.MULTILINE))
 
 
-TRAINING_VARIANTS = ("ci_period", "ci_six_dof")  # CI variants that train (ci_closure shares)
+TRAINING_VARIANTS = ("ci_six_dof",)  # the CI variant that trains (ci_closure shares)
 
 
 def test_ci_config_through_slurm_matches_the_local_run(tmp_path, ci_run, variants_run):
-    """The nominal study and the CI config's two variants (targets all and variants)."""
+    """The nominal study and the CI config's variants (targets all and variants)."""
     work = copy_pipeline(tmp_path / "cluster")
     proc = run_snakemake("--profile", "profiles/slurm", "all", "variants", "--configfile",
                          "tests/config-ci.yaml", *LOCAL_SLURM, cwd=work, timeout=2700)

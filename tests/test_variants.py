@@ -130,7 +130,7 @@ def test_the_nominal_claims_gain_the_robustness_of_each_verdict():
 
 VARIANT_CONFIG = ["--configfile", "tests/config-ci.yaml"]
 # ci_closure shares all of the training, ci_reward all but the MAGAIL runs
-CI_VARIANTS = ("ci_period", "ci_six_dof", "ci_closure", "ci_reward")
+CI_VARIANTS = ("ci_six_dof", "ci_closure", "ci_reward")
 
 
 # variants_run (conftest): `snakemake variants` in a copy of the finished CI run
@@ -146,7 +146,7 @@ def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
     assert list(matrix.nominal_verdict) == list(nominal.verdict)
     text = (out / "claims_matrix.md").read_text()
     assert "| robust |" in text and "detectable difference" in text
-    assert "ci_period" in (out / "table3.md").read_text()
+    assert "ci_six_dof" in (out / "table3.md").read_text()
     assert (variants_run / "figures/variants/claims_matrix.png").stat().st_size > 10_000
     robust = pd.read_csv(out / "claims.csv")  # the nominal claims table gains the column
     assert list(robust.verdict) == list(nominal.verdict)
@@ -158,13 +158,14 @@ def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
 
 
 def test_a_variants_overlay_reaches_its_jobs(variants_run):
-    demos = variants_run / "results/variants/ci_period/results/demos/e0/optimal.h5"
+    demos = variants_run / "results/variants/ci_six_dof/results/demos/e0/optimal.h5"
     with h5py.File(demos) as f:
         config = json.loads(f["config"][()])
-    assert config["sim"]["control_period_s"] == 0.8
-    assert config["world"]["time_limit_steps"] == 225
+    assert config["vehicle"]["model"] == "six_dof"
+    assert config["current"]["speed_max"] == 0.6
     with h5py.File(variants_run / "results/demos/e0/optimal.h5") as f:
-        assert json.loads(f["config"][()])["sim"]["control_period_s"] == 0.4
+        nominal = json.loads(f["config"][()])
+    assert nominal["vehicle"]["model"] == "planar" and nominal["current"]["speed_max"] != 0.6
 
 
 def test_editing_one_variant_reruns_only_that_variant(variants_run, tmp_path):
@@ -227,7 +228,7 @@ def test_an_edit_of_the_nominal_training_reaches_a_variant_that_shares_it(varian
     # the nominal BC runs retrain; the variant that shares them evaluates them again; the
     # variants with their own training retrain their own BC runs
     assert {"train_bc_seeds1-2", "variant_ci_closure_evaluate_bc_seeds1-2",
-            "variant_ci_period_train_bc_seeds1-2", "variant_ci_six_dof_train_bc_seeds1-2"} <= rules
+            "variant_ci_six_dof_train_bc_seeds1-2"} <= rules
     assert not {r for r in rules if r.startswith("variant_ci_closure_train_")}
     # the variant that shares the BC runs and their evaluation retrains and re-evaluates none
     # of them: it reads the nominal ones again
