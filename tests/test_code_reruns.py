@@ -4,6 +4,7 @@
 import os
 import shutil
 import subprocess
+import sys
 
 import pytest
 
@@ -52,6 +53,28 @@ def test_the_digest_follows_code_not_comments_or_docstrings(toy):
     assert code_digest(script, pkg) == before
     (pkg / "sub/d.py").write_text("W = 4\n")  # two imports down, inside a function
     assert code_digest(script, pkg) != before
+
+
+def test_the_parses_are_kept_on_disk_and_an_edit_is_parsed_again(toy, tmp_path):
+    """A second process (a second `snakemake` command) takes each file's parse from the cache
+    folder instead of parsing it again; an edited file is parsed again."""
+    pkg, script = toy
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}  # the cache root
+
+    def digest(patch: str = "") -> str:
+        code = (f"from pathlib import Path\nfrom auvpaper.pipeline import provenance as p\n{patch}"
+                f"print(p.code_digest({str(script)!r}, Path({str(pkg)!r})))")
+        proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                              text=True)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        return proc.stdout.strip()
+
+    first = digest()
+    assert (tmp_path / "cache" / "rerun-digests.json").is_file()
+    assert digest("p._parse = None\n") == first  # parsing now would fail: it read the cache
+    (pkg / "sub/d.py").write_text("W = 4\n")
+    edited = digest()
+    assert edited != first and digest("p._parse = None\n") == edited
 
 
 def test_a_missing_script_is_a_clear_error(tmp_path):

@@ -22,12 +22,13 @@ import contextlib
 import fcntl
 import functools
 import hashlib
-import os
 import threading
 from pathlib import Path
 
 import numba
 from numba import njit
+
+from auvpaper.io import cache_root
 
 FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 _PACKAGE = Path(__file__).resolve().parent
@@ -49,10 +50,7 @@ def _source_hash(package: Path = _PACKAGE) -> str:
 
 
 def _cache_dir() -> Path:
-    root = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.join(Path.home(), ".cache"), "auvpaper"
-    )
-    return Path(root) / f"numba-{_source_hash()}"
+    return cache_root() / f"numba-{_source_hash()}"
 
 
 CACHE_DIR = _cache_dir()  # fixed at import: numba's config.reload_config() forgets it (below)

@@ -1,4 +1,5 @@
-"""Atomic file writes: write to a temporary file beside the target, then rename over it."""
+"""Atomic file writes (write to a temporary file beside the target, then rename over it), and
+the folder where the package keeps what it can compute again (compiled kernels, code digests)."""
 
 from __future__ import annotations
 
@@ -29,6 +30,12 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     finally:
         if tmp_path.exists():
             tmp_path.unlink()
+
+
+def cache_root() -> Path:
+    """``$NUMBA_CACHE_DIR``, else ``$XDG_CACHE_HOME/auvpaper``, else ``~/.cache/auvpaper``."""
+    return Path(os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(Path.home(), ".cache"), "auvpaper"))
 
 
 def write_text(path: str | os.PathLike, text: str) -> None:

@@ -9,6 +9,10 @@ The digest is of each module's syntax tree with docstrings dropped (``ast.unpars
 docstrings and formatting do not count: they cannot change a result, and a rerun of the study for
 a typo would teach users to switch the trigger off. Imports are found statically, wherever they
 are in a module (function-level imports included), so the set errs on the side of rerunning.
+
+Each file's parse (its imports and code digest) is kept on disk by a hash of its path and text
+(``cache_root() / "rerun-digests.json"``): every `snakemake` command reads the workflow, and
+parsing the package's ~120 files again took ~1.6 s of its ~5.6 s (docs/speed.md).
 """
 
 from __future__ import annotations
@@ -17,13 +21,19 @@ import ast
 import functools
 import hashlib
 import importlib.util
+import json
 import os
+import sys
 from pathlib import Path
 
 from auvpaper.config import ConfigError
+from auvpaper.io import cache_root, write_text
 
 PACKAGE = "auvpaper"
 PACKAGE_DIR = Path(__file__).resolve().parent.parent  # src/auvpaper
+PARSE_CACHE_ENTRIES = 5000  # files' parses kept on disk (the oldest dropped beyond)
+_parses: dict | None = None  # the on-disk parses, loaded once per process
+_new_parses = False  # a parse this process added to them
 
 
 def _module_file(name: str, root: Path) -> Path | None:
@@ -55,9 +65,56 @@ def _module(path: Path, root: Path) -> tuple[frozenset[str], str]:
     return _analyse(path.read_text(), path, root)
 
 
+def _parse_cache_path() -> Path:
+    return cache_root() / "rerun-digests.json"
+
+
+def _disk_parses() -> dict:
+    """The parses on disk: hash of (Python version, path, root, text) -> [imports, digest]."""
+    global _parses
+    if _parses is None:
+        try:
+            _parses = json.loads(_parse_cache_path().read_text())
+            assert isinstance(_parses, dict)
+        except (OSError, ValueError, AssertionError):  # none yet, or unreadable: parse again
+            _parses = {}
+    return _parses
+
+
+def _save_parses() -> None:
+    """Write the parses back if this process added one (atomically: jobs share the file)."""
+    global _new_parses
+    if not _new_parses:
+        return
+    parses = _disk_parses()
+    for key in list(parses)[:max(0, len(parses) - PARSE_CACHE_ENTRIES)]:
+        del parses[key]
+    try:
+        write_text(_parse_cache_path(), json.dumps(parses))
+        _new_parses = False
+    except OSError:  # a read-only cache folder costs time, not correctness
+        pass
+
+
 @functools.cache
 def _analyse(text: str, path: Path, root: Path) -> tuple[frozenset[str], str]:
-    """One parse of a file's ``text`` (cached by content: a file edited in-process is re-read)."""
+    """A file's imports and code digest (cached by content: a file edited in-process is
+    re-read), from the parses on disk when they have it."""
+    global _new_parses
+    key = hashlib.sha256(f"{sys.version}\0{path}\0{root}\0{text}".encode()).hexdigest()
+    parses = _disk_parses()
+    if key in parses:
+        imports, digest = parses.pop(key)  # re-inserted below: the oldest are dropped first
+        parses[key] = [imports, digest]
+        return frozenset(imports), digest
+    imports, digest = _parse(text, path, root)
+    parses[key] = [sorted(imports), digest]
+    _new_parses = True
+    return imports, digest
+
+
+def _parse(text: str, path: Path, root: Path) -> tuple[frozenset[str], str]:
+    """One parse of a file's ``text``: the package modules it imports, its code's digest."""
     try:
         tree = ast.parse(text, filename=str(path))
     except SyntaxError as exc:
@@ -104,8 +161,10 @@ def _tree_state(root: Path) -> tuple:
 def _import_graph(root: Path, state: tuple) -> dict[Path, frozenset[Path]]:
     """Each package file under ``root`` -> the package files importing it runs (its imports
     and their parent packages), for the tree ``state``."""
-    return {path: _imported_files(path, root)
-            for path in (Path(folder) / name for folder, name, _, _ in state)}
+    graph = {path: _imported_files(path, root)
+             for path in (Path(folder) / name for folder, name, _, _ in state)}
+    _save_parses()
+    return graph
 
 
 def _imported_files(path: Path, root: Path) -> frozenset[Path]:
@@ -174,6 +233,7 @@ def _code_digest(script: Path, script_state: tuple, root: Path, state: tuple) ->
     for path in [script, *_reachable(script, root, state)]:
         name = path.name if path == script else str(path.relative_to(root))
         h.update(f"{name}\0{_module(path, root)[1]}\n".encode())
+    _save_parses()
     return h.hexdigest()[:16]
 
 
