@@ -190,10 +190,22 @@ def run_variants(folder: Path, procs: Processes, earlier: dict) -> Path:
     return target_on_ci_copy("variants", folder, procs, earlier["ci_run"].result())
 
 
+# The scenarios in the order they end (as measured): ci_run first, the others start after it.
+FINISH_ORDER = ("ci_run", "killed_and_resumed", "formations_run", "draws_run", "layouts_run",
+                "mechanism_run", "variants_run")
+
+
 def pytest_collection_modifyitems(items):
-    """The tests that wait for a background scenario run last (in their order), so that the unit
-    tests fill the time the scenarios take instead of waiting for them."""
-    items.sort(key=lambda item: any(name in BACKGROUND for name in item.fixturenames))
+    """The unit tests first, then the tests of each background scenario in the order the
+    scenarios end (a test goes with the last one it waits for): the unit tests fill the time
+    the CI run takes, and the tests that only need the CI run (dry runs, each on one core) the
+    time the other scenarios take, instead of running on one core after them."""
+    def rank(item) -> int:
+        waits = [FINISH_ORDER.index(n) + 1 if n in FINISH_ORDER else len(FINISH_ORDER) + 1
+                 for n in item.fixturenames if n in BACKGROUND]
+        return max(waits, default=0)
+
+    items.sort(key=rank)
 
 
 @pytest.fixture(scope="session", autouse=True)
