@@ -154,6 +154,14 @@ def test_the_methods_target_trains_only_the_new_methods_beside_the_nominal_runs(
     block = log[log.index("rule more_methods_train_magail_bc_init"):]
     inputs = block[: block.index("\n    output:")]
     assert "results/runs/bc/seed1/final.pt" in inputs and "results/methods/" not in inputs
+    # the curves figure: the paper's IPPO and MAGAIL runs read in place, the new ones its own
+    block = log[log.index("rule fig_methods:"):]
+    inputs = block[: block.index("\n    output:")]
+    for run in ("results/runs/ippo/seed1", "results/runs/magail_optimal/seed2",
+                "results/methods/results/runs/mappo/seed1",
+                "results/methods/results/runs/magail_bc_init/seed2"):
+        assert f" {run}/curve.csv" in inputs, run
+    assert "results/methods/results/runs/ippo" not in inputs
 
 
 def test_mappo_trains_a_column_of_two_followers(tmp_path):

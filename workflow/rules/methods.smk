@@ -9,9 +9,44 @@ from auvpaper.pipeline.variants import METHODS_PREFIX
 
 if config.get("more_methods"):
     MORE_METHODS = read_variants([config["more_methods"]], config, key="more_methods")[0]
-    load_study("more_methods",
-               module_config(MORE_METHODS, shared_training(MORE_METHODS.config, config)),
-               METHODS_PREFIX)
+    MORE_SHARED = shared_training(MORE_METHODS.config, config)
+    load_study("more_methods", module_config(MORE_METHODS, MORE_SHARED), METHODS_PREFIX)
+    NEW_METHODS = [m for m in MORE_METHODS.config["methods"] if m not in config["methods"]]
+
+
+    def methods_study_file(path, shared):
+        """``path`` of the methods study: the nominal study's file when the study shares it."""
+        return path if shared else f"{METHODS_PREFIX}/{path}"
+
+
+    # the curves shown: the paper's IPPO and MAGAIL (optimal demonstrations), then the new ones
+    SHOWN_METHODS = [config["roles"]["baseline"], config["roles"]["imitation_optimal"],
+                     *NEW_METHODS]
+
+    rule fig_methods:
+        input:
+            curves=[methods_study_file(f"{run_dir(m, s)}/curve.csv", m in MORE_SHARED.methods)
+                    for m in SHOWN_METHODS for s in MORE_METHODS.config["runs"]["seeds"]],
+            selections=[methods_study_file(f"{expert_dir(k)}/selection.csv",
+                                           MORE_SHARED.experts)
+                        for k in MORE_METHODS.config["experts"]["seeds"]],
+            training=f"{METHODS_PREFIX}/results/summary/training.csv",
+        output:
+            png=f"{METHODS_PREFIX}/figures/curves.png",
+            pdf=f"{METHODS_PREFIX}/figures/curves.pdf",
+        params:
+            code=script_code("fig_methods.py"),
+            reads=job_reads("fig_methods"),
+            methods=SHOWN_METHODS,
+            new=NEW_METHODS,
+        log:
+            "logs/fig_methods.log",
+        localrule: True
+        threads: 1
+        resources:
+            **SMALL_JOB,
+        script:
+            "../scripts/fig_methods.py"
 
     rule methods_table:
         input:
@@ -24,7 +59,7 @@ if config.get("more_methods"):
             code=script_code("methods_table.py"),
             reads=job_reads("methods_table"),
             methods=list(MORE_METHODS.config["methods"]),
-            new=[m for m in MORE_METHODS.config["methods"] if m not in config["methods"]],
+            new=NEW_METHODS,
         log:
             "logs/methods_table.log",
         localrule: True
@@ -37,4 +72,5 @@ if config.get("more_methods"):
     rule methods:
         input:
             rules.methods_table.output,
+            rules.fig_methods.output,
             f"{METHODS_PREFIX}/figures/scores.png",

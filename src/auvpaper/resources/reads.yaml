@@ -83,4 +83,5 @@ entries:
   claims_matrix: []
   formations_comparison: [claims.bootstrap, "@replicates"]
   methods_table: [evaluation.tasks, claims.bootstrap, "@agents"]
+  fig_methods: [claims.bootstrap, "@agents"]
   draws_table: []
