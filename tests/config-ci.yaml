@@ -33,10 +33,10 @@ delay_sweep:
   episodes: 2
 robustness:
   episodes: 2  # every sweep and value, two episodes per task and run
-variants: [tests/variants/ci_six_dof.yaml, tests/variants/ci_closure.yaml,
-           tests/variants/ci_reward.yaml]
-# tiny variants: ci_six_dof trains its whole chain, ci_closure shares all of the training,
-# ci_reward all but the MAGAIL runs (the draws and the formations train whole chains too)
+variants: [tests/variants/ci_six_dof.yaml, tests/variants/ci_closure.yaml]
+# tiny variants: ci_six_dof trains its whole chain, ci_closure shares all of the training (the
+# mechanism's retrained levels share all but the MAGAIL runs; the draws and the formations
+# train whole chains too)
 columns:
   followers: [1, 2, 3]
   episodes: 2  # two episodes per length, task and run

@@ -130,6 +130,51 @@ def test_the_mechanism_target_runs_every_level_and_retrains_only_magail(mechanis
     assert (mechanism_run / "figures/mechanism.png").stat().st_size > 10_000
 
 
+def test_a_retrained_level_trains_only_the_jobs_whose_reads_differ(mechanism_run):
+    """reward_negative changes MAGAIL's reward form: its study trains and evaluates its own
+    MAGAIL runs from the nominal demonstrations and reads the nominal experts, IPPO and BC runs
+    and their evaluation in place (the variants' sharing, auvpaper.pipeline.variants)."""
+    variant = mechanism_run / "results/mechanism/studies/reward_negative"
+    for shared in ("results/experts", "results/demos", "results/runs/ippo", "results/runs/bc"):
+        assert not (variant / shared).exists(), shared
+    for method in ("magail_optimal", "magail_suboptimal", "magail_uniform"):
+        assert (variant / f"results/runs/{method}/seed1/final.pt").exists(), method
+    assert not (variant / "benchmarks/train_expert").exists()
+    ours = pd.read_csv(variant / "results/runs/magail_optimal/seed1/discriminator.csv")
+    nominal = pd.read_csv(mechanism_run / "results/runs/magail_optimal/seed1/discriminator.csv")
+    assert not ours.equals(nominal)  # another reward, another run
+    log = (variant / "logs/train/magail_optimal_seeds1-2.log").read_text()
+    assert "config reads checked" in log
+    # its evaluation is the nominal one: the shared runs' evaluation is read in place too
+    for shared in ("results/eval/ippo", "results/eval/bc", "results/eval/expert"):
+        assert not (variant / shared).exists(), shared
+    ours = pd.read_csv(variant / "results/eval/summary.csv")
+    nominal = pd.read_csv(mechanism_run / "results/eval/summary.csv")
+    for method in ("ippo", "bc", "expert"):
+        pd.testing.assert_frame_equal(ours[ours.method == method].reset_index(drop=True),
+                                      nominal[nominal.method == method].reset_index(drop=True),
+                                      check_exact=True)
+
+
+
+
+def test_an_edit_of_the_nominal_bc_reaches_a_level_that_shares_it(mechanism_run, tmp_path):
+    """The nominal BC runs retrain; the retrained level that shares them and their evaluation
+    retrains and re-evaluates none of them, but summarises them again."""
+    from test_workflow import snakemake
+
+    override = tmp_path / "override.yaml"
+    override.write_text("bc: {epochs: 3}\n")
+    proc = snakemake("-n", "--cores", "2", "mechanism", "--configfile", "tests/config-ci.yaml",
+                     str(override), cwd=mechanism_run)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    rules = {line.split()[1].rstrip(":") for line in proc.stdout.splitlines()
+             if line.startswith(("rule ", "localrule "))}
+    assert {"train_bc_seeds1-2", "mechanism_reward_negative_evaluation_summary"} <= rules
+    assert not {r for r in rules if r.startswith(("mechanism_reward_negative_train_",
+                                                  "mechanism_reward_negative_evaluate_"))}
+
+
 def test_a_budget_level_plays_the_snapshot_at_that_share_of_training():
     from auvpaper.rl.policy import snapshot_at
 

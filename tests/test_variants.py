@@ -129,8 +129,9 @@ def test_the_nominal_claims_gain_the_robustness_of_each_verdict():
 # ------------------------------------------------------------------ the CI config's variants
 
 VARIANT_CONFIG = ["--configfile", "tests/config-ci.yaml"]
-# ci_closure shares all of the training, ci_reward all but the MAGAIL runs
-CI_VARIANTS = ("ci_six_dof", "ci_closure", "ci_reward")
+# ci_six_dof trains its whole chain, ci_closure shares all of the training (a study that shares
+# all but the MAGAIL runs: the mechanism's retrained levels, tests/test_mechanism.py)
+CI_VARIANTS = ("ci_six_dof", "ci_closure")
 
 
 # variants_run (conftest): `snakemake variants` in a copy of the finished CI run
@@ -230,37 +231,8 @@ def test_an_edit_of_the_nominal_training_reaches_a_variant_that_shares_it(varian
     assert {"train_bc_seeds1-2", "variant_ci_closure_evaluate_bc_seeds1-2",
             "variant_ci_six_dof_train_bc_seeds1-2"} <= rules
     assert not {r for r in rules if r.startswith("variant_ci_closure_train_")}
-    # the variant that shares the BC runs and their evaluation retrains and re-evaluates none
-    # of them: it reads the nominal ones again
-    assert "variant_ci_reward_evaluation_summary" in rules
-    assert not {r for r in rules if r.startswith(("variant_ci_reward_train_",
-                                                  "variant_ci_reward_evaluate_"))}
-
-
-def test_a_variant_trains_only_the_jobs_whose_reads_differ(variants_run):
-    """ci_reward changes MAGAIL's reward form: it trains and evaluates its own MAGAIL runs
-    from the nominal demonstrations and reads the nominal experts, IPPO and BC runs and their
-    evaluation in place."""
-    variant = variants_run / "results/variants/ci_reward"
-    for shared in ("results/experts", "results/demos", "results/runs/ippo", "results/runs/bc"):
-        assert not (variant / shared).exists(), shared
-    for method in ("magail_optimal", "magail_suboptimal", "magail_uniform"):
-        assert (variant / f"results/runs/{method}/seed1/final.pt").exists(), method
-    assert not (variant / "benchmarks/train_expert").exists()
-    ours = pd.read_csv(variant / "results/runs/magail_optimal/seed1/discriminator.csv")
-    nominal = pd.read_csv(variants_run / "results/runs/magail_optimal/seed1/discriminator.csv")
-    assert not ours.equals(nominal)  # another reward, another run
-    log = (variant / "logs/train/magail_optimal_seeds1-2.log").read_text()
-    assert "config reads checked" in log
-    # its evaluation is the nominal one: the shared runs' evaluation is read in place too
-    for shared in ("results/eval/ippo", "results/eval/bc", "results/eval/expert"):
-        assert not (variant / shared).exists(), shared
-    ours = pd.read_csv(variant / "results/eval/summary.csv")
-    nominal = pd.read_csv(variants_run / "results/eval/summary.csv")
-    for method in ("ippo", "bc", "expert"):
-        pd.testing.assert_frame_equal(ours[ours.method == method].reset_index(drop=True),
-                                      nominal[nominal.method == method].reset_index(drop=True),
-                                      check_exact=True)
+    # a study that shares the BC runs but not MAGAIL's: the mechanism's retrained levels
+    # (test_mechanism.py), the same sharing
 
 
 def test_editing_an_evaluation_only_variant_reruns_its_evaluation_only(variants_run):
