@@ -163,11 +163,12 @@ def mechanism_policies(level):
                                       if STUDY_CONFIG.methods[m].kind in SNAPSHOT_KINDS])
 
 
-def study_finals(prefix, shared):
-    """The final policies of another study under ``prefix`` (a retrained mechanism level),
-    method-major: its own runs, or the nominal ones it shares (``shared``, a SharedTraining)."""
-    return [f"{run_dir(m, s)}/final.pt" if m in shared.methods
-            else f"{prefix}/{run_dir(m, s)}/final.pt" for m in METHODS for s in SEEDS]
+def study_run_files(prefix, shared, name, methods=METHODS):
+    """File ``name`` of every run of another study under ``prefix`` (a retrained mechanism
+    level, the methods study), method-major: its own, or the nominal one it shares
+    (``shared``, a SharedTraining)."""
+    return [f"{run_dir(m, s)}/{name}" if m in shared.methods
+            else f"{prefix}/{run_dir(m, s)}/{name}" for m in methods for s in SEEDS]
 
 
 # Every artifact the pipeline produces so far (rule all).

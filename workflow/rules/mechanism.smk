@@ -12,7 +12,7 @@
 from auvpaper.pipeline.variants import (MORE_SEEDS_PREFIX, mechanism_prefix, module_config, more_seeds,
                                more_seeds_variant, retrained_variants, shared_training)
 
-# MECHANISM_LEVELS and study_finals live in common.smk.
+# MECHANISM_LEVELS and study_run_files live in common.smk.
 RETRAINED = retrained_variants(config)
 RETRAINED_SHARED = {v.name: shared_training(v.config, config) for v in RETRAINED}
 RETRAINED_LEVELS = [v.name for v in RETRAINED]
@@ -105,7 +105,8 @@ rule mechanism_level:
 
 rule mechanism_retrained:
     input:
-        policies=lambda w: study_finals(mechanism_prefix(w.level), RETRAINED_SHARED[w.level]),
+        policies=lambda w: study_run_files(mechanism_prefix(w.level), RETRAINED_SHARED[w.level],
+                                           "final.pt"),
     output:
         csv="results/mechanism/levels/{level}.csv",
     params:

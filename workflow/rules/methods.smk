@@ -12,23 +12,15 @@ if config.get("more_methods"):
     MORE_SHARED = shared_training(MORE_METHODS.config, config)
     load_study("more_methods", module_config(MORE_METHODS, MORE_SHARED), METHODS_PREFIX)
     NEW_METHODS = [m for m in MORE_METHODS.config["methods"] if m not in config["methods"]]
-
-
-    def methods_study_file(path, shared):
-        """``path`` of the methods study: the nominal study's file when the study shares it."""
-        return path if shared else f"{METHODS_PREFIX}/{path}"
-
-
     # the curves shown: the paper's IPPO and MAGAIL (optimal demonstrations), then the new ones
     SHOWN_METHODS = [config["roles"]["baseline"], config["roles"]["imitation_optimal"],
                      *NEW_METHODS]
 
     rule fig_methods:
         input:
-            curves=[methods_study_file(f"{run_dir(m, s)}/curve.csv", m in MORE_SHARED.methods)
-                    for m in SHOWN_METHODS for s in MORE_METHODS.config["runs"]["seeds"]],
-            selections=[methods_study_file(f"{expert_dir(k)}/selection.csv",
-                                           MORE_SHARED.experts)
+            curves=study_run_files(METHODS_PREFIX, MORE_SHARED, "curve.csv", SHOWN_METHODS),
+            selections=[f"{expert_dir(k)}/selection.csv" if MORE_SHARED.experts
+                        else f"{METHODS_PREFIX}/{expert_dir(k)}/selection.csv"
                         for k in MORE_METHODS.config["experts"]["seeds"]],
             training=f"{METHODS_PREFIX}/results/summary/training.csv",
         output:
