@@ -163,12 +163,17 @@ def mechanism_policies(level):
                                       if STUDY_CONFIG.methods[m].kind in SNAPSHOT_KINDS])
 
 
+def study_file(prefix, path, shared):
+    """``path`` of another study under ``prefix`` (a retrained mechanism level, the methods
+    study): its own file, or the nominal one when the study shares it."""
+    return path if shared else f"{prefix}/{path}"
+
+
 def study_run_files(prefix, shared, name, methods=METHODS):
-    """File ``name`` of every run of another study under ``prefix`` (a retrained mechanism
-    level, the methods study), method-major: its own, or the nominal one it shares
-    (``shared``, a SharedTraining)."""
-    return [f"{run_dir(m, s)}/{name}" if m in shared.methods
-            else f"{prefix}/{run_dir(m, s)}/{name}" for m in methods for s in SEEDS]
+    """File ``name`` of every run of that study, method-major (``shared``, a SharedTraining,
+    says which runs are the nominal ones)."""
+    return [study_file(prefix, f"{run_dir(m, s)}/{name}", m in shared.methods)
+            for m in methods for s in SEEDS]
 
 
 # Every artifact the pipeline produces so far (rule all).

@@ -19,8 +19,8 @@ if config.get("more_methods"):
     rule fig_methods:
         input:
             curves=study_run_files(METHODS_PREFIX, MORE_SHARED, "curve.csv", SHOWN_METHODS),
-            selections=[f"{expert_dir(k)}/selection.csv" if MORE_SHARED.experts
-                        else f"{METHODS_PREFIX}/{expert_dir(k)}/selection.csv"
+            selections=[study_file(METHODS_PREFIX, f"{expert_dir(k)}/selection.csv",
+                                   MORE_SHARED.experts)
                         for k in MORE_METHODS.config["experts"]["seeds"]],
             training=f"{METHODS_PREFIX}/results/summary/training.csv",
         output:

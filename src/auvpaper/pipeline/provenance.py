@@ -75,8 +75,9 @@ def _disk_parses() -> dict:
     if _parses is None:
         try:
             _parses = json.loads(_parse_cache_path().read_text())
-            assert isinstance(_parses, dict)
-        except (OSError, ValueError, AssertionError):  # none yet, or unreadable: parse again
+        except (OSError, ValueError):  # none yet, or unreadable: parse again
+            _parses = {}
+        if not isinstance(_parses, dict):  # not a cache of ours: parse again
             _parses = {}
     return _parses
 
