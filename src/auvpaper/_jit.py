@@ -11,9 +11,13 @@
   folder named by a hash of the kernels' sources: this file and every module of the package that
   imports it (the simulator's and the environment's kernel files). Editing one of them starts a
   fresh cache; editing anything else (a plot label, the training loop) keeps the compiled code.
-- Compiling (or loading from the cache) holds a file lock in the cache folder, so two jobs that
-  start together on an empty cache compile each kernel once: the second waits, then loads what
-  the first saved, instead of compiling it a second time on the other core.
+- Compiling (or loading from the cache) a kernel holds that kernel's file lock in the cache
+  folder, so two jobs that start together on an empty cache compile each kernel once: the
+  second waits, then loads what the first saved, instead of compiling it a second time on the
+  other core. One lock per kernel, not one for the folder: a job that loads kernel A does not
+  wait while another compiles kernel B (a fresh clone's first jobs compile different kernels
+  side by side). A kernel's compile takes its callees' locks inside its own, always from
+  caller to callee; the calls form no cycle, so neither do the waits.
 """
 
 from __future__ import annotations
@@ -56,39 +60,44 @@ def _cache_dir() -> Path:
 CACHE_DIR = _cache_dir()  # fixed at import: numba's config.reload_config() forgets it (below)
 numba.config.CACHE_DIR = str(CACHE_DIR)
 
-_held = threading.local()  # how deep this thread is in compile calls (kernels compile kernels)
+_held = threading.local()  # the kernels whose lock this thread holds, and how deep (re-entry)
 
 
 @contextlib.contextmanager
-def compile_lock():
-    """Exclusive use of the cache folder across processes (re-entrant within a thread)."""
-    depth = getattr(_held, "depth", 0)
-    if depth:
-        _held.depth = depth + 1
+def compile_lock(name: str = "compile"):
+    """Exclusive use of kernel ``name``'s cache entries across processes (re-entrant within a
+    thread)."""
+    held = getattr(_held, "names", None)
+    if held is None:
+        held = _held.names = {}
+    if name in held:
+        held[name] += 1
         try:
             yield
         finally:
-            _held.depth = depth
+            held[name] -= 1
         return
-    folder = CACHE_DIR
+    folder = CACHE_DIR / "locks"
     folder.mkdir(parents=True, exist_ok=True)
-    with open(folder / "compile.lock", "a") as handle:
+    with open(folder / f"{name}.lock", "a") as handle:
         fcntl.flock(handle, fcntl.LOCK_EX)
-        _held.depth = 1
+        held[name] = 1
         try:
             yield
         finally:
-            _held.depth = 0
+            del held[name]
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def _locked(dispatcher):
-    """``dispatcher`` whose compile-or-load of a new signature holds the compile lock."""
+    """``dispatcher`` whose compile-or-load of a new signature holds its kernel's lock."""
     compile_ = dispatcher.compile
+    fn = dispatcher.py_func
+    name = f"{fn.__module__}.{fn.__qualname__}"
 
     @functools.wraps(compile_)
     def compile(sig):
-        with compile_lock():
+        with compile_lock(name):
             return compile_(sig)
 
     dispatcher.compile = compile

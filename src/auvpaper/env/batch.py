@@ -239,13 +239,16 @@ def _reset_rows(
 @kernel
 def _step_rows(
     actions, tables, vehicles, current, rng, seeds, history, head, steps, done, obstacles,
-    vehicle_params, current_params, env, reward_params, obstacle_bands, termination, tracking,
-    obs, reward, terminated, truncated, success, reason, agent_reason, received, clearance,
-    sensed, truth, tracking_err, active, rudder, rotor,
+    vehicle_params, six_dof_params, current_params, env, reward_params, obstacle_bands,
+    termination, tracking, obs, reward, terminated, truncated, success, reason, agent_reason,
+    received, clearance, sensed, truth, tracking_err, active, rudder, rotor,
 ):  # fmt: skip
     """Advance every row not done by one control step: its actions, the physics substeps, the
     observations, why the episode ends (``equations``: each agent's failures, collisions, the
     area, ``episode_end``) and the rewards. ``rudder``, ``rotor`` (A,) are scratch.
+    ``six_dof_params`` is None for the planar model: numba then prunes the 6-DOF branch before
+    compiling, so a planar job never compiles the 6-DOF model (17 s of a fresh clone's
+    compiling, measured 2026-12-21) and runs the same planar code.
 
     Flat arguments, not named tuples of them: numba dispatches a tuple of arrays more slowly
     (one row, ``_reset_rows``: 7.1 us a call flat, 15.2 us with plain tuples, 18.6 us with
@@ -272,12 +275,12 @@ def _step_rows(
         for _ in range(env.substeps):
             current_x, current_y = gm.step_current(rng, i, current, current_params)
             for agent in range(agents):
-                if env.model == 1:
-                    six.advance(vehicles[i, agent], rudder[agent], rotor[agent], current_x,
+                if six_dof_params is None:
+                    dyn.advance(vehicles[i, agent], rudder[agent], rotor[agent], current_x,
                                 current_y, vehicle_params, env.integrator)
                 else:
-                    dyn.advance(vehicles[i, agent], rudder[agent], rotor[agent], current_x,
-                                current_y, vehicle_params.planar, env.integrator)
+                    six.advance(vehicles[i, agent], rudder[agent], rotor[agent], current_x,
+                                current_y, six_dof_params, env.integrator)
             newest = (head[i] + 1) % length
             head[i] = newest
             for p in range(history.shape[1]):
@@ -397,10 +400,10 @@ class FormationBatch:
         self.delay_s = delay
         sim = cfg.sim
         self.vehicle = dyn.vehicle_params(cfg.vehicle, sim.dt)
-        # the step kernel's parameters: the 6-DOF ones, whose ``planar`` field is self.vehicle
-        # (one kernel signature for both models; the planar model reads only that field)
-        self.motion = six.six_dof_params(cfg.vehicle, sim.dt)
         self.model = cfg.vehicle.model
+        # the 6-DOF model's parameters, None for the planar model (``_step_rows``)
+        self.motion = (six.six_dof_params(cfg.vehicle, sim.dt) if self.model == "six_dof"
+                       else None)
         self.current_params = gm.current_params(cfg.current, sim.dt)
         self.reward_params, self.bands = eq.reward_params(cfg)
         self.termination_params = eq.termination_params(cfg)
@@ -537,7 +540,7 @@ class FormationBatch:
         active = np.zeros(n, bool)
         _step_rows(
             acts, self.tables, self._veh, self._cur, self._rng, self._seeds, self._hist,
-            self._head, self._tstep, self._done, self.obstacles, self.motion,
+            self._head, self._tstep, self._done, self.obstacles, self.vehicle, self.motion,
             self.current_params, self.params, self.reward_params, self.bands,
             self.termination_params, self.tracking_params,
             self._obs, rew, term, trunc, succ, self._reason, self._agent_reason, self._recv,

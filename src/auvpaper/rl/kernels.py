@@ -162,18 +162,24 @@ def _adam(ws, bs, mw, vw, mb, vb, net, gws, gbs, scale, lr, step, b1, b2, eps):
 @learner_kernel
 def smallest(draws, size):
     """``np.argsort(draws, kind="mergesort")[:size]`` without sorting all of ``draws``: the
-    indices of its ``size`` smallest entries by value, ties by index. A partition finds the
+    indices of its ``size`` smallest entries by value, ties by index. A selection finds the
     size-th smallest value, then only the picked entries are sorted (stably, gathered in index
-    order): the same indices in the same order at a third of the cost for 128 of 512."""
-    if size >= draws.size:
-        return np.argsort(draws, kind="mergesort")[:size]
-    kth = np.partition(draws, size - 1)[size - 1]
-    ties = size
+    order): the same indices in the same order at a third of the cost for 128 of 512. Written
+    out rather than with ``np.partition`` and ``np.argsort``, whose numba versions took 8 s of
+    a fresh clone's compiling (measured 2026-12-21); these loops take a fraction of one."""
+    n = min(size, draws.size)
+    idx = np.empty(n, dtype=np.int64)
+    picked = np.empty(n, dtype=draws.dtype)
+    if n == draws.size:
+        for i in range(n):
+            idx[i] = i
+            picked[i] = draws[i]
+        return _stable_order(picked, idx)
+    kth = _kth_smallest(draws.copy(), n - 1)
+    ties = n
     for x in draws:
         if x < kth:
             ties -= 1
-    idx = np.empty(size, dtype=np.int64)
-    picked = np.empty(size, dtype=draws.dtype)
     j = 0
     for i in range(draws.size):
         x = draws[i]
@@ -183,7 +189,56 @@ def smallest(draws, size):
             idx[j] = i
             picked[j] = x
             j += 1
-    return idx[np.argsort(picked, kind="mergesort")]
+    return _stable_order(picked, idx)
+
+
+@learner_kernel
+def _kth_smallest(a, k):
+    """The k-th smallest value of ``a`` (0-based), reordering ``a`` in place: Wirth's
+    selection (Hoare's partition around ``a[k]``, narrowed to the side that holds k)."""
+    lo, hi = 0, a.size - 1
+    while lo < hi:
+        pivot = a[k]
+        i, j = lo, hi
+        while i <= j:
+            while a[i] < pivot:
+                i += 1
+            while pivot < a[j]:
+                j -= 1
+            if i <= j:
+                a[i], a[j] = a[j], a[i]
+                i += 1
+                j -= 1
+        if j < k:
+            lo = i
+        if k < i:
+            hi = j
+    return a[k]
+
+
+@learner_kernel
+def _stable_order(keys, idx):
+    """``idx`` ordered by ``keys``, equal keys keeping their order: a bottom-up merge sort."""
+    n = keys.size
+    src_k, src_i = keys.copy(), idx.copy()
+    dst_k, dst_i = np.empty_like(src_k), np.empty_like(src_i)
+    width = 1
+    while width < n:
+        for lo in range(0, n, 2 * width):
+            mid = min(lo + width, n)
+            hi = min(lo + 2 * width, n)
+            i, j = lo, mid
+            for o in range(lo, hi):
+                if i < mid and (j >= hi or not src_k[j] < src_k[i]):
+                    dst_k[o], dst_i[o] = src_k[i], src_i[i]
+                    i += 1
+                else:
+                    dst_k[o], dst_i[o] = src_k[j], src_i[j]
+                    j += 1
+        src_k, dst_k = dst_k, src_k
+        src_i, dst_i = dst_i, src_i
+        width *= 2
+    return src_i
 
 
 @learner_kernel
