@@ -51,3 +51,4 @@ formations: [tests/formations/ci_column2.yaml]  # a tiny trained two-follower fo
 mechanism:
   episodes: 2  # every level, two dense-closure episodes per run
   more_seeds: {baseline: 1, imitation_optimal: 1, studies: 200, episodes: 100}
+  retrained: {reward_logit: null}  # one retrained level (null drops an entry): reward_negative

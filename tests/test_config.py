@@ -57,6 +57,20 @@ def test_override_file_is_deep_merged(tmp_path):
     assert cfg.vehicle.rudder.lift_slope == 3.0  # the sibling keys survive
 
 
+def test_an_overlay_drops_a_named_entry_by_setting_it_to_null(tmp_path):
+    """A method, sweep or level set to null in an overlay is left out (config.drop_removed), in
+    the typed config and in the merged dict that variants and Snakemake's rules read; a method
+    a role still names is an error naming the role."""
+    cfg = load_config(write(tmp_path, {"mechanism": {"retrained": {"reward_logit": None}},
+                                       "robustness": {"sweeps": {"packet_loss": None}}}))
+    assert list(cfg.mechanism.retrained) == ["reward_negative"]
+    assert "packet_loss" not in cfg.robustness.sweeps and "current_speed" in cfg.robustness.sweeps
+    assert "reward_logit" not in cfg.merged["mechanism"]["retrained"]
+    assert "packet_loss" not in cfg.merged["robustness"]["sweeps"]
+    with pytest.raises(ConfigError, match=r"roles.strong_baseline: bad value 'ippo_tuned'"):
+        load_config(overrides={"methods": {"ippo_tuned": None}})
+
+
 @pytest.mark.parametrize(
     "override, key, value",
     [

@@ -77,15 +77,17 @@ def test_levels_tables_and_figure_on_random_policies(ci, tmp_path):
     assert (tmp_path / "mechanism.png").stat().st_size > 10_000
 
 
-def test_a_retrained_level_is_a_study_that_changes_the_training_only(ci):
+def test_a_retrained_level_is_a_study_that_changes_the_training_only(ci, config):
     """A retrained level trains what its overlay changes (MAGAIL's reward form: the MAGAIL
     runs) and shares the nominal experts, the other runs and their evaluation; it may not
     change the world, the evaluation or the seeds, nor take an evaluation-only level's name."""
     from auvpaper.pipeline.variants import retrained_variants, shared_training
 
-    studies = retrained_variants(ci.merged)
-    assert [v.name for v in studies] == ["reward_negative", "reward_logit"]
-    assert [v.config["magail"]["reward_form"] for v in studies] == ["negative", "logit"]
+    both = retrained_variants(config.merged)
+    assert [v.name for v in both] == ["reward_negative", "reward_logit"]
+    assert [v.config["magail"]["reward_form"] for v in both] == ["negative", "logit"]
+    studies = retrained_variants(ci.merged)  # the CI config drops reward_logit (set to null)
+    assert [v.name for v in studies] == ["reward_negative"]
     shared = shared_training(studies[0].config, ci.merged)
     assert shared.experts and shared.evaluation
     assert set(shared.methods) == {"ippo", "ippo_tuned", "bc", "bc_quarter"}  # + the plug-in
@@ -114,7 +116,7 @@ def mechanism_run(_background):
 def test_the_mechanism_target_runs_every_level_and_retrains_only_magail(mechanism_run, ci):
     table = pd.read_csv(mechanism_run / "results/mechanism/table.csv")
     assert table.level.tolist() == [*ci.mechanism.levels, *ci.mechanism.retrained]
-    assert table.retrained.tolist() == [False] * len(ci.mechanism.levels) + [True] * 2
+    assert table.retrained.tolist() == [False] * len(ci.mechanism.levels) + [True]
     study = mechanism_run / "results/mechanism/studies/reward_negative"
     assert sorted(p.name for p in (study / "results/runs").iterdir()) == [
         "magail_optimal", "magail_suboptimal", "magail_uniform"]
@@ -122,8 +124,9 @@ def test_the_mechanism_target_runs_every_level_and_retrains_only_magail(mechanis
         assert not (study / shared).exists(), shared
     matrix = pd.read_csv(mechanism_run / "results/mechanism/claims_matrix.csv")
     assert list(matrix.claim) == [f"C{i}" for i in range(1, 12)]
-    assert {"nominal_verdict", "reward_negative_verdict", "reward_logit_verdict"} <= set(
-        matrix.columns)
+    assert {"nominal_verdict", "reward_negative_verdict"} <= set(matrix.columns)
+    assert "reward_logit_verdict" not in matrix.columns  # dropped by the CI config
+    assert not (mechanism_run / "results/mechanism/studies/reward_logit").exists()
     text = (mechanism_run / "results/mechanism/claims_matrix.md").read_text()
     assert ("Shares the nominal experts and demonstrations and runs of bc_quarter, ippo, "
             "ippo_tuned, bc") in text  # bc_quarter: the CI's plug-in method

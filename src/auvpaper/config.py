@@ -11,7 +11,8 @@ The dataclasses mirror the YAML one to one: ``vehicle.thruster.k_t`` is
 ``config.vehicle.thruster.k_t``. One generic builder (``_build``) fills them from their type
 hints: lists become tuples, mappings become nested dataclasses, and a ``dict[str, X]`` section of
 named entries (``tasks``, ``ppo``, ``methods``) becomes a ``Named`` mapping whose entries get
-their key as ``name`` when the dataclass has such a field.
+their key as ``name`` when the dataclass has such a field. An overlay removes such an entry by
+setting it to null (``methods: {ippo_tuned: null}``; ``drop_removed``).
 """
 
 from __future__ import annotations
@@ -81,6 +82,34 @@ def _build(cls: type, data: dict[str, Any], key: str, where: str, name: str | No
     return cls(**values, **extra)
 
 
+def named_sections(cls: type = Config, prefix: tuple[str, ...] = ()) -> list[tuple[str, ...]]:
+    """The key paths of the sections of named entries (``dict[str, X]`` fields: ``methods``,
+    ``mechanism.retrained``, ``robustness.sweeps``, ...), from the dataclasses' type hints."""
+    paths = []
+    for name, tp in typing.get_type_hints(cls).items():
+        args = [a for a in typing.get_args(tp) if a is not type(None)]
+        if typing.get_origin(tp) is dict:
+            if is_dataclass(typing.get_args(tp)[1]):  # not ``merged``, the raw dict
+                paths.append((*prefix, name))
+        elif is_dataclass(tp) or (len(args) == 1 and is_dataclass(args[0])):
+            paths.extend(named_sections(tp if is_dataclass(tp) else args[0], (*prefix, name)))
+    return paths
+
+
+def drop_removed(data: dict[str, Any]) -> dict[str, Any]:
+    """Remove, in place, the named entries an overlay set to null (``methods: {bc: null}``
+    merged over config.yaml, by Snakemake's ``--configfile`` or ``deep_merge``), so that a
+    variant or a reduced config can leave out a method, a sweep or a level; ``data``."""
+    for path in named_sections():
+        section = data
+        for key in path:
+            section = section.get(key) if isinstance(section, dict) else None
+        if isinstance(section, dict):
+            for name in [k for k, v in section.items() if v is None]:
+                del section[name]
+    return data
+
+
 # --------------------------------------------------------------------------- loading
 
 
@@ -131,7 +160,7 @@ def from_dict(data: dict[str, Any], source: str = "config", study: bool = True) 
     sections (``auvpaper.config_checks``: the robustness sweeps, the layout families). A world
     only (``study=False``: an environment of one's own, a robustness world, a mechanism level,
     a column of followers) skips the last: it runs no sweep or layout."""
-    data = copy.deepcopy(dict(data))
+    data = drop_removed(copy.deepcopy(dict(data)))
     validate_dict(data, source)
     config = _build(Config, data, "", source, source=source, merged=data)
     if study:

@@ -3,7 +3,7 @@
 # robustness sweeps and the layout families), so a bad config stops every snakemake command
 # naming its key; each job's script builds the same typed config from snakemake.config.
 
-from auvpaper.config import PPO_KINDS, from_dict, is_plugin, split_seeds
+from auvpaper.config import PPO_KINDS, drop_removed, from_dict, is_plugin, split_seeds
 from auvpaper.pipeline.reads import declared, entry_of
 from auvpaper.pipeline.provenance import code_digest, plugin_source
 from auvpaper.pipeline.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
@@ -20,6 +20,7 @@ from auvpaper.pipeline.variants import READS_NOMINAL_TRAINING
 # evaluation reads what the nominal one reads, it shares the shared runs' evaluation the same
 # way (`evaluated`, evaluate.smk). The key is set by variants.smk only and removed before
 # validation.
+drop_removed(config)  # the named entries an overlay set to null (auvpaper.config.drop_removed)
 _SHARED = config.pop(READS_NOMINAL_TRAINING, None) or {"experts": False, "methods": []}
 SHARED_EXPERTS = bool(_SHARED["experts"])
 SHARED_METHODS = frozenset(_SHARED["methods"])

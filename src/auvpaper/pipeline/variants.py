@@ -17,7 +17,7 @@ from typing import Any
 
 import yaml
 
-from auvpaper.config import ConfigError, deep_merge, from_dict
+from auvpaper.config import ConfigError, deep_merge, drop_removed, from_dict
 from auvpaper.pipeline.reads import declared, entry_of
 
 NAME = re.compile(r"[a-z][a-z0-9_]*")
@@ -149,7 +149,7 @@ def overlay_variant(name: str, where: str, reason: str, overlay: dict[str, Any],
     for own in ("variants", "formations", "more_methods"):
         if own in overlay:
             raise ConfigError(f"{where}: a variant cannot list {own} of its own")
-    merged = deep_merge(base, overlay)
+    merged = drop_removed(deep_merge(base, overlay))
     merged["variants"] = []
     merged["formations"] = []
     merged.pop("more_methods", None)
