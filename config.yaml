@@ -2,8 +2,8 @@
 # Every value is validated against workflow/schemas/config.schema.yaml (by the Snakefile and by
 # auvpaper.config.load_config). Another file given with `snakemake --configfile F` or
 # `auvpaper ... --config F` is deep-merged over this one, so it only needs the keys it changes
-# (see tests/config-ci.yaml). References: ../shared/SPEC.md (§ numbers below) and
-# ../shared/research/dynamics.md §6 ("the sheet").
+# (see tests/config-ci.yaml). References: docs/spec.md (SPEC, the § numbers below) and
+# docs/dynamics.md §6 ("the sheet"), copies of the project's specification and sourced notes.
 
 sim:
   control_period_s: 0.4      # SPEC §3 / E10: the paper gives none; 0.4 s puts expert returns near ~200

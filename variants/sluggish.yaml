@@ -1,4 +1,4 @@
-# A more sluggish vehicle: rudder lift slope x 0.7 (3.0 -> 2.1 1/rad), a larger turning radius (research/dynamics.md gives 3.0-3.12).
+# A more sluggish vehicle: rudder lift slope x 0.7 (3.0 -> 2.1 1/rad), a larger turning radius (docs/dynamics.md gives 3.0-3.12).
 vehicle:
   rudder:
     lift_slope: 2.1
