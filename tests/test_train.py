@@ -153,6 +153,48 @@ def test_bad_checkpoints_are_named(ci_config, tmp_path):
         load_policy(ci_config, tmp_path / "empty.pt")
 
 
+def test_checkpoints_read_without_torch_hold_the_same_arrays(ci_config, tmp_path):
+    """ckpt.load_arrays (no torch) reads what torch.load reads, every tensor as a NumPy array of
+    its dtype and shape: a trained run's final policy, snapshots and resume state, and a file
+    of every storage kind; what is not a checkpoint, or holds another object, is refused."""
+    train(ci_config, spec(ci_config, episodes=6, every=3), tmp_path / "run")
+    payload = {"f": torch.randn(3, 4), "d": torch.arange(5, dtype=torch.float64),
+               "i": torch.arange(6).reshape(2, 3).T, "b": torch.tensor([True, False]),
+               "u": ckpt.to_storable({"x": np.array([2**63 + 5], dtype=np.uint64)}),
+               "view": torch.arange(10.0)[2:8:2], "n": [1, 2.5, "s", None],
+               "h": torch.ones(2).half()}
+    ckpt.save(tmp_path / "kinds.pt", payload)
+    files = [*sorted((tmp_path / "run").glob("*.pt")), tmp_path / "kinds.pt"]
+    assert len(files) >= 3
+
+    def same(a, b):
+        if isinstance(a, dict):
+            assert list(a) == list(b)
+            for k in a:
+                same(a[k], b[k])
+        elif isinstance(a, (list, tuple)):
+            assert type(a) is type(b) and len(a) == len(b)
+            for x, y in zip(a, b, strict=True):
+                same(x, y)
+        elif isinstance(a, torch.Tensor):
+            assert isinstance(b, np.ndarray) and b.dtype == a.numpy().dtype
+            np.testing.assert_array_equal(b, a.numpy())
+        else:
+            assert a == b
+    for path in files:
+        same(ckpt.load(path), ckpt.load_arrays(path))
+    assert ckpt.from_storable(ckpt.load_arrays(tmp_path / "kinds.pt"))["u"]["x"][0] == 2**63 + 5
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"not a checkpoint")
+    with pytest.raises(ckpt.CheckpointError, match="bad.pt cannot be read"):
+        ckpt.load_arrays(bad)
+    torch.save({"m": torch.nn.Linear(2, 2)}, tmp_path / "module.pt")  # not a plain dict
+    with pytest.raises(ckpt.CheckpointError, match="module.pt cannot be read.*not allowed"):
+        ckpt.load_arrays(tmp_path / "module.pt")
+    with pytest.raises(ckpt.CheckpointError, match="lacks model"):
+        ckpt.load_arrays(tmp_path / "kinds.pt", required=("model",))
+
+
 def test_a_checkpoint_under_another_observation_scale_is_refused(ci_config, tmp_path):
     """final.pt records what the policy saw; another observation_scale or action table in the
     config is an error naming both values, for final policies and expert snapshots alike."""

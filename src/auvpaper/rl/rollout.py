@@ -139,24 +139,40 @@ class _Uniforms:
     """The uniform draws that sample the actions, (runs * A, n) per step: run r's from its own
     generator, seeded with the rollout seed and ``run_seeds[r]``, so a run's actions do not
     depend on the runs beside it. Drawn ``BLOCK`` steps at a time (one call per run and block,
-    not per step)."""
+    not per step), by ``TorchRand``: the draws of ``torch.rand`` without torch."""
 
     BLOCK = 64
 
     def __init__(self, seed: int, run_seeds: list[int], agents: int, n: int) -> None:
         self.shape = (self.BLOCK, agents, n)
-        self.generators = [torch.Generator().manual_seed(int(episode_seed(seed, s, ACTIONS)))
-                           for s in run_seeds]
-        self.block = torch.empty(0)
+        self.generators = [TorchRand(int(episode_seed(seed, s, ACTIONS))) for s in run_seeds]
+        self.block = np.empty(0, dtype=np.float32)
         self.t = self.BLOCK
 
-    def next(self) -> torch.Tensor:
+    def next(self) -> np.ndarray:
         if self.t == self.BLOCK:
-            self.block = torch.cat([torch.rand(self.shape, generator=g)
-                                    for g in self.generators], dim=1)  # (BLOCK, runs*A, n)
+            self.block = np.concatenate([g.rand(self.shape) for g in self.generators],
+                                        axis=1)  # (BLOCK, runs*A, n)
             self.t = 0
         self.t += 1
         return self.block[self.t - 1]
+
+
+class TorchRand:
+    """``torch.rand(shape, generator=torch.Generator().manual_seed(seed))``, draw for draw, in
+    NumPy: torch's CPU generator is MT19937 seeded with the seed's low 32 bits (the reference
+    initialisation, which NumPy's legacy seeding also is), and a float32 draw keeps the low 24
+    bits of one 32-bit output, times 2^-24. So the jobs that play episodes need not load torch
+    for it (``tests/test_rollout_draws.py`` checks it against torch for many seeds and
+    shapes)."""
+
+    def __init__(self, seed: int) -> None:
+        self.bits = np.random.MT19937(0)
+        self.bits._legacy_seeding(int(seed) & 0xFFFFFFFF)
+
+    def rand(self, shape: tuple[int, ...]) -> np.ndarray:
+        raw = self.bits.random_raw(int(np.prod(shape)))
+        return ((raw & 0xFFFFFF).astype(np.float32) * np.float32(2.0**-24)).reshape(shape)
 
 
 def _act(model: ActorCritic, obs: np.ndarray, runs: int, n: int, greedy: bool,
@@ -169,7 +185,7 @@ def _act(model: ActorCritic, obs: np.ndarray, runs: int, n: int, greedy: bool,
         obs_t = obs_t.transpose(0, 1)
     else:
         obs_t = obs_t.reshape(runs, n, a_n, -1).transpose(1, 2).reshape(a_n * runs, n, -1)
-    uniform = draws.next()
+    uniform = torch.from_numpy(draws.next())
     actions, _ = model.act(obs_t, greedy=greedy, uniform=uniform)
     return actions.cpu().numpy().reshape(runs, a_n, n)
 
