@@ -18,6 +18,7 @@ setting it to null (``methods: {ippo_tuned: null}``; ``drop_removed``).
 from __future__ import annotations
 
 import copy
+import functools
 import types
 import typing
 from collections.abc import Callable
@@ -82,10 +83,12 @@ def _build(cls: type, data: dict[str, Any], key: str, where: str, name: str | No
     return cls(**values, **extra)
 
 
-def named_sections(cls: type = Config, prefix: tuple[str, ...] = ()) -> list[tuple[str, ...]]:
+@functools.cache
+def named_sections(cls: type = Config, prefix: tuple[str, ...] = ()) -> tuple[tuple[str, ...], ...]:
     """The key paths of the sections of named entries (``dict[str, X]`` fields: ``methods``,
-    ``mechanism.retrained``, ``robustness.sweeps``, ...), from the dataclasses' type hints."""
-    paths = []
+    ``mechanism.retrained``, ``robustness.sweeps``, ...), from the dataclasses' type hints (read
+    once per process: ``from_dict`` asks on every config it builds)."""
+    paths: list[tuple[str, ...]] = []
     for name, tp in typing.get_type_hints(cls).items():
         args = [a for a in typing.get_args(tp) if a is not type(None)]
         if typing.get_origin(tp) is dict:
@@ -93,7 +96,7 @@ def named_sections(cls: type = Config, prefix: tuple[str, ...] = ()) -> list[tup
                 paths.append((*prefix, name))
         elif is_dataclass(tp) or (len(args) == 1 and is_dataclass(args[0])):
             paths.extend(named_sections(tp if is_dataclass(tp) else args[0], (*prefix, name)))
-    return paths
+    return tuple(paths)
 
 
 def drop_removed(data: dict[str, Any]) -> dict[str, Any]:

@@ -62,9 +62,7 @@ def save(path: str | os.PathLike, payload: dict) -> None:
 
 def load(path: str | os.PathLike, required: tuple[str, ...] = ()) -> dict:
     """Load a checkpoint; errors name the file and the missing entry."""
-    path = Path(path)
-    if not path.exists():
-        raise CheckpointError(f"checkpoint {path} does not exist")
+    path = _existing(path)
     import torch
 
     try:
@@ -75,13 +73,11 @@ def load(path: str | os.PathLike, required: tuple[str, ...] = ()) -> dict:
 
 
 def load_arrays(path: str | os.PathLike, required: tuple[str, ...] = ()) -> dict:
-    """``load`` without torch: the same checkpoint with every tensor a NumPy array (of the same
-    dtype and shape), as ``from_storable(load(path), numpy=False)`` with tensors converted. It
-    reads torch's file format (a zip of one pickle and the tensors' raw storages) and allows
-    only what ``torch.save`` writes for plain dicts of tensors, as ``weights_only`` does."""
-    path = Path(path)
-    if not path.exists():
-        raise CheckpointError(f"checkpoint {path} does not exist")
+    """``load`` without torch: the same checkpoint with every tensor a NumPy array of the same
+    dtype and shape. It reads torch's file format (a zip of one pickle and the tensors' raw
+    storages) and allows only what ``torch.save`` writes for plain dicts of tensors, as
+    ``weights_only`` does."""
+    path = _existing(path)
     try:
         with zipfile.ZipFile(path) as archive:
             pickles = [n for n in archive.namelist() if n.endswith("/data.pkl")]
@@ -92,11 +88,16 @@ def load_arrays(path: str | os.PathLike, required: tuple[str, ...] = ()) -> dict
                 prefix + "byteorder") in archive.namelist() else "little"
             with archive.open(pickles[0]) as handle:
                 data = _ArrayUnpickler(handle, archive, prefix, order).load()
-    except CheckpointError:
-        raise
     except Exception as exc:  # a corrupt zip, pickle or storage: several types
         raise CheckpointError(f"checkpoint {path} cannot be read: {exc}") from None
     return _checked(path, data, required)
+
+
+def _existing(path: str | os.PathLike) -> Path:
+    path = Path(path)
+    if not path.exists():
+        raise CheckpointError(f"checkpoint {path} does not exist")
+    return path
 
 
 def _checked(path: Path, data: Any, required: tuple[str, ...]) -> dict:
