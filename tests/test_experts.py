@@ -45,9 +45,9 @@ def test_stacked_policies_rolled_out_together_play_what_each_plays_alone(config)
     draws its actions from its own generator)."""
     import torch
 
-    from auvpaper.rl.networks import stack_runs
     from auvpaper.rl.policy import build_policy, policy_from_state
     from auvpaper.rl.rollout import rollout, rollout_runs
+    from auvpaper.rl.stacking import stack_runs
 
     states = [build_policy(config, generator=torch.Generator().manual_seed(s)).state_dict()
               for s in (1, 2, 3)]

@@ -16,9 +16,10 @@ from auvpaper.data.demos import DemoFileError, load_demos
 from auvpaper.env.batch import FormationBatch
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import experts
+from auvpaper.rl.actors import Actors
 from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook
-from auvpaper.rl.policy import build_policy, column_policy, load_policy
+from auvpaper.rl.policy import build_policy, column_policy, load_policy, policy_from_state
 from auvpaper.rl.train import RunSpec, train, train_group
 from conftest import CI_CONFIG
 
@@ -161,8 +162,10 @@ def test_column_policy_copies_the_follower_to_every_position(ci_config):
     own observation, and the leader with its leader; the critics are copied the same way."""
     model_1 = build_policy(ci_config, generator=torch.Generator().manual_seed(5))
     config_3 = column_config(3)
-    model_3 = column_policy(config_3, model_1)
-    assert model_3.num_agents == 4 and model_3.num_actions == (5, 10, 10, 10)
+    actors_3 = column_policy(config_3, Actors.of(model_1))
+    assert actors_3.num_agents == 4 and list(actors_3.last_action) == [4, 9, 9, 9]
+    model_3 = policy_from_state(config_3, {k: torch.from_numpy(v) for k, v in
+                                           actors_3.state_dict().items()}, "column")
     env = FormationBatch(6, config=config_3)
     out = env.reset(seed=11)
     rng = np.random.default_rng(0)
@@ -176,12 +179,13 @@ def test_column_policy_copies_the_follower_to_every_position(ci_config):
         out = env.step(*(rng.integers(0, a, env.num_envs) for a in env.num_actions))
         if out.done.any():
             out = env.reset_done()
-    assert column_policy(ci_config, model_1).state_dict().keys() == model_1.state_dict().keys()
-    for key, value in column_policy(ci_config, model_1).state_dict().items():
-        assert torch.equal(value, model_1.state_dict()[key]), key
+    same = column_policy(ci_config, Actors.of(model_1)).state_dict()
+    assert same.keys() == model_1.state_dict().keys()
+    for key, value in same.items():
+        np.testing.assert_array_equal(value, model_1.state_dict()[key].numpy(), err_msg=key)
 
 
 def test_column_policy_refuses_a_column_as_its_source():
     model_2 = build_policy(column_config(2))
     with pytest.raises(ValueError, match="one-follower policy"):
-        column_policy(column_config(3), model_2)
+        column_policy(column_config(3), Actors.of(model_2))

@@ -10,10 +10,12 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPTS = ROOT / "workflow" / "scripts"
-# the jobs that train or play episodes: the only ones that load torch
-ROLLOUT_SCRIPTS = {"train_expert", "train_run", "select_experts", "export_demos",
-                   "evaluate_expert", "evaluate_runs", "delay_sweep", "column_length",
-                   "layout_family", "robustness_world", "mechanism_level"}
+# the jobs that train: the only ones that load torch (those that only play episodes hold the
+# policies' actors as arrays, rl.actors)
+TRAINING_SCRIPTS = {"train_expert", "train_run"}
+EPISODE_SCRIPTS = {"select_experts", "export_demos", "evaluate_expert", "evaluate_runs",
+                   "delay_sweep", "column_length", "layout_family", "robustness_world",
+                   "mechanism_level"}
 
 
 def test_every_script_imports_the_job_start_first():
@@ -56,14 +58,25 @@ def _imports(path: Path) -> str:
                      if isinstance(n, ast.Import | ast.ImportFrom))
 
 
-def test_only_the_jobs_that_play_episodes_load_torch():
-    """A table or figure job importing torch pays ~1.5 s of CPU for nothing (per job, and there
-    are dozens in a run). One process imports each such script's imports in turn; torch, once
-    loaded, stays, so the first script that loads it is the one named."""
-    scripts = sorted(SCRIPTS.glob("*.py"))
-    assert ROLLOUT_SCRIPTS <= {p.stem for p in scripts}
+def _none_imports(module: str, scripts: list[Path]) -> None:
+    """One process imports each script's imports in turn and asserts ``module`` is not loaded;
+    once loaded it stays, so the first script that loads it is the one named."""
     code = "import sys\n" + "".join(
-        f"exec({_imports(p)!r})\nassert 'torch' not in sys.modules, {p.name!r}\n"
-        for p in scripts if p.stem not in ROLLOUT_SCRIPTS)
+        f"exec({_imports(p)!r})\nassert {module!r} not in sys.modules, {p.name!r}\n"
+        for p in scripts)
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr[-1000:]
+
+
+def test_only_the_training_jobs_load_torch():
+    """A job that plays episodes, or a table or figure job, importing torch pays ~1.5 s of CPU
+    for nothing (per job, and there are dozens in a run; test_actors checks that playing
+    episodes loads it neither)."""
+    scripts = sorted(SCRIPTS.glob("*.py"))
+    assert TRAINING_SCRIPTS | EPISODE_SCRIPTS <= {p.stem for p in scripts}
+    _none_imports("torch", [p for p in scripts if p.stem not in TRAINING_SCRIPTS])
+
+
+def test_the_jobs_that_play_episodes_do_not_load_the_statistics():
+    """scipy.stats (~0.7 s of CPU) serves the tables' intervals, not a rollout."""
+    _none_imports("scipy.stats", [SCRIPTS / f"{name}.py" for name in sorted(EPISODE_SCRIPTS)])

@@ -8,7 +8,8 @@ import torch
 
 from auvpaper.config import PPOSettings
 from auvpaper.rl import ppo
-from auvpaper.rl.networks import ActorCritic, combine_agents
+from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.stacking import combine_agents
 
 G, L = 0.9, 0.8
 
@@ -133,7 +134,7 @@ def test_an_agents_data_moves_only_its_own_parameters(agent):
 def test_a_masked_run_keeps_its_parameters_and_optimiser_state():
     """Two stacked runs; run 1 makes 2 steps, run 0 makes 5: run 1 is masked for the last 3, so
     its parameters, moments and step count are those after its own 2 steps."""
-    from auvpaper.rl.networks import run_state
+    from auvpaper.rl.stacking import run_state
 
     torch.manual_seed(2)
     model = ActorCritic(obs_size=3, num_actions=(4, 8) * 2, hidden=(16, 16), activation="relu")

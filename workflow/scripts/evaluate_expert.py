@@ -3,14 +3,11 @@ task."""
 
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
-import torch
-
 from auvpaper.eval.evaluate import evaluate
 from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.experts import load_snapshots, pair_model, read_selection
 
 with job_config(snakemake) as config:
-    torch.set_num_threads(snakemake.threads)
     choice = read_selection(snakemake.input.selection)["optimal"]
     model = pair_model(config, load_snapshots(snakemake.input.snapshots, config),
                        *choice.episodes)

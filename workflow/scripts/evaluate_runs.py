@@ -9,18 +9,15 @@ from evaluation.seed, not from the process)."""
 
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
-import torch
-
 from auvpaper.eval.evaluate import evaluate, group_runs
 from auvpaper.pipeline.reads import job_config
-from auvpaper.rl.policy import load_policy
+from auvpaper.rl.policy import load_actors
 
 with job_config(snakemake) as config:
-    torch.set_num_threads(snakemake.threads)
     p, out = snakemake.params, snakemake.output
     tasks = config.evaluation.tasks
     for run in group_runs(snakemake.input.finals, out.metrics, out.traces, tasks):
-        model = load_policy(config, run.final)
+        model = load_actors(config, run.final)
         print(f"{p.name} seed {run.seed}:")
         print(evaluate(config, model, p.name, run.seed, run.traces, run.metrics,
                        {"source": str(run.final)}))

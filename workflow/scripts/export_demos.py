@@ -2,13 +2,10 @@
 
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
-import torch
-
 from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.experts import export, read_selection
 
 with job_config(snakemake) as config:
-    torch.set_num_threads(snakemake.threads)
     choice = read_selection(snakemake.input.selection)[snakemake.wildcards.selection]
     summary = export(config, snakemake.input.snapshots, choice, snakemake.output.demos)
     print(choice, summary)

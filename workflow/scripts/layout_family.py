@@ -4,17 +4,14 @@ the wildcard family (``auvpaper.eval.layouts``)."""
 
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
-import torch
-
 from auvpaper.eval.layouts import evaluate_family
 from auvpaper.io import write_csv
 from auvpaper.pipeline.reads import job_config
 from auvpaper.pipeline.study import run_of
-from auvpaper.rl.policy import load_policy
+from auvpaper.rl.policy import load_actors
 
 with job_config(snakemake) as config:
-    torch.set_num_threads(snakemake.threads)
-    policies = {run_of(f): load_policy(config, f) for f in snakemake.input.finals}
+    policies = {run_of(f): load_actors(config, f) for f in snakemake.input.finals}
     rows = evaluate_family(config, snakemake.wildcards.family, policies,
                            examples=snakemake.output.examples)
     write_csv(rows, snakemake.output.csv)

@@ -4,16 +4,13 @@ sweeps (wildcard world: nominal, or a sweep's other values)."""
 
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
-import torch
-
 from auvpaper.eval.robustness import run_world
 from auvpaper.pipeline.reads import job_config
 from auvpaper.pipeline.study import run_of
-from auvpaper.rl.policy import load_policy
+from auvpaper.rl.policy import load_actors
 
 with job_config(snakemake) as config:
-    torch.set_num_threads(snakemake.threads)
-    policies = {run_of(f): load_policy(config, f) for f in snakemake.input.finals}
+    policies = {run_of(f): load_actors(config, f) for f in snakemake.input.finals}
     frame = run_world(config, snakemake.wildcards.world, policies,
                       snakemake.output.csv)
     print(frame.groupby(["value", "method"], dropna=False).success_rate.mean().unstack())

@@ -2,13 +2,10 @@
 
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
-import torch
-
 from auvpaper.pipeline.reads import job_config
 from auvpaper.rl.experts import select
 
 with job_config(snakemake) as config:
-    torch.set_num_threads(snakemake.threads)
     choices = select(config, snakemake.input.snapshots,
                      snakemake.output.selection, snakemake.output.candidates)
     for choice in choices.values():

@@ -40,8 +40,8 @@ from auvpaper.eval.worlds import (
 from auvpaper.io import write_csv
 from auvpaper.pipeline.study import run_replicates
 
-if TYPE_CHECKING:  # the rollout code (torch, numba) loads only where episodes are played
-    from auvpaper.rl.networks import ActorCritic
+if TYPE_CHECKING:  # the rollout code (numba) loads only where episodes are played
+    from auvpaper.rl.actors import Actors
     from auvpaper.rl.rollout import Episode
 
 METRICS = ("success_rate", "collision_rate", "failure_rate", "mean_tracking_error",
@@ -61,7 +61,7 @@ def position_metrics(e: Episode, position: int, distance_target: float) -> dict[
 
 
 def evaluate_column(config: Config, followers: int,
-                    policies: Mapping[tuple[str, int], ActorCritic],
+                    policies: Mapping[tuple[str, int], Actors],
                     examples: str | os.PathLike | None = None) -> pd.DataFrame:
     """One row per run (method, seed), task and follower position of a column of
     ``followers``; with ``examples``, episode 0 of each method's first seed on the

@@ -19,13 +19,13 @@ import pandas as pd
 from auvpaper.config import Config
 from auvpaper.eval.evaluate import mean_tracking_error
 from auvpaper.io import write_csv
-from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.actors import Actors
 from auvpaper.rl.rollout import rollout
 
 TABLES = ("episodes", "steps", "example")
 
 
-def delay_sweep(config: Config, models: dict[int, ActorCritic],
+def delay_sweep(config: Config, models: dict[int, Actors],
                 outputs: Mapping[str, str | os.PathLike]) -> dict:
     """Run the sweep with each seed's final policy; write ``outputs[name]`` for every name of
     ``TABLES`` and return the tables by name."""

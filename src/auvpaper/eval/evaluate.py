@@ -20,8 +20,8 @@ from auvpaper.data.demos import write_demos
 from auvpaper.io import write_csv
 from auvpaper.pipeline.study import run_expert, run_seed
 
-if TYPE_CHECKING:  # the rollout code (torch, numba) loads only where episodes are played
-    from auvpaper.rl.networks import ActorCritic
+if TYPE_CHECKING:  # the rollout code (numba) loads only where episodes are played
+    from auvpaper.rl.actors import Actors
     from auvpaper.rl.rollout import Episode
 
 PER_AGENT = ("return_{agent}", "path_length_{agent}", "min_obstacle_distance_{agent}")
@@ -100,7 +100,7 @@ def summarise_task(episodes: list[Episode], config: Config, method: str, seed: i
     }
 
 
-def evaluate(config: Config, model: ActorCritic, method: str, seed: int | None,
+def evaluate(config: Config, model: Actors, method: str, seed: int | None,
              traces: dict[str, str | Path], metrics_csv: str | Path,
              metadata: dict | None = None) -> pd.DataFrame:
     """Roll out ``model`` on every task of ``traces`` (task -> HDF5 path); write the traces and

@@ -39,8 +39,8 @@ from auvpaper.io import write_csv, write_text
 from auvpaper.pipeline.study import run_replicates
 from auvpaper.sim import layouts
 
-if TYPE_CHECKING:  # the rollout code (torch, numba) loads only where episodes are played
-    from auvpaper.rl.networks import ActorCritic
+if TYPE_CHECKING:  # the rollout code (numba) loads only where episodes are played
+    from auvpaper.rl.actors import Actors
     from auvpaper.rl.rollout import Episode
 
 METRICS = ("success_rate", "path_length_leader", "mean_route_distance_leader")
@@ -72,7 +72,7 @@ def run_metrics(episodes: list[Episode], world: World) -> dict[str, float]:
     return out
 
 
-def evaluate_family(config: Config, family: str, policies: Mapping[tuple[str, int], ActorCritic],
+def evaluate_family(config: Config, family: str, policies: Mapping[tuple[str, int], Actors],
                     examples: str | os.PathLike | None = None) -> pd.DataFrame:
     """One row per run (method, seed) and layout of ``family``; with ``examples``, episode 0 of
     each method's first seed on layout 0 of the ``example_levels`` is written there (HDF5, the

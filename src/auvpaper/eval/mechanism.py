@@ -31,8 +31,8 @@ from auvpaper.eval.worlds import World, ci_table, evaluate, mean_summary
 from auvpaper.io import write_csv, write_text
 from auvpaper.pipeline.study import run_replicates
 
-if TYPE_CHECKING:  # the rollout code (torch, numba) loads only where episodes are played
-    from auvpaper.rl.networks import ActorCritic
+if TYPE_CHECKING:  # the rollout code (numba) loads only where episodes are played
+    from auvpaper.rl.actors import Actors
     from auvpaper.rl.rollout import Episode
 
 TASK = "dense_closure"
@@ -68,7 +68,7 @@ def episode_metrics(e: Episode, world: World) -> dict[str, float]:
             **{f"reason_{n}": float(n in e.reasons) for n in FAILURES}}
 
 
-def run_levels(config: Config, policies: Mapping[tuple[str, int], ActorCritic],
+def run_levels(config: Config, policies: Mapping[tuple[str, int], Actors],
                path: str | os.PathLike, levels: list[str] | None = None,
                policy_episodes: Mapping[tuple[str, int], int] | None = None) -> pd.DataFrame:
     """The ``levels`` (default: every level), every run: one row per run and level (means over

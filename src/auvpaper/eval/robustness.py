@@ -42,8 +42,8 @@ from auvpaper.pipeline import sweeps
 from auvpaper.pipeline.study import run_replicates
 from auvpaper.sim.calibration import calibrate
 
-if TYPE_CHECKING:  # the rollout code (torch, numba) loads only where episodes are played
-    from auvpaper.rl.networks import ActorCritic
+if TYPE_CHECKING:  # the rollout code (numba) loads only where episodes are played
+    from auvpaper.rl.actors import Actors
     from auvpaper.rl.rollout import Episode
 
 NOMINAL = "nominal"  # the world name of the unperturbed world
@@ -85,7 +85,7 @@ def episode_numbers(e: Episode) -> dict[str, float]:
             "mean_route_distance_leader": route_distance(e)}
 
 
-def evaluate_world(world: Config, policies: Mapping[tuple[str, int], ActorCritic],
+def evaluate_world(world: Config, policies: Mapping[tuple[str, int], Actors],
                    tasks: list[str], episodes: int, seed: int, greedy: bool) -> pd.DataFrame:
     """One row per run (method, seed) and task: the means of the metrics over the episodes.
     Every run plays the same episodes; all of them act through one stacked network."""
@@ -93,7 +93,7 @@ def evaluate_world(world: Config, policies: Mapping[tuple[str, int], ActorCritic
     return evaluate(policies, worlds, mean_summary(lambda e, _: episode_numbers(e)), greedy)[0]
 
 
-def run_world(config: Config, name: str, policies: Mapping[tuple[str, int], ActorCritic],
+def run_world(config: Config, name: str, policies: Mapping[tuple[str, int], Actors],
               path: str | os.PathLike) -> pd.DataFrame:
     """Evaluate world ``name`` (``NOMINAL`` or a sweep: each of its non-nominal values) on the
     evaluation tasks; write one row per value, run and task to ``path`` and return them."""

@@ -28,11 +28,18 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-import scipy.stats
 
 from auvpaper.config import Bootstrap  # config key claims.bootstrap
 
 STATISTICS = ("iqm", "mean")
+
+
+def _scipy_stats():
+    """scipy.stats, loaded on first use: its import costs ~0.7 s of CPU, which the episode jobs
+    (they import this module through the evaluations' modules, never call it) do not pay."""
+    import scipy.stats
+
+    return scipy.stats
 
 
 @dataclass(frozen=True)
@@ -59,7 +66,7 @@ class Estimate(Interval):
 
 def iqm(values, axis: int = -1):
     """Interquartile mean: the mean of the middle 50 % (25 % trimmed from each end)."""
-    return scipy.stats.trim_mean(values, proportiontocut=0.25, axis=axis)
+    return _scipy_stats().trim_mean(values, proportiontocut=0.25, axis=axis)
 
 
 def _mean(values, axis: int = -1):
@@ -138,10 +145,11 @@ def _percentile_interval(statistics: np.ndarray, settings: Bootstrap) -> tuple:
 
 def _bootstrap(samples: tuple[np.ndarray, ...], function, settings: Bootstrap,
                axis: int = -1) -> tuple[float, float] | tuple[np.ndarray, np.ndarray]:
-    result = scipy.stats.bootstrap(samples, function, n_resamples=settings.resamples,
-                                   confidence_level=settings.confidence, method="percentile",
-                                   vectorized=True, paired=False, axis=axis, batch=1000,
-                                   rng=np.random.default_rng(settings.seed))
+    result = _scipy_stats().bootstrap(samples, function, n_resamples=settings.resamples,
+                                     confidence_level=settings.confidence,
+                                     method="percentile", vectorized=True, paired=False,
+                                     axis=axis, batch=1000,
+                                     rng=np.random.default_rng(settings.seed))
     return result.confidence_interval.low, result.confidence_interval.high
 
 
@@ -194,7 +202,7 @@ def difference(a, b, settings: Bootstrap, statistic: str = "iqm", groups_a=None,
 
 def _p_improvement(x, y, axis=-1):
     """P(X > Y) + P(X = Y) / 2 for one run of each, from the Mann-Whitney U statistic."""
-    u = scipy.stats.mannwhitneyu(x, y, axis=axis, method="asymptotic").statistic
+    u = _scipy_stats().mannwhitneyu(x, y, axis=axis, method="asymptotic").statistic
     return u / (x.shape[axis] * y.shape[axis])
 
 

@@ -24,9 +24,9 @@ from auvpaper.config import Config, Ring
 from auvpaper.eval.stats import estimate
 from auvpaper.pipeline.study import run_replicates
 
-if TYPE_CHECKING:  # the rollout code (torch, numba) loads where episodes are played, so that
+if TYPE_CHECKING:  # the rollout code (numba) loads where episodes are played, so that
     # the table jobs of these evaluations start without it (docs/speed.md)
-    from auvpaper.rl.networks import ActorCritic
+    from auvpaper.rl.actors import Actors
     from auvpaper.rl.rollout import Episode
 
 ALL_TASKS = "all"  # the task label of a row that is the mean over the evaluation tasks
@@ -56,17 +56,17 @@ class World:
     rotation: float = 0.0
 
 
-def stacked_model(config: Config, policies: Mapping[Run, ActorCritic],
-                  transform: Callable[[ActorCritic], ActorCritic] | None = None,
-                  what: str = "the final policies") -> ActorCritic:
+def stacked_model(config: Config, policies: Mapping[Run, Actors],
+                  transform: Callable[[Actors], Actors] | None = None,
+                  what: str = "the final policies") -> Actors:
     """The policies of ``sorted(policies)`` as one stacked network for ``config``'s formation,
     each first passed through ``transform`` (e.g. copied into a column)."""
-    from auvpaper.rl.networks import stack_runs
-    from auvpaper.rl.policy import policy_from_state
+    from auvpaper.rl.policy import actors_from_state
+    from auvpaper.rl.stacking import stack_runs
 
     runs = sorted(policies)
     states = [(transform(policies[r]) if transform else policies[r]).state_dict() for r in runs]
-    return policy_from_state(config, stack_runs(states), what, runs=len(runs))
+    return actors_from_state(config, stack_runs(states), what, runs=len(runs))
 
 
 def mean_summary(metrics: Callable[[Episode, World], dict]) -> Summary:
@@ -74,8 +74,8 @@ def mean_summary(metrics: Callable[[Episode, World], dict]) -> Summary:
     return lambda eps, w: [({}, pd.DataFrame([metrics(e, w) for e in eps]).mean().to_dict())]
 
 
-def evaluate(policies: Mapping[Run, ActorCritic], worlds: Sequence[World], summary: Summary,
-             greedy: bool, model_for: Callable[[Config], ActorCritic] | None = None
+def evaluate(policies: Mapping[Run, Actors], worlds: Sequence[World], summary: Summary,
+             greedy: bool, model_for: Callable[[Config], Actors] | None = None
              ) -> tuple[pd.DataFrame, list[tuple[dict, Episode]]]:
     """Every policy in every world: the rows (method, seed, the world's labels, the summary's
     labels, episodes, greedy, the summary's metrics) and the kept examples (label, episode).
@@ -86,7 +86,7 @@ def evaluate(policies: Mapping[Run, ActorCritic], worlds: Sequence[World], summa
 
     runs = sorted(policies)
     first = {m: min(s for mm, s in runs if mm == m) for m, _ in runs}
-    models: dict[int, ActorCritic] = {}
+    models: dict[int, Actors] = {}
     rows, shown = [], []
     for w in worlds:
         key = id(w.config)

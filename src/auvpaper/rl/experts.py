@@ -27,9 +27,10 @@ import pandas as pd
 from auvpaper.config import Config, agent_role
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
-from auvpaper.rl.networks import ActorCritic, combine_agents, stack_runs
-from auvpaper.rl.policy import check_policy_meta, policy_from_state
+from auvpaper.rl.actors import Actors
+from auvpaper.rl.policy import actors_from_state, check_policy_meta
 from auvpaper.rl.rollout import rollout, rollout_runs, summarise
+from auvpaper.rl.stacking import combine_agents, stack_runs
 
 log = logging.getLogger(__name__)
 SELECTION_COLUMNS = ["selection", "agent", "checkpoint_episode", "mean_return", "std_return",
@@ -49,16 +50,16 @@ def agent_targets(config: Config, selection: str) -> tuple[float, ...]:
     return tuple(leader if agent_role(a) == "leader" else follower for a in config.agents)
 
 
-def pair_model(config: Config, snapshots: dict[int, dict], *episodes: int) -> ActorCritic:
+def pair_model(config: Config, snapshots: dict[int, dict], *episodes: int) -> Actors:
     """The policy whose agent k is agent k of snapshot ``episodes[k]`` (e.g. the leader of one
     snapshot with the follower of another)."""
     state = combine_agents([snapshots[e] for e in episodes], list(range(len(episodes))))
-    return policy_from_state(config, state, "snapshots " + "/".join(map(str, episodes)))
+    return actors_from_state(config, state, "snapshots " + "/".join(map(str, episodes)))
 
 
 def load_snapshots(path: str | Path, config: Config | None = None) -> dict[int, dict]:
-    """Snapshot state dicts by training episode; with ``config``, checked against it."""
-    data = ckpt.load(path, required=("snapshots",))
+    """Snapshot state dicts (arrays) by training episode; with ``config``, checked against it."""
+    data = ckpt.load_arrays(path, required=("snapshots",))
     if config is not None:
         check_policy_meta(config, data.get("meta", {}), path)
     return {int(s["episode"]): s["model"] for s in data["snapshots"]}
@@ -71,7 +72,7 @@ def evaluate_pairs(config: Config, snapshots: dict[int, dict], pairs: list[tuple
     each)."""
     states = [combine_agents([snapshots[e] for e in pair], list(range(len(pair))))
               for pair in pairs]
-    model = policy_from_state(config, stack_runs(states), "snapshots", runs=len(pairs))
+    model = actors_from_state(config, stack_runs(states), "snapshots", runs=len(pairs))
     e = config.experts
     return [summarise(eps) for eps in
             rollout_runs(config, model, len(pairs), e.select_episodes, seed, e.greedy)]

@@ -27,10 +27,10 @@ from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import discriminator
 from auvpaper.rl.discriminator import Discriminators, ExpertSampler, gail_reward
-from auvpaper.rl.networks import run_state, stack_runs
 from auvpaper.rl.optim import StackedAdam
 from auvpaper.rl.policy import num_actions as policy_num_actions
 from auvpaper.rl.policy import obs_size as policy_obs_size
+from auvpaper.rl.stacking import run_state, stack_runs
 from auvpaper.rl.train import RewardHook, Rollout
 
 DIAGNOSTIC_COLUMNS = ["update", "episodes", "agent", "loss", "accuracy_expert",

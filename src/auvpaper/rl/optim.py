@@ -15,7 +15,7 @@ import numpy as np
 import torch
 from torch.optim.adam import adam
 
-from auvpaper.rl.networks import run_rows, run_slices
+from auvpaper.rl.stacking import run_rows, run_slices
 
 
 class StackedAdam:

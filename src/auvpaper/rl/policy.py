@@ -1,17 +1,23 @@
 """Building and loading the policy networks: the one place that turns a config and a checkpoint
-into an ActorCritic, and checks that the checkpoint was trained on what the config describes."""
+into an ActorCritic (training; torch) or into its Actors (the jobs that only play episodes; no
+torch), and checks that the checkpoint was trained on what the config describes."""
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
-
-import torch
+from typing import TYPE_CHECKING
 
 from auvpaper.config import AGENTS, Config, agent_role
 from auvpaper.env.batch import action_counts
 from auvpaper.rl import checkpoint as ckpt
-from auvpaper.rl.networks import ActorCritic, map_agents
+from auvpaper.rl.actors import Actors
+from auvpaper.rl.stacking import map_agents
+
+if TYPE_CHECKING:
+    import torch
+
+    from auvpaper.rl.networks import ActorCritic
 
 
 def obs_size(config: Config) -> int:
@@ -27,6 +33,8 @@ def build_policy(config: Config, runs: int = 1, generator: torch.Generator | Non
     """The actor-critics of ``runs`` stacked runs (every AUV of the formation each), freshly
     initialised; ``centralised``: MAPPO's, whose critics see every agent's observation
     (``networks.joint_observations``; initialise them with ``networks.centralised_state``)."""
+    from auvpaper.rl.networks import ActorCritic
+
     q = obs_size(config)
     if centralised:
         return ActorCritic.from_config(config, q * len(config.agents),
@@ -61,6 +69,24 @@ def check_policy_meta(config: Config, meta: dict, path: str | Path) -> None:
                 "actions, formation): the policy would see or act on something else")
 
 
+def state_shapes(config: Config, runs: int = 1) -> dict[str, tuple[int, ...]]:
+    """The shape of each entry of the state dict of ``build_policy(config, runs)`` (actors and
+    critics of every agent of every run stacked; see ``networks.BatchedMLP``), for checking a
+    checkpoint without building the network."""
+    agents = len(config.agents) * runs
+    sizes = [obs_size(config), *config.networks.hidden, max(num_actions(config))]
+    shapes = {}
+    for k, (fan_in, fan_out) in enumerate(zip(sizes[:-1], sizes[1:], strict=True)):
+        shapes[f"nets.weights.{k}"] = (2 * agents, fan_in, fan_out)
+        shapes[f"nets.biases.{k}"] = (2 * agents, 1, fan_out)
+    return shapes | {"logit_mask": (agents, 1, sizes[-1])}
+
+
+def _misfit(path: str | Path, detail: str) -> ckpt.CheckpointError:
+    return ckpt.CheckpointError(f"checkpoint {path} does not fit the configured networks "
+                                f"(config key networks): {detail}")
+
+
 def policy_from_state(config: Config, state: dict, path: str | Path,
                       runs: int = 1) -> ActorCritic:
     """An ActorCritic holding ``state`` (a state dict of ``runs`` stacked runs, from ``path``)."""
@@ -68,9 +94,20 @@ def policy_from_state(config: Config, state: dict, path: str | Path,
     try:
         model.load_state_dict(state)
     except RuntimeError as exc:
-        raise ckpt.CheckpointError(f"checkpoint {path} does not fit the configured networks "
-                                   f"(config key networks): {exc}") from None
+        raise _misfit(path, str(exc)) from None
     return model
+
+
+def actors_from_state(config: Config, state: dict, path: str | Path, runs: int = 1) -> Actors:
+    """The Actors of ``state`` (arrays; ``runs`` stacked runs, from ``path``), checked like
+    ``policy_from_state``: the same entries, each of the configured shape."""
+    expected = state_shapes(config, runs)
+    if set(state) != set(expected):
+        raise _misfit(path, f"entries {sorted(state)}, expected {sorted(expected)}")
+    for key, shape in expected.items():
+        if tuple(state[key].shape) != shape:
+            raise _misfit(path, f"{key} has shape {tuple(state[key].shape)}, expected {shape}")
+    return Actors(state, config.networks.activation)
 
 
 def load_policy(config: Config, path: str | Path, key: str = "model",
@@ -79,6 +116,13 @@ def load_policy(config: Config, path: str | Path, key: str = "model",
     data = ckpt.load(path, required=(key,))
     check_policy_meta(config, data.get("meta", {}), path)
     return policy_from_state(config, data[key], path).to(device)
+
+
+def load_actors(config: Config, path: str | Path, key: str = "model") -> Actors:
+    """``load_policy``'s actors, read without torch (``checkpoint.load_arrays``)."""
+    data = ckpt.load_arrays(path, required=(key,))
+    check_policy_meta(config, data.get("meta", {}), path)
+    return actors_from_state(config, data[key], path)
 
 
 def snapshot_at(episodes: list[int], share: float, budget: int) -> int:
@@ -92,27 +136,27 @@ def snapshot_at(episodes: list[int], share: float, budget: int) -> int:
     return later[0]
 
 
-def load_policy_at(config: Config, path: str | Path, share: float) -> tuple[ActorCritic, int]:
-    """The policy a run had at ``share`` of its training, from its ``snapshots.pt`` (one every
+def load_actors_at(config: Config, path: str | Path, share: float) -> tuple[Actors, int]:
+    """The actors a run had at ``share`` of its training, from its ``snapshots.pt`` (one every
     ``checkpoint_every`` episodes and the final one), and that snapshot's episode."""
-    data = ckpt.load(path, required=("snapshots", "meta"))
+    data = ckpt.load_arrays(path, required=("snapshots", "meta"))
     check_policy_meta(config, data["meta"], path)
     by_episode = {int(s["episode"]): s["model"] for s in data["snapshots"]}
     episode = snapshot_at(list(by_episode), share, int(data["meta"]["episodes"]))
-    return policy_from_state(config, by_episode[episode], path), episode
+    return actors_from_state(config, by_episode[episode], path), episode
 
 
-def column_policy(config: Config, model: ActorCritic) -> ActorCritic:
+def column_policy(config: Config, actors: Actors) -> Actors:
     """The zero-shot column (docs/formations.md): from a policy trained with one follower
     (2 agents), the policy of ``config``'s formation with the leader's networks unchanged and
     the follower's actor and critic copied to every follower position. A policy trained in
     ``config``'s formation itself (a trained column) is returned as it is."""
-    if model.num_agents == len(config.agents):
-        return model
-    if model.num_agents != len(AGENTS):
+    if actors.num_agents == len(config.agents):
+        return actors
+    if actors.num_agents != len(AGENTS):
         raise ValueError(f"column_policy needs a one-follower policy ({len(AGENTS)} agents), "
-                         f"got one of {model.num_agents} agents")
+                         f"got one of {actors.num_agents} agents")
     source = {agent_role(a): k for k, a in enumerate(AGENTS)}
-    state = map_agents(model.state_dict(), model.num_agents,
+    state = map_agents(actors.state_dict(), actors.num_agents,
                        [source[agent_role(a)] for a in config.agents])
-    return policy_from_state(config, state, "column_policy").to(model.logit_mask.device)
+    return actors_from_state(config, state, "column_policy")

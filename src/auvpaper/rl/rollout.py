@@ -13,15 +13,18 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import torch
 
 from auvpaper.config import Config
 from auvpaper.env.batch import FormationBatch
 from auvpaper.env.equations import reason_names
-from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.actors import Actors
 from auvpaper.sim.current import episode_seed
+
+if TYPE_CHECKING:
+    from auvpaper.rl.networks import ActorCritic
 
 ACTIONS = 1 << 40  # episode_seed(seed, run seed, ACTIONS) seeds a run's action draws
 
@@ -43,8 +46,8 @@ def episode_seeds(seed: int, episodes: int) -> np.ndarray:
     return np.array([episode_seed(seed, j, 0) for j in range(episodes)], dtype=np.uint64)
 
 
-def rollout(config: Config, model: ActorCritic, episodes: int, seed: int, greedy: bool,
-            **options) -> list[Episode]:
+def rollout(config: Config, model: Actors | ActorCritic, episodes: int, seed: int,
+            greedy: bool, **options) -> list[Episode]:
     """Run ``episodes`` episodes; return them in episode order (with traces if ``record``).
     ``options``: those of ``rollout_runs`` (task, delay_s, record, num_envs, obstacles,
     run_seeds).
@@ -61,7 +64,7 @@ def rollout(config: Config, model: ActorCritic, episodes: int, seed: int, greedy
 
 def rollout_runs(
     config: Config,
-    model: ActorCritic,
+    model: Actors | ActorCritic,
     runs: int,
     episodes: int,
     seed: int,
@@ -79,6 +82,8 @@ def rollout_runs(
     ``obstacles`` (K, 3) replaces ``task``'s layout (``FormationBatch``). ``run_seeds[r]``
     (default 0): the training seed of run r, which with ``seed`` seeds its action draws, so
     one seed's runs of different methods are paired and different seeds draw independently.
+    ``model``: the Actors of the jobs that play episodes, or a learner's ActorCritic (sampled
+    the same way, ``Actors.of``).
 
     Long because the step loop keeps its per-step buffers local: split, each piece would
     take them all."""
@@ -88,7 +93,7 @@ def rollout_runs(
     seeds = episode_seeds(seed, episodes)
     draws = _Uniforms(seed, [0] * runs if run_seeds is None else list(run_seeds),
                       env.num_agents, n)
-    device = next(model.parameters()).device
+    actors = model if isinstance(model, Actors) else Actors.of(model)
     row_run = np.repeat(np.arange(runs), n)
     row_episode = np.tile(np.arange(n), runs)
     out = env.reset(episode_seeds=seeds[np.minimum(row_episode, episodes - 1)])
@@ -100,7 +105,7 @@ def rollout_runs(
     done_eps: list[list[Episode]] = [[] for _ in range(runs)]
     obs = out.obs_norm
     while active.any():
-        actions = _act(model, obs, runs, n, greedy, draws, device)
+        actions = _act(actors, obs, runs, n, greedy, draws)
         per_agent = actions.transpose(1, 0, 2).reshape(a_n, rows)
         out = env.step(*per_agent)
         returns += out.reward
@@ -175,19 +180,15 @@ class TorchRand:
         return ((raw & 0xFFFFFF).astype(np.float32) * np.float32(2.0**-24)).reshape(shape)
 
 
-def _act(model: ActorCritic, obs: np.ndarray, runs: int, n: int, greedy: bool,
-         draws: _Uniforms, device) -> np.ndarray:
+def _act(actors: Actors, obs: np.ndarray, runs: int, n: int, greedy: bool,
+         draws: _Uniforms) -> np.ndarray:
     """Actions (runs, A, n) of the stacked policies for the batch's observations (runs * n, A,
-    obs): the model's agent rows are (run, agent), each with its run's n rows."""
+    obs): the actors' agent rows are (run, agent), each with its run's n rows."""
     a_n = obs.shape[1]
-    obs_t = torch.as_tensor(obs, dtype=torch.float32, device=device)
-    if runs == 1:
-        obs_t = obs_t.transpose(0, 1)
-    else:
-        obs_t = obs_t.reshape(runs, n, a_n, -1).transpose(1, 2).reshape(a_n * runs, n, -1)
-    uniform = torch.from_numpy(draws.next())
-    actions, _ = model.act(obs_t, greedy=greedy, uniform=uniform)
-    return actions.cpu().numpy().reshape(runs, a_n, n)
+    x = obs.astype(np.float32, copy=False)
+    x = x.reshape(runs, n, a_n, -1).transpose(0, 2, 1, 3).reshape(a_n * runs, n, -1)
+    actions = actors.act(np.ascontiguousarray(x), greedy, draws.next())
+    return actions.reshape(runs, a_n, n)
 
 
 class _Traces:

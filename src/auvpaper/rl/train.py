@@ -45,12 +45,11 @@ from auvpaper.rl.networks import (
     decentralised_state,
     joint_observations,
     resolve_device,
-    run_state,
-    stack_runs,
     with_actors,
 )
 from auvpaper.rl.optim import StackedAdam
 from auvpaper.rl.policy import build_policy, policy_meta
+from auvpaper.rl.stacking import run_state, stack_runs
 
 log = logging.getLogger(__name__)
 
