@@ -136,13 +136,13 @@ def test_a_comment_or_docstring_edit_reruns_nothing(ci_run, tmp_path):
 
 
 def test_editing_a_plug_in_method_reruns_its_runs_only(ci_run, tmp_path):
-    plugin = ci_run / "examples/bc_share.py"
-    original = plugin.read_text()
-    try:
-        plugin.write_text(append_code(original))
-        rerun = rules_after_editing(ci_run, tmp_path, None)
-    finally:
-        plugin.write_text(original)
+    """In a copy of the CI run: the scenarios copy ci_run while the tests run, so a test that
+    edits a file there, even for a moment, leaks its edit into them."""
+    run = tmp_path / "run"
+    shutil.copytree(ci_run, run, symlinks=True)
+    plugin = run / "examples/bc_share.py"
+    plugin.write_text(append_code(plugin.read_text()))
+    rerun = rules_after_editing(run, tmp_path, None)
     assert {"train_bc_quarter_seeds1-2", "evaluate_bc_quarter_seeds1-2", "table3"} <= rerun
     assert not {r for r in rerun if r.startswith("train_") and "bc_quarter" not in r}
 
