@@ -252,12 +252,10 @@ def test_the_layouts_are_a_target_of_their_own_and_part_of_the_default_one():
 
 @background("layouts_run")
 def run_layouts(folder: Path, procs: Processes, earlier: dict) -> Path:
-    """`snakemake layouts` in a copy of the finished CI run (its final policies reused), after
-    the formations scenario when the session runs it (they would share 2 cores)."""
-    ci = earlier["ci_run"].result()
-    if "formations_run" in earlier:
-        earlier["formations_run"].result()
-    return target_on_ci_copy("layouts", folder, procs, ci)
+    """`snakemake layouts` in a copy of the finished CI run (its final policies reused): the
+    layouts are part of the default target, so it runs no job, and it starts beside the other
+    scenarios."""
+    return target_on_ci_copy("layouts", folder, procs, earlier["ci_run"].result())
 
 
 @pytest.fixture(scope="session")

@@ -5,7 +5,7 @@
 
 from auvpaper.config import PPO_KINDS, drop_removed, from_dict, is_plugin, split_seeds
 from auvpaper.pipeline.reads import declared, entry_of
-from auvpaper.pipeline.provenance import code_digest, plugin_source
+from auvpaper.pipeline.provenance import plugin_source, workflow_code_digest
 from auvpaper.pipeline.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.pipeline.sweeps import axis_label
 from auvpaper.pipeline.variants import READS_NOMINAL_TRAINING
@@ -40,7 +40,7 @@ def script_code(script):
     """The ``code`` param of the jobs running ``workflow/scripts/{script}``, a digest of the
     script and every auvpaper module it imports (auvpaper.pipeline.provenance): editing that code reruns
     them (the params rerun trigger)."""
-    return code_digest(f"{workflow.basedir}/workflow/scripts/{script}")
+    return workflow_code_digest(f"{workflow.basedir}/workflow/scripts/{script}")
 
 
 def method_code(method):
@@ -49,7 +49,7 @@ def method_code(method):
     plug-in reruns its runs)."""
     kind = STUDY_CONFIG.methods[method].kind
     code = script_code("train_run.py")
-    return f"{code}+{code_digest(plugin_source(kind))}" if is_plugin(kind) else code
+    return f"{code}+{workflow_code_digest(plugin_source(kind))}" if is_plugin(kind) else code
 
 
 def job_reads(entry, **names):

@@ -228,6 +228,14 @@ def code_digest(script: str | Path, root: Path = PACKAGE_DIR) -> str:
 
 
 @functools.cache
+def workflow_code_digest(script: str | Path) -> str:
+    """``code_digest`` once per script and process: the workflow asks for each script's digest
+    in every study module it loads (~300 times a parse), and each call would walk the package's
+    files again. A file edited while Snakemake reads the workflow counts from its next command."""
+    return code_digest(script)
+
+
+@functools.cache
 def _code_digest(script: Path, script_state: tuple, root: Path, state: tuple) -> str:
     """``code_digest`` for one state of the script and the package's files."""
     h = hashlib.sha256()

@@ -9,7 +9,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import seaborn as sns  # noqa: E402
 
 from auvpaper.io import atomic_path  # noqa: E402
 
@@ -46,6 +45,10 @@ def method_colour(method: str) -> str:
 
 
 def apply_style() -> None:
+    """seaborn's paper theme; seaborn (and the scipy.stats it loads, ~0.6 s of CPU) is imported
+    here, by the jobs that draw, not by the table jobs that take the methods' labels."""
+    import seaborn as sns
+
     sns.set_theme(context="paper", style="whitegrid", font_scale=1.1)
     plt.rcParams.update({"figure.dpi": 110, "savefig.dpi": 150, "svg.hashsalt": "auvpaper"})
 
