@@ -72,6 +72,15 @@ def test_the_parses_are_kept_on_disk_and_an_edit_is_parsed_again(toy, tmp_path):
     first = digest()
     assert (tmp_path / "cache" / "rerun-digests.json").is_file()
     assert digest("p._parse = None\n") == first  # parsing now would fail: it read the cache
+    # a copy of the package elsewhere (a test's) has the same parses: read, not parsed again
+    copy = tmp_path / "elsewhere"
+    shutil.copytree(pkg.parent, copy, ignore=shutil.ignore_patterns("elsewhere", "cache"))
+    code = (f"from pathlib import Path\nfrom auvpaper.pipeline import provenance as p\n"
+            f"p._parse = None\nprint(p.code_digest({str(copy / 'script.py')!r}, "
+            f"Path({str(copy / 'auvpaper')!r})))")
+    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert proc.stdout.strip() == first
     (pkg / "sub/d.py").write_text("W = 4\n")
     edited = digest()
     assert edited != first and digest("p._parse = None\n") == edited

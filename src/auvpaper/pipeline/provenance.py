@@ -70,7 +70,7 @@ def _parse_cache_path() -> Path:
 
 
 def _disk_parses() -> dict:
-    """The parses on disk: hash of (Python version, path, root, text) -> [imports, digest]."""
+    """The parses on disk: hash of (Python version, place, text) -> [imports, digest]."""
     global _parses
     if _parses is None:
         try:
@@ -100,9 +100,12 @@ def _save_parses() -> None:
 @functools.cache
 def _analyse(text: str, path: Path, root: Path) -> tuple[frozenset[str], str]:
     """A file's imports and code digest (cached by content: a file edited in-process is
-    re-read), from the parses on disk when they have it."""
+    re-read), from the parses on disk when they have it. The key holds the file's place in
+    the package (its path under ``root``; a script's name), not where the package lies, which
+    the parse does not depend on: a copy of the package (a test's) reuses the parses."""
     global _new_parses
-    key = hashlib.sha256(f"{sys.version}\0{path}\0{root}\0{text}".encode()).hexdigest()
+    place = path.relative_to(root).as_posix() if path.is_relative_to(root) else f"/{path.name}"
+    key = hashlib.sha256(f"{sys.version}\0{place}\0{text}".encode()).hexdigest()
     parses = _disk_parses()
     if key in parses:
         imports, digest = parses.pop(key)  # re-inserted below: the oldest are dropped first
