@@ -132,17 +132,20 @@ def test_every_env_has_its_own_episode_seed_and_restarts_in_place():
 
 
 class _GenericReset(FormationTorchEnv):
-    """The environment with TorchRL's own ``maybe_reset`` (its generic ``where`` merge)."""
+    """The environment with TorchRL's own ``maybe_reset`` (its generic ``where`` merge) and
+    step processing (``_step_proc_data``: rewards reshaped, missing done keys completed)."""
 
     maybe_reset = EnvBase.maybe_reset
+    _step_proc_data = EnvBase._step_proc_data
 
 
 @pytest.mark.parametrize("group_map", [
     None, {"leader": ["leader"], "followers": ["follower_2", "follower_1"]}])
 def test_the_fast_reset_path_equals_torchrls_own(group_map):
-    """Same seeds and actions: ``step_and_maybe_reset`` through our ``maybe_reset`` and through
-    EnvBase's give the same data, step for step, infos and a policy's extra root entry (zeroed
-    where an env restarts) included; some steps restart a few envs, some none."""
+    """Same seeds and actions: ``step_and_maybe_reset`` through our ``maybe_reset`` and
+    ``_step_proc_data`` and through EnvBase's give the same data, step for step, infos and a
+    policy's extra root entry (zeroed where an env restarts) included; some steps restart a few
+    envs, some none."""
     config = load_config(overrides={"world": {"time_limit_steps": 40}})
     n, steps = 16, 70
     envs = [cls(n, task="dense_closure", config=config, infos=True, group_map=group_map,

@@ -154,6 +154,16 @@ class FormationTorchEnv(EnvBase):
                 actions[k] = chosen[:, j]
         return self._pack(self.batch.step(*actions), rewards=True)
 
+    def _step_proc_data(self, next_tensordict_out: TensorDictBase) -> TensorDictBase:
+        """TorchRL's processing of ``_step``'s output: reshaping each reward to its spec's shape
+        and adding done keys that ``_step`` left out (~100 us a step at 64 envs). ``_pack``
+        writes every reward and done key at its spec's shape and dtype (``check_env_specs``,
+        ``tests/test_torchrl_env.py``), so there is nothing to do; with ``run_type_checks``
+        on, TorchRL's own checks run."""
+        if self.run_type_checks:
+            return super()._step_proc_data(next_tensordict_out)
+        return next_tensordict_out
+
     def maybe_reset(self, tensordict: TensorDictBase) -> TensorDictBase:
         """Restart the finished envs of ``tensordict`` (a ``step_mdp`` output) in place, as
         ``EnvBase.maybe_reset`` does, without its generic merge: TorchRL's ``where`` over every
