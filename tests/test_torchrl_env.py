@@ -14,6 +14,7 @@ from torchrl.envs.utils import check_env_specs  # noqa: E402
 from auvpaper.config import load_config  # noqa: E402
 from auvpaper.env import AGENTS, FormationBatch  # noqa: E402
 from auvpaper.env import equations as eq  # noqa: E402
+from auvpaper.marl import torchrl_env  # noqa: E402
 from auvpaper.marl.torchrl_env import INFO_KEYS, FormationTorchEnv  # noqa: E402
 from auvpaper.sim.current import episode_seed  # noqa: E402
 
@@ -132,9 +133,11 @@ def test_every_env_has_its_own_episode_seed_and_restarts_in_place():
 
 
 class _GenericReset(FormationTorchEnv):
-    """The environment with TorchRL's own ``maybe_reset`` (its generic ``where`` merge) and
-    step processing (``_step_proc_data``: rewards reshaped, missing done keys completed)."""
+    """The environment with TorchRL's own ``step_and_maybe_reset`` (``step``, ``step_mdp``,
+    ``maybe_reset``), ``maybe_reset`` (its generic ``where`` merge) and step processing
+    (``_step_proc_data``: rewards reshaped, missing done keys completed)."""
 
+    step_and_maybe_reset = EnvBase.step_and_maybe_reset
     maybe_reset = EnvBase.maybe_reset
     _step_proc_data = EnvBase._step_proc_data
 
@@ -142,20 +145,24 @@ class _GenericReset(FormationTorchEnv):
 @pytest.mark.parametrize("group_map", [
     None, {"leader": ["leader"], "followers": ["follower_2", "follower_1"]}])
 def test_the_fast_reset_path_equals_torchrls_own(group_map):
-    """Same seeds and actions: ``step_and_maybe_reset`` through our ``maybe_reset`` and
-    ``_step_proc_data`` and through EnvBase's give the same data, step for step, infos and a
-    policy's extra root entry (zeroed where an env restarts) included; some steps restart a few
-    envs, some none."""
+    """Same seeds and actions: our ``step_and_maybe_reset`` (its direct path, ``maybe_reset``,
+    ``_step_proc_data``) and EnvBase's give the same data, step for step, infos and a policy's
+    extra entries (zeroed where an env restarts: a root tensor, a group's, a nested
+    TensorDict) included; some steps restart a few envs, some none; a step's data is never
+    written afterwards (a rollout keeps it)."""
     config = load_config(overrides={"world": {"time_limit_steps": 40}})
     n, steps = 16, 70
     envs = [cls(n, task="dense_closure", config=config, infos=True, group_map=group_map,
                 followers=2 if group_map else None) for cls in (FormationTorchEnv, _GenericReset)]
+    direct = []  # the steps that took the direct path
+    roots = envs[0]._next_root
+    envs[0].__dict__["_next_root"] = lambda *args: direct.append(1) or roots(*args)
     rng = np.random.default_rng(3)
     tds = []
     for env in envs:
         env.set_seed(5)
         tds.append(env.reset())
-    restarts = []
+    restarts, kept = [], None
     for _ in range(steps):
         actions = {g: torch.from_numpy(rng.integers(0, spec["action"].n, (n, *spec.shape[1:])))
                    for g, spec in envs[0].full_action_spec.items()}
@@ -165,13 +172,71 @@ def test_the_fast_reset_path_equals_torchrls_own(group_map):
             for g, a in actions.items():
                 td.set((g, "action"), a)
             td.set("hidden", hidden.clone())
+            for g in actions:
+                td.set((g, "logits"), hidden[:, None, :2].expand(n, td[g].shape[1], 2).clone())
+            td.set(("collector", "traj_ids"), torch.arange(n) + 1)
             outs.append(env.step_and_maybe_reset(td))
         (data, fast), (ref_data, ref) = outs
         assert (data == ref_data).all() and (fast == ref).all()
         assert set(fast.keys(True, True)) == set(ref.keys(True, True))
+        if kept is not None:
+            assert (kept[0] == kept[1]).all()
+        kept = (data, data.clone())
         restarts.append(int(data["next", "done"].sum()))
         tds = [fast, ref]
     assert any(0 < r < n for r in restarts) and 0 in restarts
+    assert len(direct) == sum(r < n for r in restarts)  # every step but a full restart
+
+
+def test_a_step_that_finishes_every_env_restarts_them_as_torchrl_does():
+    """Every env reaching the time limit together: TorchRL's path (a full reset keeps the
+    caller's entries), on both environments alike."""
+    config = load_config(overrides={"world": {"time_limit_steps": 3}})
+    envs = [cls(4, config=config) for cls in (FormationTorchEnv, _GenericReset)]
+    tds = []
+    for env in envs:
+        env.set_seed(1)
+        tds.append(env.reset())
+    for _ in range(3):
+        outs = []
+        for env, td in zip(envs, tds, strict=True):
+            td.set("hidden", torch.ones(4, 2))
+            outs.append(env.step_and_maybe_reset(_zero(td)))
+        (data, fast), (ref_data, ref) = outs
+        assert (data == ref_data).all() and (fast == ref).all()
+        tds = [fast, ref]
+    assert data["next", "truncated"].all() and (fast["hidden"] == 1).all()
+
+
+def _zero(td: TensorDict) -> TensorDict:
+    """``td`` with action 0 for every agent."""
+    for group in ("leader", "follower"):
+        td.set((group, "action"), torch.zeros(td.shape[0], 1, dtype=torch.int64))
+    return td
+
+
+def test_data_built_without_validation_equals_validated_tensordicts(monkeypatch):
+    """``_tensordict`` skips the constructor's checks where tensordict offers that; a step's
+    and a restart's data equal what the public, validated constructor builds, batch sizes of
+    every level included."""
+    assert torchrl_env._NEW_UNSAFE is not None  # the pinned tensordict has it
+    runs = []
+    for unsafe in (torchrl_env._NEW_UNSAFE, None):
+        monkeypatch.setattr(torchrl_env, "_NEW_UNSAFE", unsafe)
+        env = FormationTorchEnv(5, task="dense_closure", infos=True)
+        env.set_seed(4)
+        td, steps = env.reset(), []
+        for t in range(30):
+            for group, spec in env.full_action_spec.items():
+                td.set((group, "action"), torch.full(spec.shape, t % spec["action"].n))
+            data, td = env.step_and_maybe_reset(td)
+            steps.append((data, td))
+        runs.append(steps)
+    for (data, td), (ref_data, ref) in zip(*runs, strict=True):
+        assert (data == ref_data).all() and (td == ref).all()
+        for a, b in ((data, ref_data), (td, ref)):
+            assert {k: v.batch_size for k, v in a.items(True) if isinstance(v, TensorDict)} == {
+                k: v.batch_size for k, v in b.items(True) if isinstance(v, TensorDict)}
 
 
 def test_infos_are_numeric_and_only_there_when_asked():

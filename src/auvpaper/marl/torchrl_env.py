@@ -147,12 +147,16 @@ class FormationTorchEnv(EnvBase):
         if partial is not None and not partial.all():
             raise ValueError("a partial '_step' mask is not supported: FormationBatch steps every "
                              "unfinished env at once")
-        actions: list = [None] * len(self.agents)  # (N,) per agent, in the batch's agent order
+        return self._pack(self.batch.step(*self._actions(tensordict)), rewards=True)
+
+    def _actions(self, tensordict: TensorDictBase) -> list[np.ndarray]:
+        """(N,) action indices per agent, in the batch's agent order, from the groups' entries."""
+        actions: list = [None] * len(self.agents)
         for group, members in self._members.items():
             chosen = tensordict.get((group, "action")).cpu().numpy()  # (N, agents in group)
             for j, k in enumerate(members):
                 actions[k] = chosen[:, j]
-        return self._pack(self.batch.step(*actions), rewards=True)
+        return actions
 
     def _step_proc_data(self, next_tensordict_out: TensorDictBase) -> TensorDictBase:
         """TorchRL's processing of ``_step``'s output: reshaping each reward to its spec's shape
@@ -163,6 +167,72 @@ class FormationTorchEnv(EnvBase):
         if self.run_type_checks:
             return super()._step_proc_data(next_tensordict_out)
         return next_tensordict_out
+
+    def step_and_maybe_reset(
+        self, tensordict: TensorDictBase
+    ) -> tuple[TensorDictBase, TensorDictBase]:
+        """One batch step and a restart of the envs it finished, as TorchRL's collectors step an
+        env: what ``EnvBase.step_and_maybe_reset`` (``step``, ``step_mdp``, ``maybe_reset``)
+        returns, without its generic passes over every key (~150 us a step at 64 envs,
+        docs/marl.md). ``tests/test_torchrl_env.py`` compares the two step for step. The next
+        root holds the input's entries but ``"next"``, rewards and done flags, the step's
+        observations and done flags, and, where an env restarts, the reset's observations
+        and infos and zeros in every other entry (``where``'s ``pad=0``). Anything unusual (not
+        a plain TensorDict of the env's batch on CPU, a ``"next"``, ``"_step"`` or ``"_reset"``
+        entry, a pending seed, type checks on, every env finished) takes TorchRL's path."""
+        if not self._plain_step(tensordict):
+            return super().step_and_maybe_reset(tensordict)
+        step = self.batch.step(*self._actions(tensordict))
+        next_td = self._pack(step, rewards=True)
+        tensordict._set_str("next", next_td, validated=True, inplace=False)
+        rows = step.terminated | step.truncated
+        if rows.all():  # TorchRL's full reset keeps other entries where a partial one zeroes them
+            return tensordict, super().maybe_reset(self._step_mdp(tensordict))
+        return tensordict, self._next_root(tensordict, next_td, rows)
+
+    def _plain_step(self, tensordict: TensorDictBase) -> bool:
+        """Whether ``step_and_maybe_reset`` may take the direct path (its docstring)."""
+        if (type(tensordict) is not TensorDict or self.run_type_checks
+                or self._pending_seed is not None or self.device.type != "cpu"
+                or tensordict.device != self.device or tensordict.batch_size != self.batch_size):
+            return False
+        return not any(key in tensordict.keys() for key in ("next", "_step", "_reset"))
+
+    def _next_root(self, tensordict: TensorDictBase, next_td: TensorDict,
+                   rows: np.ndarray) -> TensorDict:
+        """``maybe_reset(step_mdp(tensordict))`` after a step that finished the envs ``rows``
+        (not all of them): the root the next step starts from."""
+        n = self.batch.num_envs
+        restart = bool(rows.any())
+        if restart:
+            out = self.batch.reset_done(rows=rows)  # reports every env; restarts the finished
+            self.__dict__["_last"] = out
+            obs = torch.from_numpy(out.obs_norm.astype(np.float32))
+            info = self._info(out) if self.infos else None
+            mask = torch.from_numpy(rows)
+        source: dict = {}
+        for key, value in tensordict.items():
+            if key == "next" or key in DONE_KEYS:
+                continue
+            if key not in self._picks:  # an entry of the caller's (a policy's state, ...)
+                source[key] = _padded(value, mask) if restart else value
+                continue
+            group, step_group = {}, next_td.get(key)
+            for entry, v in value.items():  # step_mdp keeps actions, drops rewards
+                if entry not in ("reward", "observation", "info"):
+                    group[entry] = _padded(v, mask) if restart else v
+            group["observation"] = obs[:, self._picks[key]] if restart \
+                else step_group.get("observation")
+            if self.infos:
+                step_info = step_group.get("info")
+                group["info"] = step_info if not restart else _tensordict(
+                    {k: torch.where(_column(mask, v), info[:, self._picks[key], j : j + 1], v)
+                     for j, (k, v) in enumerate((k, step_info.get(k)) for k in INFO_KEYS)},
+                    step_info.batch_size)
+            source[key] = _tensordict(group, value.batch_size)
+        for key in DONE_KEYS:  # restarted envs are not done; the others were not
+            source[key] = torch.zeros((n, 1), dtype=torch.bool) if restart else next_td.get(key)
+        return _tensordict(source, self.batch_size)
 
     def maybe_reset(self, tensordict: TensorDictBase) -> TensorDictBase:
         """Restart the finished envs of ``tensordict`` (a ``step_mdp`` output) in place, as
@@ -253,12 +323,30 @@ class FormationTorchEnv(EnvBase):
 
 
 def _tensordict(source: dict, batch_size: torch.Size) -> TensorDict:
-    """A CPU TensorDict of ``source`` (moved to the env's device, if another, once at the root;
-    building it without validation, ``TensorDict._new_unsafe``, gained < 10 %: docs/marl.md)."""
-    return TensorDict(source, batch_size=batch_size, device=_CPU)
+    """A CPU TensorDict of ``source`` (moved to the env's device, if another, once at the root),
+    built without the constructor's per-entry validation where tensordict offers it
+    (``TensorDict._new_unsafe``): every entry here has the batch's leading shape by
+    construction (``check_env_specs`` in ``tests/test_torchrl_env.py``), and the six
+    TensorDicts of a step cost a fifth of it validated (docs/marl.md)."""
+    if _NEW_UNSAFE is None:
+        return TensorDict(source, batch_size=batch_size, device=_CPU)
+    return _NEW_UNSAFE(source, batch_size=batch_size, device=_CPU)
+
+
+def _column(mask: torch.Tensor, value: torch.Tensor) -> torch.Tensor:
+    """The (N,) env mask shaped to broadcast over ``value``'s (N, ...) entries."""
+    return mask.reshape(mask.shape[0], *[1] * (value.ndim - 1))
+
+
+def _padded(value, mask: torch.Tensor):
+    """A copy of an (N, ...) tensor or TensorDict with zeros in the envs of ``mask``."""
+    if isinstance(value, torch.Tensor):
+        return value.masked_fill(_column(mask, value), 0)
+    return value.apply(lambda v: v.masked_fill(_column(mask, v), 0))
 
 
 _CPU = torch.device("cpu")
+_NEW_UNSAFE = getattr(TensorDict, "_new_unsafe", None)  # a private constructor; public if gone
 
 
 def _index(members: list[int]) -> slice | list[int]:
