@@ -250,7 +250,22 @@ def rulegraph(checkout: Path = ROOT) -> str:
                           "--quiet", "all"], cwd=checkout, capture_output=True, text=True)
     if out.returncode:
         raise SystemExit(f"snakemake --rulegraph failed in {checkout}:\n{out.stderr[-2000:]}")
-    return out.stdout.strip()
+    return canonical_graph(out.stdout.strip())
+
+
+def canonical_graph(graph: str) -> str:
+    """The Mermaid graph with its edges sorted by (source, target): Snakemake writes them in a
+    set's order, which changes from run to run, so an unchanged workflow would show a diff."""
+    edge = re.compile(r"^\s*id(\d+) --> id(\d+)\s*$")
+    lines = graph.splitlines()
+    at = [i for i, line in enumerate(lines) if edge.match(line)]
+    if not at:
+        return graph
+    edges = sorted((lines[i] for i in at),
+                   key=lambda line: tuple(int(g) for g in edge.match(line).groups()))
+    skip = set(at)
+    rest = [line for i, line in enumerate(lines) if i > at[0] and i not in skip]
+    return "\n".join(lines[:at[0]] + edges + rest)
 
 
 def bench_block(run: Path, wall: str) -> str:

@@ -50,3 +50,13 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
     for name in refresh.FIGURES:
         assert (tmp_path / "docs" / f"{name}.png").read_bytes() == (
             variants_run / "figures" / f"{name}.png").read_bytes()
+
+
+def test_the_rule_graph_is_written_in_one_order_whatever_snakemakes_order():
+    refresh = _refresh_module()
+    head = "---\ntitle: DAG\n---\nflowchart TB\n\tid0[all]\n\tid1[a]\n\tid2[b]"
+    tail = "\tstyle id0 fill:#D95757\n\tstyle id1 fill:#57D960"
+    one = f"{head}\n\tid2 --> id0\n\tid1 --> id0\n\tid10 --> id2\n{tail}"
+    two = f"{head}\n\tid10 --> id2\n\tid2 --> id0\n\tid1 --> id0\n{tail}"
+    assert refresh.canonical_graph(one) == refresh.canonical_graph(two) == (
+        f"{head}\n\tid1 --> id0\n\tid2 --> id0\n\tid10 --> id2\n{tail}")

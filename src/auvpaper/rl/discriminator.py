@@ -202,11 +202,12 @@ def update(disc: Discriminators, optimizer: StackedAdam, obs: torch.Tensor,
     if obs.device.type != "cpu":
         return update_autograd(disc, optimizer, obs, actions, num_updates, batches)
     sums = np.zeros((ka, len(STAT_NAMES)))
-    kernels.discriminator_update(
-        *optimizer.kernel_state(disc.net, num_updates), batches.policy_idx.numpy(),
-        np.ascontiguousarray(obs.numpy()), np.ascontiguousarray(actions.numpy()),
-        batches.expert_obs.numpy(), batches.expert_actions.numpy(), disc.width,
-        optimizer.betas[0], optimizer.betas[1], optimizer.eps, disc.net.activation_code, sums)
+    data = kernels.DiscriminatorData(
+        batches.policy_idx.numpy(), np.ascontiguousarray(obs.numpy()),
+        np.ascontiguousarray(actions.numpy()), batches.expert_obs.numpy(),
+        batches.expert_actions.numpy())
+    kernels.discriminator_update(optimizer.kernel_state(disc.net, num_updates), data,
+                                 disc.width, disc.net.activation_code, sums)
     optimizer.advance(num_updates)
     return _means(torch.from_numpy(sums).float(), num_updates, agents)
 

@@ -14,10 +14,14 @@ p -= lr / (1 - b1^t) * m / (sqrt(v) / sqrt(1 - b2^t) + eps).
 
 Parameters are passed as tuples of the stacked layers (n, fan_in, fan_out) and biases
 (n, 1, fan_out): NumPy views of the torch parameters and of the optimiser's moments, updated in
-place. Hidden layers use ReLU or tanh (``ACTIVATION_CODES``).
+place. Hidden layers use ReLU or tanh (``ACTIVATION_CODES``). An update takes its arguments in
+named tuples (numba types them field by field): the optimiser's state (``AdamState``), the
+rollout's data (``PPOData``, ``DiscriminatorData``) and the loss's settings (``PPOParams``).
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg.cython_blas  # noqa: F401  (numba's np.dot calls this BLAS)
@@ -31,6 +35,65 @@ ACTIVATION_CODES = {"relu": 0, "tanh": 1}  # networks.activation -> the kernels'
 def limit_blas_threads(threads: int):
     """Use ``threads`` BLAS threads (a job's share of the cores; OpenBLAS would take them all)."""
     return threadpool_limits(limits=threads, user_api="blas")
+
+
+class AdamState(NamedTuple):
+    """A ``StackedAdam``'s state for a compiled update (``StackedAdam.kernel_state``): the
+    stacked weights and biases and their first and second moments (tuples of NumPy views,
+    updated in place), per network row the steps taken so far, the learning rate and the
+    number of steps to take now, and Adam's constants."""
+
+    ws: tuple
+    bs: tuple
+    mw: tuple
+    vw: tuple
+    mb: tuple
+    vb: tuple
+    steps: np.ndarray
+    lrs: np.ndarray
+    counts: np.ndarray
+    b1: float
+    b2: float
+    eps: float
+
+
+class PPOData(NamedTuple):
+    """One rollout for ``ppo_update``, per actor row r: ``draws[r, u]`` picks step u's
+    minibatch; observations (R, M, obs), actions, their old log-probabilities, advantages and
+    returns (R, M); ``logit_mask[r]`` (width,) adds -1e9 to the actions the row's agent lacks."""
+
+    draws: np.ndarray
+    obs: np.ndarray
+    actions: np.ndarray
+    old_logp: np.ndarray
+    advantages: np.ndarray
+    returns: np.ndarray
+    logit_mask: np.ndarray
+
+
+class PPOParams(NamedTuple):
+    """Eq. 13's settings (``PPOSettings``) and the networks' shape for ``ppo_update``."""
+
+    size: int  # minibatch pairs per step
+    clip: float
+    value_coef: float
+    entropy_coef: float
+    max_grad_norm: float
+    normalize: bool  # advantages normalised per minibatch
+    activation: int  # ACTIVATION_CODES
+    actor_inputs: int  # the observation's first entries an actor sees
+
+
+class DiscriminatorData(NamedTuple):
+    """One rollout's pairs for ``discriminator_update``, per row r and step u: the policy pairs
+    ``policy_idx[r, u]`` of ``policy_obs`` (R, M, obs) and ``policy_actions`` (R, M), and the
+    expert pairs ``expert_obs[r, u]`` (B, obs), ``expert_actions[r, u]`` (B,)."""
+
+    policy_idx: np.ndarray
+    policy_obs: np.ndarray
+    policy_actions: np.ndarray
+    expert_obs: np.ndarray
+    expert_actions: np.ndarray
 
 
 @learner_kernel
@@ -242,10 +305,9 @@ def _stable_order(keys, idx):
 
 
 @learner_kernel
-def ppo_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, draws, obs, actions, old_logp,
-               advantages, returns, logit_mask, size, clip, value_coef, entropy_coef,
-               max_grad_norm, normalize, b1, b2, eps, activation, actor_inputs, stats):
-    """Every minibatch step of one rollout for the stacked actor-critics.
+def ppo_update(adam, data, params, stats):
+    """Every minibatch step of one rollout (``PPOData``) for the stacked actor-critics
+    (``AdamState``), Eq. 13 with ``PPOParams``.
 
     Row r < R = counts.size is an actor (agent r % A of run r // A; ``logit_mask[r]`` adds
     -1e9 to the actions it lacks); its critic is row R + r. The actors see the first
@@ -258,6 +320,10 @@ def ppo_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, draws, obs, actions, 
 
     Long because it is one compiled pass (numba): split into calls, every piece would take
     the same two dozen arrays again."""
+    ws, bs, mw, vw, mb, vb, steps, lrs, counts, b1, b2, eps = adam
+    draws, obs, actions, old_logp, advantages, returns, logit_mask = data
+    size, clip, value_coef, entropy_coef, max_grad_norm, normalize, activation, actor_inputs = (
+        params)
     rows = counts.size
     width = logit_mask.shape[1]
     for r in range(rows):
@@ -356,16 +422,18 @@ def discriminator_logits(ws, bs, obs, actions, width, activation, out):
 
 
 @learner_kernel
-def discriminator_update(ws, bs, mw, vw, mb, vb, steps, lrs, counts, policy_idx, policy_obs,
-                         policy_actions, expert_obs, expert_actions, width, b1, b2, eps,
-                         activation, stats):
-    """Every discriminator step of one rollout for the stacked discriminators (one per row).
+def discriminator_update(adam, data, width, activation, stats):
+    """Every discriminator step of one rollout (``DiscriminatorData``) for the stacked
+    discriminators (``AdamState``, one per row); ``width`` actions one-hot, ``activation`` an
+    ``ACTIVATION_CODES`` value.
 
     Step u of row r: binary cross-entropy of expert pairs ``expert_obs/actions[r, u]`` (label 1)
     against the policy pairs ``policy_idx[r, u]`` of the rollout (label 0), both halves' means
     added, then Adam. Inputs are (normalised observation, one-hot action). ``stats[r]`` gets the
     sums of: loss, expert accuracy (logit > 0), policy accuracy (logit < 0).
     """
+    ws, bs, mw, vw, mb, vb, steps, lrs, counts, b1, b2, eps = adam
+    policy_idx, policy_obs, policy_actions, expert_obs, expert_actions = data
     rows = counts.size
     o = policy_obs.shape[2]
     b = expert_obs.shape[2]

@@ -15,6 +15,7 @@ import numpy as np
 import torch
 from torch.optim.adam import adam
 
+from auvpaper.rl.kernels import AdamState
 from auvpaper.rl.stacking import run_rows, run_slices
 
 
@@ -82,11 +83,11 @@ class StackedAdam:
 
     # ------------------------------------------------------- the compiled kernels' view
 
-    def kernel_state(self, mlp, counts: list[int]) -> tuple:
+    def kernel_state(self, mlp, counts: list[int]) -> AdamState:
         """What a compiled update (``auvpaper.rl.kernels``) takes for a ``BatchedMLP`` whose
         parameters this optimiser holds: its weights and biases and their moments (NumPy views,
         updated in place), then per row (run, agent) the step count so far, the learning rate
-        and the number of steps to take (``counts`` per run)."""
+        and the number of steps to take (``counts`` per run), and Adam's constants."""
         index = {id(p): k for k, p in enumerate(self.params)}
 
         def moments(m: list[torch.Tensor], group) -> tuple[np.ndarray, ...]:
@@ -95,10 +96,11 @@ class StackedAdam:
         def per_row(values, dtype) -> np.ndarray:
             return np.repeat(np.asarray(values, dtype=dtype), self.agents)
 
-        return (*mlp.layer_arrays(), moments(self.exp_avg, mlp.weights),
-                moments(self.exp_avg_sq, mlp.weights), moments(self.exp_avg, mlp.biases),
-                moments(self.exp_avg_sq, mlp.biases), per_row(self.steps, np.float64),
-                per_row(self.lr, np.float64), per_row(counts, np.int64))
+        return AdamState(*mlp.layer_arrays(), moments(self.exp_avg, mlp.weights),
+                         moments(self.exp_avg_sq, mlp.weights), moments(self.exp_avg, mlp.biases),
+                         moments(self.exp_avg_sq, mlp.biases), per_row(self.steps, np.float64),
+                         per_row(self.lr, np.float64), per_row(counts, np.int64),
+                         self.betas[0], self.betas[1], self.eps)
 
     def advance(self, counts: list[int]) -> None:
         """Count ``counts[j]`` steps that run j's parameters took outside ``step``."""

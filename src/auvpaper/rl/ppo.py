@@ -110,15 +110,14 @@ def update(model: ActorCritic, optimizer: StackedAdam, batch: Batch, settings: P
         return update_autograd(model, optimizer, batch, settings, num_updates, draws)
     agents = ka // len(num_updates)
     stats = np.zeros((ka, len(STAT_NAMES)))
-    kernels.ppo_update(
-        *optimizer.kernel_state(model.nets, num_updates), draws.numpy(),
-        *(np.ascontiguousarray(t.numpy()) for t in (
-            batch.obs, batch.actions, batch.logp, batch.advantages, batch.returns)),
-        np.ascontiguousarray(model.logit_mask[:, 0, :].numpy()),
+    data = kernels.PPOData(draws.numpy(), *(np.ascontiguousarray(t.numpy()) for t in (
+        batch.obs, batch.actions, batch.logp, batch.advantages, batch.returns,
+        model.logit_mask[:, 0, :])))
+    params = kernels.PPOParams(
         min(settings.minibatch_size, m), settings.clip, settings.value_coef,
         settings.entropy_coef, settings.max_grad_norm, settings.normalize_advantages,
-        optimizer.betas[0], optimizer.betas[1], optimizer.eps,
-        model.nets.activation_code, model.actor_inputs, stats)
+        model.nets.activation_code, model.actor_inputs)
+    kernels.ppo_update(optimizer.kernel_state(model.nets, num_updates), data, params, stats)
     optimizer.advance(num_updates)
     counts = torch.tensor(num_updates, dtype=torch.float64).repeat_interleave(agents)
     return (torch.from_numpy(stats) / counts.unsqueeze(1)).float()  # 0/0 = NaN: no step
