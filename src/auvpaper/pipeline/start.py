@@ -1,6 +1,5 @@
-"""A workflow job's start-up: OpenBLAS's kernels pinned to the CPU's vector width before NumPy
-loads it (``pipeline.blas``), and Python's cyclic garbage collector held off while the
-script's imports load (importing this module), then what they built frozen out of every later
+"""A workflow job's start-up: Python's cyclic garbage collector held off while the script's
+imports load (importing this module), then what they built frozen out of every later
 collection (``resume_collection``, which ``job_config`` calls). Import it first in a workflow
 script, and nowhere else.
 
@@ -12,9 +11,6 @@ long-lived objects out of the collector's walks (reference counting still frees 
 
 import gc
 
-from auvpaper.pipeline.blas import pin_openblas_core
-
-pin_openblas_core()
 gc.disable()
 
 
