@@ -202,6 +202,8 @@ def _cmd_resume(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """Every subcommand and its options, one argparse declaration each (long because each
+    option is one call; split by command, the calls would only move)."""
     parser = argparse.ArgumentParser(prog="auvpaper", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 

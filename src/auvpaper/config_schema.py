@@ -129,7 +129,10 @@ def validate_dict(data: dict[str, Any], source: str = "config") -> None:
 
 
 def check_world(d: dict[str, Any], source: str) -> None:
-    """The cross-field rules of a merged config dict (the schema cannot express them)."""
+    """The cross-field rules of a merged config dict (the schema cannot express them).
+
+    Long because it is a flat list of independent checks of a few lines each over the same
+    dict; split, each piece would take the dict, ``source`` and the two helpers again."""
     def fail(key: str, value: Any, why: str) -> None:
         raise ConfigError(f"{source}: config key {key}: bad value {value!r} ({why})")
 
