@@ -188,6 +188,43 @@ def test_the_fast_reset_path_equals_torchrls_own(group_map):
     assert len(direct) == sum(r < n for r in restarts)  # every step but a full restart
 
 
+class _OurResetOnly(FormationTorchEnv):
+    """TorchRL's ``step_and_maybe_reset`` over this environment's ``maybe_reset``."""
+
+    step_and_maybe_reset = EnvBase.step_and_maybe_reset
+
+
+def test_our_maybe_reset_under_torchrls_step_equals_torchrls_own():
+    """The path a caller of ``step``/``step_mdp``/``maybe_reset`` takes: the same data as
+    TorchRL's own, step for step, a policy's extra entries included."""
+    config = load_config(overrides={"world": {"time_limit_steps": 40}})
+    n = 16
+    envs = [cls(n, task="dense_closure", config=config, infos=True)
+            for cls in (_OurResetOnly, _GenericReset)]
+    rng = np.random.default_rng(3)
+    tds = []
+    for env in envs:
+        env.set_seed(5)
+        tds.append(env.reset())
+    restarts = []
+    for _ in range(70):
+        actions = {g: torch.from_numpy(rng.integers(0, spec["action"].n, (n, *spec.shape[1:])))
+                   for g, spec in envs[0].full_action_spec.items()}
+        hidden = torch.from_numpy(rng.normal(size=(n, 2)).astype(np.float32))
+        outs = []
+        for env, td in zip(envs, tds, strict=True):
+            for g, a in actions.items():
+                td.set((g, "action"), a)
+            td.set("hidden", hidden.clone())
+            outs.append(env.step_and_maybe_reset(td))
+        (data, ours), (ref_data, ref) = outs
+        assert (data == ref_data).all() and (ours == ref).all()
+        assert set(ours.keys(True, True)) == set(ref.keys(True, True))
+        restarts.append(int(data["next", "done"].sum()))
+        tds = [ours, ref]
+    assert any(0 < r < n for r in restarts)
+
+
 def test_a_step_that_finishes_every_env_restarts_them_as_torchrl_does():
     """Every env reaching the time limit together: TorchRL's path (a full reset keeps the
     caller's entries), on both environments alike."""

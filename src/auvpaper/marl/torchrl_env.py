@@ -198,10 +198,14 @@ class FormationTorchEnv(EnvBase):
             return False
         return not any(key in tensordict.keys() for key in ("next", "_step", "_reset"))
 
-    def _next_root(self, tensordict: TensorDictBase, next_td: TensorDict,
+    def _next_root(self, tensordict: TensorDictBase, next_td: TensorDictBase,
                    rows: np.ndarray) -> TensorDict:
-        """``maybe_reset(step_mdp(tensordict))`` after a step that finished the envs ``rows``
-        (not all of them): the root the next step starts from."""
+        """``maybe_reset(step_mdp(tensordict))`` after a step whose entries (groups'
+        observations and infos, done flags) are ``next_td``'s and that finished the envs
+        ``rows`` (not all of them): the root the next step starts from. The finished envs get
+        the reset's observations and infos and zeros in every other entry (``where``'s
+        ``pad=0``), the others keep theirs; new tensors throughout, never writes into the old
+        ones (a rollout keeps them)."""
         n = self.batch.num_envs
         restart = bool(rows.any())
         if restart:
@@ -225,56 +229,38 @@ class FormationTorchEnv(EnvBase):
                 else step_group.get("observation")
             if self.infos:
                 step_info = step_group.get("info")
-                group["info"] = step_info if not restart else _tensordict(
-                    {k: torch.where(_column(mask, v), info[:, self._picks[key], j : j + 1], v)
-                     for j, (k, v) in enumerate((k, step_info.get(k)) for k in INFO_KEYS)},
-                    step_info.batch_size)
+                if restart:
+                    merged = {}
+                    for j, name in enumerate(INFO_KEYS):
+                        kept = step_info.get(name)
+                        merged[name] = torch.where(_column(mask, kept),
+                                                   info[:, self._picks[key], j : j + 1], kept)
+                    step_info = _tensordict(merged, step_info.batch_size)
+                group["info"] = step_info
             source[key] = _tensordict(group, value.batch_size)
         for key in DONE_KEYS:  # restarted envs are not done; the others were not
             source[key] = torch.zeros((n, 1), dtype=torch.bool) if restart else next_td.get(key)
         return _tensordict(source, self.batch_size)
 
     def maybe_reset(self, tensordict: TensorDictBase) -> TensorDictBase:
-        """Restart the finished envs of ``tensordict`` (a ``step_mdp`` output) in place, as
+        """Restart the finished envs of ``tensordict`` (a ``step_mdp`` output), as
         ``EnvBase.maybe_reset`` does, without its generic merge: TorchRL's ``where`` over every
         entry cost ~1 ms a call at 64 envs, more than a step of the batch itself, and at 64 envs
-        under random actions an env finishes almost every step (docs/marl.md). The finished rows
-        get the reset's entries and every other entry of theirs is zeroed (``where``'s
-        ``pad=0``); the other rows are untouched. Anything unusual (a pending ``set_seed``, no
-        root ``done``, every env finished) takes TorchRL's own path."""
+        under random actions an env finishes almost every step (docs/marl.md). The merge is
+        ``_next_root``'s, the step's entries being the input's own. Anything unusual (another
+        TensorDict kind or device, a pending ``set_seed``, no root ``done``, every env
+        finished) takes TorchRL's own path."""
         done = tensordict.get("done", None)
-        if (self._pending_seed is not None or done is None
+        if (type(tensordict) is not TensorDict or self._pending_seed is not None
+                or self.device.type != "cpu" or done is None
                 or tuple(done.shape) != (self.batch.num_envs, 1)):
             return super().maybe_reset(tensordict)
-        rows = done[:, 0].clone()  # a copy: done itself is written below
+        rows = done[:, 0].numpy().copy()
         if not rows.any():
             return tensordict
         if rows.all():
             return super().maybe_reset(tensordict)
-        out = self.batch.reset_done(rows=rows.cpu().numpy())
-        self.__dict__["_last"] = out
-        # whole entries where the reset's output holds every env's value (the other envs'
-        # observations are those of the step; none of them is done), masked writes elsewhere
-        whole = {key: torch.zeros_like(tensordict.get(key)) for key in DONE_KEYS}
-        obs = torch.from_numpy(out.obs_norm.astype(np.float32))
-        info = self._info(out) if self.infos else None
-        masked = {}
-        for name, pick in self._picks.items():
-            whole[name, "observation"] = obs[:, pick]
-            for j, key in enumerate(INFO_KEYS if info is not None else ()):
-                masked[name, "info", key] = info[:, pick, j : j + 1]
-        rows = rows.to(self.device)
-        for key in list(tensordict.keys(include_nested=True, leaves_only=True)):
-            if key in whole:
-                tensordict.set(key, whole[key].to(self.device))
-                continue
-            # new tensors, not writes into the old ones: step_mdp's output shares its tensors
-            # with the step's "next" entries, which a rollout keeps
-            value = tensordict.get(key).clone()
-            new = masked.get(key, None)  # the reset's entry; any other entry is zeroed (pad=0)
-            value[rows] = 0 if new is None else new[rows.cpu()].to(self.device)
-            tensordict.set(key, value)
-        return tensordict
+        return self._next_root(tensordict, tensordict, rows)
 
     def render(self, mode: str = "rgb_array", env_index: int = 0) -> torch.Tensor:
         """(H, W, 3) uint8 frame of env ``env_index``'s current state (``auvpaper.env.render``),
