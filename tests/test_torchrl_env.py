@@ -157,12 +157,49 @@ def test_the_fast_reset_path_equals_torchrls_own(group_map):
     direct = []  # the steps that took the direct path
     roots = envs[0]._next_root
     envs[0].__dict__["_next_root"] = lambda *args: direct.append(1) or roots(*args)
+    restarts, kept = [], None
+    for (data, fast), (ref_data, ref) in _side_by_side(envs, steps):
+        assert (data == ref_data).all() and (fast == ref).all()
+        assert set(fast.keys(True, True)) == set(ref.keys(True, True))
+        if kept is not None:
+            assert (kept[0] == kept[1]).all()
+        kept = (data, data.clone())
+        restarts.append(int(data["next", "done"].sum()))
+    assert any(0 < r < n for r in restarts) and 0 in restarts
+    assert len(direct) == sum(r < n for r in restarts)  # every step but a full restart
+
+
+class _OurResetOnly(FormationTorchEnv):
+    """TorchRL's ``step_and_maybe_reset`` over this environment's ``maybe_reset``."""
+
+    step_and_maybe_reset = EnvBase.step_and_maybe_reset
+
+
+def test_our_maybe_reset_under_torchrls_step_equals_torchrls_own():
+    """The path a caller of ``step``/``step_mdp``/``maybe_reset`` takes: the same data as
+    TorchRL's own, step for step, a policy's extra entries (``_side_by_side``) included."""
+    config = load_config(overrides={"world": {"time_limit_steps": 40}})
+    n = 16
+    envs = [cls(n, task="dense_closure", config=config, infos=True)
+            for cls in (_OurResetOnly, _GenericReset)]
+    restarts = []
+    for (data, ours), (ref_data, ref) in _side_by_side(envs, 70):
+        assert (data == ref_data).all() and (ours == ref).all()
+        assert set(ours.keys(True, True)) == set(ref.keys(True, True))
+        restarts.append(int(data["next", "done"].sum()))
+    assert any(0 < r < n for r in restarts)
+
+
+def _side_by_side(envs, steps: int):
+    """``steps`` collector steps of each env (seed 5) from its own root, with the same random
+    actions and a policy's extra entries (a root tensor, a group's, a nested TensorDict);
+    yields each step's ``step_and_maybe_reset`` outputs, env by env."""
+    n = envs[0].batch.num_envs
     rng = np.random.default_rng(3)
     tds = []
     for env in envs:
         env.set_seed(5)
         tds.append(env.reset())
-    restarts, kept = [], None
     for _ in range(steps):
         actions = {g: torch.from_numpy(rng.integers(0, spec["action"].n, (n, *spec.shape[1:])))
                    for g, spec in envs[0].full_action_spec.items()}
@@ -176,53 +213,8 @@ def test_the_fast_reset_path_equals_torchrls_own(group_map):
                 td.set((g, "logits"), hidden[:, None, :2].expand(n, td[g].shape[1], 2).clone())
             td.set(("collector", "traj_ids"), torch.arange(n) + 1)
             outs.append(env.step_and_maybe_reset(td))
-        (data, fast), (ref_data, ref) = outs
-        assert (data == ref_data).all() and (fast == ref).all()
-        assert set(fast.keys(True, True)) == set(ref.keys(True, True))
-        if kept is not None:
-            assert (kept[0] == kept[1]).all()
-        kept = (data, data.clone())
-        restarts.append(int(data["next", "done"].sum()))
-        tds = [fast, ref]
-    assert any(0 < r < n for r in restarts) and 0 in restarts
-    assert len(direct) == sum(r < n for r in restarts)  # every step but a full restart
-
-
-class _OurResetOnly(FormationTorchEnv):
-    """TorchRL's ``step_and_maybe_reset`` over this environment's ``maybe_reset``."""
-
-    step_and_maybe_reset = EnvBase.step_and_maybe_reset
-
-
-def test_our_maybe_reset_under_torchrls_step_equals_torchrls_own():
-    """The path a caller of ``step``/``step_mdp``/``maybe_reset`` takes: the same data as
-    TorchRL's own, step for step, a policy's extra entries included."""
-    config = load_config(overrides={"world": {"time_limit_steps": 40}})
-    n = 16
-    envs = [cls(n, task="dense_closure", config=config, infos=True)
-            for cls in (_OurResetOnly, _GenericReset)]
-    rng = np.random.default_rng(3)
-    tds = []
-    for env in envs:
-        env.set_seed(5)
-        tds.append(env.reset())
-    restarts = []
-    for _ in range(70):
-        actions = {g: torch.from_numpy(rng.integers(0, spec["action"].n, (n, *spec.shape[1:])))
-                   for g, spec in envs[0].full_action_spec.items()}
-        hidden = torch.from_numpy(rng.normal(size=(n, 2)).astype(np.float32))
-        outs = []
-        for env, td in zip(envs, tds, strict=True):
-            for g, a in actions.items():
-                td.set((g, "action"), a)
-            td.set("hidden", hidden.clone())
-            outs.append(env.step_and_maybe_reset(td))
-        (data, ours), (ref_data, ref) = outs
-        assert (data == ref_data).all() and (ours == ref).all()
-        assert set(ours.keys(True, True)) == set(ref.keys(True, True))
-        restarts.append(int(data["next", "done"].sum()))
-        tds = [ours, ref]
-    assert any(0 < r < n for r in restarts)
+        yield outs
+        tds = [root for _, root in outs]
 
 
 def test_a_step_that_finishes_every_env_restarts_them_as_torchrl_does():
