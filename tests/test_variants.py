@@ -149,6 +149,11 @@ def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
     assert "| robust |" in text and "detectable difference" in text
     assert "ci_six_dof" in (out / "table3.md").read_text()
     assert (variants_run / "figures/variants/claims_matrix.png").stat().st_size > 10_000
+    for study in CI_VARIANTS:  # and each variant's study, as `variant_{name}` makes it
+        folder = out / study
+        for name in ("results/calibration/vehicle.csv", "results/summary/experts.csv",
+                     "figures/fig08.png"):
+            assert (folder / name).stat().st_size > 0, (study, name)
     robust = pd.read_csv(out / "claims.csv")  # the nominal claims table gains the column
     assert list(robust.verdict) == list(nominal.verdict)
     assert list(robust.robust) == list(matrix.robust)

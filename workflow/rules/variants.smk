@@ -68,6 +68,7 @@ rule claims_matrix:
         "../scripts/claims_matrix.py"
 
 
-rule variants:
+rule variants:  # the matrix, and each variant's study as `variant_{name}` makes it
     input:
         rules.claims_matrix.output,
+        [f"{variant_prefix(v.name)}/{f}" for v in VARIANTS for f in VARIANT_OUTPUTS],
