@@ -119,6 +119,29 @@ def training_block(run: Path) -> str:
     return "\n".join(lines)
 
 
+def lengths_block(run: Path) -> str:
+    """MAGAIL's episode lengths at the end of training beside the optimal demonstrations'
+    (does an agent linger where the discriminator pays it for staying?)."""
+    from auvpaper.eval.summary import FINAL_FRACTION, final_mean
+
+    lines = []
+    for folder in sorted(p for p in (run / "results/runs").iterdir() if p.name.startswith(
+            "magail")):
+        per_run = [final_mean(pd.read_csv(c).length) for c in folder.glob("seed*/curve.csv")]
+        lines.append(f"{folder.name} {min(per_run):.0f}-{max(per_run):.0f}")
+    demos = []
+    for path in sorted((run / "results/demos").glob("e*/optimal.h5")):
+        out = subprocess.run([sys.executable, "-m", "auvpaper.cli", "demos", "inspect",
+                              str(path), "--json"], capture_output=True, text=True,
+                             check=True).stdout
+        d = json.loads(out)
+        demos.append(f"{d['steps'] / d['episodes']:.0f}")
+    return (f"Episode length in steps, the mean over the last {100 * FINAL_FRACTION:.0f} % of "
+            "training per run, lowest to highest run (`results/runs/*/seed*/curve.csv`): "
+            + "; ".join(lines) + ". The optimal demonstrations' mean, per expert replicate: "
+            + ", ".join(demos) + ".")
+
+
 def claims_block(run: Path) -> str:
     c = pd.read_csv(run / "results/claims.csv")
     parts = []
@@ -205,31 +228,165 @@ def columns_block(run: Path) -> str:
     return "\n".join(lines)
 
 
-def variants_block(run: Path) -> str:
-    """Which verdicts hold in every study, and IPPO's dense-closure success in each (the
-    matrix and Table 3 of results/variants/)."""
+def _studies(run: Path) -> tuple[pd.DataFrame, list[str]]:
+    """The variants' claims matrix and its studies, nominal first."""
     matrix = pd.read_csv(run / "results/variants/claims_matrix.csv")
-    studies = [c.removesuffix("_verdict") for c in matrix.columns if c.endswith("_verdict")]
+    return matrix, [c.removesuffix("_verdict") for c in matrix.columns if c.endswith("_verdict")]
+
+
+def _results(run: Path, study: str) -> Path:
+    """A study's results folder in the run: the nominal one, or a variant's."""
+    return run / ("results" if study == "nominal" else f"results/variants/{study}/results")
+
+
+def _table3(run: Path, study: str) -> pd.DataFrame:
+    return pd.read_csv(_results(run, study) / "table3.csv").set_index(["task", "algorithm"])
+
+
+def _dense_closure(run: Path, studies: list[str]) -> str:
+    """IPPO's and MAGAIL's dense-closure success in each study, after the paper's."""
+    paper = _table3(run, "nominal").loc[("dense_closure", "IPPO"), "paper_success_rate"]
+    cells = []
+    for study in studies:
+        ippo, magail = (_table3(run, study).loc[("dense_closure", a)] for a in ("IPPO", "MAGAIL"))
+        cells.append(f"{study} {100 * ippo.success_rate:.1f} % "
+                     f"(MAGAIL {100 * magail.success_rate:.1f} %)")
+    return f"Dense closure, IPPO's success (paper {100 * paper:.0f} %): " + "; ".join(cells) + "."
+
+
+def _size(folder: Path) -> str:
+    total = sum(f.stat().st_size for f in folder.rglob("*") if f.is_file())
+    return f"{total / 1e9:.1f} GB" if total >= 1e9 else f"{total / 1e6:.0f} MB"
+
+
+def variants_block(run: Path, wall: str) -> str:
+    """The variants' run (CPU, commit, wall time, disk), which verdicts hold in every study,
+    and the dense closure in each (the matrix and Table 3 of results/variants/)."""
+    matrix, studies = _studies(run)
+    lines = [f"`snakemake --cores 2 variants` after the default run, on {cpu_of(run)}, commit "
+             f"{_commit(run)}: **{wall}**, {_size(run / 'results/variants')} under "
+             f"`results/variants/`; {len(studies) - 1} variants beside the nominal study.", ""]
     robust = matrix[matrix.robust.astype(bool)]
-    lines = [f"- Robust (the same verdict in all {len(studies)} studies): "
-             f"{', '.join(robust.claim)}."]
+    for verdict, words in (("supported", "as the paper says"),
+                           ("not supported", "against the paper"), ("inconclusive", "open")):
+        claims = robust[robust.nominal_verdict == verdict].claim
+        lines.append(f"- {verdict.capitalize()} in all {len(studies)} studies ({words}): "
+                     f"{', '.join(claims) or 'none'}.")
     for r in matrix[~matrix.robust.astype(bool)].itertuples():
         verdicts = ", ".join(f"{getattr(r, f'{s}_verdict')} ({s})" for s in studies)
         lines.append(f"- Not robust: {r.claim}: {verdicts}.")
-    dense = []
-    for study in studies:
-        folder = run / ("results" if study == "nominal" else f"results/variants/{study}/results")
-        t3 = pd.read_csv(folder / "table3.csv").set_index(["task", "algorithm"])
-        ippo, magail = (t3.loc[("dense_closure", a)] for a in ("IPPO", "MAGAIL"))
-        dense.append(f"{study} {100 * ippo.success_rate:.1f} % "
-                     f"(MAGAIL {100 * magail.success_rate:.1f} %)")
-    lines.append("- Dense closure, IPPO's success (paper 43 %): " + "; ".join(dense) + ".")
+    lines.append(f"- {_dense_closure(run, studies)}")
+    lines.append(f"- {_turning(run, studies)}")
     return "\n".join(lines)
+
+
+def _turning(run: Path, studies: list[str], rotor: float = -300.0) -> str:
+    """Each study's vehicle's turning radius, left turns at ``rotor`` (its calibration)."""
+    cells = []
+    for study in studies:
+        cal = pd.read_csv(_results(run, study) / "calibration/vehicle.csv")
+        turns = cal[(cal.direction == "left") & (cal.rotor == rotor)].sort_values("rudder")
+        cells.append(f"{study} " + " / ".join(f"{r:.2f}" for r in turns.radius_m) + " m")
+    rudders = " / ".join(f"{r:g}" for r in turns.rudder)
+    return (f"Turning radius at rudder {rudders} rad, rotor {rotor:.0f} rad/s (each study's "
+            "`calibration/vehicle.csv`): " + "; ".join(cells) + ".")
+
+
+def six_dof_block(run: Path) -> str | None:
+    """The 6-DOF variant against the nominal study: which verdicts moved, and the dense
+    closure of both (None when the variants ran without one)."""
+    matrix, studies = _studies(run)
+    variant = next((s for s in studies if s.endswith("six_dof")), None)
+    if variant is None:
+        return None
+    moved = matrix[matrix.nominal_verdict != matrix[f"{variant}_verdict"]]
+    lines = [f"On {cpu_of(run)}, commit {_commit(run)}, in the variants' run (`results/variants/"
+             f"claims_matrix.csv`, column `{variant}`): **{len(matrix) - len(moved)} of "
+             f"{len(matrix)} verdicts are the nominal study's**."]
+    lines += [f"- {r.claim} moved: {r.nominal_verdict} (nominal) → "
+              f"{getattr(r, f'{variant}_verdict')} ({variant})." for r in moved.itertuples()]
+    lines.append(f"- {_dense_closure(run, ['nominal', variant])}")
+    return "\n".join(lines)
+
+
+def six_dof_checks_block(run: Path) -> str | None:
+    """The two vehicle models' calibration manoeuvres side by side (results/calibration/
+    six_dof.csv, rule vehicle_models; None when it did not run)."""
+    path = run / "results/calibration/six_dof.csv"
+    if not path.exists():
+        return None
+    lines = ["| manoeuvre | speed planar / 6-DOF (m/s) | radius planar / 6-DOF (m) | depth "
+             "excursion (m) | max roll (deg) | max pitch (deg) |",
+             "|---|---|---|---:|---:|---:|"]
+    for r in pd.read_csv(path).itertuples():
+        name = "straight" if r.rudder == 0 else f"rudder {r.rudder:.3g} rad"
+        radius = ("" if r.rudder == 0
+                  else f"{r.radius_m_planar:.3f} / {r.radius_m_six_dof:.3f}")
+        lines.append(f"| {name} | {r.speed_planar:.3f} / {r.speed_six_dof:.3f} | {radius} | "
+                     f"{r.depth_excursion_m:.3f} | {r.max_roll_deg:.2f} | "
+                     f"{r.max_pitch_deg:.2f} |")
+    return (f"On {cpu_of(run)} (`results/calibration/six_dof.csv`, rotor "
+            f"{pd.read_csv(path).rotor.iloc[0]:.0f} rad/s):\n\n" + "\n".join(lines))
+
+
+def formations_block(run: Path) -> str | None:
+    """Each trained formation (``snakemake formations``): its expert's optimal returns, each
+    method's normalised final return per agent, the dense closure and what training in the
+    column changed against the copied follower (None when the target did not run)."""
+    path = run / "results/formations/comparison.csv"
+    if not path.exists():
+        return None
+    from auvpaper.plots.tables import method_label
+
+    comparison = pd.read_csv(path)
+    lines = [f"On {cpu_of(run)}, commit {_commit(run)} (`results/formations/`):", ""]
+    for name, comp in comparison.groupby("formation", sort=False):
+        res = run / "results/formations" / name / "results"
+        experts = pd.read_csv(res / "summary/experts.csv")
+        agents = [c.removeprefix("optimal_return_") for c in experts.columns
+                  if c.startswith("optimal_return_")]
+        returns = " / ".join(f"{experts[f'optimal_return_{a}'].mean():.0f}" for a in agents)
+        lines.append(f"- **{name}**: the expert's optimal snapshots return {returns} "
+                     f"({' / '.join(agents)}), success "
+                     f"{100 * experts.optimal_success_rate.mean():.0f} % in selection.")
+        train = pd.read_csv(res / "summary/training.csv")
+        score = train.groupby(["method", "agent"]).normalised_final.agg(["mean", "std"])
+        for method in dict.fromkeys(train.method):
+            cells = " / ".join(f"{score.loc[(method, a), 'mean']:.3f}" for a in agents)
+            spread = score.loc[method, "std"].max()
+            lines.append(f"  - {method_label(method)}: normalised final return {cells} (seed "
+                         f"sd ≤ {spread:.3f}).")
+        t3 = pd.read_csv(res / "table3.csv").set_index(["task", "algorithm"])
+        dense = "; ".join(
+            f"{a} {100 * t3.loc[('dense_closure', a), 'success_rate']:.1f} % "
+            f"[{100 * t3.loc[('dense_closure', a), 'success_rate_low']:.1f}, "
+            f"{100 * t3.loc[('dense_closure', a), 'success_rate_high']:.1f}]"
+            for a in ("MAGAIL", "IPPO"))
+        lines.append(f"  - Dense closure: {dense}.")
+        for method, rows in comp.groupby("method", sort=False):
+            said = ", ".join(f"{'success' if r.quantity == 'success_rate' else f'e_t {r.position}'}"
+                             f" {r.verdict}" for r in rows.itertuples())
+            lines.append(f"  - Trained in the column against the copied follower, "
+                         f"{method_label(method)}: {said}.")
+    return "\n".join(lines)
+
+
+def methods_block(run: Path) -> str:
+    """The methods table of ``snakemake methods``, then each method's normalised area under
+    its learning curve (results/methods/results/summary/training.csv)."""
+    train = pd.read_csv(run / "results/methods/results/summary/training.csv")
+    auc = train.groupby(["method", "agent"]).auc_normalised.mean()
+    cells = "; ".join(f"{m} {auc.loc[(m, 'leader')]:.2f} / {auc.loc[(m, 'follower')]:.2f}"
+                      for m in dict.fromkeys(train.method))
+    return (copied_block(run, "results/methods/methods.md").rstrip() + "\n\nArea under the "
+            "learning curve over the expert's, leader / follower (mean over seeds; BC's curve "
+            f"is evaluation episodes, not comparable): {cells}.")
 
 
 def cpu_of(run: Path) -> str:
     """The CPU the run's jobs ran on (results/benchmarks_per_rule.csv)."""
-    rules = pd.read_csv(run / "results/benchmarks_per_rule.csv")
+    path = run / "results/benchmarks_per_rule.csv"
+    rules = pd.read_csv(path) if path.exists() else pd.DataFrame()
     return str(rules.cpu.iloc[0]) if "cpu" in rules else "CPU not recorded"
 
 
@@ -327,55 +484,94 @@ def copied_block(run: Path, table: str) -> str:
     return f"On {cpu_of(run)} (`{table}`):\n\n" + (run / table).read_text()
 
 
-def refresh(run: Path, root: Path = ROOT, wall: str | None = None,
-            before: Path | None = None) -> None:
-    """Copy run's figures and tables into root/docs and rewrite every generated block of
-    root/README.md and root/docs/*.md from run's results (``wall``: kept from the docs if None;
-    ``before``: an earlier commit's run to compare with, the ``numerics`` block)."""
-    docs = root / "docs"
+def _kept_wall(pages: dict[Path, str], pattern: str) -> str:
+    """A wall time the docs already show (the shell measured it; no file has it)."""
+    m = re.search(pattern, "\n".join(pages.values()))
+    return m.group(1) if m else "not measured"
+
+
+RAN = {"variants": "results/variants/claims_matrix.csv", "draws": "results/draws/table.csv",
+       "formations": "results/formations/comparison.csv", "methods": "results/methods/methods.md",
+       "mechanism": "results/mechanism/table.md"}  # a target beyond the default run: its mark
+
+
+def ran(run: Path, target: str) -> bool:
+    """Whether ``snakemake {target}`` ran in the run's folder (its last output is there)."""
+    return (run / RAN[target]).exists()
+
+
+def copy_outputs(run: Path, docs: Path) -> None:
+    """Copy the figures and tables docs/ shows, of the default run and every target that ran."""
     for name in FIGURES:
         shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
     for name in ("table3", "claims"):
         shutil.copy(run / "results" / f"{name}.md", docs / f"{name}.md")
-    variants = (run / "results/variants/claims_matrix.csv").exists()  # `snakemake variants` ran
-    if variants:
+    if ran(run, "variants"):
         for name in ("claims_matrix.md", "table3.md"):
             shutil.copy(run / "results/variants" / name, docs / "variants" / name)
         shutil.copy(run / "figures/variants/claims_matrix.png", docs / "variants/claims_matrix.png")
-    draws = (run / "results/draws/table.csv").exists()  # `snakemake draws` ran
-    if draws:
+        for fig in (run / "results/variants").glob("*six_dof/figures/fig08.png"):
+            shutil.copy(fig, docs / "variants/six_dof_fig08.png")
+    if ran(run, "draws"):
         shutil.copy(run / "results/draws/table.md", docs / "draws.md")
-    mechanism = (run / "results/mechanism/table.md").exists()  # `snakemake mechanism` ran
-    if mechanism:
+    if ran(run, "formations"):
+        shown = run / "results/formations" / pd.read_csv(
+            run / RAN["formations"]).formation.iloc[0]  # the first formation
+        for path in (run / "results/formations/comparison.md", shown / "results/table3.md",
+                     shown / "figures/fig08.png"):
+            shutil.copy(path, docs / "formations" / path.name)
+    if ran(run, "methods"):
+        for name in ("scores", "curves"):
+            shutil.copy(run / f"results/methods/figures/{name}.png", docs / f"methods_{name}.png")
+    if ran(run, "mechanism"):
         for name in ("mechanism", "mechanism_seeds"):
             shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
-    pages = {path: path.read_text() for path in [root / "README.md", *sorted(docs.glob("*.md"))]}
-    if wall is None:
-        m = re.search(r"this machine \(2 cores, [^)]*\): \*\*(.+?)\*\*",
-                      "\n".join(pages.values()))
-        wall = m.group(1) if m else "not measured"
+
+
+def run_blocks(run: Path, wall: str, variants_wall: str,
+               before: Path | None) -> dict[str, str | None]:
+    """Every generated block's text from the run; None where its target did not run (the
+    block then keeps what it shows)."""
     blocks = {"table3": (run / "results/table3.md").read_text(), "experts": experts_block(run),
               "expert_spread": expert_spread_block(run), "training": training_block(run),
               "claims": claims_block(run), "claims_words": claims_words_block(run),
-              "robustness": robustness_block(run),
-              "columns": columns_block(run),
-              "bench": bench_block(run, wall),
-              "layouts": copied_block(run, "results/layouts/answer.md")}
+              "lengths": lengths_block(run), "robustness": robustness_block(run),
+              "columns": columns_block(run), "bench": bench_block(run, wall),
+              "layouts": copied_block(run, "results/layouts/answer.md"),
+              "numerics": None if before is None else numerics_block(before, run),
+              "six_dof_checks": six_dof_checks_block(run),
+              "formations": formations_block(run)}
+    variants = ran(run, "variants")
+    blocks["variants"] = variants_block(run, variants_wall) if variants else None
+    blocks["six_dof"] = six_dof_block(run) if variants else None
+    blocks["methods"] = methods_block(run) if ran(run, "methods") else None
+    blocks["draws"] = draws_block(run) if ran(run, "draws") else None
+    for name, table in (("mechanism", "table.md"), ("mechanism_claims", "claims_matrix.md"),
+                        ("mechanism_paper_sized", "more_seeds/paper_sized.md")):
+        blocks[name] = (copied_block(run, f"results/mechanism/{table}")
+                        if ran(run, "mechanism") else None)
+    return blocks
+
+
+def refresh(run: Path, root: Path = ROOT, wall: str | None = None,
+            before: Path | None = None, variants_wall: str | None = None) -> None:
+    """Copy run's figures and tables into root/docs and rewrite every generated block of
+    root/README.md and root/docs/*.md from run's results (``wall``, ``variants_wall``: the
+    default run's and the variants' wall times, kept from the docs if None; ``before``: an
+    earlier commit's run to compare with, the ``numerics`` block)."""
+    docs = root / "docs"
+    copy_outputs(run, docs)
+    pages = {path: path.read_text() for path in [root / "README.md", *sorted(docs.glob("*.md"))]}
+    wall = wall or _kept_wall(pages, r"this machine \(2 cores, [^)]*\): \*\*(.+?)\*\*")
+    variants_wall = variants_wall or _kept_wall(
+        pages, r"`snakemake --cores 2 variants` after the default run, on [^*]*: \*\*(.+?)\*\*")
+    blocks = run_blocks(run, wall, variants_wall, before)
     graph = rulegraph()
     (docs / "rulegraph.mmd").write_text(graph + "\n")
     blocks["rulegraph"] = f"```mermaid\n{graph}\n```"
-    if before is not None:
-        blocks["numerics"] = numerics_block(before, run)
-    if variants:
-        blocks["variants"] = variants_block(run)
-    if draws:
-        blocks["draws"] = draws_block(run)
-    if mechanism:
-        blocks["mechanism"] = copied_block(run, "results/mechanism/table.md")
-        blocks["mechanism_claims"] = copied_block(run, "results/mechanism/claims_matrix.md")
-        blocks["mechanism_paper_sized"] = copied_block(
-            run, "results/mechanism/more_seeds/paper_sized.md")
     for name, text in blocks.items():  # each block lives in one page: the README or a docs page
+        if text is None:  # its target did not run: the block keeps what it shows
+            continue
         holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
         if len(holders) != 1:
             raise SystemExit(f"block {name} is in {len(holders)} pages, not one")
@@ -391,9 +587,10 @@ def main() -> None:
                     help="the folder the pipeline ran in (a fresh clone; default: here)")
     ap.add_argument("--before", type=Path,
                     help="an earlier commit's run on the same machine kind: the numerics block")
+    ap.add_argument("--variants-wall", help="measured wall time of `snakemake variants`")
     args = ap.parse_args()
     refresh(args.run.resolve(), ROOT, args.wall,
-            None if args.before is None else args.before.resolve())
+            None if args.before is None else args.before.resolve(), args.variants_wall)
 
 
 if __name__ == "__main__":

@@ -61,3 +61,28 @@ def test_the_default_pipeline_evaluates_zero_shot_columns(ci_run):
         assert (ci_run / "figures" / name).stat().st_size > 10_000
     with h5py.File(ci_run / "results/columns/followers3_examples.h5") as f:
         assert [str(a) for a in f.attrs["agents"]][-1] == "follower_3"
+
+
+def test_the_docs_formations_block_is_the_runs(formations_run):
+    """docs/refresh.py's formations block: each formation's expert, every method's normalised
+    returns and each comparison verdict, as the run wrote them."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "refresh", Path(__file__).resolve().parents[1] / "docs/refresh.py")
+    refresh = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(refresh)
+    text = refresh.formations_block(formations_run)
+    comparison = pd.read_csv(formations_run / "results/formations/comparison.csv")
+    study = formations_run / "results/formations/ci_column2/results"
+    experts = pd.read_csv(study / "summary/experts.csv")
+    assert "- **ci_column2**: the expert's optimal snapshots return " in text
+    assert "(leader / follower_1 / follower_2)" in text
+    assert f"{experts.optimal_return_follower_2.mean():.0f} (leader" in text
+    training = pd.read_csv(study / "summary/training.csv")
+    for method in set(training.method):
+        mean = training[(training.method == method) & (training.agent == "leader")]
+        assert f"normalised final return {mean.normalised_final.mean():.3f} / " in text
+    assert text.count("against the copied follower") == comparison.method.nunique()
+    for r in comparison.itertuples():
+        assert f"{r.verdict}" in text

@@ -20,14 +20,15 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
     refresh = _refresh_module()
     shutil.copy(ROOT / "README.md", tmp_path / "README.md")
     shutil.copytree(ROOT / "docs", tmp_path / "docs")
-    refresh.refresh(variants_run, tmp_path, wall="1 min 2 s", before=ci_run)
+    refresh.refresh(variants_run, tmp_path, wall="1 min 2 s", before=ci_run,
+                    variants_wall="1 min 3 s")
     readme = (tmp_path / "README.md").read_text()
     table3 = (variants_run / "results/table3.md").read_text().rstrip()
     assert f"<!-- BEGIN table3 -->\n{table3}\n<!-- END table3 -->" in readme
     pages = [readme] + [p.read_text() for p in (tmp_path / "docs").glob("*.md")]
     names = {n for page in pages for n in re.findall(r"<!-- BEGIN (\w+) -->", page)}
     assert {"table3", "claims", "claims_words", "columns", "variants", "bench", "robustness",
-            "rulegraph", "layouts", "numerics"} <= names
+            "rulegraph", "layouts", "numerics", "lengths", "six_dof"} <= names
     answer = (variants_run / "results/layouts/answer.md").read_text().rstrip()
     assert answer in (tmp_path / "docs/robustness.md").read_text()
     claims = __import__("pandas").read_csv(variants_run / "results/claims.csv")
@@ -47,6 +48,17 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
     studies = [p.stem for p in (variants_run / "results/variants").iterdir()
                if (p / "results/table3.csv").exists()]
     assert studies and all(f"({s})" in variants or f"{s} " in variants for s in studies)
+    assert "**1 min 3 s**" in variants  # the variants' wall time, as given
+    nominal = __import__("pandas").read_csv(variants_run / "results/calibration/vehicle.csv")
+    left = nominal[(nominal.direction == "left") & (nominal.rotor == -300)].sort_values("rudder")
+    assert len(left) and "- Turning radius at rudder " in variants
+    assert f"nominal {' / '.join(f'{r:.2f}' for r in left.radius_m)} m" in variants
+    matrix = __import__("pandas").read_csv(variants_run / "results/variants/claims_matrix.csv")
+    same = (matrix.nominal_verdict == matrix.ci_six_dof_verdict).sum()
+    vehicle = (tmp_path / "docs/vehicle.md").read_text()  # the 6-DOF variant against nominal
+    assert f"**{same} of {len(matrix)} verdicts are the nominal study's**" in vehicle
+    assert (tmp_path / "docs/variants/six_dof_fig08.png").read_bytes() == (
+        variants_run / "results/variants/ci_six_dof/figures/fig08.png").read_bytes()
     for name in refresh.FIGURES:
         assert (tmp_path / "docs" / f"{name}.png").read_bytes() == (
             variants_run / "figures" / f"{name}.png").read_bytes()
@@ -60,3 +72,36 @@ def test_the_rule_graph_is_written_in_one_order_whatever_snakemakes_order():
     two = f"{head}\n\tid10 --> id2\n\tid2 --> id0\n\tid1 --> id0\n{tail}"
     assert refresh.canonical_graph(one) == refresh.canonical_graph(two) == (
         f"{head}\n\tid1 --> id0\n\tid2 --> id0\n\tid10 --> id2\n{tail}")
+
+
+def test_the_two_vehicle_models_table_is_the_runs(config, tmp_path):
+    """The six_dof_checks block: each manoeuvre's row of results/calibration/six_dof.csv."""
+    from auvpaper.io import write_csv
+    from auvpaper.sim.calibration import compare_models
+
+    refresh = _refresh_module()
+    assert refresh.six_dof_checks_block(tmp_path) is None  # the rule did not run: kept
+    rows, _ = compare_models(config)
+    write_csv(__import__("pandas").DataFrame(rows), tmp_path / "results/calibration/six_dof.csv")
+    text = refresh.six_dof_checks_block(tmp_path)
+    turn = rows[2]
+    assert f"| rudder {turn['rudder']:.3g} rad | {turn['speed_planar']:.3f} / " in text
+    assert f"{turn['radius_m_planar']:.3f} / {turn['radius_m_six_dof']:.3f}" in text
+    assert len([line for line in text.splitlines() if line.startswith("| ")]) == len(rows) + 1
+
+
+def test_the_methods_block_is_the_methods_table_and_each_methods_area(tmp_path):
+    """The methods block: results/methods/methods.md as written, then each method's mean
+    normalised AUC per agent from the methods study's training summary."""
+    import pandas as pd
+
+    refresh = _refresh_module()
+    (tmp_path / "results/methods/results/summary").mkdir(parents=True)
+    (tmp_path / "results/methods/methods.md").write_text("| method | x |\n|---|---|\n| a | 1 |\n")
+    pd.DataFrame({"method": ["mappo"] * 4 + ["magail_bc_init"] * 2,
+                  "agent": ["leader", "follower"] * 3,
+                  "auc_normalised": [0.8, 0.6, 0.9, 0.7, 0.94, 0.88]}).to_csv(
+        tmp_path / "results/methods/results/summary/training.csv", index=False)
+    text = refresh.methods_block(tmp_path)
+    assert "| method | x |\n|---|---|\n| a | 1 |" in text
+    assert "mappo 0.85 / 0.65; magail_bc_init 0.94 / 0.88." in text
