@@ -358,3 +358,55 @@ def benchmark_tables(root, jobs_csv, rules_csv):
     for frame, path in ((jobs, jobs_csv), (rules, rules_csv)):
         write_csv(frame, path)
     return jobs, rules
+
+
+BF16_FEATURES = ("amx_bf16", "avx512_bf16")  # /proc/cpuinfo flags of bf16 product hardware
+PRODUCT_SHAPES = ((4096, 64, 64), (2048, 256, 256), (512, 128, 128), (128, 64, 64))
+
+
+def bf16_features(cpuinfo: str | os.PathLike = "/proc/cpuinfo") -> list[str]:
+    """The bf16 product features the CPU reports (``BF16_FEATURES``; none where the file is
+    missing): without one, torch emulates bf16 products, 25-50x slower than fp32."""
+    try:
+        flags = set(Path(cpuinfo).read_text().split())
+    except OSError:
+        return []
+    return [f for f in BF16_FEATURES if f in flags]
+
+
+def _product_rate(a, b, flops: int, timings: int) -> float:
+    """GFLOP/s of ``a @ b``, the median of ``timings`` timings of about 0.1 s each."""
+    for _ in range(5):
+        a @ b
+    reps = max(5, int(2e8 / flops))
+    seconds = []
+    for _ in range(timings):
+        start = time.perf_counter()
+        for _ in range(reps):
+            a @ b
+        seconds.append((time.perf_counter() - start) / reps)
+    return flops / float(np.median(seconds)) / 1e9
+
+
+def bench_products(shapes=None, timings: int = 5) -> list[dict]:
+    """fp32 and bf16 matrix products (m x k) @ (k x n) in torch on one thread, GFLOP/s of each
+    (``shapes``: ``PRODUCT_SHAPES`` if None): what mixed precision could buy on this CPU
+    (docs/speed.md, "bf16 on the Zen 5")."""
+    import torch
+
+    shapes = PRODUCT_SHAPES if shapes is None else shapes
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        rows = []
+        for m, k, n in shapes:
+            a, b = torch.randn(m, k), torch.randn(k, n)
+            flops = 2 * m * k * n
+            fp32 = _product_rate(a, b, flops, timings)
+            bf16 = _product_rate(a.bfloat16(), b.bfloat16(), flops, timings)
+            rows.append({"m": m, "k": k, "n": n, "fp32_gflop_per_s": fp32,
+                         "bf16_gflop_per_s": bf16, "bf16_over_fp32": bf16 / fp32})
+        return rows
+    finally:
+        torch.set_num_threads(threads)

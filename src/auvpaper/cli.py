@@ -164,6 +164,25 @@ def _cmd_bench_train(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_products(args: argparse.Namespace) -> int:
+    """``bench products``: fp32 and bf16 products in torch, one thread, and the CPU's bf16
+    features (what mixed precision could buy here)."""
+    from auvpaper.bench import BF16_FEATURES, bench_products, bf16_features
+
+    found = bf16_features()
+    rows = bench_products(timings=args.timings)
+    if args.json:
+        print(json.dumps({"bf16_features": found, "products": rows}))
+        return 0
+    print(f"bf16 product hardware ({' or '.join(BF16_FEATURES)} in /proc/cpuinfo): "
+          f"{', '.join(found) or 'none: torch emulates bf16 products'}")
+    print(f"{'product':>16} {'fp32 GFLOP/s':>13} {'bf16 GFLOP/s':>13} {'bf16 / fp32':>12}")
+    for r in rows:
+        print(f"{r['m']:>6} x{r['k']:>4} x{r['n']:>4} {r['fp32_gflop_per_s']:>13.1f} "
+              f"{r['bf16_gflop_per_s']:>13.1f} {r['bf16_over_fp32']:>11.2f}x")
+    return 0
+
+
 def _cmd_demos_inspect(args: argparse.Namespace) -> int:
     from auvpaper.data.demos import inspect
 
@@ -248,6 +267,12 @@ def build_parser() -> argparse.ArgumentParser:
                      help="ours and BenchMARL's IPPO, or both MAPPOs (centralised critics)")
     _config_and_json(bml, "print JSON")
     bml.set_defaults(func=_cmd_bench_benchmarl)
+
+    prd = bench_sub.add_parser("products", help="fp32 and bf16 matrix products in torch, one "
+                               "thread, and the CPU's bf16 features")
+    prd.add_argument("--timings", type=int, default=5, help="timings per product (median)")
+    prd.add_argument("--json", action="store_true", help="print one JSON object")
+    prd.set_defaults(func=_cmd_bench_products)
 
     demos = sub.add_parser("demos", help="demonstration files")
     demos_sub = demos.add_subparsers(dest="action", required=True)
