@@ -47,5 +47,6 @@ def plot_matrix(matrix: pd.DataFrame, studies: list[str], path: str | os.PathLik
                for v, (c, h) in VERDICT_STYLE.items() if v]
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.45, -0.12), ncol=3,
               frameon=False)
-    ax.set_title("Claims under every study variant (cell: key estimate, 95 % CI over seeds)")
+    ax.set_title("Claims in every study (colour: the verdict, over all of a claim's parts; "
+                 "text: its first part, with its 95 % CI)")
     save_figure(fig, path)
