@@ -264,7 +264,8 @@ def variants_block(run: Path, wall: str) -> str:
     and the dense closure in each (the matrix and Table 3 of results/variants/)."""
     matrix, studies = _studies(run)
     lines = [f"`snakemake --cores 2 variants` after the default run, on {cpu_of(run)}, commit "
-             f"{_commit(run)}: **{wall}**, {_size(run / 'results/variants')} under "
+             f"{_ran_at(run / 'results/variants')}: **{wall}**, "
+             f"{_size(run / 'results/variants')} under "
              f"`results/variants/`; {len(studies) - 1} variants beside the nominal study.", ""]
     robust = matrix[matrix.robust.astype(bool)]
     for verdict, words in (("supported", "as the paper says"),
@@ -300,7 +301,8 @@ def six_dof_block(run: Path) -> str | None:
     if variant is None:
         return None
     moved = matrix[matrix.nominal_verdict != matrix[f"{variant}_verdict"]]
-    lines = [f"On {cpu_of(run)}, commit {_commit(run)}, in the variants' run (`results/variants/"
+    lines = [f"On {cpu_of(run)}, commit {_ran_at(run / 'results/variants' / variant)}, in the "
+             f"variants' run (`results/variants/"
              f"claims_matrix.csv`, column `{variant}`): **{len(matrix) - len(moved)} of "
              f"{len(matrix)} verdicts are the nominal study's**."]
     lines += [f"- {r.claim} moved: {r.nominal_verdict} (nominal) → "
@@ -339,7 +341,8 @@ def formations_block(run: Path) -> str | None:
     from auvpaper.plots.tables import method_label
 
     comparison = pd.read_csv(path)
-    lines = [f"On {cpu_of(run)}, commit {_commit(run)} (`results/formations/`):", ""]
+    lines = [f"On {cpu_of(run)}, commit {_ran_at(run / 'results/formations')} "
+             "(`results/formations/`):", ""]
     for name, comp in comparison.groupby("formation", sort=False):
         res = run / "results/formations" / name / "results"
         experts = pd.read_csv(res / "summary/experts.csv")
@@ -437,6 +440,20 @@ def bench_block(run: Path, wall: str) -> str:
         lines.append(f"| {r.rule} | {r.jobs} | {r.total_wall_s:.0f} | {r.max_wall_s:.0f} | "
                      f"{r.peak_rss_mb:.0f} |")
     return "\n".join(lines)
+
+
+def _ran_at(folder: Path) -> str:
+    """The commit a target's jobs ran at: the ``git_commit`` attribute of the newest HDF5 file
+    under ``folder`` (every demonstration and trace file records it), whatever the folder's
+    checkout is now; "unknown commit" if none records one."""
+    import h5py
+
+    for path in sorted(folder.rglob("*.h5"), key=lambda p: p.stat().st_mtime, reverse=True):
+        with h5py.File(path, "r") as f:
+            commit = str(f.attrs.get("git_commit", "unknown"))
+        if commit != "unknown":
+            return commit[:7]
+    return "unknown commit"
 
 
 def _commit(checkout: Path) -> str:

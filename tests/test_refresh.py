@@ -49,6 +49,7 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
                if (p / "results/table3.csv").exists()]
     assert studies and all(f"({s})" in variants or f"{s} " in variants for s in studies)
     assert "**1 min 3 s**" in variants  # the variants' wall time, as given
+    assert f"commit {refresh._ran_at(variants_run / 'results/variants')}: **1 min 3 s**" in variants
     nominal = __import__("pandas").read_csv(variants_run / "results/calibration/vehicle.csv")
     left = nominal[(nominal.direction == "left") & (nominal.rotor == -300)].sort_values("rudder")
     assert len(left) and "- Turning radius at rudder " in variants
@@ -105,3 +106,20 @@ def test_the_methods_block_is_the_methods_table_and_each_methods_area(tmp_path):
     text = refresh.methods_block(tmp_path)
     assert "| method | x |\n|---|---|\n| a | 1 |" in text
     assert "mappo 0.85 / 0.65; magail_bc_init 0.94 / 0.88." in text
+
+
+def test_a_targets_commit_is_the_one_its_files_record_not_the_checkouts(tmp_path):
+    """_ran_at: the git_commit of the newest HDF5 file under the folder (a target run at one
+    commit keeps its label after the checkout moves on); none recorded: unknown."""
+    import os
+
+    import h5py
+
+    refresh = _refresh_module()
+    assert refresh._ran_at(tmp_path) == "unknown commit"
+    for name, commit, age in (("old.h5", "a" * 40, 100), ("new.h5", "b" * 40, 10),
+                              ("newest.h5", "unknown", 0)):
+        with h5py.File(tmp_path / name, "w") as f:
+            f.attrs["git_commit"] = commit
+        os.utime(tmp_path / name, (1e9 - age, 1e9 - age))
+    assert refresh._ran_at(tmp_path) == "bbbbbbb"
