@@ -11,7 +11,7 @@ measures it, not a file), kept from the docs if not given.
 from __future__ import annotations
 
 import argparse
-import json
+import functools
 import re
 import shutil
 import subprocess
@@ -32,6 +32,14 @@ def block(readme: str, name: str, text: str) -> str:
     return pattern.sub(lambda m: m.group(1) + text.rstrip() + "\n" + m.group(2), readme)
 
 
+@functools.cache
+def _inspect(path: Path) -> dict:
+    """A demonstration file's summary (``auvpaper demos inspect``), read once per refresh."""
+    from auvpaper.data.demos import inspect
+
+    return inspect(path)
+
+
 def experts_block(run: Path) -> str:
     """Every expert replicate's chosen pairs and demonstrations, and their spread."""
     rows, seen = [], []
@@ -39,12 +47,8 @@ def experts_block(run: Path) -> str:
         k = int(folder.parent.name[1:])
         sel = pd.read_csv(folder)
         trained = len(pd.read_csv(folder.parent / "train/curve.csv"))
-        demos = {}
-        for name in ("optimal", "suboptimal"):
-            out = subprocess.run([sys.executable, "-m", "auvpaper.cli", "demos", "inspect",
-                                  str(run / f"results/demos/e{k}/{name}.h5"), "--json"],
-                                 capture_output=True, text=True, check=True).stdout
-            demos[name] = json.loads(out)
+        demos = {name: _inspect(run / f"results/demos/e{k}/{name}.h5")
+                 for name in ("optimal", "suboptimal")}
         for name in ("optimal", "suboptimal"):
             s = sel[sel.selection == name].set_index("agent")
             d = demos[name]
@@ -129,13 +133,8 @@ def lengths_block(run: Path) -> str:
             "magail")):
         per_run = [final_mean(pd.read_csv(c).length) for c in folder.glob("seed*/curve.csv")]
         lines.append(f"{folder.name} {min(per_run):.0f}-{max(per_run):.0f}")
-    demos = []
-    for path in sorted((run / "results/demos").glob("e*/optimal.h5")):
-        out = subprocess.run([sys.executable, "-m", "auvpaper.cli", "demos", "inspect",
-                              str(path), "--json"], capture_output=True, text=True,
-                             check=True).stdout
-        d = json.loads(out)
-        demos.append(f"{d['steps'] / d['episodes']:.0f}")
+    demos = [f"{d['steps'] / d['episodes']:.0f}" for d in map(
+        _inspect, sorted((run / "results/demos").glob("e*/optimal.h5")))]
     return (f"Episode length in steps, the mean over the last {100 * FINAL_FRACTION:.0f} % of "
             "training per run, lowest to highest run (`results/runs/*/seed*/curve.csv`): "
             + "; ".join(lines) + ". The optimal demonstrations' mean, per expert replicate: "
@@ -320,7 +319,8 @@ def six_dof_checks_block(run: Path) -> str | None:
     lines = ["| manoeuvre | speed planar / 6-DOF (m/s) | radius planar / 6-DOF (m) | depth "
              "excursion (m) | max roll (deg) | max pitch (deg) |",
              "|---|---|---|---:|---:|---:|"]
-    for r in pd.read_csv(path).itertuples():
+    table = pd.read_csv(path)
+    for r in table.itertuples():
         name = "straight" if r.rudder == 0 else f"rudder {r.rudder:.3g} rad"
         radius = ("" if r.rudder == 0
                   else f"{r.radius_m_planar:.3f} / {r.radius_m_six_dof:.3f}")
@@ -328,7 +328,7 @@ def six_dof_checks_block(run: Path) -> str | None:
                      f"{r.depth_excursion_m:.3f} | {r.max_roll_deg:.2f} | "
                      f"{r.max_pitch_deg:.2f} |")
     return (f"On {cpu_of(run)} (`results/calibration/six_dof.csv`, rotor "
-            f"{pd.read_csv(path).rotor.iloc[0]:.0f} rad/s):\n\n" + "\n".join(lines))
+            f"{table.rotor.iloc[0]:.0f} rad/s):\n\n" + "\n".join(lines))
 
 
 def formations_block(run: Path) -> str | None:
@@ -360,11 +360,8 @@ def formations_block(run: Path) -> str | None:
             lines.append(f"  - {method_label(method)}: normalised final return {cells} (seed "
                          f"sd ≤ {spread:.3f}).")
         t3 = pd.read_csv(res / "table3.csv").set_index(["task", "algorithm"])
-        dense = "; ".join(
-            f"{a} {100 * t3.loc[('dense_closure', a), 'success_rate']:.1f} % "
-            f"[{100 * t3.loc[('dense_closure', a), 'success_rate_low']:.1f}, "
-            f"{100 * t3.loc[('dense_closure', a), 'success_rate_high']:.1f}]"
-            for a in ("MAGAIL", "IPPO"))
+        dense = "; ".join(f"{a} {_success(t3.loc[('dense_closure', a)])}"
+                          for a in ("MAGAIL", "IPPO"))
         lines.append(f"  - Dense closure: {dense}.")
         for method, rows in comp.groupby("method", sort=False):
             said = ", ".join(f"{'success' if r.quantity == 'success_rate' else f'e_t {r.position}'}"
@@ -442,6 +439,13 @@ def bench_block(run: Path, wall: str) -> str:
     return "\n".join(lines)
 
 
+def _success(r, suffix: str = "") -> str:
+    """A Table 3 row's success rate with its CI, in % (columns ``success_rate{suffix}``,
+    ``success_rate_low{suffix}``, ``success_rate_high{suffix}``)."""
+    rate, low, high = (100 * getattr(r, f"success_rate{k}{suffix}") for k in ("", "_low", "_high"))
+    return f"{rate:.1f} % [{low:.1f}, {high:.1f}]"
+
+
 def _ran_at(folder: Path) -> str:
     """The commit a target's jobs ran at: the ``git_commit`` attribute of the newest HDF5 file
     under ``folder`` (every demonstration and trace file records it), whatever the folder's
@@ -476,13 +480,8 @@ def numerics_block(before: Path, run: Path) -> str:
     lines += ["", "| task | method | success before | success after |", "|---|---|---:|---:|"]
     table = pd.read_csv(before / "results/table3.csv").merge(
         pd.read_csv(run / "results/table3.csv"), on=["task", "method"], suffixes=("_b", "_a"))
-
-    def cell(r, side: str) -> str:
-        rate, low, high = (100 * getattr(r, f"success_rate{k}_{side}") for k in ("", "_low",
-                                                                                  "_high"))
-        return f"{rate:.1f} % [{low:.1f}, {high:.1f}]"
     for r in table.itertuples():
-        lines.append(f"| {r.task} | {r.method} | {cell(r, 'b')} | {cell(r, 'a')} |")
+        lines.append(f"| {r.task} | {r.method} | {_success(r, '_b')} | {_success(r, '_a')} |")
     lines += ["", "| rule | jobs | job time before (s) | after (s) | after / before |",
               "|---|---:|---:|---:|---:|"]
     rules = pd.read_csv(before / "results/benchmarks_per_rule.csv").merge(

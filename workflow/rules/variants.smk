@@ -71,4 +71,4 @@ rule claims_matrix:
 rule variants:  # the matrix, and each variant's study as `variant_{name}` makes it
     input:
         rules.claims_matrix.output,
-        [f"{variant_prefix(v.name)}/{f}" for v in VARIANTS for f in VARIANT_OUTPUTS],
+        [getattr(rules, f"variant_{v.name}").input for v in VARIANTS],
