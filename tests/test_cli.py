@@ -105,22 +105,12 @@ def test_bench_products_names_the_bf16_features_it_found(capsys, monkeypatch):
     """`bench products`: both precisions' rates of every product and the CPU's bf16 features
     (the products shrunk and timed once: a benchmark prints numbers, a test checks its form)."""
     import auvpaper.bench as bench
+    from auvpaper.rl.precision import BF16_FEATURES
 
     monkeypatch.setattr(bench, "PRODUCT_SHAPES", ((16, 8, 4), (32, 16, 8)))
     data = run_json(capsys, "bench", "products", "--timings", "1", "--json")
-    assert set(data["bf16_features"]) <= set(bench.BF16_FEATURES)
+    assert set(data["bf16_features"]) <= set(BF16_FEATURES)
     assert [(r["m"], r["k"], r["n"]) for r in data["products"]] == [(16, 8, 4), (32, 16, 8)]
     for r in data["products"]:
         assert r["fp32_gflop_per_s"] > 0 and r["bf16_gflop_per_s"] > 0
         assert r["bf16_over_fp32"] == pytest.approx(r["bf16_gflop_per_s"] / r["fp32_gflop_per_s"])
-
-
-@pytest.mark.parametrize("flags, found", [("fpu avx512f avx512_bf16 amx_bf16", ["amx_bf16",
-                                                                             "avx512_bf16"]),
-                                          ("fpu avx2", [])])
-def test_bf16_features_are_read_from_the_cpus_flags(tmp_path, flags, found):
-    from auvpaper.bench import bf16_features
-
-    (tmp_path / "cpuinfo").write_text(f"processor : 0\nflags : {flags}\n")
-    assert bf16_features(tmp_path / "cpuinfo") == found
-    assert bf16_features(tmp_path / "missing") == []  # no such file (not Linux): none found

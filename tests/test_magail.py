@@ -13,6 +13,7 @@ from auvpaper.data.demos import DemoFileError, Demonstrations
 from auvpaper.rl.bc import accuracy, fit_epoch
 from auvpaper.rl.discriminator import REWARD_FORMS, Discriminators, ExpertSampler, gail_reward
 from auvpaper.rl.networks import ActorCritic
+from auvpaper.rl.precision import bf16_features
 
 SCALE = np.ones((2, 8))
 
@@ -136,33 +137,61 @@ def test_bc_reaches_near_perfect_accuracy_on_a_tiny_deterministic_set():
     assert (accuracy(model, obs, actions) > 0.97).all()
 
 
-def test_a_magail_run_is_the_same_alone_and_in_a_group(tmp_path):
-    """Seed 2 alone and beside seed 5 (which learns from other demonstrations): the same curve,
-    discriminator diagnostics and final policy, bit for bit."""
-    import pandas as pd
-
+def _magail_group(tmp_path, seeds, name, matmul="fp32"):
+    """Train MAGAIL seeds ``seeds`` as one group on tiny networks (seed 2 learns from one fake
+    demonstration set, seed 5 from another); seed 2's run folder."""
     from auvpaper.config import load_config
     from auvpaper.rl.magail import MagailHook
     from auvpaper.rl.train import RunSpec, train_group
     from conftest import CI_CONFIG
 
-    cfg = load_config(CI_CONFIG, overrides={"training": {"num_envs": 8, "rollout_steps": 16},
+    cfg = load_config(CI_CONFIG, overrides={"training": {"num_envs": 8, "rollout_steps": 16,
+                                                         "matmul": matmul},
                                             "networks": {"hidden": [16, 16]},
                                             "magail": {"discriminator": {"hidden": [16, 16]}}})
     demos = {2: fake_demos(seed=0), 5: fake_demos(seed=1)}
+    dirs = [tmp_path / name / f"seed{s}" for s in seeds]
+    hook = MagailHook(cfg, [demos[s] for s in seeds], "balanced", seeds, 8)
+    assert hook.matmul == matmul
+    specs = [RunSpec("magail", s, cfg.ppo["paper"], 40, 100) for s in seeds]
+    train_group(cfg, specs, dirs, hook=hook)
+    return dirs[seeds.index(2)]
 
-    def group(seeds, name):
-        dirs = [tmp_path / name / f"seed{s}" for s in seeds]
-        hook = MagailHook(cfg, [demos[s] for s in seeds], "balanced", seeds, 8)
-        specs = [RunSpec("magail", s, cfg.ppo["paper"], 40, 100) for s in seeds]
-        train_group(cfg, specs, dirs, hook=hook)
-        return dirs[seeds.index(2)]
 
-    a, b = group([2], "alone"), group([5, 2], "pair")
+def _same_runs(a, b) -> bool:
+    """Two run folders hold the same curve, discriminator diagnostics, final policy and
+    discriminators, bit for bit (the wall times aside)."""
+    import pandas as pd
+
     for name in ("curve.csv", "discriminator.csv"):
         x, y = pd.read_csv(a / name), pd.read_csv(b / name)
         cols = [c for c in x.columns if c != "wall_s"]
-        pd.testing.assert_frame_equal(x[cols], y[cols])
+        if not x[cols].equals(y[cols]):
+            return False
     for name, key in (("final.pt", "model"), ("discriminator.pt", "discriminator")):
         x, y = torch.load(a / name)[key], torch.load(b / name)[key]
-        assert all(torch.equal(x[k], y[k]) for k in x)
+        if not all(torch.equal(x[k], y[k]) for k in x):
+            return False
+    return True
+
+
+BF16 = pytest.param("bf16", marks=pytest.mark.skipif(
+    not bf16_features(), reason="this CPU has no bf16 product hardware (training.matmul "
+    "falls back to fp32)"))
+
+
+@pytest.mark.parametrize("matmul", ["fp32", BF16])
+def test_a_magail_run_is_the_same_alone_and_in_a_group(tmp_path, matmul):
+    """Seed 2 alone and beside seed 5 (which learns from other demonstrations): the same curve,
+    discriminator diagnostics and final policy, bit for bit, in either product precision."""
+    assert _same_runs(_magail_group(tmp_path, [2], "alone", matmul),
+                      _magail_group(tmp_path, [5, 2], "pair", matmul))
+
+
+@BF16.marks[0]
+def test_bf16_products_give_the_same_run_twice_and_another_than_fp32(tmp_path):
+    """training.matmul: bf16 is deterministic (the same seed twice, bit for bit) and is a
+    numerics of its own: its run differs from the fp32 kernel's."""
+    once = _magail_group(tmp_path, [2], "once", "bf16")
+    assert _same_runs(once, _magail_group(tmp_path, [2], "twice", "bf16"))
+    assert not _same_runs(once, _magail_group(tmp_path, [2], "fp32", "fp32"))

@@ -182,7 +182,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     measurement, read top to bottom."""
     import tempfile
 
-    from auvpaper.rl import ppo
+    from auvpaper.rl import discriminator, ppo
     from auvpaper.rl.magail import MagailHook
     from auvpaper.rl.policy import obs_size
     from auvpaper.rl.train import RunSpec, critic_of, train_group
@@ -203,8 +203,8 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         demos = _bench_demos(config)
         hook = MagailHook(config, [demos] * seeds, m.sampling, run_seeds,
                           config.training.num_envs)
-    timing = {"seconds": 0.0, "run_updates": 0}
-    update = ppo.update
+    timing = {"seconds": 0.0, "run_updates": 0, "discriminator_seconds": 0.0}
+    update, disc_update = ppo.update, discriminator.update
 
     def timed_update(model, optimizer, batch, settings, num_updates, generators):
         t0 = time.perf_counter()
@@ -213,15 +213,22 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         timing["run_updates"] += sum(num_updates)
         return out
 
+    def timed_disc_update(*args):
+        t0 = time.perf_counter()
+        out = disc_update(*args)
+        timing["discriminator_seconds"] += time.perf_counter() - t0
+        return out
+
     with tempfile.TemporaryDirectory() as tmp:
-        ppo.update = timed_update  # the benchmark times the PPO update apart
+        # the benchmark times the PPO and discriminator updates apart
+        ppo.update, discriminator.update = timed_update, timed_disc_update
         try:
             start = time.perf_counter()
             curves = train_group(config, specs, [Path(tmp) / f"seed{s}" for s in run_seeds],
                                  threads=threads, hook=hook)
             seconds = time.perf_counter() - start
         finally:
-            ppo.update = update
+            ppo.update, discriminator.update = update, disc_update
     sizes = [obs_size(config), *config.networks.hidden,
              max(len(config.actions.leader), len(config.actions.follower))]
     # forward multiply-adds of the 2 x 2 networks (actor, critic per AUV) on one minibatch;
@@ -240,7 +247,9 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         "mean_length": steps / total,
         "num_envs_per_run": config.training.num_envs,
         "threads": threads,
+        "matmul": config.training.matmul if hook is None else hook.matmul,
         "ppo_update_share": timing["seconds"] / seconds,
+        "discriminator_share": timing["discriminator_seconds"] / seconds,
         "ppo_update_gflop_per_s": flop * timing["run_updates"] / timing["seconds"] / 1e9,
         "ppo_update_ms_per_run_update": 1e3 * timing["seconds"] / timing["run_updates"],
         "env_steps_per_run": steps / seeds,
@@ -360,18 +369,7 @@ def benchmark_tables(root, jobs_csv, rules_csv):
     return jobs, rules
 
 
-BF16_FEATURES = ("amx_bf16", "avx512_bf16")  # /proc/cpuinfo flags of bf16 product hardware
 PRODUCT_SHAPES = ((4096, 64, 64), (2048, 256, 256), (512, 128, 128), (128, 64, 64))
-
-
-def bf16_features(cpuinfo: str | os.PathLike = "/proc/cpuinfo") -> list[str]:
-    """The bf16 product features the CPU reports (``BF16_FEATURES``; none where the file is
-    missing): without one, torch emulates bf16 products, 25-50x slower than fp32."""
-    try:
-        flags = set(Path(cpuinfo).read_text().split())
-    except OSError:
-        return []
-    return [f for f in BF16_FEATURES if f in flags]
 
 
 def _product_rate(a, b, flops: int, timings: int) -> float:

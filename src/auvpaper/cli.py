@@ -145,29 +145,31 @@ def _cmd_bench_benchmarl(args: argparse.Namespace) -> int:
 def _cmd_bench_train(args: argparse.Namespace) -> int:
     from auvpaper.bench import bench_train
 
-    cfg = load_config(args.config)
-    results = [bench_train(cfg, seeds=k, method=args.method, episodes=args.episodes,
-                           threads=args.threads) for k in args.seeds]
+    matmuls = args.matmul or [load_config(args.config).training.matmul]
+    results = [bench_train(load_config(args.config, overrides={"training": {"matmul": mm}}),
+                           seeds=k, method=args.method, episodes=args.episodes,
+                           threads=args.threads) for k in args.seeds for mm in matmuls]
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results))
         return 0
     base = results[0]["episodes_per_s"]
     print(f"{args.method}, {args.episodes} episodes per run, {args.threads} thread(s); "
           "aggregate over the runs of one group:")
-    print(f"{'seeds':>6} {'episodes/s':>11} {'per run':>8} {'vs first':>9} "
-          f"{'PPO update GFLOP/s':>19} {'update share':>13}")
+    print(f"{'seeds':>6} {'matmul':>7} {'episodes/s':>11} {'per run':>8} {'vs first':>9} "
+          f"{'PPO update GFLOP/s':>19} {'update share':>13} {'discriminator share':>20}")
     for r in results:
         per_run = r["episodes_per_s"] / r["seeds"]
-        print(f"{r['seeds']:>6} {r['episodes_per_s']:>11.1f} {per_run:>8.1f} "
+        print(f"{r['seeds']:>6} {r['matmul']:>7} {r['episodes_per_s']:>11.1f} {per_run:>8.1f} "
               f"{r['episodes_per_s'] / base:>8.2f}x {r['ppo_update_gflop_per_s']:>19.1f} "
-              f"{r['ppo_update_share']:>12.0%}")
+              f"{r['ppo_update_share']:>12.0%} {r['discriminator_share']:>19.0%}")
     return 0
 
 
 def _cmd_bench_products(args: argparse.Namespace) -> int:
     """``bench products``: fp32 and bf16 products in torch, one thread, and the CPU's bf16
     features (what mixed precision could buy here)."""
-    from auvpaper.bench import BF16_FEATURES, bench_products, bf16_features
+    from auvpaper.bench import bench_products
+    from auvpaper.rl.precision import BF16_FEATURES, bf16_features
 
     found = bf16_features()
     rows = bench_products(timings=args.timings)
@@ -253,6 +255,10 @@ def build_parser() -> argparse.ArgumentParser:
                      "methods)")
     trn.add_argument("--episodes", type=int, default=300, help="training episodes per run")
     trn.add_argument("--threads", type=int, default=1, help="torch threads")
+    trn.add_argument("--matmul", nargs="+", choices=["fp32", "bf16"],
+                     help="the discriminators' product precisions to time, each K in turn "
+                     "(training.matmul; default: the config's); bf16 falls back to fp32 on a "
+                     "CPU without bf16 hardware, and the matmul column says which ran")
     _config_and_json(trn)
     trn.set_defaults(func=_cmd_bench_train)
 

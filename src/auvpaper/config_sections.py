@@ -338,6 +338,7 @@ class TrainingConfig:
     num_envs: int
     rollout_steps: int
     device: str  # cpu (config.yaml's default), or explicitly auto or cuda[:N]
+    matmul: str  # the discriminators' update products: fp32 (default) or bf16 (rl.precision)
     log_every_s: float
 
 

@@ -401,13 +401,17 @@ properties:
   training:
     type: object
     additionalProperties: false
-    required: [num_envs, rollout_steps, device, log_every_s]
+    required: [num_envs, rollout_steps, device, matmul, log_every_s]
     properties:
       num_envs: {type: integer, minimum: 1}
       rollout_steps: {type: integer, minimum: 1}
       device: {type: string, pattern: "^(auto|cpu|cuda(:[0-9]+)?)$",
                description: "cpu (the default in config.yaml: the compiled kernels give the
                  pipeline's numbers), or an explicit auto (CUDA when present) or cuda[:N]"}
+      matmul: {enum: [fp32, bf16],
+               description: "the discriminators' update products: fp32 (the default, the
+                 pipeline's numbers) or bf16 (fp32 weights, loss and Adam; fp32 again on a CPU
+                 without bf16 hardware)"}
       log_every_s: {$ref: "#/$defs/positive"}
 
   experts:

@@ -191,16 +191,17 @@ def minibatch_pairs(generators: list[torch.Generator], samplers: list[ExpertSamp
 
 def update(disc: Discriminators, optimizer: StackedAdam, obs: torch.Tensor,
            actions: torch.Tensor, num_updates: list[int], generators: list[torch.Generator],
-           samplers: list[ExpertSampler], batch_size: int) -> torch.Tensor:
+           samplers: list[ExpertSampler], batch_size: int, matmul: str = "fp32") -> torch.Tensor:
     """The discriminator steps of one rollout (policy pairs ``obs`` (K*A, M, obs), ``actions``
-    (K*A, M)) for K runs at once. Returns (K*A, len(STAT_NAMES)), each the mean over that run's
-    steps (NaN for a run that made none)."""
+    (K*A, M)) for K runs at once, their products in ``matmul`` precision (``fp32``, or ``bf16``
+    under autocast: ``auvpaper.rl.precision``). Returns (K*A, len(STAT_NAMES)), each the mean
+    over that run's steps (NaN for a run that made none)."""
     ka, m = actions.shape
     agents = ka // len(num_updates)
     batches = minibatch_pairs(generators, samplers, num_updates, agents, m, obs.shape[2],
                               batch_size)
-    if obs.device.type != "cpu":
-        return update_autograd(disc, optimizer, obs, actions, num_updates, batches)
+    if matmul == "bf16" or obs.device.type != "cpu":
+        return update_autograd(disc, optimizer, obs, actions, num_updates, batches, matmul)
     sums = np.zeros((ka, len(STAT_NAMES)))
     data = kernels.DiscriminatorData(
         batches.policy_idx.numpy(), np.ascontiguousarray(obs.numpy()),
@@ -213,9 +214,10 @@ def update(disc: Discriminators, optimizer: StackedAdam, obs: torch.Tensor,
 
 
 def update_autograd(disc: Discriminators, optimizer: StackedAdam, obs: torch.Tensor,
-                    actions: torch.Tensor, num_updates: list[int],
-                    batches: Minibatches) -> torch.Tensor:
-    """``update`` with torch autograd (any device), on the pairs ``batches`` holds."""
+                    actions: torch.Tensor, num_updates: list[int], batches: Minibatches,
+                    matmul: str = "fp32") -> torch.Tensor:
+    """``update`` with torch autograd (any device), on the pairs ``batches`` holds; with
+    ``matmul`` bf16, each step's forward pass under autocast (fp32 weights, loss and Adam)."""
     ka = actions.shape[0]
     agents = ka // len(num_updates)
     sums = torch.zeros(ka, len(STAT_NAMES))
@@ -223,9 +225,12 @@ def update_autograd(disc: Discriminators, optimizer: StackedAdam, obs: torch.Ten
         on = active_rows(num_updates, u, agents)
         rows = on.rows.unsqueeze(1)
         idx = batches.policy_idx[on.rows, u]
-        loss, acc_e, acc_p = disc.loss(batches.expert_obs[on.rows, u],
-                                       batches.expert_actions[on.rows, u],
-                                       obs[rows, idx], actions[rows, idx], on.select)
+        # one autocast per step: autocast caches its bf16 copies of the weights until it ends,
+        # and Adam changes the weights in place after each step
+        with torch.autocast(obs.device.type, dtype=torch.bfloat16, enabled=matmul == "bf16"):
+            loss, acc_e, acc_p = disc.loss(batches.expert_obs[on.rows, u],
+                                           batches.expert_actions[on.rows, u],
+                                           obs[rows, idx], actions[rows, idx], on.select)
         optimizer.zero_grad()
         loss.sum().backward()
         optimizer.step(on.runs)

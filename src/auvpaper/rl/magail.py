@@ -27,9 +27,11 @@ from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl import discriminator
 from auvpaper.rl.discriminator import Discriminators, ExpertSampler, gail_reward
+from auvpaper.rl.networks import resolve_device
 from auvpaper.rl.optim import StackedAdam
 from auvpaper.rl.policy import num_actions as policy_num_actions
 from auvpaper.rl.policy import obs_size as policy_obs_size
+from auvpaper.rl.precision import resolve_matmul
 from auvpaper.rl.stacking import run_state, stack_runs
 from auvpaper.rl.train import RewardHook, Rollout
 
@@ -58,6 +60,8 @@ class MagailHook(RewardHook):
                 raise ValueError(f"{d.path} demonstrates agents {d.agents}, but the config's "
                                  f"formation has {self.agents} (config key formation)")
         self.settings = config.magail.discriminator  # config key magail.discriminator
+        self.matmul = resolve_matmul(config.training.matmul,
+                                     resolve_device(config.training.device).type)
         self.reward_args = config.magail.reward_form, config.magail.reward_epsilon
         self.runs = len(seeds)
         self.seeds = list(seeds)
@@ -88,7 +92,8 @@ class MagailHook(RewardHook):
         counts = [s.updates_per_episode * max(1, e) if t else 0
                   for e, t in zip(rollout.episodes, rollout.training, strict=True)]
         stats = discriminator.update(self.disc, self.opt, rollout.obs, rollout.actions, counts,
-                                     self.generators, self.samplers, s.batch_size)
+                                     self.generators, self.samplers, s.batch_size,
+                                     self.matmul)
         reward = gail_reward(self.disc.logits(rollout.obs, rollout.actions), *self.reward_args)
         for j in range(self.runs):
             if not rollout.training[j]:
