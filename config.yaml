@@ -237,8 +237,8 @@ training:
   device: cpu                # cpu: the compiled kernels, the pipeline's numbers; auto (CUDA
                              # when present) or cuda[:N] run the torch reference paths instead
   matmul: fp32               # the discriminators' update products: fp32 (the compiled kernel) or
-                             # bf16 (torch autocast; fp32 on a CPU without amx_bf16/avx512_bf16);
-                             # bf16 was no faster on a Zen 5 (docs/speed.md) and is another draw
+                             # bf16 (torch autocast; fp32 on a CPU without amx_bf16/avx512_bf16):
+                             # ~1.1x on MAGAIL on a Zen 5, and another draw (docs/speed.md)
   log_every_s: 15.0          # progress line period in a rule's log
 
 experts:                     # SPEC §7: IPPO on the evaluation rewards, original task

@@ -460,29 +460,27 @@ def _ran_at(folder: Path) -> str:
     return "unknown commit"
 
 
-def _commit(checkout: Path) -> str:
-    out = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=checkout,
-                         capture_output=True, text=True)
-    return out.stdout.strip() or "unknown commit"
-
-
-def numerics_block(before: Path, run: Path) -> str:
-    """Two runs of the default study compared (an earlier commit ``before``, the same machine
-    kind): each claim's verdict, each Table 3 cell and each rule's job time."""
-    lines = [f"The run of commit {_commit(before)} (before) and that of commit {_commit(run)} "
-             f"(after), both on {cpu_of(run)}:", "",
-             "| claim | verdict before | verdict after | moved |", "|---|---|---|---|"]
+def numerics_block(before: Path, run: Path, names: tuple[str, str] = ("before", "after")) -> str:
+    """Two runs of the default study compared (``before`` and ``run``, the same machine kind,
+    called ``names`` in the table): each claim's verdict, each Table 3 cell and each rule's
+    job time."""
+    b, a = names
+    # the commits the default runs' evaluations recorded, whatever the checkouts are now
+    lines = [f"The run of commit {_ran_at(before / 'results/eval')} ({b}) and that of commit "
+             f"{_ran_at(run / 'results/eval')} "
+             f"({a}), both on {cpu_of(run)}:", "",
+             f"| claim | verdict {b} | verdict {a} | moved |", "|---|---|---|---|"]
     claims = pd.read_csv(before / "results/claims.csv").merge(
         pd.read_csv(run / "results/claims.csv"), on="claim", suffixes=("_b", "_a"))
     for r in claims.itertuples():
         moved = "**yes**" if r.verdict_b != r.verdict_a else "no"
         lines.append(f"| {r.claim} | {r.verdict_b} | {r.verdict_a} | {moved} |")
-    lines += ["", "| task | method | success before | success after |", "|---|---|---:|---:|"]
+    lines += ["", f"| task | method | success {b} | success {a} |", "|---|---|---:|---:|"]
     table = pd.read_csv(before / "results/table3.csv").merge(
         pd.read_csv(run / "results/table3.csv"), on=["task", "method"], suffixes=("_b", "_a"))
     for r in table.itertuples():
         lines.append(f"| {r.task} | {r.method} | {_success(r, '_b')} | {_success(r, '_a')} |")
-    lines += ["", "| rule | jobs | job time before (s) | after (s) | after / before |",
+    lines += ["", f"| rule | jobs | job time {b} (s) | {a} (s) | {a} / {b} |",
               "|---|---:|---:|---:|---:|"]
     rules = pd.read_csv(before / "results/benchmarks_per_rule.csv").merge(
         pd.read_csv(run / "results/benchmarks_per_rule.csv"), on="rule", suffixes=("_b", "_a"))
@@ -544,10 +542,11 @@ def copy_outputs(run: Path, docs: Path) -> None:
             shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
 
 
-def run_blocks(run: Path, wall: str, variants_wall: str,
-               before: Path | None) -> dict[str, str | None]:
+def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
+               bf16: Path | None = None) -> dict[str, str | None]:
     """Every generated block's text from the run; None where its target did not run (the
-    block then keeps what it shows)."""
+    block then keeps what it shows), or where no ``before`` or ``bf16`` run is given for the
+    ``numerics`` and ``matmul`` comparisons."""
     blocks = {"table3": (run / "results/table3.md").read_text(), "experts": experts_block(run),
               "expert_spread": expert_spread_block(run), "training": training_block(run),
               "claims": claims_block(run), "claims_words": claims_words_block(run),
@@ -555,6 +554,7 @@ def run_blocks(run: Path, wall: str, variants_wall: str,
               "columns": columns_block(run), "bench": bench_block(run, wall),
               "layouts": copied_block(run, "results/layouts/answer.md"),
               "numerics": None if before is None else numerics_block(before, run),
+              "matmul": None if bf16 is None else numerics_block(run, bf16, ("fp32", "bf16")),
               "six_dof_checks": six_dof_checks_block(run),
               "formations": formations_block(run)}
     variants = ran(run, "variants")
@@ -570,18 +570,20 @@ def run_blocks(run: Path, wall: str, variants_wall: str,
 
 
 def refresh(run: Path, root: Path = ROOT, wall: str | None = None,
-            before: Path | None = None, variants_wall: str | None = None) -> None:
+            before: Path | None = None, variants_wall: str | None = None,
+            bf16: Path | None = None) -> None:
     """Copy run's figures and tables into root/docs and rewrite every generated block of
     root/README.md and root/docs/*.md from run's results (``wall``, ``variants_wall``: the
     default run's and the variants' wall times, kept from the docs if None; ``before``: an
-    earlier commit's run to compare with, the ``numerics`` block)."""
+    earlier commit's run to compare with, the ``numerics`` block; ``bf16``: the same study
+    with ``training.matmul: bf16``, the ``matmul`` block)."""
     docs = root / "docs"
     copy_outputs(run, docs)
     pages = {path: path.read_text() for path in [root / "README.md", *sorted(docs.glob("*.md"))]}
     wall = wall or _kept_wall(pages, r"this machine \(2 cores, [^)]*\): \*\*(.+?)\*\*")
     variants_wall = variants_wall or _kept_wall(
         pages, r"`snakemake --cores 2 variants` after the default run, on [^*]*: \*\*(.+?)\*\*")
-    blocks = run_blocks(run, wall, variants_wall, before)
+    blocks = run_blocks(run, wall, variants_wall, before, bf16)
     graph = rulegraph()
     (docs / "rulegraph.mmd").write_text(graph + "\n")
     blocks["rulegraph"] = f"```mermaid\n{graph}\n```"
@@ -604,9 +606,12 @@ def main() -> None:
     ap.add_argument("--before", type=Path,
                     help="an earlier commit's run on the same machine kind: the numerics block")
     ap.add_argument("--variants-wall", help="measured wall time of `snakemake variants`")
+    ap.add_argument("--bf16", type=Path, help="the default study run with training.matmul: "
+                    "bf16 (`--configfile` an overlay), same machine kind: the matmul block")
     args = ap.parse_args()
     refresh(args.run.resolve(), ROOT, args.wall,
-            None if args.before is None else args.before.resolve(), args.variants_wall)
+            None if args.before is None else args.before.resolve(), args.variants_wall,
+            None if args.bf16 is None else args.bf16.resolve())
 
 
 if __name__ == "__main__":

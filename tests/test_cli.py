@@ -94,6 +94,21 @@ def test_bench_train_json_is_an_aggregate_over_the_group(method, capsys):
     assert data["seeds"] == 2 and data["method"] == method and data["episodes_per_run"] == 4
     assert data["episodes_per_s"] == pytest.approx(8 / data["seconds"])
     assert 0 < data["ppo_update_share"] < 1 and data["ppo_update_gflop_per_s"] > 0
+    if method == "ippo":  # no discriminator
+        assert data["matmul"] is None and data["discriminator_share"] == 0
+    else:
+        assert data["matmul"] == "fp32" and 0 < data["discriminator_share"] < 1
+
+
+def test_bench_train_times_each_matmul_in_turn(capsys):
+    """`--matmul fp32 bf16`: one row per (K, precision), the precision that ran named (bf16
+    only where the CPU has bf16 hardware)."""
+    from auvpaper.rl.precision import bf16_features
+
+    data = run_json(capsys, "bench", "train", "--seeds", "1", "--method", "magail_optimal",
+                    "--episodes", "2", "--config", str(CI_CONFIG), "--matmul", "fp32", "bf16",
+                    "--json")
+    assert [r["matmul"] for r in data] == ["fp32", "bf16" if bf16_features() else "fp32"]
 
 
 def test_bench_train_refuses_behaviour_cloning():

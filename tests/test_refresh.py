@@ -21,14 +21,14 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
     shutil.copy(ROOT / "README.md", tmp_path / "README.md")
     shutil.copytree(ROOT / "docs", tmp_path / "docs")
     refresh.refresh(variants_run, tmp_path, wall="1 min 2 s", before=ci_run,
-                    variants_wall="1 min 3 s")
+                    variants_wall="1 min 3 s", bf16=ci_run)
     readme = (tmp_path / "README.md").read_text()
     table3 = (variants_run / "results/table3.md").read_text().rstrip()
     assert f"<!-- BEGIN table3 -->\n{table3}\n<!-- END table3 -->" in readme
     pages = [readme] + [p.read_text() for p in (tmp_path / "docs").glob("*.md")]
     names = {n for page in pages for n in re.findall(r"<!-- BEGIN (\w+) -->", page)}
     assert {"table3", "claims", "claims_words", "columns", "variants", "bench", "robustness",
-            "rulegraph", "layouts", "numerics", "lengths", "six_dof"} <= names
+            "rulegraph", "layouts", "numerics", "matmul", "lengths", "six_dof"} <= names
     answer = (variants_run / "results/layouts/answer.md").read_text().rstrip()
     assert answer in (tmp_path / "docs/robustness.md").read_text()
     claims = __import__("pandas").read_csv(variants_run / "results/claims.csv")
@@ -39,6 +39,7 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
     for r in before.merge(claims, on="claim", suffixes=("_b", "_a")).itertuples():
         assert f"| {r.claim} | {r.verdict_b} | {r.verdict_a} |" in speed
     assert "| all benchmarked jobs |" in speed
+    assert "| claim | verdict fp32 | verdict bf16 | moved |" in speed  # training.matmul's
     pipeline = (tmp_path / "docs/pipeline.md").read_text()
     assert "**1 min 2 s**" in pipeline  # the measured wall time, as given
     # the rule graph is the workflow's, every rule of the default target in it

@@ -247,7 +247,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         "mean_length": steps / total,
         "num_envs_per_run": config.training.num_envs,
         "threads": threads,
-        "matmul": config.training.matmul if hook is None else hook.matmul,
+        "matmul": None if hook is None else hook.matmul,  # the discriminators' products
         "ppo_update_share": timing["seconds"] / seconds,
         "discriminator_share": timing["discriminator_seconds"] / seconds,
         "ppo_update_gflop_per_s": flop * timing["run_updates"] / timing["seconds"] / 1e9,

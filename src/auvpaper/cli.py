@@ -159,7 +159,8 @@ def _cmd_bench_train(args: argparse.Namespace) -> int:
           f"{'PPO update GFLOP/s':>19} {'update share':>13} {'discriminator share':>20}")
     for r in results:
         per_run = r["episodes_per_s"] / r["seeds"]
-        print(f"{r['seeds']:>6} {r['matmul']:>7} {r['episodes_per_s']:>11.1f} {per_run:>8.1f} "
+        print(f"{r['seeds']:>6} {r['matmul'] or '-':>7} {r['episodes_per_s']:>11.1f} "
+              f"{per_run:>8.1f} "
               f"{r['episodes_per_s'] / base:>8.2f}x {r['ppo_update_gflop_per_s']:>19.1f} "
               f"{r['ppo_update_share']:>12.0%} {r['discriminator_share']:>19.0%}")
     return 0

@@ -14,7 +14,9 @@
 
 groups:
   expert_training: [experts.ppo, experts.episodes, experts.checkpoint_every]
-  run: ["@training_environment", "methods.{method}", training, networks]
+  # the training loop's settings; training.matmul only the discriminators' update reads
+  rollouts: [training.num_envs, training.rollout_steps, training.device, training.log_every_s]
+  run: ["@training_environment", "methods.{method}", "@rollouts", networks]
   ppo_run: ["@run", runs.episodes, runs.checkpoint_every, "ppo[methods.{method}.ppo]"]
   tables: [roles, methods, claims]
   # which expert replicate each run learned from (auvpaper.pipeline.study.run_replicates)
@@ -27,7 +29,7 @@ entries:
   vehicle_models: [sim, vehicle, calibration]
   scenarios: [tasks, world, formation]
   # the training chain (experts.smk, train.smk)
-  train_expert: ["@training_environment", "@expert_training", "ppo[experts.ppo]", training,
+  train_expert: ["@training_environment", "@expert_training", "ppo[experts.ppo]", "@rollouts",
                  networks]
   select_experts: ["@training_environment", experts.select_episodes, experts.select_seed,
                    experts.pair_candidates, experts.greedy, experts.targets, networks]
@@ -35,7 +37,7 @@ entries:
   "train_run:ippo": ["@ppo_run"]
   "train_run:mappo": ["@ppo_run"]
   # an imitation run learns from the demonstrations of its expert replicate (study.expert_of)
-  "train_run:magail": ["@ppo_run", magail, experts.seeds]
+  "train_run:magail": ["@ppo_run", magail, experts.seeds, training.matmul]
   "train_run:bc": ["@run", bc, experts.seeds]
   # a plug-in method (auvpaper.rl.methods): its spec and options, the budget, its demonstrations
   train_run: ["@run", runs.episodes, runs.checkpoint_every, experts.seeds]
