@@ -16,8 +16,9 @@ log D - log(1 - D) = s (sign-neutral, AIRL's form).
 The update of a rollout, for K runs stacked like their policies (``auvpaper.rl.ppo``'s layout):
 run j's discriminators make ``num_updates[j]`` Adam steps, each on ``batch_size`` expert pairs and
 ``batch_size`` of the rollout's policy pairs drawn with run j's generator. On the CPU the steps
-run in one compiled call (``kernels.discriminator_update``); elsewhere in ``update_autograd``,
-the reference the kernel is tested against.
+run in one compiled call (``kernels.discriminator_update``); elsewhere, and with
+``training.matmul: bf16`` (its products under autocast), in ``update_autograd``, the reference
+the kernel is tested against.
 """
 
 from __future__ import annotations
