@@ -8,6 +8,7 @@ import os
 import sys
 
 from auvpaper.config import ConfigError, load_config, with_followers, with_model
+from auvpaper.rl.precision import MATMUL_CHOICES
 
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:
@@ -145,10 +146,11 @@ def _cmd_bench_benchmarl(args: argparse.Namespace) -> int:
 def _cmd_bench_train(args: argparse.Namespace) -> int:
     from auvpaper.bench import bench_train
 
-    matmuls = args.matmul or [load_config(args.config).training.matmul]
-    results = [bench_train(load_config(args.config, overrides={"training": {"matmul": mm}}),
-                           seeds=k, method=args.method, episodes=args.episodes,
-                           threads=args.threads) for k in args.seeds for mm in matmuls]
+    configs = ([load_config(args.config)] if not args.matmul else
+               [load_config(args.config, overrides={"training": {"matmul": mm}})
+                for mm in args.matmul])  # one config per precision timed
+    results = [bench_train(cfg, seeds=k, method=args.method, episodes=args.episodes,
+                           threads=args.threads) for k in args.seeds for cfg in configs]
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results))
         return 0
@@ -256,7 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
                      "methods)")
     trn.add_argument("--episodes", type=int, default=300, help="training episodes per run")
     trn.add_argument("--threads", type=int, default=1, help="torch threads")
-    trn.add_argument("--matmul", nargs="+", choices=["fp32", "bf16"],
+    trn.add_argument("--matmul", nargs="+", choices=MATMUL_CHOICES,
                      help="the discriminators' product precisions to time, each K in turn "
                      "(training.matmul; default: the config's); bf16 falls back to fp32 on a "
                      "CPU without bf16 hardware, and the matmul column says which ran")
