@@ -243,9 +243,10 @@ training:
 
 experts:                     # SPEC §7: IPPO on the evaluation rewards, original task
   ppo: expert                # which ppo settings
-  seeds: [0, 1, 2]           # three independent expert replicates (SPEC §8), each with its own
-                             # demonstrations; imitation run s learns from seeds[s % 3]
-  seeds_per_job: 2           # replicates trained together per job: {0, 1} and {2} run side by
+  seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]  # ten independent expert replicates, one per imitation
+                             # seed (docs/evaluation.md "The design"): imitation run s learns from
+                             # seeds[s % 10], so an expert with its seed is one independent unit
+  seeds_per_job: 5           # replicates trained together per job: {0..4} and {5..9} run side by
                              # side on a 2-core laptop (the experts are the critical path)
   episodes: 20000            # training budget in finished episodes (~9 min on one core here); the
                              # best follower snapshots at ~12-19k (a 10k run: 189 at best)
