@@ -112,14 +112,17 @@ def evaluation(values: dict, seeds=SEEDS, jitter: float = 0.002) -> pd.DataFrame
     return pd.DataFrame(rows)
 
 
+DELAY_EPISODES = 20  # per delay and seed: enough that 20/20 in every seed shows > 95 %
+
+
 def delays(errors: list[float], success: float = 1.0, seeds=SEEDS) -> pd.DataFrame:
     off = offsets(seeds)
     rows = []
     for d, err in zip((0.0, 0.2, 0.6, 1.0), errors, strict=True):
         for seed in seeds:
-            for e in range(4):
+            for e in range(DELAY_EPISODES):
                 rows.append({"delay_s": d, "seed": seed, "episode": e,
-                             "success": e < 4 * success, "length": 300,
+                             "success": e < DELAY_EPISODES * success, "length": 300,
                              "mean_tracking_error": err + 0.001 * off[seed],
                              "return_follower": 180.0, "greedy": False})
     return pd.DataFrame(rows)

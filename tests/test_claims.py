@@ -5,6 +5,7 @@ expert-dependent) and the replication columns."""
 import numpy as np
 import pandas as pd
 import pytest
+import scipy.stats
 import synthetic as syn
 
 from auvpaper.config import Thresholds, load_config
@@ -45,7 +46,7 @@ def test_paper_like_results_support_every_claim_stably(paper_like):
     assert table.claim.tolist() == [f"C{i}" for i in range(1, 12)]
     assert (table.verdict == SUPPORTED).all(), table[["claim", "verdict"]]
     assert table.stable.all() and table.replicates_agree.all()
-    assert (table.detectable == "").all()  # nothing open
+    assert (table.mde_80 == "").all()  # nothing open
     assert table.replication.iloc[0] == "without e0; without e1; without e2"
     assert table.verdicts_replication.iloc[0] == ("without e0: supported; without e1: "
                                                   "supported; without e2: supported")
@@ -78,21 +79,29 @@ def test_contrary_results_are_not_supported():
         assert v[claim] == NOT_SUPPORTED, claim
     assert v["C11"] == INCONCLUSIVE  # equal AUCs: no difference either way
     c11 = table.set_index("claim").loc["C11"]
-    assert "+-" in c11.detectable and c11.stable
+    assert "normalised AUC, balanced vs uniform sampling: " in c11.mde_80 and c11.stable
 
 
-def test_overlapping_methods_are_inconclusive_with_a_detectable_difference():
+def test_overlapping_methods_are_inconclusive_with_their_minimum_detectable_effect():
     training, evaluation, delays, sel = syn.scenario(paper_like=True)
     auc = {m: (0.5, 0.5) for m in syn.METHODS}
     final = {m: (0.9, 0.9) for m in syn.METHODS}
-    table, parts = claims_tables(CLAIMS, study((syn.training(final, auc, spread=0.2), evaluation,
-                                        delays, sel)))
+    # IPPO's seeds in the reverse order: the paired differences spread too
+    reverse = {("ippo", s): -0.4 * o for s, o in syn.offsets(syn.SEEDS).items()}
+    table, parts = claims_tables(CLAIMS, study((syn.training(final, auc, spread=0.2,
+                                                             per_seed=reverse), evaluation,
+                                                delays, sel)))
     c1 = table.set_index("claim").loc["C1"]
     assert c1.verdict == INCONCLUSIVE
     whole = parts[(parts.subset == "all") & (parts.claim == "C1")]
     half_width = (whole.high - whole.low) / 2
     assert (half_width > 0.05).all()  # spread 0.2 over 10 seeds cannot resolve small effects
-    assert f"leader normalised AUC: +-{half_width.iloc[0]:.3g}" in c1.detectable
+    # the effect found with 80 % power: (t_0.975 + t_0.8) standard errors (three experts: 2 df)
+    t = scipy.stats.t
+    assert (whole.df == 2).all()
+    np.testing.assert_allclose(whole.mde_80, (t.ppf(0.975, 2) + t.ppf(0.8, 2)) * whole.se)
+    np.testing.assert_allclose(half_width, t.ppf(0.975, 2) * whole.se)
+    assert f"leader normalised AUC: {whole.mde_80.iloc[0]:.3g}" in c1.mde_80
 
 
 def test_a_claim_carried_by_one_expert_is_unstable():
@@ -167,9 +176,12 @@ def test_thresholds_fail_when_their_ci_lies_beyond_them():
     low.loc[(low.method == "ippo") & (low.task == "original"), "success_rate"] = 0.80
     v = verdicts(claims_tables(CLAIMS, study((training, low, delays, sel)))[0])
     assert v["C5"] == NOT_SUPPORTED and v["C8"] == NOT_SUPPORTED
-    strict = Thresholds(0.995, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=1000))
+    strict = Thresholds(0.999, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=1000))
     v = verdicts(claims_tables(CLAIMS, study((training, evaluation, delays, sel), strict))[0])
-    assert v["C5"] == NOT_SUPPORTED  # 0.99 with a tight CI is below 0.995
+    assert v["C5"] == NOT_SUPPORTED  # 99 % of 1,000 episodes is below 99.9 %
+    close = Thresholds(0.995, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=1000))
+    v = verdicts(claims_tables(CLAIMS, study((training, evaluation, delays, sel), close))[0])
+    assert v["C5"] == INCONCLUSIVE  # but 1,000 episodes cannot tell 99 % from 99.5 %
 
 
 def test_delay_claim_uses_the_slope_over_seeds():
@@ -231,7 +243,7 @@ def test_markdown_has_every_claim_and_the_replication_table(paper_like):
         assert f"| C{i} |" in md
     assert md.count("**supported**") == 11
     assert "Replication check: seeds 1 2 3 4 5 6 7 8 9 10" in md
-    assert "1000 resamples" in md
+    assert "t-interval on the study's independent units" in md and "Bonferroni" in md
 
 
 def test_runs_that_never_reach_90_percent_are_named_not_shown_as_a_number():
@@ -242,3 +254,45 @@ def test_runs_that_never_reach_90_percent_are_named_not_shown_as_a_number():
                  "episodes_to_90pct"] = 700.0
     c3 = claims_tables(CLAIMS, study((training, *rest)))[0].set_index("claim").loc["C3", "ours"]
     assert "leader magail_suboptimal iqm 3001 (9 of 10 seeds never; counted as budget + 1)" in c3
+
+
+def test_a_claim_of_many_parts_is_contradicted_only_at_the_adjusted_level():
+    """C8 has six parts: a cell just outside the paper's margin at 95 % but not at
+    1 - 0.05 / 6 leaves the claim open, not 'not supported'."""
+    from dataclasses import replace
+
+    from auvpaper.eval.stats import Estimate, Interval
+    from auvpaper.eval.verdicts import Part, adjusted
+
+    def at(confidence):  # a t-like interval whose half-width grows with the level
+        half = {0.95: 1.0}.get(confidence, 1.6)
+        return Interval(3.0, 3.0 - half, 3.0 + half)
+
+    e = Estimate(point=3.0, low=2.0, high=4.0)
+    part = Part("x", "", e, None, at(0.95), -np.inf, 1.5, at=at)
+    assert part.result == -1  # alone: [2, 4] lies above 1.5
+    six = adjusted([part] * 6)
+    assert six[0].contra_confidence == pytest.approx(1 - 0.05 / 6)
+    assert six[0].result == 0  # [1.4, 4.6] at 99.2 % touches the region
+    holds = replace(part, upper=10.0)
+    assert adjusted([holds] * 6)[0].result == 1  # holding needs no adjustment
+
+
+def test_comparable_is_judged_on_the_90_percent_interval():
+    training, evaluation, delays, sel = syn.scenario(paper_like=True)
+    final = {m: (0.8, 0.8) for m in syn.METHODS}
+    auc = {m: (0.5, 0.5) for m in syn.METHODS}
+    reverse = {("ippo", s): -0.02 * o for s, o in syn.offsets(syn.SEEDS).items()}
+    training = syn.training(final, auc, spread=0.01, per_seed=reverse)
+    table, parts = claims_tables(CLAIMS, study((training, evaluation, delays, sel)))
+    p = parts[(parts.subset == "all") & (parts.claim == "C3")
+              & parts.part.str.contains("comparable")].iloc[0]
+    assert p.low < p.hold_low and p.hold_high < p.high  # the 90 % CI inside the 95 %
+    assert "(90% CI [" in table.set_index("claim").loc["C3", "ci"]
+
+
+def test_comparisons_of_methods_on_the_same_seeds_are_paired():
+    _, parts = claims_tables(CLAIMS, study(syn.scenario(paper_like=True)))
+    whole = parts[parts.subset == "all"]
+    compared = whole[whole.method_b != ""]
+    assert compared.paired.all()

@@ -25,6 +25,11 @@ def test_a_draw_moves_every_seed_and_shares_none():
 
 def test_a_seed_step_that_lands_on_nominal_seeds_is_refused():
     base = load_config(overrides={"draws": {"seed_step": 5}}).merged
+    # the ten expert replicates 0-9 moved by 5 land on 5-9 first
+    with pytest.raises(ConfigError, match=r"draws.seed_step = 5 moves experts.seeds onto seeds "
+                                          r"\[5, 6, 7, 8, 9\]"):
+        draw_config(base, 1)
+    base["experts"]["seeds"] = [0, 1, 2]
     with pytest.raises(ConfigError, match=r"draws.seed_step = 5 moves runs.seeds onto seeds "
                                           r"\[6, 7, 8, 9, 10\]"):
         draw_config(base, 1)

@@ -3,10 +3,11 @@
 import numpy as np
 import pandas as pd
 import pytest
+import scipy.stats
 import synthetic as syn
 
 from auvpaper.config import AGENTS, load_config
-from auvpaper.eval.stats import Bootstrap
+from auvpaper.eval.stats import Bootstrap, wilson
 from auvpaper.eval.summary import final_count, final_mean, write_summary, write_training_summary
 from auvpaper.pipeline.study import run_dir
 from auvpaper.plots.learning_curves import plot_learning_curves, smoothed
@@ -126,11 +127,16 @@ def test_table3(tmp_path):
     assert len(t) == 4 and set(t.algorithm) == {"MAGAIL", "IPPO"}
     r = t[(t.task == "dense_closure") & (t.algorithm == "IPPO")].iloc[0]
     assert r.success_rate == pytest.approx(0.575) and r.episodes == 200
-    assert r.success_rate_low == pytest.approx(0.55) and r.success_rate_high == pytest.approx(0.6)
+    # two seeds (0.55, 0.6): Wilson at the effective size p(1 - p) / var x (z / t_1)^2
+    var = np.var([0.55, 0.6], ddof=1) / 2
+    z, t1 = scipy.stats.norm.ppf(0.975), scipy.stats.t.ppf(0.975, 1)
+    low, high = wilson(0.575, 0.575 * 0.425 / var * (z / t1) ** 2, z)
+    assert r.success_rate_low == pytest.approx(low) and r.success_rate_high == pytest.approx(high)
     assert r.paper_success_rate == PAPER_TABLE3[("dense_closure", "IPPO")] == 0.43
     write_table3(t, tmp_path / "t.csv", tmp_path / "t.md")
     md = (tmp_path / "t.md").read_text()
-    assert "| dense_closure | IPPO | 57.5 % | 55.0-60.0 % | 55-60 % | 200 | 43 % |" in md
+    assert (f"| dense_closure | IPPO | 57.5 % | {100 * low:.1f}-{100 * high:.1f} % | 55-60 % | "
+            "200 | 43 % |") in md
 
 
 def test_episode_figures(tmp_path):
@@ -211,7 +217,7 @@ def test_fig14_has_the_c10_slope_panel_with_the_claims_numbers(tmp_path, monkeyp
     e = estimate(0.01 * np.arange(1, 6), FAST, "iqm")
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert f"IQM {e.iqm:.2g} 1/s" in labels and f"mean {e.mean:.2g} 1/s" in labels
-    assert f"95 % bootstrap CI of the IQM: [{e.low:.2g}, {e.high:.2g}] 1/s" in labels
+    assert f"95 % CI of the IQM: [{e.low:.2g}, {e.high:.2g}] 1/s" in labels
     band = ax.patches[0]  # the CI, from the same bootstrap as the claims'
     assert band.get_y() == pytest.approx(e.low)
     assert band.get_y() + band.get_height() == pytest.approx(e.high)

@@ -150,7 +150,7 @@ def test_step_takes_one_action_array_per_agent():
 def test_the_trained_formation_is_grouped_by_its_own_experts():
     """compare_trained resamples each side by its own study's expert replicates: the trained
     formation of one expert has no expert level (its interval is the flat one over seeds),
-    while the same rows read as the nominal study's three replicates would get one."""
+    while the same rows read as a study of three replicates would get one."""
     import pandas as pd
 
     from auvpaper.config import load_config
@@ -173,7 +173,8 @@ def test_the_trained_formation_is_grouped_by_its_own_experts():
     zero = frame[frame.side == "zero"].drop(columns="side")
     trained = frame[frame.side == "trained"].drop(columns="side")
     ours = compare_trained(nominal, zero, trained, one_expert).iloc[0]
-    wrong = compare_trained(nominal, zero, trained).iloc[0]
+    three = load_config(overrides={"experts": {"seeds": [0, 1, 2]}})
+    wrong = compare_trained(three, zero, trained).iloc[0]
     flat = estimate(trained[trained.position == 1].success_rate, nominal.claims.bootstrap, "mean")
     assert (ours.trained_low, ours.trained_high) == (flat.low, flat.high)
     assert wrong.trained_high - wrong.trained_low > ours.trained_high - ours.trained_low

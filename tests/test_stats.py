@@ -1,19 +1,23 @@
-"""Interval estimates over seeds (auvpaper.eval.stats) against values known by hand."""
+"""Interval estimates over seeds (auvpaper.eval.stats) against values known by hand, and their
+coverage on simulated studies (auvpaper.eval.coverage, seeded)."""
 
 import numpy as np
 import pytest
+import scipy.stats
 
+from auvpaper.eval.coverage import Design, simulate
 from auvpaper.eval.stats import (
     Bootstrap,
     band,
     difference,
     estimate,
+    influence,
     iqm,
+    minimum_detectable_effect,
     probability_of_improvement,
     resample_counts,
     sample,
     statistic_function,
-    weighted_statistic,
 )
 
 B = Bootstrap(resamples=2000, seed=3)
@@ -23,15 +27,28 @@ def test_iqm_is_the_mean_of_the_middle_half():
     assert iqm(np.array([0.0, 1, 2, 3, 4, 5, 6, 100])) == pytest.approx(3.5)  # mean of 2..5
 
 
-def test_estimate_has_mean_iqm_and_a_reproducible_ci_around_it():
+def test_estimate_of_independent_runs_is_the_t_interval_of_the_mean():
     v = np.array([1.0, 2, 3, 4, 5, 6, 7, 8, 9, 50])
-    e = estimate(v, B)
-    assert (e.n, e.mean, e.iqm, e.point) == (10, 9.5, iqm(v), iqm(v))
-    assert e.low < e.point < e.high
-    assert estimate(v, B) == e  # seeded
-    assert estimate(v, Bootstrap(2000, seed=4)) != e
     m = estimate(v, B, statistic="mean")
-    assert m.point == 9.5 and m.high > e.high  # the outlier widens the mean's CI
+    want = scipy.stats.t.interval(0.95, 9, loc=v.mean(), scale=scipy.stats.sem(v))
+    assert (m.n, m.mean, m.iqm, m.point, m.df) == (10, 9.5, iqm(v), 9.5, 9)
+    np.testing.assert_allclose([m.low, m.high], want, rtol=1e-12)
+    e = estimate(v, B)
+    assert e.point == iqm(v) and e.low < e.point < e.high
+    assert m.high > e.high  # the outlier widens the mean's CI, not the IQM's
+
+
+def test_the_iqm_interval_is_tukey_mclaughlins():
+    """Winsorized at the IQM's cut (2 of 10 each end), SE = s_w / ((1 - 2 x 0.25) sqrt(n)),
+    t with h - 1 = 5 degrees of freedom (Wilcox's trimci)."""
+    v = np.array([3.0, 1, 4, 1, 5, 9, 2, 6, 5, 3])
+    s = np.sort(v)
+    w = np.clip(v, s[2], s[7])
+    se = np.std(w, ddof=1) / (0.5 * np.sqrt(10))
+    e = estimate(v, B, "iqm")
+    assert e.df == 5 and e.se == pytest.approx(se)
+    assert e.high - e.point == pytest.approx(scipy.stats.t.ppf(0.975, 5) * se)
+    assert influence(v, "iqm").sum() == pytest.approx(0.0, abs=1e-12)
 
 
 def test_constant_values_give_a_zero_width_ci_and_one_value_none():
@@ -39,6 +56,22 @@ def test_constant_values_give_a_zero_width_ci_and_one_value_none():
     one = estimate([2.0], B)
     assert one.point == 2.0 and np.isnan(one.low) and np.isnan(one.high)
     assert estimate([np.nan, np.nan], B).n == 0
+
+
+def test_every_run_at_100_of_100_is_not_certainty():
+    for statistic in ("mean", "iqm"):
+        e = estimate(np.ones(10), B, statistic, episodes=100)
+        assert e.point == e.high == 1.0 and 0.98 < e.low < 1.0, statistic
+    few = estimate(np.ones(10), B, "mean", episodes=10)
+    assert few.low < estimate(np.ones(10), B, "mean", episodes=100).low  # fewer episodes
+    zero = estimate(np.zeros(10), B, "mean", episodes=100)
+    assert zero.low == 0.0 < zero.high
+    d = difference(np.ones(10), np.ones(10), B, "mean", episodes=100)
+    assert d.point == 0 and d.low < 0 < d.high
+    with pytest.raises(ValueError, match="success rates must lie in"):
+        estimate([50.0, 100.0], B, episodes=100)
+    with pytest.raises(ValueError, match="positive counts"):
+        estimate([0.5, 1.0], B, episodes=0)
 
 
 def test_difference_and_probability_of_improvement():
@@ -53,20 +86,46 @@ def test_difference_and_probability_of_improvement():
     assert probability_of_improvement([1.0, 3.0], [2.0, 2.0], B).point == 0.5
 
 
-def test_ci_covers_the_true_mean_at_about_the_stated_rate():
-    rng = np.random.default_rng(0)
-    covered = 0
-    for k in range(200):
-        e = estimate(rng.normal(0, 1, 10), Bootstrap(500, seed=k), "mean")
-        covered += e.low < 0 < e.high
-    assert 0.85 <= covered / 200 <= 0.99  # percentile CIs undercover a little
+def test_a_paired_difference_is_the_t_interval_of_the_seeds_differences():
+    rng = np.random.default_rng(4)
+    shared = rng.normal(0, 3, 10)
+    a, b = shared + rng.normal(0, 0.1, 10) + 1.0, shared + rng.normal(0, 0.1, 10)
+    seeds = np.arange(1, 11)
+    order = rng.permutation(10)  # the pairing is by seed, not by position
+    d = difference(a, b[order], B, "mean", pairs_a=seeds, pairs_b=seeds[order])
+    diff = a - b
+    want = scipy.stats.t.interval(0.95, 9, loc=diff.mean(), scale=scipy.stats.sem(diff))
+    np.testing.assert_allclose([d.low, d.high], want, rtol=1e-10)
+    unpaired = difference(a, b, B, "mean")
+    assert unpaired.point == pytest.approx(d.point)
+    assert d.high - d.low < (unpaired.high - unpaired.low) / 10  # the shared spread is gone
+    # other seeds on one side: the two are independent, not paired
+    assert difference(a, b, B, "mean", pairs_a=seeds, pairs_b=seeds + 10) == unpaired
+    p = probability_of_improvement(a, b, B, pairs_a=seeds, pairs_b=seeds)
+    assert 0 <= p.low <= p.point <= p.high <= 1
+
+
+def test_unpaired_differences_take_welch_satterthwaite_degrees_of_freedom():
+    a, b = np.arange(10.0), np.arange(10.0) * 3
+    d = difference(a, b, B, "mean")
+    va, vb = np.var(a, ddof=1) / 10, np.var(b, ddof=1) / 10
+    assert d.df == pytest.approx((va + vb) ** 2 / (va ** 2 / 9 + vb ** 2 / 9))
+    assert d.se == pytest.approx(np.sqrt(va + vb))
+
+
+def test_minimum_detectable_effect_is_about_2_8_standard_errors():
+    d = difference(np.arange(30.0), np.arange(30.0) + 1, B, "mean")
+    assert minimum_detectable_effect(d, 0.95) / d.se == pytest.approx(2.8, abs=0.1)
+    assert np.isnan(minimum_detectable_effect(estimate([1.0], B), 0.95))
 
 
 def test_band_is_a_per_column_mean_and_ci():
     m = np.array([[0.0, 10.0], [2.0, 10.0], [4.0, 10.0]])
     mean, low, high = band(m, B)
     np.testing.assert_allclose(mean, [2.0, 10.0])
-    assert low[0] < 2.0 < high[0] and low[1] == high[1] == 10.0
+    e = estimate(m[:, 0], B, "mean")
+    np.testing.assert_allclose([low[0], high[0]], [e.low, e.high])
+    assert low[1] == high[1] == 10.0
     assert np.isnan(band(m[:1], B)[1]).all()
 
 
@@ -77,102 +136,45 @@ def test_unknown_statistic_is_named():
 
 # ---------------------------------------------------------------- runs nested in experts
 
-EXPERT_OF_SEED = np.arange(1, 11) % 3  # seeds 1-10 over three replicates, as the study assigns
-
-
-def test_weighted_statistics_equal_the_statistic_of_the_expanded_sample():
-    rng = np.random.default_rng(0)
-    v = rng.normal(size=7)
-    counts = rng.integers(0, 4, size=(50, 7))
-    counts[:, 0] += 1  # no empty resample
-    for name, f in (("mean", np.mean), ("iqm", iqm)):
-        got = weighted_statistic(v, counts, name)
-        want = [f(np.repeat(v, c)) for c in counts]
-        np.testing.assert_allclose(got, want, rtol=1e-12)
+EXPERT_OF_SEED = np.arange(1, 11) % 3  # seeds 1-10 over three replicates
 
 
 def test_two_level_resamples_draw_whole_experts_then_their_seeds():
     rng = np.random.default_rng(1)
     groups = np.array([0, 0, 0, 1, 1, 2], dtype=float)
     c = resample_counts(6, groups, 4000, rng)
-    # each resample draws three experts, each with its own number of seeds
     per_expert = np.stack([c[:, groups == k].sum(axis=1) for k in (0, 1, 2)], axis=1)
     assert set(np.unique(per_expert[:, 0])) <= {0, 3, 6, 9}
     assert set(np.unique(per_expert[:, 2])) <= {0, 1, 2, 3}
-    # an expert is left out of about (2/3)^3 of the resamples
     assert abs((per_expert[:, 1] == 0).mean() - (2 / 3) ** 3) < 0.03
     flat = resample_counts(6, None, 10, rng)
     assert (flat.sum(axis=1) == 6).all()
 
 
-def _coverage(between_sd: float, nested: bool, experts: int = 3, studies: int = 300
-              ) -> tuple[float, float]:
-    """Share of simulated studies whose 95 % interval of the mean covers the true mean (0), and
-    the intervals' mean width: ten seeds, seed s learning from expert s mod ``experts``, each
-    expert offset by N(0, between_sd), seeds N(0, 1)."""
-    rng = np.random.default_rng(7)
-    settings = Bootstrap(resamples=1000, seed=0)
-    groups = np.arange(1, 11) % experts
-    covered, width = 0, 0.0
-    for _ in range(studies):
-        values = rng.normal(0, between_sd, size=experts)[groups] + rng.normal(0, 1, size=10)
-        e = estimate(values, settings, "mean", groups=groups if nested else None)
-        covered += e.low <= 0 <= e.high
-        width += e.high - e.low
-    return covered / studies, width / studies
+def test_nested_runs_take_the_t_interval_of_the_experts_with_k_minus_1_df():
+    """Balanced: the pooled mean's interval is the t-interval of the three experts' means."""
+    rng = np.random.default_rng(5)
+    groups = np.repeat([0, 1, 2], 3)
+    v = np.array([-2.0, 0.0, 2.0])[groups] + rng.normal(0, 0.1, 9)
+    e = estimate(v, B, "mean", groups=groups)
+    means = np.array([v[groups == k].mean() for k in range(3)])
+    want = scipy.stats.t.interval(0.95, 2, loc=means.mean(), scale=scipy.stats.sem(means))
+    np.testing.assert_allclose([e.low, e.high], want, rtol=1e-10)
+    flat = estimate(v, B, "mean")
+    assert e.df == 2 and (e.high - e.low) > 2 * (flat.high - flat.low)
 
 
-def test_the_two_level_interval_covers_where_the_flat_one_does_not():
-    """A large between-expert variance (sd 3, seeds sd 1): the flat bootstrap over seeds
-    covers the true mean in 60 % of studies with three experts, the two-level one in 77 %, and
-    with five experts 68 % against 84 %. Neither reaches 95 %: a bootstrap over three or five
-    experts cannot see their spread well (docs/evaluation.md, "What is resampled")."""
-    for experts, nested_at_least, flat_at_most in ((3, 0.72, 0.65), (5, 0.80, 0.72)):
-        nested, flat = _coverage(3.0, True, experts)[0], _coverage(3.0, False, experts)[0]
-        assert nested >= nested_at_least and flat <= flat_at_most, (experts, nested, flat)
-        assert nested - flat >= 0.1
-
-
-def test_without_between_expert_variance_the_two_intervals_agree():
-    """No between-expert variance: both cover (the percentile bootstrap's 87 % at ten seeds,
-    the two-level one a little more, being up to a quarter wider); with one expert per seed
-    the two are the same bootstrap."""
-    (nested, wide), (flat, narrow) = _coverage(0.0, True), _coverage(0.0, False)
-    assert nested >= 0.85 and flat >= 0.83 and 1.0 <= wide / narrow < 1.35
-    v = np.random.default_rng(2).normal(size=10)
-    settings = Bootstrap(resamples=4000, seed=0)
-    a = estimate(v, settings, "mean")
-    b = estimate(v, settings, "mean", groups=np.arange(10))
-    assert a.point == b.point and abs((b.high - b.low) / (a.high - a.low) - 1) < 0.1
-
-
-def test_a_method_without_experts_keeps_the_plain_bootstrap():
+def test_a_method_without_experts_takes_its_seeds_as_units():
     v = np.arange(10.0)
     assert estimate(v, B, groups=[np.nan] * 10) == estimate(v, B)
     assert difference(v, v + 1, B, groups_a=[None] * 10) == difference(v, v + 1, B)
     assert sample(v, [np.nan] * 10)[1] is None
-    assert estimate(v, B, groups=[4] * 10) == estimate(v, B)  # one expert: no expert level
+    assert estimate(v, B, groups=[4] * 10) == estimate(v, B)  # one expert: seeds are the units
+    assert estimate(v, B, groups=np.arange(10)) == estimate(v, B)  # one seed per expert
     with pytest.raises(ValueError, match="some values name an expert replicate"):
         estimate(v, B, groups=[0, 1] + [np.nan] * 8)
     with pytest.raises(ValueError, match="10 values but 3 replicates"):
         estimate(v, B, groups=[0, 1, 2])
-
-
-def test_a_difference_of_two_nested_methods_resamples_both_at_both_levels():
-    rng = np.random.default_rng(5)
-    offsets = np.array([-2.0, 0.0, 2.0])
-    a = offsets[EXPERT_OF_SEED] + rng.normal(0, 0.1, 10)
-    b = offsets[EXPERT_OF_SEED] + rng.normal(0, 0.1, 10) - 1.0
-    settings = Bootstrap(resamples=4000, seed=0)
-    flat = difference(a, b, settings, "mean")
-    one = difference(a, b, settings, "mean", groups_a=EXPERT_OF_SEED)
-    both = difference(a, b, settings, "mean", EXPERT_OF_SEED, EXPERT_OF_SEED)
-    assert flat.point == one.point == both.point
-    # each nested side adds its experts' spread: the intervals widen in that order
-    assert (flat.high - flat.low) < (one.high - one.low) < (both.high - both.low)
-    p = probability_of_improvement(a, b, settings, EXPERT_OF_SEED, EXPERT_OF_SEED)
-    assert p.low < p.point < p.high
-    assert p.point == probability_of_improvement(a, b, settings).point
 
 
 def test_a_band_of_nested_seeds_is_wider_than_the_flat_band():
@@ -182,3 +184,46 @@ def test_a_band_of_nested_seeds_is_wider_than_the_flat_band():
     mean2, low2, high2 = band(m, B, groups=EXPERT_OF_SEED)
     np.testing.assert_array_equal(mean, mean2)
     assert ((high2 - low2) > (high - low)).all()
+
+
+# ---------------------------------------------------------------- coverage (issue 45)
+
+STUDIES = 2000  # Monte Carlo s.e. of a 95 % coverage: 0.49 points
+
+
+@pytest.mark.parametrize("statistic", ["mean", "iqm"])
+@pytest.mark.parametrize("ratio", [0.0, 1.0, 3.0])
+def test_the_default_design_covers_95_percent(statistic, ratio):
+    """Ten experts, one seed each (config.yaml): between / within spread 0, 1 and 3."""
+    r = simulate(Design(between=ratio, within=1.0, statistic=statistic, studies=STUDIES))
+    assert 0.93 <= r["coverage"] <= 0.97, r
+
+
+@pytest.mark.parametrize("statistic", ["mean", "iqm"])
+def test_success_rates_near_97_percent_cover_95_percent(statistic):
+    r = simulate(Design(kind="success", rate=0.97, between=0.5, within=0.5,
+                        statistic=statistic, studies=STUDIES))
+    assert 0.93 <= r["coverage"] <= 0.97, r
+
+
+@pytest.mark.parametrize("statistic", ["mean", "iqm"])
+@pytest.mark.parametrize("ratio", [0.0, 1.0, 3.0])
+def test_three_experts_by_three_seeds_stay_honest_and_wider(statistic, ratio):
+    small = simulate(Design(experts=3, seeds_per_expert=3, between=ratio, statistic=statistic,
+                            studies=STUDIES))
+    assert small["coverage"] >= 0.92, small
+
+
+def test_a_paired_difference_covers_and_is_narrower_than_the_unpaired():
+    r = simulate(Design(paired=True, studies=STUDIES))
+    assert 0.93 <= r["coverage"] <= 0.97, r
+    assert r["width"] < 0.8 * r["unpaired_width"] and r["unpaired_coverage"] > 0.97
+
+
+def test_a_design_that_cannot_be_simulated_names_its_option():
+    with pytest.raises(ValueError, match="--experts = 0"):
+        simulate(Design(experts=0))
+    with pytest.raises(ValueError, match="--rate = 1.5"):
+        simulate(Design(kind="success", rate=1.5))
+    with pytest.raises(ValueError, match="at least 2 runs"):
+        simulate(Design(experts=1, seeds_per_expert=1))

@@ -97,7 +97,7 @@ def test_the_shipped_variants_share_training_only_where_they_change_evaluation()
 
 def claims(verdicts: dict[str, str]) -> tuple[pd.DataFrame, pd.DataFrame]:
     table = pd.DataFrame({"claim": list(verdicts), "statement": list(verdicts),
-                          "verdict": list(verdicts.values()), "detectable": ""})
+                          "verdict": list(verdicts.values()), "mde_80": ""})
     parts = pd.DataFrame({"claim": list(verdicts), "subset": "all", "part": "effect",
                           "point": 0.1, "low": 0.0, "high": 0.2})
     return table, parts
@@ -146,7 +146,7 @@ def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
     nominal = pd.read_csv(variants_run / "results/claims.csv")
     assert list(matrix.nominal_verdict) == list(nominal.verdict)
     text = (out / "claims_matrix.md").read_text()
-    assert "| robust |" in text and "detectable difference" in text
+    assert "| robust |" in text and "minimum detectable effect" in text
     assert "ci_six_dof" in (out / "table3.md").read_text()
     assert (variants_run / "figures/variants/claims_matrix.png").stat().st_size > 10_000
     for study in CI_VARIANTS:  # and each variant's study, as `variant_{name}` makes it

@@ -45,7 +45,10 @@ def _to_90(s: Study, method: str, agent: str) -> pd.DataFrame:
 def _eval(s: Study, method: str, task: str, column: str) -> pd.DataFrame:
     e = s.evaluation
     e = e[(e.method == method) & (e.task == task)].sort_values("seed")
-    return pd.DataFrame({"seed": e.seed, "value": e[column].astype(float)})
+    out = pd.DataFrame({"seed": e.seed, "value": e[column].astype(float)})
+    if column == "success_rate":  # a rate of e.episodes Bernoulli episodes per run
+        out["episodes"] = e.episodes.astype(float)
+    return out
 
 
 def delay_slopes(delays: pd.DataFrame) -> pd.DataFrame:
@@ -64,8 +67,9 @@ def delay_slopes(delays: pd.DataFrame) -> pd.DataFrame:
 
 def _delay_success(s: Study, delay: float) -> pd.DataFrame:
     d = s.delays[s.delays.delay_s == delay]
-    g = d.groupby("seed").success.mean().reset_index()
-    return pd.DataFrame({"seed": g.seed, "value": g.success.astype(float)})
+    g = d.groupby("seed").success.agg(["mean", "size"]).reset_index()
+    return pd.DataFrame({"seed": g.seed, "value": g["mean"].astype(float),
+                         "episodes": g["size"].astype(float)})
 
 
 # ---------------------------------------------------------------- what each claim checks
@@ -177,7 +181,8 @@ def table3_success_rates(s: Study) -> list[Part]:
             values = success_values(s.evaluation, m, task)
             parts.append(threshold(s, f"{m} success rate, {task} (paper {100 * paper:.0f} %)", "",
                                    m, pd.DataFrame({"seed": values.seed,
-                                                    "value": values.success_rate}),
+                                                    "value": values.success_rate,
+                                                    "episodes": values.episodes}),
                                    paper - th.table3_points, paper + th.table3_points,
                                    statistic="mean"))
     return parts

@@ -9,7 +9,7 @@ in a collision between vehicles, the share in which this position failed itself,
 tracking error e_t (Eq. 22, to its predecessor) and its mean |g_F - 15| (the distance kept).
 
 Tables: per method, column length, position and task (and ``all``, the mean over the tasks),
-the mean over seeds with its bootstrap CI (``claims.bootstrap``); and per method and column
+the mean over seeds with its CI (``claims.bootstrap``); and per method and column
 length, the growth of the tracking error down the column: each seed's least-squares slope of
 the error against the position, its mean over seeds with the CI.
 """
@@ -88,7 +88,7 @@ def evaluate_column(config: Config, followers: int,
 
 def column_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     """Per method, column length, position and task: each metric's mean over seeds with its
-    bootstrap CI."""
+    CI."""
     keys = ["method", "followers", "position", "task"]
     table = ci_table(config, with_all_tasks(rows, ["method", "seed", "followers", "position"],
                                             METRICS), keys, METRICS)
@@ -98,7 +98,7 @@ def column_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
 def error_slopes(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     """Per method and column length (n >= 2), over all tasks: the slope (per position) of the
     mean tracking error down the column, each seed's least-squares fit, the mean over seeds
-    with its bootstrap CI, and whether the CI says it grows (``grows``: low > 0)."""
+    with its CI, and whether the CI says it grows (``grows``: low > 0)."""
     t = with_all_tasks(rows, ["method", "seed", "followers", "position"], METRICS)
     t = t[(t.task == ALL_TASKS) & (t.followers >= 2)]
     out = []
@@ -126,7 +126,7 @@ def compare_trained(config: Config, zero_shot: pd.DataFrame, trained: pd.DataFra
     """Does training in the column beat the copied follower (docs/formations.md)? Per method in both
     and per quantity (the formation's success rate; each position's tracking error), over all
     tasks: the zero-shot and the trained mean over seeds with CIs, and trained - zero-shot with
-    its bootstrap CI (``claims.bootstrap``, the mean; seeds resampled on each side); both row
+    its CI (``claims.bootstrap``, the mean; seeds resampled on each side); both row
     sets are ``evaluate_column`` rows of the same column length. ``trained_config``: the
     formation study's config (its expert replicates group the trained runs; default
     ``config``)."""
@@ -148,7 +148,7 @@ def compare_trained(config: Config, zero_shot: pd.DataFrame, trained: pd.DataFra
             ga = run_replicates(config, method, za.seed)
             gb = run_replicates(trained_config or config, method, tb.seed)
             ea, eb = estimate(a, settings, "mean", ga), estimate(b, settings, "mean", gb)
-            d = difference(b, a, settings, "mean", gb, ga)
+            d = difference(b, a, settings, "mean", gb, ga, tb.seed, za.seed)  # paired by seed
             out.append({"method": method, "followers": int(next(iter(lengths))),
                         "quantity": metric,
                         "position": "formation" if metric == "success_rate" else position,

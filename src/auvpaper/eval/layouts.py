@@ -12,9 +12,9 @@ around rather than through, so its level may not be harder). A few example episo
 traces for the figure.
 
 Tables: per family, method and level the mean over seeds (each seed's mean over the level's
-layouts) with its bootstrap CI (``claims.bootstrap``), and the same of the route shares; per
+layouts) with its CI (``claims.bootstrap``), and the same of the route shares; per
 family, which method degrades less (beyond the paper, docs/robustness.md): MAGAIL-optimal
-against each IPPO baseline by the claims' statistic and bootstrap; and the answer for the
+against each IPPO baseline by the claims' statistic and intervals; and the answer for the
 dense-closure family: at which ring radius IPPO's success falls to the paper's 43 %.
 """
 
@@ -101,7 +101,7 @@ def per_seed(rows: pd.DataFrame) -> pd.DataFrame:
 
 
 def family_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
-    """Per family, method and level: each metric's mean over seeds with its bootstrap CI, the
+    """Per family, method and level: each metric's mean over seeds with its CI, the
     level's opening width (wall, dense closure) and the layouts behind it."""
     layouts_per = rows.groupby(["family", "value"])["index"].nunique()
 
@@ -116,7 +116,7 @@ def family_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
 
 def route_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     """Per family with a ring, method and level: each route's share of the episodes (each
-    seed's mean over the level's layouts), the mean over seeds with its bootstrap CI."""
+    seed's mean over the level's layouts), the mean over seeds with its CI."""
     keys = ["family", "method", "value"]
     if ROUTE_COLUMNS[0] not in rows:  # no family with a ring
         return pd.DataFrame(columns=[*keys, "seeds", *ROUTE_COLUMNS])
@@ -135,9 +135,9 @@ def degradation(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     against each IPPO baseline (``roles.baseline``, ``roles.strong_baseline``). A seed's
     degradation is its success at the easiest level minus its mean over the others; its grid
     mean, the mean over all levels. Both compared by ``claims.statistic`` with the claims'
-    bootstrap (``stats.difference``), with a verdict when the CI excludes 0; and C9's route
-    keeping over the grid: the leader's path length and route distance (each seed's mean over
-    the levels, successful episodes), a - b with its CI."""
+    interval (``stats.difference``, paired by seed), with a verdict when the CI excludes 0;
+    and C9's route keeping over the grid: the leader's path length and route distance (each
+    seed's mean over the levels, successful episodes), a - b with its CI."""
     roles, th = config.roles, config.claims
     a = roles.imitation_optimal
     s = per_seed(rows)
@@ -154,10 +154,10 @@ def degradation(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
         for b in dict.fromkeys(m for m in (roles.baseline, roles.strong_baseline) if m):
             if a not in methods or b not in methods:
                 continue
-            def diff(x, y, m, n):  # x of method m minus y of method n, each at its levels
+            def diff(x, y, m, n):  # x of method m minus y of method n, paired by seed
                 return difference(x.values, y.values, th.bootstrap, th.statistic,
                                   run_replicates(config, m, x.index),
-                                  run_replicates(config, n, y.index))
+                                  run_replicates(config, n, y.index), x.index, y.index)
 
             dg = diff(grid[a], grid[b], a, b)
             dd = diff(drop[b], drop[a], b, a)

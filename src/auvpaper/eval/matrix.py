@@ -25,8 +25,9 @@ def key_estimate(parts: pd.DataFrame, claim: str) -> str:
 
 def verdict_matrix(studies: dict[str, tuple[pd.DataFrame, pd.DataFrame]]) -> pd.DataFrame:
     """One row per claim of the first study: per study its verdict, key estimate and
-    detectable difference; ``robust`` is True when every study that judged the claim gave the
-    same verdict. ``studies``: name -> (claims.csv, claims_parts.csv), the nominal first."""
+    minimum detectable effect (80 % power) of its open parts; ``robust`` is True when every
+    study that judged the claim gave the same verdict. ``studies``: name -> (claims.csv,
+    claims_parts.csv), the nominal first."""
     names = list(studies)
     first = studies[names[0]][0]
     rows = []
@@ -39,8 +40,8 @@ def verdict_matrix(studies: dict[str, tuple[pd.DataFrame, pd.DataFrame]]) -> pd.
             verdict = match.verdict.iloc[0] if len(match) else ""
             row[f"{name}_verdict"] = verdict
             row[f"{name}_estimate"] = key_estimate(parts, claim.claim)
-            detectable = match.detectable.iloc[0] if len(match) else ""
-            row[f"{name}_detectable"] = "" if pd.isna(detectable) else detectable
+            mde = match.mde_80.iloc[0] if len(match) else ""
+            row[f"{name}_mde_80"] = "" if pd.isna(mde) else mde
             if verdict:
                 verdicts.append(verdict)
         row["robust"] = len(set(verdicts)) == 1 and len(verdicts) == len(names)

@@ -123,10 +123,12 @@ def gap_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:
     for name, level in all_levels(config).items():
         g = rows[rows.level == name]
         ga, gb = g[g.method == a], g[g.method == b]
-        ea = estimate(ga.success_rate, settings, "mean", run_replicates(config, a, ga.seed))
-        eb = estimate(gb.success_rate, settings, "mean", run_replicates(config, b, gb.seed))
-        gap = difference(ga.success_rate, gb.success_rate, settings, "mean",
-                         run_replicates(config, a, ga.seed), run_replicates(config, b, gb.seed))
+        episodes = config.mechanism.episodes  # per run and level
+        ra, rb = run_replicates(config, a, ga.seed), run_replicates(config, b, gb.seed)
+        ea = estimate(ga.success_rate, settings, "mean", ra, episodes)
+        eb = estimate(gb.success_rate, settings, "mean", rb, episodes)
+        gap = difference(ga.success_rate, gb.success_rate, settings, "mean", ra, rb,
+                         ga.seed, gb.seed, episodes)
         out.append({"level": name, "what": level.what,
                     "retrained": name in config.mechanism.retrained,
                     "magail": ea.mean, "magail_low": ea.low, "magail_high": ea.high,
@@ -156,8 +158,8 @@ def markdown(config: Config, table: pd.DataFrame) -> str:
             f"{'**yes**' if r.reproduces else 'no'} |")
     lines += ["", f"Dense closure, {config.mechanism.episodes} episodes per run and level, "
               f"final policies of seeds {' '.join(str(s) for s in config.runs.seeds)}; mean over "
-              "seeds [95 % bootstrap CI: expert replicates then seeds for MAGAIL, seeds for "
-              "IPPO]. Paper: MAGAIL 96 %, IPPO 43 %, a gap of "
+              "seeds [95 % CI: over expert replicates for MAGAIL, seeds for "
+              "IPPO, with the episodes' binomial noise]. Paper: MAGAIL 96 %, IPPO 43 %, a gap of "
               f"{100 * PAPER_GAP:.0f} points. Reproduces (rule fixed before any level ran, "
               f"config mechanism.reproduces): MAGAIL ≥ {pct(rule.magail_min)} %, IPPO ≤ "
               f"{pct(rule.ippo_max)} % and the gap's lower bound above "

@@ -2,7 +2,7 @@
 method's final normalised returns and its success rate on every evaluation task, with CIs.
 
 Cells are computed as Table 3's (``auvpaper.eval.table3.success_cell``) and the scores' (a
-bootstrap over the runs, the expert replicates first for a method that learns from an expert),
+t-interval over the runs' units, the expert replicates for a method that learns from one),
 here as means over seeds, so a row of a paper method equals its Table 3 cell."""
 
 from __future__ import annotations

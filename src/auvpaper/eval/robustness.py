@@ -10,7 +10,7 @@ mean route distance g_L, each computed by the evaluation's own metrics
 (``auvpaper.eval.evaluate``).
 
 Tables: per sweep, the mean over seeds of each metric per method, task (and ``all``, the mean
-over the tasks) and value, with its bootstrap CI (``auvpaper.eval.stats``, config
+over the tasks) and value, with its CI (``auvpaper.eval.stats``, config
 ``claims.bootstrap``), the nominal value and extrapolation marked; a summary per method, sweep
 and metric: the nominal value, the mean and the worst case over the sweep's values.
 """
@@ -139,7 +139,7 @@ def per_seed(config: Config, name: str, nominal: pd.DataFrame,
 def sweep_table(config: Config, name: str, nominal: pd.DataFrame,
                 perturbed: pd.DataFrame) -> pd.DataFrame:
     """Sweep ``name``'s table: per method, task (and ``all``) and value, the mean of each
-    metric over seeds with its bootstrap CI; ``nominal`` and ``perturbed`` are ``run_world``
+    metric over seeds with its CI; ``nominal`` and ``perturbed`` are ``run_world``
     rows of the nominal world and of the sweep's world."""
     sweep = _sweep(config, name)
     nominal_v = nominal_value(config, name)
@@ -181,7 +181,7 @@ def degradation(config: Config, worlds: Mapping[str, pd.DataFrame]) -> pd.DataFr
     """Beyond the paper (docs/robustness.md): per sweep, which method degrades less. A seed's
     degradation is its nominal success rate (all tasks) minus its mean over the sweep's other
     values; MAGAIL-optimal (``roles.imitation_optimal``) is compared with each IPPO baseline
-    (``roles.baseline``, ``roles.strong_baseline``) by the claims' statistic and bootstrap
+    (``roles.baseline``, ``roles.strong_baseline``) by the claims' statistic and intervals
     (``claims.statistic``, ``claims.bootstrap``): the difference baseline - MAGAIL with its
     CI, and a verdict when the CI excludes 0."""
     roles, th = config.roles, config.claims
@@ -198,7 +198,8 @@ def degradation(config: Config, worlds: Mapping[str, pd.DataFrame]) -> pd.DataFr
             if a not in drop.index.get_level_values(0) or b not in drop.index:
                 continue
             ga, gb = (run_replicates(config, m, drop[m].index) for m in (a, b))
-            d = difference(drop[b].values, drop[a].values, th.bootstrap, th.statistic, gb, ga)
+            d = difference(drop[b].values, drop[a].values, th.bootstrap, th.statistic, gb, ga,
+                           drop[b].index, drop[a].index)  # paired by seed
             verdict = (f"{a} degrades less" if d.low > 0 else f"{b} degrades less"
                        if d.high < 0 else "inconclusive")
             rows.append({"sweep": name, "method_a": a, "method_b": b,

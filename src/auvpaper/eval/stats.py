@@ -1,30 +1,34 @@
-"""Interval estimates over runs (Agarwal et al. 2021, "Deep RL at the edge of the statistical
-precipice"): mean and interquartile mean (IQM), percentile bootstrap 95 % confidence intervals,
-the CI of a difference between two methods, and the probability of improvement with its CI.
+"""Interval estimates over runs: mean and interquartile mean (IQM, Agarwal et al. 2021), their
+confidence intervals, the CI of a difference between two methods (paired where the runs are),
+and the probability of improvement.
 
-What is resampled follows how the runs were made (docs/evaluation.md, "What is resampled"):
-- a method whose runs learn from no expert (IPPO) has independent seeds: a plain bootstrap over
-  them (one task at a time, so rliable's stratified bootstrap over runs x tasks is a plain
-  bootstrap over seeds), ``scipy.stats.bootstrap`` with the percentile method;
-- a method whose runs learn from an expert replicate (MAGAIL, BC: seed s from replicate
-  s mod K) has seeds nested in experts, and seeds of one expert are not independent: a
-  two-level bootstrap (Saravanan et al. 2020, "Application of the hierarchical bootstrap to
-  multi-level data in neuroscience"): draw K replicates with replacement, then, for each drawn
-  replicate, as many of its seeds as it has, with replacement; the statistic of the pooled draw.
-  A caller says so by passing each value's replicate (``groups``);
-- two methods are resampled independently, each at its own levels (rliable's
-  ``StratifiedIndependentBootstrap``).
+The intervals are t-intervals on the study's independent units, chosen because they cover what
+they state at ten runs where a percentile bootstrap does not (docs/evaluation.md, "Intervals";
+``auvpaper coverage`` measures it at any design):
+- the *unit* is what was drawn independently: the expert replicate for a method whose runs learn
+  from one (MAGAIL, BC: seed s from replicate s mod K), the seed for one that learns from none
+  (IPPO). A caller names each value's replicate (``groups``);
+- the standard error is the cluster-robust (linearised) one of the pooled statistic: each run's
+  influence on it (the mean: its deviation / N; the IQM: its winsorized deviation / h, h the
+  runs kept, Tukey and McLaughlin 1963), summed within each unit, the units' sums' spread.
+  With one run per unit this is the t-interval of the mean and the Tukey-McLaughlin interval of
+  the trimmed mean (Wilcox, "Introduction to robust estimation", §4.4);
+- the quantile is Student's t with (units - 1) degrees of freedom (the IQM: at most h - 1);
+  a difference of independent methods takes Welch-Satterthwaite's;
+- success rates (``episodes`` given: each value a rate of that many Bernoulli episodes) get a
+  Wilson interval at the design's effective sample size, the degrees-of-freedom-adjusted one of
+  Korn and Graubard (1998): the episodes' binomial noise stays in the interval where every run
+  succeeded (100/100 is not certainty), and it is not symmetric next to 100 %;
+- a difference of two methods whose runs share seeds (and so experts, and evaluation draws) is
+  *paired*: the difference of each shared unit's influences, one unit resampled for both sides.
 
-Resampling is seeded (``numpy.random.Generator``), so the same values give the same intervals.
-rliable itself is not used: version 1.2.0 needs ``arch < 8``, which fails on import with pandas
-3, and its resampling draws from numpy's global random state whatever ``random_state`` it is
-given. A statistic of fewer than two values has no interval (NaN bounds): one seed cannot show
-spread.
+The probability of improvement keeps a seeded bootstrap (percentile; paired as the difference).
+A statistic of fewer than two values or units has no interval (NaN bounds).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -32,6 +36,7 @@ import pandas as pd
 from auvpaper.config import Bootstrap  # config key claims.bootstrap
 
 STATISTICS = ("iqm", "mean")
+MDE_POWER = 0.8  # the power of the minimum detectable effect the claims table reports
 
 
 def _scipy_stats():
@@ -44,11 +49,14 @@ def _scipy_stats():
 
 @dataclass(frozen=True)
 class Interval:
-    """A point estimate with its confidence interval (a difference, a probability)."""
+    """A point estimate with its confidence interval (a difference, a probability), its standard
+    error and the degrees of freedom of the interval's quantile (NaN where none)."""
 
     point: float
     low: float
     high: float
+    se: float = float("nan")
+    df: float = float("nan")
 
     @property
     def half_width(self) -> float:
@@ -62,6 +70,9 @@ class Estimate(Interval):
     n: int = 0
     mean: float = float("nan")
     iqm: float = float("nan")
+
+
+NAN_INTERVAL = Interval(np.nan, np.nan, np.nan)
 
 
 def iqm(values, axis: int = -1):
@@ -83,23 +94,253 @@ def statistic_function(name: str):
 def sample(values, groups=None) -> tuple[np.ndarray, np.ndarray | None]:
     """The finite ``values`` and the replicate (``groups``) of each, or None for independent
     values: no groups given, every group missing (NaN, a method without an expert), or one
-    replicate only (no expert level to resample: the plain bootstrap over its seeds)."""
+    replicate only (no expert level: its seeds are the units)."""
     v = np.asarray(values, dtype=float).ravel()
     keep = np.isfinite(v)
-    if groups is None:
+    g = _groups(groups, v.size)
+    if g is None:
         return v[keep], None
+    g = g[keep]
+    return v[keep], (g if np.unique(g).size > 1 else None)
+
+
+def _groups(groups, n: int) -> np.ndarray | None:
+    """``groups`` as floats (one per value), None when absent or all missing."""
+    if groups is None:
+        return None
     g = np.asarray(pd.to_numeric(pd.Series(np.asarray(groups, dtype=object).ravel()),
                                  errors="coerce"), dtype=float)
-    if g.shape != v.shape:
-        raise ValueError(f"{v.size} values but {g.size} replicates to group them by")
-    g = g[keep]
+    if g.size != n:
+        raise ValueError(f"{n} values but {g.size} replicates to group them by")
     missing = np.isnan(g)
     if missing.all():
-        return v[keep], None
+        return None
     if missing.any():
         raise ValueError("some values name an expert replicate and some do not: a method's "
                          "runs are either all nested in experts or none")
-    return v[keep], (g if np.unique(g).size > 1 else None)
+    return g
+
+
+def kept(n: int) -> int:
+    """How many of ``n`` values the IQM averages (``scipy.stats.trim_mean``'s cut of
+    ``int(n / 4)`` from each end)."""
+    return n - 2 * int(0.25 * n)
+
+
+def influence(values: np.ndarray, statistic: str) -> np.ndarray:
+    """Each value's linearised influence on ``statistic`` of all values (they sum to 0): the
+    mean's (v - mean) / n; the IQM's (w - mean(w)) / h with w the values winsorized at the
+    IQM's cut points and h the values it keeps."""
+    statistic_function(statistic)
+    v = np.asarray(values, dtype=float)
+    n = v.shape[0]
+    if statistic == "mean":
+        return (v - v.mean(axis=0)) / n
+    cut = int(0.25 * n)
+    s = np.sort(v, axis=0)
+    w = np.clip(v, s[cut], s[n - cut - 1])
+    return (w - w.mean(axis=0)) / (n * (1 - 2 * 0.25))
+
+
+def _units(n: int, groups: np.ndarray | None) -> np.ndarray:
+    """The independent unit of each value: its replicate, or itself."""
+    if groups is None:
+        return np.arange(n)
+    return np.unique(groups, return_inverse=True)[1]
+
+
+def cluster_variance(phi: np.ndarray, units: np.ndarray) -> tuple[np.ndarray, int]:
+    """The cluster-robust variance of a statistic with influences ``phi`` (values first, any
+    trailing axes), the units' sums' spread K / (K - 1) * sum_j S_j^2, and K."""
+    k = int(units.max()) + 1 if units.size else 0
+    sums = np.zeros((k, *phi.shape[1:]))
+    np.add.at(sums, units, phi)
+    return k / max(k - 1, 1) * (sums ** 2).sum(axis=0), k
+
+
+def _df(statistic: str, units: int, n: int) -> float:
+    return float(units - 1 if statistic == "mean" else min(units - 1, kept(n) - 1))
+
+
+def _t(confidence: float, df: float) -> float:
+    return float(_scipy_stats().t.ppf(0.5 + confidence / 2, df))
+
+
+def _t_interval(point: float, variance: float, df: float, confidence: float) -> tuple:
+    se = float(np.sqrt(max(variance, 0.0)))
+    half = _t(confidence, df) * se
+    return point - half, point + half, se
+
+
+def _episodes(episodes, n: int, values: np.ndarray) -> np.ndarray | None:
+    """The episodes behind each success rate (None: the values are no rates)."""
+    if episodes is None:
+        return None
+    m = np.broadcast_to(np.asarray(episodes, dtype=float), (n,)).astype(float)
+    if not (np.isfinite(m).all() and (m >= 1).all()):
+        raise ValueError(f"episodes per success rate must be positive counts, got {m.tolist()}")
+    if ((values < 0) | (values > 1)).any():
+        raise ValueError(f"success rates must lie in [0, 1], got {values.tolist()}")
+    return m
+
+
+def wilson(p: float, n: float, z: float) -> tuple[float, float]:
+    """The Wilson score interval of a proportion ``p`` seen in ``n`` trials, quantile ``z``."""
+    d = 1 + z * z / n
+    center = (p + z * z / (2 * n)) / d
+    half = z / d * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    low = 0.0 if p <= 0 else max(0.0, center - half)
+    return low, (1.0 if p >= 1 else min(1.0, center + half))
+
+
+def _success_interval(point: float, variance: float, trials: float, df: float,
+                      confidence: float) -> tuple:
+    """Korn and Graubard's interval: Wilson at the effective sample size p(1 - p) / variance
+    (at most the episodes behind the statistic; all of them where the runs show no spread or
+    p is 0 or 1), shrunk by (z / t_df)^2 for the few units the variance comes from."""
+    z = float(_scipy_stats().norm.ppf(0.5 + confidence / 2))
+    n_eff = trials
+    if variance > 0 and 0 < point < 1:
+        n_eff = min(trials, point * (1 - point) / variance * (z / _t(confidence, df)) ** 2)
+    low, high = wilson(point, n_eff, z)
+    return low, high, float(np.sqrt(max(variance, 0.0)))
+
+
+def _binomial_floor(point: float, trials: float) -> float:
+    """The smallest variance a success statistic over ``trials`` episodes can have: binomial at
+    the Agresti-Caffo rate (one success and one failure added), so 100/100 is not certain."""
+    p = (point * trials + 1) / (trials + 2)
+    return p * (1 - p) / trials
+
+
+def estimate(values, settings: Bootstrap, statistic: str = "iqm", groups=None,
+             episodes=None) -> Estimate:
+    """Mean, IQM and the CI of ``statistic`` over the runs' ``values``; ``groups``: the expert
+    replicate of each run (the units), None for independent runs; ``episodes``: the values are
+    success rates over that many episodes each (a number or one per value)."""
+    raw = np.asarray(values, dtype=float).ravel()
+    m = _episodes(episodes, raw.size, raw[np.isfinite(raw)] if episodes is not None else raw)
+    v, g = sample(raw, groups)
+    if m is not None:
+        m = m[np.isfinite(raw)]
+    f = statistic_function(statistic)
+    if v.size == 0:
+        return Estimate(point=np.nan, low=np.nan, high=np.nan)
+    point = float(f(v))
+    low = high = se = df = np.nan
+    units = _units(v.size, g)
+    k = int(units.max()) + 1
+    if v.size >= 2 and k >= 2:
+        var, _ = cluster_variance(influence(v, statistic), units)
+        df = _df(statistic, k, v.size)
+        if m is None:
+            low, high, se = _t_interval(point, float(var), df, settings.confidence)
+        else:
+            trials = m.sum() * (kept(v.size) / v.size if statistic == "iqm" else 1.0)
+            low, high, se = _success_interval(point, float(var), trials, df,
+                                              settings.confidence)
+    return Estimate(point=point, low=float(low), high=float(high), se=float(se), df=float(df),
+                    n=int(v.size), mean=float(v.mean()), iqm=float(iqm(v)))
+
+
+def _pairs(a, b, pairs_a, pairs_b, ga, gb) -> tuple | None:
+    """The runs of ``a`` and ``b`` matched by their seeds (``pairs_*``) with the unit of each
+    pair, or None when the two sides do not run the same seeds (then they are independent).
+    A pair's unit is its expert replicate on either side (replicates linked through a shared
+    seed are one unit), else its seed."""
+    if pairs_a is None or pairs_b is None:
+        return None
+    sa = np.asarray(pairs_a, dtype=float).ravel()
+    sb = np.asarray(pairs_b, dtype=float).ravel()
+    if sa.size != len(a) or sb.size != len(b):
+        raise ValueError(f"{len(a)} and {len(b)} values but {sa.size} and {sb.size} seeds to "
+                         "pair them by")
+    if np.unique(sa).size != sa.size or set(sa) != set(sb):
+        return None
+    ia, ib = np.argsort(sa), np.argsort(sb)
+    xa, xb = np.asarray(a, float)[ia], np.asarray(b, float)[ib]
+    labels = np.arange(sa.size)
+    for g, order in ((_groups(ga, sa.size), ia), (_groups(gb, sb.size), ib)):
+        if g is not None and np.unique(g).size > 1:  # one replicate: its seeds are the units
+            labels = _merge_units(labels, g[order])
+    keep = np.isfinite(xa) & np.isfinite(xb)
+    units = np.unique(labels[keep], return_inverse=True)[1] if keep.any() else labels[keep]
+    return xa[keep], xb[keep], units
+
+
+def _merge_units(labels: np.ndarray, groups: np.ndarray) -> np.ndarray:
+    """Unit labels where pairs sharing a label or a group are one unit (connected parts)."""
+    parent = list(range(labels.size))
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            i = parent[i]
+        return i
+
+    for key in (labels, groups):
+        first: dict[float, int] = {}
+        for i, value in enumerate(key.tolist()):
+            j = first.setdefault(value, i)
+            parent[root(i)] = root(j)
+    return np.array([root(i) for i in range(labels.size)])
+
+
+def _side(v: np.ndarray, g, statistic: str, episodes) -> tuple[float, float]:
+    """One independent side of a difference: the statistic's variance (at least the binomial
+    floor for success rates over ``episodes`` per run) and its degrees of freedom."""
+    units = _units(v.size, g)
+    var, k = cluster_variance(influence(v, statistic), units)
+    var = float(var)
+    if episodes is not None:
+        var = max(var, _binomial_floor(float(statistic_function(statistic)(v)),
+                                       _trials(episodes, v.size, statistic)))
+    return var, _df(statistic, k, v.size)
+
+
+def _trials(episodes: float, n: int, statistic: str) -> float:
+    """The episodes behind a statistic of ``n`` runs of ``episodes`` each (the IQM: its kept)."""
+    return float(episodes) * (kept(n) if statistic == "iqm" else n)
+
+
+def difference(a, b, settings: Bootstrap, statistic: str = "iqm", groups_a=None,
+               groups_b=None, pairs_a=None, pairs_b=None, episodes=None) -> Interval:
+    """``statistic(a) - statistic(b)`` with a CI. Paired when ``pairs_a`` and ``pairs_b`` (each
+    run's seed) name the same seeds on both sides: the difference's influences summed per shared
+    unit. Otherwise each side at its own units (``groups_*``: as in :func:`estimate`),
+    Welch-Satterthwaite degrees of freedom. ``episodes``: both sides are success rates over that
+    many episodes per run (the binomial floor of each side's variance)."""
+    f = statistic_function(statistic)
+    paired = _pairs(a, b, pairs_a, pairs_b, groups_a, groups_b)
+    if paired is not None:
+        xa, xb, units = paired
+        if xa.size == 0:
+            return NAN_INTERVAL
+        point = float(f(xa) - f(xb))
+        k = int(units.max()) + 1
+        if k < 2:
+            return Interval(point, np.nan, np.nan)
+        phi = influence(xa, statistic) - influence(xb, statistic)
+        var, _ = cluster_variance(phi, units)
+        var = float(var)
+        if episodes is not None:
+            trials = _trials(episodes, xa.size, statistic)
+            var = max(var, _binomial_floor(float(f(xa)), trials)
+                      + _binomial_floor(float(f(xb)), trials))
+        df = _df(statistic, k, xa.size)
+        low, high, se = _t_interval(point, var, df, settings.confidence)
+        return Interval(point, float(low), float(high), se, df)
+    (a, ga), (b, gb) = sample(a, groups_a), sample(b, groups_b)
+    if a.size == 0 or b.size == 0:
+        return NAN_INTERVAL
+    point = float(f(a) - f(b))
+    if a.size < 2 or b.size < 2:
+        return Interval(point, np.nan, np.nan)
+    sides = [_side(x, g, statistic, episodes) for x, g in ((a, ga), (b, gb))]
+    var = sum(v for v, _ in sides)
+    df = (var ** 2 / sum(v ** 2 / d for v, d in sides) if var > 0
+          else min(d for _, d in sides))
+    low, high, se = _t_interval(point, var, df, settings.confidence)
+    return Interval(point, float(low), float(high), se, float(df))
 
 
 def resample_counts(n: int, groups: np.ndarray | None, resamples: int,
@@ -120,126 +361,78 @@ def resample_counts(n: int, groups: np.ndarray | None, resamples: int,
     return counts
 
 
-def weighted_statistic(values: np.ndarray, counts: np.ndarray, name: str) -> np.ndarray:
-    """``name`` (mean or IQM) of each resample, the values taken ``counts`` times each: the
-    same as the statistic of the expanded sample (the IQM trims ``int(n / 4)`` from each end,
-    as ``scipy.stats.trim_mean``)."""
-    statistic_function(name)  # the name's check
-    order = np.argsort(values, kind="stable")
-    v, c = values[order], counts[:, order]
-    total = c.sum(axis=1)
-    if name == "mean":
-        return c @ v / total
-    low = np.floor(total * 0.25).astype(np.int64)
-    high = total - low
-    upto = np.cumsum(c, axis=1)
-    kept = np.clip(np.minimum(upto, high[:, None]) - np.maximum(upto - c, low[:, None]), 0, None)
-    return kept @ v / (high - low)
-
-
-def _percentile_interval(statistics: np.ndarray, settings: Bootstrap) -> tuple:
+def _percentile(statistics: np.ndarray, settings: Bootstrap) -> tuple:
     alpha = 1.0 - settings.confidence
     low, high = np.percentile(statistics, [100 * alpha / 2, 100 * (1 - alpha / 2)], axis=0)
-    return low, high
+    return float(low), float(high)
 
 
-def _bootstrap(samples: tuple[np.ndarray, ...], function, settings: Bootstrap,
-               axis: int = -1) -> tuple[float, float] | tuple[np.ndarray, np.ndarray]:
-    result = _scipy_stats().bootstrap(samples, function, n_resamples=settings.resamples,
-                                     confidence_level=settings.confidence,
-                                     method="percentile", vectorized=True, paired=False,
-                                     axis=axis, batch=1000,
-                                     rng=np.random.default_rng(settings.seed))
-    return result.confidence_interval.low, result.confidence_interval.high
+def _wins(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return (a[:, None] > b[None, :]) + 0.5 * (a[:, None] == b[None, :])
 
 
-def _nested_counts(settings: Bootstrap, *samples) -> list[np.ndarray]:
-    """Resample counts of each (values, groups) sample, independently, from one seeded stream."""
-    rng = np.random.default_rng(settings.seed)
-    return [resample_counts(v.size, g, settings.resamples, rng) for v, g in samples]
-
-
-def estimate(values, settings: Bootstrap, statistic: str = "iqm", groups=None) -> Estimate:
-    """Mean, IQM and the bootstrap CI of ``statistic`` over the runs' ``values``; ``groups``:
-    the expert replicate of each run (two-level bootstrap), None for independent runs."""
-    v, g = sample(values, groups)
-    f = statistic_function(statistic)
-    if v.size == 0:
-        return Estimate(point=np.nan, low=np.nan, high=np.nan)
-    if v.size < 2:
-        low, high = np.nan, np.nan
-    elif g is None:
-        low, high = _bootstrap((v,), f, settings)
-    else:
-        (c,) = _nested_counts(settings, (v, g))
-        low, high = _percentile_interval(weighted_statistic(v, c, statistic), settings)
-    return Estimate(point=float(f(v)), low=float(low), high=float(high), n=int(v.size),
-                    mean=float(v.mean()), iqm=float(iqm(v)))
-
-
-def difference(a, b, settings: Bootstrap, statistic: str = "iqm", groups_a=None,
-               groups_b=None) -> Interval:
-    """``statistic(a) - statistic(b)`` with a CI, each method's runs resampled on their own, at
-    their own levels (``groups_a``, ``groups_b``: as in :func:`estimate`)."""
-    (a, ga), (b, gb) = sample(a, groups_a), sample(b, groups_b)
-    f = statistic_function(statistic)
-    if a.size == 0 or b.size == 0:
-        return Interval(np.nan, np.nan, np.nan)
-    point = float(f(a) - f(b))
-    if a.size < 2 or b.size < 2:
-        return Interval(point, np.nan, np.nan)
-    if ga is None and gb is None:
-        def diff(x, y, axis=-1):
-            return f(x, axis=axis) - f(y, axis=axis)
-
-        low, high = _bootstrap((a, b), diff, settings)
-    else:
-        ca, cb = _nested_counts(settings, (a, ga), (b, gb))
-        low, high = _percentile_interval(weighted_statistic(a, ca, statistic)
-                                         - weighted_statistic(b, cb, statistic), settings)
-    return Interval(point, float(low), float(high))
-
-
-def _p_improvement(x, y, axis=-1):
-    """P(X > Y) + P(X = Y) / 2 for one run of each, from the Mann-Whitney U statistic."""
-    u = _scipy_stats().mannwhitneyu(x, y, axis=axis, method="asymptotic").statistic
-    return u / (x.shape[axis] * y.shape[axis])
-
-
-def probability_of_improvement(a, b, settings: Bootstrap, groups_a=None,
-                               groups_b=None) -> Interval:
+def probability_of_improvement(a, b, settings: Bootstrap, groups_a=None, groups_b=None,
+                               pairs_a=None, pairs_b=None) -> Interval:
     """Probability that a random seed of ``a`` scores above one of ``b`` (larger is better;
-    ties count half), with its bootstrap CI (rliable's ``probability_of_improvement``; groups
-    as in :func:`difference`)."""
+    ties count half), with a seeded percentile bootstrap CI (rliable's
+    ``probability_of_improvement``). Paired runs (``pairs_*`` as in :func:`difference`) draw
+    their shared units once for both sides, and a run is compared with the other side's runs of
+    the other units only (a random run of each, independently drawn); independent sides are
+    resampled each at their own units."""
+    rng = np.random.default_rng(settings.seed)
+    paired = _pairs(a, b, pairs_a, pairs_b, groups_a, groups_b)
+    if paired is not None:
+        xa, xb, units = paired
+        if xa.size == 0 or int(units.max()) + 1 < 2:
+            return NAN_INTERVAL
+        other = units[:, None] != units[None, :]
+        w = _wins(xa, xb) * other
+        point = float(w.sum() / other.sum())
+        c = resample_counts(xa.size, units if units.max() + 1 < xa.size else None,
+                            settings.resamples, rng)
+        p = (np.einsum("ri,ij,rj->r", c, w, c)
+             / np.maximum(np.einsum("ri,ij,rj->r", c, other.astype(float), c), 1))
+        return Interval(point, *_percentile(p, settings))
     (a, ga), (b, gb) = sample(a, groups_a), sample(b, groups_b)
     if a.size == 0 or b.size == 0:
-        return Interval(np.nan, np.nan, np.nan)
-    point = float(_p_improvement(a, b))
+        return NAN_INTERVAL
+    w = _wins(a, b)
+    point = float(w.mean())
     if a.size < 2 or b.size < 2:
         return Interval(point, np.nan, np.nan)
-    if ga is None and gb is None:
-        low, high = _bootstrap((a, b), _p_improvement, settings)
-    else:
-        ca, cb = _nested_counts(settings, (a, ga), (b, gb))
-        wins = (a[:, None] > b[None, :]) + 0.5 * (a[:, None] == b[None, :])
-        p = np.einsum("ri,ij,rj->r", ca, wins, cb) / (ca.sum(axis=1) * cb.sum(axis=1))
-        low, high = _percentile_interval(p, settings)
-    return Interval(point, float(low), float(high))
+    ca = resample_counts(a.size, ga, settings.resamples, rng)
+    cb = resample_counts(b.size, gb, settings.resamples, rng)
+    p = np.einsum("ri,ij,rj->r", ca, w, cb) / (ca.sum(axis=1) * cb.sum(axis=1))
+    return Interval(point, *_percentile(p, settings))
 
 
 def band(matrix, settings: Bootstrap, groups=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per column of ``matrix`` (seeds, points): the mean over seeds and its bootstrap CI
-    (NaN bounds with fewer than two seeds; ``groups``: each seed's expert replicate, as in
+    """Per column of ``matrix`` (seeds, points): the mean over seeds and its t-interval on the
+    units (NaN bounds with fewer than two; ``groups``: each seed's expert replicate, as in
     :func:`estimate`)."""
     m = np.asarray(matrix, dtype=float)
     mean = m.mean(axis=0)
-    if m.shape[0] < 2:
+    _, g = sample(np.zeros(m.shape[0]), groups)
+    units = _units(m.shape[0], g)
+    k = int(units.max()) + 1 if units.size else 0
+    if k < 2:
         nan = np.full_like(mean, np.nan)
         return mean, nan, nan
-    _, g = sample(np.zeros(m.shape[0]), groups)
-    if g is None:
-        low, high = _bootstrap((m,), _mean, settings, axis=0)
-    else:
-        (c,) = _nested_counts(settings, (m[:, 0], g))
-        low, high = _percentile_interval(c @ m / c.sum(axis=1)[:, None], settings)
-    return mean, np.asarray(low), np.asarray(high)
+    var, _ = cluster_variance(influence(m, "mean"), units)
+    half = _t(settings.confidence, k - 1) * np.sqrt(var)
+    return mean, mean - half, mean + half
+
+
+def minimum_detectable_effect(interval: Interval, confidence: float,
+                              power: float = MDE_POWER) -> float:
+    """The smallest true effect a two-sided test at ``confidence`` detects with ``power``:
+    (t_{1 - alpha/2} + t_{power}) SE, about 2.8 SE at 95 % and 80 %."""
+    if not (np.isfinite(interval.se) and np.isfinite(interval.df)):
+        return float("nan")
+    q = _t(confidence, interval.df) + float(_scipy_stats().t.ppf(power, interval.df))
+    return q * interval.se
+
+
+def at_confidence(settings: Bootstrap, confidence: float) -> Bootstrap:
+    """``settings`` at another confidence level (an equivalence's 90 %, an adjusted level)."""
+    return replace(settings, confidence=confidence)

@@ -1,10 +1,10 @@
 """Table 3's cells: the success rate of a method on a task over seeds, with its CI (SPEC §8).
 
-Each seed's rate comes from ``evaluation.episodes`` episodes; the runs are the unit the
-bootstrap resamples (episodes of one policy are not independent draws of the method): the seeds
-for IPPO, the expert replicates and then their seeds for MAGAIL and BC (the summary's
-``expert`` column; ``auvpaper.eval.stats``). The rate is the mean over seeds, which equals the
-pooled rate when every seed ran as many episodes.
+Each seed's rate comes from ``evaluation.episodes`` episodes; the interval is over the study's
+units (episodes of one policy are not independent draws of the method): the seeds for IPPO, the
+expert replicates for MAGAIL and BC (the summary's ``expert`` column; ``auvpaper.eval.stats``),
+with the episodes' binomial noise (a Wilson interval at the design's effective size). The rate
+is the mean over seeds, which equals the pooled rate when every seed ran as many episodes.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def success_cell(evaluation: pd.DataFrame, method: str, task: str,
     if e.empty:
         raise ValueError(f"evaluation summary has no rows of method {method!r} on task {task!r}")
     est = estimate(e.success_rate, settings, statistic="mean",
-                   groups=e["expert"] if "expert" in e else None)
+                   groups=e["expert"] if "expert" in e else None, episodes=e.episodes)
     return {"success_rate": est.mean, "success_rate_low": est.low, "success_rate_high": est.high,
             "episodes": int(e.episodes.sum()), "success_rate_min": float(e.success_rate.min()),
             "success_rate_max": float(e.success_rate.max()),

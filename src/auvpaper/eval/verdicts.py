@@ -7,15 +7,21 @@ A claim has *parts*, each one statistic with the region where the claim holds:
   probability of improvement is reported beside it;
 - an equivalence (``comparable``): the difference lies within +- ``comparable_margin``;
 - a threshold (``threshold``): a method's statistic above or below a config value (``claims``).
-Every part has a 95 % bootstrap CI over seeds (:mod:`auvpaper.eval.stats`). A part *holds*
-when its CI lies inside its region, is *contradicted* when its CI lies wholly outside, else is
-*open*. A claim is ``supported`` when every part holds, ``not supported`` when some part is
-contradicted, else ``inconclusive``; then the table gives the CI half-width of the open parts,
-the difference the study could have detected.
+Every part has a CI over the study's units (:mod:`auvpaper.eval.stats`). A part *holds* when its
+CI at the stated confidence (``claims.bootstrap.confidence``, 95 %) lies inside its region (an
+equivalence: its 90 % CI, the two one-sided tests at 5 % each); it is *contradicted* when its CI
+at the Bonferroni-adjusted level 1 - alpha / m (m: the claim's parts) lies wholly outside, so
+that a claim of six parts is not called "not supported" on one part's 1-in-20 miss; else it is
+*open*. A claim is ``supported`` when every part holds (an intersection-union test: no
+adjustment needed), ``not supported`` when some part is contradicted, else ``inconclusive``;
+then the table gives each open part's minimum detectable effect at 80 % power (``mde_80``,
+about 2.8 standard errors): the smallest true difference this design finds four times in five.
 
-Every part's CI resamples each method's runs at their own levels (:mod:`auvpaper.eval.stats`):
-the expert replicates, then the seeds within each, for a method that learns from an expert; the
-seeds for one that does not (IPPO).
+A comparison of two methods that ran the same seeds is paired (their runs share the seed, the
+expert replicate and the evaluation draws): the CI of the seeds' differences over the shared
+units; otherwise each method's runs at their own units, the expert replicates for a method that
+learns from an expert, the seeds for one that does not (IPPO). Success rates carry the episodes'
+binomial noise (``episodes``).
 
 Replication check (Henderson et al. 2018), by expert: every claim is judged again on the study
 without each expert replicate in turn (its imitation runs left out; IPPO runs, which have no
@@ -38,17 +44,26 @@ import numpy as np
 import pandas as pd
 
 from auvpaper.config import Roles, Thresholds  # config keys roles, claims
-from auvpaper.eval.stats import Estimate, Interval, difference, estimate
+from auvpaper.eval.stats import (
+    Estimate,
+    Interval,
+    at_confidence,
+    difference,
+    estimate,
+    minimum_detectable_effect,
+)
 from auvpaper.eval.stats import probability_of_improvement as p_improvement
 
 SUPPORTED, NOT_SUPPORTED, INCONCLUSIVE = "supported", "not supported", "inconclusive"
 RESULTS = {1: "holds", -1: "contradicted", 0: "open"}  # of one part
-CLAIM_COLUMNS = ["claim", "statement", "statistic", "ours", "ci", "p_improvement", "detectable",
+CLAIM_COLUMNS = ["claim", "statement", "statistic", "ours", "ci", "p_improvement", "mde_80",
                  "paper", "verdict", "seeds", "replication", "verdicts_replication", "stable",
                  "replicates", "replicates_agree"]
 PART_COLUMNS = ["subset", "claim", "part", "unit", "method_a", "method_b", "n_a", "n_b",
-                "mean_a", "iqm_a", "mean_b", "iqm_b", "point", "low", "high", "lower", "upper",
-                "p_improvement", "p_low", "p_high", "result", "values_a", "values_b"]
+                "mean_a", "iqm_a", "mean_b", "iqm_b", "point", "low", "high", "se", "df",
+                "lower", "upper",
+                "p_improvement", "p_low", "p_high", "result", "paired", "hold_low",
+                "hold_high", "contra_low", "contra_high", "mde_80", "values_a", "values_b"]
 EXPERT_METHOD = "expert"  # evaluation rows of the experts themselves
 TASK_ORDER = ("original", "continuous", "dense_closure")
 
@@ -57,7 +72,10 @@ TASK_ORDER = ("original", "continuous", "dense_closure")
 @dataclass(frozen=True)
 class Part:
     """One statistic of a claim with its CI and the region (lower, upper) where the claim
-    holds; for comparisons ``a`` and ``b`` are the two methods, for thresholds ``b`` is None."""
+    holds; for comparisons ``a`` and ``b`` are the two methods, for thresholds ``b`` is None.
+    ``at(confidence)`` is the same statistic's interval at another level: the equivalence's
+    90 % (``hold_confidence``) and the Bonferroni level of its claim (``contra_confidence``,
+    set by :func:`adjusted`)."""
 
     name: str
     unit: str
@@ -71,16 +89,36 @@ class Part:
     p_improvement: Interval | None = None  # P(a better than b) with its CI, comparisons only
     values_a: tuple = ()
     values_b: tuple = ()
+    at: Callable[[float], Interval] | None = None
+    confidence: float = 0.95       # of ``value``
+    hold_confidence: float = 0.95  # the level at which the part holds (equivalence: 90 %)
+    contra_confidence: float = 0.95  # the level at which it is contradicted (Bonferroni)
+    paired: bool = False
+
+    def _interval(self, confidence: float) -> Interval:
+        if self.at is None or confidence == self.confidence:
+            return self.value
+        return self.at(confidence)
+
+    @property
+    def hold_interval(self) -> Interval:
+        return self._interval(self.hold_confidence)
+
+    @property
+    def contra_interval(self) -> Interval:
+        return self._interval(self.contra_confidence)
 
     @property
     def result(self) -> int:
-        """+1 the CI lies inside the region, -1 wholly outside, 0 open (or no CI)."""
-        lo, hi = self.value.low, self.value.high
+        """+1 the holding CI lies inside the region, -1 the adjusted CI wholly outside, 0 open
+        (or no CI)."""
+        lo, hi = self.hold_interval.low, self.hold_interval.high
         if not (np.isfinite(lo) and np.isfinite(hi)):
             return 0
         if self.lower < lo and hi < self.upper:
             return 1
-        if hi < self.lower or lo > self.upper:
+        c = self.contra_interval
+        if c.high < self.lower or c.low > self.upper:
             return -1
         return 0
 
@@ -88,6 +126,18 @@ class Part:
     def side(self) -> int:
         """+1 when the point estimate lies inside the region, else -1."""
         return 1 if self.lower < self.value.point < self.upper else -1
+
+    @property
+    def mde(self) -> float:
+        """The minimum detectable effect at 80 % power of this part's statistic."""
+        return minimum_detectable_effect(self.value, self.confidence)
+
+
+def adjusted(parts: list[Part]) -> list[Part]:
+    """A claim's parts with their contradiction level Bonferroni-adjusted over the claim's
+    ``len(parts)`` parts: 1 - alpha / m."""
+    m = max(len(parts), 1)
+    return [replace(p, contra_confidence=1 - (1 - p.confidence) / m) for p in parts]
 
 
 def combine(results: list[int]) -> str:
@@ -137,7 +187,7 @@ class Study:
 
     def replicate_of(self, method: str, seeds) -> np.ndarray:
         """The expert replicate each run (``method``, seed) learned from, NaN for a method
-        that learns from no expert: what the two-level bootstrap groups the runs by."""
+        that learns from no expert: the units its intervals are over."""
         t = self.training[self.training.method == method].drop_duplicates("seed")
         experts = pd.to_numeric(t.expert, errors="coerce").astype(float).to_numpy(na_value=np.nan)
         by_seed = dict(zip(t.seed.astype(float), experts, strict=True))
@@ -198,37 +248,62 @@ def _with_expert(table: pd.DataFrame, experts: pd.DataFrame, what: str) -> pd.Da
 # ---------------------------------------------------------------- parts
 
 
+def _episodes(values: pd.DataFrame):
+    """The episodes behind each success rate (a ``episodes`` column), else None."""
+    return values["episodes"].to_numpy(float) if "episodes" in values else None
+
+
 def compare(s: Study, name: str, unit: str, a: str, b: str,
-            values: Callable[[str], pd.DataFrame], larger_is_better: bool = True) -> Part:
+            values: Callable[[str], pd.DataFrame], larger_is_better: bool = True,
+            hold_confidence: float | None = None) -> Part:
     """Method ``a`` better than ``b``: their difference (a - b) > 0, or < 0 if smaller wins;
-    each side's runs resampled at their own levels (experts, then seeds; or seeds)."""
+    paired by seed when both ran the same seeds, else each side at its own units."""
     th = s.thresholds
     va, vb = values(a), values(b)
     ga, gb = s.replicate_of(a, va.seed), s.replicate_of(b, vb.seed)
+    ea, eb = _episodes(va), _episodes(vb)
+    per_run = None if ea is None or eb is None else float(np.mean(np.r_[ea, eb]))
     sign = 1.0 if larger_is_better else -1.0
-    p = p_improvement(sign * va.value, sign * vb.value, th.bootstrap, ga, gb)
+    p = p_improvement(sign * va.value, sign * vb.value, th.bootstrap, ga, gb, va.seed, vb.seed)
     lower, upper = (0.0, np.inf) if larger_is_better else (-np.inf, 0.0)
-    return Part(name, unit, estimate(va.value, th.bootstrap, th.statistic, ga),
-                estimate(vb.value, th.bootstrap, th.statistic, gb),
-                difference(va.value, vb.value, th.bootstrap, th.statistic, ga, gb), lower,
-                upper, a, b, p, tuple(va.value), tuple(vb.value))
+
+    def at(confidence: float) -> Interval:
+        return difference(va.value, vb.value, at_confidence(th.bootstrap, confidence),
+                          th.statistic, ga, gb, va.seed, vb.seed, per_run)
+
+    paired = sorted(va.seed.astype(float)) == sorted(vb.seed.astype(float))
+    conf = th.bootstrap.confidence
+    return Part(name, unit, estimate(va.value, th.bootstrap, th.statistic, ga, ea),
+                estimate(vb.value, th.bootstrap, th.statistic, gb, eb), at(conf), lower,
+                upper, a, b, p, tuple(va.value), tuple(vb.value), at, conf,
+                hold_confidence or conf, conf, paired)
 
 
 def comparable(s: Study, name: str, unit: str, a: str, b: str,
                values: Callable[[str], pd.DataFrame], margin: float) -> Part:
-    """``a`` and ``b`` comparable: their difference within +- ``margin``."""
-    part = compare(s, name, unit, a, b, values)
+    """``a`` and ``b`` comparable: their difference within +- ``margin``, judged by two
+    one-sided tests at alpha each (the 1 - 2 alpha CI inside the margin)."""
+    conf = s.thresholds.bootstrap.confidence
+    part = compare(s, name, unit, a, b, values, hold_confidence=1 - 2 * (1 - conf))
     return replace(part, lower=-margin, upper=margin)
 
 
 def threshold(s: Study, name: str, unit: str, method: str, values: pd.DataFrame,
               lower: float = -np.inf, upper: float = np.inf, statistic: str | None = None) -> Part:
-    """A method's statistic over its runs inside (lower, upper)."""
+    """A method's statistic over its runs inside (lower, upper); success rates (an
+    ``episodes`` column) with their binomial noise."""
     th = s.thresholds
-    est = estimate(values.value, th.bootstrap, statistic or th.statistic,
-                   s.replicate_of(method, values.seed))
-    return Part(name, unit, est, None, Interval(est.point, est.low, est.high), lower, upper,
-                method, "", None, tuple(values.value))
+    groups, episodes = s.replicate_of(method, values.seed), _episodes(values)
+
+    def at(confidence: float) -> Interval:
+        e = estimate(values.value, at_confidence(th.bootstrap, confidence),
+                     statistic or th.statistic, groups, episodes)
+        return Interval(e.point, e.low, e.high, e.se, e.df)
+
+    est = estimate(values.value, th.bootstrap, statistic or th.statistic, groups, episodes)
+    conf = th.bootstrap.confidence
+    return Part(name, unit, est, None, Interval(est.point, est.low, est.high, est.se, est.df),
+                lower, upper, method, "", None, tuple(values.value), (), at, conf, conf, conf)
 
 
 @dataclass(frozen=True)
@@ -269,13 +344,20 @@ def _ci(p: Part) -> str:
     region = (f"> {_g(p.lower)}" if not np.isfinite(p.upper) else
               f"< {_g(p.upper)}" if not np.isfinite(p.lower) else
               f"in ({_g(p.lower)}, {_g(p.upper)})")
-    return (f"{p.name}: {what} {_signed(p.value.point)} [{_signed(p.value.low)}, "
+    text = (f"{p.name}: {what} {_signed(p.value.point)} [{_signed(p.value.low)}, "
             f"{_signed(p.value.high)}] (claim: {region}) {RESULTS[p.result]}")
+    if p.hold_confidence != p.confidence:
+        h = p.hold_interval
+        text += f" ({p.hold_confidence:.0%} CI [{_signed(h.low)}, {_signed(h.high)}])"
+    if p.result < 0 and p.contra_confidence != p.confidence:
+        c = p.contra_interval
+        text += f" (at {100 * p.contra_confidence:.3g} %: [{_signed(c.low)}, {_signed(c.high)}])"
+    return text
 
 
 def judge(claims: list[Claim], study: Study) -> dict[str, list[Part]]:
-    """claim -> its parts on ``study``."""
-    return {c.claim: c.parts(study) for c in claims}
+    """claim -> its parts on ``study``, their contradiction level adjusted per claim."""
+    return {c.claim: adjusted(c.parts(study)) for c in claims}
 
 
 def halves(seeds: list[int]) -> tuple[list[int], list[int]]:
@@ -294,8 +376,12 @@ def _part_rows(subset: str, claim: str, parts: list[Part]) -> list[dict]:
                      "method_a": p.method_a, "method_b": p.method_b, "n_a": p.a.n, "n_b": b.n,
                      "mean_a": p.a.mean, "iqm_a": p.a.iqm, "mean_b": b.mean, "iqm_b": b.iqm,
                      "point": p.value.point, "low": p.value.low, "high": p.value.high,
+                     "se": p.value.se, "df": p.value.df,
                      "lower": p.lower, "upper": p.upper, "p_improvement": p_imp.point,
                      "p_low": p_imp.low, "p_high": p_imp.high, "result": p.result,
+                     "paired": p.paired, "hold_low": p.hold_interval.low,
+                     "hold_high": p.hold_interval.high, "contra_low": p.contra_interval.low,
+                     "contra_high": p.contra_interval.high, "mde_80": p.mde,
                      "values_a": " ".join(f"{v:.6g}" for v in p.values_a),
                      "values_b": " ".join(f"{v:.6g}" for v in p.values_b)})
     return rows
@@ -345,8 +431,7 @@ def claims_tables(claims: list[Claim], study: Study) -> tuple[pd.DataFrame, pd.D
             "p_improvement": "; ".join(
                 f"{p.name}: {_g(p.p_improvement.point)} [{_g(p.p_improvement.low)}, "
                 f"{_g(p.p_improvement.high)}]" for p in parts if p.p_improvement is not None),
-            "detectable": "; ".join(f"{p.name}: +-{_g(p.value.half_width)}"
-                                    for p in open_parts),
+            "mde_80": "; ".join(f"{p.name}: {_g(p.mde)}" for p in open_parts),
             "paper": c.paper, "verdict": verdict, "seeds": " ".join(map(str, seeds)),
             "replication": "; ".join(what for what, _ in replication.values()),
             "verdicts_replication": "; ".join(

@@ -7,7 +7,7 @@ columns that name it in the rows. ``evaluate`` plays every policy (method x seed
 all policies in one batch per world through one stacked network (``rollout_runs``), and returns
 one row per policy and world (or several: one per follower position) with the caller's
 summary of its episodes in that world; ``ci_table`` is the one table of means over seeds with
-their two-level bootstrap CIs (``auvpaper.eval.stats``, grouped by expert replicate as
+their CIs over the study's units (``auvpaper.eval.stats``, grouped by expert replicate as
 ``run_replicates`` says).
 """
 
@@ -114,7 +114,7 @@ def ci_table(config: Config, rows: pd.DataFrame, keys: list[str], metrics: Seque
              describe: Callable[[dict, pd.DataFrame], dict] | None = None,
              sort: bool = False) -> pd.DataFrame:
     """Per ``keys`` (``method`` among them): each metric's mean over the seeds of ``rows`` with
-    its bootstrap CI (config ``claims.bootstrap``; two levels for a method that learns from an
+    its CI (config ``claims.bootstrap``; two levels for a method that learns from an
     expert). ``describe(key, group)`` gives the columns between the keys and the metrics
     (default: the number of seeds)."""
     settings, out = config.claims.bootstrap, []

@@ -37,7 +37,7 @@ def run_expert(config: Config, method: str, seed: int) -> int | None:
 
 def run_replicates(config: Config, method: str, seeds) -> np.ndarray:
     """The expert replicate of each run (``method``, seed) as floats, NaN for a method that
-    learns from no expert: the groups of the two-level bootstrap (``auvpaper.eval.stats``)."""
+    learns from no expert: the units of the intervals (``auvpaper.eval.stats``)."""
     experts = (run_expert(config, method, int(s)) for s in seeds)
     return np.array([np.nan if k is None else k for k in experts], dtype=float)
 

@@ -31,7 +31,7 @@ def _line_band(ax, x, y, low, high, colour, label, marker="o-") -> None:
 def plot_columns(table: pd.DataFrame, path: str | os.PathLike) -> None:
     """(a) the formation's success rate against the column length, (b) the tracking error per
     position in the longest column, (c) the distance kept per position in it: all tasks, the
-    mean over seeds with its 95 % bootstrap CI band, per method."""
+    mean over seeds with its 95 % CI band, per method."""
     apply_style()
     t = table[table.task == ALL_TASKS]
     longest = int(t.followers.max())
@@ -62,7 +62,7 @@ def plot_columns(table: pd.DataFrame, path: str | os.PathLike) -> None:
     fig.legend(handles, labels, loc="lower center", ncol=min(6, len(labels)), frameon=False,
                bbox_to_anchor=(0.5, -0.08))
     fig.suptitle("Zero-shot columns: the one-follower policies, the follower network copied to "
-                 "every position (all tasks; mean over seeds, 95 % bootstrap CI)", y=1.02)
+                 "every position (all tasks; mean over seeds, 95 % CI)", y=1.02)
     fig.tight_layout()
     save_figure(fig, path)
 

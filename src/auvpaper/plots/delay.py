@@ -19,7 +19,7 @@ SLOPE_TITLE = "(c) claim C10: growth of e_t with delay, per seed"
 
 def _slope_panel(ax, episodes: pd.DataFrame, method: str, settings: Bootstrap,
                  statistic: str, replicates=None) -> None:
-    """Per-seed slopes (points), their mean and IQM (lines) and the bootstrap CI of
+    """Per-seed slopes (points), their mean and IQM (lines) and the CI of
     ``statistic`` (band): the numbers claim C10 is judged on (``auvpaper.eval.claims``)."""
     slopes = delay_slopes(episodes).sort_values("seed")
     groups = replicates(method, slopes.seed) if replicates is not None else None
@@ -28,8 +28,8 @@ def _slope_panel(ax, episodes: pd.DataFrame, method: str, settings: Bootstrap,
     x = np.arange(len(slopes))
     if np.isfinite(e.low):
         ax.axhspan(e.low, e.high, color=colour, alpha=0.15, lw=0,
-                   label=f"{100 * settings.confidence:.0f} % bootstrap CI of the "
-                         f"{statistic.upper()}" + (" (experts, then seeds)" if groups is not None
+                   label=f"{100 * settings.confidence:.0f} % CI of the "
+                         f"{statistic.upper()}" + (" (over experts)" if groups is not None
                                                    and np.unique(groups).size > 1 else "")
                          + f": [{e.low:.2g}, {e.high:.2g}] 1/s")
     ax.axhline(e.mean, color="k", lw=1.2, ls="--", label=f"mean {e.mean:.2g} 1/s")
@@ -51,7 +51,7 @@ def plot_delay(example: pd.DataFrame, steps: pd.DataFrame, episodes: pd.DataFram
                path: str | os.PathLike, method: str, settings: Bootstrap,
                statistic: str = "iqm", replicates=None) -> None:
     """(a) one episode and (b) every episode's e_t over time per delay, for ``method``; (c) the
-    per-seed slope of the mean e_t against the delay with its ``statistic`` and bootstrap CI
+    per-seed slope of the mean e_t against the delay with its ``statistic`` and CI
     (``settings`` and ``statistic``: config claims.bootstrap and claims.statistic), as claim C10
     judges it; ``replicates(method, seeds)``: each seed's expert replicate, as there)."""
     apply_style()

@@ -67,7 +67,7 @@ def plot_layouts(tables: Mapping[str, pd.DataFrame], path: str | os.PathLike) ->
     fig.legend(handles, labels, loc="lower center", ncol=3, frameon=False,
                bbox_to_anchor=(0.5, -0.06 - 0.02 * (rows > 1)))
     fig.suptitle("Final policies on generated layouts never seen in training: mean over seeds, "
-                 "95 % bootstrap CI band", y=1.01)
+                 "95 % CI band", y=1.01)
     fig.tight_layout()
     save_figure(fig, path)
 

@@ -2,7 +2,7 @@
 in a trained formation, every follower of the column).
 
 Each seed's curve is smoothed with a trailing mean over ``window`` episodes; the line is the
-mean over seeds and the band its 95 % bootstrap CI (:func:`auvpaper.eval.stats.band`, seeded;
+mean over seeds and the band its 95 % CI (:func:`auvpaper.eval.stats.band`, seeded;
 two-level over expert replicates and their seeds for the methods that learn from an expert).
 ``per_seed`` adds each seed's smoothed curve as a thin line. Red lines mark every expert
 replicate's optimal (solid) and sub-optimal (dotted) return (their ``selection.csv``).
@@ -57,7 +57,7 @@ def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
     """Draw ``methods``' curves, a panel per agent of ``agents`` (``config.agents``);
     ``finals`` are methods shown only by their final return (the mean over seeds of the last
     10 % of training, a dashed line: BC's curve is per epoch). ``replicates(method, seeds)``:
-    each run's expert replicate, which the bands' two-level bootstrap groups by (None: every
+    each run's expert replicate, which the bands' units (None: every
     run independent).
 
     Long because it draws the figure's panels in one place, panel by panel."""
@@ -106,8 +106,8 @@ def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
                bbox_to_anchor=(0.5, -0.1))
     seeds = sorted({s for (m, s) in curves if m in methods})
     what = "thin lines: each seed" if per_seed else (
-        "band: 95 % bootstrap CI, over expert replicates then seeds for MAGAIL, over seeds for "
-        "IPPO" if replicates is not None else "band: 95 % bootstrap CI over seeds")
+        "band: 95 % CI, over expert replicates for MAGAIL, over seeds for "
+        "IPPO" if replicates is not None else "band: 95 % CI over seeds")
     fig.suptitle(title or "Evaluation-reward return during training", y=1.04)
     fig.text(0.5, 0.975, f"mean of {len(seeds)} seeds ({what})", ha="center", fontsize=9)
     fig.tight_layout()

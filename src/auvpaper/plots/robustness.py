@@ -1,7 +1,7 @@
 """Robustness figure: a panel per sweep, success rate against the swept value per method.
 
 From the sweep tables only (``auvpaper.eval.robustness``): the mean over seeds of the success
-rate on all evaluation tasks, a line and a bootstrap CI band per method, the nominal value as a
+rate on all evaluation tasks, a line and a CI band per method, the nominal value as a
 dotted line and the values beyond what training saw shaded as extrapolation.
 """
 
@@ -80,7 +80,7 @@ def plot_robustness(tables: Mapping[str, pd.DataFrame], labels: Mapping[str, str
     names_ += ["nominal world", "extrapolation (beyond what training saw)"]
     fig.legend(handles, names_, loc="lower center", ncol=4, frameon=False,
                bbox_to_anchor=(0.5, -0.04 - 0.02 * (rows > 1)))
-    fig.suptitle("Final policies in perturbed worlds: mean over seeds, 95 % bootstrap CI band",
+    fig.suptitle("Final policies in perturbed worlds: mean over seeds, 95 % CI band",
                  y=1.01)
     fig.tight_layout()
     save_figure(fig, path)

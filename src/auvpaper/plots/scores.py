@@ -1,5 +1,5 @@
 """Final scores per method (rliable style): the IQM over seeds of the normalised final return
-and of the normalised AUC with 95 % bootstrap CIs, and the probability that the imitation
+and of the normalised AUC with 95 % CIs, and the probability that the imitation
 methods improve on the baseline, with its CI (Agarwal et al. 2021, Figs 1 and 8)."""
 
 from __future__ import annotations
@@ -63,5 +63,5 @@ def plot_scores(training: pd.DataFrame, roles: Roles, methods: list[str],
     ax.set_xlabel("probability")
     seeds = training.seed.nunique()
     fig.suptitle(f"Final normalised scores over {seeds} seeds: {statistic.upper()} with 95 % "
-                 "bootstrap CIs; probability of improvement", y=0.98)
+                 "CIs; probability of improvement", y=0.98)
     save_figure(fig, path)

@@ -1,5 +1,5 @@
 """The tables as files: Table 3 (success rates of the final policies on the three tasks, with a
-95 % bootstrap CI over seeds per cell (:mod:`auvpaper.eval.table3`), beside the paper's) and
+95 % CI over seeds per cell (:mod:`auvpaper.eval.table3`), beside the paper's) and
 the claims table in markdown (:mod:`auvpaper.eval.verdicts`)."""
 
 from __future__ import annotations
@@ -67,9 +67,10 @@ def write_table3(table: pd.DataFrame, csv_path: str | os.PathLike,
                       dict(zip(table.algorithm, table.method, strict=False)).items())
     lines.append("")
     lines.append(f"Final policies of seeds {table.seeds.iloc[0]}, actions {greedy}; {names}. "
-                 "Rate: mean over seeds; CI: 95 % percentile bootstrap, over the expert replicates "
-                 "and then their seeds for a method that learns from an expert, over seeds for "
-                 "IPPO (docs/evaluation.md). Paper: Fang et al. (2022), Table 3.")
+                 "Rate: mean over seeds; CI: 95 %, over the study's units (the expert "
+                 "replicates for a method that learns from an expert, the seeds for IPPO) with "
+                 "the episodes' "
+                 "binomial noise (docs/evaluation.md). Paper: Fang et al. (2022), Table 3.")
     write_text(md_path, "\n".join(lines) + "\n")
 
 
@@ -85,7 +86,7 @@ def write_table3_studies(tables: dict[str, pd.DataFrame], md_path: str | os.Path
             m = list(t[(t.task == r.task) & (t.algorithm == r.algorithm)].itertuples())
             cells.append(f"{100 * m[0].success_rate:.1f} % ({_ci(m[0])})" if m else "")
         lines.append(f"| {r.task} | {r.algorithm} | " + " | ".join(cells) + f" | {_paper(r)} |")
-    lines += ["", "Success rate, mean over seeds (95 % percentile bootstrap CI: two-level for "
+    lines += ["", "Success rate, mean over seeds (95 % CI over the expert replicates for "
               "MAGAIL, over seeds for IPPO) of each study's final policies; the studies' seeds "
               "differ (see their table3.csv)."]
     write_text(md_path, "\n".join(lines) + "\n")
@@ -105,12 +106,13 @@ def write_matrix(matrix: pd.DataFrame, reasons: dict[str, str], csv_path: str | 
         cells = [f"**{r[f'{s}_verdict']}** {r[f'{s}_estimate']}".strip() for s in studies]
         lines.append(f"| {r.claim} | " + " | ".join(cells)
                      + f" | {'yes' if r.robust else 'no'} |")
-    lines += ["", "What each study could resolve: the detectable difference of each open part (its "
-              "95 % CI half-width; empty where every part was decided).", "",
+    lines += ["", "What each study could resolve: the minimum detectable effect at 80 % power of "
+              "each open part (about 2.8 standard errors; empty where every part was decided).",
+              "",
               "| claim | " + " | ".join(studies) + " |", "|---|" + "---|" * len(studies)]
     for _, r in matrix.iterrows():
         lines.append(f"| {r.claim} | "
-                     + " | ".join(str(r[f"{s}_detectable"]).replace("|", "\\|") for s in studies)
+                     + " | ".join(str(r[f"{s}_mde_80"]).replace("|", "\\|") for s in studies)
                      + " |")
     lines += ["", "Studies:", ""] + [f"- `{s}`: {why}" for s, why in reasons.items()]
     write_text(md_path, "\n".join(lines) + "\n")
@@ -133,21 +135,26 @@ def claims_markdown(table: pd.DataFrame, thresholds: Thresholds,
     subsets = table.replication.iloc[0] if len(table) else ""
     lines += ["", f"Replication check: seeds {seeds}; each claim judged again on: {subsets}.",
               "", "| claim | verdict | replication subsets | stable | per expert replicate "
-              "(first part's estimate, verdict) | replicates agree | detectable difference "
-              "(open parts: CI half-width) |", "|---|---|---|---|---|---|---|"]
+              "(first part's estimate, verdict) | replicates agree | minimum detectable effect "
+              "at 80 % power (open parts) |", "|---|---|---|---|---|---|---|"]
     for r in table.itertuples():
         lines.append(f"| {r.claim} | {r.verdict} | {cell(r.verdicts_replication)} | "
                      f"{'yes' if r.stable else '**no**'} | "
                      f"{cell(r.replicates)} | {'yes' if r.replicates_agree else '**no**'} | "
-                     f"{cell(r.detectable)} |")
+                     f"{cell(r.mde_80)} |")
     b = thresholds.bootstrap
-    lines += ["", f"Verdict rule: each part of a claim has a {100 * b.confidence:.0f} % "
-              f"percentile bootstrap CI ({b.resamples} resamples, seed {b.seed}) of the "
-              f"{thresholds.statistic} (Table 3 cells: the mean), resampling the expert "
-              "replicates and then the seeds within each for MAGAIL and BC, the seeds for IPPO "
-              "(docs/evaluation.md); a claim is supported when "
-              "every part's CI lies on the claim's side, not supported when some part's CI lies "
-              "wholly on the other side, inconclusive otherwise. Stable: no replication subset "
+    alpha = 1 - b.confidence
+    lines += ["", f"Verdict rule: each part of a claim has a {100 * b.confidence:.0f} % CI of "
+              f"the {thresholds.statistic} (Table 3 cells: the mean): a t-interval on the "
+              "study's independent units (the expert replicates for MAGAIL and BC, the seeds for "
+              "IPPO; the IQM: Tukey-McLaughlin's), success rates a Wilson interval at the "
+              "design's effective number of episodes, a comparison of methods that ran the same "
+              "seeds paired by seed (docs/evaluation.md, \"Intervals\"). A part holds when "
+              f"that CI lies on the claim's side ('comparable': its {100 * (1 - 2 * alpha):.0f} "
+              "% CI inside the margin, two one-sided tests), is contradicted when its CI at "
+              f"1 - {alpha:g} / m (Bonferroni over the claim's m parts) lies wholly on the "
+              "other side; a claim is supported when every part holds, not supported when some "
+              "part is contradicted, inconclusive otherwise. Stable: no replication subset "
               "(the study without one expert replicate; with one replicate, a half of the "
               "seeds) has a CI or a point estimate on the other side from the whole's estimate. "
               f"Thresholds (config claims): success rate > {thresholds.success_rate}, mean "
@@ -191,7 +198,7 @@ def formations_markdown(table: pd.DataFrame, reasons: dict[str, str],
         lines.append(f"| {r.formation} | {method_label(r.method)} | {what} | "
                      f"{cell(r, 'zero_shot', success)} | {cell(r, 'trained', success)} | "
                      f"{cell(r, '', success)} | {r.verdict} |")
-    lines += ["", "All evaluation tasks; mean over seeds (95 % percentile bootstrap CI). "
+    lines += ["", "All evaluation tasks; mean over seeds (95 % CI over the study's units). "
               "Zero-shot: the one-follower policies of the nominal study with the follower "
               "network copied to every position; trained: the formation's own chain.", "",
               "Formations:", ""] + [f"- `{n}`: {why}" for n, why in reasons.items()]
@@ -268,8 +275,8 @@ def write_methods_table(table: pd.DataFrame, new: list[str], agents: tuple[str, 
         cells = ([cell(r, f"normalised_{a}", 1.0, 2) for a in agents]
                  + [cell(r, f"success_{t}", 100.0, 1) for t in tasks] + [str(r["seeds"])])
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
-    lines += ["", "Means over seeds with 95 % percentile-bootstrap intervals (over the expert "
-              "replicates and then their seeds for a method that learns from an expert, over "
+    lines += ["", "Means over seeds with 95 % t-intervals (over the expert "
+              "replicates for a method that learns from an expert, over "
               "seeds otherwise); normalised return: the final return over the expert's, per "
               "agent (the scores figure); success: final policies on each evaluation task, as "
               "in Table 3."]
