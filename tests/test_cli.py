@@ -129,3 +129,25 @@ def test_bench_products_names_the_bf16_features_it_found(capsys, monkeypatch):
     for r in data["products"]:
         assert r["fp32_gflop_per_s"] > 0 and r["bf16_gflop_per_s"] > 0
         assert r["bf16_over_fp32"] == pytest.approx(r["bf16_gflop_per_s"] / r["fp32_gflop_per_s"])
+
+
+def test_coverage_defaults_to_the_config_design(capsys):
+    assert main(["coverage", "--studies", "50", "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert (r["experts"], r["runs"], r["studies"], r["episodes"]) == (10, 10, 50, 100)
+    assert 0 <= r["coverage"] <= 1 and r["width"] > 0 and r["mc_error"] > 0
+    assert main(["coverage", "--experts", "3", "--seeds-per-expert", "3", "--paired",
+                 "--kind", "success", "--rate", "0.9", "--studies", "30"]) == 0
+    text = capsys.readouterr().out
+    assert "3 experts x 3 seeds" in text and "unpaired difference: coverage" in text
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--experts", "0"], "--experts = 0 is out of range"),
+    (["--kind", "success", "--rate", "1.2"], "--rate = 1.2 is out of range"),
+    (["--studies", "-3"], "--studies = -3 is out of range"),
+    (["--experts", "1", "--seeds-per-expert", "1"], "at least 2 runs"),
+])
+def test_coverage_names_a_bad_option(argv, message, capsys):
+    assert main(["coverage", *argv]) == 2
+    assert message in capsys.readouterr().err

@@ -206,6 +206,37 @@ def _cmd_demos_inspect(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_coverage(args: argparse.Namespace) -> int:
+    from auvpaper.eval.coverage import config_design, format_result, simulate
+
+    options = {k: getattr(args, k) for k in ("experts", "seeds_per_expert", "between", "within",
+                                             "kind", "statistic", "rate", "episodes", "studies",
+                                             "seed")}
+    design = config_design(load_config(args.config), paired=args.paired, **options)
+    result = simulate(design)
+    print(json.dumps(result) if args.json else format_result(result))
+    return 0
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from auvpaper.eval.reference import (
+        PACKAGED,
+        compare,
+        format_comparison,
+        load_reference,
+        run_reference,
+    )
+
+    run = run_reference(args.run)
+    reference = load_reference(args.reference or PACKAGED)
+    table = compare(run, reference, load_config(args.config).claims.bootstrap)
+    if args.json:
+        print(table.to_json(orient="records"))
+    else:
+        print(format_comparison(table, run, reference), end="")
+    return 0
+
+
 def _config_and_json(parser: argparse.ArgumentParser, json_help: str = "print one JSON object"):
     """The options every config-reading command has: ``--config`` and ``--json``."""
     parser.add_argument("--config", help="YAML file merged over the default config.yaml")
@@ -282,6 +313,42 @@ def build_parser() -> argparse.ArgumentParser:
     prd.add_argument("--timings", type=int, default=5, help="timings per product (median)")
     prd.add_argument("--json", action="store_true", help="print one JSON object")
     prd.set_defaults(func=_cmd_bench_products)
+
+    cov = sub.add_parser(
+        "coverage", help="coverage and width of the study's intervals on simulated studies",
+        description="Simulated studies at a design (default: the config's experts.seeds and "
+        "runs.seeds): K experts with n seeds each, run value = expert effect N(0, between) + "
+        "seed effect N(0, within) (success: the same on the logit scale around --rate, "
+        "--episodes binomial episodes per run). Prints how often the study's own interval "
+        "(auvpaper.eval.stats) covers the true value, and its mean width.")
+    cov.add_argument("--experts", type=int, help="expert replicates K (default: the config's)")
+    cov.add_argument("--seeds-per-expert", type=int, help="imitation seeds per expert n")
+    cov.add_argument("--between", type=float, default=1.0, help="sd of the expert effect")
+    cov.add_argument("--within", type=float, default=1.0, help="sd of the seed effect")
+    cov.add_argument("--kind", choices=["mean", "success"], default="mean",
+                     help="a continuous score, or success rates over episodes")
+    cov.add_argument("--statistic", choices=["mean", "iqm"], default="mean")
+    cov.add_argument("--rate", type=float, default=0.97, help="success rate (--kind success)")
+    cov.add_argument("--episodes", type=int, help="episodes per run (default: "
+                     "evaluation.episodes)")
+    cov.add_argument("--paired", action="store_true", help="the difference of two methods "
+                     "that share each run's expert and seed (paired and unpaired intervals)")
+    cov.add_argument("--studies", type=int, default=800, help="simulated studies")
+    cov.add_argument("--seed", type=int, default=0, help="the simulation's random seed")
+    _config_and_json(cov)
+    cov.set_defaults(func=_cmd_coverage)
+
+    cmp = sub.add_parser(
+        "compare", help="a run's Table 3 and claims against a reference run's",
+        description="Cell by cell and claim by claim: does RUN (a folder whose results/ the "
+        "default pipeline wrote) agree with REFERENCE (a results/reference.json; default: the "
+        "published run shipped with auvpaper) within the intervals? Tells a draw (another CPU "
+        "kind, other seeds) from a broken install.")
+    cmp.add_argument("run", help="the run's folder (holding results/)")
+    cmp.add_argument("reference", nargs="?", help="a reference.json (default: the published)")
+    cmp.add_argument("--config", help="YAML file merged over config.yaml (claims.bootstrap)")
+    cmp.add_argument("--json", action="store_true", help="print the rows as JSON")
+    cmp.set_defaults(func=_cmd_compare)
 
     demos = sub.add_parser("demos", help="demonstration files")
     demos_sub = demos.add_subparsers(dest="action", required=True)

@@ -193,6 +193,7 @@ FINAL_OUTPUTS = [
     "results/table3.csv",
     "figures/fig14.png",
     "results/claims.csv",
+    "results/reference.json",
     "figures/fig09.png",
     "figures/fig12.png",
     "results/robustness/summary.csv",

@@ -110,6 +110,29 @@ rule claims:
         "../scripts/claims.py"
 
 
+rule reference:
+    """The run's per-run values of Table 3 and the claims, with its CPU, commit and date
+    (results/reference.json): what `auvpaper compare` checks another run against."""
+    input:
+        table3="results/table3.csv",
+        evaluation="results/eval/summary.csv",
+        claims="results/claims.csv",
+        parts="results/claims_parts.csv",
+    output:
+        json="results/reference.json",
+    params:
+        code=script_code("reference.py"),
+        reads=job_reads("reference"),
+    log:
+        "logs/reference.log",
+    localrule: True
+    threads: 1
+    resources:
+        **SMALL_JOB,
+    script:
+        "../scripts/reference.py"
+
+
 _IMITATION, _BASELINE = STUDY_CONFIG.roles.imitation_optimal, STUDY_CONFIG.roles.baseline
 _FIRST_EXPERT = expert_of(SEEDS[0], EXPERT_SEEDS)
 

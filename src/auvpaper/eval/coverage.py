@@ -28,6 +28,7 @@ class Design:
 
     experts: int = 10
     seeds_per_expert: int = 1
+    runs: int = 0  # imitation runs, run s from expert s mod K (0: experts x seeds_per_expert)
     between: float = 1.0
     within: float = 1.0
     kind: str = "mean"
@@ -42,6 +43,7 @@ class Design:
     def check(self) -> None:
         """Refuse a design that cannot be simulated, naming the option and its value."""
         rules = [("experts", self.experts >= 1), ("seeds_per_expert", self.seeds_per_expert >= 1),
+                 ("runs", self.runs >= 0),
                  ("between", self.between >= 0), ("within", self.within >= 0),
                  ("kind", self.kind in KINDS), ("statistic", self.statistic in ("mean", "iqm")),
                  ("rate", 0 < self.rate < 1), ("episodes", self.episodes >= 1),
@@ -50,16 +52,40 @@ class Design:
             if not ok:
                 raise ValueError(f"coverage: --{name.replace('_', '-')} = "
                                  f"{getattr(self, name)!r} is out of range")
-        if self.experts * self.seeds_per_expert < 2:
+        if self.size < 2:
             raise ValueError("coverage: --experts x --seeds-per-expert must be at least 2 runs "
                              "(one run has no interval)")
 
+    @property
+    def size(self) -> int:
+        """Imitation runs per simulated study."""
+        return self.runs or self.experts * self.seeds_per_expert
+
+    @property
+    def groups(self) -> np.ndarray:
+        """The expert of each run, as the study assigns them (``pipeline.study.expert_of``)."""
+        if self.runs:
+            return np.arange(1, self.runs + 1) % self.experts
+        return np.repeat(np.arange(self.experts), self.seeds_per_expert)
+
+
+def config_design(config, **options) -> Design:
+    """The design of ``config``: its imitation runs (runs.seeds) over K = len(experts.seeds)
+    experts as the study assigns them, the evaluation's episodes and the claims' confidence;
+    ``options`` override (None: keep). ``seeds_per_expert`` makes a balanced K x n design."""
+    given = {key: v for key, v in options.items() if v is not None}
+    base = {"experts": len(config.experts.seeds), "runs": len(config.runs.seeds),
+            "episodes": config.evaluation.episodes,
+            "confidence": config.claims.bootstrap.confidence}
+    if "seeds_per_expert" in given:
+        base["runs"] = 0
+    return Design(**(base | given))
+
 
 def _values(d: Design, rng: np.random.Generator, size: int) -> np.ndarray:
-    """(size, runs) run values: expert effects repeated over their seeds plus seed effects."""
-    k, n = d.experts, d.seeds_per_expert
-    b = np.repeat(rng.normal(0.0, d.between, (size, k)), n, axis=1)
-    return b + rng.normal(0.0, d.within, (size, k * n))
+    """(size, runs) run values: each run's expert effect plus its seed effect."""
+    b = rng.normal(0.0, d.between, (size, d.experts))[:, d.groups]
+    return b + rng.normal(0.0, d.within, (size, d.size))
 
 
 def _rates(d: Design, rng: np.random.Generator, effects: np.ndarray) -> np.ndarray:
@@ -83,7 +109,7 @@ def simulate(d: Design) -> dict:
     d.check()
     rng = np.random.default_rng(d.seed)
     settings = Bootstrap(resamples=200, seed=0, confidence=d.confidence)
-    groups = np.repeat(np.arange(d.experts), d.seeds_per_expert)
+    groups = d.groups
     seeds = np.arange(groups.size)
     target = truth(d)
     episodes = d.episodes if d.kind == "success" else None
@@ -121,7 +147,9 @@ def format_result(r: dict) -> str:
     what = f"{r['kind']}, {r['statistic']}" + (f" (rate {r['rate']:g}, {r['episodes']} "
                                                "episodes per run)" if r["kind"] == "success"
                                                else "")
-    lines = [f"design: {r['experts']} experts x {r['seeds_per_expert']} seeds, between sd "
+    runs = (f"{r['runs']} runs over {r['experts']} experts" if r["runs"] else
+            f"{r['experts']} experts x {r['seeds_per_expert']} seeds")
+    lines = [f"design: {runs}, between sd "
              f"{r['between']:g}, within sd {r['within']:g}; {what}; {r['studies']} studies",
              f"{'paired difference' if r['paired'] else 'interval'}: coverage "
              f"{r['coverage']:.3f} (+- {r['mc_error']:.3f}) of {r['confidence']:.0%}, "

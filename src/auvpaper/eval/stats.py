@@ -29,6 +29,7 @@ A statistic of fewer than two values or units has no interval (NaN bounds).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 import pandas as pd
@@ -76,8 +77,12 @@ NAN_INTERVAL = Interval(np.nan, np.nan, np.nan)
 
 
 def iqm(values, axis: int = -1):
-    """Interquartile mean: the mean of the middle 50 % (25 % trimmed from each end)."""
-    return _scipy_stats().trim_mean(values, proportiontocut=0.25, axis=axis)
+    """Interquartile mean: the mean of the middle 50 % (``int(n / 4)`` trimmed from each end,
+    as ``scipy.stats.trim_mean(values, 0.25)``, without its ~1 ms of argument handling)."""
+    a = np.sort(np.asarray(values, dtype=float), axis=axis)
+    n = a.shape[axis]
+    cut = int(0.25 * n)
+    return np.take(a, np.arange(cut, n - cut), axis=axis).mean(axis=axis)
 
 
 def _mean(values, axis: int = -1):
@@ -162,7 +167,10 @@ def _df(statistic: str, units: int, n: int) -> float:
     return float(units - 1 if statistic == "mean" else min(units - 1, kept(n) - 1))
 
 
+@lru_cache(maxsize=4096)
 def _t(confidence: float, df: float) -> float:
+    """Student's t quantile of a two-sided ``confidence`` interval (cached: scipy's ppf costs
+    ~0.1 ms and a claims table asks for the same few thousands of times)."""
     return float(_scipy_stats().t.ppf(0.5 + confidence / 2, df))
 
 

@@ -39,6 +39,7 @@ from __future__ import annotations
 import copy
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 import pandas as pd
@@ -100,15 +101,15 @@ class Part:
             return self.value
         return self.at(confidence)
 
-    @property
+    @cached_property
     def hold_interval(self) -> Interval:
         return self._interval(self.hold_confidence)
 
-    @property
+    @cached_property
     def contra_interval(self) -> Interval:
         return self._interval(self.contra_confidence)
 
-    @property
+    @cached_property
     def result(self) -> int:
         """+1 the holding CI lies inside the region, -1 the adjusted CI wholly outside, 0 open
         (or no CI)."""

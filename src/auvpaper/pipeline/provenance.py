@@ -261,3 +261,23 @@ def cpu_name() -> str:
     except OSError:
         pass
     return platform.processor() or platform.machine() or "unknown CPU"
+
+
+def cpu_kind() -> str:
+    """The CPU's name with its family, model and widest vector extension (``/proc/cpuinfo``),
+    which tell the generation where the name alone ("AMD EPYC") does not."""
+    fields: dict[str, str] = {}
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            fields.setdefault(key.strip(), value.strip())
+            if not line.strip():
+                break
+    except OSError:
+        return cpu_name()
+    flags = set(fields.get("flags", "").split())
+    vector = next((f for f in ("avx512f", "avx2", "avx") if f in flags), "")
+    extra = [f"family {fields['cpu family']} model {fields['model']}"
+             if "cpu family" in fields and "model" in fields else "", vector]
+    extra = [e for e in extra if e]
+    return cpu_name() + (f" ({', '.join(extra)})" if extra else "")

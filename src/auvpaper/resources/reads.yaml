@@ -55,6 +55,7 @@ entries:
   fig14: [delay_sweep.method, claims.statistic, claims.bootstrap, experts.seeds,
           "methods[delay_sweep.method].kind"]
   claims: ["@tables", experts.seeds, delay_sweep.method]
+  reference: [experts.seeds, runs.seeds]
   fig_episodes: ["@environment", roles, methods, evaluation.tasks]
   benchmarks_table: []
   # robustness, columns, layouts, mechanism
