@@ -151,20 +151,36 @@ def claims_block(run: Path) -> str:
     differ = c[~c.replicates_agree.astype(bool)]
     return ("Claims (`results/claims.md`, copy [docs/claims.md](docs/claims.md)): "
             + "; ".join(parts) + f". Stable when each expert replicate is left out in turn "
-            f"(two-level intervals, docs/evaluation.md): {len(stable)} of "
+            f"(intervals over the units, docs/evaluation.md): {len(stable)} of "
             f"{len(c)} ({', '.join(stable.claim) or 'none'}); verdicts that differ between "
             f"expert replicates: {', '.join(differ.claim) or 'none'}.")
 
 
 def claims_words_block(run: Path) -> str:
-    """Each claim in a line: what the paper says, our verdict, and whether it is stable when
-    each expert replicate is left out (results/claims.csv)."""
+    """Each claim in a line: what the paper says, our verdict; with a second draw whether it is
+    decided in both (the same decided verdict) or not decided at this size, and for an open
+    claim its parts' minimum detectable effects (results/claims.csv, results/draws/table.csv)."""
     c = pd.read_csv(run / "results/claims.csv")
+    draws = (pd.read_csv(run / "results/draws/table.csv").query("kind == 'claim'")
+             .set_index("item") if ran(run, "draws") else None)
     lines = []
     for r in c.itertuples():
-        stable = "stable" if bool(r.stable) else "not stable"
-        lines.append(f"- **{r.claim}** {r.statement} **{r.verdict}** ({stable} with each "
-                     "expert replicate left out)")
+        text = f"- **{r.claim}** {r.statement} **{r.verdict}**"
+        notes = []
+        if draws is not None and r.claim in draws.index:
+            d = draws.loc[r.claim]
+            others = [d[col] for col in draws.columns
+                      if col.endswith("_verdict") and not col.startswith("nominal")]
+            if bool(d.same_verdict) and r.verdict != "inconclusive":
+                notes.append("decided in both draws")
+            elif bool(d.same_verdict):
+                notes.append("inconclusive in both draws")
+            else:
+                notes.append(f"not decided at this size: {', '.join(others)} in the second "
+                             "draw")
+        if r.verdict == "inconclusive" and isinstance(r.mde_80, str) and r.mde_80:
+            notes.append(f"minimum detectable effect at 80 % power: {r.mde_80}")
+        lines.append(text + (f" ({'; '.join(notes)})" if notes else ""))
     return "\n".join(lines)
 
 
@@ -542,6 +558,31 @@ def copy_outputs(run: Path, docs: Path) -> None:
             shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
 
 
+def design_costs_block(run: Path) -> str:
+    """The design calculation's inputs: CPU seconds of one expert and of one imitation seed
+    (the run's benchmark files), and the optimum n* at three between / within ratios."""
+    from auvpaper.bench import collect
+    from auvpaper.config import load_config
+    from auvpaper.eval.design import optimal_seeds_per_expert, stage_costs
+    from auvpaper.pipeline.provenance import cpu_kind
+
+    config = load_config()
+    imitation = [m for m, spec in config.methods.items() if spec.kind in ("magail", "bc")]
+    k = len(config.experts.seeds)
+    c = stage_costs(collect(run / "benchmarks"), k, imitation)
+    per = ", ".join(f"{m} {v:.0f}" for m, v in c["per_method"].items())
+    stages = ", ".join(f"{r} {v:.0f}" for r, v in c["by_rule"].items())
+    ratios = "; ".join(f"σ_between / σ_within = {r:g}: n* = "
+                       f"{optimal_seeds_per_expert(c['c_expert'], c['c_seed'], r):.2f}"
+                       for r in (2.0, 1.0, 0.5))
+    return (f"Measured in the default run ({_ran_at(run / 'results/eval')}, {cpu_kind()}; CPU "
+            "seconds per job from `benchmarks/`, which the machine's other load does not "
+            f"inflate): the {k} experts took {c['experts_cpu']:.0f} s ({stages}), "
+            f"c_expert = {c['c_expert']:.0f} s per replicate; one seed of every imitation "
+            f"method, training and evaluation ({per}): c_seed = {c['c_seed']:.0f} s. "
+            f"So {ratios}.")
+
+
 def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
                bf16: Path | None = None) -> dict[str, str | None]:
     """Every generated block's text from the run; None where its target did not run (the
@@ -556,7 +597,7 @@ def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
               "numerics": None if before is None else numerics_block(before, run),
               "matmul": None if bf16 is None else numerics_block(run, bf16, ("fp32", "bf16")),
               "six_dof_checks": six_dof_checks_block(run),
-              "formations": formations_block(run)}
+              "formations": formations_block(run), "design_costs": design_costs_block(run)}
     variants = ran(run, "variants")
     blocks["variants"] = variants_block(run, variants_wall) if variants else None
     blocks["six_dof"] = six_dof_block(run) if variants else None
