@@ -204,7 +204,7 @@ def robustness_block(run: Path) -> str:
     d = pd.read_csv(run / "results/robustness/degradation.csv")
     lines += ["", "Which method degrades less (`results/robustness/degradation.csv`: a seed's "
               "nominal success minus its mean over the other values; the difference of the "
-              "two methods' `claims.statistic` with its 95 % bootstrap CI):", "",
+              "two methods' `claims.statistic` with its 95 % CI, paired by seed):", "",
               "| sweep | methods | degradation a / b | b - a [95 % CI] | verdict |",
               "|---|---|---|---|---|"]
     for r in d.itertuples():
@@ -222,7 +222,7 @@ def columns_block(run: Path) -> str:
     s = pd.read_csv(run / "results/columns/slopes.csv")
     lengths = sorted(t.followers.unique())
     longest = max(lengths)
-    lines = ["All tasks, mean over seeds [95 % bootstrap CI] (`results/columns/table.csv`, "
+    lines = ["All tasks, mean over seeds [95 % CI] (`results/columns/table.csv`, "
              "`slopes.csv`): the formation's success rate with n followers; in the column of "
              f"{longest}, each position's mean tracking error e_t and the slope of e_t per "
              "position (grows: yes when its CI lies above 0, no when below, else open).", "",

@@ -236,6 +236,11 @@ def test_the_more_seeds_are_trained_apart_and_drawn_from(mechanism_run, ci):
     for method in (ci.roles.baseline, ci.roles.imitation_optimal):
         assert sorted(seeds[seeds.method == method].seed) == [1, 2, 3], method
     table = pd.read_csv(more / "paper_sized.csv")
-    assert list(table.seeds_per_method) == [1, 3] and (table.studies == 200).all()
-    assert "the expert's own dense-closure success" in (more / "paper_sized.md").read_text()
+    sampled = table[table.actions == "sampled"]
+    assert list(sampled.seeds_per_method) == [1, 3] and (table.studies == 200).all()
+    text = (more / "paper_sized.md").read_text()
+    assert "the expert's own dense-closure success" in text
+    if "greedy" in ci.mechanism.levels:  # the same draw under greedy actions, the study's seeds
+        assert list(table[table.actions == "greedy"].seeds_per_method) == [1, 3]
+        assert "Under greedy (arg-max) actions" in text
     assert (mechanism_run / "figures/mechanism_seeds.png").stat().st_size > 10_000

@@ -61,6 +61,7 @@ rule mechanism_more_seeds:
 rule mechanism_paper_sized:
     input:
         rows=["results/mechanism/levels/nominal.csv", "results/mechanism/more_seeds/rows.csv"],
+        greedy=["results/mechanism/levels/greedy.csv"] if "greedy" in MECHANISM_LEVELS else [],
         evaluation="results/eval/summary.csv",
     output:
         seeds="results/mechanism/more_seeds/seeds.csv",

@@ -1,7 +1,8 @@
 """Rule mechanism_paper_sized: hypothesis 1, the draw at the paper's size. Every seed of IPPO
 and MAGAIL-optimal in the dense closure (input.rows: the nominal level's rows and the more
 seeds'), the experts' own success (input.evaluation), and the paper-sized studies drawn from
-them (``auvpaper.eval.paper_sized``), with the per-seed figure."""
+them (``auvpaper.eval.paper_sized``), with the per-seed figure; with the ``greedy`` level
+(input.greedy) the same draw under greedy actions."""
 
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
@@ -16,6 +17,8 @@ from auvpaper.plots.mechanism import plot_seeds
 with job_config(snakemake) as config:
     i, o = snakemake.input, snakemake.output
     rows = pd.concat([pd.read_csv(f) for f in i.rows], ignore_index=True)
-    seeds, _ = write_tables(config, rows, pd.read_csv(i.evaluation), o.seeds, o.table, o.md)
+    greedy = pd.read_csv(i.greedy[0]) if i.greedy else None
+    seeds, _ = write_tables(config, rows, pd.read_csv(i.evaluation), o.seeds, o.table, o.md,
+                            greedy)
     plot_seeds(config, seeds, o.png)
     print(Path(o.md).read_text())

@@ -114,12 +114,37 @@ def markdown(config: Config, table: pd.DataFrame, seeds: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+def greedy_markdown(table: pd.DataFrame, seeds: pd.DataFrame, config: Config) -> str:
+    """The paper-sized draw under greedy actions: the paper's headline as a probability."""
+    pct = lambda v: f"{100 * v:.1f} %"  # noqa: E731
+    a, b = config.roles.imitation_optimal, config.roles.baseline
+    lines = ["", "Under greedy (arg-max) actions (the mechanism's `greedy` level, the study's own "
+             f"seeds: {int((seeds.method == a).sum())} MAGAIL-optimal, "
+             f"{int((seeds.method == b).sum())} IPPO), the share of paper-sized studies that "
+             "print the paper's cells:", "",
+             "| seeds per method | studies | prints MAGAIL ≥ 96 % and IPPO ≤ 43 % | MAGAIL ≥ 96 % "
+             "| IPPO ≤ 43 % |", "|---:|---:|---:|---:|---:|"]
+    for r in table.itertuples():
+        lines.append(f"| {r.seeds_per_method} | {r.studies} | {pct(r.paper_cells)} | "
+                     f"{pct(r.magail_at_least_paper)} | {pct(r.ippo_at_most_paper)} |")
+    return "\n".join(lines) + "\n"
+
+
 def write_tables(config: Config, rows: pd.DataFrame, evaluation: pd.DataFrame, seeds_csv,
-                 table_csv, table_md) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """``per_seed`` and ``paper_sized`` (drawn with ``mechanism.seed``), as CSV and Markdown."""
+                 table_csv, table_md, greedy: pd.DataFrame | None = None
+                 ) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """``per_seed`` and ``paper_sized`` (drawn with ``mechanism.seed``), as CSV and Markdown;
+    with ``greedy`` (the greedy level's rows) the same draw under greedy actions too (column
+    ``actions`` of the table)."""
     seeds = per_seed(config, rows, evaluation)
-    table = paper_sized(config, seeds, config.mechanism.seed)
+    table = paper_sized(config, seeds, config.mechanism.seed).assign(actions="sampled")
+    text = markdown(config, table, seeds)
+    if greedy is not None:
+        greedy_seeds = per_seed(config, greedy, evaluation)
+        g = paper_sized(config, greedy_seeds, config.mechanism.seed).assign(actions="greedy")
+        text += greedy_markdown(g, greedy_seeds, config)
+        table = pd.concat([table, g], ignore_index=True)
     write_csv(seeds, seeds_csv)
     write_csv(table, table_csv)
-    write_text(table_md, markdown(config, table, seeds))
+    write_text(table_md, text)
     return seeds, table
