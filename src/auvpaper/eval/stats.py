@@ -211,7 +211,9 @@ def _success_interval(point: float, variance: float, trials: float, df: float,
     if variance > 0 and 0 < point < 1:
         n_eff = min(trials, point * (1 - point) / variance * (z / _t(confidence, df)) ** 2)
     low, high = wilson(point, n_eff, z)
-    return low, high, float(np.sqrt(max(variance, 0.0)))
+    # the standard error the interval stands for (its half-width over the t quantile), so a
+    # minimum detectable effect of a success rate keeps the episodes' noise too
+    return low, high, (high - low) / (2 * _t(confidence, df))
 
 
 def _binomial_floor(point: float, trials: float) -> float:
