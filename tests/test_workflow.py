@@ -48,13 +48,13 @@ def test_dry_run(configfile):
                  "fig_episodes", "robustness_world", "robustness_tables", "fig_robustness",
                  "benchmarks_table"):
         assert f"rule {rule}" in proc.stdout, rule
-    # one training job per method (all seeds in one job); experts {0, 1} and {2} by default
+    # one training job per method (all seeds in one job); experts {0..4} and {5..9} by default
     # (the CI config adds the example plug-in method, docs/methods.md)
     assert proc.stdout.count("rule train_") == (6 + 2 if configfile is None else 7 + 1)
     # and one evaluation job per method, grouped like the training
     evaluations = proc.stdout.count("rule evaluate_") - proc.stdout.count("rule evaluate_expert:")
     assert evaluations == (6 if configfile is None else 7)
-    assert proc.stdout.count("rule select_experts:") == (3 if configfile is None else 2)
+    assert proc.stdout.count("rule select_experts:") == (10 if configfile is None else 2)
 
 
 def job_outputs(stdout: str) -> dict[str, set[str]]:
@@ -87,7 +87,7 @@ def test_the_longest_jobs_start_first():
     proc = snakemake("-n", "--forceall", "--cores", "2")
     assert proc.returncode == 0, proc.stderr[-3000:]
     p = job_priorities(proc.stdout)
-    assert p["train_expert_seeds0-1"] > p["train_magail_optimal_seeds1-10"]
+    assert p["train_expert_seeds0-4"] > p["train_magail_optimal_seeds1-10"]
     assert (p["train_magail_suboptimal_seeds1-10"] > p["train_ippo_seeds1-10"]
             == p["train_ippo_tuned_seeds1-10"] > p["train_bc_seeds1-10"]
             > p["evaluate_magail_optimal_seeds1-10"])
@@ -213,7 +213,7 @@ def rules_to_rerun(root: Path, override: str, tmp_path: Path) -> set[str]:
 
 
 REPORTS = {"training_summary", "evaluation_summary", "fig08", "scores", "table3", "claims",
-           "benchmarks_table"}
+           "reference", "benchmarks_table"}
 MAGAIL_FIGURES = {"fig_episodes", "fig14"}  # read MAGAIL-optimal's traces and delay sweep
 # read every final policy: the robustness sweeps, the zero-shot columns and the unseen layouts
 ROBUSTNESS = {"robustness_world", "robustness_tables", "fig_robustness",
@@ -243,7 +243,7 @@ ROBUSTNESS = {"robustness_world", "robustness_tables", "fig_robustness",
       "evaluate_magail_suboptimal_seeds1-2", "evaluate_magail_uniform_seeds1-2",
       "delay_sweep"} | REPORTS | MAGAIL_FIGURES | ROBUSTNESS),
     # a claims threshold: the tables and figures that show it, nothing trained or evaluated
-    ("claims: {table3_points: 0.2}\n", {"claims", "table3", "fig08", "scores"}),
+    ("claims: {table3_points: 0.2}\n", {"claims", "table3", "fig08", "scores", "reference"}),
     # how seeds are split into jobs (training and evaluation) changes no result: nothing reruns
     ("runs: {seeds_per_job: 1}\n", set()),
     # a sweep's values: its world job (not the others, see test_robustness), tables and figure
