@@ -148,12 +148,15 @@ def claims_block(run: Path) -> str:
         names = ", ".join(c[c.verdict == verdict].claim) or "none"
         parts.append(f"**{verdict}**: {names}")
     stable = c[c.stable.astype(bool)]
-    differ = c[~c.replicates_agree.astype(bool)]
+    agree = c.replicates_agree.dropna()
+    differ = c.loc[agree.index[~agree.astype(bool)]]
     return ("Claims (`results/claims.md`, copy [docs/claims.md](docs/claims.md)): "
             + "; ".join(parts) + f". Stable when each expert replicate is left out in turn "
             f"(intervals over the units, docs/evaluation.md): {len(stable)} of "
-            f"{len(c)} ({', '.join(stable.claim) or 'none'}); verdicts that differ between "
-            f"expert replicates: {', '.join(differ.claim) or 'none'}.")
+            f"{len(c)} ({', '.join(stable.claim) or 'none'})"
+            + (f"; verdicts that differ between expert replicates: "
+               f"{', '.join(differ.claim) or 'none'}." if len(agree) else
+               " (one seed per expert: no replicate alone to judge)."))
 
 
 def claims_words_block(run: Path) -> str:

@@ -296,3 +296,23 @@ def test_comparisons_of_methods_on_the_same_seeds_are_paired():
     whole = parts[parts.subset == "all"]
     compared = whole[whole.method_b != ""]
     assert compared.paired.all()
+
+
+def test_with_one_seed_per_expert_no_replicate_is_judged_alone():
+    """The default design (ten experts, one seed each): each expert left out is a subset, each
+    expert alone is one run, with no interval: replicates_agree is empty, not 'no'."""
+    training, evaluation, delays, _ = syn.scenario(paper_like=True)
+    imitation = training.method != "ippo"
+    training.loc[imitation & (training.method != "ippo_tuned"), "expert"] = (
+        training.seed[imitation] - 1)
+    training.loc[training.method.isin(["ippo", "ippo_tuned"]), "expert"] = pd.NA
+    selections = {k: syn.selection(k) for k in range(10)}
+    s = Study(training, evaluation.drop(columns=["expert"]), delays, selections, syn.ROLES,
+              syn.DEMOS, "magail_optimal", FAST)
+    assert s.seeds_per_replicate() == 1
+    table, parts = claims_tables(CLAIMS, s)
+    assert table.replicates_agree.isna().all() and (table.replicates == "").all()
+    assert not any(name.startswith("e") for name in set(parts.subset))
+    assert table.replication.iloc[0].startswith("without e0; without e1")
+    md = claims_markdown(table, FAST)
+    assert "| n/a |" in md and "one seed per expert" in md

@@ -31,7 +31,8 @@ single replicate there is none to leave out, and the check falls back to the two
 sorted seeds. A verdict is ``stable`` when no such subset contradicts the whole: no subset's CI
 lies on the other side of a part's region from the whole's point estimate, and every subset's
 point estimate lies on the whole's side. ``replicates_agree`` applies the same test to the
-expert replicates alone.
+expert replicates alone; with one seed per expert (the default design) a replicate alone is
+one run, with no interval to judge, and ``replicates_agree`` is empty.
 """
 
 from __future__ import annotations
@@ -193,6 +194,11 @@ class Study:
         experts = pd.to_numeric(t.expert, errors="coerce").astype(float).to_numpy(na_value=np.nan)
         by_seed = dict(zip(t.seed.astype(float), experts, strict=True))
         return np.array([by_seed.get(float(x), np.nan) for x in seeds], dtype=float)
+
+    def seeds_per_replicate(self) -> int:
+        """The most seeds of one method that learned from one expert replicate (0: none)."""
+        t = self.training.dropna(subset=["expert"]).drop_duplicates(["method", "seed"])
+        return int(t.groupby(["method", "expert"]).size().max()) if len(t) else 0
 
     def replicates(self) -> list[int]:
         return sorted(int(k) for k in self.training.expert.dropna().unique())
@@ -409,7 +415,8 @@ def claims_tables(claims: list[Claim], study: Study) -> tuple[pd.DataFrame, pd.D
     replication = {name: (what, judge(claims, sub))
                    for name, (what, sub) in replication_subsets(study).items()}
     subsets = {"all": whole, **{name: judged for name, (_, judged) in replication.items()}}
-    for k in study.replicates():
+    alone = study.seeds_per_replicate() > 1  # one seed per expert: a replicate alone is a run
+    for k in study.replicates() if alone else []:
         subsets[f"e{k}"] = judge(claims, study.subset(replicate=k))
     rows, part_rows = [], []
     for c in claims:
@@ -418,7 +425,8 @@ def claims_tables(claims: list[Claim], study: Study) -> tuple[pd.DataFrame, pd.D
         stable = not any(contradicts(parts, judged[c.claim])
                          for _, judged in replication.values())
         reps = [k for k in subsets if k.startswith("e")]
-        agree = not any(contradicts(parts, subsets[k][c.claim]) for k in reps)
+        agree = (not any(contradicts(parts, subsets[k][c.claim]) for k in reps)) if alone \
+            else None  # nothing to judge a replicate alone on
         replicate_text = "; ".join(
             f"{k}: {_signed(subsets[k][c.claim][0].value.point)} "
             f"({combine([p.result for p in subsets[k][c.claim]])})" for k in reps)

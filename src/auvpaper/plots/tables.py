@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 
+import numpy as np
 import pandas as pd
 
 from auvpaper.config import Roles, Thresholds  # config keys roles, claims
@@ -118,6 +119,13 @@ def write_matrix(matrix: pd.DataFrame, reasons: dict[str, str], csv_path: str | 
     write_text(md_path, "\n".join(lines) + "\n")
 
 
+def _agree(flag) -> str:
+    """yes / **no** / n/a (no replicate holds more than one run)."""
+    if flag is None or (isinstance(flag, float) and np.isnan(flag)):
+        return "n/a"
+    return "yes" if bool(flag) else "**no**"
+
+
 def claims_markdown(table: pd.DataFrame, thresholds: Thresholds,
                     experts: pd.DataFrame | None = None) -> str:
     """The claims table, the replication check and the verdict rule in markdown; with
@@ -140,7 +148,8 @@ def claims_markdown(table: pd.DataFrame, thresholds: Thresholds,
     for r in table.itertuples():
         lines.append(f"| {r.claim} | {r.verdict} | {cell(r.verdicts_replication)} | "
                      f"{'yes' if r.stable else '**no**'} | "
-                     f"{cell(r.replicates)} | {'yes' if r.replicates_agree else '**no**'} | "
+                     f"{cell(r.replicates) or 'one seed per expert'} | "
+                     f"{_agree(r.replicates_agree)} | "
                      f"{cell(r.mde_80)} |")
     b = thresholds.bootstrap
     alpha = 1 - b.confidence
