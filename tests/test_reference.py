@@ -3,14 +3,17 @@ studies whose answer is known: a run agrees with itself, a broken one does not."
 
 import json
 
+import pytest
 import synthetic as syn
 from test_claims import FAST
 
 from auvpaper.cli import main
 from auvpaper.eval.claims import CLAIMS
 from auvpaper.eval.reference import (
+    PACKAGED,
     compare,
     format_comparison,
+    load_reference,
     reference_data,
     run_reference,
     write_reference,
@@ -79,3 +82,11 @@ def test_compare_on_the_command_line(tmp_path, capsys):
     assert main(["compare", str(run), str(bad)]) == 2
     assert "version 99" in capsys.readouterr().err
 
+
+
+def test_the_published_reference_is_shipped_and_readable():
+    if not PACKAGED.is_file():
+        pytest.fail(f"{PACKAGED} missing: copy results/reference.json of the reference run")
+    data = load_reference(PACKAGED)
+    assert data["about"]["cpu"] and len(data["table3"]) == 6 and len(data["claims"]) == 11
+    assert len(data["about"]["experts"]) == len(data["about"]["seeds"])  # one expert per seed
