@@ -449,12 +449,13 @@ def bench_block(run: Path, wall: str) -> str:
     lines = [f"The whole pipeline, `snakemake --cores 2` from a fresh clone on this machine "
              f"(2 cores, {cpu_of(run)}): **{wall}**. Where the time goes "
              "(`results/benchmarks_per_rule.csv`, from the rules' `benchmark:` files; two jobs "
-             "run at a time):", "",
-             "| rule | jobs | total wall time (s) | longest job (s) | peak memory (MB) |",
-             "|---|---:|---:|---:|---:|"]
+             "run at a time; CPU time is what the jobs cost whatever else the machine ran):",
+             "", "| rule | jobs | total wall time (s) | longest job (s) | total CPU time (s) | "
+             "peak memory (MB) |", "|---|---:|---:|---:|---:|---:|"]
     for r in rules.itertuples():
+        cpu = getattr(r, "total_cpu_s", float("nan"))
         lines.append(f"| {r.rule} | {r.jobs} | {r.total_wall_s:.0f} | {r.max_wall_s:.0f} | "
-                     f"{r.peak_rss_mb:.0f} |")
+                     f"{cpu:.0f} | {r.peak_rss_mb:.0f} |")
     return "\n".join(lines)
 
 

@@ -176,6 +176,7 @@ def test_benchmark_tables(tmp_path):
     assert jobs.job.tolist()[0] == "train_run/ippo_seed2"
     r = rules.set_index("rule")
     assert r.loc["train_run", "jobs"] == 2 and r.loc["train_run", "total_wall_s"] == 24.0
+    assert r.loc["train_run", "total_cpu_s"] == 24.0  # the files' cpu_time column
     assert r.loc["calibration", "peak_rss_mb"] == 100
 
 

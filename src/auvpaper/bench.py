@@ -345,9 +345,11 @@ def collect(root: str | os.PathLike = "benchmarks") -> pd.DataFrame:
 
 
 def per_rule(jobs: pd.DataFrame) -> pd.DataFrame:
-    """Jobs, total and largest wall time, and peak memory per rule."""
+    """Jobs, total and largest wall time, total CPU time (what a job costs whatever else the
+    machine runs) and peak memory per rule."""
     g = jobs.groupby("rule").agg(jobs=("job", "count"), total_wall_s=("wall_s", "sum"),
-                                 max_wall_s=("wall_s", "max"), peak_rss_mb=("max_rss_mb", "max"))
+                                 max_wall_s=("wall_s", "max"), total_cpu_s=("cpu_s", "sum"),
+                                 peak_rss_mb=("max_rss_mb", "max"))
     return g.sort_values("total_wall_s", ascending=False).reset_index()
 
 
