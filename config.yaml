@@ -185,7 +185,7 @@ observation_scale:           # policies see raw / scale (SPEC §4); HDF5 keeps r
   leader_distance: 30.0      # g_L / 30 (the failure bound)
   follower_distance: 25.0    # g_F / 25 (the far failure bound)
   angle: 3.141592653589793   # a / pi (SPEC §4). pi/3 (the follower's failure bound) was tried
-                             # for the follower expert: same returns (README, "Experts, as measured")
+                             # for the follower expert: same returns (docs/learning.md, "Experts, as measured")
   sector: 25.0               # d_k / range
 
 calibration:                 # `auvpaper calibrate` and rule calibration
@@ -313,7 +313,7 @@ robustness:                  # SPEC §12: every method's final policies (all see
                              # tasks in perturbed worlds, one sweep at a time around the nominal world
   episodes: 16               # per value, task and run: 10 seeds x 3 tasks x 16 = 480 episodes per
                              # method and value; the binomial part of a success rate's 95 % CI over
-                             # seeds is +-0.036 at 80 %. Costs <= 1.5 min on 2 cores (README)
+                             # seeds is +-0.036 at 80 %. Costs <= 1.5 min on 2 cores (docs/robustness.md)
   seed: 4000                 # rollout seed: the same episodes for every method, value and task
   sweeps:                    # name: {key: a numeric config key of the world, or perturbation: one
                              # of auvpaper.sweeps.PERTURBATIONS; values: increasing, with the
@@ -335,7 +335,7 @@ columns:                     # docs/formations.md: zero-shot columns, the final 
                              # methods and seeds) with the follower network copied to every position
   followers: [1, 2, 3, 4]    # column lengths n (formation.followers of each evaluation)
   episodes: 12               # per length, task and run: 10 seeds x 3 tasks x 12 = 360 episodes per
-                             # method and length (README "Formations" gives the cost and CI widths)
+                             # method and length (docs/formations.md gives the cost and CI widths)
   seed: 5000                 # rollout seed: the same episodes for every method and length
 
 layouts:                     # SPEC §12, docs/robustness.md: generated layouts, never used in training or
@@ -411,7 +411,7 @@ draws:                       # a second draw of the study (README "A second draw
   rollout_seed_step: 1000000 # draw k: every rollout seed (selection, demonstrations, evaluation,
                              # delay sweep, robustness, columns, layouts) + k x 10^6
 
-more_methods: methods/more_methods.yaml  # beyond the paper's methods (README "More methods"):
+more_methods: methods/more_methods.yaml  # beyond the paper's methods (docs/methods.md):
                              # `snakemake --cores 2 methods` trains MAPPO and MAGAIL from BC
                              # beside the nominal runs; not part of the default run
 

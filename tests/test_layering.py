@@ -1,4 +1,4 @@
-"""The package's layering (STYLE.md): data flows config -> sim -> env -> rl -> eval -> plots;
+"""The package's layering: data flows config -> sim -> env -> rl -> eval -> plots;
 the workflow's support (pipeline) sits on config and io only, so every layer may use it."""
 
 import ast

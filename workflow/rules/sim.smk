@@ -18,7 +18,7 @@ rule calibration:
         "benchmarks/calibration.tsv"
     threads: 1
     resources:
-        # measured: 298 MB peak, 6-14 s (README "On a cluster")
+        # measured: 298 MB peak, 6-14 s (docs/cluster.md)
         mem_mb=600,
         runtime=5,
     script:

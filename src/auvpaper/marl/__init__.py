@@ -2,5 +2,5 @@
 
 Optional: these modules need the ``benchmarl`` extra (torchrl, tensordict); nothing else in the
 package imports them. They sit above ``auvpaper.env`` so that the environment itself imports no
-torch (STYLE.md's layering).
+torch (the package's layering, tests/test_layering.py).
 """
