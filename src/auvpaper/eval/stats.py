@@ -16,7 +16,7 @@ they state at ten runs where a percentile bootstrap does not (docs/evaluation.md
 - the quantile is Student's t with (units - 1) degrees of freedom (the IQM: at most h - 1);
   a difference of independent methods takes Welch-Satterthwaite's;
 - success rates (``episodes`` given: each value a rate of that many Bernoulli episodes) get a
-  Wilson interval at the design's effective sample size, the degrees-of-freedom-adjusted one of
+  Wilson interval at the design's effective sample size, degrees-of-freedom-adjusted as in
   Korn and Graubard (1998): the episodes' binomial noise stays in the interval where every run
   succeeded (100/100 is not certainty), and it is not symmetric next to 100 %;
 - a difference of two methods whose runs share seeds (and so experts, and evaluation draws) is
@@ -203,9 +203,10 @@ def wilson(p: float, n: float, z: float) -> tuple[float, float]:
 
 def _success_interval(point: float, variance: float, trials: float, df: float,
                       confidence: float) -> tuple:
-    """Korn and Graubard's interval: Wilson at the effective sample size p(1 - p) / variance
-    (at most the episodes behind the statistic; all of them where the runs show no spread or
-    p is 0 or 1), shrunk by (z / t_df)^2 for the few units the variance comes from."""
+    """Korn and Graubard's construction with Wilson's interval in place of Clopper-Pearson's:
+    Wilson at the effective sample size p(1 - p) / variance, shrunk by (z / t_df)^2 for the few
+    units the variance comes from, at most the episodes behind the statistic (all of them where
+    the runs show no spread or p is 0 or 1)."""
     z = float(_scipy_stats().norm.ppf(0.5 + confidence / 2))
     n_eff = trials
     if variance > 0 and 0 < point < 1:
