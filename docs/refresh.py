@@ -172,8 +172,8 @@ def claims_words_block(run: Path) -> str:
         notes = []
         if draws is not None and r.claim in draws.index:
             d = draws.loc[r.claim]
-            others = [d[col] for col in draws.columns
-                      if col.endswith("_verdict") and not col.startswith("nominal")]
+            others = [str(d[col]) for col in draws.columns if col.endswith("_verdict")
+                      and col not in ("nominal_verdict", "same_verdict")]
             if bool(d.same_verdict) and r.verdict != "inconclusive":
                 notes.append("decided in both draws")
             elif bool(d.same_verdict):
