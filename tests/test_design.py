@@ -37,3 +37,19 @@ def test_the_optimum_and_the_variance():
     assert not math.isnan(optimal_seeds_per_expert(1.0, 1.0, 1e-3))
     with pytest.raises(ValueError, match="ratio must be > 0"):
         optimal_seeds_per_expert(1.0, 1.0, 0.0)
+
+
+def test_variance_components_recover_known_spreads():
+    import numpy as np
+
+    from auvpaper.eval.design import variance_components
+
+    rng = np.random.default_rng(0)
+    groups = np.repeat(np.arange(400), 3)
+    values = rng.normal(0, 2.0, 400)[groups] + rng.normal(0, 1.0, groups.size)
+    between, within = variance_components(values, groups)
+    assert between == pytest.approx(2.0, rel=0.1) and within == pytest.approx(1.0, rel=0.05)
+    assert variance_components([1.0, 1.0, 2.0, 2.0], [0, 0, 1, 1]) == (pytest.approx(
+        np.sqrt(0.5)), 0.0)
+    with pytest.raises(ValueError, match="two groups"):
+        variance_components([1.0, 2.0], [0, 1])

@@ -64,3 +64,22 @@ def variance_of_mean(experts: int, seeds_per_expert: float, between: float,
                      within: float) -> float:
     """sigma_b^2 / K + sigma_w^2 / (K n)."""
     return between ** 2 / experts + within ** 2 / (experts * seeds_per_expert)
+
+
+def variance_components(values, groups) -> tuple[float, float]:
+    """(sigma_between, sigma_within) of ``values`` nested in ``groups`` by one-way
+    random-effects ANOVA (method of moments, n0 for unequal groups; Searle, Casella and McCulloch,
+    *Variance components*, §3.5): sigma_w^2 = MS_within, sigma_b^2 = max(0, (MS_between -
+    MS_within) / n0). Needs at least two groups and a group with two values."""
+    v = pd.Series(values, dtype=float).reset_index(drop=True)
+    g = pd.Series(groups).reset_index(drop=True)
+    sizes = v.groupby(g).size()
+    k, n = len(sizes), len(v)
+    if k < 2 or n <= k:
+        raise ValueError(f"variance components need two groups and a group of two values: "
+                         f"{k} groups, {n} values")
+    means = v.groupby(g).transform("mean")
+    ms_within = float(((v - means) ** 2).sum()) / (n - k)
+    ms_between = float((sizes * (v.groupby(g).mean() - v.mean()) ** 2).sum()) / (k - 1)
+    n0 = (n - float((sizes ** 2).sum()) / n) / (k - 1)
+    return math.sqrt(max(0.0, (ms_between - ms_within) / n0)), math.sqrt(ms_within)
