@@ -20,18 +20,18 @@ import pandas as pd
 SUPPORTED, NOT_SUPPORTED = "supported", "not supported"
 
 
-def _inside(point: float, low: float, high: float) -> bool:
+def inside(point: float, low: float, high: float) -> bool:
     return bool(np.isfinite(low) and np.isfinite(high) and low <= point <= high)
 
 
-def _pairs(row: dict, names: list[str]) -> dict:
+def pair_checks(row: dict, names: list[str]) -> dict:
     """The pair checks of one row holding ``{name}_point``, ``_low``, ``_high`` per draw."""
-    inside = all(_inside(row[f"{a}_point"], row[f"{b}_low"], row[f"{b}_high"])
+    points = all(inside(row[f"{a}_point"], row[f"{b}_low"], row[f"{b}_high"])
                  for a, b in permutations(names, 2))
     overlap = all(max(row[f"{a}_low"], row[f"{b}_low"]) <= min(row[f"{a}_high"],
                                                                 row[f"{b}_high"])
                   for a, b in permutations(names, 2))
-    return {"points_inside": inside, "overlap": bool(overlap)}
+    return {"points_inside": points, "overlap": bool(overlap)}
 
 
 def table3_rows(tables: dict[str, pd.DataFrame]) -> list[dict]:
@@ -48,7 +48,7 @@ def table3_rows(tables: dict[str, pd.DataFrame]) -> list[dict]:
             r = m.iloc[0]
             row |= {f"{name}_point": float(r.success_rate), f"{name}_low":
                     float(r.success_rate_low), f"{name}_high": float(r.success_rate_high)}
-        rows.append(row | _pairs(row, names))
+        rows.append(row | pair_checks(row, names))
     return rows
 
 
@@ -71,7 +71,7 @@ def claim_rows(claims: dict[str, tuple[pd.DataFrame, pd.DataFrame]]) -> list[dic
             row |= {f"{name}_verdict": verdict.iloc[0], f"{name}_part": k.part,
                     f"{name}_point": float(k.point), f"{name}_low": float(k.low),
                     f"{name}_high": float(k.high)}
-        row |= _pairs(row, names)
+        row |= pair_checks(row, names)
         row["same_verdict"] = len(set(verdicts)) == 1
         row["contradiction"] = SUPPORTED in verdicts and NOT_SUPPORTED in verdicts
         rows.append(row)

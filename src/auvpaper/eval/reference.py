@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from auvpaper.config import Bootstrap
-from auvpaper.eval.draws import NOT_SUPPORTED, SUPPORTED
+from auvpaper.eval.draws import NOT_SUPPORTED, SUPPORTED, pair_checks
 from auvpaper.eval.stats import at_confidence, difference, estimate
 from auvpaper.io import write_text
 
@@ -107,10 +107,6 @@ def _cell(c: dict) -> tuple[np.ndarray, np.ndarray, float | None]:
         float(np.mean(c["episodes"])) if c["episodes"] else None
 
 
-def _inside(point, low, high) -> bool:
-    return bool(np.isfinite(low) and np.isfinite(high) and low <= point <= high)
-
-
 def compare(run: dict, reference: dict, settings: Bootstrap) -> pd.DataFrame:
     """Table 3 cells, then claims, of ``run`` beside ``reference`` (both reference data)."""
     rows = []
@@ -124,9 +120,9 @@ def compare(run: dict, reference: dict, settings: Bootstrap) -> pd.DataFrame:
         theirs = estimate(vb, settings, "mean", gb, eb)
         d = difference(va, vb, level, "mean", ga, gb, episodes=ea)
         rows.append({"kind": "table3", "item": f"{c['task']} {c['algorithm']}",
-                     "run": ours.point, "run_low": ours.low, "run_high": ours.high,
-                     "reference": theirs.point, "reference_low": theirs.low,
-                     "reference_high": theirs.high, "difference": d.point,
+                     "run_point": ours.point, "run_low": ours.low, "run_high": ours.high,
+                     "reference_point": theirs.point, "reference_low": theirs.low,
+                     "reference_high": theirs.high, "difference_point": d.point,
                      "difference_low": d.low, "difference_high": d.high,
                      "agrees": bool(d.low <= 0 <= d.high) if np.isfinite(d.low) else False})
     ref_claims = {c["claim"]: c for c in reference["claims"]}
@@ -136,16 +132,14 @@ def compare(run: dict, reference: dict, settings: Bootstrap) -> pd.DataFrame:
             continue
         a, b = c["parts"][0], ref["parts"][0]
         verdicts = {c["verdict"], ref["verdict"]}
-        rows.append({"kind": "claim", "item": c["claim"], "part": a["part"],
-                     "run": a["point"], "run_low": a["low"], "run_high": a["high"],
-                     "reference": b["point"], "reference_low": b["low"],
-                     "reference_high": b["high"], "run_verdict": c["verdict"],
-                     "reference_verdict": ref["verdict"],
-                     "same_verdict": c["verdict"] == ref["verdict"],
-                     "contradiction": {SUPPORTED, NOT_SUPPORTED} <= verdicts,
-                     "points_inside": _inside(a["point"], b["low"], b["high"])
-                     and _inside(b["point"], a["low"], a["high"]),
-                     "overlap": bool(max(a["low"], b["low"]) <= min(a["high"], b["high"]))})
+        row = {"kind": "claim", "item": c["claim"], "part": a["part"],
+               "run_point": a["point"], "run_low": a["low"], "run_high": a["high"],
+               "reference_point": b["point"], "reference_low": b["low"],
+               "reference_high": b["high"], "run_verdict": c["verdict"],
+               "reference_verdict": ref["verdict"],
+               "same_verdict": c["verdict"] == ref["verdict"],
+               "contradiction": {SUPPORTED, NOT_SUPPORTED} <= verdicts}
+        rows.append(row | pair_checks(row, ["run", "reference"]))
     return pd.DataFrame(rows)
 
 
@@ -158,7 +152,7 @@ def format_comparison(table: pd.DataFrame, run: dict, reference: dict) -> str:
     def ci(r, side: str, scale: float, fmt: str) -> str:
         lo, hi = r[f"{side}_low"], r[f"{side}_high"]
         inner = "" if pd.isna(lo) else f" [{lo * scale:{fmt}}, {hi * scale:{fmt}}]"
-        return f"{r[side] * scale:{fmt}}{inner}"
+        return f"{r[f'{side}_point'] * scale:{fmt}}{inner}"
 
     lines = [f"Run: {name(run)}", f"Reference: {name(reference)}", ""]
     cells = table[table.kind == "table3"]

@@ -180,15 +180,17 @@ def _t_interval(point: float, variance: float, df: float, confidence: float) -> 
     return point - half, point + half, se
 
 
-def _episodes(episodes, n: int, values: np.ndarray) -> np.ndarray | None:
-    """The episodes behind each success rate (None: the values are no rates)."""
+def _episodes(episodes, values: np.ndarray) -> np.ndarray | None:
+    """The episodes behind each success rate in ``values`` (None: the values are no rates),
+    checked with the finite rates."""
     if episodes is None:
         return None
-    m = np.broadcast_to(np.asarray(episodes, dtype=float), (n,)).astype(float)
+    m = np.broadcast_to(np.asarray(episodes, dtype=float), values.shape).astype(float)
     if not (np.isfinite(m).all() and (m >= 1).all()):
         raise ValueError(f"episodes per success rate must be positive counts, got {m.tolist()}")
-    if ((values < 0) | (values > 1)).any():
-        raise ValueError(f"success rates must lie in [0, 1], got {values.tolist()}")
+    rates = values[np.isfinite(values)]
+    if ((rates < 0) | (rates > 1)).any():
+        raise ValueError(f"success rates must lie in [0, 1], got {rates.tolist()}")
     return m
 
 
@@ -230,7 +232,7 @@ def estimate(values, settings: Bootstrap, statistic: str = "iqm", groups=None,
     replicate of each run (the units), None for independent runs; ``episodes``: the values are
     success rates over that many episodes each (a number or one per value)."""
     raw = np.asarray(values, dtype=float).ravel()
-    m = _episodes(episodes, raw.size, raw[np.isfinite(raw)] if episodes is not None else raw)
+    m = _episodes(episodes, raw)
     v, g = sample(raw, groups)
     if m is not None:
         m = m[np.isfinite(raw)]
@@ -247,11 +249,18 @@ def estimate(values, settings: Bootstrap, statistic: str = "iqm", groups=None,
         if m is None:
             low, high, se = _t_interval(point, float(var), df, settings.confidence)
         else:
-            trials = m.sum() * (kept(v.size) / v.size if statistic == "iqm" else 1.0)
+            trials = _trials(m.mean(), v.size, statistic)
             low, high, se = _success_interval(point, float(var), trials, df,
                                               settings.confidence)
     return Estimate(point=point, low=float(low), high=float(high), se=float(se), df=float(df),
                     n=int(v.size), mean=float(v.mean()), iqm=float(iqm(v)))
+
+
+def are_paired(seeds_a, seeds_b) -> bool:
+    """Whether two methods' runs pair up by seed: both ran the same seeds, each once."""
+    sa = np.asarray(seeds_a, dtype=float).ravel()
+    sb = np.asarray(seeds_b, dtype=float).ravel()
+    return bool(np.unique(sa).size == sa.size == sb.size and set(sa) == set(sb))
 
 
 def _pairs(a, b, pairs_a, pairs_b, ga, gb) -> tuple | None:
@@ -266,7 +275,7 @@ def _pairs(a, b, pairs_a, pairs_b, ga, gb) -> tuple | None:
     if sa.size != len(a) or sb.size != len(b):
         raise ValueError(f"{len(a)} and {len(b)} values but {sa.size} and {sb.size} seeds to "
                          "pair them by")
-    if np.unique(sa).size != sa.size or set(sa) != set(sb):
+    if not are_paired(sa, sb):
         return None
     ia, ib = np.argsort(sa), np.argsort(sb)
     xa, xb = np.asarray(a, float)[ia], np.asarray(b, float)[ib]

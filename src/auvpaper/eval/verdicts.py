@@ -49,6 +49,7 @@ from auvpaper.config import Roles, Thresholds  # config keys roles, claims
 from auvpaper.eval.stats import (
     Estimate,
     Interval,
+    are_paired,
     at_confidence,
     difference,
     estimate,
@@ -278,7 +279,7 @@ def compare(s: Study, name: str, unit: str, a: str, b: str,
         return difference(va.value, vb.value, at_confidence(th.bootstrap, confidence),
                           th.statistic, ga, gb, va.seed, vb.seed, per_run)
 
-    paired = sorted(va.seed.astype(float)) == sorted(vb.seed.astype(float))
+    paired = are_paired(va.seed, vb.seed)
     conf = th.bootstrap.confidence
     return Part(name, unit, estimate(va.value, th.bootstrap, th.statistic, ga, ea),
                 estimate(vb.value, th.bootstrap, th.statistic, gb, eb), at(conf), lower,

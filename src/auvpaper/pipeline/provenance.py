@@ -249,32 +249,33 @@ def _code_digest(script: Path, script_state: tuple, root: Path, state: tuple) ->
     return h.hexdigest()[:16]
 
 
+def _cpuinfo() -> dict[str, str]:
+    """The first processor's fields of ``/proc/cpuinfo`` (empty where there is none)."""
+    fields: dict[str, str] = {}
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if not line.strip():
+                break
+            key, _, value = line.partition(":")
+            fields.setdefault(key.strip(), value.strip())
+    except OSError:
+        pass
+    return fields
+
+
 def cpu_name() -> str:
     """The CPU's model name (``/proc/cpuinfo``; ``platform.processor()`` elsewhere): part of
     the record, since another CPU kind's floating-point path gives another draw of the study."""
     import platform
 
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine() or "unknown CPU"
+    return (_cpuinfo().get("model name") or platform.processor() or platform.machine()
+            or "unknown CPU")
 
 
 def cpu_kind() -> str:
     """The CPU's name with its family, model and widest vector extension (``/proc/cpuinfo``),
     which tell the generation where the name alone ("AMD EPYC") does not."""
-    fields: dict[str, str] = {}
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            key, _, value = line.partition(":")
-            fields.setdefault(key.strip(), value.strip())
-            if not line.strip():
-                break
-    except OSError:
-        return cpu_name()
+    fields = _cpuinfo()
     flags = set(fields.get("flags", "").split())
     vector = next((f for f in ("avx512f", "avx2", "avx") if f in flags), "")
     extra = [f"family {fields['cpu family']} model {fields['model']}"
