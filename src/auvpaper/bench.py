@@ -169,14 +169,15 @@ def _bench_demos(config: Config, pairs: int = 4096, seed: int = 0):
 
 
 def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: int = 300,
-                threads: int = 1) -> dict:
+                threads: int = 1, warm: bool = True) -> dict:
     """Aggregate training throughput of ``seeds`` runs of ``method`` trained as one group
     (``auvpaper.rl.train.train_group``), ``episodes`` episodes each, from scratch.
 
     Episodes are short early in training, so episodes/s depends on the budget: compare group
     sizes at the same budget, in one run. Kernel compilation is excluded, as in ``bench_env``:
     the environment's and the learner's kernels are compiled (or loaded) first, by one run of
-    a few episodes that is not timed.
+    a few episodes that is not timed (``warm``; a caller that compiled them already passes
+    False).
 
     Long because it is a benchmark script's body: warm-up, timing and the report of one
     measurement, read top to bottom."""
@@ -192,7 +193,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         raise ValueError(f"bench train times IPPO, MAPPO and MAGAIL methods; {method!r} is "
                          f"{m.kind}")
     _warm_up(FormationBatch(1, config=config))
-    if episodes > 2:  # the learner's kernels (ppo_update, discriminator_update), untimed
+    if warm and episodes > 2:  # the learner's kernels (ppo_update, discriminator_update), untimed
         bench_train(config, 1, method, episodes=2, threads=threads)
     run_seeds = list(range(1, seeds + 1))
     specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo], episodes=episodes,

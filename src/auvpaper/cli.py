@@ -188,6 +188,38 @@ def _cmd_bench_products(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_kernels(args: argparse.Namespace) -> int:
+    """``bench kernels``: each training kernel's rate against the CPU's best at its shapes."""
+    from auvpaper.bench_kernels import bench_kernels
+
+    cfg = load_config(args.config)
+    if args.method not in cfg.methods or cfg.methods[args.method].kind != "magail":
+        raise SystemExit(f"auvpaper bench kernels: --method {args.method!r} is not a magail "
+                         f"method of the config (methods: "
+                         f"{', '.join(m for m in cfg.methods if cfg.methods[m].kind == 'magail')})")
+    out = bench_kernels(cfg, method=args.method, seeds=args.seeds, episodes=args.episodes,
+                        timings=args.timings)
+    if args.json:
+        print(json.dumps(out["kernels"] if not args.full else out))
+        return 0
+    blas = ", ".join(f"{b['internal_api']} {b['version']} ({b['architecture']})"
+                     for b in out["blas"])
+    print(f"{out['cpu']}; BLAS: {blas or 'none found'}")
+    print(f"{out['method']}: {out['seeds']} runs x {out['episodes_per_run']} episodes in one "
+          f"group, {out['seconds']:.1f} s: kernels {out['kernels_share']:.0%}, environment "
+          f"{out['environment_share']:.0%}, the rest (GAE, sampling, Python) "
+          f"{1 - out['kernels_share'] - out['environment_share']:.0%}")
+    print(f"{'kernel':<22} {'calls':>7} {'share':>6} {'GFLOP/s':>8} {'best at shapes':>15} "
+          f"{'ratio':>6}  largest product")
+    for r in out["kernels"]:
+        if r["ratio"] is None:
+            continue
+        m, k, n = r["largest_product"]
+        print(f"{r['name']:<22} {r['calls']:>7} {r['share']:>6.0%} {r['gflop_per_s']:>8.1f} "
+              f"{r['best_gflop_per_s']:>15.1f} {r['ratio']:>6.2f}  {m} x {k} x {n}")
+    return 0
+
+
 def _cmd_demos_inspect(args: argparse.Namespace) -> int:
     from auvpaper.data.demos import inspect
 
@@ -313,6 +345,20 @@ def build_parser() -> argparse.ArgumentParser:
     prd.add_argument("--timings", type=int, default=5, help="timings per product (median)")
     prd.add_argument("--json", action="store_true", help="print one JSON object")
     prd.set_defaults(func=_cmd_bench_products)
+
+    krn = bench_sub.add_parser(
+        "kernels", help="each training kernel's fp32 product rate against this CPU's best at "
+        "the same shapes, and its share of a MAGAIL training group")
+    krn.add_argument("--method", default="magail_optimal", help="a magail method (config key "
+                     "methods): every kernel runs in its training")
+    krn.add_argument("--seeds", type=int, default=10, help="runs in the group (the default "
+                     "run's batch: 10)")
+    krn.add_argument("--episodes", type=int, default=100, help="training episodes per run")
+    krn.add_argument("--timings", type=int, default=5, help="timings per product (median)")
+    krn.add_argument("--full", action="store_true", help="with --json: also the CPU, BLAS and "
+                     "run time (one object instead of the list of kernels)")
+    _config_and_json(krn)
+    krn.set_defaults(func=_cmd_bench_kernels)
 
     cov = sub.add_parser(
         "coverage", help="coverage and width of the study's intervals on simulated studies",
