@@ -12,7 +12,8 @@ from conftest import CI_CONFIG
 
 
 def _layers(*sizes, nets=3):
-    return tuple(np.zeros((nets, i, o), np.float32) for i, o in zip(sizes[:-1], sizes[1:], strict=True))
+    return tuple(np.zeros((nets, i, o), np.float32)
+                 for i, o in zip(sizes[:-1], sizes[1:], strict=True))
 
 
 def test_mlp_products_are_the_forward_and_the_backward_of_each_layer():
