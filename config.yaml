@@ -246,8 +246,8 @@ experts:                     # SPEC §7: IPPO on the evaluation rewards, origina
   seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]  # ten independent expert replicates, one per imitation
                              # seed (docs/evaluation.md "The design"): imitation run s learns from
                              # seeds[s % 10], so an expert with its seed is one independent unit
-  seeds_per_job: 5           # replicates trained together per job: {0..4} and {5..9} run side by
-                             # side on a 2-core laptop (the experts are the critical path)
+  seeds_per_job: auto        # replicates trained together per job; auto: one job per core given
+                             # (--cores 2: {0..4} and {5..9}; 16: one each), auvpaper.pipeline.jobs
   episodes: 20000            # training budget in finished episodes (~9 min on one core here); the
                              # best follower snapshots at ~12-19k (a 10k run: 189 at best)
   checkpoint_every: 250      # episodes between policy snapshots (candidates for selection)
@@ -287,7 +287,8 @@ runs:
   seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]  # ten seeds per method (SPEC §8; the paper: three)
   episodes: 3000             # training budget per run in episodes (IPPO and MAGAIL alike)
   checkpoint_every: 1000     # episodes between snapshots (and resume points)
-  seeds_per_job: 0           # seeds trained together in one job (a seed batch); 0: all in one
+  seeds_per_job: auto        # seeds trained together in one job (a seed batch); 0: all in one;
+                             # auto: by --cores (2: one job per method; 16: five per MAGAIL method)
 
 bc:
   epochs: 30                 # passes over the demonstrations

@@ -12,6 +12,7 @@ training:
   log_every_s: 5.0
 experts:
   seeds: [0, 1]  # two replicates, trained as one group: every replicate code path
+  seeds_per_job: 0  # one group at any --cores (auto would give one job per replicate at 2)
   episodes: 60
   checkpoint_every: 10
   select_episodes: 4

@@ -129,6 +129,20 @@ def test_seeds_per_job_splits_the_training_jobs(tmp_path):
     assert all(f"rule train_expert_seeds{k}:" in proc.stdout for k in (0, 1, 2))
 
 
+@pytest.mark.parametrize("cores, expected", [
+    (1, ["train_expert_seeds0-9", "train_magail_optimal_seeds1-10", "train_ippo_seeds1-10"]),
+    (16, [*(f"train_expert_seeds{k}" for k in range(10)), "train_magail_optimal_seeds9-10",
+          "evaluate_magail_optimal_seeds9-10", "train_ippo_seeds8-10"]),
+])
+def test_auto_splits_the_default_run_by_the_cores(cores, expected):
+    """seeds_per_job: auto (the default): one job of every replicate on one core; on 16, one
+    per replicate, five per MAGAIL method, three per IPPO method (auvpaper.pipeline.jobs)."""
+    proc = snakemake("-n", "--forceall", "--cores", str(cores))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    for rule in expected:
+        assert f"rule {rule}:" in proc.stdout, rule
+
+
 def test_bad_config_fails_the_dry_run_with_the_key(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("vehicle: {mass: heavy}\n")
@@ -279,6 +293,14 @@ def h5_contents(path: Path) -> dict:
                 found[name] = obj[()]
         f.visititems(visit)
     return found
+
+
+def test_other_cores_rerun_nothing(ci_run):
+    """At --cores 8 the CI run's seeds split into other jobs (auto): the same outputs, so a
+    finished run is up to date at any number of cores."""
+    proc = snakemake("-n", "--cores", "8", "--configfile", "tests/config-ci.yaml", cwd=ci_run)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout[-3000:]
 
 
 def test_a_run_evaluates_the_same_alone_and_in_a_group(ci_run, tmp_path):

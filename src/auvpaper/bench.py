@@ -241,6 +241,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     return {
         "seeds": seeds,
         "method": method,
+        "kind": m.kind,
         "episodes_per_run": episodes,
         "seconds": seconds,
         "episodes_per_s": total / seconds,

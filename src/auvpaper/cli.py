@@ -250,6 +250,44 @@ def _cmd_coverage(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_schedule(args: argparse.Namespace) -> int:
+    """``schedule``: the default run's makespan at each core count, simulated."""
+    from pathlib import Path
+
+    from auvpaper.pipeline.schedule import (
+        dry_run,
+        parse_jobs,
+        run_log,
+        schedules,
+        stacking_table,
+    )
+
+    cfg = load_config(args.config)
+    log = Path(args.log) if args.log else run_log(args.run)
+    measured = parse_jobs(log.read_text(errors="replace"))
+    if not any(j.seconds is not None for j in measured):
+        raise SystemExit(f"auvpaper schedule: {log} holds no finished job")
+    bench = []
+    for path in args.stacking or []:
+        data = json.loads(Path(path).read_text())
+        bench += data if isinstance(data, list) else [data]
+    kinds = {name: m.kind for name, m in cfg.methods.items()} | {"expert": "ippo"}
+    configs = [args.config] if args.config else []
+    rows = schedules(measured, {c: dry_run(c, args.workdir, configs) for c in args.cores},
+                     stacking_table(bench), kinds)
+    if args.json:
+        print(json.dumps({"log": str(log), "rows": rows}))
+        return 0
+    print(f"job times from {log}; stacking from {', '.join(args.stacking or []) or 'none'}")
+    print(f"{'cores':>5} {'jobs':>5} {'makespan':>9} {'speed-up':>9} {'busy core-s':>12} "
+          f"{'critical path':>14}  through")
+    for r in rows:
+        print(f"{r['cores']:>5} {r['jobs']:>5} {r['makespan_s'] / 60:>7.1f} m "
+              f"{r['speedup']:>8.2f}x {r['busy_core_s']:>12,.0f} "
+              f"{r['critical_path_s'] / 60:>12.1f} m  {' > '.join(r['critical_path'])}")
+    return 0
+
+
 def _cmd_compare(args: argparse.Namespace) -> int:
     from auvpaper.eval.reference import (
         PACKAGED,
@@ -383,6 +421,22 @@ def build_parser() -> argparse.ArgumentParser:
     cov.add_argument("--seed", type=int, default=0, help="the simulation's random seed")
     _config_and_json(cov)
     cov.set_defaults(func=_cmd_coverage)
+
+    sch = sub.add_parser(
+        "schedule", help="the default run's time at each number of cores, simulated from a "
+        "measured run's job times",
+        description="Snakemake's dry run at each --cores (in --workdir) gives the jobs and how "
+        "the training splits; the measured run's log gives each job's time (a seed group of "
+        "another size: rescaled by the stacking factors of --stacking); a greedy simulation "
+        "of the scheduler gives the makespan.")
+    sch.add_argument("run", help="the measured run's folder (its .snakemake/log)")
+    sch.add_argument("--log", help="a Snakemake log instead of the run's last complete one")
+    sch.add_argument("--cores", type=int, nargs="+", default=[1, 2, 4, 8, 16])
+    sch.add_argument("--stacking", nargs="+", help="`auvpaper bench train --seeds 1 2 5 10 "
+                     "--json` outputs (one per method kind)")
+    sch.add_argument("--workdir", default=".", help="the checkout whose dry runs to simulate")
+    _config_and_json(sch)
+    sch.set_defaults(func=_cmd_schedule)
 
     cmp = sub.add_parser(
         "compare", help="a run's Table 3 and claims against a reference run's",

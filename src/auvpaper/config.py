@@ -54,7 +54,9 @@ TRAINING_TASK = "original"  # the one task experts and runs train on (SPEC §7)
 
 def _convert(tp: Any, value: Any, key: str, where: str) -> Any:
     origin, args = typing.get_origin(tp), typing.get_args(tp)
-    if origin in (typing.Union, types.UnionType):  # X | None
+    if origin in (typing.Union, types.UnionType):  # X | None, or int | str (a word: "auto")
+        if str in args and isinstance(value, str):
+            return value
         inner = next(a for a in args if a is not type(None))
         return None if value is None else _convert(inner, value, key, where)
     if is_dataclass(tp):

@@ -352,7 +352,7 @@ class Targets:
 class ExpertConfig:
     ppo: str
     seeds: tuple[int, ...]
-    seeds_per_job: int  # 0: every replicate in one job
+    seeds_per_job: int | str  # 0: every replicate in one job; "auto": by the cores
     episodes: int
     checkpoint_every: int
     select_episodes: int
@@ -406,9 +406,21 @@ class MethodConfig:
     init: str | None = None  # a method whose final policy of the same seed starts the actors
 
 
-def split_seeds(seeds, per_job: int) -> tuple[tuple[int, ...], ...]:
-    """``seeds`` in consecutive groups of ``per_job`` (0: one group): the training jobs."""
+AUTO = "auto"  # seeds_per_job: split by the jobs that run at once (auvpaper.pipeline.jobs)
+
+
+def split_seeds(seeds, per_job: int | str, jobs: int = 1) -> tuple[tuple[int, ...], ...]:
+    """``seeds`` in consecutive groups of ``per_job`` (0: one group): the training jobs. With
+    ``per_job`` "auto", ``jobs`` consecutive groups of near-equal size (the larger first; at
+    most one per seed)."""
     seeds = tuple(seeds)
+    if per_job == AUTO:
+        count = max(1, min(len(seeds), jobs))
+        small, larger = divmod(len(seeds), count)
+        bounds = [0]
+        for k in range(count):
+            bounds.append(bounds[-1] + small + (k < larger))
+        return tuple(seeds[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True))
     n = per_job or len(seeds)
     return tuple(seeds[i:i + n] for i in range(0, len(seeds), n))
 
@@ -418,11 +430,12 @@ class RunsConfig:
     seeds: tuple[int, ...]
     episodes: int
     checkpoint_every: int
-    seeds_per_job: int  # 0: every seed in one job
+    seeds_per_job: int | str  # 0: every seed in one job; "auto": by the cores (pipeline.jobs)
 
-    def seed_groups(self) -> tuple[tuple[int, ...], ...]:
-        """``seeds`` split into jobs of ``seeds_per_job`` (one job when it is 0)."""
-        return split_seeds(self.seeds, self.seeds_per_job)
+    def seed_groups(self, jobs: int = 1) -> tuple[tuple[int, ...], ...]:
+        """``seeds`` split into jobs of ``seeds_per_job`` (one job when it is 0; ``jobs``
+        groups when it is "auto")."""
+        return split_seeds(self.seeds, self.seeds_per_job, jobs)
 
 
 @dataclass(frozen=True)
@@ -677,7 +690,6 @@ class Config:
 
 
 __all__ = [name for name, obj in dict(globals()).items()
-           if isinstance(obj, type) and obj.__module__ == __name__] + ["split_seeds", "AGENTS",
-                                                                "agent_names", "agent_role",
-                                                                "ROLE_KINDS", "BUILTIN_KINDS",
-                                                                "PPO_KINDS", "is_plugin"]
+           if isinstance(obj, type) and obj.__module__ == __name__] + [
+    "split_seeds", "AUTO", "AGENTS", "agent_names", "agent_role", "ROLE_KINDS", "BUILTIN_KINDS",
+    "PPO_KINDS", "is_plugin"]

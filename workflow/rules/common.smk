@@ -4,6 +4,7 @@
 # naming its key; each job's script builds the same typed config from snakemake.config.
 
 from auvpaper.config import PPO_KINDS, drop_removed, from_dict, is_plugin, split_seeds
+from auvpaper.pipeline.jobs import EXPERTS, parallel_jobs, training_jobs
 from auvpaper.pipeline.reads import declared, entry_of
 from auvpaper.pipeline.provenance import plugin_source, workflow_code_digest
 from auvpaper.pipeline.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
@@ -34,6 +35,11 @@ METHODS = list(STUDY_CONFIG.methods)
 SEEDS = list(STUDY_CONFIG.runs.seeds)
 EVAL_TASKS = list(STUDY_CONFIG.evaluation.tasks)
 EXPERT_SEEDS = list(STUDY_CONFIG.experts.seeds)
+# The jobs that run at once (--cores here; no limit through a cluster executor) and, for
+# seeds_per_job: auto, how many training jobs each stage splits into (auvpaper.pipeline.jobs).
+PARALLEL = parallel_jobs(workflow._cores, workflow.local_exec, workflow.remote_exec)
+TRAINING_JOBS = training_jobs(STUDY_CONFIG, PARALLEL,
+                              [m for m in METHODS if m not in SHARED_METHODS])
 
 
 def script_code(script):
@@ -70,9 +76,10 @@ def trained_run(method, path):
     return local(path) if method in SHARED_METHODS else path
 
 
-def seed_groups(seeds, per_job):
-    """``seeds`` split into training jobs of ``per_job`` seeds (0: all in one job)."""
-    return [list(g) for g in split_seeds(seeds, per_job)]
+def seed_groups(seeds, per_job, stage):
+    """``seeds`` split into training jobs of ``per_job`` seeds (0: all in one job; "auto": the
+    jobs ``TRAINING_JOBS`` gives ``stage``, a method or EXPERTS)."""
+    return [list(g) for g in split_seeds(seeds, per_job, TRAINING_JOBS.get(stage, 1))]
 
 
 def group_label(seeds):

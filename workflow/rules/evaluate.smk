@@ -11,7 +11,7 @@
 # A study that shares a method's runs and their evaluation (common.smk, `evaluated`) defines
 # no evaluation rule of its own for them.
 for _method in [m for m in METHODS if not shares_evaluation(m)]:
-    for _seeds in seed_groups(SEEDS, STUDY_CONFIG.runs.seeds_per_job):
+    for _seeds in seed_groups(SEEDS, STUDY_CONFIG.runs.seeds_per_job, _method):
 
         rule:
             name:

@@ -5,8 +5,8 @@
 
 # A study that shares the nominal experts (common.smk, SHARED_EXPERTS) defines none of these
 # rules: it reads the nominal files in place.
-_EXPERT_GROUPS = [] if SHARED_EXPERTS else seed_groups(EXPERT_SEEDS,
-                                                       STUDY_CONFIG.experts.seeds_per_job)
+_EXPERT_GROUPS = [] if SHARED_EXPERTS else seed_groups(
+    EXPERT_SEEDS, STUDY_CONFIG.experts.seeds_per_job, EXPERTS)
 for _seeds in _EXPERT_GROUPS:
     _outputs = {out: [f"{expert_dir(k)}/train/{name}" for k in _seeds]
                 for out, name in (("curves", "curve.csv"), ("finals", "final.pt"),

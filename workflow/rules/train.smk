@@ -15,7 +15,7 @@ RUN_TABLES = {"ippo": ["diagnostics"], "mappo": ["diagnostics"],
 TRAIN_PRIORITY = {"magail": 3, "ippo": 2, "mappo": 2, "bc": 1}
 
 for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: common.smk
-    for _seeds in seed_groups(SEEDS, STUDY_CONFIG.runs.seeds_per_job):
+    for _seeds in seed_groups(SEEDS, STUDY_CONFIG.runs.seeds_per_job, _method):
         _kind = STUDY_CONFIG.methods[_method].kind
         _outputs = {"curves": run_files("curve.csv", [_method], _seeds),
                     "finals": run_files("final.pt", [_method], _seeds),

@@ -428,9 +428,11 @@ properties:
         items: {type: integer, minimum: 0}
         description: "training seeds of the expert replicates (one expert pair per seed)"
       seeds_per_job:
-        type: integer
-        minimum: 0
-        description: "expert replicates trained together in one job; 0: all in one job"
+        oneOf:
+          - {type: integer, minimum: 0}
+          - {const: auto}
+        description: "expert replicates trained together in one job; 0: all in one job; auto:
+          split by the jobs that run at once (--cores), auvpaper.pipeline.jobs"
       episodes: {type: integer, minimum: 1}
       checkpoint_every: {type: integer, minimum: 1}
       select_episodes: {type: integer, minimum: 1}
@@ -490,9 +492,11 @@ properties:
       episodes: {type: integer, minimum: 1}
       checkpoint_every: {type: integer, minimum: 1}
       seeds_per_job:
-        type: integer
-        minimum: 0
-        description: "seeds trained together in one job (a seed batch); 0: all seeds in one job"
+        oneOf:
+          - {type: integer, minimum: 0}
+          - {const: auto}
+        description: "seeds trained together in one job (a seed batch); 0: all seeds in one job;
+          auto: split by the jobs that run at once (--cores), auvpaper.pipeline.jobs"
 
   bc:
     type: object
