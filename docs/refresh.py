@@ -89,7 +89,8 @@ def expert_spread_block(run: Path) -> str:
             "and sub-optimal pair of each as selected (joint rollouts of the pair, "
             "`selection.csv`), the optimal pair's evaluation (`evaluation.episodes` per task), "
             "and the mean, min, max and standard deviation over the replicates. Imitation runs "
-            "are normalised by their own replicate's optimal return, IPPO by the mean:\n\n"
+            "are normalised by their own replicate's optimal return, IPPO seed s by "
+            "replicate s % K's:\n\n"
             + experts_markdown(table))
 
 

@@ -198,7 +198,8 @@ def write_files(root: Path) -> dict:
         selections[k] = p
     experts = {key: replicate(*key) for key in curves}
     training_csv = root / "summary" / "training.csv"
-    write_summary(curves, selections, experts, training_csv, AGENTS)
+    write_summary(curves, selections, experts, training_csv, AGENTS,
+                  {(m, s): expert_of(s, EXPERT_SEEDS) for m, s in curves})
     _, ev, dl, _ = scenario(True)
     evaluation_csv = root / "eval" / "summary.csv"
     evaluation_csv.parent.mkdir(parents=True, exist_ok=True)

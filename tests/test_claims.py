@@ -316,3 +316,29 @@ def test_with_one_seed_per_expert_no_replicate_is_judged_alone():
     assert table.replication.iloc[0].startswith("without e0; without e1")
     md = claims_markdown(table, FAST)
     assert "| n/a |" in md and "one seed per expert" in md
+
+
+def test_ippo_normalised_scores_are_over_the_replicates_that_normalise_them():
+    """IPPO seed s is normalised by replicate experts.seeds[s % K] (training.csv's
+    normaliser): its normalised scores' interval is over those K units, not the seeds as if
+    the normaliser were a fixed number (an older summary without the column: the seeds)."""
+    from auvpaper.eval import claims
+    from auvpaper.eval.verdicts import compare
+    from auvpaper.pipeline.study import expert_of
+
+    tables = list(syn.scenario(paper_like=True))
+    tables[0] = tables[0].assign(normaliser=[expert_of(int(s), syn.EXPERT_SEEDS)
+                                             for s in tables[0].seed])
+    s = study(tables)
+    values = claims._training(s, "ippo", "leader", "normalised_final")
+    assert values.unit.tolist() == [float(expert_of(k, syn.EXPERT_SEEDS)) for k in syn.SEEDS]
+
+    def score(m):
+        return claims._training(s, m, "leader", "normalised_final")
+
+    part = compare(s, "x", "", "magail_optimal", "ippo", score)
+    assert part.b.df == len(syn.EXPERT_SEEDS) - 1 and part.paired
+    old = study(list(syn.scenario(paper_like=True)))
+    part = compare(old, "x", "", "magail_optimal", "ippo",
+                   lambda m: claims._training(old, m, "leader", "normalised_final"))
+    assert part.b.df > len(syn.EXPERT_SEEDS) - 1  # the IQM's over ten seeds: h - 1 = 5

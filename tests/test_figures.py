@@ -62,20 +62,27 @@ def test_training_summary_normalises_by_the_runs_own_expert(tmp_path):
             curves[m, seed] = tmp_path / f"{m}{seed}.csv"
             c.to_csv(curves[m, seed], index=False)
     experts = {(m, s): (s % 2 if m != "ippo" else None) for m, s in curves}
-    t = write_summary(curves, selections, experts, tmp_path / "training.csv", AGENTS)
+    normalisers = {(m, s): s % 2 for m, s in curves}  # IPPO too: the replicate of its unit
+    t = write_summary(curves, selections, experts, tmp_path / "training.csv", AGENTS,
+                      normalisers)
     lead = t[t.agent == "leader"].set_index(["method", "seed"])
     assert lead.loc[("magail_optimal", 2), "expert"] == 0
     assert lead.loc[("magail_optimal", 2), "normalised_final"] == pytest.approx(90 / 200)
     assert lead.loc[("magail_optimal", 1), "normalised_final"] == pytest.approx(90 / 100)
     assert lead.loc[("magail_optimal", 1), "auc_normalised"] == pytest.approx(9 / 100)
-    assert pd.isna(lead.loc[("ippo", 1), "expert"])
-    assert lead.loc[("ippo", 1), "expert_return"] == 150.0  # IPPO: mean over the replicates
+    assert pd.isna(lead.loc[("ippo", 1), "expert"])  # IPPO learns from no expert ...
+    assert lead.loc[("ippo", 1), "normaliser"] == 1  # ... and is normalised by its unit's
+    assert lead.loc[("ippo", 1), "expert_return"] == 100.0
+    assert lead.loc[("ippo", 2), "normalised_final"] == pytest.approx(90 / 200)
     assert pd.isna(lead.loc[("magail_optimal", 1), "episodes_to_90pct"])  # trailing mean: 9
     back = pd.read_csv(tmp_path / "training.csv")
     assert back.expert.dropna().tolist() == [1, 1, 0, 0]
     with pytest.raises(ValueError, match="replicate 5, which has no selection.csv"):
         write_summary(curves, selections, {**experts, ("ippo", 1): 5}, tmp_path / "x.csv",
-                      AGENTS)
+                      AGENTS, normalisers)
+    with pytest.raises(ValueError, match="is normalised by expert replicate 7"):
+        write_summary(curves, selections, experts, tmp_path / "x.csv", AGENTS,
+                      {**normalisers, ("ippo", 2): 7})
 
     # the rule's way: each curve in its run folder (a variant's prefix allowed), each run's
     # replicate from the config (the CI config: experts.seeds 0, 1, so seed s imitates s % 2)

@@ -42,7 +42,7 @@ cores: 1
 
 # Every rule declares its own threads, mem_mb and runtime (the training and evaluation rules
 # scale them with the seeds of their group). To give a rule more (a slower cluster, a larger
-# config) add it here, e.g. `set-resources: {train_magail_optimal_seeds1-10: {runtime: 120}}`;
+# config) add it here, e.g. `set-resources: {train_magail_optimal_seeds1: {runtime: 120}}`;
 # threads likewise with set-threads.
 
 # Plugin options (--slurm-*).

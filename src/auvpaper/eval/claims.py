@@ -10,6 +10,7 @@ import scipy.stats
 
 from auvpaper.config import AGENTS  # the paper's claims are about its leader and its follower
 from auvpaper.eval.stats import estimate
+from auvpaper.eval.summary import normalised_units
 from auvpaper.eval.table3 import paper_rate, success_values
 from auvpaper.eval.verdicts import Claim, Part, Study, comparable, compare, threshold
 
@@ -22,8 +23,10 @@ def _runs(s: Study, method: str, agent: str) -> pd.DataFrame:
 
 
 def _training(s: Study, method: str, agent: str, column: str) -> pd.DataFrame:
+    """A normalised score per seed, with its unit: the replicate that normalises it."""
     r = _runs(s, method, agent)
-    return pd.DataFrame({"seed": r.seed, "value": r[column].astype(float)})
+    return pd.DataFrame({"seed": r.seed, "value": r[column].astype(float),
+                         "unit": pd.to_numeric(normalised_units(r), errors="coerce")})
 
 
 def _to_demos(s: Study, method: str, agent: str) -> pd.DataFrame:
@@ -39,7 +42,8 @@ def _to_90(s: Study, method: str, agent: str) -> pd.DataFrame:
     """Episodes to 90 %; a run that never got there counts as its budget + 1."""
     r = _runs(s, method, agent)
     v = np.where(r.episodes_to_90pct.isna(), r.episodes + 1, r.episodes_to_90pct)
-    return pd.DataFrame({"seed": r.seed, "value": v.astype(float)})
+    return pd.DataFrame({"seed": r.seed, "value": v.astype(float),  # 90 % of the normaliser's
+                         "unit": pd.to_numeric(normalised_units(r), errors="coerce")})
 
 
 def _eval(s: Study, method: str, task: str, column: str) -> pd.DataFrame:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import pandas as pd
 
 from auvpaper.eval.stats import Bootstrap, estimate
+from auvpaper.eval.summary import normalised_units
 from auvpaper.eval.table3 import success_cell
 
 
@@ -26,7 +27,7 @@ def methods_table(evaluation: pd.DataFrame, training: pd.DataFrame, methods: lis
             if t.empty:
                 raise ValueError(f"training summary has no rows of method {method!r}, agent "
                                  f"{agent!r}")
-            e = estimate(t.normalised_final, settings, "mean", t.expert)
+            e = estimate(t.normalised_final, settings, "mean", normalised_units(t))
             row.update({f"normalised_{agent}": e.mean, f"normalised_{agent}_low": e.low,
                         f"normalised_{agent}_high": e.high})
         for task in tasks:

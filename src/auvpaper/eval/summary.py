@@ -5,8 +5,12 @@
 - ``final_return``: mean evaluation-reward return over the last 10 % of the run's episodes
   (:func:`final_mean`, the one definition of "end of training" used by the summary, Fig 8 and
   the claims).
-- ``expert_return``: the optimal expert's return for that agent from the run's own replicate's
-  ``selection.csv``; for IPPO runs (no replicate) the mean over the replicates.
+- ``normaliser``: the expert replicate whose returns normalise the run: its own expert, and for
+  a run that learns from none (IPPO) the replicate of its seed's unit (``expert_of``: seed s
+  with replicate ``experts.seeds[s % K]``). Dividing by one replicate, not the replicates' mean,
+  keeps the normaliser's own spread inside the study's units: the intervals then cover it,
+  and a paired difference of seed s (MAGAIL - IPPO) is (M_s - I_s) / E_s.
+- ``expert_return``: the optimal return for that agent in the normaliser's ``selection.csv``.
 - ``normalised_final``: ``final_return / expert_return`` (as the ``imitation`` benchmark
   normalises by the expert).
 - ``auc_normalised``: the normalised area under the learning curve over the budget: the mean
@@ -26,9 +30,10 @@ import pandas as pd
 
 from auvpaper.config import Config
 from auvpaper.io import write_csv
-from auvpaper.pipeline.study import run_expert, run_of
+from auvpaper.pipeline.study import expert_of, run_expert, run_of
 
-SUMMARY_COLUMNS = ["method", "seed", "agent", "expert", "final_return", "expert_return",
+SUMMARY_COLUMNS = ["method", "seed", "agent", "expert", "normaliser", "final_return",
+                   "expert_return",
                    "normalised_final", "auc_normalised", "episodes_to_90pct", "episodes"]
 FINAL_FRACTION = 0.1  # "final" = the last 10 % of a run's episodes
 
@@ -56,9 +61,12 @@ def episodes_to_fraction(returns: np.ndarray, target: float, window: int) -> flo
 
 
 def summarise_run(curve: pd.DataFrame, method: str, expert: dict[str, float],
-                  replicate: int | None, window: int = 100) -> list[dict]:
+                  replicate: int | None, window: int = 100,
+                  normaliser: int | None = None) -> list[dict]:
     """Rows of one run; ``expert`` holds the agents' optimal expert returns to normalise by
-    (its keys are the agents, in the formation's order)."""
+    (its keys are the agents, in the formation's order), those of replicate ``normaliser``
+    (default: ``replicate``, the run's own expert)."""
+    normaliser = replicate if normaliser is None else normaliser
     rows = []
     n = len(curve)
     seed = int(curve["seed"].iloc[0])
@@ -68,6 +76,7 @@ def summarise_run(curve: pd.DataFrame, method: str, expert: dict[str, float],
         rows.append({
             "method": method, "seed": seed, "agent": agent,
             "expert": pd.NA if replicate is None else int(replicate),
+            "normaliser": pd.NA if normaliser is None else int(normaliser),
             "final_return": final,
             "expert_return": expert[agent],
             "normalised_final": final / expert[agent],
@@ -90,26 +99,35 @@ def expert_returns(selection_csv: str | Path,
     return {a: by_agent[a] for a in agents}
 
 
+def normalised_units(training: pd.DataFrame) -> pd.Series:
+    """The unit of each row's normalised scores: the replicate that normalises it
+    (``normaliser``; a summary written before that column: the run's expert, NaN for IPPO)."""
+    return training["normaliser" if "normaliser" in training else "expert"]
+
+
 def write_summary(curves: Mapping[tuple[str, int], str | Path],
                   selections: Mapping[int, str | Path],
                   expert_of: Mapping[tuple[str, int], int | None],
-                  path: str | Path, agents: tuple[str, ...]) -> pd.DataFrame:
+                  path: str | Path, agents: tuple[str, ...],
+                  normaliser_of: Mapping[tuple[str, int], int]) -> pd.DataFrame:
     """``curves``: (method, seed) -> curve.csv; ``selections``: replicate -> selection.csv;
-    ``expert_of``: (method, seed) -> the replicate the run learned from (None: no expert)."""
+    ``expert_of``: (method, seed) -> the replicate the run learned from (None: no expert);
+    ``normaliser_of``: (method, seed) -> the replicate whose returns normalise it."""
     experts = {k: expert_returns(p, agents) for k, p in selections.items()}
     if not experts:
         raise ValueError("no expert selection given: the summary normalises by the experts")
-    pooled = {a: float(np.mean([e[a] for e in experts.values()])) for a in agents}
     rows = []
     for key, curve_path in sorted(curves.items()):
-        replicate = expert_of[key]
-        if replicate is not None and replicate not in experts:
-            raise ValueError(f"run {key} learned from expert replicate {replicate}, which has no "
-                             f"selection.csv (replicates: {sorted(experts)})")
-        expert = pooled if replicate is None else experts[replicate]
-        rows += summarise_run(pd.read_csv(curve_path), key[0], expert, replicate)
+        replicate, normaliser = expert_of[key], normaliser_of[key]
+        for role, k in (("learned from", replicate), ("is normalised by", normaliser)):
+            if k is not None and k not in experts:
+                raise ValueError(f"run {key} {role} expert replicate {k}, which has no "
+                                 f"selection.csv (replicates: {sorted(experts)})")
+        rows += summarise_run(pd.read_csv(curve_path), key[0], experts[normaliser], replicate,
+                              normaliser=normaliser)
     frame = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
     frame["expert"] = frame["expert"].astype("Int64")
+    frame["normaliser"] = frame["normaliser"].astype("Int64")
     write_csv(frame, path)
     return frame
 
@@ -122,4 +140,5 @@ def write_training_summary(config: Config, curves: list, selections: list,
     learnt from."""
     runs = {run_of(f): f for f in curves}
     return write_summary(runs, dict(zip(config.experts.seeds, selections, strict=True)),
-                         {key: run_expert(config, *key) for key in runs}, path, config.agents)
+                         {key: run_expert(config, *key) for key in runs}, path, config.agents,
+                         {key: expert_of(key[1], config.experts.seeds) for key in runs})

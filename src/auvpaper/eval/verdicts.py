@@ -256,6 +256,14 @@ def _with_expert(table: pd.DataFrame, experts: pd.DataFrame, what: str) -> pd.Da
 # ---------------------------------------------------------------- parts
 
 
+def _units(s: Study, method: str, values: pd.DataFrame) -> np.ndarray:
+    """The unit of each of ``method``'s values: a ``unit`` column where the values bring one
+    (a normalised score: its normaliser), else the replicate each run learned from."""
+    if "unit" in values:
+        return values["unit"].to_numpy(dtype=float, na_value=np.nan)
+    return s.replicate_of(method, values.seed)
+
+
 def _episodes(values: pd.DataFrame):
     """The episodes behind each success rate (a ``episodes`` column), else None."""
     return values["episodes"].to_numpy(float) if "episodes" in values else None
@@ -268,7 +276,7 @@ def compare(s: Study, name: str, unit: str, a: str, b: str,
     paired by seed when both ran the same seeds, else each side at its own units."""
     th = s.thresholds
     va, vb = values(a), values(b)
-    ga, gb = s.replicate_of(a, va.seed), s.replicate_of(b, vb.seed)
+    ga, gb = _units(s, a, va), _units(s, b, vb)
     ea, eb = _episodes(va), _episodes(vb)
     per_run = None if ea is None or eb is None else float(np.mean(np.r_[ea, eb]))
     sign = 1.0 if larger_is_better else -1.0
@@ -301,7 +309,7 @@ def threshold(s: Study, name: str, unit: str, method: str, values: pd.DataFrame,
     """A method's statistic over its runs inside (lower, upper); success rates (an
     ``episodes`` column) with their binomial noise."""
     th = s.thresholds
-    groups, episodes = s.replicate_of(method, values.seed), _episodes(values)
+    groups, episodes = _units(s, method, values), _episodes(values)
 
     def at(confidence: float) -> Interval:
         e = estimate(values.value, at_confidence(th.bootstrap, confidence),

@@ -11,6 +11,7 @@ import pandas as pd
 
 from auvpaper.config import AGENTS, Roles
 from auvpaper.eval.stats import Bootstrap, estimate, probability_of_improvement
+from auvpaper.eval.summary import normalised_units
 from auvpaper.plots.style import apply_style, method_colour, method_label, save_figure
 
 SCORES = (("normalised_final", "final return / expert"), ("auc_normalised", "AUC / expert"))
@@ -34,7 +35,7 @@ def plot_scores(training: pd.DataFrame, roles: Roles, methods: list[str],
         ax = fig.add_subplot(grid[0, j])
         for y, m in enumerate(order):
             t = training[(training.method == m) & (training.agent == agent)]
-            e = estimate(t[column], settings, statistic, t.expert)
+            e = estimate(t[column], settings, statistic, normalised_units(t))
             _interval(ax, y, e.low, e.point, e.high, method_colour(m))
         ax.axvline(1.0, color="grey", ls=":", lw=1)
         ax.set_yticks(range(len(order)), [method_label(m) for m in order] if j == 0 else [])
@@ -51,8 +52,9 @@ def plot_scores(training: pd.DataFrame, roles: Roles, methods: list[str],
             for column, label in SCORES:
                 ta = training[(training.method == a) & (training.agent == agent)]
                 tb = training[(training.method == b) & (training.agent == agent)]
-                p = probability_of_improvement(ta[column], tb[column], settings, ta.expert,
-                                               tb.expert)
+                p = probability_of_improvement(ta[column], tb[column], settings,
+                                               normalised_units(ta), normalised_units(tb),
+                                               ta.seed, tb.seed)
                 _interval(ax, len(labels), p.low, p.point, p.high, method_colour(a))
                 labels.append(f"{method_label(a)} > {method_label(b)}: {agent}, {label}")
     ax.axvline(0.5, color="grey", ls=":", lw=1)

@@ -178,7 +178,7 @@ def claims_markdown(table: pd.DataFrame, thresholds: Thresholds,
                   f"`{expert_dir('{k}')}/selection.csv`) and the optimal pair's evaluation "
                   f"(`{eval_dir('expert', '{k}')}/metrics.csv`); then the mean, min, max and "
                   "standard deviation over the replicates. Every imitation run is normalised "
-                  "by its own replicate's optimal return, IPPO by their mean.", "",
+                  "by its own replicate's optimal return, IPPO seed s by replicate s % K's.", "",
                   experts_markdown(experts).rstrip()]
     return "\n".join(lines) + "\n"
 
