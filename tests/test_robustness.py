@@ -43,7 +43,7 @@ def _world_rows(world, values, methods=("a", "b"), seeds=(1, 2, 3), tasks=("t1",
                     drop = 0.0 if m == "a" or v is None else v
                     rows.append({"world": world, "value": v, "method": m, "seed": s, "task": t,
                                  "episodes": 4, "greedy": False,
-                                 "success_rate": 0.9 - drop - 0.01 * s,
+                                 "success_rate": max(0.0, 0.9 - drop - 0.01 * s),
                                  "mean_tracking_error": 0.1 + (drop or 0.0),
                                  "mean_route_distance_leader": 2.0 + s})
     return pd.DataFrame(rows)

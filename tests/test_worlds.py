@@ -57,3 +57,21 @@ def test_the_ci_table_is_the_mean_over_seeds_with_describe_between_keys_and_metr
     assert list(t.task) == ["original", "continuous", w.ALL_TASKS]
     assert t.x.tolist() == [0.5, 3.0, pytest.approx(1.75)]
     assert (t.x_low <= t.x).all() and (t.x <= t.x_high).all()
+
+
+def test_rates_in_ci_tables_carry_the_episodes_binomial_noise():
+    """Every seed at 16/16 successes: not an interval of zero width at 100 % (a run at 16/16
+    is not certainty), while a metric that is no rate keeps the seeds' spread only."""
+    from auvpaper.config import load_config
+    from auvpaper.eval.worlds import ALL_TASKS, ci_table, with_all_tasks
+
+    rows = pd.DataFrame({"method": "ippo", "seed": [1, 2, 3] * 2, "task": ["a"] * 3 + ["b"] * 3,
+                         "episodes": 16, "success_rate": 1.0, "mean_tracking_error": 0.2})
+    every = with_all_tasks(rows, ["method", "seed"], ["success_rate", "mean_tracking_error"])
+    assert (every[every.task == ALL_TASKS].episodes == 32).all()  # both tasks' episodes
+    table = ci_table(load_config(), every, ["method", "task"],
+                     ["success_rate", "mean_tracking_error"]).set_index("task")
+    assert (table.success_rate == 1.0).all() and (table.success_rate_high == 1.0).all()
+    assert (table.success_rate_low < 1.0).all()
+    assert table.loc["a", "success_rate_low"] < table.loc[ALL_TASKS, "success_rate_low"]
+    assert table.mean_tracking_error_low.to_numpy() == pytest.approx(0.2)

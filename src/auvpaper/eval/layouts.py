@@ -95,9 +95,13 @@ def evaluate_family(config: Config, family: str, policies: Mapping[tuple[str, in
 
 
 def per_seed(rows: pd.DataFrame) -> pd.DataFrame:
-    """Each run's mean over a level's layouts (path length over the layouts with a success)."""
-    return rows.groupby(["family", "method", "seed", "value"], as_index=False)[
-        list(METRICS)].mean()
+    """Each run's mean over a level's layouts (path length over the layouts with a success),
+    with the episodes behind its success rate summed."""
+    groups = rows.groupby(["family", "method", "seed", "value"], as_index=False)
+    out = groups[list(METRICS)].mean()
+    if "episodes" in rows:
+        out["episodes"] = groups["episodes"].sum()["episodes"].to_numpy()
+    return out
 
 
 def family_table(config: Config, rows: pd.DataFrame) -> pd.DataFrame:

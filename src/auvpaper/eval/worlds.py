@@ -105,9 +105,19 @@ def evaluate(policies: Mapping[Run, Actors], worlds: Sequence[World], summary: S
 
 
 def with_all_tasks(rows: pd.DataFrame, keys: list[str], metrics: Sequence[str]) -> pd.DataFrame:
-    """The rows and, per ``keys``, their mean over the tasks as task ``ALL_TASKS``."""
-    return pd.concat([rows, rows.groupby(keys, as_index=False)[list(metrics)].mean()
-                      .assign(task=ALL_TASKS)], ignore_index=True)
+    """The rows and, per ``keys``, their mean over the tasks as task ``ALL_TASKS`` (with the
+    episodes behind it summed: a mean of rates over the tasks is a rate over all of them)."""
+    groups = rows.groupby(keys, as_index=False)
+    every = groups[list(metrics)].mean()
+    if "episodes" in rows:
+        every["episodes"] = groups["episodes"].sum()["episodes"].to_numpy()
+    return pd.concat([rows, every.assign(task=ALL_TASKS)], ignore_index=True)
+
+
+def is_rate(metric: str) -> bool:
+    """Whether a metric is a share of episodes (success, collision, failure rates): its
+    interval carries the episodes' binomial noise (``auvpaper.eval.stats``)."""
+    return metric.endswith("_rate")
 
 
 def ci_table(config: Config, rows: pd.DataFrame, keys: list[str], metrics: Sequence[str],
@@ -115,15 +125,17 @@ def ci_table(config: Config, rows: pd.DataFrame, keys: list[str], metrics: Seque
              sort: bool = False) -> pd.DataFrame:
     """Per ``keys`` (``method`` among them): each metric's mean over the seeds of ``rows`` with
     its CI (config ``claims.bootstrap``; two levels for a method that learns from an
-    expert). ``describe(key, group)`` gives the columns between the keys and the metrics
-    (default: the number of seeds)."""
+    expert; a rate over the rows' ``episodes`` with their binomial noise). ``describe(key,
+    group)`` gives the columns between the keys and the metrics (default: the number of
+    seeds)."""
     settings, out = config.claims.bootstrap, []
     for key, g in rows.groupby(keys, sort=sort):
         named = dict(zip(keys, key, strict=True))
         row = named | (describe(named, g) if describe else {"seeds": len(g)})
         for metric in metrics:
+            episodes = g["episodes"] if is_rate(metric) and "episodes" in g else None
             e = estimate(g[metric], settings, "mean",
-                         run_replicates(config, named["method"], g.seed))
+                         run_replicates(config, named["method"], g.seed), episodes)
             row |= {metric: e.mean, f"{metric}_low": e.low, f"{metric}_high": e.high}
         out.append(row)
     return pd.DataFrame(out)
