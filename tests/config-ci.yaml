@@ -12,7 +12,7 @@ training:
   log_every_s: 5.0
 experts:
   seeds: [0, 1]  # two replicates, trained as one group: every replicate code path
-  seeds_per_job: 0  # one group at any --cores (auto would give one job per replicate at 2)
+  seeds_per_job: 0  # one group at any --cores: the stacked path, and job names tests can name
   episodes: 60
   checkpoint_every: 10
   select_episodes: 4
@@ -20,6 +20,7 @@ demos:
   episodes: 16  # enough that some pairs see an obstacle (balanced sampling needs both groups)
 runs:
   seeds: [1, 2]  # two seeds: a group per method, halves of one seed each, interval code paths
+  seeds_per_job: 0  # one group at any --cores (auto: tests/test_workflow.py, on the default)
   episodes: 12
   checkpoint_every: 6
 bc:

@@ -135,3 +135,13 @@ def test_the_table_is_data_and_its_groups_are_checked(tmp_path):
     bad.write_text("groups: {a: ['@b']}\nentries: {x: ['@a']}\n")
     with pytest.raises(ConfigError, match=r"reads.yaml: entry x: unknown or circular group '@b'"):
         load_table(bad)
+
+
+def test_every_method_kind_has_its_training_reads_and_no_other_kind_does():
+    """The kinds are declared once (auvpaper.kinds); their training jobs' reads stay data in
+    reads.yaml, one entry ``train_run:{kind}`` per built-in kind."""
+    from auvpaper.kinds import KINDS
+    from auvpaper.pipeline.reads import READS
+
+    per_kind = {e.split(":", 1)[1] for e in READS if e.startswith("train_run:")}
+    assert per_kind == set(KINDS)

@@ -295,10 +295,13 @@ def h5_contents(path: Path) -> dict:
     return found
 
 
-def test_other_cores_rerun_nothing(ci_run):
-    """At --cores 8 the CI run's seeds split into other jobs (auto): the same outputs, so a
-    finished run is up to date at any number of cores."""
-    proc = snakemake("-n", "--cores", "8", "--configfile", "tests/config-ci.yaml", cwd=ci_run)
+def test_other_cores_rerun_nothing(ci_run, tmp_path):
+    """With seeds_per_job auto at --cores 8 the CI run's seeds split into other jobs: the same
+    outputs, so a finished run is up to date at any number of cores."""
+    auto = tmp_path / "auto.yaml"
+    auto.write_text("runs: {seeds_per_job: auto}\nexperts: {seeds_per_job: auto}\n")
+    proc = snakemake("-n", "--cores", "8", "--configfile", "tests/config-ci.yaml", str(auto),
+                     cwd=ci_run)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout[-3000:]
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import AGENTS, PPO_KINDS, Config
+from auvpaper.config import AGENTS, PPO_KINDS, Config, kind_of
 from auvpaper.env.batch import FormationBatch
 
 
@@ -186,7 +186,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     from auvpaper.rl import discriminator, ppo
     from auvpaper.rl.magail import MagailHook
     from auvpaper.rl.policy import obs_size
-    from auvpaper.rl.train import RunSpec, critic_of, train_group
+    from auvpaper.rl.train import RunSpec, train_group
 
     m = config.methods[method]
     if m.kind not in PPO_KINDS:
@@ -198,9 +198,9 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     run_seeds = list(range(1, seeds + 1))
     specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo], episodes=episodes,
                      checkpoint_every=episodes + 1,
-                     critic=critic_of(m.kind)) for s in run_seeds]
+                     critic=kind_of(m.kind).critic) for s in run_seeds]
     hook = None
-    if m.kind == "magail":
+    if kind_of(m.kind).imitation:
         demos = _bench_demos(config)
         hook = MagailHook(config, [demos] * seeds, m.sampling, run_seeds,
                           config.training.num_envs)

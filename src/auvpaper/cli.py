@@ -191,12 +191,14 @@ def _cmd_bench_products(args: argparse.Namespace) -> int:
 def _cmd_bench_kernels(args: argparse.Namespace) -> int:
     """``bench kernels``: each training kernel's rate against the CPU's best at its shapes."""
     from auvpaper.bench_kernels import bench_kernels
+    from auvpaper.config import kind_of
 
     cfg = load_config(args.config)
-    if args.method not in cfg.methods or cfg.methods[args.method].kind != "magail":
+    imitating = [m for m, spec in cfg.methods.items()
+                 if kind_of(spec.kind).ppo and kind_of(spec.kind).imitation]
+    if args.method not in imitating:
         raise SystemExit(f"auvpaper bench kernels: --method {args.method!r} is not a magail "
-                         f"method of the config (methods: "
-                         f"{', '.join(m for m in cfg.methods if cfg.methods[m].kind == 'magail')})")
+                         f"method of the config (methods: {', '.join(imitating)})")
     out = bench_kernels(cfg, method=args.method, seeds=args.seeds, episodes=args.episodes,
                         timings=args.timings)
     if args.json:

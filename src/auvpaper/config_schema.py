@@ -18,7 +18,7 @@ from typing import Any
 import jsonschema
 import yaml
 
-from auvpaper.config_sections import PPO_KINDS, ROLE_KINDS, ConfigError
+from auvpaper.config_sections import PPO_KINDS, ROLE_KINDS, ConfigError, kind_of
 
 
 def resource_path(name: str) -> Path:
@@ -171,9 +171,7 @@ def check_world(d: dict[str, Any], source: str) -> None:
             fail("evaluation.tasks", task, known("tasks"))
     for name, method in d["methods"].items():
         kind = method["kind"]
-        need = {"ippo": ("ppo",), "mappo": ("ppo",), "magail": ("ppo", "demos", "sampling"),
-                "bc": ("demos",)}.get(kind, ())  # a plug-in asks for what it needs
-        for key in need:
+        for key in kind_of(kind).needs:  # a plug-in asks for what it needs itself
             if key not in method:
                 fail(f"methods.{name}", method, f"a {kind} method needs '{key}'")
         if "ppo" in method and method["ppo"] not in d["ppo"]:

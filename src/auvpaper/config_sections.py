@@ -12,6 +12,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+# the method kinds, declared once, re-exported with the config
+from auvpaper.kinds import BUILTIN_KINDS, IMITATION_KINDS, KINDS, PPO_KINDS, is_plugin, kind_of
+
 
 class ConfigError(ValueError):
     """A configuration value is missing, of the wrong type, out of range or unknown."""
@@ -386,13 +389,6 @@ class MagailConfig:
     reward_epsilon: float = 0.0  # D clipped to [eps, 1 - eps] for every form; 0: no clip
 
 
-BUILTIN_KINDS = ("ippo", "mappo", "magail", "bc")  # the package's own trainers (rl.runs)
-PPO_KINDS = ("ippo", "mappo", "magail")  # trained by PPO (auvpaper.rl.train)
-
-
-def is_plugin(kind: str) -> bool:
-    """A method kind that names a trainer outside the package (auvpaper.rl.methods)."""
-    return kind not in BUILTIN_KINDS
 
 
 @dataclass(frozen=True)
@@ -692,4 +688,4 @@ class Config:
 __all__ = [name for name, obj in dict(globals()).items()
            if isinstance(obj, type) and obj.__module__ == __name__] + [
     "split_seeds", "AUTO", "AGENTS", "agent_names", "agent_role", "ROLE_KINDS", "BUILTIN_KINDS",
-    "PPO_KINDS", "is_plugin"]
+    "PPO_KINDS", "IMITATION_KINDS", "KINDS", "is_plugin", "kind_of"]

@@ -3,7 +3,7 @@
 # robustness sweeps and the layout families), so a bad config stops every snakemake command
 # naming its key; each job's script builds the same typed config from snakemake.config.
 
-from auvpaper.config import PPO_KINDS, drop_removed, from_dict, is_plugin, split_seeds
+from auvpaper.config import drop_removed, from_dict, is_plugin, kind_of, split_seeds
 from auvpaper.pipeline.jobs import EXPERTS, parallel_jobs, training_jobs
 from auvpaper.pipeline.reads import declared, entry_of
 from auvpaper.pipeline.provenance import plugin_source, workflow_code_digest
@@ -39,7 +39,8 @@ EXPERT_SEEDS = list(STUDY_CONFIG.experts.seeds)
 # seeds_per_job: auto, how many training jobs each stage splits into (auvpaper.pipeline.jobs).
 PARALLEL = parallel_jobs(workflow._cores, workflow.local_exec, workflow.remote_exec)
 TRAINING_JOBS = training_jobs(STUDY_CONFIG, PARALLEL,
-                              [m for m in METHODS if m not in SHARED_METHODS])
+                              [m for m in METHODS if m not in SHARED_METHODS],
+                              experts_trained=not SHARED_EXPERTS)
 
 
 def script_code(script):
@@ -158,17 +159,13 @@ LAYOUT_FAMILIES = list(STUDY_CONFIG.layouts.families)
 MECHANISM_LEVELS = list(STUDY_CONFIG.mechanism.levels)
 
 
-# the methods whose runs keep snapshots (train.smk): the ones a budget level can play
-SNAPSHOT_KINDS = PPO_KINDS
-
-
 def mechanism_policies(level):
     """What evaluation-only level ``level`` plays: every final policy, or at a budget level
     (``budget`` < 1) the snapshots of every run that keeps them."""
     if STUDY_CONFIG.mechanism.levels[level].budget >= 1:
         return run_files("final.pt")
-    return run_files("snapshots.pt", [m for m in METHODS
-                                      if STUDY_CONFIG.methods[m].kind in SNAPSHOT_KINDS])
+    return run_files("snapshots.pt", [m for m in METHODS  # the runs that keep snapshots
+                                      if kind_of(STUDY_CONFIG.methods[m].kind).ppo])
 
 
 def study_file(prefix, path, shared):

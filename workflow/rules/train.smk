@@ -5,25 +5,19 @@
 # runs.seeds_per_job is not a rerun trigger. MAGAIL and BC runs read the demonstrations of
 # their expert replicate (auvpaper.pipeline.study.expert_of).
 
-# The per-run tables each kind writes beside curve.csv and final.pt (auvpaper.rl.train: PPO
-# diagnostics; auvpaper.rl.magail: the discriminator's); BC writes neither.
-RUN_TABLES = {"ippo": ["diagnostics"], "mappo": ["diagnostics"],
-              "magail": ["diagnostics", "discriminator"], "bc": []}
-# Longest jobs first once they can start (below the experts' 10, above evaluations' 0): without
-# it the scheduler ran evaluations while the last MAGAIL job waited, and every rule after the
-# training ran on one core for ~5 min (docs/speed.md, the default run's time line).
-TRAIN_PRIORITY = {"magail": 3, "ippo": 2, "mappo": 2, "bc": 1}
+# What a run writes and its jobs' priority come from its kind (auvpaper.kinds): PPO kinds their
+# snapshots (every checkpoint_every episodes and the final policy: the budget levels) and
+# tables (diagnostics; MAGAIL the discriminator's), the longest jobs first once they can start.
 
 for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: common.smk
     for _seeds in seed_groups(SEEDS, STUDY_CONFIG.runs.seeds_per_job, _method):
-        _kind = STUDY_CONFIG.methods[_method].kind
+        _kind = kind_of(STUDY_CONFIG.methods[_method].kind)
         _outputs = {"curves": run_files("curve.csv", [_method], _seeds),
                     "finals": run_files("final.pt", [_method], _seeds),
-                    # every checkpoint_every episodes and the final policy (the budget levels)
                     **({"snapshots": run_files("snapshots.pt", [_method], _seeds)}
-                       if _kind in SNAPSHOT_KINDS else {}),
+                       if _kind.ppo else {}),
                     **{table: run_files(f"{table}.csv", [_method], _seeds)
-                       for table in RUN_TABLES.get(_kind, [])}}  # a plug-in: none
+                       for table in _kind.tables}}
 
         rule:
             name:
@@ -45,7 +39,7 @@ for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: commo
             benchmark:
                 f"benchmarks/train/{_method}_{group_label(_seeds)}.tsv"
             threads: 1
-            priority: TRAIN_PRIORITY.get(_kind, 1)
+            priority: _kind.priority
             resources:
                 mem_mb=1000 + 200 * len(_seeds),
                 runtime=10 + 5 * len(_seeds),

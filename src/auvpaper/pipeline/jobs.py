@@ -43,14 +43,18 @@ def _stage_jobs(parallel: int | None, competing: int, seeds: int) -> int:
 
 
 def training_jobs(config: Config, parallel: int | None,
-                  trained: Iterable[str] | None = None) -> dict[str, int]:
+                  trained: Iterable[str] | None = None,
+                  experts_trained: bool = True) -> dict[str, int]:
     """Jobs per stage for ``seeds_per_job: auto``: ``EXPERTS`` and every method of ``trained``
-    (default: all of the config's) -> its number of jobs (the module's rule)."""
+    (default: all of the config's) -> its number of jobs (the module's rule). A study that
+    shares the nominal experts (``experts_trained`` False) leaves their cores to its methods."""
     trained = list(config.methods if trained is None else trained)
     seeds = len(config.runs.seeds)
     experts = _stage_jobs(parallel, 1, len(config.experts.seeds))
     if config.experts.seeds_per_job != AUTO:  # a number: the cores the experts' jobs take
         experts = len(split_seeds(config.experts.seeds, config.experts.seeds_per_job))
+    if not experts_trained:
+        experts = 0
     after = [m for m in trained if config.methods[m].demos or config.methods[m].init]
     beside = [m for m in trained if m not in after]
     left = None if parallel is None else max(0, parallel - experts)

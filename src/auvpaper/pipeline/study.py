@@ -13,10 +13,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from auvpaper.kinds import kind_of
+
 if TYPE_CHECKING:
     from auvpaper.config import Config
 
-IMITATION_KINDS = ("magail", "bc")  # the method kinds that learn from an expert's demonstrations
 
 
 def expert_of(seed: int, expert_seeds: Sequence[int]) -> int:
@@ -30,7 +31,7 @@ def run_expert(config: Config, method: str, seed: int) -> int | None:
     """The expert replicate run (method, seed) learns from; None for a method of a kind that
     learns from no expert (IPPO, a plug-in that asks for no ``demos``)."""
     spec = config.methods[method]
-    if spec.kind not in IMITATION_KINDS and not spec.demos:
+    if not kind_of(spec.kind).imitation and not spec.demos:
         return None
     return expert_of(seed, config.experts.seeds)
 

@@ -7,14 +7,14 @@ from pathlib import Path
 
 import pandas as pd
 
-from auvpaper.config import Config, ConfigError, MethodConfig, is_plugin
+from auvpaper.config import Config, ConfigError, MethodConfig, is_plugin, kind_of
 from auvpaper.data.demos import load_demos
 from auvpaper.pipeline.study import demos_path, expert_of, run_dir, run_seed, study_input
 from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook
 from auvpaper.rl.methods import Trainee, run_plugin
 from auvpaper.rl.policy import load_policy
-from auvpaper.rl.train import RunSpec, critic_of, train_group
+from auvpaper.rl.train import RunSpec, train_group
 
 
 def method_spec(config: Config, method: str) -> MethodConfig:
@@ -36,19 +36,20 @@ def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str 
     if len(demos_paths) != len(seeds) or len(out_dirs) != len(seeds):
         raise ValueError(f"{len(seeds)} seeds need as many output folders and demonstration "
                          f"files, got {len(out_dirs)} and {len(demos_paths)}")
-    if (m.kind in ("magail", "bc") or m.demos) and any(p is None for p in demos_paths):
+    kind = kind_of(m.kind)
+    if (kind.imitation or m.demos) and any(p is None for p in demos_paths):
         raise ConfigError(f"method {method!r} (kind {m.kind}) needs demonstrations")
     if is_plugin(m.kind):
         demos = tuple(load_demos(p) for p in demos_paths) if m.demos else None
         return run_plugin(Trainee(config, method, m, tuple(seeds),
                                   tuple(Path(d) for d in out_dirs), demos, threads))
-    if m.kind == "bc":  # supervised and cheap: the seeds one after the other
+    if kind.trainer == "bc":  # supervised and cheap: the seeds one after the other
         return [train_bc(config, load_demos(p), s, d, run=method, threads=threads)
                 for s, d, p in zip(seeds, out_dirs, demos_paths, strict=True)]
     runs = config.runs
     specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo],
                      episodes=runs.episodes, checkpoint_every=runs.checkpoint_every,
-                     critic=critic_of(m.kind))
+                     critic=kind.critic)
              for s in seeds]
     initial = None
     if m.init is not None:
@@ -57,7 +58,7 @@ def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str 
                               f"methods.{method}.init): pass one policy per seed")
         initial = [load_policy(config, p).state_dict() for p in init_paths]
     hook = None
-    if m.kind == "magail":
+    if kind.imitation:  # a PPO kind that imitates: MAGAIL's discriminators give its rewards
         hook = MagailHook(config, [load_demos(p) for p in demos_paths], m.sampling,
                           list(seeds), config.training.num_envs)
     return train_group(config, specs, out_dirs, threads=threads, hook=hook, initial=initial)

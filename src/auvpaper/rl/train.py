@@ -65,11 +65,6 @@ CURVE_COLUMNS = curve_columns(AGENTS)  # the paper's setting (one follower)
 DIAGNOSTIC_COLUMNS = ["run", "seed", "episodes", "updates", "agent", *ppo.STAT_NAMES]
 
 
-def critic_of(kind: str) -> str:
-    """The critic a PPO method kind trains: MAPPO's see every agent (``RunSpec.critic``)."""
-    return "centralised" if kind == "mappo" else "local"
-
-
 @dataclass(frozen=True)
 class RunSpec:
     """What one training run is: its name, seed, task, PPO settings and budget."""
