@@ -238,7 +238,7 @@ training:
                              # when present) or cuda[:N] run the torch reference paths instead
   matmul: fp32               # the discriminators' update products: fp32 (the compiled kernel) or
                              # bf16 (torch autocast; fp32 on a CPU without amx_bf16/avx512_bf16):
-                             # ~1.1x on MAGAIL on a Zen 5, and another draw (docs/speed.md)
+                             # ~1.1x on MAGAIL on a Zen 5, and another draw (CHANGELOG.md)
   log_every_s: 15.0          # progress line period in a rule's log
 
 experts:                     # SPEC §7: IPPO on the evaluation rewards, original task

@@ -567,12 +567,12 @@ def design_costs_block(run: Path) -> str:
     """The design calculation's inputs: CPU seconds of one expert and of one imitation seed
     (the run's benchmark files), and the optimum n* at three between / within ratios."""
     from auvpaper.bench import collect
-    from auvpaper.config import load_config
+    from auvpaper.config import kind_of, load_config
     from auvpaper.eval.design import optimal_seeds_per_expert, stage_costs
     from auvpaper.pipeline.provenance import cpu_kind
 
     config = load_config()
-    imitation = [m for m, spec in config.methods.items() if spec.kind in ("magail", "bc")]
+    imitation = [m for m, spec in config.methods.items() if kind_of(spec.kind).imitation]
     k = len(config.experts.seeds)
     c = stage_costs(collect(run / "benchmarks"), k, imitation)
     per = ", ".join(f"{m} {v:.0f}" for m, v in c["per_method"].items())

@@ -1,6 +1,6 @@
 """What a workflow job costs before it works: the collector is off while a script's imports load
 (auvpaper.pipeline.start) and back on, with those objects frozen, once the job begins; the
-table and figure jobs start without torch (docs/speed.md)."""
+table and figure jobs start without torch (CHANGELOG.md)."""
 
 import ast
 import os

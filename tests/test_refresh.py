@@ -34,7 +34,7 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
     claims = __import__("pandas").read_csv(variants_run / "results/claims.csv")
     for r in claims.itertuples():  # every claim's verdict, in words, from the run
         assert f"- **{r.claim}** {r.statement} **{r.verdict}**" in readme
-    speed = (tmp_path / "docs/speed.md").read_text()  # the comparison with an earlier run
+    speed = (tmp_path / "docs/numerics.md").read_text()  # the comparison with an earlier run
     before = __import__("pandas").read_csv(ci_run / "results/claims.csv")
     for r in before.merge(claims, on="claim", suffixes=("_b", "_a")).itertuples():
         assert f"| {r.claim} | {r.verdict_b} | {r.verdict_a} |" in speed

@@ -83,7 +83,7 @@ def job_priorities(stdout: str) -> dict[str, int]:
 def test_the_longest_jobs_start_first():
     # the experts gate every learner; then MAGAIL's jobs (the longest), IPPO's, BC's, and only
     # then the evaluations: otherwise the last MAGAIL job starts late and the rules after the
-    # training run on one core (docs/speed.md)
+    # training run on one core (CHANGELOG.md, "The schedule")
     proc = snakemake("-n", "--forceall", "--cores", "2")
     assert proc.returncode == 0, proc.stderr[-3000:]
     p = job_priorities(proc.stdout)

@@ -393,7 +393,7 @@ def _product_rate(a, b, flops: int, timings: int) -> float:
 def bench_products(shapes=None, timings: int = 5) -> list[dict]:
     """fp32 and bf16 matrix products (m x k) @ (k x n) in torch on one thread, GFLOP/s of each
     (``shapes``: ``PRODUCT_SHAPES`` if None): what mixed precision could buy on this CPU
-    (docs/speed.md, "bf16 on the Zen 5")."""
+    (CHANGELOG.md, "Mixed precision built")."""
     import torch
 
     shapes = PRODUCT_SHAPES if shapes is None else shapes

@@ -25,7 +25,7 @@ from auvpaper.eval.stats import estimate
 from auvpaper.pipeline.study import run_replicates
 
 if TYPE_CHECKING:  # the rollout code (numba) loads where episodes are played, so that
-    # the table jobs of these evaluations start without it (docs/speed.md)
+    # the table jobs of these evaluations start without it (CHANGELOG.md)
     from auvpaper.rl.actors import Actors
     from auvpaper.rl.rollout import Episode
 

@@ -12,7 +12,7 @@ are in a module (function-level imports included), so the set errs on the side o
 
 Each file's parse (its imports and code digest) is kept on disk by a hash of its path and text
 (``cache_root() / "rerun-digests.json"``): every `snakemake` command reads the workflow, and
-parsing the package's ~120 files again took ~1.6 s of its ~5.6 s (docs/speed.md).
+parsing the package's ~120 files again took ~1.6 s of its ~5.6 s (CHANGELOG.md).
 """
 
 from __future__ import annotations

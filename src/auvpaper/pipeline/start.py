@@ -5,7 +5,7 @@ script, and nowhere else.
 
 Why: importing torch, numba and pandas builds about a million objects, and each collection the
 allocations trigger walks them again, as does the final one at exit: ~1.6 s of a job's ~4 s of
-start-up CPU on the machines measured (docs/speed.md). Freezing changes no number: it only keeps
+start-up CPU on the machines measured (CHANGELOG.md). Freezing changes no number: it only keeps
 long-lived objects out of the collector's walks (reference counting still frees them).
 """
 

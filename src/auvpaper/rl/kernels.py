@@ -168,7 +168,7 @@ def _backward(ws, net, hs, g, activation):
 @learner_kernel
 def _square_sum(x):
     """Sum of x^2 in float64, in eight interleaved partial sums: one running sum waits on
-    every addition (with the cheaper minibatch pick, the PPO step 1.11x faster: docs/speed.md)."""
+    every addition (with the cheaper minibatch pick, the PPO step 1.11x faster: CHANGELOG.md)."""
     acc = np.zeros(8)
     full = x.size - x.size % 8
     for i in range(0, full, 8):

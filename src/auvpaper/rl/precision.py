@@ -3,7 +3,7 @@
 ``fp32`` (config.yaml's default) is the compiled kernel's arithmetic, the pipeline's numbers.
 ``bf16`` runs the products in bfloat16 with fp32 accumulation inside each product, fp32 master
 weights, loss and Adam (``torch.autocast`` over ``discriminator.update_autograd``): another
-numerics, so another draw of the study (docs/speed.md, "Mixed precision"). Where the CPU has no
+numerics, so another draw of the study (CHANGELOG.md, "Mixed precision built"). Where the CPU has no
 bf16 product hardware torch emulates bf16, 25-50x slower than fp32, so ``bf16`` falls back to
 fp32 there and says so in the log.
 """
