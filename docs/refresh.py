@@ -588,8 +588,37 @@ def design_costs_block(run: Path) -> str:
             f"So {ratios}.")
 
 
+def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> str:
+    """The default run at ``cores`` (``auvpaper schedule``): the run's last complete Snakemake
+    log for the job times, the run folder's own dry runs (its code and config), the
+    ``stacking`` files (``auvpaper bench train --json`` outputs) for seed groups of other
+    sizes."""
+    import json
+
+    from auvpaper.config import load_config
+    from auvpaper.pipeline.schedule import (
+        dry_run,
+        parse_jobs,
+        run_log,
+        schedule_markdown,
+        schedules,
+        stacking_table,
+    )
+
+    log = run_log(run)
+    bench = []
+    for path in stacking:
+        data = json.loads(Path(path).read_text())
+        bench += data if isinstance(data, list) else [data]
+    kinds = {name: m.kind for name, m in load_config().methods.items()} | {"expert": "ippo"}
+    rows = schedules(parse_jobs(log.read_text(errors="replace")),
+                     {c: dry_run(c, run) for c in cores}, stacking_table(bench), kinds)
+    return schedule_markdown(rows, log, cpu_of(run))
+
+
 def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
-               bf16: Path | None = None) -> dict[str, str | None]:
+               bf16: Path | None = None,
+               stacking: list[Path] | None = None) -> dict[str, str | None]:
     """Every generated block's text from the run; None where its target did not run (the
     block then keeps what it shows), or where no ``before`` or ``bf16`` run is given for the
     ``numerics`` and ``matmul`` comparisons."""
@@ -602,7 +631,8 @@ def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
               "numerics": None if before is None else numerics_block(before, run),
               "matmul": None if bf16 is None else numerics_block(run, bf16, ("fp32", "bf16")),
               "six_dof_checks": six_dof_checks_block(run),
-              "formations": formations_block(run), "design_costs": design_costs_block(run)}
+              "formations": formations_block(run), "design_costs": design_costs_block(run),
+              "schedule": schedule_block(run, stacking) if stacking else None}
     variants = ran(run, "variants")
     blocks["variants"] = variants_block(run, variants_wall) if variants else None
     blocks["six_dof"] = six_dof_block(run) if variants else None
@@ -617,19 +647,20 @@ def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
 
 def refresh(run: Path, root: Path = ROOT, wall: str | None = None,
             before: Path | None = None, variants_wall: str | None = None,
-            bf16: Path | None = None) -> None:
+            bf16: Path | None = None, stacking: list[Path] | None = None) -> None:
     """Copy run's figures and tables into root/docs and rewrite every generated block of
     root/README.md and root/docs/*.md from run's results (``wall``, ``variants_wall``: the
     default run's and the variants' wall times, kept from the docs if None; ``before``: an
     earlier commit's run to compare with, the ``numerics`` block; ``bf16``: the same study
-    with ``training.matmul: bf16``, the ``matmul`` block)."""
+    with ``training.matmul: bf16``, the ``matmul`` block; ``stacking``: ``auvpaper bench train
+    --json`` outputs, the ``schedule`` block)."""
     docs = root / "docs"
     copy_outputs(run, docs)
     pages = {path: path.read_text() for path in [root / "README.md", *sorted(docs.glob("*.md"))]}
     wall = wall or _kept_wall(pages, r"this machine \(2 cores, [^)]*\): \*\*(.+?)\*\*")
     variants_wall = variants_wall or _kept_wall(
         pages, r"`snakemake --cores 2 variants` after the default run, on [^*]*: \*\*(.+?)\*\*")
-    blocks = run_blocks(run, wall, variants_wall, before, bf16)
+    blocks = run_blocks(run, wall, variants_wall, before, bf16, stacking)
     graph = rulegraph()
     (docs / "rulegraph.mmd").write_text(graph + "\n")
     blocks["rulegraph"] = f"```mermaid\n{graph}\n```"
@@ -654,10 +685,12 @@ def main() -> None:
     ap.add_argument("--variants-wall", help="measured wall time of `snakemake variants`")
     ap.add_argument("--bf16", type=Path, help="the default study run with training.matmul: "
                     "bf16 (`--configfile` an overlay), same machine kind: the matmul block")
+    ap.add_argument("--stacking", type=Path, nargs="+", help="`auvpaper bench train --seeds 1 "
+                    "2 5 10 --json` outputs (IPPO and MAGAIL): the schedule block")
     args = ap.parse_args()
     refresh(args.run.resolve(), ROOT, args.wall,
             None if args.before is None else args.before.resolve(), args.variants_wall,
-            None if args.bf16 is None else args.bf16.resolve())
+            None if args.bf16 is None else args.bf16.resolve(), args.stacking)
 
 
 if __name__ == "__main__":

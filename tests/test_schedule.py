@@ -105,3 +105,23 @@ def test_stacking_table_from_bench_train_results():
     assert schedule.stacking_table(results) == {"magail": {1: 1.0, 10: pytest.approx(0.2)}}
     assert schedule.interpolate({1: 1.0, 10: 0.5}, 100) == 0.5
     assert schedule.interpolate({1: 1.0, 100: 0.0}, 10) == pytest.approx(0.5)
+
+
+def test_schedule_markdown_names_each_stage_of_the_critical_path_once(tmp_path):
+    rows = schedule.schedules(schedule.parse_jobs(LOG),
+                              {1: schedule.parse_jobs(LOG), 2: schedule.parse_jobs(LOG)},
+                              {}, {"expert": "ippo"})
+    assert [r["speedup"] for r in rows] == [1.0, 320 / 200]
+    text = schedule.schedule_markdown(rows, tmp_path / "x.snakemake.log", "some CPU")
+    assert "`x.snakemake.log` (some CPU)" in text
+    assert "| 2 | 3 | 3.3 min | 1.60x | 5 | 3.3 min | train_ippo |" in text
+
+
+def test_run_log_is_the_last_complete_one(tmp_path):
+    folder = tmp_path / ".snakemake" / "log"
+    folder.mkdir(parents=True)
+    (folder / "2026-12-24T010000.000000.snakemake.log").write_text("62 of 62 steps (100%) done")
+    (folder / "2026-12-24T020000.000000.snakemake.log").write_text("3 of 62 steps (5%) done")
+    assert schedule.run_log(tmp_path).name.startswith("2026-12-24T01")
+    with pytest.raises(FileNotFoundError, match="no complete Snakemake log"):
+        schedule.run_log(tmp_path / "elsewhere")

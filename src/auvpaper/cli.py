@@ -280,6 +280,12 @@ def _cmd_schedule(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"log": str(log), "rows": rows}))
         return 0
+    if args.markdown:
+        from auvpaper.pipeline.provenance import cpu_kind
+        from auvpaper.pipeline.schedule import schedule_markdown
+
+        print(schedule_markdown(rows, log, args.cpu or cpu_kind()))
+        return 0
     print(f"job times from {log}; stacking from {', '.join(args.stacking or []) or 'none'}")
     print(f"{'cores':>5} {'jobs':>5} {'makespan':>9} {'speed-up':>9} {'busy core-s':>12} "
           f"{'critical path':>14}  through")
@@ -437,6 +443,8 @@ def build_parser() -> argparse.ArgumentParser:
     sch.add_argument("--stacking", nargs="+", help="`auvpaper bench train --seeds 1 2 5 10 "
                      "--json` outputs (one per method kind)")
     sch.add_argument("--workdir", default=".", help="the checkout whose dry runs to simulate")
+    sch.add_argument("--markdown", action="store_true", help="print the docs' table")
+    sch.add_argument("--cpu", help="the CPU the run was measured on (default: this one's)")
     _config_and_json(sch)
     sch.set_defaults(func=_cmd_schedule)
 

@@ -271,3 +271,22 @@ def schedules(measured: list[Job], dry_runs: Mapping[int, list[Job]],
     for row in rows:
         row["speedup"] = first / row["makespan_s"]
     return rows
+
+
+def schedule_markdown(rows: list[dict], log: Path, cpu: str) -> str:
+    """The schedule table (``schedules``) in markdown, with where its job times came from."""
+    lines = [f"Simulated from the job times of `{log.name}` ({cpu}); a seed group of another "
+             "size rescaled by the measured stacking factors:", "",
+             "| cores | jobs | makespan | speed-up | busy core-min | critical path | through |",
+             "|---:|---:|---:|---:|---:|---:|---|"]
+    for r in rows:
+        path = " → ".join(dict.fromkeys(_rule_family(x) for x in r["critical_path"]))
+        lines.append(f"| {r['cores']} | {r['jobs']} | {r['makespan_s'] / 60:.1f} min | "
+                     f"{r['speedup']:.2f}x | {r['busy_core_s'] / 60:.0f} | "
+                     f"{r['critical_path_s'] / 60:.1f} min | {path} |")
+    return "\n".join(lines)
+
+
+def _rule_family(rule: str) -> str:
+    """A rule's name without its seed group (``train_expert_seeds0-4`` -> ``train_expert``)."""
+    return re.sub(r"_seeds\d+(?:-\d+)?$", "", rule)
