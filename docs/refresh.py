@@ -81,7 +81,7 @@ def experts_block(run: Path) -> str:
 
 def expert_spread_block(run: Path) -> str:
     """The expert replicates' spread, as results/summary/experts.csv has it."""
-    from auvpaper.eval.experts import experts_markdown
+    from auvpaper.eval.expert_summary import experts_markdown
 
     table = pd.read_csv(run / "results/summary/experts.csv")
     n = int(table.expert_seed.notna().sum())
@@ -358,7 +358,7 @@ def formations_block(run: Path) -> str | None:
     path = run / "results/formations/comparison.csv"
     if not path.exists():
         return None
-    from auvpaper.plots.tables import method_label
+    from auvpaper.plots.markdown import method_label
 
     comparison = pd.read_csv(path)
     lines = [f"On {cpu_of(run)}, commit {_ran_at(run / 'results/formations')} "
@@ -412,7 +412,7 @@ def cpu_of(run: Path) -> str:
 
 def draws_block(run: Path) -> str:
     """Which verdicts and Table 3 cells hold in every draw (results/draws/table.csv)."""
-    from auvpaper.plots.tables import draws_summary_lines
+    from auvpaper.plots.markdown import draws_summary_lines
 
     table = pd.read_csv(run / "results/draws/table.csv")
     return "\n".join([f"On {cpu_of(run)}, the nominal study and `snakemake draws` (every seed "

@@ -20,7 +20,7 @@ from auvpaper.eval.verdicts import (
     claims_tables,
     halves,
 )
-from auvpaper.plots.tables import claims_markdown
+from auvpaper.plots.markdown import claims_markdown
 
 FAST = Thresholds(0.95, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=1000))
 

@@ -7,7 +7,7 @@ import pytest
 
 from auvpaper.config import ConfigError, load_config
 from auvpaper.eval.draws import compare_draws, summary
-from auvpaper.pipeline.variants import ROLLOUT_SEEDS, draw_config
+from auvpaper.pipeline.derived import ROLLOUT_SEEDS, draw_config
 from conftest import Processes, background, target_on_ci_copy
 
 

@@ -10,10 +10,15 @@ import synthetic as syn
 
 from auvpaper.config import AGENTS, Thresholds
 from auvpaper.eval.claims import CLAIMS
-from auvpaper.eval.experts import AGGREGATES, expert_table, experts_markdown, write_expert_table
+from auvpaper.eval.expert_summary import (
+    AGGREGATES,
+    expert_table,
+    experts_markdown,
+    write_expert_table,
+)
 from auvpaper.eval.stats import Bootstrap
 from auvpaper.eval.verdicts import Study, claims_tables
-from auvpaper.plots.tables import claims_markdown
+from auvpaper.plots.markdown import claims_markdown
 
 FAST = Thresholds(0.95, 2.0, 0.10, 0.05, 0.05, bootstrap=Bootstrap(resamples=200))
 

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from auvpaper.rl.experts import choose_pair, miss, rank_candidates
+from auvpaper.rl.expert_selection import choose_pair, miss, rank_candidates
 
 TABLE = pd.DataFrame({"checkpoint_episode": [250, 500, 750, 1000],
                       "mean_return": [150.0, 181.0, 195.0, 190.0]})

@@ -11,9 +11,9 @@ from auvpaper.eval.stats import Bootstrap, wilson
 from auvpaper.eval.summary import final_count, final_mean, write_summary, write_training_summary
 from auvpaper.pipeline.study import run_dir
 from auvpaper.plots.learning_curves import plot_learning_curves, smoothed
+from auvpaper.plots.markdown import PAPER_TABLE3, table3, write_table3
 from auvpaper.plots.scores import plot_scores
 from auvpaper.plots.style import METHOD_STYLES, method_colour, method_label
-from auvpaper.plots.tables import PAPER_TABLE3, table3, write_table3
 from conftest import CI_CONFIG
 
 FAST = Bootstrap(resamples=500)

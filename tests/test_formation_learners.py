@@ -15,7 +15,7 @@ from auvpaper.config import load_config
 from auvpaper.data.demos import DemoFileError, load_demos
 from auvpaper.env.batch import FormationBatch
 from auvpaper.rl import checkpoint as ckpt
-from auvpaper.rl import experts
+from auvpaper.rl import expert_selection as experts
 from auvpaper.rl.actors import Actors
 from auvpaper.rl.bc import train_bc
 from auvpaper.rl.magail import MagailHook

@@ -81,7 +81,7 @@ def test_a_retrained_level_is_a_study_that_changes_the_training_only(ci, config)
     """A retrained level trains what its overlay changes (MAGAIL's reward form: the MAGAIL
     runs) and shares the nominal experts, the other runs and their evaluation; it may not
     change the world, the evaluation or the seeds, nor take an evaluation-only level's name."""
-    from auvpaper.pipeline.variants import retrained_variants, shared_training
+    from auvpaper.pipeline.derived import retrained_variants, shared_training
 
     both = retrained_variants(config.merged)
     assert [v.name for v in both] == ["reward_negative", "reward_logit"]
@@ -136,7 +136,7 @@ def test_the_mechanism_target_runs_every_level_and_retrains_only_magail(mechanis
 def test_a_retrained_level_trains_only_the_jobs_whose_reads_differ(mechanism_run):
     """reward_negative changes MAGAIL's reward form: its study trains and evaluates its own
     MAGAIL runs from the nominal demonstrations and reads the nominal experts, IPPO and BC runs
-    and their evaluation in place (the variants' sharing, auvpaper.pipeline.variants)."""
+    and their evaluation in place (the variants' sharing, auvpaper.pipeline.derived)."""
     variant = mechanism_run / "results/mechanism/studies/reward_negative"
     for shared in ("results/experts", "results/demos", "results/runs/ippo", "results/runs/bc"):
         assert not (variant / shared).exists(), shared
@@ -190,7 +190,7 @@ def test_a_budget_level_plays_the_snapshot_at_that_share_of_training():
 
 
 def test_the_budget_levels_play_each_runs_own_snapshot(mechanism_run, ci):
-    from auvpaper.rl.experts import load_snapshots
+    from auvpaper.rl.expert_selection import load_snapshots
 
     rows = pd.read_csv(mechanism_run / "results/mechanism/levels/budget_50.csv")
     assert "bc" not in set(rows.method)  # BC keeps no snapshots

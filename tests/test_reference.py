@@ -20,7 +20,7 @@ from auvpaper.eval.reference import (
 )
 from auvpaper.eval.stats import Bootstrap
 from auvpaper.eval.verdicts import Study, claims_tables
-from auvpaper.plots.tables import table3
+from auvpaper.plots.markdown import table3
 
 B = Bootstrap(resamples=500)
 

@@ -199,7 +199,7 @@ def test_a_checkpoint_under_another_observation_scale_is_refused(ci_config, tmp_
     """final.pt records what the policy saw; another observation_scale or action table in the
     config is an error naming both values, for final policies and expert snapshots alike."""
     from auvpaper.config import load_config
-    from auvpaper.rl.experts import load_snapshots
+    from auvpaper.rl.expert_selection import load_snapshots
     from conftest import CI_CONFIG
 
     train(ci_config, spec(ci_config, 12, 6), tmp_path)

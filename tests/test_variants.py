@@ -1,4 +1,4 @@
-"""Study variants: overlays read and checked (auvpaper.pipeline.variants), the verdict matrix
+"""Study variants: overlays read and checked (auvpaper.pipeline.derived), the verdict matrix
 (auvpaper.eval.matrix), and the CI config's two tiny variants run as Snakemake modules."""
 
 import json
@@ -10,7 +10,7 @@ import pytest
 
 from auvpaper.config import ConfigError, load_config
 from auvpaper.eval.matrix import verdict_matrix
-from auvpaper.pipeline.variants import read_variant, read_variants, shared_training
+from auvpaper.pipeline.derived import read_variant, read_variants, shared_training
 
 BASE = load_config().merged
 

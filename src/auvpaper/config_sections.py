@@ -577,7 +577,7 @@ class LayoutsConfig:
 
 @dataclass(frozen=True)
 class DrawsConfig:
-    """Config ``draws``: second draws of the study (``auvpaper.pipeline.variants.draw_config``)."""
+    """Config ``draws``: second draws of the study (``auvpaper.pipeline.derived.draw_config``)."""
 
     count: int = 0  # draws beside the nominal study
     seed_step: int = 100  # run seeds and expert replicates move by k x this in draw k
@@ -662,8 +662,8 @@ class Config:
     layouts: LayoutsConfig
     roles: Roles
     claims: Thresholds
-    variants: tuple[str, ...] = ()  # study variant files (auvpaper.pipeline.variants)
-    formations: tuple[str, ...] = ()  # trained formation study files (auvpaper.pipeline.variants)
+    variants: tuple[str, ...] = ()  # study variant files (auvpaper.pipeline.derived)
+    formations: tuple[str, ...] = ()  # trained formation study files (auvpaper.pipeline.derived)
     more_methods: str | None = None  # methods beyond the paper's (docs/methods.md)
     draws: DrawsConfig = DrawsConfig()
     mechanism: MechanismConfig | None = None  # always set by the loader (config.yaml has it)

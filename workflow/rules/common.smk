@@ -9,10 +9,10 @@ from auvpaper.pipeline.reads import declared, entry_of
 from auvpaper.pipeline.provenance import plugin_source, workflow_code_digest
 from auvpaper.pipeline.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.pipeline.sweeps import axis_label
-from auvpaper.pipeline.variants import READS_NOMINAL_TRAINING
+from auvpaper.pipeline.derived import READS_NOMINAL_TRAINING
 
 # A study variant (variants.smk) reads the training files it shares with the nominal study
-# (auvpaper.pipeline.variants.shared_training: the experts' chain, the runs of some methods) in place,
+# (auvpaper.pipeline.derived.shared_training: the experts' chain, the runs of some methods) in place,
 # under their own paths: `trained_expert` and `trained_run` flag them local(), which the
 # module's path prefix leaves as they are, so its jobs take the nominal files as inputs and the
 # nominal training rules as their producers, and the module defines no rule of its own for them

@@ -1,10 +1,10 @@
-# Draws of the study (config key draws; auvpaper.pipeline.variants.draw_config): the claims chain again,
+# Draws of the study (config key draws; auvpaper.pipeline.derived.draw_config): the claims chain again,
 # experts to claims, with every seed moved, each a module of workflow/study.smk with its paths
 # under results/draws/{k}/, then the draws side by side (results/draws/table.md).
 # `snakemake --cores 2 draws` runs them all, `draw_{k}` one; the default target does not. A draw
 # shares nothing with the nominal study: it reads none of its files.
 
-from auvpaper.pipeline.variants import draw_config, draw_prefix
+from auvpaper.pipeline.derived import draw_config, draw_prefix
 
 DRAWS = list(range(1, STUDY_CONFIG.draws.count + 1))
 # what a draw is run for: Table 3 and the claims, and what they rest on

@@ -5,7 +5,7 @@
 # with them. `snakemake --cores 2 formations` runs them all, `formation_{name}` one; the default
 # target does not.
 
-from auvpaper.pipeline.variants import formation_length, formation_prefix
+from auvpaper.pipeline.derived import formation_length, formation_prefix
 
 FORMATIONS = read_variants(config["formations"], config, key="formations")
 # what a formation's study is run for: the learning curves, Table 3, the column evaluation

@@ -5,11 +5,11 @@
 # the world or the evaluation, so they play the nominal study's policies. A retrained level
 # (mechanism.retrained) is a study of its own, a module of workflow/study.smk under
 # results/mechanism/studies/{name}/ like a variant: it trains what its overlay changes and
-# reads every other nominal training job's files in place (auvpaper.pipeline.variants.shared_training),
+# reads every other nominal training job's files in place (auvpaper.pipeline.derived.shared_training),
 # and its runs play the nominal world beside the nominal ones; its claims join the nominal's
 # in a verdict matrix.
 
-from auvpaper.pipeline.variants import (MORE_SEEDS_PREFIX, mechanism_prefix, module_config, more_seeds,
+from auvpaper.pipeline.derived import (MORE_SEEDS_PREFIX, mechanism_prefix, module_config, more_seeds,
                                more_seeds_variant, retrained_variants, shared_training)
 
 # MECHANISM_LEVELS and study_run_files live in common.smk.

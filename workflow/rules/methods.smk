@@ -2,10 +2,10 @@
 # from behaviour cloning, trained and evaluated beside the paper's methods as a module of
 # workflow/study.smk with the methods of its file added, every path under results/methods/. Its
 # jobs read the nominal study's experts, demonstrations and runs of the paper's methods in place
-# (auvpaper.pipeline.variants.shared_training), so it trains only the new methods and running it
+# (auvpaper.pipeline.derived.shared_training), so it trains only the new methods and running it
 # changes no nominal file. `snakemake --cores 2 methods`; the default target does not run it.
 
-from auvpaper.pipeline.variants import METHODS_PREFIX
+from auvpaper.pipeline.derived import METHODS_PREFIX
 
 if config.get("more_methods"):
     MORE_METHODS = read_variants([config["more_methods"]], config, key="more_methods")[0]

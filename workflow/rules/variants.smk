@@ -1,15 +1,15 @@
-# Study variants (config key variants; auvpaper.pipeline.variants): the whole study again under another
+# Study variants (config key variants; auvpaper.pipeline.derived): the whole study again under another
 # simulator assumption, each a module of workflow/study.smk with its config merged from its file
 # and every path under results/variants/{name}/; then the verdict matrix over all studies.
 # `snakemake --cores 2 variants` runs them all, `variant_{name}` one; the default target runs
 # the nominal study only. A variant runs only the training jobs whose declared reads differ
-# from the nominal study's (auvpaper.pipeline.variants.shared_training: the experts' chain, each
+# from the nominal study's (auvpaper.pipeline.derived.shared_training: the experts' chain, each
 # method's runs): for the others its jobs read the nominal study's files in place (common.smk,
 # `trained_expert`, `trained_run`), so the nominal training rules, their params and their
 # files' mtimes decide when its evaluation reruns, and running the variant changes no nominal
 # file.
 
-from auvpaper.pipeline.variants import module_config, read_variants, shared_training, variant_prefix
+from auvpaper.pipeline.derived import module_config, read_variants, shared_training, variant_prefix
 
 VARIANTS = read_variants(config["variants"], config)
 SHARED_TRAINING = {v.name: shared_training(v.config, config) for v in VARIANTS}

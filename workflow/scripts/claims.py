@@ -16,7 +16,7 @@ from auvpaper.eval.claims import CLAIMS
 from auvpaper.eval.verdicts import Study, claims_tables
 from auvpaper.io import write_csv, write_text
 from auvpaper.pipeline.reads import job_config
-from auvpaper.plots.tables import claims_markdown
+from auvpaper.plots.markdown import claims_markdown
 
 with job_config(snakemake) as config:
     i, out = snakemake.input, snakemake.output

@@ -12,8 +12,8 @@ import pandas as pd
 from auvpaper.eval.matrix import claims_with_robustness, verdict_matrix
 from auvpaper.io import write_csv
 from auvpaper.pipeline.reads import job_config
+from auvpaper.plots.markdown import write_matrix, write_table3_studies
 from auvpaper.plots.matrix import plot_matrix
-from auvpaper.plots.tables import write_matrix, write_table3_studies
 
 with job_config(snakemake):
     i, o, p = snakemake.input, snakemake.output, snakemake.params

@@ -10,7 +10,7 @@ import pandas as pd
 from auvpaper.eval.draws import compare_draws
 from auvpaper.pipeline.provenance import cpu_name
 from auvpaper.pipeline.reads import job_config
-from auvpaper.plots.tables import write_draws
+from auvpaper.plots.markdown import write_draws
 
 with job_config(snakemake):
     i, o, names = snakemake.input, snakemake.output, list(snakemake.params.draws)

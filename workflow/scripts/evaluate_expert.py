@@ -5,7 +5,7 @@ import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while im
 
 from auvpaper.eval.evaluate import evaluate
 from auvpaper.pipeline.reads import job_config
-from auvpaper.rl.experts import load_snapshots, pair_model, read_selection
+from auvpaper.rl.expert_selection import load_snapshots, pair_model, read_selection
 
 with job_config(snakemake) as config:
     choice = read_selection(snakemake.input.selection)["optimal"]

@@ -5,7 +5,7 @@ metrics.csv), both in experts.seeds order."""
 
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
-from auvpaper.eval.experts import write_expert_table
+from auvpaper.eval.expert_summary import write_expert_table
 from auvpaper.pipeline.reads import job_config
 
 with job_config(snakemake) as config:

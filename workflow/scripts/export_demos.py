@@ -3,7 +3,7 @@
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
 from auvpaper.pipeline.reads import job_config
-from auvpaper.rl.experts import export, read_selection
+from auvpaper.rl.expert_selection import export, read_selection
 
 with job_config(snakemake) as config:
     choice = read_selection(snakemake.input.selection)[snakemake.wildcards.selection]

@@ -11,7 +11,7 @@ from auvpaper.config import from_dict
 from auvpaper.eval.columns import compare_trained
 from auvpaper.io import write_csv
 from auvpaper.pipeline.reads import job_config
-from auvpaper.plots.tables import formations_markdown
+from auvpaper.plots.markdown import formations_markdown
 
 with job_config(snakemake) as config:
     frames = []

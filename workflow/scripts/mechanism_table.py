@@ -13,8 +13,8 @@ import pandas as pd
 from auvpaper.eval.matrix import verdict_matrix
 from auvpaper.eval.mechanism import write_tables
 from auvpaper.pipeline.reads import job_config
+from auvpaper.plots.markdown import write_matrix
 from auvpaper.plots.mechanism import plot_mechanism
-from auvpaper.plots.tables import write_matrix
 
 with job_config(snakemake) as config:
     i, o, p = snakemake.input, snakemake.output, snakemake.params

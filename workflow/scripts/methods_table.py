@@ -11,7 +11,7 @@ import pandas as pd
 
 from auvpaper.eval.methods_table import methods_table
 from auvpaper.pipeline.reads import job_config
-from auvpaper.plots.tables import write_methods_table
+from auvpaper.plots.markdown import write_methods_table
 
 with job_config(snakemake) as config:
     tasks = list(config.evaluation.tasks)

@@ -3,7 +3,7 @@
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
 from auvpaper.pipeline.reads import job_config
-from auvpaper.rl.experts import select
+from auvpaper.rl.expert_selection import select
 
 with job_config(snakemake) as config:
     choices = select(config, snakemake.input.snapshots,

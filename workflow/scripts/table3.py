@@ -10,7 +10,7 @@ import pandas as pd
 
 from auvpaper.config import is_plugin
 from auvpaper.pipeline.reads import job_config
-from auvpaper.plots.tables import table3, write_table3
+from auvpaper.plots.markdown import table3, write_table3
 
 with job_config(snakemake) as config:
     plugins = tuple(m for m, spec in config.methods.items() if is_plugin(spec.kind))

@@ -6,7 +6,7 @@ openings, greedy actions, a shorter time limit, a larger obstacle failure distan
 every run (method x seed) on the same ``mechanism.episodes`` episodes; the nominal level is the
 world as configured. A retrained level (``mechanism.retrained``: MAGAIL's reward form) is a
 study of its own that trains what its overlay changes and shares the rest of the nominal
-training (auvpaper.pipeline.variants.retrained_variants); its runs play the nominal world. Each
+training (auvpaper.pipeline.derived.retrained_variants); its runs play the nominal world. Each
 run and level gives its success rate, the share of episodes that list each failure reason, and
 the share of the leader's routes past the ring (``eval.routes``). The table gives, per level,
 MAGAIL-optimal's and IPPO's success (``roles``) with their 95 % CIs, the gap between them

@@ -6,7 +6,7 @@ from the package's ``resources/reads.yaml`` (where the syntax of a path is), lis
 paths each reads. A rule takes ``declared(entry, config, ...)`` as its ``reads`` param, so
 that editing any of those keys reruns it (Snakemake's params trigger) and editing any other
 key does not. A variant shares a nominal training job whose declared reads are the nominal's
-(auvpaper.pipeline.variants.shared_training). With ``AUVPAPER_CHECK_READS=1`` in the environment
+(auvpaper.pipeline.derived.shared_training). With ``AUVPAPER_CHECK_READS=1`` in the environment
 every job records what it reads of its typed config and fails on a path it did not declare
 (``job_config``); the test suite's pipelines set it.
 """

@@ -1,4 +1,5 @@
-"""IPPO training of K independent runs at once, with learning curves, snapshots and resume.
+"""PPO training of K independent runs at once (IPPO, MAPPO's centralised critics, the experts,
+and MAGAIL's policies, whose rewards a hook gives), with learning curves, snapshots and resume.
 
 A *group* trains the runs of one method (same PPO settings, budget and task) with different
 seeds in one process: their networks are stacked on the leading axis of every matrix product

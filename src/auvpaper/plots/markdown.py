@@ -1,6 +1,7 @@
-"""The tables as files: Table 3 (success rates of the final policies on the three tasks, with a
-95 % CI over seeds per cell (:mod:`auvpaper.eval.table3`), beside the paper's) and
-the claims table in markdown (:mod:`auvpaper.eval.verdicts`)."""
+"""The study's tables as markdown (and CSV) files, beside its figures: Table 3 (success rates of
+the final policies on the three tasks with their CIs, :mod:`auvpaper.eval.table3`, beside the
+paper's), the claims table (:mod:`auvpaper.eval.verdicts`), the verdict matrices of variants and
+mechanism levels, the formations' and draws' comparisons and the methods table."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import pandas as pd
 
 from auvpaper.config import Roles, Thresholds  # config keys roles, claims
 from auvpaper.eval.draws import summary as draws_summary
-from auvpaper.eval.experts import experts_markdown
+from auvpaper.eval.expert_summary import experts_markdown
 from auvpaper.eval.stats import Bootstrap
 from auvpaper.eval.table3 import PAPER_ALGORITHMS, PAPER_TABLE3, paper_rate, success_cell
 from auvpaper.io import write_text

@@ -1,4 +1,8 @@
-"""Study variants (config key ``variants``): the whole study again under another assumption.
+"""The derived studies: the study again under another assumption or with more of it, each a
+Snakemake module with its own prefix that reads the nominal study's files wherever its jobs
+would repeat them: variants (config key ``variants``, ``results/variants/{name}/``), trained
+formations (``formations``), the mechanism levels and their more seeds (``mechanism``), the
+methods beyond the paper (``more_methods``) and the second draws (``draws``).
 
 A variant is a YAML file merged over the study's config like ``--configfile``; its name is the
 file's stem and its first line, a comment, says why it exists. The workflow runs each variant's

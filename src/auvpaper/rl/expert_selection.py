@@ -1,4 +1,5 @@
-"""Expert selection (SPEC §7): pick optimal and sub-optimal policies among the training snapshots.
+"""Expert selection (SPEC §7): pick optimal and sub-optimal policies among the training snapshots,
+and export the chosen pairs' demonstrations (``export``).
 
 Each snapshot is measured per agent, with the other agents running the final expert, by its mean
 evaluation return over ``experts.select_episodes`` episodes. For each selection the
