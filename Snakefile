@@ -28,6 +28,7 @@ include: "workflow/rules/mechanism.smk"
 
 
 rule all:
+    """Target (the default): the paper's study and today's cheap evaluations."""
     default_target: True
     input:
         rules.study.input,

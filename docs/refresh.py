@@ -661,6 +661,10 @@ def refresh(run: Path, root: Path = ROOT, wall: str | None = None,
     variants_wall = variants_wall or _kept_wall(
         pages, r"`snakemake --cores 2 variants` after the default run, on [^*]*: \*\*(.+?)\*\*")
     blocks = run_blocks(run, wall, variants_wall, before, bf16, stacking)
+    from auvpaper.config import load_config
+    from auvpaper.pipeline.outputs import outputs_markdown
+
+    blocks["outputs"] = outputs_markdown(ROOT, load_config().methods)  # the workflow's, no run
     graph = rulegraph()
     (docs / "rulegraph.mmd").write_text(graph + "\n")
     blocks["rulegraph"] = f"```mermaid\n{graph}\n```"

@@ -43,3 +43,39 @@ def test_every_relative_link_resolves(page):
         elif anchor and path.suffix == ".md" and anchor not in anchors(path):
             bad.append(f"{target}: no heading #{anchor} in {path.name}")
     assert not bad, "\n".join(bad)
+
+
+def test_the_outputs_index_is_the_workflows():
+    """docs/outputs.md's generated block is what the rules write today (a rule added, renamed
+    or given other outputs fails this until `python docs/refresh.py` rewrites it)."""
+    from auvpaper.config import load_config
+    from auvpaper.pipeline.outputs import outputs_markdown
+
+    page = (ROOT / "docs" / "outputs.md").read_text()
+    block = re.search(r"<!-- BEGIN outputs -->\n(.*?)\n<!-- END outputs -->", page, re.S)
+    assert block, "docs/outputs.md has no outputs block"
+    assert block.group(1) == outputs_markdown(ROOT, load_config().methods)
+
+
+def test_every_rule_of_the_default_run_says_what_it_writes():
+    from auvpaper.pipeline.outputs import rule_docs, snakemake_text
+
+    docs = rule_docs(snakemake_text("--list-rules", workdir=ROOT))
+    prefixes = ("draw_", "formation_", "variant_", "mechanism_level_", "mechanism_retrained_",
+                "more_methods_", "more_seeds_", "mechanism_more_seeds_")
+    missing = sorted(r for r, doc in docs.items() if not doc and not r.startswith(prefixes))
+    assert not missing, f"rules without a docstring: {missing}"
+
+
+def test_rule_docs_and_path_patterns():
+    from auvpaper.pipeline.outputs import _merge, pattern, rule_docs
+
+    listing = ("all\nreference (The run's values\n    (results/reference.json): what compare "
+               "checks.)\ntrain_ippo_seeds1-10 (Train a group.)\n")
+    assert rule_docs(listing) == {"all": "", "reference": "The run's values "
+                                  "(results/reference.json): what compare checks.",
+                                  "train_ippo_seeds1-10": "Train a group."}
+    assert pattern("results/eval/ippo/seed3/original.h5") == "results/eval/ippo/seed{s}/original.h5"
+    assert pattern("results/demos/e7/optimal.h5") == "results/demos/e{k}/optimal.h5"
+    assert _merge(["f/a.png", "f/a.pdf", "f/b.png", "f/b.pdf", "g/c.csv"]) == [
+        "f/{a,b}.{pdf,png}", "g/c.csv"]

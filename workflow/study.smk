@@ -15,6 +15,7 @@ include: "rules/layouts.smk"
 
 
 rule study:
+    """Target: every artifact of one study (the nominal one, or a derived study's module)."""
     input:
         FINAL_OUTPUTS,
         LAYOUT_OUTPUTS,  # the unseen layouts (rules/layouts.smk): part of the default run

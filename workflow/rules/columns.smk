@@ -8,6 +8,8 @@ LONGEST_COLUMN = max(COLUMN_LENGTHS)
 
 
 rule column_length:
+    """The final one-follower policies in a column of n followers, zero-shot: per run and task,
+    and example traces."""
     input:
         finals=run_files("final.pt"),
     output:
@@ -32,6 +34,7 @@ rule column_length:
 
 
 rule column_tables:
+    """The zero-shot columns' table with CIs and the slopes over the column's length."""
     input:
         lengths=expand("results/columns/followers{n}.csv", n=COLUMN_LENGTHS),
     output:
@@ -51,6 +54,7 @@ rule column_tables:
 
 
 rule fig_columns:
+    """The zero-shot columns drawn: rates over the column's length and example trajectories."""
     input:
         table="results/columns/table.csv",
         examples=f"results/columns/followers{LONGEST_COLUMN}_examples.h5",

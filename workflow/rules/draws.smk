@@ -22,6 +22,7 @@ for _k in DRAWS:
 
 
 rule draws_table:
+    """Each draw's verdicts and Table 3 beside the nominal draw's (results/draws/)."""
     input:
         table3=["results/table3.csv", *[f"{draw_prefix(k)}/results/table3.csv" for k in DRAWS]],
         claims=["results/claims.csv", *[f"{draw_prefix(k)}/results/claims.csv" for k in DRAWS]],
@@ -45,5 +46,6 @@ rule draws_table:
 
 
 rule draws:
+    """Target: every second draw of the study (config draws) and their comparison."""
     input:
         rules.draws_table.output,

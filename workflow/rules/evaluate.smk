@@ -14,6 +14,8 @@ for _method in [m for m in METHODS if not shares_evaluation(m)]:
     for _seeds in seed_groups(SEEDS, STUDY_CONFIG.runs.seeds_per_job, _method):
 
         rule:
+            """Evaluate a group of seeds of one method on every evaluation task: metrics per run
+            and task, and each task's traces in HDF5."""
             name:
                 f"evaluate_{_method}_{group_label(_seeds)}"
             input:
@@ -43,6 +45,8 @@ for _method in [m for m in METHODS if not shares_evaluation(m)]:
 if not shares_evaluation("expert"):  # else it reads the nominal experts' evaluation
 
     rule evaluate_expert:
+        """Evaluate one replicate's optimal expert pair on every evaluation task (metrics and
+        traces)."""
         input:
             snapshots=trained_expert("results/experts/e{replicate}/train/snapshots.pt"),
             selection=trained_expert("results/experts/e{replicate}/selection.csv"),
@@ -68,6 +72,8 @@ if not shares_evaluation("expert"):  # else it reads the nominal experts' evalua
 
 
 rule evaluation_summary:
+    """Every evaluated run's metrics in one table, with its expert replicate
+    (results/eval/summary.csv)."""
     input:
         runs=eval_files("metrics.csv"),
         experts=expert_eval_files("metrics.csv"),
@@ -87,6 +93,8 @@ rule evaluation_summary:
 
 
 rule expert_summary:
+    """The expert replicates' chosen pairs, returns and evaluation, and their spread
+    (results/summary/experts.csv)."""
     input:
         selections=expert_files("selection.csv"),
         metrics=expert_eval_files("metrics.csv"),
@@ -106,6 +114,8 @@ rule expert_summary:
 
 
 rule delay_sweep:
+    """MAGAIL-optimal's final policies with delayed leader positions (Fig 14's data): per delay
+    and seed, episodes and steps."""
     input:
         finals=run_files("final.pt", [STUDY_CONFIG.delay_sweep.method]),
     output:

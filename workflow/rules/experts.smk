@@ -14,6 +14,8 @@ for _seeds in _EXPERT_GROUPS:
                                   ("diagnostics", "diagnostics.csv"))}
 
     rule:
+        """Train a group of expert replicates (IPPO on the evaluation rewards): each one's
+        learning curve, PPO diagnostics, policy snapshots and final policy."""
         name:
             f"train_expert_{group_label(_seeds)}"
         output:
@@ -42,6 +44,8 @@ DEMOS_OUTPUT = "results/demos/e{replicate}/{selection}.h5"  # auvpaper.pipeline.
 if not SHARED_EXPERTS:
 
     rule select_experts:
+        """Choose one replicate's optimal and sub-optimal pairs among its snapshots
+        (selection.csv) from every snapshot's measured return (candidates.csv)."""
         input:
             snapshots="results/experts/e{replicate}/train/snapshots.pt",
         output:
@@ -64,6 +68,8 @@ if not SHARED_EXPERTS:
 
 
     rule export_demos:
+        """One replicate's demonstrations of a selection, rolled out and written to HDF5
+        (results/demos/e{k}/{selection}.h5)."""
         input:
             snapshots="results/experts/e{replicate}/train/snapshots.pt",
             selection="results/experts/e{replicate}/selection.csv",

@@ -5,6 +5,7 @@ _SELECTIONS = expert_files("selection.csv")
 
 
 rule fig08:
+    """Fig 8: learning curves of MAGAIL and IPPO (and the extra methods in fig08_extra)."""
     input:
         curves=run_files("curve.csv"),
         selections=_SELECTIONS,
@@ -28,6 +29,8 @@ rule fig08:
 
 
 rule scores:
+    """The normalised scores per method with their CIs, and P(improvement) of the imitation
+    methods."""
     input:
         training="results/summary/training.csv",
     output:
@@ -47,6 +50,8 @@ rule scores:
 
 
 rule table3:
+    """Table 3: success rates of the final policies on the three tasks with their CIs, beside
+    the paper's."""
     input:
         evaluation="results/eval/summary.csv",
     output:
@@ -66,6 +71,7 @@ rule table3:
 
 
 rule fig14:
+    """Fig 14: the follower's tracking error under communication delay."""
     input:
         episodes="results/delay/episodes.csv",
         steps="results/delay/steps.csv",
@@ -87,6 +93,8 @@ rule fig14:
 
 
 rule claims:
+    """The claims table: each claim's parts, intervals and verdict (claims.csv, claims.md,
+    claims_parts.csv)."""
     input:
         training="results/summary/training.csv",
         evaluation="results/eval/summary.csv",
@@ -138,6 +146,8 @@ _FIRST_EXPERT = expert_of(SEEDS[0], EXPERT_SEEDS)
 
 
 rule fig_episodes:
+    """Figs 9-13: trajectories, distances, headings and tracking errors of example evaluation
+    episodes."""
     input:
         imitation=[evaluated(_IMITATION, f"{eval_dir(_IMITATION, SEEDS[0])}/{task}.h5")
                    for task in EVAL_TASKS],
@@ -171,6 +181,8 @@ rule fig_episodes:
 
 
 rule benchmarks_table:
+    """Every job's time and memory from its benchmark file, and per rule
+    (results/benchmarks*.csv)."""
     input:
         # every other output of the default target (rule study), so that every job with a
         # benchmark file has finished; a function, since later rule files add to the list

@@ -26,6 +26,7 @@ for _formation in FORMATIONS:
 
 
 rule formations_comparison:
+    """The trained formations' verdicts and tables beside the nominal study's."""
     input:
         zero_shot=[f"results/columns/followers{formation_length(f, COLUMN_LENGTHS)}.csv"
                    for f in FORMATIONS],
@@ -51,6 +52,7 @@ rule formations_comparison:
 
 
 rule formations:
+    """Target: every trained formation study (config formations) and their comparison."""
     input:
         rules.formations_comparison.output,
         [f"{formation_prefix(f.name)}/{o}" for f in FORMATIONS for o in FORMATION_OUTPUTS],

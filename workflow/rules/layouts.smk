@@ -7,6 +7,7 @@
 # LAYOUT_FAMILIES and layout_family_params live in common.smk (checked with the config there).
 
 rule layout_family:
+    """Every final policy on one family of generated layouts never used in training, per level."""
     input:
         finals=run_files("final.pt"),
     output:
@@ -31,6 +32,8 @@ rule layout_family:
 
 
 rule layout_tables:
+    """The unseen layouts' tables with CIs, the route keeping per family and the answer to 'does
+    it generalise'."""
     input:
         rows=expand("results/layouts/rows/{family}.csv", family=LAYOUT_FAMILIES),
     output:
@@ -53,6 +56,7 @@ rule layout_tables:
 
 
 rule fig_layouts:
+    """The unseen layouts drawn: success per level and example layouts with trajectories."""
     input:
         tables=expand("results/layouts/{family}.csv", family=LAYOUT_FAMILIES),
         examples=expand("results/layouts/examples/{family}.h5", family=LAYOUT_FAMILIES),
@@ -84,5 +88,6 @@ LAYOUT_OUTPUTS = [
 
 
 rule layouts:
+    """Target: the unseen layouts alone."""
     input:
         LAYOUT_OUTPUTS,

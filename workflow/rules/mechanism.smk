@@ -38,6 +38,7 @@ MORE_SEEDS_OUTPUTS = ["results/mechanism/more_seeds/paper_sized.md",
 
 
 rule mechanism_more_seeds:
+    """Hypothesis 1 of the dense-closure gap: the study's methods over more seeds."""
     input:
         policies=[f"{MORE_SEEDS_PREFIX}/{run_dir(m, s)}/final.pt"
                   for m, seeds in MORE_SEEDS.items() for s in seeds],
@@ -59,6 +60,8 @@ rule mechanism_more_seeds:
 
 
 rule mechanism_paper_sized:
+    """Paper-sized studies (three seeds, one expert) drawn from the more seeds: how often the
+    paper's gap appears."""
     input:
         rows=["results/mechanism/levels/nominal.csv", "results/mechanism/more_seeds/rows.csv"],
         greedy=["results/mechanism/levels/greedy.csv"] if "greedy" in MECHANISM_LEVELS else [],
@@ -83,6 +86,8 @@ rule mechanism_paper_sized:
 
 
 rule mechanism_level:
+    """One evaluation-only hypothesis level of the dense-closure gap: every final policy under
+    it."""
     input:
         policies=lambda w: mechanism_policies(w.level),
     output:
@@ -105,6 +110,7 @@ rule mechanism_level:
 
 
 rule mechanism_retrained:
+    """One retrained hypothesis level's study evaluated on the nominal world."""
     input:
         policies=lambda w: study_run_files(mechanism_prefix(w.level), RETRAINED_SHARED[w.level],
                                            "final.pt"),
@@ -128,6 +134,7 @@ rule mechanism_retrained:
 
 
 rule mechanism_table:
+    """The mechanism study's table of levels and its verdict matrix."""
     input:
         rows=expand("results/mechanism/levels/{level}.csv",
                     level=[*MECHANISM_LEVELS, *RETRAINED_LEVELS]),
@@ -160,6 +167,7 @@ rule mechanism_table:
 
 
 rule mechanism:
+    """Target: the mechanism study (docs/mechanism.md)."""
     input:
         rules.mechanism_table.output,
         MORE_SEEDS_OUTPUTS,

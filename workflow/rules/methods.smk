@@ -17,6 +17,7 @@ if config.get("more_methods"):
                      *NEW_METHODS]
 
     rule fig_methods:
+        """The methods beyond the paper's drawn beside them: learning curves and scores."""
         input:
             curves=study_run_files(METHODS_PREFIX, MORE_SHARED, "curve.csv", SHOWN_METHODS),
             selections=[study_file(METHODS_PREFIX, f"{expert_dir(k)}/selection.csv",
@@ -41,6 +42,7 @@ if config.get("more_methods"):
             "../scripts/fig_methods.py"
 
     rule methods_table:
+        """The methods table: normalised returns and success per task of every method, with CIs."""
         input:
             evaluation=f"{METHODS_PREFIX}/results/eval/summary.csv",
             training=f"{METHODS_PREFIX}/results/summary/training.csv",
@@ -62,6 +64,7 @@ if config.get("more_methods"):
             "../scripts/methods_table.py"
 
     rule methods:
+        """Target: the methods beyond the paper (config more_methods)."""
         input:
             rules.methods_table.output,
             rules.fig_methods.output,

@@ -8,6 +8,8 @@
 # SWEEPS, ROBUSTNESS_WORLDS and robustness_world_params live in common.smk.
 
 rule robustness_world:
+    """Every final policy in one perturbed world of a sweep
+    (results/robustness/worlds/{sweep}.csv)."""
     input:
         finals=run_files("final.pt"),
     output:
@@ -31,6 +33,7 @@ rule robustness_world:
 
 
 rule robustness_tables:
+    """Each sweep's table with CIs, and the degradation summary over the sweeps."""
     input:
         worlds=expand("results/robustness/worlds/{world}.csv", world=ROBUSTNESS_WORLDS),
     output:
@@ -52,6 +55,7 @@ rule robustness_tables:
 
 
 rule fig_robustness:
+    """The robustness sweeps drawn (figures/robustness.png)."""
     input:
         tables=expand("results/robustness/{sweep}.csv", sweep=SWEEPS),
     output:

@@ -2,6 +2,8 @@
 
 
 rule calibration:
+    """The vehicle's steady speeds and turning circles per action
+    (results/calibration/vehicle.csv, figures/vehicle_calibration.png)."""
     output:
         table="results/calibration/vehicle.csv",
         figure=report(
@@ -26,6 +28,7 @@ rule calibration:
 
 
 rule scenarios:
+    """The three evaluation tasks' layouts, drawn (figures/scenarios.png, the paper's Fig 7)."""
     output:
         figure=report(
             "figures/scenarios.png",
@@ -47,6 +50,8 @@ rule scenarios:
 
 
 rule vehicle_models:  # the 6-DOF model beside the planar one (docs/vehicle.md); target six_dof
+    """The planar and the 6-DOF vehicle model side by side: their calibration manoeuvres and
+    checks."""
     output:
         table="results/calibration/six_dof.csv",
         figure=report(

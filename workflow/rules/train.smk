@@ -20,6 +20,8 @@ for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: commo
                        for table in _kind.tables}}
 
         rule:
+            """Train a group of seeds of one method: each run's learning curve, final policy
+            and, by its kind, snapshots, PPO diagnostics and the discriminator's table."""
             name:
                 f"train_{_method}_{group_label(_seeds)}"
             input:
@@ -48,6 +50,8 @@ for _method in [m for m in METHODS if m not in SHARED_METHODS]:  # shared: commo
 
 
 rule training_summary:
+    """Every run's final and normalised returns, AUC and episodes to 90 %
+    (results/summary/training.csv)."""
     input:
         curves=run_files("curve.csv"),
         selections=expert_files("selection.csv"),

@@ -33,12 +33,14 @@ for _variant in VARIANTS:
 if any(v.name == "six_dof" for v in VARIANTS):
 
     rule six_dof:  # the 6-DOF vehicle: the two models side by side, and the study under it
+        """Target: the 6-DOF vehicle's models and the study under it."""
         input:
             rules.vehicle_models.output,
             rules.variant_six_dof.input,
 
 
 rule claims_matrix:
+    """The verdict matrix: each claim's verdict in the nominal study and every variant."""
     input:
         claims=["results/claims.csv",
                 *[f"{variant_prefix(v.name)}/results/claims.csv" for v in VARIANTS]],
@@ -69,6 +71,7 @@ rule claims_matrix:
 
 
 rule variants:  # the matrix, and each variant's study as `variant_{name}` makes it
+    """Target: every study variant and the verdict matrix."""
     input:
         rules.claims_matrix.output,
         [getattr(rules, f"variant_{v.name}").input for v in VARIANTS],
