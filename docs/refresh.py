@@ -21,8 +21,6 @@ from pathlib import Path
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
-FIGURES = ["vehicle_calibration", "scenarios", "fig08", "scores", "fig09", "fig10", "fig12",
-           "fig14", "robustness", "columns", "columns_trajectories"]
 
 
 def block(readme: str, name: str, text: str) -> str:
@@ -535,32 +533,42 @@ def ran(run: Path, target: str) -> bool:
     return (run / RAN[target]).exists()
 
 
+# What docs/ shows of a run, copied: (the target that writes it, None for the default run;
+# the source under the run folder; the copy under docs/). A formation's files are its first's.
+COPIES = [
+    *((None, f"figures/{name}.png", f"{name}.png") for name in (
+        "vehicle_calibration", "scenarios", "fig08", "scores", "fig09", "fig10", "fig12", "fig14",
+        "robustness", "columns", "columns_trajectories", "layouts", "layouts_examples")),
+    (None, "results/table3.md", "table3.md"), (None, "results/claims.md", "claims.md"),
+    ("six_dof", "figures/vehicle_six_dof.png", "vehicle_six_dof.png"),
+    ("variants", "results/variants/claims_matrix.md", "variants/claims_matrix.md"),
+    ("variants", "results/variants/table3.md", "variants/table3.md"),
+    ("variants", "figures/variants/claims_matrix.png", "variants/claims_matrix.png"),
+    ("variants", "results/variants/*six_dof/figures/fig08.png", "variants/six_dof_fig08.png"),
+    ("draws", "results/draws/table.md", "draws.md"),
+    ("formations", "results/formations/comparison.md", "formations/comparison.md"),
+    ("formations", "results/formations/{first}/results/table3.md", "formations/table3.md"),
+    ("formations", "results/formations/{first}/figures/fig08.png", "formations/fig08.png"),
+    ("methods", "results/methods/figures/scores.png", "methods_scores.png"),
+    ("methods", "results/methods/figures/curves.png", "methods_curves.png"),
+    ("mechanism", "figures/mechanism.png", "mechanism.png"),
+    ("mechanism", "figures/mechanism_seeds.png", "mechanism_seeds.png"),
+]
+
+
 def copy_outputs(run: Path, docs: Path) -> None:
-    """Copy the figures and tables docs/ shows, of the default run and every target that ran."""
-    for name in FIGURES:
-        shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
-    for name in ("table3", "claims"):
-        shutil.copy(run / "results" / f"{name}.md", docs / f"{name}.md")
-    if ran(run, "variants"):
-        for name in ("claims_matrix.md", "table3.md"):
-            shutil.copy(run / "results/variants" / name, docs / "variants" / name)
-        shutil.copy(run / "figures/variants/claims_matrix.png", docs / "variants/claims_matrix.png")
-        for fig in (run / "results/variants").glob("*six_dof/figures/fig08.png"):
-            shutil.copy(fig, docs / "variants/six_dof_fig08.png")
-    if ran(run, "draws"):
-        shutil.copy(run / "results/draws/table.md", docs / "draws.md")
-    if ran(run, "formations"):
-        shown = run / "results/formations" / pd.read_csv(
-            run / RAN["formations"]).formation.iloc[0]  # the first formation
-        for path in (run / "results/formations/comparison.md", shown / "results/table3.md",
-                     shown / "figures/fig08.png"):
-            shutil.copy(path, docs / "formations" / path.name)
-    if ran(run, "methods"):
-        for name in ("scores", "curves"):
-            shutil.copy(run / f"results/methods/figures/{name}.png", docs / f"methods_{name}.png")
-    if ran(run, "mechanism"):
-        for name in ("mechanism", "mechanism_seeds"):
-            shutil.copy(run / "figures" / f"{name}.png", docs / f"{name}.png")
+    """Copy what docs/ shows (``COPIES``) of the default run and of every target that ran."""
+    for target, source, copy in COPIES:
+        if target == "six_dof":
+            if not (run / source).exists():  # the six_dof target: its figure once drawn
+                continue
+        elif target is not None and not ran(run, target):
+            continue
+        if "{first}" in source:
+            source = source.format(first=pd.read_csv(run / RAN["formations"]).formation.iloc[0])
+        found = sorted(run.glob(source)) if "*" in source else [run / source]
+        for path in found:
+            shutil.copy(path, docs / copy)
 
 
 def design_costs_block(run: Path) -> str:
@@ -616,6 +624,13 @@ def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> s
     return schedule_markdown(rows, log, cpu_of(run))
 
 
+# Every generated block (run_blocks' and refresh's): the test holds the pages' markers to it.
+BLOCKS = ("table3", "experts", "expert_spread", "training", "claims", "claims_words", "lengths",
+          "robustness", "columns", "bench", "layouts", "numerics", "matmul", "six_dof_checks",
+          "formations", "design_costs", "schedule", "variants", "six_dof", "methods", "draws",
+          "mechanism", "mechanism_claims", "mechanism_paper_sized", "rulegraph", "outputs")
+
+
 def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
                bf16: Path | None = None,
                stacking: list[Path] | None = None) -> dict[str, str | None]:
@@ -642,6 +657,7 @@ def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
                         ("mechanism_paper_sized", "more_seeds/paper_sized.md")):
         blocks[name] = (copied_block(run, f"results/mechanism/{table}")
                         if ran(run, "mechanism") else None)
+    assert set(blocks) | {"rulegraph", "outputs"} == set(BLOCKS), "BLOCKS lists every block"
     return blocks
 
 

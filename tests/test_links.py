@@ -79,3 +79,38 @@ def test_rule_docs_and_path_patterns():
     assert pattern("results/demos/e7/optimal.h5") == "results/demos/e{k}/optimal.h5"
     assert _merge(["f/a.png", "f/a.pdf", "f/b.png", "f/b.pdf", "g/c.csv"]) == [
         "f/{a,b}.{pdf,png}", "g/c.csv"]
+
+
+def _refresh():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("refresh", ROOT / "docs" / "refresh.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_generated_block_and_image_has_its_producer():
+    """Each BEGIN marker of the README and docs/ is a block `snakemake docs` (docs/refresh.py)
+    writes, in one page, and each image a page shows is one it copies from a run."""
+    refresh = _refresh()
+    markers = [m for page in PAGES for m in
+               re.findall(r"<!-- BEGIN (\w+) -->", page.read_text())]
+    assert sorted(markers) == sorted(set(markers)), "a block in two places"
+    assert set(markers) == set(refresh.BLOCKS)
+    copies = {copy for _, _, copy in refresh.COPIES}
+    for page in PAGES:
+        for image in re.findall(r"!\[[^]]*\]\(([^)]+\.png)\)", page.read_text()):
+            shown = (page.parent / image).resolve().relative_to(ROOT / "docs").as_posix()
+            assert shown in copies, f"{page.name} shows {image}, copied from no run's output"
+
+
+def test_the_default_runs_copies_are_outputs_of_its_rules():
+    """What docs/ copies from the default run is a file its rules write (docs/outputs.md)."""
+    page = (ROOT / "docs" / "outputs.md").read_text()
+    for target, source, _ in _refresh().COPIES:
+        if target is None:
+            folder, _, name = source.rpartition("/")
+            stem, _, ext = name.rpartition(".")
+            listed = rf"`{re.escape(folder)}/(\{{[^}}]*\b{stem}\b[^}}]*\}}|{stem})\."
+            assert re.search(listed, page), source

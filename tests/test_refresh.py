@@ -61,9 +61,9 @@ def test_refresh_rewrites_every_block_from_the_run(ci_run, variants_run, tmp_pat
     assert f"**{same} of {len(matrix)} verdicts are the nominal study's**" in vehicle
     assert (tmp_path / "docs/variants/six_dof_fig08.png").read_bytes() == (
         variants_run / "results/variants/ci_six_dof/figures/fig08.png").read_bytes()
-    for name in refresh.FIGURES:
-        assert (tmp_path / "docs" / f"{name}.png").read_bytes() == (
-            variants_run / "figures" / f"{name}.png").read_bytes()
+    for target, source, copy in refresh.COPIES:  # the default run's figures, copied
+        if target is None and source.endswith(".png"):
+            assert (tmp_path / "docs" / copy).read_bytes() == (variants_run / source).read_bytes()
 
 
 def test_the_rule_graph_is_written_in_one_order_whatever_snakemakes_order():
