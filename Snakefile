@@ -6,6 +6,7 @@
 # Second draws:     snakemake --cores 2 draws      (README "A second draw")
 # The 43 % gap:     snakemake --cores 2 mechanism  (docs/mechanism.md)
 # More methods:     snakemake --cores 2 methods    (docs/methods.md: MAPPO, MAGAIL from BC)
+# Benchmarks:       snakemake --cores 2 bench      (results/bench/, alone on the machine)
 # The docs:         snakemake --cores 1 docs       (after a run: README and docs/ from it)
 # All logic lives in the installed package `auvpaper`; rules call thin scripts.
 
@@ -26,6 +27,7 @@ include: "workflow/rules/formations.smk"
 include: "workflow/rules/methods.smk"
 include: "workflow/rules/draws.smk"
 include: "workflow/rules/mechanism.smk"
+include: "workflow/rules/bench.smk"
 include: "workflow/rules/docs.smk"
 
 

@@ -596,6 +596,73 @@ def design_costs_block(run: Path) -> str:
             f"So {ratios}.")
 
 
+BENCH = "results/bench"  # the bench target's outputs (workflow/rules/bench.smk)
+
+
+def _bench(run: Path, name: str):
+    """A bench target's JSON output of ``run`` (None if the target has not run there)."""
+    import json
+
+    path = run / BENCH / f"{name}.json"
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def environment_block(run: Path) -> str | None:
+    """``auvpaper bench env`` of the bench target: agent-steps/s per number of parallel
+    episodes."""
+    rows = _bench(run, "environment")
+    if rows is None:
+        return None
+    rows = rows if isinstance(rows, list) else [rows]
+    lines = [f"`auvpaper bench env --json` (the bench target) on {cpu_of(run)}, "
+             f"{rows[0]['steps']} steps each:", "",
+             "| parallel episodes | agent-steps/s | ms per step |", "|---:|---:|---:|"]
+    lines += [f"| {r['num_envs']:,} | {r['agent_steps_per_s']:,.0f} | "
+              f"{1e3 * r['seconds'] / r['steps']:.3f} |" for r in rows]
+    return "\n".join(lines)
+
+
+def stacking_block(run: Path) -> str | None:
+    """``auvpaper bench train --seeds 1 2 5 10`` of the bench target, IPPO and MAGAIL."""
+    from auvpaper.pipeline.schedule import stacking_table
+
+    results = [r for m in ("ippo", "magail_optimal") for r in (_bench(run, f"stacking_{m}") or [])]
+    if not results:
+        return None
+    factors = stacking_table(results)
+    lines = [f"`auvpaper bench train --seeds 1 2 5 10 --episodes 300 --json` (the bench target) on "
+             f"{cpu_of(run)}: aggregate training episodes/s of a group of K runs in one process, "
+             "and a run's cost in the group relative to alone (the schedule's stacking factors):",
+             "", "| method | K | episodes/s | cost per run vs alone |", "|---|---:|---:|---:|"]
+    for r in results:
+        lines.append(f"| {r['method']} | {r['seeds']} | {r['episodes_per_s']:.1f} | "
+                     f"{factors[r['kind']][int(r['seeds'])]:.2f} |")
+    return "\n".join(lines)
+
+
+def kernels_block(run: Path) -> str | None:
+    """``auvpaper bench kernels`` of the bench target: each kernel's rate, the CPU's best at
+    its shapes, the ratio and its share of a training group."""
+    out = _bench(run, "kernels")
+    if out is None:
+        return None
+    blas = ", ".join(f"{b['internal_api']} {b['version']} ({b['architecture']})"
+                     for b in out["blas"])
+    lines = [f"`auvpaper bench kernels` (the bench target) on {out['cpu']}, BLAS {blas}: "
+             f"{out['method']}, {out['seeds']} runs x {out['episodes_per_run']} episodes in one "
+             f"group, {out['seconds']:.1f} s, of which the kernels {out['kernels_share']:.0%} and "
+             f"the environment {out['environment_share']:.0%}:", "",
+             "| kernel | share | GFLOP/s | best at its shapes | ratio | largest product |",
+             "|---|---:|---:|---:|---:|---|"]
+    for r in out["kernels"]:
+        if r["ratio"] is None:
+            continue
+        m, k, n = r["largest_product"]
+        lines.append(f"| {r['name']} | {r['share']:.0%} | {r['gflop_per_s']:.1f} | "
+                     f"{r['best_gflop_per_s']:.1f} | {r['ratio']:.2f} | {m} x {k} x {n} |")
+    return "\n".join(lines)
+
+
 def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> str:
     """The default run at ``cores`` (``auvpaper schedule``): the run's last complete Snakemake
     log for the job times, the run folder's own dry runs (its code and config), the
@@ -615,6 +682,7 @@ def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> s
 
     log = run_log(run)
     bench = []
+    stacking = stacking or sorted((run / BENCH).glob("stacking_*.json"))
     for path in stacking:
         data = json.loads(Path(path).read_text())
         bench += data if isinstance(data, list) else [data]
@@ -628,7 +696,8 @@ def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> s
 BLOCKS = ("table3", "experts", "expert_spread", "training", "claims", "claims_words", "lengths",
           "robustness", "columns", "bench", "layouts", "numerics", "matmul", "six_dof_checks",
           "formations", "design_costs", "schedule", "variants", "six_dof", "methods", "draws",
-          "mechanism", "mechanism_claims", "mechanism_paper_sized", "rulegraph", "outputs")
+          "mechanism", "mechanism_claims", "mechanism_paper_sized", "rulegraph", "outputs",
+          "environment", "stacking", "kernels")
 
 
 def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
@@ -647,7 +716,10 @@ def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
               "matmul": None if bf16 is None else numerics_block(run, bf16, ("fp32", "bf16")),
               "six_dof_checks": six_dof_checks_block(run),
               "formations": formations_block(run), "design_costs": design_costs_block(run),
-              "schedule": schedule_block(run, stacking) if stacking else None}
+              "environment": environment_block(run), "stacking": stacking_block(run),
+              "kernels": kernels_block(run),
+              "schedule": (schedule_block(run, stacking) if stacking
+                           or (run / BENCH / "stacking_ippo.json").exists() else None)}
     variants = ran(run, "variants")
     blocks["variants"] = variants_block(run, variants_wall) if variants else None
     blocks["six_dof"] = six_dof_block(run) if variants else None
