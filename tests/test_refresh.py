@@ -124,3 +124,31 @@ def test_a_targets_commit_is_the_one_its_files_record_not_the_checkouts(tmp_path
             f.attrs["git_commit"] = commit
         os.utime(tmp_path / name, (1e9 - age, 1e9 - age))
     assert refresh._ran_at(tmp_path) == "bbbbbbb"
+
+
+def test_snakemake_docs_rewrites_the_pages_from_the_run_and_twice_changes_nothing(ci_run,
+                                                                                   tmp_path):
+    """`snakemake docs` in a finished run's folder: README.md's and docs/' blocks from its
+    results (Table 3 here), the wall time from its log; run again, every page stays as is."""
+    from conftest import run_snakemake
+
+    work = tmp_path / "run"
+    shutil.copytree(ci_run, work, symlinks=True)
+    shutil.copy(ROOT / "README.md", work / "README.md")
+    shutil.copytree(ROOT / "docs", work / "docs")
+    if (ROOT / "CHANGELOG.md").exists():
+        shutil.copy(ROOT / "CHANGELOG.md", work / "CHANGELOG.md")
+
+    def docs_run() -> dict[str, bytes]:
+        proc = run_snakemake("--cores", "1", "docs", "--configfile", "tests/config-ci.yaml",
+                             cwd=work)
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        return {p.relative_to(work).as_posix(): p.read_bytes()
+                for p in [work / "README.md", *sorted((work / "docs").rglob("*")) if p.is_file()]}
+
+    first = docs_run()
+    table3 = (work / "results/table3.md").read_text().rstrip()
+    assert f"<!-- BEGIN table3 -->\n{table3}\n<!-- END table3 -->" in first["README.md"].decode()
+    assert "(`snakemake` alone, from its log)" in first["docs/pipeline.md"].decode()
+    assert not (work / "results").joinpath("docs").exists()  # it wrote the pages, nothing else
+    assert docs_run() == first

@@ -120,8 +120,13 @@ def test_schedule_markdown_names_each_stage_of_the_critical_path_once(tmp_path):
 def test_run_log_is_the_last_complete_one(tmp_path):
     folder = tmp_path / ".snakemake" / "log"
     folder.mkdir(parents=True)
-    (folder / "2026-12-24T010000.000000.snakemake.log").write_text("62 of 62 steps (100%) done")
-    (folder / "2026-12-24T020000.000000.snakemake.log").write_text("3 of 62 steps (5%) done")
+    (folder / "2026-12-24T010000.000000.snakemake.log").write_text(
+        "localrule all:\n62 of 62 steps (100%) done")
+    (folder / "2026-12-24T020000.000000.snakemake.log").write_text(
+        "localrule all:\n3 of 62 steps (5%) done")  # interrupted
+    (folder / "2026-12-24T030000.000000.snakemake.log").write_text(
+        "localrule docs:\n1 of 1 steps (100%) done")  # another target
     assert schedule.run_log(tmp_path).name.startswith("2026-12-24T01")
+    assert schedule.run_log(tmp_path, "docs").name.startswith("2026-12-24T03")
     with pytest.raises(FileNotFoundError, match="no complete Snakemake log"):
         schedule.run_log(tmp_path / "elsewhere")

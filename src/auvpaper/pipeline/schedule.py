@@ -214,16 +214,21 @@ def critical_path(jobs: list[Job], seconds: Mapping[int, float]) -> tuple[float,
     return finish[end][0], chain[::-1]
 
 
-def run_log(run) -> Path:
-    """The Snakemake log of ``run``'s last complete run (``.snakemake/log/``, the newest that
-    reached "100%"); a clear error when there is none."""
+def run_log(run, target: str = "all") -> Path:
+    """The Snakemake log of ``run``'s last complete run of ``target`` (``.snakemake/log/``:
+    the newest that ran the target's rule and reached "100%"; the default target by default,
+    so a later `snakemake docs` or a variant's run is not taken for it); a clear error when
+    there is none."""
     folder = Path(run) / ".snakemake" / "log"
     logs = sorted(folder.glob("*.snakemake.log"), reverse=True) if folder.is_dir() else []
+    ran = re.compile(rf"^(?:local)?rule {re.escape(target)}:$", re.M)
     for log in logs:
-        if "steps (100%) done" in log.read_text(errors="replace"):
+        text = log.read_text(errors="replace")
+        if "steps (100%) done" in text and ran.search(text):
             return log
-    raise FileNotFoundError(f"no complete Snakemake log in {folder} (a finished run writes "
-                            "one: `snakemake --cores 2` there first, or pass --log)")
+    raise FileNotFoundError(f"no complete Snakemake log of target {target!r} in {folder} (a "
+                            "finished run writes one: `snakemake --cores 2` there first, or "
+                            "pass --log)")
 
 
 def dry_run(cores: int, workdir=".", configfiles=()) -> list[Job]:
