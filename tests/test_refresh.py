@@ -143,8 +143,8 @@ def test_snakemake_docs_rewrites_the_pages_from_the_run_and_twice_changes_nothin
         proc = run_snakemake("--cores", "1", "docs", "--configfile", "tests/config-ci.yaml",
                              cwd=work)
         assert proc.returncode == 0, proc.stderr[-3000:]
-        return {p.relative_to(work).as_posix(): p.read_bytes()
-                for p in [work / "README.md", *sorted((work / "docs").rglob("*")) if p.is_file()]}
+        pages = [work / "README.md", *sorted((work / "docs").rglob("*"))]
+        return {p.relative_to(work).as_posix(): p.read_bytes() for p in pages if p.is_file()}
 
     first = docs_run()
     table3 = (work / "results/table3.md").read_text().rstrip()
