@@ -663,6 +663,15 @@ def kernels_block(run: Path) -> str | None:
     return "\n".join(lines)
 
 
+def runtime_block(run: Path) -> str:
+    """One line: the default run's wall time from its Snakemake log, its CPU and results/'s size."""
+    from auvpaper.pipeline.schedule import run_wall
+
+    size = sum(p.stat().st_size for p in (run / "results").rglob("*") if p.is_file())
+    return (f"**{run_wall(run)}** of `snakemake --cores 2` on {cpu_of(run)} (from its log; "
+            f"the install adds 1-2 min), `results/` {size / 1e6:,.0f} MB.")
+
+
 def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> str:
     """The default run at ``cores`` (``auvpaper schedule``): the run's last complete Snakemake
     log for the job times, the run folder's own dry runs (its code and config), the
@@ -697,7 +706,7 @@ BLOCKS = ("table3", "experts", "expert_spread", "training", "claims", "claims_wo
           "robustness", "columns", "bench", "layouts", "numerics", "matmul", "six_dof_checks",
           "formations", "design_costs", "schedule", "variants", "six_dof", "methods", "draws",
           "mechanism", "mechanism_claims", "mechanism_paper_sized", "rulegraph", "outputs",
-          "environment", "stacking", "kernels")
+          "environment", "stacking", "kernels", "runtime")
 
 
 def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
@@ -717,7 +726,7 @@ def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
               "six_dof_checks": six_dof_checks_block(run),
               "formations": formations_block(run), "design_costs": design_costs_block(run),
               "environment": environment_block(run), "stacking": stacking_block(run),
-              "kernels": kernels_block(run),
+              "kernels": kernels_block(run), "runtime": runtime_block(run),
               "schedule": (schedule_block(run, stacking) if stacking
                            or (run / BENCH / "stacking_ippo.json").exists() else None)}
     variants = ran(run, "variants")
