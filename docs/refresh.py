@@ -674,7 +674,7 @@ def runtime_block(run: Path) -> str:
 
 def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> str:
     """The default run at ``cores`` (``auvpaper schedule``): the run's last complete Snakemake
-    log for the job times, the run folder's own dry runs (its code and config), the
+    log for the job times, this checkout's dry runs (its split at each number of cores), the
     ``stacking`` files (``auvpaper bench train --json`` outputs) for seed groups of other
     sizes."""
     import json
@@ -697,7 +697,7 @@ def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> s
         bench += data if isinstance(data, list) else [data]
     kinds = {name: m.kind for name, m in load_config().methods.items()} | {"expert": "ippo"}
     rows = schedules(parse_jobs(log.read_text(errors="replace")),
-                     {c: dry_run(c, run) for c in cores}, stacking_table(bench), kinds)
+                     {c: dry_run(c, ROOT) for c in cores}, stacking_table(bench), kinds)
     return schedule_markdown(rows, log, cpu_of(run))
 
 

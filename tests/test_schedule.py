@@ -111,10 +111,10 @@ def test_schedule_markdown_names_each_stage_of_the_critical_path_once(tmp_path):
     rows = schedule.schedules(schedule.parse_jobs(LOG),
                               {1: schedule.parse_jobs(LOG), 2: schedule.parse_jobs(LOG)},
                               {}, {"expert": "ippo"})
-    assert [r["speedup"] for r in rows] == [1.0, 320 / 200]
+    assert [r["speedup"] for r in rows] == [200 / 320, 1.0]  # over two cores
     text = schedule.schedule_markdown(rows, tmp_path / "x.snakemake.log", "some CPU")
-    assert "`x.snakemake.log` (some CPU)" in text
-    assert "| 2 | 3 | 3.3 min | 1.60x | 5 | 3.3 min | train_ippo |" in text
+    assert "`x.snakemake.log` (some CPU)" in text and "speed-up over 2 |" in text
+    assert "| 1 | 3 | 5.3 min | 0.62x | 5 | 3.3 min | train_ippo |" in text
 
 
 def test_run_log_is_the_last_complete_one(tmp_path):

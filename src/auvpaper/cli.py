@@ -287,6 +287,7 @@ def _cmd_schedule(args: argparse.Namespace) -> int:
         print(schedule_markdown(rows, log, args.cpu or cpu_kind()))
         return 0
     print(f"job times from {log}; stacking from {', '.join(args.stacking or []) or 'none'}")
+    print(f"speed-up over {rows[0]['speedup_over']} cores")
     print(f"{'cores':>5} {'jobs':>5} {'makespan':>9} {'speed-up':>9} {'busy core-s':>12} "
           f"{'critical path':>14}  through")
     for r in rows:

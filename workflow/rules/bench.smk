@@ -12,7 +12,7 @@ rule bench_environment:
         f"{BENCH}/environment.json",
     log:
         "logs/bench/environment.log",
-    threads: workflow.cores
+    threads: 256  # Snakemake caps it at --cores: the job has the machine to itself
     shell:
         "auvpaper bench env --json > {output}.tmp 2> {log} && mv {output}.tmp {output}"
 
@@ -26,7 +26,7 @@ rule bench_stacking:
         "logs/bench/stacking_{method}.log",
     wildcard_constraints:
         method="ippo|magail_optimal",
-    threads: workflow.cores
+    threads: 256  # Snakemake caps it at --cores: the job has the machine to itself
     shell:
         "auvpaper bench train --seeds 1 2 5 10 --method {wildcards.method} --episodes 300 "
         "--json > {output}.tmp 2> {log} && mv {output}.tmp {output}"
@@ -39,7 +39,7 @@ rule bench_kernels:
         f"{BENCH}/kernels.json",
     log:
         "logs/bench/kernels.log",
-    threads: workflow.cores
+    threads: 256  # Snakemake caps it at --cores: the job has the machine to itself
     shell:
         "auvpaper bench kernels --full --json > {output}.tmp 2> {log} && mv {output}.tmp {output}"
 

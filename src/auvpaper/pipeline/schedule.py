@@ -263,7 +263,7 @@ def stacking_table(bench_results: list[dict]) -> dict[str, dict[int, float]]:
 def schedules(measured: list[Job], dry_runs: Mapping[int, list[Job]],
               stacking: Mapping[str, Mapping[int, float]], kinds: Mapping[str, str]) -> list[dict]:
     """One row per core count: the simulated makespan, busy core-seconds, the critical path
-    and the speed-up over the smallest core count simulated."""
+    and the speed-up over two cores (a laptop's; the smallest count simulated without 2)."""
     rows = []
     for cores, jobs in sorted(dry_runs.items()):
         seconds = durations(jobs, measured, stacking, kinds)
@@ -272,9 +272,10 @@ def schedules(measured: list[Job], dry_runs: Mapping[int, list[Job]],
         rows.append({"cores": cores, "jobs": result["jobs"], "makespan_s": result["makespan_s"],
                      "busy_core_s": result["busy_core_s"], "critical_path_s": path_s,
                      "critical_path": path})
-    first = rows[0]["makespan_s"]
+    base = next((r for r in rows if r["cores"] == 2), rows[0])
     for row in rows:
-        row["speedup"] = first / row["makespan_s"]
+        row["speedup"] = base["makespan_s"] / row["makespan_s"]
+        row["speedup_over"] = base["cores"]
     return rows
 
 
@@ -282,8 +283,8 @@ def schedule_markdown(rows: list[dict], log: Path, cpu: str) -> str:
     """The schedule table (``schedules``) in markdown, with where its job times came from."""
     lines = [f"Simulated from the job times of `{log.name}` ({cpu}); a seed group of another "
              "size rescaled by the measured stacking factors:", "",
-             "| cores | jobs | makespan | speed-up | busy core-min | critical path | through |",
-             "|---:|---:|---:|---:|---:|---:|---|"]
+             f"| cores | jobs | makespan | speed-up over {rows[0]['speedup_over']} | busy core-min "
+             "| critical path | through |", "|---:|---:|---:|---:|---:|---:|---|"]
     for r in rows:
         path = " → ".join(dict.fromkeys(_rule_family(x) for x in r["critical_path"]))
         lines.append(f"| {r['cores']} | {r['jobs']} | {r['makespan_s'] / 60:.1f} min | "
