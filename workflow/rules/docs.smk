@@ -9,6 +9,7 @@ rule docs:
     finished run (docs/refresh.py; the run's wall time from its Snakemake log)."""
     params:
         code=script_code("docs.py"),
+        reads=job_reads("docs"),
     log:
         "logs/docs.log",
     localrule: True

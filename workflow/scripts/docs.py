@@ -1,13 +1,19 @@
-"""Rule docs: docs/refresh.py over this folder's finished run, the wall time from its log."""
+"""Rule docs: docs/refresh.py over this folder's finished run, the wall time from its log.
+
+Input: the run's results/ and figures/ as the default target left them (read in place, not
+declared: the rule never reruns the study). Config: all of it (the pages show every part).
+"""
+
+import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
 import importlib.util
 from pathlib import Path
 
-from auvpaper.io import redirect_output
+from auvpaper.pipeline.reads import job_config
 from auvpaper.pipeline.schedule import run_wall
 
 root = Path(".").resolve()
-with redirect_output(snakemake.log[0]):
+with job_config(snakemake):
     spec = importlib.util.spec_from_file_location("refresh", root / "docs" / "refresh.py")
     refresh = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(refresh)
