@@ -677,27 +677,21 @@ def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> s
     log for the job times, this checkout's dry runs (its split at each number of cores), the
     ``stacking`` files (``auvpaper bench train --json`` outputs) for seed groups of other
     sizes."""
-    import json
-
     from auvpaper.config import load_config
     from auvpaper.pipeline.schedule import (
         dry_run,
+        load_stacking,
         parse_jobs,
         run_log,
         schedule_markdown,
         schedules,
-        stacking_table,
     )
 
     log = run_log(run)
-    bench = []
     stacking = stacking or sorted((run / BENCH).glob("stacking_*.json"))
-    for path in stacking:
-        data = json.loads(Path(path).read_text())
-        bench += data if isinstance(data, list) else [data]
     kinds = {name: m.kind for name, m in load_config().methods.items()} | {"expert": "ippo"}
     rows = schedules(parse_jobs(log.read_text(errors="replace")),
-                     {c: dry_run(c, ROOT) for c in cores}, stacking_table(bench), kinds)
+                     {c: dry_run(c, ROOT) for c in cores}, load_stacking(stacking), kinds)
     return schedule_markdown(rows, log, cpu_of(run))
 
 

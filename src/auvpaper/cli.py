@@ -258,10 +258,10 @@ def _cmd_schedule(args: argparse.Namespace) -> int:
 
     from auvpaper.pipeline.schedule import (
         dry_run,
+        load_stacking,
         parse_jobs,
         run_log,
         schedules,
-        stacking_table,
     )
 
     cfg = load_config(args.config)
@@ -269,14 +269,10 @@ def _cmd_schedule(args: argparse.Namespace) -> int:
     measured = parse_jobs(log.read_text(errors="replace"))
     if not any(j.seconds is not None for j in measured):
         raise SystemExit(f"auvpaper schedule: {log} holds no finished job")
-    bench = []
-    for path in args.stacking or []:
-        data = json.loads(Path(path).read_text())
-        bench += data if isinstance(data, list) else [data]
     kinds = {name: m.kind for name, m in cfg.methods.items()} | {"expert": "ippo"}
     configs = [args.config] if args.config else []
     rows = schedules(measured, {c: dry_run(c, args.workdir, configs) for c in args.cores},
-                     stacking_table(bench), kinds)
+                     load_stacking(args.stacking or []), kinds)
     if args.json:
         print(json.dumps({"log": str(log), "rows": rows}))
         return 0

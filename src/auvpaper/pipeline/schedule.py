@@ -245,6 +245,17 @@ def dry_run(cores: int, workdir=".", configfiles=()) -> list[Job]:
     return parse_jobs(proc.stdout + proc.stderr)
 
 
+def load_stacking(paths) -> dict[str, dict[int, float]]:
+    """The stacking factors (``stacking_table``) of ``auvpaper bench train --json`` files."""
+    import json
+
+    results: list[dict] = []
+    for path in paths:
+        data = json.loads(Path(path).read_text())
+        results += data if isinstance(data, list) else [data]
+    return stacking_table(results)
+
+
 def stacking_table(bench_results: list[dict]) -> dict[str, dict[int, float]]:
     """Per-run cost factors from ``auvpaper bench train --json`` results: for each method
     kind, {runs in the group: the per-run time relative to a run alone} (runs / aggregate
