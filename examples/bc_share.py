@@ -5,7 +5,8 @@ each agent's demonstration pairs, to ask how much data BC needs. Declared in ``m
                  options: {share: 0.25, epochs: 5, learning_rate: 1.0e-3, minibatch_size: 256}}
 
 it trains on the same experts, seeds and demonstrations as the built-in methods, and its runs
-are evaluated, tabulated and scored like theirs.
+are evaluated, tabulated and scored like theirs. ``KIND`` registers it as the built-in kinds
+are registered (auvpaper.kinds): what a method of it must set, and its jobs' priority.
 """
 
 import time
@@ -13,12 +14,14 @@ import time
 import pandas as pd
 import torch
 
+from auvpaper.kinds import Kind
 from auvpaper.rl.bc import demo_tensors, fit_epoch
 from auvpaper.rl.methods import Trainee, write_run
 from auvpaper.rl.policy import build_policy
 from auvpaper.rl.rollout import rollout
 from auvpaper.rl.train import curve_columns
 
+KIND = Kind("bc_share", "plugin", needs=("demos",), imitation=True, priority=1)
 EVAL_EPISODES = 2  # rolled out after each epoch: the learning curve
 
 

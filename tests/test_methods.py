@@ -12,6 +12,7 @@ from auvpaper.pipeline.provenance import plugin_source
 from auvpaper.rl.methods import RunContractError, check_run, resolve_plugin
 from auvpaper.rl.policy import load_policy
 from auvpaper.rl.runs import run_group
+from conftest import ROOT
 
 PLUGIN = '''
 import pandas as pd
@@ -86,6 +87,30 @@ def test_a_curve_without_the_contracts_columns_is_refused(config, plugin_file, t
 def test_a_bad_plug_in_is_an_error_naming_the_key(config, plugin_file, kind, message):
     with pytest.raises(ConfigError, match=f"methods.mine.kind.*{message}"):
         resolve_plugin(kind, "methods.mine.kind")
+
+
+def test_a_plug_in_registers_its_kind_as_the_built_ins_do(config, plugin_file, monkeypatch):
+    """A ``KIND`` beside the trainer is the registry's entry (named as the config names it): the
+    schema asks for what it needs, the rules read its priority."""
+    from auvpaper.kinds import kind_of
+
+    plugin_file.write_text(plugin_file.read_text() + textwrap.dedent('''
+        from auvpaper.kinds import Kind
+        KIND = Kind("mine", "plugin", needs=("demos",), imitation=True, priority=5)
+    '''))
+    kind = kind_of("myplugin.py:train")
+    assert (kind.name, kind.trainer, kind.needs, kind.priority) == (
+        "myplugin.py:train", "plugin", ("demos",), 5)
+    with pytest.raises(ConfigError, match="methods.mine.*demos"):
+        plugin_config(config, "myplugin.py:train")
+
+
+def test_the_example_plug_in_declares_its_kind_and_nothing_else_names_it(monkeypatch):
+    from auvpaper.kinds import kind_of
+
+    monkeypatch.chdir(ROOT)
+    kind = kind_of("examples/bc_share.py:train")
+    assert kind.needs == ("demos",) and kind.imitation and kind.trainer == "plugin"
 
 
 def test_a_kind_that_is_neither_built_in_nor_a_plug_in_is_refused_by_the_schema(config):

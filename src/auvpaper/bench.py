@@ -304,9 +304,10 @@ def bench_benchmarl(config_path: str | None, frames: int, path: str = "batched",
         experiment_config.save_folder = tmp
         experiment_config.checkpoint_at_end = False
         experiment_config.create_json = False
-        algorithms = {"ippo": IppoConfig, "mappo": MappoConfig}
+        algorithms = {"local": IppoConfig, "centralised": MappoConfig}  # by the kind's critic
         experiment = Experiment(task=benchmarl_task,
-                                algorithm_config=algorithms[algorithm].get_from_yaml(),
+                                algorithm_config=algorithms[kind_of(algorithm).critic]
+                                .get_from_yaml(),
                                 model_config=MlpConfig.get_from_yaml(),
                                 critic_model_config=MlpConfig.get_from_yaml(), seed=seed,
                                 config=experiment_config)

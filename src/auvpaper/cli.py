@@ -7,7 +7,15 @@ import json
 import os
 import sys
 
-from auvpaper.config import ConfigError, load_config, with_followers, with_model
+from auvpaper.config import (
+    EXPERT_KIND,
+    IMITATION_KINDS,
+    PPO_KINDS,
+    ConfigError,
+    load_config,
+    with_followers,
+    with_model,
+)
 from auvpaper.rl.precision import MATMUL_CHOICES
 
 
@@ -269,7 +277,7 @@ def _cmd_schedule(args: argparse.Namespace) -> int:
     measured = parse_jobs(log.read_text(errors="replace"))
     if not any(j.seconds is not None for j in measured):
         raise SystemExit(f"auvpaper schedule: {log} holds no finished job")
-    kinds = {name: m.kind for name, m in cfg.methods.items()} | {"expert": "ippo"}
+    kinds = {name: m.kind for name, m in cfg.methods.items()} | {"expert": EXPERT_KIND}
     configs = [args.config] if args.config else []
     rows = schedules(measured, {c: dry_run(c, args.workdir, configs) for c in args.cores},
                      load_stacking(args.stacking or []), kinds)
@@ -378,7 +386,8 @@ def build_parser() -> argparse.ArgumentParser:
     bml.add_argument("--frames", type=int, help="BenchMARL's env steps instead")
     bml.add_argument("--paths", nargs="+", default=["batched", "pettingzoo"],
                      choices=["batched", "pettingzoo"])
-    bml.add_argument("--algorithm", default="ippo", choices=["ippo", "mappo"],
+    bml.add_argument("--algorithm", default=EXPERT_KIND,
+                     choices=[k for k in PPO_KINDS if k not in IMITATION_KINDS],
                      help="ours and BenchMARL's IPPO, or both MAPPOs (centralised critics)")
     _config_and_json(bml, "print JSON")
     bml.set_defaults(func=_cmd_bench_benchmarl)

@@ -9,11 +9,20 @@ import hashlib
 import json
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 # the method kinds, declared once, re-exported with the config
-from auvpaper.kinds import BUILTIN_KINDS, IMITATION_KINDS, KINDS, PPO_KINDS, is_plugin, kind_of
+from auvpaper.kinds import (
+    BUILTIN_KINDS,
+    EXPERT_KIND,
+    IMITATION_KINDS,
+    KINDS,
+    PPO_KINDS,
+    is_plugin,
+    kind_of,
+    role_kinds,
+)
 
 
 class ConfigError(ValueError):
@@ -479,15 +488,8 @@ class Roles:
                 if m is not None]
 
 
-# role -> the method kinds that may play it (config roles; the cross-field checks)
-ROLE_KINDS = {
-    "imitation_optimal": ("magail",),
-    "imitation_suboptimal": ("magail",),
-    "baseline": ("ippo",),
-    "ablation": ("magail",),
-    "strong_baseline": ("ippo",),
-    "cloning": ("bc",),
-}
+# role -> the method kinds that may play it (config roles; the cross-field checks): the registry's
+ROLE_KINDS = {role: role_kinds(role) for role in (f.name for f in fields(Roles))}
 
 
 @dataclass(frozen=True)
@@ -688,4 +690,4 @@ class Config:
 __all__ = [name for name, obj in dict(globals()).items()
            if isinstance(obj, type) and obj.__module__ == __name__] + [
     "split_seeds", "AUTO", "AGENTS", "agent_names", "agent_role", "ROLE_KINDS", "BUILTIN_KINDS",
-    "PPO_KINDS", "IMITATION_KINDS", "KINDS", "is_plugin", "kind_of"]
+    "PPO_KINDS", "IMITATION_KINDS", "KINDS", "EXPERT_KIND", "is_plugin", "kind_of"]

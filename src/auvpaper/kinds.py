@@ -10,12 +10,19 @@ What a kind's training jobs read of the config stays data, in resources/reads.ya
 the jobs whose reads change, where an edit of this module, code every rule imports, reruns all.
 
 Adding a built-in kind: its entry here, its reads entry and its trainer
-(``auvpaper.rl.runs.run_group``).
+(``auvpaper.rl.runs.run_group``). A plug-in registers the same way: its module declares
+``KIND = Kind(...)`` beside its trainer (examples/bc_share.py), read by ``kind_of``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import importlib
+import importlib.util
+import sys
+from dataclasses import dataclass, replace
+from functools import cache
+from pathlib import Path
+from types import ModuleType
 
 
 @dataclass(frozen=True)
@@ -27,6 +34,7 @@ class Kind:
     critic: str | None = None  # a PPO kind's critics: "local" or "centralised" (MAPPO's)
     tables: tuple[str, ...] = ()  # per-run tables beside curve.csv and final.pt
     priority: int = 1  # its training jobs' scheduling priority (longest first)
+    roles: tuple[str, ...] = ()  # the config roles (auvpaper.config.Roles) a method of it may play
 
     @property
     def ppo(self) -> bool:
@@ -38,13 +46,16 @@ class Kind:
 # Priorities: the longest jobs first once they can start (below the experts' 10, above the
 # evaluations' 0); without them the scheduler ran evaluations while the last MAGAIL job waited.
 KINDS = {k.name: k for k in (
-    Kind("ippo", "ppo", needs=("ppo",), critic="local", tables=("diagnostics",), priority=2),
+    Kind("ippo", "ppo", needs=("ppo",), critic="local", tables=("diagnostics",), priority=2,
+         roles=("baseline", "strong_baseline")),
     Kind("mappo", "ppo", needs=("ppo",), critic="centralised", tables=("diagnostics",),
          priority=2),
     Kind("magail", "ppo", needs=("ppo", "demos", "sampling"), imitation=True, critic="local",
-         tables=("diagnostics", "discriminator"), priority=3),
-    Kind("bc", "bc", needs=("demos",), imitation=True),
+         tables=("diagnostics", "discriminator"), priority=3,
+         roles=("imitation_optimal", "imitation_suboptimal", "ablation")),
+    Kind("bc", "bc", needs=("demos",), imitation=True, roles=("cloning",)),
 )}
+EXPERT_KIND = "ippo"  # the kind the experts train with (config experts.ppo)
 BUILTIN_KINDS = tuple(KINDS)  # the package's own trainers
 PPO_KINDS = tuple(name for name, k in KINDS.items() if k.ppo)
 IMITATION_KINDS = tuple(name for name, k in KINDS.items() if k.imitation)
@@ -55,10 +66,58 @@ def is_plugin(kind: str) -> bool:
     return kind not in KINDS
 
 
+def role_kinds(role: str) -> tuple[str, ...]:
+    """The built-in kinds whose methods may play config role ``role``."""
+    return tuple(name for name, k in KINDS.items() if role in k.roles)
+
+
+def plugin_module(kind: str, where: str) -> tuple[ModuleType, str]:
+    """The module a plug-in kind (``module:function`` or ``file.py:function``, relative to the
+    working directory) names, imported once, and the function's name; errors name ``where``."""
+    from auvpaper.config_sections import ConfigError  # the config's error type, no cycle
+
+    target, _, name = kind.rpartition(":")
+    if not target or not name:
+        raise ConfigError(f"{where}: {kind!r} is neither a built-in kind {BUILTIN_KINDS} nor "
+                          "'module:function' or 'file.py:function'")
+    try:
+        if target.endswith(".py"):  # the file as it is now, wherever the working directory is
+            path = Path(target).resolve()
+            if not path.is_file():
+                raise FileNotFoundError(target)
+            return _import(str(path), path.stat().st_mtime_ns), name
+        return _import(target), name
+    except ImportError as exc:
+        raise ConfigError(f"{where}: cannot import plug-in {target!r}: {exc}") from None
+    except FileNotFoundError:
+        raise ConfigError(f"{where}: plug-in file {target!r} does not exist") from None
+
+
+@cache
+def _import(target: str, version: int = 0) -> ModuleType:
+    """A module by import path, or a file by its absolute path (``version``: its mtime)."""
+    if not target.endswith(".py"):
+        return importlib.import_module(target)
+    path = Path(target)
+    spec = importlib.util.spec_from_file_location(f"auvpaper_plugin_{path.stem}", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
 def plugin_kind(kind: str) -> Kind:
-    """A plug-in's entry: it asks for what it needs itself (its method's ``demos`` makes it
-    learn from demonstrations) and writes no tables."""
-    return Kind(kind, "plugin")
+    """A plug-in's entry: the ``KIND`` its module declares (named as the config names it), or,
+    when it declares none or cannot be imported yet (training says why), the defaults: it asks
+    for what it needs itself (its method's ``demos`` makes it learn from demonstrations) and
+    writes no tables."""
+    try:
+        declared = getattr(plugin_module(kind, "kind")[0], "KIND", None)
+    except Exception:  # noqa: BLE001 - the trainer's import at training names the error
+        declared = None
+    if not isinstance(declared, Kind):
+        return Kind(kind, "plugin")
+    return replace(declared, name=kind, trainer="plugin")
 
 
 def kind_of(kind: str) -> Kind:

@@ -16,9 +16,6 @@ networks) and ``curve.csv`` (one row per training episode, ``auvpaper.rl.train
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
-import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,9 +24,10 @@ import pandas as pd
 import torch
 
 from auvpaper import __version__
-from auvpaper.config import BUILTIN_KINDS, Config, ConfigError, MethodConfig
+from auvpaper.config import Config, ConfigError, MethodConfig
 from auvpaper.data.demos import Demonstrations
 from auvpaper.io import write_csv
+from auvpaper.kinds import plugin_module
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.networks import ActorCritic
 from auvpaper.rl.policy import load_policy, policy_meta
@@ -57,25 +55,10 @@ class Trainee:
 
 def resolve_plugin(kind: str, where: str) -> Callable[[Trainee], list[pd.DataFrame]]:
     """The trainer a plug-in kind names; errors name the config key ``where``."""
-    target, _, name = kind.rpartition(":")
-    if not target or not name:
-        raise ConfigError(f"{where}: {kind!r} is neither a built-in kind {BUILTIN_KINDS} nor "
-                          "'module:function' or 'file.py:function'")
-    try:
-        if target.endswith(".py"):
-            path = Path(target)
-            if not path.is_file():
-                raise ConfigError(f"{where}: plug-in file {target!r} does not exist")
-            spec = importlib.util.spec_from_file_location(f"auvpaper_plugin_{path.stem}", path)
-            module = importlib.util.module_from_spec(spec)
-            sys.modules[spec.name] = module
-            spec.loader.exec_module(module)
-        else:
-            module = importlib.import_module(target)
-    except ImportError as exc:
-        raise ConfigError(f"{where}: cannot import plug-in {target!r}: {exc}") from None
+    module, name = plugin_module(kind, where)
     trainer = getattr(module, name, None)
     if not callable(trainer):
+        target = kind.rpartition(":")[0]
         raise ConfigError(f"{where}: {target!r} has no function {name!r}")
     return trainer
 
