@@ -114,3 +114,16 @@ def test_the_default_runs_copies_are_outputs_of_its_rules():
             stem, _, ext = name.rpartition(".")
             listed = rf"`{re.escape(folder)}/(\{{[^}}]*\b{stem}\b[^}}]*\}}|{stem})\."
             assert re.search(listed, page), source
+
+
+def test_the_pages_are_reference_pages():
+    """Dated headings belong in CHANGELOG.md (pre-registrations, "written <date>", and a source's
+    version excepted); the README and the speed page stay short enough to read."""
+    dated = re.compile(r"^#+ .*(\b20\d\d-\d\d-\d\d\b|\b[0-9a-f]{7,40}\b)")
+    bad = [f"{page.relative_to(ROOT)}: {line}" for page in [ROOT / "README.md",
+                                                           *sorted((ROOT / "docs").glob("*.md"))]
+           for line in page.read_text().splitlines()
+           if dated.match(line) and "written 20" not in line and "HEAD " not in line]
+    assert not bad, "\n".join(bad)
+    assert len((ROOT / "README.md").read_text().splitlines()) <= 300
+    assert len((ROOT / "docs" / "speed.md").read_text().splitlines()) <= 150
