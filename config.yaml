@@ -475,3 +475,36 @@ mechanism:                   # where the paper's 43 % could come from (docs/mech
       what: "MAGAIL's reward log D - log(1 - D) (sign-neutral)"
       changes: {magail: {reward_form: logit}}
 
+three_d:                     # depth as a decision (SPEC §14, docs/three_d.md): off by default; needs
+  enabled: false             # vehicle.model six_dof. Each action of Tables 1-2 is paired with each
+  depth_rates: [-0.3, 0.0, 0.3]  # m/s: rate of the agent's depth set-point (down positive), which
+                             # the 6-DOF depth autopilot follows (SPEC §14: why a set-point rate)
+  set_point: [2.0, 23.0]     # m, the set-point's limits
+  follower_offset: 0.0       # m, follower i's target depth minus its predecessor's (0: the planar
+                             # formation's geometry in depth)
+  bottom: 25.0               # m, a flat seabed
+  surface_min: 0.5           # m: shallower fails (surfaced)
+  bottom_min: 1.0            # m: closer to the seabed fails (grounded)
+  depth_error_max: 10.0      # m: |e_z| at or above it fails (as g_L >= 30 for the route)
+  depth_divisor: 10.0        # m: reward term -|e_z| / depth_divisor (Eq. 15/19's heading-term form)
+  depth_scale: 10.0          # m: policies see e_z / depth_scale
+  elevations: [-90.0, -45.0, -15.0, 15.0, 45.0, 90.0]  # deg (up positive): the vertical fan, one
+                             # ray each in the heading's vertical plane; reads obstacles, surface, seabed
+  tasks:                     # the 3-D tasks; every planar task is one too, its cylinders surface to seabed
+    ridge:                   # a ridge across the area the leader must pass over (route at 12 m,
+      route_depth: 12.0      # ridge top at 7 m: about 5 m above the route)
+      prisms:
+        - {shape: box, centre: [80.0, 0.0], size: [2.0, 40.0], depth: [7.0, 25.0]}
+    surface:                 # a surface obstacle (a pontoon's keel) on the route: under or around
+      route_depth: 4.0
+      prisms:
+        - {shape: cylinder, centre: [80.0, 0.0], size: [6.0], depth: [0.0, 9.0]}
+    closure_3d:              # the dense closure whose openings are 10-25 m deep: the ring stands
+      route_depth: 5.0       # surface to seabed, its open slots closed down to 10 m
+      rings:
+        - centre: [85.0, 0.0]
+          radius: 20.0
+          slots: 32
+          cylinder_radius: 1.5
+          open_slots: [31, 0, 1, 15, 16, 17]
+          open_depth: [10.0, 25.0]

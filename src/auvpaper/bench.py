@@ -185,7 +185,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
 
     from auvpaper.rl import discriminator, ppo
     from auvpaper.rl.magail import MagailHook
-    from auvpaper.rl.policy import obs_size
+    from auvpaper.rl.policy import num_actions, obs_size
     from auvpaper.rl.train import RunSpec, train_group
 
     m = config.methods[method]
@@ -231,7 +231,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         finally:
             ppo.update, discriminator.update = update, disc_update
     sizes = [obs_size(config), *config.networks.hidden,
-             max(len(config.actions.leader), len(config.actions.follower))]
+             max(num_actions(config))]
     # forward multiply-adds of the 2 x 2 networks (actor, critic per AUV) on one minibatch;
     # the backward pass costs about twice the forward
     flop = 3 * 4 * config.ppo[m.ppo].minibatch_size * sum(

@@ -144,6 +144,19 @@ def with_followers(config: Config, followers: int | None,
                      source=config.source, study=False)
 
 
+def with_three_d(config: Config, three_d: bool | None, task: str | None = None) -> Config:
+    """``config`` with the 3-D task on (``three_d.enabled`` and ``vehicle.model: six_dof``) for
+    True, or for None when ``task`` is one of ``three_d.tasks`` (a 3-D task needs it); the
+    environment views take ``three_d`` as an argument through this."""
+    if three_d is None:
+        three_d = task in config.three_d.tasks or None
+    if not three_d or config.three_d.enabled:
+        return config
+    return from_dict(deep_merge(config.merged, {"vehicle": {"model": "six_dof"},
+                                                "three_d": {"enabled": True}}),
+                     source=config.source, study=False)
+
+
 def with_model(config: Config, model: str | None, source: str = "model argument") -> Config:
     """``config`` with ``vehicle.model = model`` (checked like that key, the error naming
     ``source``); ``config`` itself for None or its own model."""

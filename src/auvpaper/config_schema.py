@@ -126,6 +126,54 @@ def validate_dict(data: dict[str, Any], source: str = "config") -> None:
     """Validate a merged config dict against the schema and the cross-field rules."""
     _validate(data, _schema(), source)
     check_world(data, source)
+    check_three_d(data, source)
+
+
+def check_three_d(d: dict[str, Any], source: str) -> None:
+    """The 3-D task's cross-field rules (SPEC §14): the 6-DOF model, depths inside the water
+    column, a box's two half sizes and a cylinder's one radius, ``like`` a planar task."""
+    t = d.get("three_d")
+    if not t:
+        return
+
+    def fail(key: str, value: Any, why: str) -> None:
+        raise ConfigError(f"{source}: config key three_d.{key}: bad value {value!r} ({why})")
+
+    if t["enabled"] and d["vehicle"]["model"] != "six_dof":
+        raise ConfigError(f"{source}: config key three_d.enabled: bad value True (needs "
+                          f"vehicle.model six_dof, got {d['vehicle']['model']!r})")
+    if t["enabled"] and d["sensors"]["ray_dropout"] > 0:
+        raise ConfigError(f"{source}: config key sensors.ray_dropout: bad value "
+                          f"{d['sensors']['ray_dropout']!r} (not built for the 3-D task, "
+                          "three_d.enabled: the dropout casts the planar fan's rays)")
+    bottom = t["bottom"]
+    lo, hi = t["set_point"]
+    if not (t["surface_min"] < lo < hi < bottom - t["bottom_min"]):
+        fail("set_point", [lo, hi], f"must be an ordered range inside surface_min "
+             f"{t['surface_min']} .. bottom - bottom_min {bottom - t['bottom_min']}")
+    for name, task in t["tasks"].items():
+        if not t["surface_min"] < task["route_depth"] < bottom - t["bottom_min"]:
+            fail(f"tasks.{name}.route_depth", task["route_depth"], "not inside the water column")
+        if task.get("like") is not None and task["like"] not in d["tasks"]:
+            fail(f"tasks.{name}.like", task["like"],
+                 f"not a key of tasks ({', '.join(d['tasks'])})")
+        if name in d["tasks"]:
+            fail(f"tasks.{name}", name, "a planar task of that name exists (tasks)")
+        ranges = [(f"prisms.{j}", p) for j, p in enumerate(task.get("prisms", []))]
+        ranges += [(f"rings.{j}", {"depth": r["open_depth"]}) for j, r in
+                   enumerate(task.get("rings", []))]
+        for key, prism in ranges:
+            if "shape" in prism and len(prism["size"]) != (2 if prism["shape"] == "box" else 1):
+                fail(f"tasks.{name}.{key}.size", prism["size"],
+                     "a box has [half x, half y], a cylinder [radius]")
+            top, low = prism.get("depth") or (0.0, bottom)
+            if not top < low <= bottom:
+                fail(f"tasks.{name}.{key}", [top, low], f"depths must be ordered top < bottom "
+                     f"<= three_d.bottom {bottom}")
+        for j, ring in enumerate(task.get("rings", [])):
+            bad = [s for s in ring["open_slots"] if s >= ring["slots"]]
+            if bad:
+                fail(f"tasks.{name}.rings.{j}.open_slots", bad, f"slots are 0..{ring['slots'] - 1}")
 
 
 def check_world(d: dict[str, Any], source: str) -> None:
@@ -166,8 +214,9 @@ def check_world(d: dict[str, Any], source: str) -> None:
                 fail(f"tasks.{name}.obstacles.{j}", obs, "radius must be positive")
     if d["delay_sweep"]["method"] not in d["methods"]:
         fail("delay_sweep.method", d["delay_sweep"]["method"], "not a key of methods")
+    three_d = d.get("three_d") or {}
     for task in d["evaluation"]["tasks"]:
-        if task not in d["tasks"]:
+        if task not in d["tasks"] and not (three_d.get("enabled") and task in three_d["tasks"]):
             fail("evaluation.tasks", task, known("tasks"))
     for name, method in d["methods"].items():
         kind = method["kind"]

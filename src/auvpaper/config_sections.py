@@ -219,6 +219,57 @@ class TaskConfig:
 
 
 @dataclass(frozen=True)
+class Prism:
+    """An obstacle with height (``three_d.tasks``): a vertical cylinder (``size``: its radius) or
+    box (``size``: its half length along x and half width along y) between two depths."""
+
+    shape: str  # "cylinder" or "box"
+    centre: tuple[float, float]  # x, y in m
+    size: tuple[float, ...]
+    depth: tuple[float, float] | None = None  # top, bottom (m, down); None: surface to seabed
+
+
+@dataclass(frozen=True)
+class DepthRing(Ring):
+    """A ring of cylinders standing from the surface to the seabed whose open slots are open only
+    between the depths ``open_depth`` (cylinders fill them above and below)."""
+
+    open_depth: tuple[float, float] = (0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Task3D:
+    """A task of the 3-D formation (``three_d.tasks``): the leader's route at ``route_depth``,
+    the obstacles of a planar task (``like``) standing from the surface to the seabed, and
+    obstacles with height."""
+
+    name: str
+    route_depth: float
+    like: str | None = None  # a key of tasks
+    prisms: tuple[Prism, ...] = ()
+    rings: tuple[DepthRing, ...] = ()
+
+
+@dataclass(frozen=True)
+class ThreeDConfig:
+    """Depth as a decision (SPEC §14; ``vehicle.model: six_dof`` only): each agent's actions also
+    choose a rate of its depth set-point, which the 6-DOF depth autopilot follows."""
+
+    enabled: bool = False
+    depth_rates: tuple[float, ...] = (-0.3, 0.0, 0.3)  # m/s of the set-point (down positive)
+    set_point: tuple[float, float] = (2.0, 23.0)  # m, the set-point's limits
+    follower_offset: float = 0.0  # m, follower i's target depth minus its predecessor's
+    bottom: float = 25.0  # m, the flat seabed
+    surface_min: float = 0.5  # m, shallower fails (surfaced)
+    bottom_min: float = 1.0  # m, closer to the seabed fails (grounded)
+    depth_error_max: float = 10.0  # m, |e_z| at or above it fails
+    depth_divisor: float = 10.0  # m, the reward's depth term -|e_z| / depth_divisor
+    depth_scale: float = 10.0  # m, observation scale of e_z
+    elevations: tuple[float, ...] = (-90.0, -45.0, -15.0, 15.0, 45.0, 90.0)  # deg, up positive
+    tasks: dict[str, Task3D] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
 class Action:
     name: str
     fin1: float
@@ -669,6 +720,7 @@ class Config:
     more_methods: str | None = None  # methods beyond the paper's (docs/methods.md)
     draws: DrawsConfig = DrawsConfig()
     mechanism: MechanismConfig | None = None  # always set by the loader (config.yaml has it)
+    three_d: ThreeDConfig = ThreeDConfig()  # off: the planar task (SPEC §14)
     source: str = "config"
     merged: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 

@@ -59,6 +59,22 @@ $defs:
       slots: {type: integer, minimum: 1}
       cylinder_radius: {$ref: "#/$defs/positive"}
       open_slots: {type: array, items: {type: integer, minimum: 0}, uniqueItems: true}
+  depth_range:
+    type: array
+    description: "[top, bottom] depths in m (down positive), top < bottom"
+    items: {type: number, minimum: 0}
+    minItems: 2
+    maxItems: 2
+  prism:
+    type: object
+    description: "an obstacle with height: a vertical cylinder (size [radius]) or box (size [half x, half y])"
+    additionalProperties: false
+    required: [shape, centre, size]
+    properties:
+      shape: {enum: [cylinder, box]}
+      centre: {$ref: "#/$defs/pair"}
+      size: {type: array, minItems: 1, maxItems: 2, items: {$ref: "#/$defs/positive"}}
+      depth: {$ref: "#/$defs/depth_range"}
   task:
     type: object
     additionalProperties: false
@@ -744,3 +760,47 @@ properties:
           properties:
             what: {type: string, minLength: 1}
             changes: {type: object, minProperties: 1}
+
+  three_d:
+    type: object
+    description: "depth as a decision (SPEC §14): needs vehicle.model six_dof; off by default"
+    additionalProperties: false
+    required: [enabled, depth_rates, set_point, follower_offset, bottom, surface_min, bottom_min,
+               depth_error_max, depth_divisor, depth_scale, elevations, tasks]
+    properties:
+      enabled: {type: boolean}
+      depth_rates: {type: array, minItems: 1, uniqueItems: true,
+                    items: {type: number, minimum: -2, maximum: 2}}
+      set_point: {$ref: "#/$defs/depth_range"}
+      follower_offset: {type: number, minimum: -20, maximum: 20}
+      bottom: {$ref: "#/$defs/positive"}
+      surface_min: {$ref: "#/$defs/nonneg"}
+      bottom_min: {$ref: "#/$defs/nonneg"}
+      depth_error_max: {$ref: "#/$defs/positive"}
+      depth_divisor: {$ref: "#/$defs/positive"}
+      depth_scale: {$ref: "#/$defs/positive"}
+      elevations: {type: array, minItems: 1, items: {type: number, minimum: -90, maximum: 90}}
+      tasks:
+        type: object
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [route_depth]
+          properties:
+            route_depth: {$ref: "#/$defs/positive"}
+            like: {type: string, description: "a key of tasks: its obstacles stand surface to seabed"}
+            prisms: {type: array, items: {$ref: "#/$defs/prism"}}
+            rings:
+              type: array
+              items:
+                type: object
+                additionalProperties: false
+                required: [centre, radius, slots, cylinder_radius, open_slots, open_depth]
+                properties:
+                  centre: {$ref: "#/$defs/pair"}
+                  radius: {$ref: "#/$defs/positive"}
+                  slots: {type: integer, minimum: 1}
+                  cylinder_radius: {$ref: "#/$defs/positive"}
+                  open_slots: {type: array, items: {type: integer, minimum: 0}, uniqueItems: true}
+                  open_depth: {$ref: "#/$defs/depth_range"}
+        propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}

@@ -40,6 +40,8 @@ import numpy as np
 
 from auvpaper import __version__
 from auvpaper.config import AGENTS, Config, agent_role  # noqa: F401 (AGENTS re-exported)
+from auvpaper.env.batch import agent_actions
+from auvpaper.env.equations import observation_fields
 from auvpaper.io import atomic_path
 
 FORMAT = "auvpaper-demonstrations"
@@ -87,14 +89,13 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
         f.attrs["format"] = FORMAT
         f.attrs["format_version"] = FORMAT_VERSION
         f.attrs["agents"] = list(agents)
-        obs_size = 2 + config.sensors.sectors
+        fields = observation_fields(config)  # the 3-D task's e_z and vertical rays after d_q
         f.attrs["observation_spaces"] = json.dumps(
-            {a: {"type": "Box", "shape": [obs_size], "fields": ["g", "a"] + [
-                f"d{k + 1}" for k in range(config.sensors.sectors)], "raw": True}
+            {a: {"type": "Box", "shape": [len(fields)], "fields": fields, "raw": True}
              for a in agents})
         f.attrs["action_spaces"] = json.dumps(
-            {a: {"type": "Discrete", "n": len(getattr(config.actions, agent_role(a))),
-                 "names": [x.name for x in getattr(config.actions, agent_role(a))]}
+            {a: {"type": "Discrete", "n": len(agent_actions(config, a)),
+                 "names": [x[0] for x in agent_actions(config, a)]}
              for a in agents})
         f.attrs["total_episodes"] = len(episodes)
         f.attrs["total_steps"] = int(sum(e.length for e in episodes))

@@ -54,6 +54,7 @@ from auvpaper.env.equations import observation_scale
 from auvpaper.sim import current as gm
 from auvpaper.sim import dynamics as dyn
 from auvpaper.sim import noise
+from auvpaper.sim import prisms as pm
 from auvpaper.sim import six_dof as six
 from auvpaper.sim.scenarios import task_obstacles
 from auvpaper.sim.sensors import add_range_noise, sector_distances, sector_distances_dropout
@@ -141,9 +142,12 @@ def _received_position(hist, head, i, p, delay_steps):
 
 @kernel
 def _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, received,
-                 clearance, sensed, truth):
+                 clearance, sensed, truth, depth, prisms, scratch):
     """Fill row i's observations, ``sensed`` (each agent's clean d = min_k d_k, what rewards
-    and terminations judge) and ``truth`` (each follower's true (g_F, a_F) to its predecessor)."""
+    and terminations judge; in the 3-D task also over the vertical fan's hits on obstacles) and
+    ``truth`` (each follower's true (g_F, a_F) to its predecessor). ``depth``: the 3-D task's
+    ``DepthParams`` (``prisms`` its obstacles, ``scratch`` (P, 3)), None otherwise (numba prunes
+    its branches)."""
     lead = vehicles[i, LEADER]
     g, a = eq.leader_observation(lead[dyn.IY], lead[dyn.IPSI], env.lookahead)
     obs[i, LEADER, 0] = g
@@ -169,37 +173,52 @@ def _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, 
                                            pred[dyn.IX], pred[dyn.IY])
         truth[i, f - 1, 0] = g
         truth[i, f - 1, 1] = a
+    q = env.n_sectors
     for agent in range(vehicles.shape[1]):
         state = vehicles[i, agent]
-        clearance[i, agent] = sector_distances(
-            state[dyn.IX],
-            state[dyn.IY],
-            state[dyn.IPSI],
-            obstacles,
-            env.n_rays,
-            env.span,
-            env.n_sectors,
-            env.max_range,
-            obs[i, agent, 2:],
-        )
+        if depth is None:
+            clearance[i, agent] = sector_distances(
+                state[dyn.IX],
+                state[dyn.IY],
+                state[dyn.IPSI],
+                obstacles,
+                env.n_rays,
+                env.span,
+                env.n_sectors,
+                env.max_range,
+                obs[i, agent, 2:],
+            )
+        else:  # the 3-D task (SPEC §14): the fan at the vehicle's depth, e_z, the vertical fan
+            z = state[six.IDEPTH]
+            pm.horizontal_sectors(state[dyn.IX], state[dyn.IY], z, state[dyn.IPSI], prisms,
+                                  scratch, env.n_rays, env.span, q, env.max_range,
+                                  obs[i, agent, 2:2 + q])
+            above = vehicles[i, agent - 1, six.IDEPTH] if agent > 0 else 0.0
+            obs[i, agent, 2 + q] = eq.target_depth(agent == LEADER, above, depth) - z
+            clearance[i, agent] = pm.prism_clearance(state[dyn.IX], state[dyn.IY], z, prisms)
         d = obs[i, agent, 2]
-        for k in range(3, obs.shape[2]):
+        for k in range(3, 2 + q):
             d = min(d, obs[i, agent, k])
+        if depth is not None:
+            d = min(d, pm.vertical_fan(state[dyn.IX], state[dyn.IY], state[six.IDEPTH],
+                                       state[dyn.IPSI], prisms, depth.elevations, depth.bottom,
+                                       env.max_range, obs[i, agent, 3 + q:]))
         sensed[i, agent] = d
         if env.ray_dropout > 0.0:
             key = noise.draw_key(seeds[i], noise.RAY_DROPOUT, steps[i], agent)
             sector_distances_dropout(state[dyn.IX], state[dyn.IY], state[dyn.IPSI], obstacles,
                                      env.n_rays, env.span, env.n_sectors, env.max_range, key,
-                                     env.ray_dropout, obs[i, agent, 2:])
+                                     env.ray_dropout, obs[i, agent, 2:2 + q])
         if env.range_noise > 0.0:
             key = noise.draw_key(seeds[i], noise.RANGE_NOISE, steps[i], agent)
-            add_range_noise(obs[i, agent, 2:], key, env.range_noise, env.max_range)
+            add_range_noise(obs[i, agent, 2:2 + q], key, env.range_noise, env.max_range)
 
 
 @kernel
 def _reset_rows(
     mask, seeds, starts, vehicles, current, rng, history, head, steps, done, obstacles,
     current_params, env, tracking, obs, received, clearance, sensed, truth, tracking_err,
+    depth, prisms, scratch,
 ):  # fmt: skip
     """Start a new episode in every row of ``mask`` (its seed in ``seeds``; agent k starts at
     ``starts[k]``)."""
@@ -218,6 +237,10 @@ def _reset_rows(
             state[dyn.IOMEGA] = env.start_rotor
             if env.model == 1:
                 state[six.IDEPTH] = env.start_depth
+            if depth is not None:  # each at its target depth, its set-point there
+                start = depth.route_depth + agent * depth.follower_offset
+                state[six.IDEPTH] = start
+                state[six.ISETPOINT] = start
         # history: every predecessor cruised along its initial ground velocity before t = 0
         vx = env.start_speed * math.cos(env.start_heading) + current[i, 0] * current[i, 1]
         vy = env.start_speed * math.sin(env.start_heading) + current[i, 0] * current[i, 2]
@@ -231,7 +254,7 @@ def _reset_rows(
         steps[i] = 0
         done[i] = False
         _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, received,
-                     clearance, sensed, truth)
+                     clearance, sensed, truth, depth, prisms, scratch)
         for f in range(truth.shape[1]):
             tracking_err[i, f] = eq.tracking_error(truth[i, f, 0], truth[i, f, 1], tracking)
 
@@ -241,7 +264,8 @@ def _step_rows(
     actions, tables, vehicles, current, rng, seeds, history, head, steps, done, obstacles,
     vehicle_params, six_dof_params, current_params, env, reward_params, obstacle_bands,
     termination, tracking, obs, reward, terminated, truncated, success, reason, agent_reason,
-    received, clearance, sensed, truth, tracking_err, active, rudder, rotor,
+    received, clearance, sensed, truth, tracking_err, active, rudder, rotor, depth, prisms,
+    scratch,
 ):  # fmt: skip
     """Advance every row not done by one control step: its actions, the physics substeps, the
     observations, why the episode ends (``equations``: each agent's failures, collisions, the
@@ -272,6 +296,11 @@ def _step_rows(
         for agent in range(agents):
             rudder[agent] = env.fin1_sign * tables[agent, actions[i, agent], 0]
             rotor[agent] = tables[agent, actions[i, agent], 1]
+            if depth is not None:  # the set-point moves at the chosen rate, within its limits
+                state = vehicles[i, agent]
+                state[six.ISETPOINT] = min(max(
+                    state[six.ISETPOINT] + tables[agent, actions[i, agent], 2]
+                    * depth.control_period, depth.set_low), depth.set_high)
         for _ in range(env.substeps):
             current_x, current_y = gm.step_current(rng, i, current, current_params)
             for agent in range(agents):
@@ -288,12 +317,17 @@ def _step_rows(
                 history[i, p, newest, 1] = vehicles[i, p, dyn.IY]
         steps[i] += 1
         _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, received,
-                     clearance, sensed, truth)
+                     clearance, sensed, truth, depth, prisms, scratch)
         agent_reason[i, LEADER] = eq.leader_failure(obs[i, LEADER, 0], obs[i, LEADER, 1],
                                                     sensed[i, LEADER], termination)
         for f in range(1, agents):
             agent_reason[i, f] = eq.follower_failure(truth[i, f - 1, 0], truth[i, f - 1, 1],
                                                      sensed[i, f], termination)
+        if depth is not None:
+            for agent in range(agents):
+                agent_reason[i, agent] |= eq.depth_failure(
+                    agent == LEADER, vehicles[i, agent, six.IDEPTH],
+                    obs[i, agent, 2 + env.n_sectors], depth)
         for a in range(agents):
             for b in range(a + 1, agents):
                 if eq.vehicles_collide(vehicles[i, a, dyn.IX], vehicles[i, a, dyn.IY],
@@ -313,6 +347,8 @@ def _step_rows(
                 reward[i, agent] = eq.follower_reward(truth[i, agent - 1, 0],
                                                       truth[i, agent - 1, 1], sensed[i, agent],
                                                       own != 0, reward_params, obstacle_bands)
+            if depth is not None:
+                reward[i, agent] += eq.depth_reward(obs[i, agent, 2 + env.n_sectors], depth)
             own |= eq.left_area(agent == LEADER, vehicles[i, agent, dyn.IX],
                                 vehicles[i, agent, dyn.IY], leader_x, termination)
             agent_reason[i, agent] = own
@@ -341,20 +377,29 @@ def _first_episode_seeds(row_base, row_local, seeds):
         seeds[i] = gm.episode_seed(row_base[i], row_local[i], 0)
 
 
+def agent_actions(config: Config, agent: str) -> list[tuple[str, float, float, float]]:
+    """An agent's action table (its role's, Tables 1-2) as (name, fin1, rotor, depth rate): in
+    the 3-D task (SPEC §14) every action once per ``three_d.depth_rates`` entry (index
+    k * rates + j: action k at rate j), else the rate 0."""
+    table = getattr(config.actions, agent_role(agent))
+    if not config.three_d.enabled:
+        return [(a.name, a.fin1, a.rotor, 0.0) for a in table]
+    return [(f"{a.name}, depth {rate:+g} m/s", a.fin1, a.rotor, rate)
+            for a in table for rate in config.three_d.depth_rates]
+
+
 def action_counts(config: Config) -> tuple[int, ...]:
     """The size of each agent's action table (``config.agents`` order), by its role."""
-    return tuple(len(getattr(config.actions, agent_role(a))) for a in config.agents)
+    return tuple(len(agent_actions(config, a)) for a in config.agents)
 
 
 def _action_tables(config: Config) -> np.ndarray:
-    """(A, K, 2) [Fin1, rotor] of every agent's action table (its role's), zero-padded to the
+    """(A, K, 3) [Fin1, rotor, depth rate] of every agent's action table, zero-padded to the
     longest (K actions)."""
-    roles = [agent_role(a) for a in config.agents]
-    per_role = {r: [[a.fin1, a.rotor] for a in getattr(config.actions, r)] for r in set(roles)}
-    width = max(len(v) for v in per_role.values())
-    tables = np.zeros((len(roles), width, 2))
-    for k, role in enumerate(roles):
-        tables[k, :len(per_role[role])] = per_role[role]
+    rows = [[a[1:] for a in agent_actions(config, agent)] for agent in config.agents]
+    tables = np.zeros((len(rows), max(len(r) for r in rows), 3))
+    for k, row in enumerate(rows):
+        tables[k, :len(row)] = row
     return tables
 
 
@@ -392,8 +437,23 @@ class FormationBatch:
         cfg = self.config
         self.task = task
         self.num_envs = int(num_envs)
-        self.obstacles = (task_obstacles(cfg, task) if obstacles is None
-                          else _checked_obstacles(obstacles))
+        three_d = cfg.three_d.enabled
+        if task in cfg.three_d.tasks and not three_d and obstacles is None:
+            raise ValueError(f"task {task!r} is a 3-D task (config three_d.tasks): it needs "
+                             "three_d.enabled and vehicle.model six_dof (or the views' "
+                             "three_d=True; auvpaper.config.with_three_d)")
+        if three_d:  # obstacles with height (SPEC §14); given circles stand surface to seabed
+            self.obstacles = np.zeros((0, 3))
+            self.prisms = (pm.task_prisms(cfg, task) if obstacles is None
+                           else pm.full_height(_checked_obstacles(obstacles), cfg.three_d.bottom))
+            spec = cfg.three_d.tasks.get(task)
+            self.depth = eq.depth_params(cfg, spec.route_depth if spec is not None
+                                         and obstacles is None else cfg.vehicle.six_dof.depth)
+        else:
+            self.obstacles = (task_obstacles(cfg, task) if obstacles is None
+                              else _checked_obstacles(obstacles))
+            self.prisms, self.depth = np.zeros((0, 7)), None
+        self._scratch = np.zeros((len(self.prisms), 3))
         if delay_s is not None:  # an argument overriding world.delay_s obeys its schema entry
             check_value("world.delay_s", delay_s, "delay_s argument")
         delay = float(cfg.world.delay_s if delay_s is None else delay_s)
@@ -402,8 +462,8 @@ class FormationBatch:
         self.vehicle = dyn.vehicle_params(cfg.vehicle, sim.dt)
         self.model = cfg.vehicle.model
         # the 6-DOF model's parameters, None for the planar model (``_step_rows``)
-        self.motion = (six.six_dof_params(cfg.vehicle, sim.dt) if self.model == "six_dof"
-                       else None)
+        self.motion = (six.six_dof_params(cfg.vehicle, sim.dt, commanded=three_d)
+                       if self.model == "six_dof" else None)
         self.current_params = gm.current_params(cfg.current, sim.dt)
         self.reward_params, self.bands = eq.reward_params(cfg)
         self.termination_params = eq.termination_params(cfg)
@@ -434,11 +494,12 @@ class FormationBatch:
         self.starts = eq.start_positions(cfg)  # (A, 2)
         self.tables = _action_tables(cfg)  # (A, K, 2)
         self.num_actions = action_counts(cfg)
-        self.obs_size = 2 + s.sectors
+        self.obs_size = eq.observation_size(cfg)
         self.obs_scale = observation_scale(cfg)  # (A, 2+q)
         n = self.num_envs
         history = int(math.floor(self.params.delay_steps)) + 2
-        state_size = six.STATE_SIZE if self.model == "six_dof" else dyn.STATE_SIZE
+        state_size = (six.STATE_SIZE_3D if three_d else six.STATE_SIZE
+                      if self.model == "six_dof" else dyn.STATE_SIZE)
         self._veh = np.zeros((n, a_n, state_size))
         self._cur = np.zeros((n, 3))
         self._rng = np.zeros(n, dtype=np.uint64)
@@ -545,6 +606,7 @@ class FormationBatch:
             self.termination_params, self.tracking_params,
             self._obs, rew, term, trunc, succ, self._reason, self._agent_reason, self._recv,
             self._clear, self._sensed, self._truth, self._terr, active, self._rudder, self._rotor,
+            self.depth, self.prisms, self._scratch,
         )  # fmt: skip
         return self._output(rew, term, trunc, succ, active)
 
@@ -610,7 +672,7 @@ class FormationBatch:
             mask, self._seeds, self.starts, self._veh, self._cur, self._rng, self._hist,
             self._head, self._tstep, self._done, self.obstacles, self.current_params,
             self.params, self.tracking_params, self._obs, self._recv, self._clear,
-            self._sensed, self._truth, self._terr,
+            self._sensed, self._truth, self._terr, self.depth, self.prisms, self._scratch,
         )  # fmt: skip
         self._reason[mask] = 0
         self._agent_reason[mask] = 0

@@ -34,9 +34,16 @@ FOLLOWER_LEFT_AREA = 1 << 8  # follower outside Omega (no extra penalty)
 TIME_LIMIT = 1 << 9  # truncation
 GOAL = 1 << 10  # success: the leader reached x_goal with no failure
 VEHICLE_COLLISION = 1 << 11  # two AUVs closer than termination.vehicle_distance_min (both fail)
+# the 3-D task's (three_d, SPEC §14): never set in the planar task
+SURFACED = 1 << 12  # depth <= three_d.surface_min
+GROUNDED = 1 << 13  # depth >= three_d.bottom - three_d.bottom_min
+LEADER_DEPTH = 1 << 14  # |e_z| >= three_d.depth_error_max from the route's depth
+FOLLOWER_DEPTH = 1 << 15  # |e_z| >= three_d.depth_error_max from the predecessor's + offset
+DEPTH_FAILURES = SURFACED | GROUNDED | LEADER_DEPTH | FOLLOWER_DEPTH
 LEADER_FAILURES = LEADER_ROUTE | LEADER_HEADING | LEADER_OBSTACLE
 FOLLOWER_FAILURES = FOLLOWER_NEAR | FOLLOWER_FAR | FOLLOWER_HEADING | FOLLOWER_OBSTACLE
-OWN_FAILURES = LEADER_FAILURES | FOLLOWER_FAILURES | VEHICLE_COLLISION  # get the failure reward
+OWN_FAILURES = (LEADER_FAILURES | FOLLOWER_FAILURES | VEHICLE_COLLISION
+                | DEPTH_FAILURES)  # get the failure reward
 FAILURES = OWN_FAILURES | LEADER_LEFT_AREA | FOLLOWER_LEFT_AREA
 REASON_NAMES = {
     LEADER_ROUTE: "leader_route",
@@ -52,6 +59,9 @@ REASON_NAMES = {
     GOAL: "goal",
     VEHICLE_COLLISION: "vehicle_collision",
 }
+DEPTH_REASON_NAMES = {SURFACED: "surfaced", GROUNDED: "grounded", LEADER_DEPTH: "leader_depth",
+                      FOLLOWER_DEPTH: "follower_depth"}
+ALL_REASON_NAMES = REASON_NAMES | DEPTH_REASON_NAMES  # what a 3-D episode may end for
 
 RewardParams = namedtuple(
     "RewardParams",
@@ -83,6 +93,22 @@ TerminationParams = namedtuple(
         "time_limit_steps",  # world.time_limit_steps
     ],
 )
+DepthParams = namedtuple(
+    "DepthParams",
+    [
+        "route_depth",  # m, the leader's target depth (the task's three_d route_depth)
+        "follower_offset",  # m, follower i's target: its predecessor's depth + this
+        "set_low",  # m, the depth set-point's limits
+        "set_high",
+        "control_period",  # s, the set-point moves by rate x this per control step
+        "surface_min",
+        "bottom",
+        "bottom_min",
+        "depth_error_max",
+        "depth_divisor",
+        "elevations",  # (m,) rad, up positive: the vertical fan
+    ],
+)
 TrackingParams = namedtuple(
     "TrackingParams", ["distance_target", "distance_scale", "heading_scale"]
 )
@@ -93,12 +119,30 @@ TrackingParams = namedtuple(
 OBSERVED_DISTANCE_MAX = 250.0
 
 
+def observation_size(config: Config) -> int:
+    """One agent's observation: [g, a, d_1..d_q] (SPEC §4), and in the 3-D task (SPEC §14) its
+    depth error e_z and the m rays of the vertical fan after them."""
+    extra = 1 + len(config.three_d.elevations) if config.three_d.enabled else 0
+    return 2 + config.sensors.sectors + extra
+
+
+def observation_fields(config: Config) -> list[str]:
+    """The names of an observation's entries (``observation_size`` of them)."""
+    names = ["g", "a"] + [f"d{k + 1}" for k in range(config.sensors.sectors)]
+    if config.three_d.enabled:
+        names += ["e_z"] + [f"v{k + 1}" for k in range(len(config.three_d.elevations))]
+    return names
+
+
 def observation_scale(config: Config) -> np.ndarray:
-    """(A, 2+q) divisors of the raw observations [g, a, d_1..d_q]: the leader's row, then one
-    follower row per follower (``config.agents``)."""
+    """(A, observation_size) divisors of the raw observations [g, a, d_1..d_q (, e_z,
+    v_1..v_m)]: the leader's row, then one follower row per follower (``config.agents``)."""
     o, q = config.observation_scale, config.sensors.sectors
-    leader = [o.leader_distance, o.angle] + [o.sector] * q
-    follower = [o.follower_distance, o.angle] + [o.sector] * q
+    extra = []
+    if config.three_d.enabled:
+        extra = [config.three_d.depth_scale] + [o.sector] * len(config.three_d.elevations)
+    leader = [o.leader_distance, o.angle] + [o.sector] * q + extra
+    follower = [o.follower_distance, o.angle] + [o.sector] * q + extra
     return np.array([leader] + [follower] * config.formation.followers)
 
 
@@ -110,8 +154,13 @@ def observation_bounds(config: Config, scale: np.ndarray) -> tuple[np.ndarray, n
     sectors by the sensor range. The PettingZoo Box and the TorchRL spec are built from these.
     """
     q = config.sensors.sectors
-    raw_low = np.array([0.0, -np.pi] + [0.0] * q)
-    raw_high = np.array([OBSERVED_DISTANCE_MAX, np.pi] + [config.sensors.range] * q)
+    raw_low = [0.0, -np.pi] + [0.0] * q
+    raw_high = [OBSERVED_DISTANCE_MAX, np.pi] + [config.sensors.range] * q
+    if config.three_d.enabled:  # e_z within the water column, the vertical rays within range
+        m, bottom = len(config.three_d.elevations), config.three_d.bottom
+        raw_low += [-bottom] + [0.0] * m
+        raw_high += [bottom] + [config.sensors.range] * m
+    raw_low, raw_high = np.array(raw_low), np.array(raw_high)
     return (normalise(raw_low, scale).astype(np.float32),
             normalise(raw_high, scale).astype(np.float32))
 
@@ -180,6 +229,15 @@ def termination_params(config: Config) -> TerminationParams:
         w.area.y[1],
         w.time_limit_steps,
     )
+
+
+def depth_params(config: Config, route_depth: float) -> DepthParams:
+    """The 3-D task's coefficients (config ``three_d``) for a route at ``route_depth``."""
+    t = config.three_d
+    return DepthParams(float(route_depth), t.follower_offset, t.set_point[0], t.set_point[1],
+                       config.sim.control_period_s, t.surface_min, t.bottom, t.bottom_min,
+                       t.depth_error_max, t.depth_divisor,
+                       np.radians(np.asarray(t.elevations, dtype=float)))
 
 
 def tracking_params(config: Config) -> TrackingParams:
@@ -317,6 +375,36 @@ def follower_reward(g, a, d, failed, p, bands):
 
 
 @kernel
+def target_depth(is_leader, predecessor_depth, p):
+    """The depth an agent keeps (SPEC §14): the route's for the leader, its predecessor's plus
+    ``follower_offset`` for a follower."""
+    if is_leader:
+        return p.route_depth
+    return predecessor_depth + p.follower_offset
+
+
+@kernel
+def depth_failure(is_leader, depth, e_z, p):
+    """The 3-D task's terminating conditions of one agent (SPEC §14) as reason bits: the surface,
+    the seabed, and a depth error at or above ``depth_error_max``."""
+    code = 0
+    if depth <= p.surface_min:
+        code |= SURFACED
+    if depth >= p.bottom - p.bottom_min:
+        code |= GROUNDED
+    if abs(e_z) >= p.depth_error_max:
+        code |= LEADER_DEPTH if is_leader else FOLLOWER_DEPTH
+    return code
+
+
+@kernel
+def depth_reward(e_z, p):
+    """The depth term added to r_L and r_F in the 3-D task (SPEC §14), in Eq. 15/19's heading
+    term's form: -|e_z| / depth_divisor."""
+    return -abs(e_z) / p.depth_divisor
+
+
+@kernel
 def tracking_error(g, a, p):
     """Eq. 22: e_t = ((g_F - 15) / 10)^2 + (a_F / (pi/3))^2 (scalars or arrays)."""
     return ((g - p.distance_target) / p.distance_scale) ** 2 + (a / p.heading_scale) ** 2
@@ -324,4 +412,4 @@ def tracking_error(g, a, p):
 
 def reason_names(code: int) -> list[str]:
     """Human-readable names of the bits set in a reason code."""
-    return [name for bit, name in REASON_NAMES.items() if code & bit]
+    return [name for bit, name in ALL_REASON_NAMES.items() if code & bit]

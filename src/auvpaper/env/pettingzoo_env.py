@@ -30,7 +30,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
-from auvpaper.config import Config, load_config, with_followers
+from auvpaper.config import Config, load_config, with_followers, with_three_d
 from auvpaper.env import equations as eq
 from auvpaper.env import render
 from auvpaper.env.batch import FormationBatch, StepOutput
@@ -66,6 +66,7 @@ class FormationParallelEnv(ParallelEnv):
         render_mode: str | None = None,
         minimal_infos: bool = False,
         followers: int | None = None,
+        three_d: bool | None = None,
     ) -> None:
         if render_mode not in RENDER_MODES:
             raise ValueError(
@@ -75,6 +76,7 @@ class FormationParallelEnv(ParallelEnv):
         self.render_mode = render_mode
         self.minimal_infos = bool(minimal_infos)
         config = with_followers(config if config is not None else load_config(), followers)
+        config = with_three_d(config, three_d, task)
         self._batch = FormationBatch(1, task=task, config=config, delay_s=delay_s)
         self.config = self._batch.config
         self.max_steps = self.config.world.time_limit_steps  # truncation after this many steps
@@ -193,11 +195,13 @@ def parallel_env(
     render_mode: str | None = None,
     minimal_infos: bool = False,
     followers: int | None = None,
+    three_d: bool | None = None,
 ) -> FormationParallelEnv:
     """The formation task as a PettingZoo ParallelEnv (see FormationParallelEnv); ``delay_s``
-    defaults to the config's ``world.delay_s``, ``followers`` to its ``formation.followers``."""
+    defaults to the config's ``world.delay_s``, ``followers`` to its ``formation.followers``;
+    ``three_d`` turns the 3-D task on (SPEC §14; None: on for a task of ``three_d.tasks``)."""
     return FormationParallelEnv(task=task, delay_s=delay_s, config=config, render_mode=render_mode,
-                                minimal_infos=minimal_infos, followers=followers)
+                                minimal_infos=minimal_infos, followers=followers, three_d=three_d)
 
 
 def aec_env(**kwargs):

@@ -7,8 +7,9 @@ experiment seed (``FormationTorchEnv.set_seed``). ``FormationTask`` has one memb
 the default ``config.yaml`` (``FormationTask.ORIGINAL``, ...). A task's config (a dict, BenchMARL's
 ``task.config``) holds ``config``: a YAML file merged over the default config (or None),
 ``delay_s`` (None: the config's ``world.delay_s``), ``followers`` (None: the config's
-``formation.followers``; groups ``leader``, ``follower_1`` ... for n > 1) and ``infos`` (log
-success, reason bits, tracking error and clearance per group).
+``formation.followers``; groups ``leader``, ``follower_1`` ... for n > 1), ``infos`` (log
+success, reason bits, tracking error and clearance per group) and ``three_d`` (None: the 3-D
+task, SPEC §14, on for the members of ``three_d.tasks``: ``FormationTask.RIDGE``, ...).
 
     from auvpaper.marl.benchmarl_task import FormationTask
     task = FormationTask.ORIGINAL.get_task()   # or .get_task(config={"followers": 3, ...})
@@ -25,7 +26,8 @@ from torchrl.envs import EnvBase
 from auvpaper.config import Config, load_config
 from auvpaper.marl.torchrl_env import FormationTorchEnv
 
-DEFAULT_TASK_CONFIG = {"config": None, "delay_s": None, "followers": None, "infos": True}
+DEFAULT_TASK_CONFIG = {"config": None, "delay_s": None, "followers": None, "infos": True,
+                       "three_d": None}
 
 
 class FormationTaskClass(TaskClass):
@@ -48,7 +50,8 @@ class FormationTaskClass(TaskClass):
         def make() -> FormationTorchEnv:
             env = FormationTorchEnv(num_envs, task=task, config=config,
                                     delay_s=settings["delay_s"], infos=settings["infos"],
-                                    device=device, followers=settings["followers"])
+                                    device=device, followers=settings["followers"],
+                                    three_d=settings["three_d"])
             if seed is not None:
                 env.set_seed(seed)
             return env
@@ -121,7 +124,7 @@ class PettingZooViewTaskClass(FormationTaskClass):
         return lambda: PettingZooWrapper(
             env=parallel_env(task=task, config=config, delay_s=settings["delay_s"],
                              render_mode="rgb_array", minimal_infos=not settings["infos"],
-                             followers=settings["followers"]),
+                             followers=settings["followers"], three_d=settings["three_d"]),
             categorical_actions=True, seed=seed, device=device, use_mask=False,
             group_map=MarlGroupMapType.ONE_GROUP_PER_AGENT)
 
@@ -163,5 +166,7 @@ class _FormationTasks(Task):
         return super().get_from_yaml(path)
 
 
-FormationTask = _FormationTasks(
-    "FormationTask", [name.upper() for name in load_config().tasks], module=__name__)
+_DEFAULT = load_config()
+FormationTask = _FormationTasks(  # the planar tasks, then the 3-D ones (three_d on for them)
+    "FormationTask", [name.upper() for name in (*_DEFAULT.tasks, *_DEFAULT.three_d.tasks)],
+    module=__name__)

@@ -36,7 +36,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from auvpaper.config import Config, load_config, with_followers
+from auvpaper.config import Config, load_config, with_followers, with_three_d
 from auvpaper.env import FormationBatch, StepOutput
 from auvpaper.env import equations as eq
 from auvpaper.env import render as drawing
@@ -59,8 +59,10 @@ class FormationTorchEnv(EnvBase):
         device: str | torch.device = "cpu",
         group_map: dict[str, list[str]] | None = None,
         followers: int | None = None,
+        three_d: bool | None = None,
     ) -> None:
         config = with_followers(config if config is not None else load_config(), followers)
+        config = with_three_d(config, three_d, task)  # None: on for a 3-D task (SPEC §14)
         batch = FormationBatch(num_envs, task=task, config=config, delay_s=delay_s)
         super().__init__(batch_size=torch.Size([batch.num_envs]), device=device)
         self.batch = batch

@@ -9,7 +9,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from auvpaper.config import AGENTS, Config, agent_role
-from auvpaper.env.batch import action_counts
+from auvpaper.env.batch import action_counts, agent_actions
+from auvpaper.env.equations import observation_size
 from auvpaper.rl import checkpoint as ckpt
 from auvpaper.rl.actors import Actors
 from auvpaper.rl.stacking import map_agents
@@ -21,8 +22,9 @@ if TYPE_CHECKING:
 
 
 def obs_size(config: Config) -> int:
-    """Local observation size: g, a and the q sector distances (SPEC §4)."""
-    return 2 + config.sensors.sectors
+    """Local observation size: g, a and the q sector distances (SPEC §4; and in the 3-D task,
+    e_z and the vertical fan: ``equations.observation_size``)."""
+    return observation_size(config)
 
 
 num_actions = action_counts  # the size of each agent's action table (the environment's)
@@ -46,11 +48,13 @@ def policy_meta(config: Config) -> dict:
     """What a policy network saw and chose from, recorded in every checkpoint's ``meta``: the
     action table of each agent of the formation (so also how many agents it has)."""
     scale = config.observation_scale
+    three_d = config.three_d.enabled  # the 3-D task adds e_z's scale and each action's rate
     return {"obs_size": obs_size(config),
             "observation_scale": [scale.leader_distance, scale.follower_distance, scale.angle,
-                                  scale.sector],
-            "actions": {agent: [[a.fin1, a.rotor]
-                                for a in getattr(config.actions, agent_role(agent))]
+                                  scale.sector] + ([config.three_d.depth_scale] if three_d
+                                                   else []),
+            "actions": {agent: [[fin1, rotor, *([rate] if three_d else [])]
+                                for _, fin1, rotor, rate in agent_actions(config, agent)]
                         for agent in config.agents}}
 
 

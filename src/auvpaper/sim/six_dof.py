@@ -37,6 +37,8 @@ from auvpaper.sim.fastmath import atan2
 
 IDEPTH, IPHI, ITHETA, IW, IP, IQ, IELEV = range(8, 15)
 STATE_SIZE = 15
+ISETPOINT = 15  # the 3-D task's commanded depth (SPEC §14): a 16th state entry
+STATE_SIZE_3D = 16
 GRAVITY = 9.81  # m/s^2
 
 SixDofParams = namedtuple(
@@ -60,13 +62,15 @@ SixDofParams = namedtuple(
         "max_pitch",
         "pitch_gain",
         "rate_gain",
+        "commanded",  # the 3-D task: the autopilot follows each vehicle's s[ISETPOINT]
     ],
 )
 
 
-def six_dof_params(v: VehicleConfig, dt: float) -> SixDofParams:
+def six_dof_params(v: VehicleConfig, dt: float, commanded: bool = False) -> SixDofParams:
     """The 6-DOF coefficients for a physics step ``dt`` from the config (``vehicle`` and
-    ``vehicle.six_dof``)."""
+    ``vehicle.six_dof``); ``commanded``: the depth reference is each vehicle's set-point (the
+    3-D task), not ``six_dof.depth``."""
     s = v.six_dof
     m44 = s.ixx + s.added_mass.roll
     righting = v.mass * GRAVITY * s.metacentric_height
@@ -89,6 +93,7 @@ def six_dof_params(v: VehicleConfig, dt: float) -> SixDofParams:
         max_pitch=s.autopilot.max_pitch,
         pitch_gain=s.autopilot.pitch_gain,
         rate_gain=s.autopilot.rate_gain,
+        commanded=bool(commanded),
     )
 
 
@@ -144,9 +149,11 @@ def accelerations(u, v, w, p, q, r, phi, theta, delta, delta_e, omega, sp):
 @kernel
 def elevator_command(s, sp):
     """The depth autopilot: a pitch reference from the depth error (nose up when too deep,
-    capped at ``max_pitch``), then a PD law on pitch; positive = nose up."""
+    capped at ``max_pitch``), then a PD law on pitch; positive = nose up. The reference depth is
+    ``six_dof.depth``, or the vehicle's set-point in the 3-D task (``commanded``)."""
     pitch_up = -s[ITHETA]  # theta > 0 is nose down in this frame
-    ref = min(max(sp.depth_gain * (s[IDEPTH] - sp.depth_ref), -sp.max_pitch), sp.max_pitch)
+    depth_ref = s[ISETPOINT] if sp.commanded else sp.depth_ref
+    ref = min(max(sp.depth_gain * (s[IDEPTH] - depth_ref), -sp.max_pitch), sp.max_pitch)
     return sp.pitch_gain * (ref - pitch_up) + sp.rate_gain * s[IQ]
 
 

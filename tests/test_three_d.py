@@ -1,0 +1,287 @@
+"""The 3-D formation task (config three_d, SPEC §14): depth as a decision, obstacles with height,
+the tasks that need depth, and the planar task untouched by it."""
+
+import math
+
+import numpy as np
+import pytest
+
+from auvpaper.config import ConfigError, from_dict, load_config, with_three_d
+from auvpaper.config_schema import deep_merge
+from auvpaper.env import equations as eq
+from auvpaper.env.batch import FormationBatch, action_counts, agent_actions
+from auvpaper.env.pettingzoo_env import parallel_env
+from auvpaper.sim import prisms as pm
+from auvpaper.sim import six_dof as six
+
+ELEVATIONS = np.radians([-90.0, -45.0, -15.0, 15.0, 45.0, 90.0])
+SOLIDS = np.array([[pm.BOX, 20.0, 3.0, 2.0, 8.0, 3.0, 20.0],
+                   [pm.CYLINDER, 15.0, -6.0, 1.5, 0.0, 0.0, 4.0],
+                   [pm.CYLINDER, 10.0, 0.0, 3.0, 0.0, 10.0, 14.0]])
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    return with_three_d(load_config(), True)
+
+
+def overlay(cfg, changes):
+    return from_dict(deep_merge(cfg.merged, changes), study=False)
+
+
+def rate_index(cfg, agent, action, rate):
+    """The index of (Table action ``action``, depth rate ``rate``) in the agent's 3-D table."""
+    rates = list(cfg.three_d.depth_rates)
+    return action * len(rates) + rates.index(rate)
+
+
+def run(cfg, task, leader, follower, steps, envs=2):
+    env = FormationBatch(envs, task, cfg)
+    env.reset(0)
+    outs = [env.step(np.full(envs, leader), np.full(envs, follower)) for _ in range(steps)]
+    return env, outs
+
+
+# ------------------------------------------------------------------ config
+
+
+def test_three_d_is_off_by_default_and_needs_the_six_dof_model():
+    assert not load_config().three_d.enabled
+    with pytest.raises(ConfigError, match="three_d.enabled.*six_dof"):
+        load_config(overrides={"three_d": {"enabled": True}})
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"three_d": {"set_point": [2.0, 30.0]}}, "three_d.set_point"),
+    ({"three_d": {"tasks": {"ridge": {"like": "nowhere"}}}}, "three_d.tasks.ridge.like"),
+    ({"three_d": {"tasks": {"ridge": {"prisms": [{"shape": "box", "centre": [1, 2],
+                                                  "size": [1.0]}]}}}}, "prisms.0.size"),
+    ({"three_d": {"tasks": {"ridge": {"prisms": [{"shape": "cylinder", "centre": [1, 2],
+                                                  "size": [1.0], "depth": [9.0, 4.0]}]}}}},
+     "prisms.0"),
+    ({"sensors": {"ray_dropout": 0.1}}, "sensors.ray_dropout"),
+])
+def test_a_bad_three_d_value_is_an_error_naming_its_key(cfg, changes, message):
+    with pytest.raises(ConfigError, match=message):
+        overlay(cfg, changes)
+
+
+def test_a_3d_task_in_a_planar_config_is_an_error_that_says_how(cfg):
+    with pytest.raises(ValueError, match="3-D task.*three_d.enabled"):
+        FormationBatch(1, "ridge", load_config())
+
+
+# ------------------------------------------------------------------ the planar task is untouched
+
+
+def digest(config, task):
+    env = FormationBatch(16, task, config)
+    rng = np.random.default_rng(5)
+    env.reset(1)
+    parts = []
+    for _ in range(60):
+        out = env.step(*[rng.integers(0, n, 16) for n in env.num_actions])
+        parts += [out.obs.copy(), out.reward.copy(), out.reason.copy()]
+        env.reset_done()
+    return np.concatenate([p.ravel().astype(float) for p in parts])
+
+
+@pytest.mark.parametrize("model", ["planar", "six_dof"])
+def test_the_three_d_section_is_inert_while_off(model):
+    """Every three_d value changed, the task off: the planar and 6-DOF episodes are the same to
+    the bit (the planar code path and the autopilot's depth are the ones they were)."""
+    base = load_config(overrides={"vehicle": {"model": model}}, study=False)
+    changed = overlay(base, {"three_d": {"depth_rates": [-1.0, 1.0], "bottom": 40.0,
+                                         "follower_offset": 3.0, "elevations": [0.0]}})
+    assert np.array_equal(digest(base, "dense_closure"), digest(changed, "dense_closure"))
+
+
+def test_the_six_dof_autopilot_keeps_its_depth_without_three_d():
+    config = load_config(overrides={"vehicle": {"model": "six_dof"}}, study=False)
+    env = FormationBatch(1, "original", config)
+    env.reset(0)
+    for _ in range(40):
+        out = env.step(np.array([2]), np.array([4]))
+    assert env._veh.shape[-1] == six.STATE_SIZE
+    assert out.attitude[0, :, 0] == pytest.approx([config.vehicle.six_dof.depth] * 2, abs=0.2)
+
+
+# ------------------------------------------------------------------ actions and physics
+
+
+def test_every_action_is_paired_with_every_depth_rate(cfg):
+    planar = load_config()
+    rates = cfg.three_d.depth_rates
+    assert action_counts(cfg) == tuple(n * len(rates) for n in action_counts(planar))
+    table = agent_actions(cfg, "leader")
+    assert table[rate_index(cfg, "leader", 2, 0.3)][1:] == (0.0, -300.0, 0.3)
+    assert agent_actions(planar, "leader")[2][1:] == (0.0, -300.0, 0.0)
+
+
+@pytest.mark.parametrize("rate", [-0.3, 0.3])
+def test_a_depth_rate_moves_the_vehicle_that_way(cfg, rate):
+    leader, follower = rate_index(cfg, "leader", 2, rate), rate_index(cfg, "follower", 4, rate)
+    env, outs = run(cfg, "original", leader, follower, 20)
+    start = cfg.vehicle.six_dof.depth
+    depth = outs[-1].attitude[0, :, 0]
+    assert np.all(np.sign(depth - start) == np.sign(rate)) and np.all(abs(depth - start) > 1.0)
+    # the set-point moved by the rate times the control period each step (within its limits)
+    assert env._veh[0, :, six.ISETPOINT] == pytest.approx(
+        start + 20 * rate * cfg.sim.control_period_s)
+
+
+def test_holding_keeps_the_route_depth(cfg):
+    _, outs = run(cfg, "ridge", rate_index(cfg, "leader", 2, 0.0),
+                  rate_index(cfg, "follower", 4, 0.0), 15)
+    assert outs[-1].attitude[0, 0, 0] == pytest.approx(cfg.three_d.tasks["ridge"].route_depth,
+                                                       abs=0.1)
+
+
+@pytest.mark.parametrize("start, bit", [(0.4, eq.SURFACED), (24.5, eq.GROUNDED)])
+def test_the_surface_and_the_seabed_end_the_episode(cfg, start, bit):
+    """A planar task's route at six_dof.depth: started above surface_min (0.5 m) or within
+    bottom_min (1 m) of the seabed (25 m), every vehicle fails at its first step."""
+    config = overlay(cfg, {"vehicle": {"six_dof": {"depth": start}}})
+    _, outs = run(config, "original", rate_index(cfg, "leader", 2, 0.0),
+                  rate_index(cfg, "follower", 4, 0.0), 1)
+    assert outs[0].terminated[0] and np.all(outs[0].agent_reason[0] & bit)
+    assert np.all(outs[0].reward[0] < config.rewards.failure / 2)  # the failure reward
+    assert eq.depth_failure(True, 3.0, 0.0, eq.depth_params(config, 3.0)) == 0
+
+
+def test_a_depth_error_beyond_the_bound_ends_the_episode(cfg):
+    tight = overlay(cfg, {"three_d": {"depth_error_max": 2.0}})
+    _, outs = run(tight, "original", rate_index(tight, "leader", 2, 0.3),
+                  rate_index(tight, "follower", 4, 0.3), 40)
+    ended = [o for o in outs if o.terminated[0]]
+    assert ended and ended[0].agent_reason[0, 0] & eq.LEADER_DEPTH
+    assert eq.reason_names(eq.LEADER_DEPTH | eq.GROUNDED) == ["grounded", "leader_depth"]
+
+
+# ------------------------------------------------------------------ observations and rewards
+
+
+def test_the_observation_is_the_planar_one_then_e_z_and_the_vertical_fan(cfg):
+    env = FormationBatch(1, "ridge", cfg)
+    out = env.reset(0)
+    q, route = cfg.sensors.sectors, cfg.three_d.tasks["ridge"].route_depth
+    assert env.obs_size == eq.observation_size(cfg) == 2 + q + 1 + len(ELEVATIONS)
+    assert eq.observation_fields(cfg)[2 + q:] == ["e_z", "v1", "v2", "v3", "v4", "v5", "v6"]
+    leader = out.obs[0, 0]
+    assert leader[2 + q] == 0.0  # at the route's depth
+    bottom, reach = cfg.three_d.bottom, cfg.sensors.range
+    expected = [min((bottom - route) / math.sin(-e), reach) if e < 0 else min(route / math.sin(e),
+                reach) for e in ELEVATIONS]  # nothing above or below the start but water
+    assert leader[3 + q:] == pytest.approx(expected)
+    low, high = eq.observation_bounds(cfg, env.obs_scale[0])
+    norm = out.obs_norm[0, 0]
+    assert np.all(norm >= low) and np.all(norm <= high)
+
+
+def test_the_horizontal_fan_sees_the_prisms_at_its_depth_as_every_ray_would():
+    rng = np.random.default_rng(0)
+    scratch, out = np.empty((len(SOLIDS), 3)), np.empty(6)
+    for _ in range(60):
+        px, py, pz = rng.uniform(-5, 40), rng.uniform(-20, 20), rng.uniform(0, 25)
+        psi = rng.uniform(-np.pi, np.pi)
+        pm.horizontal_sectors(px, py, pz, psi, SOLIDS, scratch, 600, 2 * np.pi / 3, 6, 25.0, out)
+        reference = pm.sectors_bruteforce(px, py, pz, psi, SOLIDS, 600, 2 * np.pi / 3, 6, 25.0)
+        assert out == pytest.approx(reference, abs=1e-9)
+
+
+def test_the_vertical_fan_matches_a_ray_marched_through_the_solids():
+    rng = np.random.default_rng(1)
+    out, checked = np.empty(len(ELEVATIONS)), 0
+    while checked < 25:
+        px, py, pz = rng.uniform(0, 30), rng.uniform(-12, 12), rng.uniform(0.5, 24)
+        if pm.prism_clearance(px, py, pz, SOLIDS) <= 0:
+            continue
+        psi = rng.uniform(-np.pi, np.pi)
+        least = pm.vertical_fan(px, py, pz, psi, SOLIDS, ELEVATIONS, 25.0, 25.0, out)
+        obstacles_only = []
+        for e, elevation in enumerate(ELEVATIONS):
+            d = (math.cos(elevation) * math.cos(psi), math.cos(elevation) * math.sin(psi),
+                 -math.sin(elevation))
+            assert out[e] == pytest.approx(pm.cast_bruteforce((px, py, pz), d, SOLIDS, 25.0,
+                                                              bottom=25.0), abs=2e-3)
+            obstacles_only.append(pm.cast_bruteforce((px, py, pz), d, SOLIDS, 25.0))
+        assert least == pytest.approx(min(obstacles_only), abs=2e-3)
+        checked += 1
+
+
+def test_the_clearance_is_the_distance_to_the_nearest_solid():
+    points = np.array([[20.0, 3.0, 1.0], [24.0, 3.0, 10.0], [15.0, -6.0, 6.0], [10.0, 0.0, 12.0]])
+    expected = [2.0, 2.0, 2.0, -2.0]  # above the box, beside it, below a cylinder, inside one
+    assert [pm.prism_clearance(*p, SOLIDS) for p in points] == pytest.approx(expected)
+    assert pm.clearance_grid(points, SOLIDS) == pytest.approx(expected)
+
+
+def test_the_rewards_add_the_depth_term_to_eq_14_to_21(cfg):
+    env = FormationBatch(1, "original", cfg)
+    env.reset(0)
+    lead, foll = rate_index(cfg, "leader", 2, 0.3), rate_index(cfg, "follower", 4, 0.0)
+    for _ in range(20):
+        out = env.step(np.array([lead]), np.array([foll]))
+    q = cfg.sensors.sectors
+    rp, bands = eq.reward_params(cfg)
+    dp = eq.depth_params(cfg, cfg.vehicle.six_dof.depth)
+    g, a, e_z = out.obs[0, 0, 0], out.obs[0, 0, 1], out.obs[0, 0, 2 + q]
+    d = min(out.obs[0, 0, 2:2 + q].min(), 25.0)
+    hand = -abs(a) / 3.14 + abs(1 - g / 30.0) + eq.obstacle_reward(d, bands) - abs(e_z) / 10.0
+    assert e_z < -0.3 and out.reward[0, 0] == pytest.approx(hand)
+    assert eq.depth_reward(e_z, dp) == pytest.approx(-abs(e_z) / cfg.three_d.depth_divisor)
+    # the follower's e_z is to its predecessor's depth plus the offset
+    depths = out.attitude[0, :, 0]
+    assert out.obs[0, 1, 2 + q] == pytest.approx(depths[0] + cfg.three_d.follower_offset
+                                                 - depths[1])
+
+
+# ------------------------------------------------------------------ the tasks
+
+
+def starts_of(config, task):
+    route = (config.three_d.tasks[task].route_depth if task in config.three_d.tasks
+             else config.vehicle.six_dof.depth)
+    return np.column_stack([eq.start_positions(config), pm.start_depths(config, route)])
+
+
+@pytest.mark.parametrize("task", ["ridge", "surface", "closure_3d", "original"])
+def test_every_3d_task_is_passable(cfg, task):
+    assert pm.passable(cfg, pm.task_prisms(cfg, task), starts_of(cfg, task))
+
+
+def test_the_ridge_is_passed_over_and_the_closure_below_not_through(cfg):
+    ridge_top = cfg.three_d.tasks["ridge"].prisms[0].depth[0]
+    below = overlay(cfg, {"three_d": {"set_point": [ridge_top + 1.0, 23.0]}})
+    assert not pm.passable(below, pm.task_prisms(below, "ridge"), starts_of(below, "ridge"))
+    opening_top = cfg.three_d.tasks["closure_3d"].rings[0].open_depth[0]
+    shallow = overlay(cfg, {"three_d": {"set_point": [2.0, opening_top - 1.0]}})
+    assert not pm.passable(shallow, pm.task_prisms(shallow, "closure_3d"),
+                           starts_of(shallow, "closure_3d"))
+
+
+def test_a_vehicle_that_holds_its_depth_hits_the_ridge(cfg):
+    _, outs = run(cfg, "ridge", rate_index(cfg, "leader", 2, 0.0),
+                  rate_index(cfg, "follower", 4, 0.0), 200, envs=1)
+    ended = [o for o in outs if o.terminated[0]]
+    assert ended and ended[0].agent_reason[0, 0] & eq.LEADER_OBSTACLE
+
+
+def test_the_closure_3d_rings_open_slots_are_closed_above_the_opening(cfg):
+    prisms = pm.task_prisms(cfg, "closure_3d")
+    ring = cfg.three_d.tasks["closure_3d"].rings[0]
+    assert len(prisms) == ring.slots  # an open slot: one cylinder above its opening (to 25 m)
+    tops = prisms[(prisms[:, 5] == 0.0) & (prisms[:, 6] == ring.open_depth[0])]
+    assert len(tops) == len(ring.open_slots)
+
+
+# ------------------------------------------------------------------ the views
+
+
+def test_pettingzoo_exposes_the_3d_task_with_its_larger_spaces():
+    from pettingzoo.test import parallel_api_test
+
+    env = parallel_env(task="surface")
+    assert env.observation_space("leader").shape == (15,)
+    assert env.action_space("follower").n == 30
+    parallel_api_test(env, num_cycles=30)
