@@ -285,3 +285,13 @@ def test_pettingzoo_exposes_the_3d_task_with_its_larger_spaces():
     assert env.observation_space("leader").shape == (15,)
     assert env.action_space("follower").n == 30
     parallel_api_test(env, num_cycles=30)
+
+
+def test_a_planar_job_reads_three_d_enabled_alone(cfg):
+    """The environment's reads (its rerun triggers): the 3-D task's section only while it is on,
+    so a 3-D study's edit reruns no planar job."""
+    from auvpaper.pipeline.reads import declared
+
+    planar = declared("train_expert", load_config().merged)
+    assert planar["three_d.enabled"] is False and "three_d" not in planar
+    assert declared("train_expert", cfg.merged)["three_d"] == cfg.merged["three_d"]

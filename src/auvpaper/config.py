@@ -45,7 +45,7 @@ from auvpaper.config_sections import Config, Named
 # see): a job that rolls it out reads them, a world of another study changes only them.
 ENVIRONMENT_SECTIONS = ("sim", "vehicle", "current", "sensors", "world", "formation", "tasks",
                         "actions", "rewards", "termination", "tracking_error",
-                        "observation_scale")
+                        "observation_scale", "three_d")
 TRAINING_TASK = "original"  # the one task experts and runs train on (SPEC §7)
 
 

@@ -438,7 +438,8 @@ class FormationBatch:
         self.task = task
         self.num_envs = int(num_envs)
         three_d = cfg.three_d.enabled
-        if task in cfg.three_d.tasks and not three_d and obstacles is None:
+        if (not three_d and obstacles is None and task not in cfg.tasks
+                and task in cfg.three_d.tasks):
             raise ValueError(f"task {task!r} is a 3-D task (config three_d.tasks): it needs "
                              "three_d.enabled and vehicle.model six_dof (or the views' "
                              "three_d=True; auvpaper.config.with_three_d)")

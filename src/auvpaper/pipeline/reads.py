@@ -41,7 +41,10 @@ CHECK_ENV = "AUVPAPER_CHECK_READS"
 CHECKED = "config reads checked"  # the line a checked job writes to its log
 
 TABLE_PATH = resource_path("reads.yaml")
-ENVIRONMENT = ENVIRONMENT_SECTIONS  # every job that rolls the environment out reads them
+# every job that rolls the environment out reads them; the 3-D task's section only while it is
+# on (a planar job reads three_d.enabled alone: a 3-D study's edit reruns no planar job)
+ENVIRONMENT = tuple(s if s != "three_d" else "three_d.enabled=>three_d"
+                    for s in ENVIRONMENT_SECTIONS)
 # The environment the training chain sees: of the tasks only the one it trains on, so that a
 # layout seen only in evaluation (the dense closure) retrains nothing.
 TRAINING_ENVIRONMENT = tuple(s if s != "tasks" else f"tasks.{TRAINING_TASK}"
@@ -97,6 +100,11 @@ def declared(entry: str, config: Mapping[str, Any], **names: str) -> dict[str, A
                           "(auvpaper.pipeline.reads.READS)")
     out: dict[str, Any] = {}
     for template in READS[entry]:
+        when, _, template = template.rpartition("=>")
+        if when:  # ``when=>path``: ``when`` always, ``path`` only while ``when`` holds
+            out[when] = lookup(config, when)
+            if not out[when]:
+                continue
         try:
             path = resolve(template, config, entry, **names)
             out[path] = lookup(config, path)

@@ -8,7 +8,8 @@
 # A path is dotted (`runs.episodes`; a section alone means all of it); `{name}` is filled from
 # the rule (`methods.{method}`); `[key.path]` is the name held at that config path
 # (`ppo[experts.ppo]` is `ppo.expert` when experts.ppo is `expert`); a trailing `?` lets the
-# path be absent. `@group` stands for the paths of a group below; `@environment` is the
+# path be absent; `when=>path` reads `when` always and `path` only while `when` is true.
+# `@group` stands for the paths of a group below; `@environment` is the
 # sections that define the environment (auvpaper.config.ENVIRONMENT_SECTIONS) and
 # `@training_environment` the same with the one task the training chain sees.
 
