@@ -197,7 +197,8 @@ def test_the_vertical_fan_matches_a_ray_marched_through_the_solids():
         if pm.prism_clearance(px, py, pz, SOLIDS) <= 0:
             continue
         psi = rng.uniform(-np.pi, np.pi)
-        least = pm.vertical_fan(px, py, pz, psi, SOLIDS, ELEVATIONS, 25.0, 25.0, out)
+        least = pm.vertical_fan(px, py, pz, psi, SOLIDS, np.cos(ELEVATIONS), np.sin(ELEVATIONS),
+                                25.0, 25.0, out)
         obstacles_only = []
         for e, elevation in enumerate(ELEVATIONS):
             d = (math.cos(elevation) * math.cos(psi), math.cos(elevation) * math.sin(psi),
@@ -295,3 +296,24 @@ def test_a_planar_job_reads_three_d_enabled_alone(cfg):
     planar = declared("train_expert", load_config().merged)
     assert planar["three_d.enabled"] is False and "three_d" not in planar
     assert declared("train_expert", cfg.merged)["three_d"] == cfg.merged["three_d"]
+
+
+def test_demonstrations_hold_and_inspect_shows_the_depth_channels(cfg, tmp_path, capsys):
+    import torch
+
+    from auvpaper.cli import main
+    from auvpaper.data.demos import inspect, load_demos, write_demos
+    from auvpaper.rl.policy import build_policy
+    from auvpaper.rl.rollout import rollout
+
+    model = build_policy(cfg, generator=torch.Generator().manual_seed(0))
+    episodes = rollout(cfg, model, 2, 0, greedy=False, task="surface", record=True)
+    path = tmp_path / "demos.h5"
+    write_demos(path, episodes, cfg, seed=0)
+    demos = load_demos(path)
+    assert demos.obs["leader"].shape[1] == eq.observation_size(cfg)
+    info = inspect(path)["channels"]["follower"]
+    assert info["fields"][-7:] == ["e_z", "v1", "v2", "v3", "v4", "v5", "v6"]
+    assert info["mean_abs_e_z"] >= 0 and 0 < info["depth_m"][0] <= info["depth_m"][1]
+    assert main(["demos", "inspect", str(path)]) == 0
+    assert "mean |e_z|" in capsys.readouterr().out

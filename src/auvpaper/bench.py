@@ -60,7 +60,7 @@ def bench_env(
         "num_envs": num_envs,
         "steps": steps,
         "task": task,
-        "model": config.vehicle.model,
+        "model": "three_d" if config.three_d.enabled else config.vehicle.model,
         "followers": env.num_agents - 1,
         "agents": env.num_agents,
         "agent_steps": agent_steps,

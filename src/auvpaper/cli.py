@@ -15,6 +15,7 @@ from auvpaper.config import (
     load_config,
     with_followers,
     with_model,
+    with_three_d,
 )
 from auvpaper.rl.precision import MATMUL_CHOICES
 
@@ -39,6 +40,14 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bench_model(cfg, model: str):
+    """``cfg`` with the vehicle model of ``bench env --models``; ``three_d``: the 6-DOF model in
+    the 3-D task (SPEC §14)."""
+    if model == "three_d":
+        return with_three_d(with_model(cfg, "six_dof", "--models"), True)
+    return with_model(cfg, model, "--models")
+
+
 def _cmd_bench_env(args: argparse.Namespace) -> int:
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
     from auvpaper.bench import bench_env
@@ -46,7 +55,7 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
     cfg = load_config(args.config)
     sizes = [args.num_envs] if args.num_envs else list(cfg.bench.num_envs)
     steps = args.steps or cfg.bench.steps
-    configs = [with_model(with_followers(cfg, n, "--followers"), m, "--models")
+    configs = [_bench_model(with_followers(cfg, n, "--followers"), m)
                for m in (args.models or [cfg.vehicle.model])
                for n in (args.followers or [cfg.formation.followers])]
     if args.torchrl:
@@ -243,6 +252,11 @@ def _cmd_demos_inspect(args: argparse.Namespace) -> int:
     for agent, a in info["agents"].items():
         print(f"  {agent:{width}s} return {a['mean_return']:7.1f} +- {a['std_return']:5.1f}, "
               f"obstacle detected in {100 * a['obstacle_share']:.1f} % of pairs")
+        c = info["channels"][agent]
+        if "depth_m" in c:  # the 6-DOF model's depth, the 3-D task's e_z
+            extra = (f", mean |e_z| {c['mean_abs_e_z']:.2f} m" if "mean_abs_e_z" in c else "")
+            print(f"  {'':{width}s} depth {c['depth_m'][0]:.1f}-{c['depth_m'][1]:.1f} m{extra}; "
+                  f"observation {' '.join(c['fields'])}")
     for key, value in info["attrs"].items():
         print(f"  {key}: {value}")
     return 0
@@ -357,8 +371,9 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--task", default="original")
     env.add_argument("--followers", type=int, nargs="+", help="column lengths n to time, e.g. "
                      "1 2 3 4 (default: formation.followers)")
-    env.add_argument("--models", nargs="+", choices=["planar", "six_dof"], help="vehicle models "
-                     "to time (vehicle.model; default: the config's); the ratio column is each "
+    env.add_argument("--models", nargs="+", choices=["planar", "six_dof", "three_d"],
+                     help="vehicle models (three_d: six_dof in the 3-D task) to time "
+                     "(vehicle.model; default: the config's); the ratio column is each "
                      "one's speed over the first's")
     env.add_argument("--torchrl", action="store_true", help="also time the batched TorchRL env "
                      "and TorchRL's PettingZooWrapper path (needs the benchmarl extra)")

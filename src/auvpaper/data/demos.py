@@ -9,14 +9,15 @@ Layout (``FORMAT`` version ``FORMAT_VERSION``):
                            package_version, plus caller metadata (e.g. selection, checkpoints)
     /config                the resolved configuration (JSON text)
     /episode_{i}           attrs: id, seed, total_steps, success, returns (one per agent)
-        observations/{agent}       (T+1, 2+q) raw [g, a, d_1..d_q]
+        observations/{agent}       (T+1, 2+q) raw [g, a, d_1..d_q]; in the 3-D task (SPEC §14)
+                                   (T+1, 2+q+1+m) with e_z, v_1..v_m after them
         actions/{agent}            (T,) int, index into the agent's action table
         rewards/{agent}            (T,) evaluation rewards
         terminations/{agent}       (T,) bool
         truncations/{agent}        (T,) bool
         positions/{agent}          (T+1, 2) x, y in m
         headings/{agent}           (T+1,) rad
-        obstacle_detected/{agent}  (T,) bool: some sector of o_t reads < range
+        obstacle_detected/{agent}  (T,) bool: some sector d_k of o_t reads < range
         attitudes/{agent}          (T+1, 3) depth (m, down), roll (rad, starboard down),
                                    pitch (rad, nose up): vehicle.model six_dof only
 
@@ -110,6 +111,7 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
         for key, value in (metadata or {}).items():
             f.attrs[key] = value
         f.create_dataset("config", data=config.to_json())
+        sectors = slice(2, 2 + config.sensors.sectors)  # the paper's fan (not e_z, not v_k)
         for e in episodes:
             g = f.create_group(f"episode_{e.index}")
             g.attrs["id"] = e.index
@@ -129,7 +131,7 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
                     "truncations": t["truncations"],
                     "positions": t["position"][k].astype(floats, copy=False),
                     "headings": t["heading"][k].astype(floats, copy=False),
-                    "obstacle_detected": (obs[:-1, 2:] < rng).any(axis=1),
+                    "obstacle_detected": (obs[:-1, sectors] < rng).any(axis=1),
                 }
                 if "attitude" in t:
                     data["attitudes"] = t["attitude"][k].astype(floats, copy=False)
@@ -279,6 +281,27 @@ def load_demos(path: str | os.PathLike) -> Demonstrations:
     )
 
 
+def _channels(d: Demonstrations) -> dict:
+    """Each agent's observation fields, and the depth channels where the file has them: the
+    3-D task's e_z (mean |e_z|, m) and the vehicles' depth range over every episode (the
+    ``attitudes`` of the 6-DOF model)."""
+    spaces = json.loads(d.attrs["observation_spaces"])
+    out = {}
+    with h5py.File(d.path, "r") as f:
+        for agent in d.agents:
+            fields = spaces[agent]["fields"]
+            info = {"fields": fields}
+            if "e_z" in fields:
+                info["mean_abs_e_z"] = float(np.abs(d.obs[agent][:, fields.index("e_z")]).mean())
+            depths = [f[name]["attitudes"][agent][:, 0] for name in f
+                      if name.startswith("episode_") and "attitudes" in f[name]]
+            if depths:
+                depth = np.concatenate(depths)
+                info["depth_m"] = [float(depth.min()), float(depth.max())]
+            out[agent] = info
+    return out
+
+
 def inspect(path: str | os.PathLike) -> dict:
     """Summary of a demonstration file (what ``auvpaper demos inspect`` prints)."""
     d = load_demos(path)
@@ -295,6 +318,7 @@ def inspect(path: str | os.PathLike) -> dict:
             for k, a in enumerate(d.agents)
         },
         "success_rate": float(d.success.mean()),
+        "channels": _channels(d),
         "attrs": {k: v for k, v in d.attrs.items() if k in (
             "selection", "seed", "config_sha256", "git_commit", "package_version",
             "greedy", *(f"{a}_checkpoint_episode" for a in d.agents))},

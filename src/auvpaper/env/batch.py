@@ -201,8 +201,9 @@ def _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, 
             d = min(d, obs[i, agent, k])
         if depth is not None:
             d = min(d, pm.vertical_fan(state[dyn.IX], state[dyn.IY], state[six.IDEPTH],
-                                       state[dyn.IPSI], prisms, depth.elevations, depth.bottom,
-                                       env.max_range, obs[i, agent, 3 + q:]))
+                                       state[dyn.IPSI], prisms, depth.elevation_cos,
+                                       depth.elevation_sin, depth.bottom, env.max_range,
+                                       obs[i, agent, 3 + q:]))
         sensed[i, agent] = d
         if env.ray_dropout > 0.0:
             key = noise.draw_key(seeds[i], noise.RAY_DROPOUT, steps[i], agent)

@@ -106,7 +106,8 @@ DepthParams = namedtuple(
         "bottom_min",
         "depth_error_max",
         "depth_divisor",
-        "elevations",  # (m,) rad, up positive: the vertical fan
+        "elevation_cos",  # (m,) cos and sin of the vertical fan's elevations (up positive)
+        "elevation_sin",
     ],
 )
 TrackingParams = namedtuple(
@@ -237,7 +238,7 @@ def depth_params(config: Config, route_depth: float) -> DepthParams:
     return DepthParams(float(route_depth), t.follower_offset, t.set_point[0], t.set_point[1],
                        config.sim.control_period_s, t.surface_min, t.bottom, t.bottom_min,
                        t.depth_error_max, t.depth_divisor,
-                       np.radians(np.asarray(t.elevations, dtype=float)))
+                       np.cos(np.radians(t.elevations)), np.sin(np.radians(t.elevations)))
 
 
 def tracking_params(config: Config) -> TrackingParams:

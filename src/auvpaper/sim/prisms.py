@@ -224,19 +224,28 @@ def horizontal_sectors(px, py, pz, psi, prisms, scratch, n_rays, span, n_sectors
 
 
 @kernel
-def vertical_fan(px, py, pz, psi, prisms, elevations, bottom, max_range, out):
-    """Each ray of the vertical fan (elevations in rad, up positive) in the heading's vertical
-    plane: writes its first hit on a prism, the surface or the seabed (capped at the range) into
-    ``out``; returns the least hit on a prism alone (the range when none)."""
-    least = max_range
+def vertical_fan(px, py, pz, psi, prisms, elevation_cos, elevation_sin, bottom, max_range, out):
+    """Each ray of the vertical fan (the cos and sin of its elevation, up positive) in the
+    heading's vertical plane: writes its first hit on a prism, the surface or the seabed (capped
+    at the range) into ``out``; returns the least hit on a prism alone (the range when none).
+    Prisms farther than the range are skipped before any ray is cast."""
     cp, sp = math.cos(psi), math.sin(psi)
-    for e in range(elevations.shape[0]):
-        ce, se = math.cos(elevations[e]), math.sin(elevations[e])
-        dx, dy, dz = ce * cp, ce * sp, -se  # depth grows down
-        hit = max_range
-        for j in range(prisms.shape[0]):
-            hit = min(hit, ray_prism(px, py, pz, dx, dy, dz, prisms, j))
-        least = min(least, hit)
+    for e in range(elevation_cos.shape[0]):
+        out[e] = max_range
+    for j in range(prisms.shape[0]):
+        ex = abs(px - prisms[j, 1]) - prisms[j, 3]  # a bound on the horizontal distance
+        ey = abs(py - prisms[j, 2]) - (prisms[j, 4] if prisms[j, 0] == BOX else prisms[j, 3])
+        if max(ex, ey) > max_range:
+            continue
+        for e in range(elevation_cos.shape[0]):
+            ce = elevation_cos[e]
+            out[e] = min(out[e], ray_prism(px, py, pz, ce * cp, ce * sp, -elevation_sin[e],
+                                           prisms, j))
+    least = max_range
+    for e in range(elevation_cos.shape[0]):
+        least = min(least, out[e])
+        dz = -elevation_sin[e]  # depth grows down
+        hit = out[e]
         if dz < -TINY:
             hit = min(hit, pz / -dz)
         elif dz > TINY:
