@@ -271,9 +271,10 @@ def _step_rows(
     """Advance every row not done by one control step: its actions, the physics substeps, the
     observations, why the episode ends (``equations``: each agent's failures, collisions, the
     area, ``episode_end``) and the rewards. ``rudder``, ``rotor`` (A,) are scratch.
-    ``six_dof_params`` is None for the planar model: numba then prunes the 6-DOF branch before
-    compiling, so a planar job never compiles the 6-DOF model (17 s of a fresh clone's
-    compiling, measured 2026-12-21) and runs the same planar code.
+    ``six_dof_params`` is None for the planar model and ``depth`` None outside the 3-D task:
+    numba then prunes those branches, so a planar job runs the same planar code (a fresh
+    cache's first planar compile: 76 s with the 6-DOF step a separate function, 86 s inlined;
+    CHANGELOG.md, 2026-12-24).
 
     Flat arguments, not named tuples of them: numba dispatches a tuple of arrays more slowly
     (one row, ``_reset_rows``: 7.1 us a call flat, 15.2 us with plain tuples, 18.6 us with

@@ -30,7 +30,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from auvpaper._jit import kernel, kernel_call
+from auvpaper._jit import kernel
 from auvpaper.config import VehicleConfig
 from auvpaper.sim import dynamics as dyn
 from auvpaper.sim.fastmath import atan2
@@ -185,13 +185,15 @@ def _plus(y, h, k):
             y[8] + h * k[8], y[9] + h * k[9], y[10] + h * k[10], y[11] + h * k[11])
 
 
-@kernel_call
+@kernel
 def advance(s, rudder_cmd, rotor_cmd, cx, cy, sp, integrator):
     """Advance one 6-DOF state ``s`` (15,) in place by one physics step: the autopilot's
     elevator command, then the 12 motion states by Euler, midpoint or RK4 (``integrator``, as
     the planar model's codes) with the actuators at their mean over the step (exact first-order
-    lags, the planar model's treatment), then the lags. Not inlined: the environment's planar
-    loop stays as it was."""
+    lags, the planar model's treatment), then the lags. Inlined like every kernel: compiled as a
+    separate function (fast-math across a call), a process that compiled it gave other episodes
+    than one that loaded it from the cache (CHANGELOG.md, 2026-12-24); the planar loop's code is
+    the same either way (its branch is pruned)."""
     pp = sp.planar
     dt = pp.dt
     rudder_cmd = dyn.clamp(rudder_cmd, pp.rudder_limit)
