@@ -116,3 +116,19 @@ def test_the_example_plug_in_declares_its_kind_and_nothing_else_names_it(monkeyp
 def test_a_kind_that_is_neither_built_in_nor_a_plug_in_is_refused_by_the_schema(config):
     with pytest.raises(ConfigError, match="methods.mine.kind"):
         plugin_config(config, "sac")
+
+
+def test_a_plug_ins_kind_is_read_without_importing_it(config, plugin_file):
+    """A config is checked in jobs that must not load torch: the declaration is read from the
+    source; a KIND that is not Kind(...) of literals is an error naming the file."""
+    import sys
+
+    from auvpaper.kinds import kind_of
+
+    plugin_file.write_text("import no_such_module\nfrom auvpaper.kinds import Kind\n"
+                           "KIND = Kind('x', 'plugin', needs=('demos',))\n")
+    assert kind_of("myplugin.py:train").needs == ("demos",)
+    assert "no_such_module" not in sys.modules
+    plugin_file.write_text("NEEDS = ('demos',)\nKIND = Kind('x', 'plugin', needs=NEEDS)\n")
+    with pytest.raises(ConfigError, match="myplugin.py: KIND must be Kind"):
+        kind_of("myplugin.py:train")

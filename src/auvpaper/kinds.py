@@ -11,7 +11,8 @@ the jobs whose reads change, where an edit of this module, code every rule impor
 
 Adding a built-in kind: its entry here, its reads entry and its trainer
 (``auvpaper.rl.runs.run_group``). A plug-in registers the same way: its module declares
-``KIND = Kind(...)`` beside its trainer (examples/bc_share.py), read by ``kind_of``.
+``KIND = Kind(...)`` beside its trainer (examples/bc_share.py), which ``kind_of`` reads from the
+module's source without importing it.
 """
 
 from __future__ import annotations
@@ -108,18 +109,47 @@ def _import(target: str, version: int = 0) -> ModuleType:
 
 def plugin_kind(kind: str) -> Kind:
     """A plug-in's entry: the ``KIND`` its module declares (named as the config names it), or,
-    when it declares none or cannot be imported yet (training says why), the defaults: it asks
-    for what it needs itself (its method's ``demos`` makes it learn from demonstrations) and
-    writes no tables."""
+    when it declares none or its file cannot be found yet (training says why), the defaults: it
+    asks for what it needs itself (its method's ``demos`` makes it learn from demonstrations)
+    and writes no tables."""
+    declared = _declared(kind)
+    return Kind(kind, "plugin") if declared is None else replace(declared, name=kind,
+                                                                 trainer="plugin")
+
+
+def _declared(kind: str) -> Kind | None:
+    """The module's ``KIND = Kind(...)``, read from its source without importing it (a config
+    is checked in processes that must not import the trainer's torch): a call with literal
+    arguments; None when the module has no ``KIND`` or cannot be found."""
+    import ast
+
+    from auvpaper.config_sections import ConfigError
+
+    target = kind.rpartition(":")[0]
     try:
-        declared = getattr(plugin_module(kind, "kind")[0], "KIND", None)
-    except Exception:  # noqa: BLE001 - the trainer's import at training names the error
-        declared = None
-    if not isinstance(declared, Kind):
-        return Kind(kind, "plugin")
-    return replace(declared, name=kind, trainer="plugin")
+        path = (Path(target) if target.endswith(".py")
+                else Path(importlib.util.find_spec(target).origin))
+        tree = ast.parse(path.read_text())
+    except (AttributeError, ImportError, OSError, SyntaxError, TypeError, ValueError):
+        return None
+    for node in tree.body:
+        if (isinstance(node, ast.Assign) and len(node.targets) == 1
+                and isinstance(node.targets[0], ast.Name) and node.targets[0].id == "KIND"):
+            call = node.value
+            try:
+                if not (isinstance(call, ast.Call) and getattr(call.func, "id", getattr(
+                        call.func, "attr", None)) == "Kind"):
+                    raise ValueError("not a call of Kind")
+                args = [ast.literal_eval(a) for a in call.args]
+                keywords = {k.arg: ast.literal_eval(k.value) for k in call.keywords}
+                return Kind(*args, **keywords)
+            except (TypeError, ValueError) as exc:
+                raise ConfigError(f"{path}: KIND must be Kind(...) with literal arguments "
+                                  f"({exc}), got {ast.unparse(call)}") from None
+    return None
 
 
 def kind_of(kind: str) -> Kind:
-    """The registry's entry of ``kind`` (a plug-in's defaults for a ``module:function``)."""
+    """The registry's entry of ``kind`` (a plug-in's declared entry or defaults for a
+    ``module:function``)."""
     return KINDS.get(kind) or plugin_kind(kind)
