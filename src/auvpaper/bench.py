@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import AGENTS, PPO_KINDS, Config, kind_of
+from auvpaper.config import AGENTS, EXPERT_KIND, PPO_KINDS, Config, kind_of
 from auvpaper.env.batch import FormationBatch
 
 
@@ -273,7 +273,7 @@ def late_returns(curve: pd.DataFrame, agents: tuple[str, ...],
 
 
 def bench_benchmarl(config_path: str | None, frames: int, path: str = "batched",
-                    task: str = "original", seed: int = 0, algorithm: str = "ippo") -> dict:
+                    task: str = "original", seed: int = 0, algorithm: str = EXPERT_KIND) -> dict:
     """BenchMARL's default IPPO or MAPPO (``algorithm``; its default experiment and MLP settings,
     evaluation off) on the
     formation task for ``frames`` env steps, one thread, through the batched TorchRL environment
