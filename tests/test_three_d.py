@@ -285,6 +285,8 @@ def test_pettingzoo_exposes_the_3d_task_with_its_larger_spaces():
     env = parallel_env(task="surface")
     assert env.observation_space("leader").shape == (15,)
     assert env.action_space("follower").n == 30
+    _, infos = env.reset(seed=0)
+    assert infos["leader"]["d"].shape == (6,)  # the paper's sectors, not e_z and the v_k
     parallel_api_test(env, num_cycles=30)
 
 

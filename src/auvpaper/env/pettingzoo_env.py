@@ -177,7 +177,7 @@ class FormationParallelEnv(ParallelEnv):
                 "heading": float(out.heading[0, k]),
                 "g": float(out.obs[0, k, 0]),
                 "a": float(out.obs[0, k, 1]),
-                "d": out.obs[0, k, 2:].copy(),
+                "d": out.obs[0, k, 2:2 + self.config.sensors.sectors].copy(),
                 "clearance": float(out.clearance[0, k]),
                 "success": bool(out.success[0]),
                 "reason": int(out.reason[0]),  # bits of reason_names, the episode's

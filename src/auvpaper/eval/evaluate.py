@@ -64,14 +64,16 @@ def distance_error(e: Episode, follower: int, distance_target: float) -> float:
     return float(np.abs(e.trace["obs"][follower, 1:, 0] - distance_target).mean())
 
 
-def episode_metrics(e: Episode, distance_target: float,
-                    agents: tuple[str, ...]) -> dict[str, float]:
+def episode_metrics(e: Episode, distance_target: float, agents: tuple[str, ...],
+                    sectors: int | None = None) -> dict[str, float]:
     """Metrics of one traced episode of the formation's ``agents``: path lengths, closest
     sensed obstacle, mean g_L, each follower's mean |g_F - 15| (to its predecessor) and the
     spread (standard deviation) of each agent's heading deviation a."""
     t = e.trace
     obs = t["obs"]  # (A, T+1, 2+q)
-    d = obs[:, 1:, 2:].min(axis=2)  # sensed obstacle distance after each step
+    # sensed obstacle distance after each step: the paper's q sectors (not the 3-D task's e_z and
+    # vertical rays after them; ``sectors``: q, None for all the columns after g and a)
+    d = obs[:, 1:, 2:None if sectors is None else 2 + sectors].min(axis=2)
     out = {"success": float(e.success)}
     for k, agent in enumerate(agents):
         out[f"return_{agent}"] = float(e.returns[k])
@@ -91,7 +93,8 @@ def summarise_task(episodes: list[Episode], config: Config, method: str, seed: i
                    task: str) -> dict:
     """One metrics row: means over the episodes (success rate = share of successes)."""
     rows = pd.DataFrame([episode_metrics(e, config.rewards.follower.distance_target,
-                                         config.agents) for e in episodes])
+                                         config.agents, config.sensors.sectors)
+                         for e in episodes])
     means = rows.mean()
     return {
         "method": method, "seed": seed, "task": task, "greedy": config.evaluation.greedy,
