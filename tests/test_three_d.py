@@ -243,7 +243,7 @@ def test_the_rewards_add_the_depth_term_to_eq_14_to_21(cfg):
 def starts_of(config, task):
     route = (config.three_d.tasks[task].route_depth if task in config.three_d.tasks
              else config.vehicle.six_dof.depth)
-    return np.column_stack([eq.start_positions(config), pm.start_depths(config, route)])
+    return np.column_stack([eq.start_positions(config), eq.start_depths(config, route)])
 
 
 @pytest.mark.parametrize("task", ["ridge", "surface", "closure_3d", "original"])

@@ -239,9 +239,8 @@ def _reset_rows(
             if env.model == 1:
                 state[six.IDEPTH] = env.start_depth
             if depth is not None:  # each at its target depth, its set-point there
-                start = depth.route_depth + agent * depth.follower_offset
-                state[six.IDEPTH] = start
-                state[six.ISETPOINT] = start
+                state[six.IDEPTH] = depth.start_depths[agent]
+                state[six.ISETPOINT] = depth.start_depths[agent]
         # history: every predecessor cruised along its initial ground velocity before t = 0
         vx = env.start_speed * math.cos(env.start_heading) + current[i, 0] * current[i, 1]
         vy = env.start_speed * math.sin(env.start_heading) + current[i, 0] * current[i, 2]

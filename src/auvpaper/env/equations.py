@@ -106,6 +106,7 @@ DepthParams = namedtuple(
         "bottom_min",
         "depth_error_max",
         "depth_divisor",
+        "start_depths",  # (A,) m, each vehicle's start depth and set-point (``start_depths``)
         "elevation_cos",  # (m,) cos and sin of the vertical fan's elevations (up positive)
         "elevation_sin",
     ],
@@ -232,12 +233,18 @@ def termination_params(config: Config) -> TerminationParams:
     )
 
 
+def start_depths(config: Config, route_depth: float) -> np.ndarray:
+    """(A,) each vehicle's start depth in the 3-D task: the route's, plus i follower offsets for
+    follower i (each starts at its target)."""
+    return route_depth + np.arange(len(config.agents)) * config.three_d.follower_offset
+
+
 def depth_params(config: Config, route_depth: float) -> DepthParams:
     """The 3-D task's coefficients (config ``three_d``) for a route at ``route_depth``."""
     t = config.three_d
     return DepthParams(float(route_depth), t.follower_offset, t.set_point[0], t.set_point[1],
                        config.sim.control_period_s, t.surface_min, t.bottom, t.bottom_min,
-                       t.depth_error_max, t.depth_divisor,
+                       t.depth_error_max, t.depth_divisor, start_depths(config, route_depth),
                        np.cos(np.radians(t.elevations)), np.sin(np.radians(t.elevations)))
 
 

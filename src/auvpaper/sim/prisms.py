@@ -137,14 +137,9 @@ def prism_clearance(px, py, pz, prisms):
 
 @kernel
 def _box_ray_2d(px, py, theta, prisms, j):
-    """The horizontal ray at angle theta against box j's footprint (inf: a miss)."""
-    dx, dy = math.cos(theta), math.sin(theta)
-    a0, a1 = _slab(px, dx, prisms[j, 1] - prisms[j, 3], prisms[j, 1] + prisms[j, 3])
-    b0, b1 = _slab(py, dy, prisms[j, 2] - prisms[j, 4], prisms[j, 2] + prisms[j, 4])
-    t0, t1 = max(a0, b0), min(a1, b1)
-    if t0 > t1 or t1 < 0.0:
-        return math.inf
-    return max(t0, 0.0)
+    """The horizontal ray at angle theta against box j (which spans the ray's depth)."""
+    return ray_prism(px, py, 0.5 * (prisms[j, 5] + prisms[j, 6]), math.cos(theta),
+                     math.sin(theta), 0.0, prisms, j)
 
 
 @kernel
@@ -257,23 +252,13 @@ def vertical_fan(px, py, pz, psi, prisms, elevation_cos, elevation_sin, bottom, 
 PASS_GRID_M = 0.5  # m, cell of the 3-D channel check (the planar check's is 0.25 m)
 
 
-def clearance_grid(points: np.ndarray, prisms: np.ndarray) -> np.ndarray:
-    """(K,) ``prism_clearance`` of (K, 3) points (x, y, depth), in NumPy."""
-    best = np.full(len(points), np.inf)
-    x, y, z = points[:, 0], points[:, 1], points[:, 2]
-    for shape, cx, cy, a, b, top, bottom in prisms:
-        if shape == BOX:
-            ex, ey = np.abs(x - cx) - a, np.abs(y - cy) - b
-            horizontal = np.hypot(np.maximum(ex, 0.0), np.maximum(ey, 0.0))
-            inner = np.maximum(ex, ey)
-        else:
-            inner = np.hypot(x - cx, y - cy) - a
-            horizontal = np.maximum(inner, 0.0)
-        ez = np.maximum(top - z, z - bottom)
-        d = np.where((inner <= 0) & (ez <= 0), np.maximum(inner, ez),
-                     np.hypot(horizontal, np.maximum(ez, 0.0)))
-        best = np.minimum(best, d)
-    return best
+@kernel
+def clearance_grid(points, prisms):
+    """(K,) ``prism_clearance`` of (K, 3) points (x, y, depth)."""
+    out = np.empty(points.shape[0])
+    for k in range(points.shape[0]):
+        out[k] = prism_clearance(points[k, 0], points[k, 1], points[k, 2], prisms)
+    return out
 
 
 def passable(config: Config, prisms: np.ndarray, starts: np.ndarray) -> bool:
@@ -292,7 +277,8 @@ def passable(config: Config, prisms: np.ndarray, starts: np.ndarray) -> bool:
     zs = np.arange(t.set_point[0], t.set_point[1] + g / 2, g)
     grid = np.stack(np.meshgrid(xs, ys, zs, indexing="ij"), axis=-1)
     need = config.termination.obstacle_min + channel_width(config) / 2
-    free = (clearance_grid(grid.reshape(-1, 3), prisms) > need).reshape(grid.shape[:3])
+    clear = clearance_grid(np.ascontiguousarray(grid.reshape(-1, 3)), prisms)
+    free = (clear > need).reshape(grid.shape[:3])
     labels, _ = scipy.ndimage.label(free)
     at_goal = set(np.unique(labels[-1])) - {0}
     for x, y, z in starts:
@@ -301,12 +287,6 @@ def passable(config: Config, prisms: np.ndarray, starts: np.ndarray) -> bool:
         if not (0 <= j < len(ys)) or labels[i, j, k] not in at_goal:
             return False
     return True
-
-
-def start_depths(config: Config, route_depth: float) -> np.ndarray:
-    """(A,) each vehicle's start depth in the 3-D task: the route's, plus i follower offsets
-    for follower i (the environment's reset)."""
-    return route_depth + np.arange(len(config.agents)) * config.three_d.follower_offset
 
 
 def _inside(points: np.ndarray, prisms: np.ndarray) -> np.ndarray:
