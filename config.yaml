@@ -240,6 +240,8 @@ training:
                              # bf16 (torch autocast; fp32 on a CPU without amx_bf16/avx512_bf16):
                              # ~1.1x on MAGAIL on a Zen 5, and another draw (CHANGELOG.md)
   log_every_s: 15.0          # progress line period in a rule's log
+  task: original             # what experts (and their selection and demonstrations) and every
+                             # run train on; the paper's original task (SPEC §7)
 
 experts:                     # SPEC §7: IPPO on the evaluation rewards, original task
   ppo: expert                # which ppo settings
@@ -393,6 +395,10 @@ claims:                      # thresholds of the claims table (SPEC §11) and it
     resamples: 10000         # percentile bootstrap resamples (CI bounds move < 0.5 % of width)
     seed: 0                  # seeded: the same tables give the same intervals
     confidence: 0.95
+  tasks:                     # the study's task in each of the paper's task roles (a 3-D study
+    original: original       # maps its own, studies/three_d.yaml); original is training.task,
+    continuous: continuous   # and the paper's numbers (C8) apply only where a role is its task
+    dense_closure: dense_closure
 
 variants:                    # study variants (README "Study variants"): `snakemake --cores 2
                              # variants` runs the whole study under each; not part of the default run
@@ -415,6 +421,10 @@ draws:                       # a second draw of the study (README "A second draw
 more_methods: methods/more_methods.yaml  # beyond the paper's methods (docs/methods.md):
                              # `snakemake --cores 2 methods` trains MAPPO and MAGAIL from BC
                              # beside the nominal runs; not part of the default run
+
+three_d_study: studies/three_d.yaml  # the study on the 3-D tasks (docs/three_d.md): `snakemake
+                             # --cores 2 three_d` runs the paper's chain with depth as a decision
+                             # into results/three_d/; not part of the default run
 
 formations:                  # trained formations (README "Formations"): `snakemake --cores 2
                              # formations` runs the paper's chain again with n followers; not part

@@ -512,6 +512,24 @@ def numerics_block(before: Path, run: Path, names: tuple[str, str] = ("before", 
     return "\n".join(lines)
 
 
+def three_d_block(run: Path) -> str:
+    """The study on the 3-D tasks (``snakemake three_d``): its Table 3, each claim's verdict
+    beside the planar study's, and what it cost (its jobs' time and its folder's size)."""
+    from auvpaper.bench import collect
+
+    root = run / "results/three_d"
+    jobs = collect(root / "benchmarks") if (root / "benchmarks").exists() else None
+    cost = ""
+    if jobs is not None and len(jobs):
+        size = sum(f.stat().st_size for f in root.rglob("*") if f.is_file()) / 1e6
+        cost = (f" Its {len(jobs)} jobs took {jobs.wall_s.sum() / 60:.0f} min of job time; "
+                f"`results/three_d/` holds {size:.0f} MB.")
+    return (f"On {cpu_of(run)}, commit {_ran_at(root / 'results/eval')} "
+            f"(`results/three_d/`).{cost}\n\n" + (root / "results/table3.md").read_text()
+            + "\n\nEach claim's verdict in the planar study and in the 3-D study "
+            "(`results/three_d/claims_matrix.md`):\n\n" + (root / "claims_matrix.md").read_text())
+
+
 def copied_block(run: Path, table: str) -> str:
     """A generated table of the run (``table``, relative to it), headed by the run's CPU."""
     return f"On {cpu_of(run)} (`{table}`):\n\n" + (run / table).read_text()
@@ -525,7 +543,8 @@ def _kept_wall(pages: dict[Path, str], pattern: str) -> str:
 
 RAN = {"variants": "results/variants/claims_matrix.csv", "draws": "results/draws/table.csv",
        "formations": "results/formations/comparison.csv", "methods": "results/methods/methods.md",
-       "mechanism": "results/mechanism/table.md"}  # a target beyond the default run: its mark
+       "mechanism": "results/mechanism/table.md",
+       "three_d": "results/three_d/claims_matrix.csv"}  # a target beyond the default run: its mark
 
 
 def ran(run: Path, target: str) -> bool:
@@ -553,6 +572,8 @@ COPIES = [
     ("methods", "results/methods/figures/curves.png", "methods_curves.png"),
     ("mechanism", "figures/mechanism.png", "mechanism.png"),
     ("mechanism", "figures/mechanism_seeds.png", "mechanism_seeds.png"),
+    ("three_d", "results/three_d/figures/three_d.png", "three_d.png"),
+    ("three_d", "results/three_d/figures/fig08.png", "three_d_fig08.png"),
 ]
 
 
@@ -700,7 +721,7 @@ BLOCKS = ("table3", "experts", "expert_spread", "training", "claims", "claims_wo
           "robustness", "columns", "bench", "layouts", "numerics", "matmul", "six_dof_checks",
           "formations", "design_costs", "schedule", "variants", "six_dof", "methods", "draws",
           "mechanism", "mechanism_claims", "mechanism_paper_sized", "rulegraph", "outputs",
-          "environment", "stacking", "kernels", "runtime")
+          "environment", "stacking", "kernels", "runtime", "three_d")
 
 
 def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
@@ -728,6 +749,7 @@ def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
     blocks["six_dof"] = six_dof_block(run) if variants else None
     blocks["methods"] = methods_block(run) if ran(run, "methods") else None
     blocks["draws"] = draws_block(run) if ran(run, "draws") else None
+    blocks["three_d"] = three_d_block(run) if ran(run, "three_d") else None
     for name, table in (("mechanism", "table.md"), ("mechanism_claims", "claims_matrix.md"),
                         ("mechanism_paper_sized", "more_seeds/paper_sized.md")):
         blocks[name] = (copied_block(run, f"results/mechanism/{table}")

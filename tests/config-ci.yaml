@@ -50,6 +50,7 @@ layouts:  # every family at two levels, two layouts each, one episode per layout
     wall: {values: [8.0, 16.0]}
     dense_closure: {values: [14.0, 20.0]}
 formations: [tests/formations/ci_column2.yaml]  # a tiny trained two-follower formation
+three_d_study: tests/studies/ci_three_d.yaml  # the study on the 3-D tasks, tiny
 mechanism:
   episodes: 2  # every level, two dense-closure episodes per run
   more_seeds: {baseline: 1, imitation_optimal: 1, studies: 200, episodes: 100}

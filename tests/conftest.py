@@ -192,7 +192,7 @@ def run_variants(folder: Path, procs: Processes, earlier: dict) -> Path:
 
 # The scenarios in the order they end (as measured): ci_run first, the others start after it.
 FINISH_ORDER = ("ci_run", "killed_and_resumed", "layouts_run", "mechanism_run", "formations_run",
-                "draws_run", "variants_run")
+                "three_d_run", "draws_run", "variants_run")
 
 
 def pytest_collection_modifyitems(items):

@@ -342,3 +342,30 @@ def test_ippo_normalised_scores_are_over_the_replicates_that_normalise_them():
     part = compare(old, "x", "", "magail_optimal", "ippo",
                    lambda m: claims._training(old, m, "leader", "normalised_final"))
     assert part.b.df > len(syn.EXPERT_SEEDS) - 1  # the IQM's over ten seeds: h - 1 = 5
+
+
+def test_a_study_of_other_tasks_is_judged_on_them_and_c8_does_not_apply(paper_like):
+    """claims.tasks maps the paper's task roles to a study's own tasks (the 3-D study's): the
+    claims judge the mapped tasks with the same verdicts, and C8, which compares with the
+    paper's numbers for its tasks, has no part and is not applicable."""
+    from dataclasses import replace
+
+    from auvpaper.config import PaperTasks
+    from auvpaper.eval.verdicts import NOT_APPLICABLE
+
+    names = {"original": "ridge", "continuous": "surface", "dense_closure": "closure_3d"}
+    training, evaluation, delays, selections = syn.scenario(paper_like=True)
+    renamed = evaluation.assign(task=evaluation.task.map(names))
+    mapped = replace(FAST, tasks=PaperTasks(**names))
+    table, parts = claims_tables(CLAIMS, study((training, renamed, delays, selections), mapped))
+    expected = {c: v for c, v in verdicts(paper_like[0]).items()}
+    expected["C8"] = NOT_APPLICABLE
+    assert verdicts(table) == expected
+    assert parts[parts.claim == "C8"].empty
+    c5 = parts[(parts.claim == "C5") & (parts.subset == "all")].part.tolist()
+    assert all("ridge" in p for p in c5), c5
+    c9 = " ".join(parts[parts.claim == "C9"].part)
+    assert "surface" in c9 and "closure_3d" in c9 and "continuous" not in c9
+    # unmapped, the renamed tasks are no tasks of the claims: C5 has nothing to judge
+    unmapped, _ = claims_tables(CLAIMS, study((training, renamed, delays, selections)))
+    assert verdicts(unmapped)["C5"] != SUPPORTED

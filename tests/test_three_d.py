@@ -71,6 +71,52 @@ def test_a_3d_task_in_a_planar_config_is_an_error_that_says_how(cfg):
         FormationBatch(1, "ridge", load_config())
 
 
+STUDY_TASKS = {"training": {"task": "ridge"},
+               "evaluation": {"tasks": ["ridge", "surface", "closure_3d"]},
+               "claims": {"tasks": {"original": "ridge", "continuous": "surface",
+                                    "dense_closure": "closure_3d"}}}
+
+
+@pytest.mark.parametrize(("changes", "message"), [
+    ({"training": {"task": "reef"}}, "training.task: bad value 'reef'"),
+    ({**STUDY_TASKS, "claims": {"tasks": {**STUDY_TASKS["claims"]["tasks"],
+                                          "continuous": "continuous"}}},
+     "claims.tasks.continuous: bad value 'continuous' .not one of evaluation.tasks"),
+    ({**STUDY_TASKS, "training": {"task": "surface"}},
+     "claims.tasks.original: bad value 'ridge' .the paper's original task is the one trained"),
+])
+def test_the_study_tasks_are_checked_naming_their_key(cfg, changes, message):
+    with pytest.raises(ConfigError, match=message):
+        overlay(cfg, changes)
+
+
+def test_a_planar_config_cannot_train_on_a_3d_task():
+    with pytest.raises(ConfigError, match="training.task: bad value 'ridge'.*three_d.enabled"):
+        load_config(overrides={"training": {"task": "ridge"}})
+
+
+def test_the_training_chain_rolls_out_the_task_trained_on(cfg):
+    """selection, demonstrations, BC's curve and the delay sweep play training.task: a
+    rollout without a task is one of it, and differs from the original task's."""
+    from auvpaper.rl.policy import build_policy
+    from auvpaper.rl.rollout import rollout
+
+    ridge = overlay(cfg, STUDY_TASKS)
+    torch = pytest.importorskip("torch")
+    torch.manual_seed(0)
+    model = build_policy(ridge)
+
+    def returns(**task):
+        return [e.returns.tolist() for e in rollout(ridge, model, 2, 7, False, **task)]
+
+    assert returns() == returns(task="ridge") != returns(task="original")
+
+
+def test_a_route_depth_is_its_tasks_or_the_held_depth(cfg):
+    assert pm.route_depth(cfg, "ridge") == cfg.three_d.tasks["ridge"].route_depth == 12.0
+    assert pm.route_depth(cfg, "original") == cfg.vehicle.six_dof.depth
+
+
 # ------------------------------------------------------------------ the planar task is untouched
 
 

@@ -197,7 +197,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         bench_train(config, 1, method, episodes=2, threads=threads)
     run_seeds = list(range(1, seeds + 1))
     specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo], episodes=episodes,
-                     checkpoint_every=episodes + 1,
+                     checkpoint_every=episodes + 1, task=config.training.task,
                      critic=kind_of(m.kind).critic) for s in run_seeds]
     hook = None
     if kind_of(m.kind).imitation:

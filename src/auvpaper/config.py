@@ -46,7 +46,6 @@ from auvpaper.config_sections import Config, Named
 ENVIRONMENT_SECTIONS = ("sim", "vehicle", "current", "sensors", "world", "formation", "tasks",
                         "actions", "rewards", "termination", "tracking_error",
                         "observation_scale", "three_d")
-TRAINING_TASK = "original"  # the one task experts and runs train on (SPEC §7)
 
 
 # --------------------------------------------------------------------------- building

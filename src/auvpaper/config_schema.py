@@ -215,9 +215,24 @@ def check_world(d: dict[str, Any], source: str) -> None:
     if d["delay_sweep"]["method"] not in d["methods"]:
         fail("delay_sweep.method", d["delay_sweep"]["method"], "not a key of methods")
     three_d = d.get("three_d") or {}
+
+    def is_task(task: str) -> bool:
+        return task in d["tasks"] or bool(three_d.get("enabled") and task in three_d["tasks"])
+
+    tasks_known = "not a key of tasks" + (" or three_d.tasks" if three_d.get("enabled") else
+                                          " (a 3-D task needs three_d.enabled)")
     for task in d["evaluation"]["tasks"]:
-        if task not in d["tasks"] and not (three_d.get("enabled") and task in three_d["tasks"]):
-            fail("evaluation.tasks", task, known("tasks"))
+        if not is_task(task):
+            fail("evaluation.tasks", task, tasks_known)
+    if not is_task(d["training"]["task"]):
+        fail("training.task", d["training"]["task"], tasks_known)
+    for paper, task in d["claims"]["tasks"].items():
+        if task not in d["evaluation"]["tasks"]:
+            fail(f"claims.tasks.{paper}", task, "not one of evaluation.tasks")
+    if d["claims"]["tasks"]["original"] != d["training"]["task"]:
+        fail("claims.tasks.original", d["claims"]["tasks"]["original"],
+             f"the paper's original task is the one trained on: training.task "
+             f"{d['training']['task']!r}")
     for name, method in d["methods"].items():
         kind = method["kind"]
         for key in kind_of(kind).needs:  # a plug-in asks for what it needs itself

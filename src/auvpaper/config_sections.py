@@ -283,6 +283,7 @@ class Actions:
 
 
 AGENTS = ("leader", "follower")  # the agents of the paper's setting (one follower)
+PAPER_TASKS = ("original", "continuous", "dense_closure")  # the paper's tasks, in its order
 
 
 def agent_names(followers: int) -> tuple[str, ...]:
@@ -403,6 +404,7 @@ class TrainingConfig:
     device: str  # cpu (config.yaml's default), or explicitly auto or cuda[:N]
     matmul: str  # the discriminators' update products: fp32 (default) or bf16 (rl.precision)
     log_every_s: float
+    task: str = "original"  # the task experts, selection, demonstrations and runs train on
 
 
 @dataclass(frozen=True)
@@ -553,6 +555,19 @@ class Bootstrap:
 
 
 @dataclass(frozen=True)
+class PaperTasks:
+    """Config ``claims.tasks``: the study's task in each of the paper's task roles. The claims
+    judge these; the paper's own numbers (C8) apply only where a role is the paper's task."""
+
+    original: str = "original"  # the task trained on (training.task)
+    continuous: str = "continuous"
+    dense_closure: str = "dense_closure"
+
+    def of(self, paper_task: str) -> str:
+        return getattr(self, paper_task)
+
+
+@dataclass(frozen=True)
 class Thresholds:
     """Config ``claims``: the thresholds of the claims and how the intervals are computed."""
 
@@ -563,6 +578,7 @@ class Thresholds:
     comparable_margin: float          # C3: "comparable" normalised final returns
     statistic: str = "iqm"
     bootstrap: Bootstrap = field(default_factory=Bootstrap)
+    tasks: PaperTasks = field(default_factory=lambda: PaperTasks())
 
 
 @dataclass(frozen=True)
@@ -718,6 +734,7 @@ class Config:
     variants: tuple[str, ...] = ()  # study variant files (auvpaper.pipeline.derived)
     formations: tuple[str, ...] = ()  # trained formation study files (auvpaper.pipeline.derived)
     more_methods: str | None = None  # methods beyond the paper's (docs/methods.md)
+    three_d_study: str | None = None  # the study on the 3-D tasks (docs/three_d.md)
     draws: DrawsConfig = DrawsConfig()
     mechanism: MechanismConfig | None = None  # always set by the loader (config.yaml has it)
     three_d: ThreeDConfig = ThreeDConfig()  # off: the planar task (SPEC §14)
@@ -741,5 +758,5 @@ class Config:
 
 __all__ = [name for name, obj in dict(globals()).items()
            if isinstance(obj, type) and obj.__module__ == __name__] + [
-    "split_seeds", "AUTO", "AGENTS", "agent_names", "agent_role", "ROLE_KINDS", "BUILTIN_KINDS",
-    "PPO_KINDS", "IMITATION_KINDS", "KINDS", "EXPERT_KIND", "is_plugin", "kind_of"]
+    "split_seeds", "AUTO", "AGENTS", "PAPER_TASKS", "agent_names", "agent_role", "ROLE_KINDS",
+    "BUILTIN_KINDS", "PPO_KINDS", "IMITATION_KINDS", "KINDS", "EXPERT_KIND", "is_plugin", "kind_of"]

@@ -180,6 +180,35 @@ rule fig_episodes:
         "../scripts/fig_episodes.py"
 
 
+if STUDY_CONFIG.three_d.enabled:
+
+    rule fig_three_d:
+        """The 3-D study's trajectories: top and side views of one evaluation episode per
+        method on each task (the episode of Fig 9-13)."""
+        input:
+            imitation=[evaluated(_IMITATION, f"{eval_dir(_IMITATION, SEEDS[0])}/{task}.h5")
+                       for task in EVAL_TASKS],
+            baseline=[evaluated(_BASELINE, f"{eval_dir(_BASELINE, SEEDS[0])}/{task}.h5")
+                      for task in EVAL_TASKS],
+            expert=[evaluated("expert", f"{eval_dir('expert', _FIRST_EXPERT)}/{task}.h5")
+                    for task in EVAL_TASKS],
+        output:
+            png=report("figures/three_d.png", caption="../report/three_d.rst",
+                       category="Figures"),
+            pdf="figures/three_d.pdf",
+        params:
+            code=script_code("fig_three_d.py"),
+            reads=job_reads("fig_three_d"),
+        log:
+            "logs/fig_three_d.log",
+        localrule: True
+        threads: 1
+        resources:
+            **SMALL_JOB,
+        script:
+            "../scripts/fig_three_d.py"
+
+
 rule benchmarks_table:
     """Every job's time and memory from its benchmark file, and per rule
     (results/benchmarks*.csv)."""

@@ -417,8 +417,11 @@ properties:
   training:
     type: object
     additionalProperties: false
-    required: [num_envs, rollout_steps, device, matmul, log_every_s]
+    required: [num_envs, rollout_steps, device, matmul, log_every_s, task]
     properties:
+      task: {type: string, description: "the task experts, their selection and
+        demonstrations and every run train on (a key of tasks, or of three_d.tasks in the 3-D
+        task); the paper's: original"}
       num_envs: {type: integer, minimum: 1}
       rollout_steps: {type: integer, minimum: 1}
       device: {type: string, pattern: "^(auto|cpu|cuda(:[0-9]+)?)$",
@@ -668,6 +671,18 @@ properties:
           resamples: {type: integer, minimum: 100}
           seed: {type: integer, minimum: 0}
           confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      tasks:
+        type: object
+        additionalProperties: false
+        required: [original, continuous, dense_closure]
+        description: >-
+          the study's task (one of evaluation.tasks) in each of the paper's task roles; the
+          claims judge these, the paper's numbers (C8) only where a role is the paper's task;
+          original is the task trained on (training.task)
+        properties:
+          original: {type: string}
+          continuous: {type: string}
+          dense_closure: {type: string}
   variants:
     type: array
     uniqueItems: true
@@ -681,6 +696,13 @@ properties:
     description: >-
       methods beyond the paper's (a YAML overlay of methods, docs/methods.md): `snakemake
       methods` trains and evaluates them beside the nominal runs into results/methods/
+  three_d_study:
+    type: string
+    pattern: "\\.ya?ml$"
+    description: >-
+      the study on the 3-D tasks (a YAML overlay like a variant's, docs/three_d.md): `snakemake
+      three_d` runs the whole chain under it into results/three_d/ and sets its verdicts beside
+      the nominal ones
   formations:
     type: array
     uniqueItems: true

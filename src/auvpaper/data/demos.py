@@ -17,7 +17,8 @@ Layout (``FORMAT`` version ``FORMAT_VERSION``):
         truncations/{agent}        (T,) bool
         positions/{agent}          (T+1, 2) x, y in m
         headings/{agent}           (T+1,) rad
-        obstacle_detected/{agent}  (T,) bool: some sector d_k of o_t reads < range
+        obstacle_detected/{agent}  (T,) bool: some sector d_k of o_t reads < range (in the
+                                   3-D task, or a ray of the vertical fan hits an obstacle)
         attitudes/{agent}          (T+1, 3) depth (m, down), roll (rad, starboard down),
                                    pitch (rad, nose up): vehicle.model six_dof only
 
@@ -133,6 +134,8 @@ def write_demos(path: str | os.PathLike, episodes: list, config: Config, seed: i
                     "headings": t["heading"][k].astype(floats, copy=False),
                     "obstacle_detected": (obs[:-1, sectors] < rng).any(axis=1),
                 }
+                if "sensed" in t:  # the 3-D task: the vertical fan's obstacle hits too
+                    data["obstacle_detected"] |= t["sensed"][k][:-1] < rng
                 if "attitude" in t:
                     data["attitudes"] = t["attitude"][k].astype(floats, copy=False)
                 for name, arr in data.items():

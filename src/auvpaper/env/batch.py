@@ -112,6 +112,8 @@ class StepOutput:
     episode_seed: np.ndarray  # (N,) uint64 seed of the row's current episode
     attitude: np.ndarray | None = None  # (N, A, 3) depth (m, down), roll (rad, starboard
     # down), pitch (rad, nose up): the six_dof model only (None for the planar one)
+    sensed: np.ndarray | None = None  # (N, A) the clean d the obstacle term judges (the
+    # sectors' least and the vertical fan's obstacle hits): the 3-D task only
 
     @property
     def done(self) -> np.ndarray:
@@ -448,9 +450,8 @@ class FormationBatch:
             self.obstacles = np.zeros((0, 3))
             self.prisms = (pm.task_prisms(cfg, task) if obstacles is None
                            else pm.full_height(_checked_obstacles(obstacles), cfg.three_d.bottom))
-            spec = cfg.three_d.tasks.get(task)
-            self.depth = eq.depth_params(cfg, spec.route_depth if spec is not None
-                                         and obstacles is None else cfg.vehicle.six_dof.depth)
+            self.depth = eq.depth_params(cfg, pm.route_depth(cfg, task) if obstacles is None
+                                         else cfg.vehicle.six_dof.depth)
         else:
             self.obstacles = (task_obstacles(cfg, task) if obstacles is None
                               else _checked_obstacles(obstacles))
@@ -702,4 +703,5 @@ class FormationBatch:
             episode_seed=self._seeds.copy(),
             attitude=(np.stack(list(six.attitude(v).values()), axis=-1)
                       if self.model == "six_dof" else None),
+            sensed=self._sensed.copy() if self.depth is not None else None,
         )

@@ -140,13 +140,13 @@ def bounded_by_demonstrations(s: Study) -> list[Part]:
 def completes_original_task_at_15m(s: Study) -> list[Part]:
     """C5: both methods' success rates above the threshold on the original task, and the
     follower's mean distance error from 15 m below its threshold."""
-    th, parts = s.thresholds, []
+    th, task, parts = s.thresholds, s.task("original"), []
     for m in (s.roles.imitation_optimal, s.roles.baseline):
-        parts.append(threshold(s, f"{m} success rate, original", "", m,
-                               _eval(s, m, "original", "success_rate"), lower=th.success_rate))
+        parts.append(threshold(s, f"{m} success rate, {task}", "", m,
+                               _eval(s, m, task, "success_rate"), lower=th.success_rate))
     for m in (s.roles.imitation_optimal, s.roles.baseline):
-        parts.append(threshold(s, f"{m} mean |g_F - 15|, original", "m", m,
-                               _eval(s, m, "original", "mean_follower_distance_error"),
+        parts.append(threshold(s, f"{m} mean |g_F - 15|, {task}", "m", m,
+                               _eval(s, m, task, "mean_follower_distance_error"),
                                upper=th.follower_distance_error_m))
     return parts
 
@@ -161,27 +161,31 @@ def smaller_in_evaluation(s: Study, task: str, column: str, label: str, a: str,
 def passes_closer_on_a_shorter_path(s: Study) -> list[Part]:
     """C6: the imitator's leader passes obstacles closer and on a shorter path (original)."""
     o, b = s.roles.imitation_optimal, s.roles.baseline
-    return [smaller_in_evaluation(s, "original", "min_obstacle_distance_leader",
+    task = s.task("original")
+    return [smaller_in_evaluation(s, task, "min_obstacle_distance_leader",
                                   "leader closest obstacle", o, b),
-            smaller_in_evaluation(s, "original", "path_length_leader", "leader path length",
-                                  o, b)]
+            smaller_in_evaluation(s, task, "path_length_leader", "leader path length", o, b)]
 
 
 def baseline_follower_heading_steadier(s: Study) -> list[Part]:
     """C7: the baseline's follower heading deviation spreads less within an episode."""
-    return [compare(s, "follower heading spread, original", "rad", s.roles.baseline,
+    task = s.task("original")
+    return [compare(s, f"follower heading spread, {task}", "rad", s.roles.baseline,
                     s.roles.imitation_optimal,
-                    lambda m: _eval(s, m, "original", "heading_spread_follower"),
+                    lambda m: _eval(s, m, task, "heading_spread_follower"),
                     larger_is_better=False)]
 
 
 def table3_success_rates(s: Study) -> list[Part]:
-    """C8: each Table 3 cell's mean success rate within the margin of the paper's."""
+    """C8: each Table 3 cell's mean success rate within the margin of the paper's; no part
+    (not applicable) on a task the paper did not run (a 3-D study's)."""
     th, parts = s.thresholds, []
     for task in s.tasks:
         for role in ("imitation_optimal", "baseline"):
             m = getattr(s.roles, role)
             paper = paper_rate(task, role)
+            if not np.isfinite(paper):
+                continue
             values = success_values(s.evaluation, m, task)
             parts.append(threshold(s, f"{m} success rate, {task} (paper {100 * paper:.0f} %)", "",
                                    m, pd.DataFrame({"seed": values.seed,
@@ -197,7 +201,7 @@ def shorter_and_closer_to_route_in_new_tasks(s: Study) -> list[Part]:
     its mean distance from the route smaller."""
     return [smaller_in_evaluation(s, task, col, label, s.roles.imitation_optimal,
                                   s.roles.baseline)
-            for task in ("continuous", "dense_closure")
+            for task in (s.task("continuous"), s.task("dense_closure"))
             for col, label in (("path_length_leader", "leader path length"),
                                ("mean_route_distance_leader", "leader route distance"))]
 

@@ -45,7 +45,7 @@ from functools import cached_property
 import numpy as np
 import pandas as pd
 
-from auvpaper.config import Roles, Thresholds  # config keys roles, claims
+from auvpaper.config import PAPER_TASKS, Roles, Thresholds  # config keys roles, claims
 from auvpaper.eval.stats import (
     Estimate,
     Interval,
@@ -58,6 +58,7 @@ from auvpaper.eval.stats import (
 from auvpaper.eval.stats import probability_of_improvement as p_improvement
 
 SUPPORTED, NOT_SUPPORTED, INCONCLUSIVE = "supported", "not supported", "inconclusive"
+NOT_APPLICABLE = "not applicable"  # a claim with no part in the study (C8 on tasks of its own)
 RESULTS = {1: "holds", -1: "contradicted", 0: "open"}  # of one part
 CLAIM_COLUMNS = ["claim", "statement", "statistic", "ours", "ci", "p_improvement", "mde_80",
                  "paper", "verdict", "seeds", "replication", "verdicts_replication", "stable",
@@ -68,7 +69,6 @@ PART_COLUMNS = ["subset", "claim", "part", "unit", "method_a", "method_b", "n_a"
                 "p_improvement", "p_low", "p_high", "result", "paired", "hold_low",
                 "hold_high", "contra_low", "contra_high", "mde_80", "values_a", "values_b"]
 EXPERT_METHOD = "expert"  # evaluation rows of the experts themselves
-TASK_ORDER = ("original", "continuous", "dense_closure")
 
 
 
@@ -144,6 +144,8 @@ def adjusted(parts: list[Part]) -> list[Part]:
 
 
 def combine(results: list[int]) -> str:
+    if not results:
+        return NOT_APPLICABLE
     if any(r < 0 for r in results):
         return NOT_SUPPORTED
     if results and all(r > 0 for r in results):
@@ -178,12 +180,17 @@ class Study:
 
     def __post_init__(self):
         # what the claims' parts range over is fixed by the whole study, not by a subset
-        self.tasks = [t for t in TASK_ORDER if t in set(self.evaluation.task)]
+        self.tasks = [self.task(t) for t in PAPER_TASKS
+                      if self.task(t) in set(self.evaluation.task)]
         self.delay_values = sorted(float(d) for d in self.delays.delay_s.unique())
         experts = self.training[["method", "seed", "expert"]].drop_duplicates(["method", "seed"])
         self.evaluation = _with_expert(self.evaluation, experts, "evaluation summary")
         d = self.delays.assign(method=self.delay_method)
         self.delays = _with_expert(d, experts, "delay episodes")
+
+    def task(self, paper_task: str) -> str:
+        """The study's task in the role of the paper's ``paper_task`` (config claims.tasks)."""
+        return self.thresholds.tasks.of(paper_task)
 
     def seeds(self) -> list[int]:
         return sorted(int(s) for s in self.training.seed.unique())
@@ -438,7 +445,8 @@ def claims_tables(claims: list[Claim], study: Study) -> tuple[pd.DataFrame, pd.D
             else None  # nothing to judge a replicate alone on
         replicate_text = "; ".join(
             f"{k}: {_signed(subsets[k][c.claim][0].value.point)} "
-            f"({combine([p.result for p in subsets[k][c.claim]])})" for k in reps)
+            f"({combine([p.result for p in subsets[k][c.claim]])})" for k in reps
+            if subsets[k][c.claim])
         open_parts = [p for p in parts if p.result == 0]
         ours = "; ".join(_ours(p, study.thresholds.statistic) for p in parts)
         if c.note is not None:

@@ -150,13 +150,14 @@ def overlay_variant(name: str, where: str, reason: str, overlay: dict[str, Any],
                     base: dict[str, Any], path: str = "") -> Variant:
     """The study ``overlay`` merged over the config ``base`` makes (a variant file's, or a
     retrained mechanism level's); errors name ``where``."""
-    for own in ("variants", "formations", "more_methods"):
+    for own in ("variants", "formations", "more_methods", "three_d_study"):
         if own in overlay:
             raise ConfigError(f"{where}: a variant cannot list {own} of its own")
     merged = drop_removed(deep_merge(base, overlay))
     merged["variants"] = []
     merged["formations"] = []
     merged.pop("more_methods", None)
+    merged.pop("three_d_study", None)
     # the robustness sweeps perturb the nominal world (each lists the nominal value), so a
     # variant's study runs none unless its file lists its own
     if "sweeps" not in overlay.get("robustness", {}):
@@ -196,6 +197,7 @@ def formation_length(formation: Variant, zero_shot: list[int]) -> int:
     return n
 
 
+THREE_D_PREFIX = "results/three_d"  # the study on the 3-D tasks (config key three_d_study)
 MECHANISM_PREFIX = "results/mechanism/studies"
 METHODS_PREFIX = "results/methods"  # the methods beyond the paper's (config key more_methods)
 # what a retrained level may not change: the world and the evaluation (its policies are played
@@ -203,7 +205,7 @@ METHODS_PREFIX = "results/methods"  # the methods beyond the paper's (config key
 RETRAINED_FIXED = ("sim", "vehicle", "current", "sensors", "world", "formation", "tasks",
                    "actions", "rewards", "termination", "tracking_error", "observation_scale",
                    "evaluation", "variants", "formations", "draws", "mechanism",
-                   "more_methods")
+                   "more_methods", "three_d", "three_d_study")
 
 
 def mechanism_prefix(name: str) -> str:

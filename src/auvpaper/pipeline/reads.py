@@ -27,7 +27,6 @@ import yaml
 from auvpaper import config as config_module
 from auvpaper.config import (
     ENVIRONMENT_SECTIONS,
-    TRAINING_TASK,
     Config,
     ConfigError,
     from_dict,
@@ -45,10 +44,11 @@ TABLE_PATH = resource_path("reads.yaml")
 # on (a planar job reads three_d.enabled alone: a 3-D study's edit reruns no planar job)
 ENVIRONMENT = tuple(s if s != "three_d" else "three_d.enabled=>three_d"
                     for s in ENVIRONMENT_SECTIONS)
-# The environment the training chain sees: of the tasks only the one it trains on, so that a
-# layout seen only in evaluation (the dense closure) retrains nothing.
-TRAINING_ENVIRONMENT = tuple(s if s != "tasks" else f"tasks.{TRAINING_TASK}"
-                             for s in ENVIRONMENT)
+# The environment the training chain sees: of the tasks only the one it trains on
+# (training.task; a 3-D task's layout is in the three_d section), so that a layout seen only in
+# evaluation (the dense closure) retrains nothing.
+TRAINING_ENVIRONMENT = tuple(p for s in ENVIRONMENT for p in (
+    (s,) if s != "tasks" else ("training.task", "tasks[training.task]?")))
 
 
 def _expand(paths: list[str], groups: dict[str, list[str]], where: str,
@@ -105,6 +105,7 @@ def declared(entry: str, config: Mapping[str, Any], **names: str) -> dict[str, A
             out[when] = lookup(config, when)
             if not out[when]:
                 continue
+        path = template
         try:
             path = resolve(template, config, entry, **names)
             out[path] = lookup(config, path)
@@ -112,7 +113,7 @@ def declared(entry: str, config: Mapping[str, Any], **names: str) -> dict[str, A
             if not template.endswith("?"):
                 raise ConfigError(f"reads of {entry}: path {template!r} names config key {exc},"
                                   " which the config does not have") from None
-            out[template.rstrip("?").format(**names)] = None
+            out[path.rstrip("?").format(**names)] = None  # absent: by its resolved path
     return out
 
 

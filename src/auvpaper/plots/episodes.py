@@ -32,6 +32,8 @@ def episode_trace(path: str | os.PathLike, episode: int = EPISODE) -> dict[str, 
         for agent in AGENTS:
             out[agent] = {"obs": g[f"observations/{agent}"][()],
                           "position": g[f"positions/{agent}"][()]}
+            if "attitudes" in g:  # the 6-DOF model's depth, roll and pitch
+                out[agent]["depth"] = g[f"attitudes/{agent}"][:, 0]
         out["success"] = bool(g.attrs["success"])
     return out
 

@@ -17,6 +17,7 @@ VERDICT_STYLE = {
     "supported": ("#4daf4a", ""),
     "not supported": ("#e41a1c", "///"),
     "inconclusive": ("#dddddd", ".."),
+    "not applicable": ("#ffffff", "xx"),
     "": ("#ffffff", ""),
 }
 

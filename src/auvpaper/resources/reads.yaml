@@ -48,7 +48,8 @@ entries:
   evaluate_expert: ["@environment", evaluation, networks]
   evaluation_summary: [methods, experts.seeds]
   expert_summary: [experts.seeds, "@agents"]
-  delay_sweep: ["@environment", delay_sweep, runs.seeds, evaluation.greedy, networks]
+  delay_sweep: ["@environment", training.task, delay_sweep, runs.seeds, evaluation.greedy,
+                networks]  # the sweep plays the task trained on (the paper's original)
   # figures and tables (figures.smk)
   fig08: ["@tables", "@replicates", runs.seeds, "@agents"]
   scores: ["@tables"]
@@ -58,6 +59,7 @@ entries:
   claims: ["@tables", experts.seeds, delay_sweep.method]
   reference: [experts.seeds, runs.seeds]
   fig_episodes: ["@environment", roles, methods, evaluation.tasks]
+  fig_three_d: ["@environment", roles, evaluation.tasks]
   benchmarks_table: []
   # robustness, columns, layouts, mechanism
   robustness_world: ["@environment", "robustness.sweeps.{world}?", robustness.episodes,

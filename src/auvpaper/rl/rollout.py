@@ -57,7 +57,7 @@ def rollout(config: Config, model: Actors | ActorCritic, episodes: int, seed: in
     ``terminations``, ``truncations`` (T,), ``tracking_error`` (n, T+1) per follower,
     ``clearance`` (T+1, A), ``agent_reason`` (A,) the bits each agent met at the end; with
     the six_dof vehicle model also ``attitude`` (A, T+1, 3): depth, roll and pitch
-    (``StepOutput.attitude``).
+    (``StepOutput.attitude``), in the 3-D task ``sensed`` (A, T+1), the d of the obstacle term.
     """
     return rollout_runs(config, model, 1, episodes, seed, greedy, **options)[0]
 
@@ -69,7 +69,7 @@ def rollout_runs(
     episodes: int,
     seed: int,
     greedy: bool,
-    task: str = "original",
+    task: str | None = None,
     delay_s: float | None = None,
     record: bool = False,
     num_envs: int = 128,
@@ -79,7 +79,9 @@ def rollout_runs(
     """``rollout`` of each of the ``runs`` stacked policies of ``model`` (``stack_runs``), all in
     one batch: run r's rows are ``r * n ... (r + 1) * n``, and every run plays the same
     episodes (the same episode seeds and action draws, ``_Uniforms``) as it would alone.
-    ``obstacles`` (K, 3) replaces ``task``'s layout (``FormationBatch``). ``run_seeds[r]``
+    ``task`` defaults to the one trained on (config ``training.task``: the experts' selection,
+    the demonstrations, BC's curve, the delay sweep); ``obstacles`` (K, 3) replaces ``task``'s
+    layout (``FormationBatch``). ``run_seeds[r]``
     (default 0): the training seed of run r, which with ``seed`` seeds its action draws, so
     one seed's runs of different methods are paired and different seeds draw independently.
     ``model``: the Actors of the jobs that play episodes, or a learner's ActorCritic (sampled
@@ -89,7 +91,8 @@ def rollout_runs(
     take them all."""
     n = max(1, min(num_envs, episodes))
     rows = runs * n
-    env = FormationBatch(rows, task=task, config=config, delay_s=delay_s, obstacles=obstacles)
+    env = FormationBatch(rows, task=config.training.task if task is None else task,
+                         config=config, delay_s=delay_s, obstacles=obstacles)
     seeds = episode_seeds(seed, episodes)
     draws = _Uniforms(seed, [0] * runs if run_seeds is None else list(run_seeds),
                       env.num_agents, n)
@@ -201,7 +204,8 @@ class _Traces:
     def __init__(self, out, capacity: int):
         n = out.obs.shape[0]
         self.steps = np.zeros(n, dtype=np.int64)
-        self.fields = self.STATES + (("attitude",) if out.attitude is not None else ())
+        self.fields = self.STATES + tuple(k for k in ("attitude", "sensed")
+                                          if getattr(out, k) is not None)
         self.states = {k: self._buffer(getattr(out, k), capacity + 1) for k in self.fields}
         self.actions = np.empty((n, capacity, out.reward.shape[1]), dtype=np.int64)
         self.rewards = self._buffer(out.reward, capacity)
@@ -247,6 +251,8 @@ class _Traces:
         s = {k: v[i, :t + 1] for k, v in self.states.items()}
         extra = ({"attitude": s["attitude"].transpose(1, 0, 2).copy()}  # (A, T+1, 3)
                  if "attitude" in s else {})
+        if "sensed" in s:  # the 3-D task
+            extra["sensed"] = s["sensed"].T.copy()  # (A, T+1)
         return extra | {
             "obs": s["obs"].transpose(1, 0, 2).copy(),  # (A, T+1, 2+q)
             "position": s["position"].transpose(1, 0, 2).copy(),  # (A, T+1, 2)

@@ -49,7 +49,7 @@ def run_group(config: Config, method: str, seeds: list[int], out_dirs: list[str 
     runs = config.runs
     specs = [RunSpec(run=method, seed=s, ppo=config.ppo[m.ppo],
                      episodes=runs.episodes, checkpoint_every=runs.checkpoint_every,
-                     critic=kind.critic)
+                     task=config.training.task, critic=kind.critic)
              for s in seeds]
     initial = None
     if m.init is not None:

@@ -35,7 +35,7 @@ import pandas as pd
 import torch
 
 from auvpaper import __version__
-from auvpaper.config import AGENTS, TRAINING_TASK, Config, PPOSettings
+from auvpaper.config import AGENTS, Config, PPOSettings
 from auvpaper.env.batch import FormationBatch
 from auvpaper.io import write_csv
 from auvpaper.rl import checkpoint as ckpt
@@ -75,7 +75,7 @@ class RunSpec:
     ppo: PPOSettings
     episodes: int
     checkpoint_every: int
-    task: str = TRAINING_TASK
+    task: str = "original"  # the pipeline's runs: config training.task
     critic: str = "local"  # "centralised": MAPPO's critics on every agent's observation
 
 

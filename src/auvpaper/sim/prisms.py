@@ -65,6 +65,13 @@ def task_prisms(config: Config, task: str) -> np.ndarray:
     return np.ascontiguousarray(np.concatenate(rows) if rows else np.zeros((0, 7)), dtype=float)
 
 
+def route_depth(config: Config, task: str) -> float:
+    """The depth of a task's route (the leader's target, m): a ``three_d.tasks`` entry's
+    ``route_depth``, or the depth the 6-DOF model holds for a planar task."""
+    spec = config.three_d.tasks.get(task)
+    return float(spec.route_depth if spec is not None else config.vehicle.six_dof.depth)
+
+
 def full_height(circles: np.ndarray, bottom: float) -> np.ndarray:
     """(K, 7) prisms of (K, 3) circles [x, y, radius]: cylinders from the surface to ``bottom``."""
     n = len(circles)
