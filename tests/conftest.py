@@ -45,8 +45,8 @@ def calm_config():
 
 # The files a fresh clone needs to run the pipeline (the package itself is installed).
 PIPELINE_FILES = ("Snakefile", "config.yaml", "workflow", "profiles", "variants", "formations",
-                  "methods", "examples", "tests/config-ci.yaml", "tests/variants",
-                  "tests/formations")
+                  "methods", "studies", "examples", "tests/config-ci.yaml", "tests/variants",
+                  "tests/formations", "tests/studies")
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
 

@@ -365,3 +365,25 @@ def test_demonstrations_hold_and_inspect_shows_the_depth_channels(cfg, tmp_path,
     assert info["mean_abs_e_z"] >= 0 and 0 < info["depth_m"][0] <= info["depth_m"][1]
     assert main(["demos", "inspect", str(path)]) == 0
     assert "mean |e_z|" in capsys.readouterr().out
+
+
+def test_an_obstacle_only_the_vertical_fan_sees_counts_as_detected(cfg, tmp_path):
+    """Balanced sampling's obstacle_detected counts the obstacle term's d (the sectors and the
+    vertical fan's obstacle hits): a shelf below the route, which the horizontal fan at the
+    route's depth never sees, is detected from the start."""
+    import torch
+
+    from auvpaper.data.demos import load_demos, write_demos
+    from auvpaper.rl.policy import build_policy
+    from auvpaper.rl.rollout import rollout
+
+    shelf = overlay(cfg, {"three_d": {"tasks": {"shelf": {"route_depth": 4.0, "prisms": [
+        {"shape": "box", "centre": [30.0, 0.0], "size": [10.0, 40.0], "depth": [9.0, 25.0]}]}}}})
+    model = build_policy(shelf, generator=torch.Generator().manual_seed(0))
+    episodes = rollout(shelf, model, 1, 0, greedy=False, task="shelf", record=True)
+    trace, q = episodes[0].trace, shelf.sensors.sectors
+    assert (trace["obs"][0, 0, 2:2 + q] == shelf.sensors.range).all()  # no sector sees it
+    assert trace["sensed"][0, 0] < shelf.sensors.range  # the vertical fan does
+    path = tmp_path / "shelf.h5"
+    write_demos(path, episodes, shelf, seed=0)
+    assert load_demos(path).obstacle_detected["leader"][0]
