@@ -365,6 +365,12 @@ def test_demonstrations_hold_and_inspect_shows_the_depth_channels(cfg, tmp_path,
     assert info["mean_abs_e_z"] >= 0 and 0 < info["depth_m"][0] <= info["depth_m"][1]
     assert main(["demos", "inspect", str(path)]) == 0
     assert "mean |e_z|" in capsys.readouterr().out
+    from auvpaper.plots.episodes import episode_trace  # Fig 9-13's and the 3-D figure's reader
+
+    trace, q = episode_trace(path), cfg.sensors.sectors
+    obs = episodes[0].trace["obs"][0]
+    np.testing.assert_allclose(trace["leader"]["d"], obs[:, 2:2 + q].min(axis=1))  # not e_z
+    np.testing.assert_allclose(trace["leader"]["depth"], episodes[0].trace["attitude"][0, :, 0])
 
 
 def test_an_obstacle_only_the_vertical_fan_sees_counts_as_detected(cfg, tmp_path):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 
 import h5py
 import matplotlib.pyplot as plt
@@ -29,9 +30,13 @@ def episode_trace(path: str | os.PathLike, episode: int = EPISODE) -> dict[str, 
     out = {}
     with h5py.File(path, "r") as f:
         g = f[f"episode_{episode}"]
+        fields = json.loads(f.attrs["observation_spaces"])
         for agent in AGENTS:
-            out[agent] = {"obs": g[f"observations/{agent}"][()],
-                          "position": g[f"positions/{agent}"][()]}
+            obs = g[f"observations/{agent}"][()]
+            sectors = [k for k, name in enumerate(fields[agent]["fields"])
+                       if re.fullmatch(r"d\d+", name)]  # the paper's fan (not e_z, v_k)
+            out[agent] = {"obs": obs, "position": g[f"positions/{agent}"][()],
+                          "d": obs[:, sectors].min(axis=1)}
             if "attitudes" in g:  # the 6-DOF model's depth, roll and pitch
                 out[agent]["depth"] = g[f"attitudes/{agent}"][:, 0]
         out["success"] = bool(g.attrs["success"])
@@ -49,7 +54,7 @@ def plot_time_series(traces: dict[str, dict], period: float, path: str | os.Path
             obs = tr[agent]["obs"]
             t = np.arange(len(obs)) * period
             for col in range(3):
-                y = obs[:, col] if col < 2 else obs[:, 2:].min(axis=1)
+                y = obs[:, col] if col < 2 else tr[agent]["d"]
                 axes[row, col].plot(t, y, color=method_colour(method), lw=1.2,
                                     label=method_label(method))
         for col in range(3):
