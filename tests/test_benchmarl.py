@@ -16,7 +16,8 @@ from auvpaper.marl.benchmarl_task import FormationTask, FormationTaskClass  # no
 
 
 def test_one_member_per_config_task():
-    assert {t.name.lower() for t in FormationTask} == set(load_config().tasks)
+    config = load_config()  # the planar tasks and the 3-D ones (SPEC §14)
+    assert {t.name.lower() for t in FormationTask} == set(config.tasks) | set(config.three_d.tasks)
     task = FormationTask.DENSE_CLOSURE.get_task()
     assert isinstance(task, FormationTaskClass) and task.config["infos"] is True
 
@@ -103,3 +104,13 @@ def test_followers_setting_gives_one_group_per_agent_of_the_column(tmp_path):
     for agent in column:
         rows = (scalars / f"collection_{agent}_reward_episode_reward_mean.csv").read_text()
         assert len(rows.split()) == 2
+
+
+def test_a_3d_task_builds_its_environment_with_the_larger_spaces():
+    task = FormationTask.RIDGE.get_task()
+    env = task.get_env_fun(num_envs=4, continuous_actions=False, seed=2, device="cpu")()
+    rates = len(env.config.three_d.depth_rates)
+    assert env.config.three_d.enabled and env.task == "ridge"
+    assert task.observation_spec(env)["follower", "observation"].shape[-1] == 15
+    assert task.action_spec(env)["follower", "action"].n == 10 * rates
+    assert torch.isfinite(env.rollout(5)["next", "leader", "observation"]).all()

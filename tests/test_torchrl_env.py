@@ -379,3 +379,18 @@ def test_column_rollout_reports_each_follower_as_the_batch_does():
 def test_followers_argument_is_checked():
     with pytest.raises(ValueError, match="followers argument: config key formation.followers"):
         FormationTorchEnv(2, followers=17)
+
+
+@pytest.mark.parametrize("task", ["ridge", "closure_3d"])
+def test_the_3d_tasks_pass_the_spec_check_with_their_larger_spaces(task):
+    """A 3-D task (SPEC §14) turns three_d on: 15 observation entries, and each Table action
+    paired with each depth rate (15 leader, 30 follower actions)."""
+    env = FormationTorchEnv(8, task=task, infos=True)
+    check_env_specs(env, seed=0)
+    rates = len(env.config.three_d.depth_rates)
+    assert env.full_observation_spec["leader", "observation"].shape == (8, 1, 15)
+    assert env.full_action_spec["leader", "action"].n == 5 * rates
+    assert env.full_action_spec["follower", "action"].n == 10 * rates
+    env.set_seed(3)
+    rollout = env.rollout(40)  # random actions of the larger tables
+    assert torch.isfinite(rollout["next", "follower", "observation"]).all()
