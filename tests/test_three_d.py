@@ -393,3 +393,29 @@ def test_an_obstacle_only_the_vertical_fan_sees_counts_as_detected(cfg, tmp_path
     path = tmp_path / "shelf.h5"
     write_demos(path, episodes, shelf, seed=0)
     assert load_demos(path).obstacle_detected["leader"][0]
+
+
+def test_a_scripted_pair_that_climbs_over_the_ridge_reaches_the_goal(cfg):
+    """The ridge is solvable with the 3-D action table: a leader that steers back to the
+    route by a_L and climbs to 3.5 m from the start (back to its route depth after the
+    ridge), and a follower that steers by a_F, speeds up beyond 15 m and follows e_z, reach
+    the goal in every episode; holding the route depth instead hits the ridge (above)."""
+    n, rates, q = 4, len(cfg.three_d.depth_rates), cfg.sensors.sectors
+    env = FormationBatch(n, "ridge", cfg)
+    out = env.reset(0)
+    result = np.zeros(n, dtype=int)  # 1 goal, -1 failed
+    for _ in range(cfg.world.time_limit_steps):
+        o, x, depth = out.obs, out.position[:, 0, 0], out.attitude[:, 0, 0]
+        turn = np.where(o[:, 0, 1] > 0.15, 0, np.where(o[:, 0, 1] < -0.15, 3, 2))
+        want = np.where(x < 88.0, 3.5, cfg.three_d.tasks["ridge"].route_depth)
+        rate = np.where(depth > want + 0.3, 0, np.where(depth < want - 0.3, 2, 1))
+        follow = (np.where(o[:, 1, 1] > 0.1, 0, np.where(o[:, 1, 1] < -0.1, 6, 4))
+                  + (o[:, 1, 0] > 15.0))
+        e_z = o[:, 1, 2 + q]
+        follow_rate = np.where(e_z < -0.3, 0, np.where(e_z > 0.3, 2, 1))
+        out = env.step(turn * rates + rate, follow * rates + follow_rate)
+        ended = (out.terminated | out.truncated) & (result == 0)
+        result[ended] = np.where(out.success[ended], 1, -1)
+        if (result != 0).all():
+            break
+    assert (result == 1).all(), result
