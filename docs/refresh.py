@@ -522,10 +522,21 @@ def three_d_block(run: Path) -> str:
     cost = ""
     if jobs is not None and len(jobs):
         size = sum(f.stat().st_size for f in root.rglob("*") if f.is_file()) / 1e6
-        cost = (f" Its {len(jobs)} jobs took {jobs.wall_s.sum() / 60:.0f} min of job time; "
-                f"`results/three_d/` holds {size:.0f} MB.")
+        cost = (f" Its {len(jobs)} benchmarked jobs took {jobs.wall_s.sum() / 60:.0f} min of "
+                f"job time; `results/three_d/` holds {size:.0f} MB.")
+    experts = pd.read_csv(root / "results/summary/experts.csv")
+    experts = experts[experts.replicate.str.fullmatch(r"e\d+")]  # not the mean, min, ... rows
+    tasks = [c.removeprefix("eval_").removesuffix("_success_rate") for c in experts.columns
+             if c.startswith("eval_") and c.endswith("_success_rate")]
+    rates = ", ".join(f"{t} {100 * experts[f'eval_{t}_success_rate'].mean():.0f} %"
+                      for t in tasks)
     return (f"On {cpu_of(run)}, commit {_ran_at(root / 'results/eval')} "
-            f"(`results/three_d/`).{cost}\n\n" + (root / "results/table3.md").read_text()
+            f"(`results/three_d/`).{cost} The {len(experts)} experts' optimal snapshot pairs "
+            f"return {experts.optimal_return_leader.mean():.0f} / "
+            f"{experts.optimal_return_follower.mean():.0f} (leader / follower, mean over the "
+            f"replicates) with success {100 * experts.optimal_success_rate.mean():.0f} % in "
+            f"selection; in the evaluation they succeed in {rates}.\n\n"
+            + (root / "results/table3.md").read_text()
             + "\n\nEach claim's verdict in the planar study and in the 3-D study "
             "(`results/three_d/claims_matrix.md`):\n\n" + (root / "claims_matrix.md").read_text())
 
