@@ -695,11 +695,18 @@ def kernels_block(run: Path) -> str | None:
     return "\n".join(lines)
 
 
+# where the targets beyond the default run write (none of them counts in its size)
+BEYOND_DEFAULT = ("results/variants", "results/formations", "results/methods",
+                  "results/mechanism", "results/draws", "results/three_d", "results/bench")
+
+
 def runtime_block(run: Path) -> str:
     """One line: the default run's wall time from its Snakemake log, its CPU and results/'s size."""
     from auvpaper.pipeline.schedule import run_wall
 
-    size = sum(p.stat().st_size for p in (run / "results").rglob("*") if p.is_file())
+    others = [run / folder for folder in BEYOND_DEFAULT]  # the targets beyond the default run
+    size = sum(p.stat().st_size for p in (run / "results").rglob("*")
+               if p.is_file() and not any(p.is_relative_to(o) for o in others))
     return (f"**{run_wall(run)}** of `snakemake --cores 2` on {cpu_of(run)} (from its log; "
             f"the install adds 1-2 min), `results/` {size / 1e6:,.0f} MB.")
 

@@ -369,3 +369,21 @@ def test_a_study_of_other_tasks_is_judged_on_them_and_c8_does_not_apply(paper_li
     # unmapped, the renamed tasks are no tasks of the claims: C5 has nothing to judge
     unmapped, _ = claims_tables(CLAIMS, study((training, renamed, delays, selections)))
     assert verdicts(unmapped)["C5"] != SUPPORTED
+
+
+def test_scores_relative_to_an_expert_are_empty_where_its_return_is_not_positive():
+    """A fraction of an expert's return is defined for a positive return only: the 3-D study's
+    failing experts (negative returns) would flip the sign of every normalised score."""
+    from auvpaper.eval.summary import of_expert, summarise_run
+
+    curve = pd.DataFrame({"seed": 3, "return_leader": np.linspace(-50.0, 150.0, 200),
+                          "return_follower": np.linspace(-150.0, -50.0, 200)})
+    rows = {r["agent"]: r for r in summarise_run(curve, "ippo", {"leader": 100.0,
+                                                                "follower": -93.0}, None)}
+    assert rows["leader"]["normalised_final"] == pytest.approx(
+        rows["leader"]["final_return"] / 100.0)
+    assert rows["leader"]["episodes_to_90pct"] > 0
+    follower = rows["follower"]
+    assert np.isnan([follower["normalised_final"], follower["auc_normalised"],
+                     follower["episodes_to_90pct"]]).all()
+    assert np.isnan(of_expert([1.0, 2.0], 0.0)).all()

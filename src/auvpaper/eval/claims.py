@@ -10,7 +10,7 @@ import scipy.stats
 
 from auvpaper.config import AGENTS  # the paper's claims are about its leader and its follower
 from auvpaper.eval.stats import estimate
-from auvpaper.eval.summary import normalised_units
+from auvpaper.eval.summary import normalised_units, of_expert
 from auvpaper.eval.table3 import paper_rate, success_values
 from auvpaper.eval.verdicts import Claim, Part, Study, comparable, compare, threshold
 
@@ -35,13 +35,16 @@ def _to_demos(s: Study, method: str, agent: str) -> pd.DataFrame:
     which = s.demos[method]
     ref = [float(sel[(sel.selection == which) & (sel.agent == agent)].mean_return.iloc[0])
            for sel in (s.selections[int(k)] for k in r.expert)]
-    return pd.DataFrame({"seed": r.seed, "value": r.final_return.to_numpy(float) / ref})
+    value = [float(of_expert(f, x)) for f, x in zip(r.final_return.astype(float), ref,
+                                                      strict=True)]
+    return pd.DataFrame({"seed": r.seed, "value": value})
 
 
 def _to_90(s: Study, method: str, agent: str) -> pd.DataFrame:
     """Episodes to 90 %; a run that never got there counts as its budget + 1."""
     r = _runs(s, method, agent)
     v = np.where(r.episodes_to_90pct.isna(), r.episodes + 1, r.episodes_to_90pct)
+    v = np.where(r.expert_return > 0, v, np.nan)  # no 90 % of a return that is not positive
     return pd.DataFrame({"seed": r.seed, "value": v.astype(float),  # 90 % of the normaliser's
                          "unit": pd.to_numeric(normalised_units(r), errors="coerce")})
 

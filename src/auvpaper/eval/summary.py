@@ -18,6 +18,10 @@
   episode). It does not depend on a threshold, unlike ``episodes_to_90pct``.
 - ``episodes_to_90pct``: the first episode at which the mean over the trailing ``window``
   episodes reaches 90 % of ``expert_return`` (empty if never).
+
+The three are fractions of the expert's return, defined only where it is positive (``of_expert``):
+for an expert return at or below zero (the 3-D study's failing experts) they are empty, and the
+claims leave those runs out instead of judging a ratio whose sign is flipped.
 """
 
 from __future__ import annotations
@@ -60,6 +64,14 @@ def episodes_to_fraction(returns: np.ndarray, target: float, window: int) -> flo
     return float(hit[0] + 1) if hit.size else np.nan
 
 
+def of_expert(returns, expert_return: float):
+    """``returns`` as a fraction of an expert's return: defined only for a positive expert
+    return (divided by zero or a negative return the fraction is meaningless or flips its
+    sign: the 3-D study's failing experts), else NaN."""
+    returns = np.asarray(returns, dtype=float)
+    return returns / expert_return if expert_return > 0 else np.full_like(returns, np.nan)
+
+
 def summarise_run(curve: pd.DataFrame, method: str, expert: dict[str, float],
                   replicate: int | None, window: int = 100,
                   normaliser: int | None = None) -> list[dict]:
@@ -79,9 +91,10 @@ def summarise_run(curve: pd.DataFrame, method: str, expert: dict[str, float],
             "normaliser": pd.NA if normaliser is None else int(normaliser),
             "final_return": final,
             "expert_return": expert[agent],
-            "normalised_final": final / expert[agent],
-            "auc_normalised": float(np.mean(r / expert[agent])),
-            "episodes_to_90pct": episodes_to_fraction(r, 0.9 * expert[agent], min(window, n)),
+            "normalised_final": float(of_expert(final, expert[agent])),
+            "auc_normalised": float(np.mean(of_expert(r, expert[agent]))),
+            "episodes_to_90pct": (episodes_to_fraction(r, 0.9 * expert[agent], min(window, n))
+                                  if expert[agent] > 0 else np.nan),
             "episodes": n,
         })
     return rows
