@@ -80,8 +80,8 @@ STUDY_TASKS = {"training": {"task": "ridge"},
 @pytest.mark.parametrize(("changes", "message"), [
     ({"training": {"task": "reef"}}, "training.task: bad value 'reef'"),
     ({**STUDY_TASKS, "claims": {"tasks": {**STUDY_TASKS["claims"]["tasks"],
-                                          "continuous": "continuous"}}},
-     "claims.tasks.continuous: bad value 'continuous' .not one of evaluation.tasks"),
+                                          "continuous": "reef"}}},
+     "claims.tasks.continuous: bad value 'reef' .not a key of tasks or three_d.tasks"),
     ({**STUDY_TASKS, "training": {"task": "surface"}},
      "claims.tasks.original: bad value 'ridge' .the paper's original task is the one trained"),
 ])

@@ -226,9 +226,9 @@ def check_world(d: dict[str, Any], source: str) -> None:
             fail("evaluation.tasks", task, tasks_known)
     if not is_task(d["training"]["task"]):
         fail("training.task", d["training"]["task"], tasks_known)
-    for paper, task in d["claims"]["tasks"].items():
-        if task not in d["evaluation"]["tasks"]:
-            fail(f"claims.tasks.{paper}", task, "not one of evaluation.tasks")
+    for paper, task in d["claims"]["tasks"].items():  # a task not evaluated: its parts open
+        if not is_task(task):
+            fail(f"claims.tasks.{paper}", task, tasks_known)
     if d["claims"]["tasks"]["original"] != d["training"]["task"]:
         fail("claims.tasks.original", d["claims"]["tasks"]["original"],
              f"the paper's original task is the one trained on: training.task "

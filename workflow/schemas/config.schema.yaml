@@ -676,7 +676,8 @@ properties:
         additionalProperties: false
         required: [original, continuous, dense_closure]
         description: >-
-          the study's task (one of evaluation.tasks) in each of the paper's task roles; the
+          the study's task (a task; one not in evaluation.tasks leaves its parts open) in each
+          of the paper's task roles; the
           claims judge these, the paper's numbers (C8) only where a role is the paper's task;
           original is the task trained on (training.task)
         properties:
