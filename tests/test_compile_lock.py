@@ -65,3 +65,29 @@ def test_kernels_made_after_numba_reloads_its_config_cache_in_our_folder(tmp_pat
     ours = tmp_path / "cache" / "auvpaper"
     index = [p.relative_to(ours).parts[0] for p in ours.rglob("late_kernel*.nbi")]
     assert len(index) == 1 and index[0].startswith("numba-")  # auvpaper/numba-<hash>/...
+
+
+def test_every_fast_math_kernel_is_inlined():
+    """A fast-math kernel compiled as a function of its own (not inlined into its caller) made
+    a process that compiled it step other episodes than one that loaded it from the cache: the
+    6-DOF model's ``advance`` and the RK4 integrator did (CHANGELOG.md, 2026-12-24; found by
+    rollout digests, compiled against loaded). So every fast-math kernel is ``kernel``'s."""
+    import importlib
+    import pkgutil
+
+    from numba.core.registry import CPUDispatcher
+
+    import auvpaper
+
+    found = []
+    for info in pkgutil.walk_packages(auvpaper.__path__, "auvpaper."):
+        if info.name.startswith(("auvpaper.marl", "auvpaper.rl")):  # torch; IEEE learner kernels
+            continue
+        module = importlib.import_module(info.name)
+        for name, obj in vars(module).items():
+            if isinstance(obj, CPUDispatcher) and obj.py_func.__module__ == info.name:
+                options = obj.targetoptions
+                if options.get("fastmath"):
+                    found.append(name)
+                    assert options.get("inline") == "always", f"{info.name}.{name} not inlined"
+    assert "advance" in found and "_advance_rk4" in found  # the walk sees the dynamics

@@ -119,8 +119,6 @@ def _jit(**options):
 
 
 kernel = _jit(cache=True, error_model="numpy", fastmath=FASTMATH, inline="always")
-# the same, but compiled as a separate function (for code kept out of the hot loop)
-kernel_call = _jit(cache=True, error_model="numpy", fastmath=FASTMATH)
 # the learner's kernels (auvpaper.rl.kernels): IEEE arithmetic, no fast-math, so that a run's
 # updates are the same bit for bit whatever other runs share the call
 learner_kernel = _jit(cache=True, error_model="numpy")

@@ -21,7 +21,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from auvpaper._jit import kernel, kernel_call
+from auvpaper._jit import kernel
 from auvpaper.config import VehicleConfig
 from auvpaper.sim.fastmath import atan2
 
@@ -173,10 +173,11 @@ def _derivative(s, rudder_cmd, rotor_cmd, cx, cy, p, out):
     out[IOMEGA] = (rotor_cmd - s[IOMEGA]) / p.rotor_tau
 
 
-@kernel_call
+@kernel
 def _advance_rk4(s, rudder_cmd, rotor_cmd, cx, cy, p):
     """Classical RK4 over the whole 8-state (actuator lags included); the reference integrator.
-    Not inlined, so its scratch arrays stay out of the environment's hot loop."""
+    Inlined like every kernel: compiled separately with fast-math, a process that compiled it
+    stepped other episodes than one that loaded it from the cache (CHANGELOG.md, 2026-12-24)."""
     dt = p.dt
     k1 = np.empty(STATE_SIZE)
     k2 = np.empty(STATE_SIZE)
