@@ -287,9 +287,8 @@ def test_the_rewards_add_the_depth_term_to_eq_14_to_21(cfg):
 
 
 def starts_of(config, task):
-    route = (config.three_d.tasks[task].route_depth if task in config.three_d.tasks
-             else config.vehicle.six_dof.depth)
-    return np.column_stack([eq.start_positions(config), eq.start_depths(config, route)])
+    return np.column_stack([eq.start_positions(config),
+                            eq.start_depths(config, pm.route_depth(config, task))])
 
 
 @pytest.mark.parametrize("task", ["ridge", "surface", "closure_3d", "original"])

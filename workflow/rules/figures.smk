@@ -143,19 +143,24 @@ rule reference:
 
 _IMITATION, _BASELINE = STUDY_CONFIG.roles.imitation_optimal, STUDY_CONFIG.roles.baseline
 _FIRST_EXPERT = expert_of(SEEDS[0], EXPERT_SEEDS)
+# the traces of the example episodes (Fig 9-13 and the 3-D study's figure), one per task: the
+# imitator's and the baseline's first seed, and the expert replicate that seed's imitation run
+# learnt from, on the same episode
+EPISODE_TRACES = {
+    "imitation": [evaluated(_IMITATION, f"{eval_dir(_IMITATION, SEEDS[0])}/{task}.h5")
+                  for task in EVAL_TASKS],
+    "baseline": [evaluated(_BASELINE, f"{eval_dir(_BASELINE, SEEDS[0])}/{task}.h5")
+                 for task in EVAL_TASKS],
+    "expert": [evaluated("expert", f"{eval_dir('expert', _FIRST_EXPERT)}/{task}.h5")
+               for task in EVAL_TASKS],
+}
 
 
 rule fig_episodes:
     """Figs 9-13: trajectories, distances, headings and tracking errors of example evaluation
     episodes."""
     input:
-        imitation=[evaluated(_IMITATION, f"{eval_dir(_IMITATION, SEEDS[0])}/{task}.h5")
-                   for task in EVAL_TASKS],
-        baseline=[evaluated(_BASELINE, f"{eval_dir(_BASELINE, SEEDS[0])}/{task}.h5")
-                  for task in EVAL_TASKS],
-        # the expert replicate the first seed's imitation run learnt from, on the same episode
-        expert=[evaluated("expert", f"{eval_dir('expert', _FIRST_EXPERT)}/{task}.h5")
-                for task in EVAL_TASKS],
+        **EPISODE_TRACES,
     output:
         fig09=report("figures/fig09.png", caption="../report/fig09.rst", category="Figures"),
         fig09_pdf="figures/fig09.pdf",
@@ -186,12 +191,7 @@ if STUDY_CONFIG.three_d.enabled:
         """The 3-D study's trajectories: top and side views of one evaluation episode per
         method on each task (the episode of Fig 9-13)."""
         input:
-            imitation=[evaluated(_IMITATION, f"{eval_dir(_IMITATION, SEEDS[0])}/{task}.h5")
-                       for task in EVAL_TASKS],
-            baseline=[evaluated(_BASELINE, f"{eval_dir(_BASELINE, SEEDS[0])}/{task}.h5")
-                      for task in EVAL_TASKS],
-            expert=[evaluated("expert", f"{eval_dir('expert', _FIRST_EXPERT)}/{task}.h5")
-                    for task in EVAL_TASKS],
+            **EPISODE_TRACES,
         output:
             png=report("figures/three_d.png", caption="../report/three_d.rst",
                        category="Figures"),
