@@ -7,7 +7,7 @@
 # The 43 % gap:     snakemake --cores 2 mechanism  (docs/mechanism.md)
 # More methods:     snakemake --cores 2 methods    (docs/methods.md: MAPPO, MAGAIL from BC)
 # Benchmarks:       snakemake --cores 2 bench      (results/bench/, alone on the machine)
-# The docs:         snakemake --cores 1 docs       (after a run: README and docs/ from it)
+# The docs:         snakemake --cores 2 docs       (README and docs/ from this folder's run)
 # All logic lives in the installed package `auvpaper`; rules call thin scripts.
 
 from snakemake.utils import min_version

@@ -418,6 +418,12 @@ draws:                       # a second draw of the study (README "A second draw
   rollout_seed_step: 1000000 # draw k: every rollout seed (selection, demonstrations, evaluation,
                              # delay sweep, robustness, columns, layouts) + k x 10^6
 
+docs:                        # `snakemake --cores 2 docs` (docs/pipeline.md): the runs its
+                             # comparisons read, each another finished default run's folder on
+                             # the same machine kind (null: the block keeps what it shows)
+  before: null               # an earlier commit's run: docs/numerics.md's numerics block
+  bf16: null                 # the study with training.matmul: bf16: its matmul block
+
 more_methods: methods/more_methods.yaml  # beyond the paper's methods (docs/methods.md):
                              # `snakemake --cores 2 methods` trains MAPPO and MAGAIL from BC
                              # beside the nominal runs; not part of the default run

@@ -64,11 +64,11 @@ def test_the_default_pipeline_evaluates_zero_shot_columns(ci_run):
 
 
 def test_the_docs_formations_block_is_the_runs(formations_run):
-    """docs/refresh.py's formations block: each formation's expert, every method's normalised
+    """The docs' formations block: each formation's expert, every method's normalised
     returns and each comparison verdict, as the run wrote them."""
-    from test_refresh import _refresh_module
+    from auvpaper.docs.blocks import formations_block
 
-    text = _refresh_module().formations_block(formations_run)
+    text = formations_block(formations_run)
     comparison = pd.read_csv(formations_run / "results/formations/comparison.csv")
     study = formations_run / "results/formations/ci_column2/results"
     experts = pd.read_csv(study / "summary/experts.csv")

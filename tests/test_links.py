@@ -47,14 +47,15 @@ def test_every_relative_link_resolves(page):
 
 def test_the_outputs_index_is_the_workflows():
     """docs/outputs.md's generated block is what the rules write today (a rule added, renamed
-    or given other outputs fails this until `python docs/refresh.py` rewrites it)."""
+    or given other outputs fails this until `snakemake docs` rewrites it)."""
     from auvpaper.config import load_config
     from auvpaper.pipeline.outputs import outputs_markdown
 
     page = (ROOT / "docs" / "outputs.md").read_text()
     block = re.search(r"<!-- BEGIN outputs -->\n(.*?)\n<!-- END outputs -->", page, re.S)
     assert block, "docs/outputs.md has no outputs block"
-    assert block.group(1) == outputs_markdown(ROOT, load_config().methods)
+    text = re.sub(r"^\*From [^\n]*\*\n\n", "", block.group(1))  # the first line: the run
+    assert text == outputs_markdown(ROOT, load_config().methods)
 
 
 def test_every_rule_of_the_default_run_says_what_it_writes():
@@ -81,24 +82,18 @@ def test_rule_docs_and_path_patterns():
         "f/{a,b}.{pdf,png}", "g/c.csv"]
 
 
-def _refresh():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("refresh", ROOT / "docs" / "refresh.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_every_generated_block_and_image_has_its_producer():
-    """Each BEGIN marker of the README and docs/ is a block `snakemake docs` (docs/refresh.py)
-    writes, in one page, and each image a page shows is one it copies from a run."""
-    refresh = _refresh()
+    """Each BEGIN marker of the README and docs/ is a block of the registry (rule doc_block
+    writes it, `snakemake docs` puts it in its page), in one page, and each image a page shows
+    is a copy of a run's output (rule doc_copy)."""
+    from auvpaper.docs.blocks import BLOCKS
+    from auvpaper.docs.pages import COPIES
+
     markers = [m for page in PAGES for m in
                re.findall(r"<!-- BEGIN (\w+) -->", page.read_text())]
     assert sorted(markers) == sorted(set(markers)), "a block in two places"
-    assert set(markers) == set(refresh.BLOCKS)
-    copies = {copy for _, _, copy in refresh.COPIES}
+    assert set(markers) == set(BLOCKS)
+    copies = {c.copy for c in COPIES}
     for page in PAGES:
         for image in re.findall(r"!\[[^]]*\]\(([^)]+\.png)\)", page.read_text()):
             shown = (page.parent / image).resolve().relative_to(ROOT / "docs").as_posix()
@@ -107,13 +102,15 @@ def test_every_generated_block_and_image_has_its_producer():
 
 def test_the_default_runs_copies_are_outputs_of_its_rules():
     """What docs/ copies from the default run is a file its rules write (docs/outputs.md)."""
+    from auvpaper.docs.pages import COPIES
+
     page = (ROOT / "docs" / "outputs.md").read_text()
-    for target, source, _ in _refresh().COPIES:
-        if target is None:
-            folder, _, name = source.rpartition("/")
+    for c in COPIES:
+        if c.target == "all":
+            folder, _, name = c.source.rpartition("/")
             stem, _, ext = name.rpartition(".")
             listed = rf"`{re.escape(folder)}/(\{{[^}}]*\b{stem}\b[^}}]*\}}|{stem})\."
-            assert re.search(listed, page), source
+            assert re.search(listed, page), c.source
 
 
 def test_the_pages_are_reference_pages():
@@ -127,3 +124,30 @@ def test_the_pages_are_reference_pages():
     assert not bad, "\n".join(bad)
     assert len((ROOT / "README.md").read_text().splitlines()) <= 300
     assert len((ROOT / "docs" / "speed.md").read_text().splitlines()) <= 150
+
+
+def _prose_lines(page) -> int:
+    """A page's lines outside its generated blocks."""
+    inside, count = False, 0
+    for line in page.read_text().splitlines():
+        if line.startswith("<!-- BEGIN "):
+            inside = True
+        elif line.startswith("<!-- END "):
+            inside = False
+        elif not inside:
+            count += 1
+    return count
+
+
+def test_the_docs_prose_stays_short():
+    """docs/ holds at most 2,000 lines of our own prose: outside the generated blocks, the
+    tables copied from a run (auvpaper.docs.pages.COPIES) and the reference documents kept as
+    copies (a first line "<!-- A copy of": the specification, the sourced dynamics notes)."""
+    from auvpaper.docs.pages import COPIES
+
+    copied = {c.copy for c in COPIES}
+    pages = [p for p in sorted((ROOT / "docs").glob("*.md")) if p.name not in copied
+             and not p.read_text().startswith("<!-- A copy of")]
+    lines = {p.name: _prose_lines(p) for p in pages}
+    assert sum(lines.values()) <= 2000, sorted(lines.items(), key=lambda kv: -kv[1])
+

@@ -654,6 +654,16 @@ class DrawsConfig:
 
 
 @dataclass(frozen=True)
+class DocsConfig:
+    """Config ``docs``: the runs `snakemake docs` compares this folder's with (docs/numerics.md),
+    each the folder of another finished default run on the same machine kind; None: the
+    comparison's block keeps what it shows."""
+
+    before: str | None = None  # an earlier commit's run: the numerics block
+    bf16: str | None = None  # the study with training.matmul: bf16: the matmul block
+
+
+@dataclass(frozen=True)
 class ReproducesRule:
     """The paper's dense-closure pattern (config ``mechanism.reproduces``, docs/mechanism.md),
     fixed before any hypothesis level ran."""
@@ -736,6 +746,7 @@ class Config:
     more_methods: str | None = None  # methods beyond the paper's (docs/methods.md)
     three_d_study: str | None = None  # the study on the 3-D tasks (docs/three_d.md)
     draws: DrawsConfig = DrawsConfig()
+    docs: DocsConfig = DocsConfig()
     mechanism: MechanismConfig | None = None  # always set by the loader (config.yaml has it)
     three_d: ThreeDConfig = ThreeDConfig()  # off: the planar task (SPEC §14)
     source: str = "config"

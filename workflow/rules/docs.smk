@@ -1,12 +1,58 @@
-# The docs as outputs of a finished run (`snakemake --cores 2 docs`): README.md's and docs/'s
-# generated blocks and the figures docs/ shows, rewritten from this folder's results by
-# docs/refresh.py, with the wall time read from the run's own Snakemake log. Not part of the
-# default target: it edits the checkout's pages. It declares no inputs, so it never reruns the
-# study (a newer checkout's code digests would): it reads what the last complete run wrote.
+# The docs as pipeline outputs (`snakemake --cores 2 docs`, not part of the default target: it
+# edits the checkout's pages). Every generated block of README.md and docs/ is an output of rule
+# doc_block, `results/docs/{block}.md`, built by the function registered for it in
+# auvpaper.docs.blocks from the outputs of the target it documents; every file docs/ shows of a
+# run is copied by rule doc_copy to `results/docs/copies/{copy}` (auvpaper.docs.pages.COPIES);
+# rule docs writes them into the pages. The blocks and copies come from the registry, never from
+# a list kept here: those of the default run always (so `snakemake docs` runs it first), those of
+# a target beyond it once it ran in this folder (its outputs all present), the comparisons with
+# another run when `docs.before` / `docs.bf16` name one.
+
+include: "docs_inputs.smk"
+
+
+rule doc_block:
+    """A generated block of README.md or docs/ (auvpaper.docs.blocks), its first line the run it
+    came from (commit, CPU, date)."""
+    input:
+        block_inputs,
+    output:
+        f"{DOCS}/{{block}}.md",
+    params:
+        code=script_code("doc_block.py"),
+        reads=job_reads("doc_block"),
+        other=lambda w: compared_run(w.block) or "",
+        workflow=lambda w: workflow_digest() if BLOCKS[w.block].target == WORKFLOW else "",
+    wildcard_constraints:
+        block="|".join(BLOCKS),
+    log:
+        "logs/docs/{block}.log",
+    localrule: True
+    script:
+        "../scripts/doc_block.py"
+
+
+rule doc_copy:
+    """A figure or table of the run that docs/ shows (auvpaper.docs.pages.COPIES), copied."""
+    input:
+        copy_source,
+    output:
+        f"{DOCS}/copies/{{shown}}",
+    wildcard_constraints:
+        shown="|".join(re.escape(c.copy) for c in COPIES),
+    log:
+        "logs/docs/copies/{shown}.log",
+    localrule: True
+    shell:
+        "(cp {input} {output}.tmp && mv {output}.tmp {output}) > {log} 2>&1"
+
 
 rule docs:
-    """Target: rewrite README.md's and docs/'s generated blocks and figures from this folder's
-    finished run (docs/refresh.py; the run's wall time from its Snakemake log)."""
+    """Target: write every block and copy of results/docs/ into README.md and docs/ (the default
+    run's, and those of every target that ran in this folder)."""
+    input:
+        blocks=lambda w: [f"{DOCS}/{b}.md" for b in BLOCKS if documented(b)],
+        copies=lambda w: [f"{DOCS}/copies/{c.copy}" for c in COPIES if target_ran(c.target)],
     params:
         code=script_code("docs.py"),
         reads=job_reads("docs"),

@@ -722,6 +722,15 @@ properties:
       count: {type: integer, minimum: 0}
       seed_step: {type: integer, minimum: 1}
       rollout_seed_step: {type: integer, minimum: 1}
+  docs:
+    type: object
+    additionalProperties: false
+    description: >-
+      the runs `snakemake docs` compares this folder's with (docs/numerics.md): each the
+      folder of another finished default run on the same machine kind, null for none
+    properties:
+      before: {type: [string, "null"]}
+      bf16: {type: [string, "null"]}
   mechanism:
     type: object
     additionalProperties: false

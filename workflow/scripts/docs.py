@@ -1,22 +1,22 @@
-"""Rule docs: docs/refresh.py over this folder's finished run, the wall time from its log.
+"""Rule docs: write the blocks and copies of results/docs/ into README.md and docs/.
 
-Input: the run's results/ and figures/ as the default target left them (read in place, not
-declared: the rule never reruns the study). Config: all of it (the pages show every part).
+Input: results/docs/{block}.md (rule doc_block; an empty one keeps what its page shows) and
+results/docs/copies/{copy} (rule doc_copy). Config: none.
 """
 
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
-import importlib.util
 from pathlib import Path
 
+from auvpaper.docs.pages import write_pages
 from auvpaper.pipeline.reads import job_config
-from auvpaper.pipeline.schedule import run_wall
 
 root = Path(".").resolve()
+copies = Path("results/docs/copies").resolve()
 with job_config(snakemake):
-    spec = importlib.util.spec_from_file_location("refresh", root / "docs" / "refresh.py")
-    refresh = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(refresh)
-    wall = run_wall(root)
-    print(f"refreshing README.md and docs/ from {root}; the run's wall time {wall}")
-    refresh.refresh(root, root, wall=f"{wall} (`snakemake` alone, from its log)")
+    blocks = {Path(p).stem: Path(p).read_text() for p in snakemake.input.blocks}
+    blocks = {name: text for name, text in blocks.items() if text.strip()}
+    write_pages(root, blocks, {Path(p).resolve().relative_to(copies).as_posix(): Path(p)
+                               for p in snakemake.input.copies})
+    print(f"wrote {len(blocks)} blocks and {len(snakemake.input.copies)} copies into README.md "
+          "and docs/")

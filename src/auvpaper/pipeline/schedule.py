@@ -309,13 +309,13 @@ def _rule_family(rule: str) -> str:
     return re.sub(r"_seeds\d+(?:-\d+)?$", "", rule)
 
 
-def run_wall(run) -> str:
-    """The wall time of ``run``'s last complete Snakemake run, from its log: the first job's
-    start to the last job's end, e.g. "37 min 52 s"."""
-    jobs = parse_jobs(run_log(run).read_text(errors="replace"))
+def run_wall(run, target: str = "all") -> str:
+    """The wall time of ``run``'s last complete Snakemake run of ``target``, from its log: the
+    first job's start to the last job's end, e.g. "37 min 52 s"."""
+    jobs = parse_jobs(run_log(run, target).read_text(errors="replace"))
     starts = [j.start for j in jobs if j.start is not None]
     ends = [j.end for j in jobs if j.end is not None]
     if not starts or not ends:
-        raise ValueError(f"{run_log(run)} holds no finished job")
+        raise ValueError(f"{run_log(run, target)} holds no finished job")
     seconds = round((max(ends) - min(starts)).total_seconds())
     return f"{seconds // 60} min {seconds % 60} s"

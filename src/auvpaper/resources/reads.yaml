@@ -91,8 +91,11 @@ entries:
   methods_table: [evaluation.tasks, claims.bootstrap, "@agents"]
   fig_methods: [claims.bootstrap, "@agents"]
   draws_table: []
-  # the docs (docs.smk): the pages show every part of the study, so they read all of it
-  docs: [sim, vehicle, current, sensors, world, formation, tasks, actions, rewards, termination,
-         tracking_error, observation_scale, calibration, bench, ppo, networks, training, experts,
-         demos, magail, methods, runs, bc, evaluation, delay_sweep, robustness, columns,
-         layouts, roles, claims, variants, draws, more_methods, formations, mechanism]
+  # the docs (docs.smk): the pages show every part of the study, so a block reads all of it;
+  # writing the blocks into the pages reads none
+  docs: []
+  doc_block: [sim, vehicle, current, sensors, world, formation, tasks, actions, rewards,
+              termination, tracking_error, observation_scale, calibration, bench, ppo, networks,
+              training, experts, demos, magail, methods, runs, bc, evaluation, delay_sweep,
+              robustness, columns, layouts, roles, claims, variants, draws, more_methods,
+              formations, mechanism]

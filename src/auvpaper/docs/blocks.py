@@ -1,43 +1,67 @@
-"""Refresh docs/ and the README's generated blocks from a finished pipeline run.
-
-    python docs/refresh.py [--wall "18 min 11 s"] [--run PATH]
-
-Copies the figures and tables shown in the README into docs/, and rewrites the blocks between
-``<!-- BEGIN name -->`` and ``<!-- END name -->`` in the README and docs/*.md from results/ (so
-no number there is typed by hand). ``--wall`` is the measured wall time of the run (the shell
-measures it, not a file), kept from the docs if not given.
-"""
+"""The generated blocks of README.md and docs/: each a function of a finished run's folder,
+registered with the Snakemake target whose outputs it reads (``@block``), so that rule
+``doc_block`` (workflow/rules/docs.smk) writes each as ``results/docs/{name}.md`` and
+``snakemake docs`` writes them into the pages (``auvpaper.docs.pages``). No number in a block
+is typed by hand."""
 
 from __future__ import annotations
 
-import argparse
 import functools
 import re
-import shutil
 import subprocess
 import sys
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
-ROOT = Path(__file__).resolve().parents[1]
+WORKFLOW = "workflow"  # a block of the workflow itself (its rules), read from no run
 
 
-def block(readme: str, name: str, text: str) -> str:
-    pattern = re.compile(f"(<!-- BEGIN {name} -->\n).*?(<!-- END {name} -->)", re.S)
-    if not pattern.search(readme):
-        raise SystemExit(f"README has no block {name}")
-    return pattern.sub(lambda m: m.group(1) + text.rstrip() + "\n" + m.group(2), readme)
+@dataclass(frozen=True)
+class Block:
+    """A generated block: its marker's name, the target whose outputs it reads ("all": the
+    default run; ``WORKFLOW``: none), the targets it reads too when they ran, the other run it
+    compares with (a ``docs`` config key, None: this run only) and its builder (the run's
+    folder, and the other run's with ``compare``; None: the block keeps what it shows)."""
+
+    name: str
+    target: str
+    build: Callable[..., str | None]
+    also: tuple[str, ...] = ()
+    compare: str | None = None
+
+
+BLOCKS: dict[str, Block] = {}
+
+
+def block(name: str, target: str = "all", also: tuple[str, ...] = (),
+          compare: str | None = None):
+    """Register the decorated builder as the generated block ``name`` (``Block``)."""
+    def register(build):
+        if name in BLOCKS:
+            raise ValueError(f"generated block {name!r} registered twice")
+        BLOCKS[name] = Block(name, target, build, tuple(also), compare)
+        return build
+    return register
+
+
+def build(name: str, run: Path, other: Path | None = None) -> str | None:
+    """Block ``name``'s text from the run in folder ``run`` (``other``: the compared run)."""
+    b = BLOCKS[name]
+    return b.build(run, other) if b.compare else b.build(run)
 
 
 @functools.cache
 def _inspect(path: Path) -> dict:
-    """A demonstration file's summary (``auvpaper demos inspect``), read once per refresh."""
+    """A demonstration file's summary (``auvpaper demos inspect``), read once per process."""
     from auvpaper.data.demos import inspect
 
     return inspect(path)
 
 
+@block("experts")
 def experts_block(run: Path) -> str:
     """Every expert replicate's chosen pairs and demonstrations, and their spread."""
     rows, seen = [], []
@@ -77,6 +101,7 @@ def experts_block(run: Path) -> str:
     return "\n".join(lines)
 
 
+@block("expert_spread")
 def expert_spread_block(run: Path) -> str:
     """The expert replicates' spread, as results/summary/experts.csv has it."""
     from auvpaper.eval.expert_summary import experts_markdown
@@ -92,6 +117,7 @@ def expert_spread_block(run: Path) -> str:
             + experts_markdown(table))
 
 
+@block("training")
 def training_block(run: Path) -> str:
     t = pd.read_csv(run / "results/summary/training.csv")
     seeds = t.seed.nunique()
@@ -122,6 +148,7 @@ def training_block(run: Path) -> str:
     return "\n".join(lines)
 
 
+@block("lengths")
 def lengths_block(run: Path) -> str:
     """MAGAIL's episode lengths at the end of training beside the optimal demonstrations'
     (does an agent linger where the discriminator pays it for staying?)."""
@@ -140,6 +167,7 @@ def lengths_block(run: Path) -> str:
             + ", ".join(demos) + ".")
 
 
+@block("claims")
 def claims_block(run: Path) -> str:
     c = pd.read_csv(run / "results/claims.csv")
     parts = []
@@ -158,13 +186,15 @@ def claims_block(run: Path) -> str:
                " (one seed per expert: no replicate alone to judge)."))
 
 
+@block("claims_words", also=('draws',))
 def claims_words_block(run: Path) -> str:
     """Each claim in a line: what the paper says, our verdict; with a second draw whether it is
     decided in both (the same decided verdict) or not decided at this size, and for an open
     claim its parts' minimum detectable effects (results/claims.csv, results/draws/table.csv)."""
     c = pd.read_csv(run / "results/claims.csv")
-    draws = (pd.read_csv(run / "results/draws/table.csv").query("kind == 'claim'")
-             .set_index("item") if ran(run, "draws") else None)
+    table = run / "results/draws/table.csv"  # the draws target's, when it ran
+    draws = (pd.read_csv(table).query("kind == 'claim'").set_index("item")
+             if table.exists() else None)
     lines = []
     for r in c.itertuples():
         text = f"- **{r.claim}** {r.statement} **{r.verdict}**"
@@ -186,6 +216,7 @@ def claims_words_block(run: Path) -> str:
     return "\n".join(lines)
 
 
+@block("robustness")
 def robustness_block(run: Path) -> str:
     """Success rate per method and sweep: nominal, mean and worst case over the values."""
     s = pd.read_csv(run / "results/robustness/summary.csv")
@@ -216,6 +247,7 @@ def robustness_block(run: Path) -> str:
     return "\n".join(lines)
 
 
+@block("columns")
 def columns_block(run: Path) -> str:
     """Zero-shot columns: the formation's success per column length and, in the longest, the
     tracking error per position and its slope down the column (all tasks, 95 % CIs)."""
@@ -276,10 +308,13 @@ def _size(folder: Path) -> str:
     return f"{total / 1e9:.1f} GB" if total >= 1e9 else f"{total / 1e6:.0f} MB"
 
 
-def variants_block(run: Path, wall: str) -> str:
-    """The variants' run (CPU, commit, wall time, disk), which verdicts hold in every study,
-    and the dense closure in each (the matrix and Table 3 of results/variants/)."""
+@block("variants", "variants")
+def variants_block(run: Path) -> str:
+    """The variants' run (CPU, commit, wall time from its Snakemake log, disk), which verdicts
+    hold in every study, and the dense closure in each (the matrix and Table 3 of
+    results/variants/)."""
     matrix, studies = _studies(run)
+    wall = _wall(run, "variants")
     lines = [f"`snakemake --cores 2 variants` after the default run, on {cpu_of(run)}, commit "
              f"{_ran_at(run / 'results/variants')}: **{wall}**, "
              f"{_size(run / 'results/variants')} under "
@@ -310,6 +345,7 @@ def _turning(run: Path, studies: list[str], rotor: float = -300.0) -> str:
             "`calibration/vehicle.csv`): " + "; ".join(cells) + ".")
 
 
+@block("six_dof", "variants")
 def six_dof_block(run: Path) -> str | None:
     """The 6-DOF variant against the nominal study: which verdicts moved, and the dense
     closure of both (None when the variants ran without one)."""
@@ -328,6 +364,7 @@ def six_dof_block(run: Path) -> str | None:
     return "\n".join(lines)
 
 
+@block("six_dof_checks", "six_dof")
 def six_dof_checks_block(run: Path) -> str | None:
     """The two vehicle models' calibration manoeuvres side by side (results/calibration/
     six_dof.csv, rule vehicle_models; None when it did not run)."""
@@ -349,6 +386,7 @@ def six_dof_checks_block(run: Path) -> str | None:
             f"{table.rotor.iloc[0]:.0f} rad/s):\n\n" + "\n".join(lines))
 
 
+@block("formations", "formations")
 def formations_block(run: Path) -> str | None:
     """Each trained formation (``snakemake formations``): its expert's optimal returns, each
     method's normalised final return per agent, the dense closure and what training in the
@@ -389,6 +427,7 @@ def formations_block(run: Path) -> str | None:
     return "\n".join(lines)
 
 
+@block("methods", "methods")
 def methods_block(run: Path) -> str:
     """The methods table of ``snakemake methods``, then each method's normalised area under
     its learning curve (results/methods/results/summary/training.csv)."""
@@ -408,6 +447,7 @@ def cpu_of(run: Path) -> str:
     return str(rules.cpu.iloc[0]) if "cpu" in rules else "CPU not recorded"
 
 
+@block("draws", "draws")
 def draws_block(run: Path) -> str:
     """Which verdicts and Table 3 cells hold in every draw (results/draws/table.csv)."""
     from auvpaper.plots.markdown import draws_summary_lines
@@ -418,7 +458,22 @@ def draws_block(run: Path) -> str:
                       "Side by side: [docs/draws.md](docs/draws.md)."])
 
 
-def rulegraph(checkout: Path = ROOT) -> str:
+@block("rulegraph", WORKFLOW)
+def rulegraph_block(checkout: Path) -> str:
+    """The default target's rule graph, a Mermaid chart (docs/rulegraph.mmd is its copy)."""
+    return f"```mermaid\n{rulegraph(checkout)}\n```"
+
+
+@block("outputs", WORKFLOW)
+def outputs_block(checkout: Path) -> str:
+    """The outputs index: each rule's path patterns and what they hold (docs/outputs.md)."""
+    from auvpaper.config import load_config
+    from auvpaper.pipeline.outputs import outputs_markdown
+
+    return outputs_markdown(checkout, load_config().methods)
+
+
+def rulegraph(checkout: Path) -> str:
     """The default target's rule graph as Mermaid (``snakemake --rulegraph mermaid-js`` in the
     checkout: the workflow as the code defines it, whatever has run)."""
     out = subprocess.run([sys.executable, "-m", "snakemake", "--rulegraph", "mermaid-js",
@@ -443,7 +498,20 @@ def canonical_graph(graph: str) -> str:
     return "\n".join(lines[:at[0]] + edges + rest)
 
 
-def bench_block(run: Path, wall: str) -> str:
+def _wall(run: Path, target: str) -> str:
+    """The wall time of the run's last complete run of ``target``, from its Snakemake log."""
+    from auvpaper.pipeline.schedule import run_wall
+
+    try:
+        return run_wall(run, target)
+    except (FileNotFoundError, ValueError):
+        return "not measured (no complete Snakemake log of it)"
+
+
+@block("bench")
+def bench_block(run: Path) -> str:
+    """The default run's wall time (its log) and each rule's job time, CPU time and memory."""
+    wall = f"{_wall(run, 'all')} (`snakemake` alone, from its log)"
     rules = pd.read_csv(run / "results/benchmarks_per_rule.csv")
     lines = [f"The whole pipeline, `snakemake --cores 2` from a fresh clone on this machine "
              f"(2 cores, {cpu_of(run)}): **{wall}**. Where the time goes "
@@ -479,7 +547,19 @@ def _ran_at(folder: Path) -> str:
     return "unknown commit"
 
 
-def numerics_block(before: Path, run: Path, names: tuple[str, str] = ("before", "after")) -> str:
+@block("numerics", compare="before")
+def numerics_block(run: Path, before: Path) -> str:
+    """The run against an earlier commit's (``docs.before``), the same machine kind."""
+    return compare_runs(before, run)
+
+
+@block("matmul", compare="bf16")
+def matmul_block(run: Path, bf16: Path) -> str:
+    """The run against the same study with ``training.matmul: bf16`` (``docs.bf16``)."""
+    return compare_runs(run, bf16, ("fp32", "bf16"))
+
+
+def compare_runs(before: Path, run: Path, names: tuple[str, str] = ("before", "after")) -> str:
     """Two runs of the default study compared (``before`` and ``run``, the same machine kind,
     called ``names`` in the table): each claim's verdict, each Table 3 cell and each rule's
     job time."""
@@ -512,6 +592,7 @@ def numerics_block(before: Path, run: Path, names: tuple[str, str] = ("before", 
     return "\n".join(lines)
 
 
+@block("three_d", "three_d")
 def three_d_block(run: Path) -> str:
     """The study on the 3-D tasks (``snakemake three_d``): its Table 3, each claim's verdict
     beside the planar study's, and what it cost (its jobs' time and its folder's size)."""
@@ -546,63 +627,37 @@ def copied_block(run: Path, table: str) -> str:
     return f"On {cpu_of(run)} (`{table}`):\n\n" + (run / table).read_text()
 
 
-def _kept_wall(pages: dict[Path, str], pattern: str) -> str:
-    """A wall time the docs already show (the shell measured it; no file has it)."""
-    m = re.search(pattern, "\n".join(pages.values()))
-    return m.group(1) if m else "not measured"
+@block("table3")
+def table3_block(run: Path) -> str:
+    """Table 3 as the run wrote it (results/table3.md)."""
+    return (run / "results/table3.md").read_text()
 
 
-RAN = {"variants": "results/variants/claims_matrix.csv", "draws": "results/draws/table.csv",
-       "formations": "results/formations/comparison.csv", "methods": "results/methods/methods.md",
-       "mechanism": "results/mechanism/table.md",
-       "three_d": "results/three_d/claims_matrix.csv"}  # a target beyond the default run: its mark
+@block("layouts")
+def layouts_block(run: Path) -> str:
+    """The unseen layouts' answer (results/layouts/answer.md)."""
+    return copied_block(run, "results/layouts/answer.md")
 
 
-def ran(run: Path, target: str) -> bool:
-    """Whether ``snakemake {target}`` ran in the run's folder (its last output is there)."""
-    return (run / RAN[target]).exists()
+@block("mechanism", "mechanism")
+def mechanism_block(run: Path) -> str:
+    """The mechanism study's table (results/mechanism/table.md)."""
+    return copied_block(run, "results/mechanism/table.md")
 
 
-# What docs/ shows of a run, copied: (the target that writes it, None for the default run;
-# the source under the run folder; the copy under docs/). A formation's files are its first's.
-COPIES = [
-    *((None, f"figures/{name}.png", f"{name}.png") for name in (
-        "vehicle_calibration", "scenarios", "fig08", "scores", "fig09", "fig10", "fig12", "fig14",
-        "robustness", "columns", "columns_trajectories", "layouts", "layouts_examples")),
-    (None, "results/table3.md", "table3.md"), (None, "results/claims.md", "claims.md"),
-    ("six_dof", "figures/vehicle_six_dof.png", "vehicle_six_dof.png"),
-    ("variants", "results/variants/claims_matrix.md", "variants/claims_matrix.md"),
-    ("variants", "results/variants/table3.md", "variants/table3.md"),
-    ("variants", "figures/variants/claims_matrix.png", "variants/claims_matrix.png"),
-    ("variants", "results/variants/*six_dof/figures/fig08.png", "variants/six_dof_fig08.png"),
-    ("draws", "results/draws/table.md", "draws.md"),
-    ("formations", "results/formations/comparison.md", "formations/comparison.md"),
-    ("formations", "results/formations/{first}/results/table3.md", "formations/table3.md"),
-    ("formations", "results/formations/{first}/figures/fig08.png", "formations/fig08.png"),
-    ("methods", "results/methods/figures/scores.png", "methods_scores.png"),
-    ("methods", "results/methods/figures/curves.png", "methods_curves.png"),
-    ("mechanism", "figures/mechanism.png", "mechanism.png"),
-    ("mechanism", "figures/mechanism_seeds.png", "mechanism_seeds.png"),
-    ("three_d", "results/three_d/figures/three_d.png", "three_d.png"),
-    ("three_d", "results/three_d/figures/fig08.png", "three_d_fig08.png"),
-]
+@block("mechanism_claims", "mechanism")
+def mechanism_claims_block(run: Path) -> str:
+    """The claims under each mechanism level (results/mechanism/claims_matrix.md)."""
+    return copied_block(run, "results/mechanism/claims_matrix.md")
 
 
-def copy_outputs(run: Path, docs: Path) -> None:
-    """Copy what docs/ shows (``COPIES``) of the default run and of every target that ran."""
-    for target, source, copy in COPIES:
-        if target == "six_dof":
-            if not (run / source).exists():  # the six_dof target: its figure once drawn
-                continue
-        elif target is not None and not ran(run, target):
-            continue
-        if "{first}" in source:
-            source = source.format(first=pd.read_csv(run / RAN["formations"]).formation.iloc[0])
-        found = sorted(run.glob(source)) if "*" in source else [run / source]
-        for path in found:
-            shutil.copy(path, docs / copy)
+@block("mechanism_paper_sized", "mechanism")
+def mechanism_paper_sized_block(run: Path) -> str:
+    """Paper-sized studies drawn from the mechanism's seeds (more_seeds/paper_sized.md)."""
+    return copied_block(run, "results/mechanism/more_seeds/paper_sized.md")
 
 
+@block("design_costs")
 def design_costs_block(run: Path) -> str:
     """The design calculation's inputs: CPU seconds of one expert and of one imitation seed
     (the run's benchmark files), and the optimum n* at three between / within ratios."""
@@ -639,6 +694,7 @@ def _bench(run: Path, name: str):
     return json.loads(path.read_text()) if path.exists() else None
 
 
+@block("environment", "bench")
 def environment_block(run: Path) -> str | None:
     """``auvpaper bench env`` of the bench target: agent-steps/s per number of parallel
     episodes."""
@@ -654,6 +710,7 @@ def environment_block(run: Path) -> str | None:
     return "\n".join(lines)
 
 
+@block("stacking", "bench")
 def stacking_block(run: Path) -> str | None:
     """``auvpaper bench train --seeds 1 2 5 10`` of the bench target, IPPO and MAGAIL."""
     from auvpaper.pipeline.schedule import stacking_table
@@ -672,6 +729,7 @@ def stacking_block(run: Path) -> str | None:
     return "\n".join(lines)
 
 
+@block("kernels", "bench")
 def kernels_block(run: Path) -> str | None:
     """``auvpaper bench kernels`` of the bench target: each kernel's rate, the CPU's best at
     its shapes, the ratio and its share of a training group."""
@@ -700,6 +758,7 @@ BEYOND_DEFAULT = ("results/variants", "results/formations", "results/methods",
                   "results/mechanism", "results/draws", "results/three_d", "results/bench")
 
 
+@block("runtime")
 def runtime_block(run: Path) -> str:
     """One line: the default run's wall time from its Snakemake log, its CPU and results/'s size."""
     from auvpaper.pipeline.schedule import run_wall
@@ -711,10 +770,11 @@ def runtime_block(run: Path) -> str:
             f"the install adds 1-2 min), `results/` {size / 1e6:,.0f} MB.")
 
 
-def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> str:
+@block("schedule", "bench")
+def schedule_block(run: Path, cores=(1, 2, 4, 8, 16)) -> str:
     """The default run at ``cores`` (``auvpaper schedule``): the run's last complete Snakemake
-    log for the job times, this checkout's dry runs (its split at each number of cores), the
-    ``stacking`` files (``auvpaper bench train --json`` outputs) for seed groups of other
+    log for the job times, the folder's dry runs (its split at each number of cores), the bench
+    target's stacking files (``auvpaper bench train --json``) for seed groups of other
     sizes."""
     from auvpaper.config import load_config
     from auvpaper.pipeline.schedule import (
@@ -727,106 +787,10 @@ def schedule_block(run: Path, stacking: list[Path], cores=(1, 2, 4, 8, 16)) -> s
     )
 
     log = run_log(run)
-    stacking = stacking or sorted((run / BENCH).glob("stacking_*.json"))
+    stacking = sorted((run / BENCH).glob("stacking_*.json"))
     kinds = {name: m.kind for name, m in load_config().methods.items()} | {"expert": "ippo"}
     rows = schedules(parse_jobs(log.read_text(errors="replace")),
-                     {c: dry_run(c, ROOT) for c in cores}, load_stacking(stacking), kinds)
+                     {c: dry_run(c, run) for c in cores}, load_stacking(stacking), kinds)
     return schedule_markdown(rows, log, cpu_of(run))
 
 
-# Every generated block (run_blocks' and refresh's): the test holds the pages' markers to it.
-BLOCKS = ("table3", "experts", "expert_spread", "training", "claims", "claims_words", "lengths",
-          "robustness", "columns", "bench", "layouts", "numerics", "matmul", "six_dof_checks",
-          "formations", "design_costs", "schedule", "variants", "six_dof", "methods", "draws",
-          "mechanism", "mechanism_claims", "mechanism_paper_sized", "rulegraph", "outputs",
-          "environment", "stacking", "kernels", "runtime", "three_d")
-
-
-def run_blocks(run: Path, wall: str, variants_wall: str, before: Path | None,
-               bf16: Path | None = None,
-               stacking: list[Path] | None = None) -> dict[str, str | None]:
-    """Every generated block's text from the run; None where its target did not run (the
-    block then keeps what it shows), or where no ``before`` or ``bf16`` run is given for the
-    ``numerics`` and ``matmul`` comparisons."""
-    blocks = {"table3": (run / "results/table3.md").read_text(), "experts": experts_block(run),
-              "expert_spread": expert_spread_block(run), "training": training_block(run),
-              "claims": claims_block(run), "claims_words": claims_words_block(run),
-              "lengths": lengths_block(run), "robustness": robustness_block(run),
-              "columns": columns_block(run), "bench": bench_block(run, wall),
-              "layouts": copied_block(run, "results/layouts/answer.md"),
-              "numerics": None if before is None else numerics_block(before, run),
-              "matmul": None if bf16 is None else numerics_block(run, bf16, ("fp32", "bf16")),
-              "six_dof_checks": six_dof_checks_block(run),
-              "formations": formations_block(run), "design_costs": design_costs_block(run),
-              "environment": environment_block(run), "stacking": stacking_block(run),
-              "kernels": kernels_block(run), "runtime": runtime_block(run),
-              "schedule": (schedule_block(run, stacking) if stacking
-                           or (run / BENCH / "stacking_ippo.json").exists() else None)}
-    variants = ran(run, "variants")
-    blocks["variants"] = variants_block(run, variants_wall) if variants else None
-    blocks["six_dof"] = six_dof_block(run) if variants else None
-    blocks["methods"] = methods_block(run) if ran(run, "methods") else None
-    blocks["draws"] = draws_block(run) if ran(run, "draws") else None
-    blocks["three_d"] = three_d_block(run) if ran(run, "three_d") else None
-    for name, table in (("mechanism", "table.md"), ("mechanism_claims", "claims_matrix.md"),
-                        ("mechanism_paper_sized", "more_seeds/paper_sized.md")):
-        blocks[name] = (copied_block(run, f"results/mechanism/{table}")
-                        if ran(run, "mechanism") else None)
-    assert set(blocks) | {"rulegraph", "outputs"} == set(BLOCKS), "BLOCKS lists every block"
-    return blocks
-
-
-def refresh(run: Path, root: Path = ROOT, wall: str | None = None,
-            before: Path | None = None, variants_wall: str | None = None,
-            bf16: Path | None = None, stacking: list[Path] | None = None) -> None:
-    """Copy run's figures and tables into root/docs and rewrite every generated block of
-    root/README.md and root/docs/*.md from run's results (``wall``, ``variants_wall``: the
-    default run's and the variants' wall times, kept from the docs if None; ``before``: an
-    earlier commit's run to compare with, the ``numerics`` block; ``bf16``: the same study
-    with ``training.matmul: bf16``, the ``matmul`` block; ``stacking``: ``auvpaper bench train
-    --json`` outputs, the ``schedule`` block)."""
-    docs = root / "docs"
-    copy_outputs(run, docs)
-    pages = {path: path.read_text() for path in [root / "README.md", *sorted(docs.glob("*.md"))]}
-    wall = wall or _kept_wall(pages, r"this machine \(2 cores, [^)]*\): \*\*(.+?)\*\*")
-    variants_wall = variants_wall or _kept_wall(
-        pages, r"`snakemake --cores 2 variants` after the default run, on [^*]*: \*\*(.+?)\*\*")
-    blocks = run_blocks(run, wall, variants_wall, before, bf16, stacking)
-    from auvpaper.config import load_config
-    from auvpaper.pipeline.outputs import outputs_markdown
-
-    blocks["outputs"] = outputs_markdown(ROOT, load_config().methods)  # the workflow's, no run
-    graph = rulegraph()
-    (docs / "rulegraph.mmd").write_text(graph + "\n")
-    blocks["rulegraph"] = f"```mermaid\n{graph}\n```"
-    for name, text in blocks.items():  # each block lives in one page: the README or a docs page
-        if text is None:  # its target did not run: the block keeps what it shows
-            continue
-        holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
-        if len(holders) != 1:
-            raise SystemExit(f"block {name} is in {len(holders)} pages, not one")
-        pages[holders[0]] = block(pages[holders[0]], name, text)
-    for path, page in pages.items():
-        path.write_text(page)
-
-
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--wall", help='measured wall time of the run, e.g. "18 min 11 s"')
-    ap.add_argument("--run", type=Path, default=ROOT,
-                    help="the folder the pipeline ran in (a fresh clone; default: here)")
-    ap.add_argument("--before", type=Path,
-                    help="an earlier commit's run on the same machine kind: the numerics block")
-    ap.add_argument("--variants-wall", help="measured wall time of `snakemake variants`")
-    ap.add_argument("--bf16", type=Path, help="the default study run with training.matmul: "
-                    "bf16 (`--configfile` an overlay), same machine kind: the matmul block")
-    ap.add_argument("--stacking", type=Path, nargs="+", help="`auvpaper bench train --seeds 1 "
-                    "2 5 10 --json` outputs (IPPO and MAGAIL): the schedule block")
-    args = ap.parse_args()
-    refresh(args.run.resolve(), ROOT, args.wall,
-            None if args.before is None else args.before.resolve(), args.variants_wall,
-            None if args.bf16 is None else args.bf16.resolve(), args.stacking)
-
-
-if __name__ == "__main__":
-    main()

@@ -1,0 +1,124 @@
+"""The pages' side of the generated docs: which run a block came from (its first line), what
+docs/ copies of a run (``COPIES``), and writing the blocks between their ``<!-- BEGIN name -->``
+and ``<!-- END name -->`` markers in README.md and docs/*.md."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+
+from auvpaper.docs.blocks import WORKFLOW, _ran_at, cpu_of
+from auvpaper.io import atomic_path, write_text
+
+
+@dataclass(frozen=True)
+class Copy:
+    """A file docs/ shows of a run: the target that writes it ("all": the default run), its
+    path in the run's folder (``*`` matches a variant's prefix) and its copy under docs/."""
+
+    target: str
+    source: str
+    copy: str
+
+
+COPIES = [
+    *(Copy("all", f"figures/{name}.png", f"{name}.png") for name in (
+        "vehicle_calibration", "scenarios", "fig08", "scores", "fig09", "fig10", "fig12", "fig14",
+        "robustness", "columns", "columns_trajectories", "layouts", "layouts_examples")),
+    Copy("all", "results/table3.md", "table3.md"), Copy("all", "results/claims.md", "claims.md"),
+    Copy("six_dof", "figures/vehicle_six_dof.png", "vehicle_six_dof.png"),
+    Copy("variants", "results/variants/claims_matrix.md", "variants/claims_matrix.md"),
+    Copy("variants", "results/variants/table3.md", "variants/table3.md"),
+    Copy("variants", "figures/variants/claims_matrix.png", "variants/claims_matrix.png"),
+    Copy("variants", "results/variants/*six_dof/figures/fig08.png", "variants/six_dof_fig08.png"),
+    Copy("draws", "results/draws/table.md", "draws.md"),
+    Copy("formations", "results/formations/comparison.md", "formations/comparison.md"),
+    Copy("formations", "results/formations/*/results/table3.md", "formations/table3.md"),
+    Copy("formations", "results/formations/*/figures/fig08.png", "formations/fig08.png"),
+    Copy("methods", "results/methods/figures/scores.png", "methods_scores.png"),
+    Copy("methods", "results/methods/figures/curves.png", "methods_curves.png"),
+    Copy("mechanism", "figures/mechanism.png", "mechanism.png"),
+    Copy("mechanism", "figures/mechanism_seeds.png", "mechanism_seeds.png"),
+    Copy("three_d", "results/three_d/figures/three_d.png", "three_d.png"),
+    Copy("three_d", "results/three_d/figures/fig08.png", "three_d_fig08.png"),
+]
+
+
+def checkout_commit(folder: Path) -> str:
+    """The folder's checked-out commit, short ("unknown commit" outside a git checkout, as
+    ``_ran_at`` says of files that record none)."""
+    out = subprocess.run(["git", "rev-parse", "--short=7", "HEAD"], cwd=folder,
+                         capture_output=True, text=True)
+    return out.stdout.strip() if out.returncode == 0 else "unknown commit"
+
+
+def provenance(run: Path, target: str, inputs: list[Path]) -> str:
+    """A block's first line: the run it came from (commit, CPU, date). The default run's own
+    record (results/reference.json); a target's, the commit its newest HDF5 file records and
+    its newest input's date; the workflow's blocks, the checkout's commit."""
+    if target == WORKFLOW:
+        return f"*From the workflow of {_commit(checkout_commit(run))}.*"
+    reference = run / "results/reference.json"
+    if target == "all" and reference.exists():
+        about = json.loads(reference.read_text())["about"]
+        commit, cpu, date = about["commit"], about["cpu"], about["date"]
+    else:
+        results = [p for p in inputs if p.is_relative_to(run / "results")]
+        folder = Path(os.path.commonpath(results)) if results else run / "results"
+        commit = _ran_at(folder if folder.is_dir() else folder.parent)
+        cpu = cpu_of(run)
+        newest = max((p.stat().st_mtime for p in inputs if p.exists()), default=0.0)
+        date = datetime.fromtimestamp(newest, UTC).date().isoformat()
+    return f"*From the run of {_commit(commit)} on {cpu}, {date}.*"
+
+
+def _commit(commit: str) -> str:
+    """A commit in words: "commit abc1234", or "an unknown commit"."""
+    return "an unknown commit" if commit.startswith("unknown") else f"commit {commit}"
+
+
+def marked(name: str) -> re.Pattern:
+    """Block ``name`` between its markers in a page."""
+    return re.compile(f"(<!-- BEGIN {name} -->\n).*?(<!-- END {name} -->)", re.S)
+
+
+def write_block(page: str, name: str, text: str) -> str:
+    """``page`` with block ``name``'s text replaced by ``text``."""
+    pattern = marked(name)
+    if not pattern.search(page):
+        raise SystemExit(f"no block {name} in the page")
+    return pattern.sub(lambda m: m.group(1) + text.rstrip() + "\n" + m.group(2), page)
+
+
+def pages_of(root: Path) -> list[Path]:
+    """The pages that hold generated blocks: README.md and docs/*.md."""
+    return [root / "README.md", *sorted((root / "docs").glob("*.md"))]
+
+
+def write_pages(root: Path, blocks: dict[str, str], copies: dict[str, Path]) -> None:
+    """Write each block's text (``blocks``, by name) into the one page of root's that holds
+    its markers, and each copy (``copies``: path under docs/ -> the file) into docs/; every
+    page and copy written to a temporary file first, then renamed."""
+    docs = root / "docs"
+    for copy, source in copies.items():
+        with atomic_path(docs / copy) as tmp:
+            tmp.write_bytes(source.read_bytes())
+    pages = {path: path.read_text() for path in pages_of(root)}
+    for name, text in blocks.items():  # each block lives in one page: the README or a docs page
+        holders = [path for path, page in pages.items() if f"<!-- BEGIN {name} -->" in page]
+        if len(holders) != 1:
+            raise SystemExit(f"block {name} is in {len(holders)} pages, not one")
+        pages[holders[0]] = write_block(pages[holders[0]], name, text)
+    if "rulegraph" in blocks:  # the chart's source beside the page that shows it
+        chart = re.search(r"```mermaid\n(.*?)\n```", blocks["rulegraph"], re.S)
+        if chart:
+            write_text(docs / "rulegraph.mmd", chart.group(1) + "\n")
+    for path, page in pages.items():
+        if page != path.read_text():
+            write_text(path, page)
+
