@@ -79,11 +79,30 @@ def test_difference_and_probability_of_improvement():
     d = difference(a, b, B)
     assert d.point == pytest.approx(100.0) and d.low > 90
     p = probability_of_improvement(a, b, B)
-    assert (p.point, p.low, p.high) == (1.0, 1.0, 1.0)
+    assert p.point == 1.0 == p.high and 0.8 < p.low < 1.0  # ten seeds: not certainty
     same = probability_of_improvement(b, b, B)
     assert same.point == 0.5 and same.low < 0.5 < same.high
     # half the pairs above, half below, ties count half: P = 0.5 exactly
     assert probability_of_improvement([1.0, 3.0], [2.0, 2.0], B).point == 0.5
+
+
+def test_probability_of_improvement_covers_at_ten_paired_units():
+    """Simulated paired studies (ten units, a unit effect shared by both sides, run noise on
+    each; true P = Phi(shift / 2)): the interval covers at least 93 % at a true 0.5 and 0.93
+    (a percentile bootstrap covered 0.92 and 0.82), and never has zero width."""
+    rng = np.random.default_rng(11)
+    settings = Bootstrap(resamples=1000, seed=0)
+    units = np.arange(10)
+    for shift in (0.0, 3.0):
+        true = float(scipy.stats.norm.cdf(shift / 2))
+        hits = widths = 0
+        for _ in range(300):
+            u = rng.normal(size=10)
+            p = probability_of_improvement(shift + u + rng.normal(size=10), u + rng.normal(size=10),
+                                           settings, pairs_a=units, pairs_b=units)
+            hits += p.low <= true <= p.high
+            widths += p.high > p.low
+        assert hits / 300 >= 0.93 and widths == 300, (true, hits)
 
 
 def test_a_paired_difference_is_the_t_interval_of_the_seeds_differences():
