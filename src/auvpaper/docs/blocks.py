@@ -354,10 +354,8 @@ def six_dof_block(run: Path) -> str | None:
     if variant is None:
         return None
     moved = matrix[matrix.nominal_verdict != matrix[f"{variant}_verdict"]]
-    lines = [f"On {cpu_of(run)}, commit {_ran_at(run / 'results/variants' / variant)}, in the "
-             f"variants' run (`results/variants/"
-             f"claims_matrix.csv`, column `{variant}`): **{len(matrix) - len(moved)} of "
-             f"{len(matrix)} verdicts are the nominal study's**."]
+    lines = [f"In the variants' run (`results/variants/claims_matrix.csv`, column `{variant}`): "
+             f"**{len(matrix) - len(moved)} of {len(matrix)} verdicts are the nominal study's**."]
     lines += [f"- {r.claim} moved: {r.nominal_verdict} (nominal) → "
               f"{getattr(r, f'{variant}_verdict')} ({variant})." for r in moved.itertuples()]
     lines.append(f"- {_dense_closure(run, ['nominal', variant])}")
@@ -382,8 +380,8 @@ def six_dof_checks_block(run: Path) -> str | None:
         lines.append(f"| {name} | {r.speed_planar:.3f} / {r.speed_six_dof:.3f} | {radius} | "
                      f"{r.depth_excursion_m:.3f} | {r.max_roll_deg:.2f} | "
                      f"{r.max_pitch_deg:.2f} |")
-    return (f"On {cpu_of(run)} (`results/calibration/six_dof.csv`, rotor "
-            f"{table.rotor.iloc[0]:.0f} rad/s):\n\n" + "\n".join(lines))
+    return (f"`results/calibration/six_dof.csv`, rotor {table.rotor.iloc[0]:.0f} rad/s:\n\n"
+            + "\n".join(lines))
 
 
 @block("formations", "formations")
@@ -397,8 +395,7 @@ def formations_block(run: Path) -> str | None:
     from auvpaper.plots.markdown import method_label
 
     comparison = pd.read_csv(path)
-    lines = [f"On {cpu_of(run)}, commit {_ran_at(run / 'results/formations')} "
-             "(`results/formations/`):", ""]
+    lines = ["`results/formations/`:", ""]
     for name, comp in comparison.groupby("formation", sort=False):
         res = run / "results/formations" / name / "results"
         experts = pd.read_csv(res / "summary/experts.csv")
@@ -453,7 +450,7 @@ def draws_block(run: Path) -> str:
     from auvpaper.plots.markdown import draws_summary_lines
 
     table = pd.read_csv(run / "results/draws/table.csv")
-    return "\n".join([f"On {cpu_of(run)}, the nominal study and `snakemake draws` (every seed "
+    return "\n".join(["The nominal study and `snakemake draws` (every seed "
                       "moved):", *draws_summary_lines(table), "",
                       "Side by side: [docs/draws.md](docs/draws.md)."])
 
@@ -611,8 +608,7 @@ def three_d_block(run: Path) -> str:
              if c.startswith("eval_") and c.endswith("_success_rate")]
     rates = ", ".join(f"{t} {100 * experts[f'eval_{t}_success_rate'].mean():.0f} %"
                       for t in tasks)
-    return (f"On {cpu_of(run)}, commit {_ran_at(root / 'results/eval')} "
-            f"(`results/three_d/`).{cost} The {len(experts)} experts' optimal snapshot pairs "
+    return (f"`results/three_d/`.{cost} The {len(experts)} experts' optimal snapshot pairs "
             f"return {experts.optimal_return_leader.mean():.0f} / "
             f"{experts.optimal_return_follower.mean():.0f} (leader / follower, mean over the "
             f"replicates) with success {100 * experts.optimal_success_rate.mean():.0f} % in "
@@ -623,8 +619,8 @@ def three_d_block(run: Path) -> str:
 
 
 def copied_block(run: Path, table: str) -> str:
-    """A generated table of the run (``table``, relative to it), headed by the run's CPU."""
-    return f"On {cpu_of(run)} (`{table}`):\n\n" + (run / table).read_text()
+    """A generated table of the run (``table``, relative to it), headed by its path."""
+    return f"`{table}`:\n\n" + (run / table).read_text()
 
 
 @block("table3")
