@@ -5,6 +5,7 @@ import json
 from pathlib import Path
 
 import h5py
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -126,6 +127,31 @@ def test_the_nominal_claims_gain_the_robustness_of_each_verdict():
     assert list(table.verdict) == ["supported", "not supported"]  # the nominal verdicts
 
 
+def test_a_variants_success_is_set_against_the_nominal_studys_paired_by_seed():
+    """success_differences: variant - nominal per task and method, its CI paired by seed (a
+    shift every seed shares is resolved though the seeds spread widely; none is not)."""
+    from auvpaper.eval.matrix import success_differences
+    from auvpaper.eval.stats import Bootstrap
+
+    seeds = np.arange(1, 11)
+    base = np.linspace(0.55, 0.95, 10)  # seeds spread widely, each with its expert replicate
+
+    def summary(rates, method="ippo"):
+        return pd.DataFrame({"method": method, "seed": seeds, "task": "dense_closure",
+                             "greedy": False, "episodes": 100, "success_rate": rates,
+                             "expert": seeds - 1})
+
+    table = success_differences({"nominal": summary(base), "lower": summary(base - 0.08),
+                                 "same": summary(base.copy()),
+                                 "other": summary(base, "magail_optimal")}, Bootstrap())
+    rows = table.set_index("study")
+    assert list(table.study) == ["lower", "same"]  # no nominal runs of that method: none
+    assert rows.loc["lower", "difference"] == pytest.approx(-0.08)
+    assert rows.loc["lower", "moved"] == "lower" and bool(rows.loc["lower", "paired"])
+    assert rows.loc["same", "moved"] == "not resolved"
+    assert rows.loc["same", "low"] < 0 < rows.loc["same", "high"]  # the episodes' noise
+
+
 # ------------------------------------------------------------------ the CI config's variants
 
 VARIANT_CONFIG = ["--configfile", "tests/config-ci.yaml"]
@@ -147,6 +173,9 @@ def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
     assert list(matrix.nominal_verdict) == list(nominal.verdict)
     text = (out / "claims_matrix.md").read_text()
     assert "| robust |" in text and "minimum detectable effect" in text
+    differences = pd.read_csv(out / "differences.csv")  # success, variant - nominal, paired
+    assert set(differences.study) == set(CI_VARIANTS) and differences.paired.all()
+    assert "| study | task | method | nominal | variant |" in text
     assert "ci_six_dof" in (out / "table3.md").read_text()
     assert (variants_run / "figures/variants/claims_matrix.png").stat().st_size > 10_000
     for study in CI_VARIANTS:  # and each variant's study, as `variant_{name}` makes it

@@ -23,12 +23,14 @@ if config.get("three_d_study"):
             claims=["results/claims.csv", f"{THREE_D_PREFIX}/results/claims.csv"],
             parts=["results/claims_parts.csv", f"{THREE_D_PREFIX}/results/claims_parts.csv"],
             table3=["results/table3.csv", f"{THREE_D_PREFIX}/results/table3.csv"],
+            summary=["results/eval/summary.csv", f"{THREE_D_PREFIX}/results/eval/summary.csv"],
         output:
             csv="results/three_d/claims_matrix.csv",
             md="results/three_d/claims_matrix.md",
             table3="results/three_d/table3.md",
             figure="figures/three_d/claims_matrix.png",
             claims="results/three_d/claims.csv",  # the nominal claims with column robust
+            differences="results/three_d/differences.csv",  # none: no task in common
         params:
             code=script_code("claims_matrix.py"),
             reads=job_reads("claims_matrix"),

@@ -48,12 +48,15 @@ rule claims_matrix:
                *[f"{variant_prefix(v.name)}/results/claims_parts.csv" for v in VARIANTS]],
         table3=["results/table3.csv",
                 *[f"{variant_prefix(v.name)}/results/table3.csv" for v in VARIANTS]],
+        summary=["results/eval/summary.csv",
+                 *[f"{variant_prefix(v.name)}/results/eval/summary.csv" for v in VARIANTS]],
     output:
         csv="results/variants/claims_matrix.csv",
         md="results/variants/claims_matrix.md",
         table3="results/variants/table3.md",
         figure="figures/variants/claims_matrix.png",
         claims="results/variants/claims.csv",  # the nominal claims table with column robust
+        differences="results/variants/differences.csv",  # success, variant - nominal, paired
     params:
         code=script_code("claims_matrix.py"),
         reads=job_reads("claims_matrix"),

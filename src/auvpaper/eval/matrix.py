@@ -62,3 +62,44 @@ def claims_with_robustness(claims: pd.DataFrame, matrix: pd.DataFrame,
                                   if m.loc[c, f"{v}_verdict"] != m.loc[c, f"{nominal}_verdict"])
                          for c in out.claim]
     return out
+
+
+def success_differences(summaries: dict[str, pd.DataFrame], settings) -> pd.DataFrame:
+    """Each variant's success rate against the nominal study's, per task and method both
+    evaluated: variant - nominal, mean over the runs, with its CI paired by seed (a seed's
+    runs share their seed and expert replicate across studies, so the difference is taken
+    per unit; ``auvpaper.eval.stats.difference`` with the episodes' binomial floor).
+    ``summaries``: study -> its results/eval/summary.csv, the nominal first. ``moved``:
+    "higher" / "lower" where the CI excludes 0, else "not resolved"."""
+    from auvpaper.eval.stats import difference
+
+    names = list(summaries)
+    nominal = _sampled(summaries[names[0]])
+    rows = []
+    for name in names[1:]:
+        variant = _sampled(summaries[name])
+        for (task, method), v in variant.groupby(["task", "method"], sort=False):
+            n = nominal[(nominal.task == task) & (nominal.method == method)]
+            if n.empty:
+                continue
+            episodes = int(min(v.episodes.min(), n.episodes.min()))
+            d = difference(v.success_rate.to_numpy(), n.success_rate.to_numpy(), settings,
+                           "mean", groups_a=v.expert.to_numpy(), groups_b=n.expert.to_numpy(),
+                           pairs_a=v.seed.to_numpy(), pairs_b=n.seed.to_numpy(),
+                           episodes=episodes)
+            moved = ("higher" if d.low > 0 else "lower" if d.high < 0 else "not resolved")
+            rows.append({"study": name, "task": task, "method": method,
+                         "nominal": n.success_rate.mean(), "variant": v.success_rate.mean(),
+                         "difference": d.point, "low": d.low, "high": d.high,
+                         "paired": bool(sorted(v.seed) == sorted(n.seed)), "moved": moved})
+    return pd.DataFrame(rows, columns=["study", "task", "method", "nominal", "variant",
+                                       "difference", "low", "high", "paired", "moved"])
+
+
+def _sampled(summary: pd.DataFrame) -> pd.DataFrame:
+    """An evaluation summary's rows of sampled actions (the study's own evaluation)."""
+    if "greedy" in summary:
+        summary = summary[~summary.greedy.astype(bool)]
+    if "expert" not in summary:
+        summary = summary.assign(expert=np.nan)
+    return summary

@@ -95,9 +95,10 @@ def write_table3_studies(tables: dict[str, pd.DataFrame], md_path: str | os.Path
 
 
 def write_matrix(matrix: pd.DataFrame, reasons: dict[str, str], csv_path: str | os.PathLike,
-                 md_path: str | os.PathLike) -> None:
+                 md_path: str | os.PathLike, differences: pd.DataFrame | None = None) -> None:
     """The verdict matrix (auvpaper.eval.matrix) as CSV and markdown; ``reasons``: each study
-    (nominal first) and why it exists."""
+    (nominal first) and why it exists; ``differences``: each variant's success rates against
+    the nominal study's (``success_differences``), a table of their own in the markdown."""
     studies = list(reasons)
     write_text(csv_path, matrix.to_csv(index=False))
     lines = ["Each cell: the verdict, then the claim's first part with its 95 % CI over seeds. "
@@ -116,6 +117,16 @@ def write_matrix(matrix: pd.DataFrame, reasons: dict[str, str], csv_path: str | 
         lines.append(f"| {r.claim} | "
                      + " | ".join(str(r[f"{s}_mde_80"]).replace("|", "\\|") for s in studies)
                      + " |")
+    if differences is not None and len(differences):
+        lines += ["", "Success rates against the nominal study: variant - nominal, mean over "
+                  "the runs, 95 % CI paired by seed (each seed's runs share seed and expert "
+                  "replicate across the studies).", "",
+                  "| study | task | method | nominal | variant | difference [95 % CI] | moved |",
+                  "|---|---|---|---:|---:|---|---|"]
+        for r in differences.itertuples():
+            lines.append(f"| {r.study} | {r.task} | {r.method} | {100 * r.nominal:.1f} % | "
+                         f"{100 * r.variant:.1f} % | {100 * r.difference:+.1f} "
+                         f"[{100 * r.low:+.1f}, {100 * r.high:+.1f}] | {r.moved} |")
     lines += ["", "Studies:", ""] + [f"- `{s}`: {why}" for s, why in reasons.items()]
     write_text(md_path, "\n".join(lines) + "\n")
 

@@ -86,7 +86,7 @@ entries:
   mechanism_paper_sized: [mechanism.more_seeds, mechanism.episodes, mechanism.seed,
                           mechanism.reproduces, roles, "@replicates"]
   # across studies (variants.smk, formations.smk, draws.smk)
-  claims_matrix: []
+  claims_matrix: [claims.bootstrap]
   formations_comparison: [claims.bootstrap, "@replicates"]
   methods_table: [evaluation.tasks, claims.bootstrap, "@agents"]
   fig_methods: [claims.bootstrap, "@agents"]
