@@ -3,6 +3,8 @@ vehicle:
   model: six_dof
 three_d:
   enabled: true
+  obstacle_rise: {fraction: 0.5, episode_steps: 250}  # training only: the ridge grows from the
+                             # seabed over the first half of the budget (SPEC §14, its second run)
 training:
   task: ridge
 evaluation:

@@ -418,3 +418,75 @@ def test_a_scripted_pair_that_climbs_over_the_ridge_reaches_the_goal(cfg):
         if (result != 0).all():
             break
     assert (result == 1).all(), result
+
+
+# ------------------------------------------------------------------ obstacles rising in training
+
+
+def test_an_obstacle_rises_from_its_base_and_a_full_height_one_stands():
+    """prisms.risen: a ridge on the seabed grows up from it, a surface obstacle down from the
+    surface, a cylinder surface to seabed and a floating one stay; 1 is the task as it stands."""
+    solids = np.array([[pm.BOX, 80.0, 0.0, 1.0, 20.0, 7.0, 25.0],
+                       [pm.CYLINDER, 80.0, 0.0, 3.0, 0.0, 0.0, 9.0],
+                       [pm.CYLINDER, 40.0, 0.0, 2.0, 0.0, 0.0, 25.0],
+                       [pm.CYLINDER, 10.0, 0.0, 3.0, 0.0, 10.0, 14.0]])
+    np.testing.assert_array_equal(pm.risen(solids, 1.0, 25.0), solids)
+    half = pm.risen(solids, 0.5, 25.0)
+    assert half[0, 5] == 16.0 and half[0, 6] == 25.0  # the ridge's top halfway up
+    assert half[1, 5] == 0.0 and half[1, 6] == 4.5  # the keel halfway down
+    np.testing.assert_array_equal(half[2:], solids[2:])
+    flat = pm.risen(solids, 0.0, 25.0)
+    assert flat[0, 5] == flat[0, 6] == 25.0 and flat[1, 6] == 0.0
+    np.testing.assert_array_equal(solids[0], [pm.BOX, 80.0, 0.0, 1.0, 20.0, 7.0, 25.0])
+
+
+def test_a_risen_ridge_is_what_the_vehicles_meet(cfg):
+    """FormationBatch.raise_obstacles: the leader that holds its depth hits the ridge as it
+    stands, and not the flat one (it never ends on an obstacle there)."""
+    leader, follower = rate_index(cfg, "leader", 2, 0.0), rate_index(cfg, "follower", 4, 0.0)
+
+    def obstacle_ends(height):
+        env = FormationBatch(1, "ridge", cfg)
+        env.raise_obstacles(height)
+        env.reset(0)
+        outs = [env.step(np.full(1, leader), np.full(1, follower)) for _ in range(200)]
+        return [bool(o.agent_reason[0, 0] & eq.LEADER_OBSTACLE) for o in outs if o.terminated[0]]
+
+    assert obstacle_ends(1.0)[:1] == [True]
+    assert not any(obstacle_ends(0.0))
+    env = FormationBatch(1, "ridge", cfg)
+    env.raise_obstacles(0.3)
+    env.raise_obstacles(1.0)
+    np.testing.assert_array_equal(env.prisms, pm.task_prisms(cfg, "ridge"))
+
+
+def test_training_with_rising_obstacles_is_the_same_alone_and_in_a_group(cfg, tmp_path,
+                                                                         monkeypatch):
+    """three_d.obstacle_rise: before each rollout the obstacles stand at the runs' own env
+    steps over fraction x budget x episode_steps (0, 0.08, 0.16, ... here), the same alone as
+    beside another run, so the split into jobs does not change a run."""
+    from auvpaper.rl.train import RunSpec, train_group
+
+    heights = []
+    raise_obstacles = FormationBatch.raise_obstacles
+
+    def recorded(env, height):
+        heights.append(height)
+        raise_obstacles(env, height)
+        np.testing.assert_array_equal(env.prisms, pm.risen(env._standing, height, 25.0))
+
+    monkeypatch.setattr(FormationBatch, "raise_obstacles", recorded)
+    small = deep_merge(STUDY_TASKS, {"training": {"num_envs": 4, "rollout_steps": 16}})
+    rising = overlay(cfg, deep_merge(small, {"three_d": {"obstacle_rise": {
+        "fraction": 0.5, "episode_steps": 100}}}))
+    specs = [RunSpec(run="ippo", seed=s, ppo=rising.ppo["paper"], episodes=16,
+                     checkpoint_every=8) for s in (1, 2)]
+    group = train_group(rising, specs, [tmp_path / "g1", tmp_path / "g2"])
+    in_group, heights[:] = list(heights), []
+    alone = train_group(rising, specs[1:], [tmp_path / "a2"])[0]
+    assert alone.drop(columns="wall_s").equals(group[1].drop(columns="wall_s"))
+    assert heights == in_group[:len(heights)] and heights[0] == 0.0
+    want = np.minimum(np.arange(len(heights)) * 64 / 800, 1.0)  # 4 envs x 16 steps a rollout
+    np.testing.assert_allclose(heights, want)
+    train_group(overlay(cfg, small), specs[1:], [tmp_path / "p2"])
+    assert len(heights) == len(in_group[:len(heights)])  # off: raise_obstacles is never called

@@ -251,6 +251,16 @@ class Task3D:
 
 
 @dataclass(frozen=True)
+class ObstacleRise:
+    """Config ``three_d.obstacle_rise`` (SPEC §14): in training, the task's obstacles grow from
+    their base to their place, at full height after ``fraction`` of the episode budget at
+    ``episode_steps`` env steps each (the run's own env steps: a group's runs step together)."""
+
+    fraction: float = 0.5
+    episode_steps: int = 250
+
+
+@dataclass(frozen=True)
 class ThreeDConfig:
     """Depth as a decision (SPEC §14; ``vehicle.model: six_dof`` only): each agent's actions also
     choose a rate of its depth set-point, which the 6-DOF depth autopilot follows."""
@@ -267,6 +277,7 @@ class ThreeDConfig:
     depth_scale: float = 10.0  # m, observation scale of e_z
     elevations: tuple[float, ...] = (-90.0, -45.0, -15.0, 15.0, 45.0, 90.0)  # deg, up positive
     tasks: dict[str, Task3D] = field(default_factory=dict)
+    obstacle_rise: ObstacleRise | None = None  # off: training plays the task as it stands
 
 
 @dataclass(frozen=True)

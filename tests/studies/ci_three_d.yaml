@@ -3,6 +3,7 @@ vehicle:
   model: six_dof
 three_d:
   enabled: true
+  obstacle_rise: {fraction: 0.5, episode_steps: 250}
   tasks:
     ridge:
       prisms:

@@ -812,6 +812,17 @@ properties:
       depth_divisor: {$ref: "#/$defs/positive"}
       depth_scale: {$ref: "#/$defs/positive"}
       elevations: {type: array, minItems: 1, items: {type: number, minimum: -90, maximum: 90}}
+      obstacle_rise:
+        type: [object, "null"]
+        additionalProperties: false
+        description: >-
+          in training only (SPEC §14): the task's obstacles grow from their base to their place,
+          at full height after `fraction` of the episode budget at `episode_steps` env steps each;
+          absent: training plays the task as it stands
+        required: [fraction, episode_steps]
+        properties:
+          fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
+          episode_steps: {type: integer, minimum: 1}
       tasks:
         type: object
         additionalProperties:

@@ -456,6 +456,7 @@ class FormationBatch:
             self.obstacles = (task_obstacles(cfg, task) if obstacles is None
                               else _checked_obstacles(obstacles))
             self.prisms, self.depth = np.zeros((0, 7)), None
+        self._standing = self.prisms.copy()  # as the task stands (raise_obstacles' full height)
         self._scratch = np.zeros((len(self.prisms), 3))
         if delay_s is not None:  # an argument overriding world.delay_s obeys its schema entry
             check_value("world.delay_s", delay_s, "delay_s argument")
@@ -532,6 +533,12 @@ class FormationBatch:
     def done(self) -> np.ndarray:
         """(N,) rows whose episode has ended and waits for ``reset_done``."""
         return self._done.copy()
+
+    def raise_obstacles(self, height: float) -> None:
+        """Set the 3-D task's obstacles at ``height`` (0 flat, 1 as the task stands) of their
+        extent from their base (``prisms.risen``), for every row from the next step on: the
+        training curriculum of ``three_d.obstacle_rise``."""
+        self.prisms[:] = pm.risen(self._standing, height, self.config.three_d.bottom)
 
     def reset(self, seed: int | list[int] | None = None, episode_seeds=None) -> StepOutput:
         """Start a new episode in every row.

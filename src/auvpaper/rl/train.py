@@ -274,7 +274,10 @@ def train_group(
                          f"{specs[0].run} seeds {seeds_text}", group.env.agents)
     group.start = time.perf_counter()
     frames: dict[int, pd.DataFrame] = {}
+    rise = config.three_d.obstacle_rise if config.three_d.enabled else None
     while any(r.training for r in group.runs):
+        if rise is not None:  # the curriculum of SPEC §14: the obstacles grow to their place
+            group.env.raise_obstacles(obstacle_height(group, rise))
         finished = _rollout(group)
         batch = _advantages(group, finished, hook)
         _update(group, batch, finished)
@@ -291,6 +294,14 @@ def train_group(
                 r.training = False
         _report(progress, group, wall)
     return [frames[j] for j in range(len(specs))]
+
+
+def obstacle_height(group: _Group, rise) -> float:
+    """The training task's obstacle height for the next rollout (``three_d.obstacle_rise``):
+    the runs' env steps (equal: a group's runs step together, so the split into groups does
+    not change it) over ``fraction`` x the episode budget x ``episode_steps``, at most 1."""
+    steps = min(r.env_steps for r in group.runs if r.training)
+    return min(1.0, steps / (rise.fraction * group.budget * rise.episode_steps))
 
 
 def _start(config: Config, specs: list[RunSpec], out_dirs: list[str | Path],

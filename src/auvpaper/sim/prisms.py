@@ -79,6 +79,21 @@ def full_height(circles: np.ndarray, bottom: float) -> np.ndarray:
                             np.full(n, bottom)])
 
 
+def risen(prisms: np.ndarray, height: float, bottom: float) -> np.ndarray:
+    """(P, 7) ``prisms`` at ``height`` (0 flat, 1 as they stand) of their extent from their
+    base: one standing on the seabed grows up from it, one hanging from the surface grows down
+    from it; one standing surface to seabed (a planar obstacle) or floating between them stays
+    as it is. The training curriculum of ``three_d.obstacle_rise`` (SPEC §14)."""
+    out = np.array(prisms, dtype=float, copy=True)
+    h = min(max(float(height), 0.0), 1.0)
+    top, low = out[:, 5], out[:, 6]
+    standing = (top > 0.0) & (low >= bottom)
+    hanging = (top <= 0.0) & (low < bottom)
+    out[standing, 5] = bottom - h * (bottom - top[standing])
+    out[hanging, 6] = h * low[hanging]
+    return out
+
+
 @kernel
 def _slab(o, d, lo, hi):
     """Entry and exit parameters of the ray o + t d through lo <= x <= hi (one axis)."""
