@@ -68,8 +68,10 @@ def test_a_blocks_first_line_names_the_run_it_came_from(ci_run):
     import json
 
     about = json.loads((ci_run / "results/reference.json").read_text())["about"]
+    played = blocks._ran_at(ci_run / "results/eval")  # the commit its episodes were played at
+    commit = about["commit"] if played.startswith("unknown") else played
     assert provenance(ci_run, "all", []) == (
-        f"*From the run of commit {about['commit']} on {about['cpu']}, {about['date']}.*")
+        f"*From the run of commit {commit} on {about['cpu']}, {about['date']}.*")
     assert provenance(ROOT, "workflow", []).startswith("*From the workflow of commit ")
 
 

@@ -117,16 +117,24 @@ def test_schedule_markdown_names_each_stage_of_the_critical_path_once(tmp_path):
     assert "| 1 | 3 | 5.3 min | 0.62x | 5 | 3.3 min | train_ippo |" in text
 
 
-def test_run_log_is_the_last_complete_one(tmp_path):
+def test_run_log_is_the_complete_one_that_built_the_target(tmp_path):
+    """Of the complete logs of a target, the one that ran the most jobs (the newest of those):
+    a later re-judge of a few jobs is not the run's time."""
     folder = tmp_path / ".snakemake" / "log"
     folder.mkdir(parents=True)
+    done = "Finished jobid: 1 (Rule: x)\n"
     (folder / "2026-12-24T010000.000000.snakemake.log").write_text(
-        "localrule all:\n62 of 62 steps (100%) done")
+        "localrule all:\n" + done * 62 + "62 of 62 steps (100%) done")
     (folder / "2026-12-24T020000.000000.snakemake.log").write_text(
-        "localrule all:\n3 of 62 steps (5%) done")  # interrupted
+        "localrule all:\n" + done * 3 + "3 of 62 steps (5%) done")  # interrupted
     (folder / "2026-12-24T030000.000000.snakemake.log").write_text(
-        "localrule docs:\n1 of 1 steps (100%) done")  # another target
+        "localrule docs:\n" + done + "1 of 1 steps (100%) done")  # another target
+    (folder / "2026-12-24T040000.000000.snakemake.log").write_text(
+        "localrule all:\n" + done * 5 + "5 of 5 steps (100%) done")  # a re-judge of 5 jobs
     assert schedule.run_log(tmp_path).name.startswith("2026-12-24T01")
     assert schedule.run_log(tmp_path, "docs").name.startswith("2026-12-24T03")
+    (folder / "2026-12-24T050000.000000.snakemake.log").write_text(
+        "localrule all:\n" + done * 62 + "62 of 62 steps (100%) done")  # built again
+    assert schedule.run_log(tmp_path).name.startswith("2026-12-24T05")
     with pytest.raises(FileNotFoundError, match="no complete Snakemake log"):
         schedule.run_log(tmp_path / "elsewhere")

@@ -58,15 +58,18 @@ def checkout_commit(folder: Path) -> str:
 
 
 def provenance(run: Path, target: str, inputs: list[Path]) -> str:
-    """A block's first line: the run it came from (commit, CPU, date). The default run's own
-    record (results/reference.json); a target's, the commit its newest HDF5 file records and
-    its newest input's date; the workflow's blocks, the checkout's commit."""
+    """A block's first line: the run it came from (commit, CPU, date). The default run's: the
+    commit its evaluation's newest HDF5 file records, CPU and date from its own record
+    (results/reference.json); a target's, the commit its newest HDF5 file records and its
+    newest input's date; the workflow's blocks, the checkout's commit."""
     if target == WORKFLOW:
         return f"*From the workflow of {_commit(checkout_commit(run))}.*"
     reference = run / "results/reference.json"
-    if target == "all" and reference.exists():
+    if target == "all" and reference.exists():  # the commit its episodes were played at
         about = json.loads(reference.read_text())["about"]
-        commit, cpu, date = about["commit"], about["cpu"], about["date"]
+        commit = _ran_at(run / "results/eval")
+        commit = about["commit"] if commit.startswith("unknown") else commit
+        cpu, date = about["cpu"], about["date"]
     else:
         results = [p for p in inputs if p.is_relative_to(run / "results")]
         folder = Path(os.path.commonpath(results)) if results else run / "results"

@@ -215,20 +215,25 @@ def critical_path(jobs: list[Job], seconds: Mapping[int, float]) -> tuple[float,
 
 
 def run_log(run, target: str = "all") -> Path:
-    """The Snakemake log of ``run``'s last complete run of ``target`` (``.snakemake/log/``:
-    the newest that ran the target's rule and reached "100%"; the default target by default,
-    so a later `snakemake docs` or a variant's run is not taken for it); a clear error when
-    there is none."""
+    """The Snakemake log of ``run``'s run of ``target`` (``.snakemake/log/``): of the complete
+    ones (that ran the target's rule and reached "100%"), the one that ran the most jobs, the
+    newest of those, so a later re-judge of a few jobs, `snakemake docs` or another target's run
+    is not taken for the run that built it; a clear error when there is none."""
     folder = Path(run) / ".snakemake" / "log"
     logs = sorted(folder.glob("*.snakemake.log"), reverse=True) if folder.is_dir() else []
     ran = re.compile(rf"^(?:local)?rule {re.escape(target)}:$", re.M)
+    best, most = None, -1
     for log in logs:
         text = log.read_text(errors="replace")
         if "steps (100%) done" in text and ran.search(text):
-            return log
-    raise FileNotFoundError(f"no complete Snakemake log of target {target!r} in {folder} (a "
-                            "finished run writes one: `snakemake --cores 2` there first, or "
-                            "pass --log)")
+            jobs = len(re.findall(r"^Finished jobid", text, re.M))
+            if jobs > most:
+                best, most = log, jobs
+    if best is None:
+        raise FileNotFoundError(f"no complete Snakemake log of target {target!r} in {folder} "
+                                "(a finished run writes one: `snakemake --cores 2` there "
+                                "first, or pass --log)")
+    return best
 
 
 def dry_run(cores: int, workdir=".", configfiles=()) -> list[Job]:
