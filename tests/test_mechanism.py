@@ -224,6 +224,11 @@ def test_paper_sized_studies_draw_one_expert_and_its_seeds(ci):
     assert one.paper_cells == one.magail_at_least_paper == pytest.approx(0.5, abs=0.15)
     assert one.ippo_at_most_paper == 1.0
     assert one.gap_p05 == 0.0 and one.gap_p95 == 1.0
+    three = table.iloc[1]  # two MAGAIL seeds per expert: three distinct ones cannot be drawn
+    assert three.studies == 0 and three.fewest_per_expert == 2
+    from auvpaper.eval.paper_sized import markdown
+    assert "| 3 | 0 | not drawn: 2 MAGAIL-optimal seed(s) per expert, fewer than 3 |" in markdown(
+        ci, table, seeds)
 
 
 def test_the_more_seeds_are_trained_apart_and_drawn_from(mechanism_run, ci):

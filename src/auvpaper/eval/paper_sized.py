@@ -6,10 +6,11 @@ the same dense-closure episodes (the mechanism's nominal level). ``per_seed`` gi
 success and, for MAGAIL, its expert replicate and that expert's own dense-closure success.
 ``paper_sized`` draws studies of the paper's size from them: one expert replicate (uniformly),
 ``n`` seeds of MAGAIL-optimal among those that imitate it and ``n`` seeds of IPPO (without
-replacement), and each method's printed success over ``episodes`` episodes, a binomial draw at
-the mean of its seeds' success rates (each rate measured on ``mechanism.episodes`` episodes, so
-the draw ignores that rate's own error). It reports how often such a study prints the paper's
-cells (MAGAIL >= 96 %, IPPO <= 43 %) and how often it meets the rule's first two points.
+replacement; where an expert has fewer than ``n`` seeds, that size is not drawn), and each
+method's printed success over ``episodes`` episodes, a binomial draw at the mean of its seeds'
+success rates (each rate measured on ``mechanism.episodes`` episodes, so the draw ignores that
+rate's own error). It reports how often such a study prints the paper's cells (MAGAIL >= 96 %,
+IPPO <= 43 %) and how often it meets the rule's first two points.
 """
 
 from __future__ import annotations
@@ -45,12 +46,15 @@ def per_seed(config: Config, rows: pd.DataFrame, evaluation: pd.DataFrame) -> pd
 
 
 def _draw_means(rates: np.ndarray, pools: list[np.ndarray], n: int, episodes: int,
-                rng: np.random.Generator) -> np.ndarray:
+                rng: np.random.Generator) -> np.ndarray | None:
     """Per study, the printed success of a method: ``n`` distinct seeds from the study's pool
-    (indices into ``rates``), each a binomial draw of ``episodes`` episodes, averaged."""
+    (indices into ``rates``), each a binomial draw of ``episodes`` episodes, averaged; None when
+    a pool holds fewer than ``n`` seeds (a seed drawn twice is not a study of ``n`` seeds)."""
+    if min(len(pool) for pool in pools) < n:
+        return None
     out = np.empty(len(pools))
     for i, pool in enumerate(pools):
-        chosen = rng.choice(pool, size=n, replace=len(pool) < n)
+        chosen = rng.choice(pool, size=n, replace=False)
         out[i] = rng.binomial(episodes, rates[chosen]).mean() / episodes
     return out
 
@@ -72,6 +76,11 @@ def paper_sized(config: Config, seeds: pd.DataFrame, seed: int) -> pd.DataFrame:
         ours = _draw_means(magail_rates, [by_expert[k] for k in experts], n, m.episodes, rng)
         theirs = _draw_means(ippo_rates, [np.arange(len(ippo))] * m.studies, n, m.episodes,
                              rng)
+        if ours is None or theirs is None:  # too few seeds per expert (or of IPPO) for n
+            out.append({"seeds_per_method": n, "studies": 0, "episodes": m.episodes,
+                        "magail_seeds": len(magail), "ippo_seeds": len(ippo),
+                        "fewest_per_expert": min(len(v) for v in by_expert.values())})
+            continue
         gap = ours - theirs
         out.append({"seeds_per_method": n, "studies": m.studies, "episodes": m.episodes,
                     "magail_seeds": len(magail), "ippo_seeds": len(ippo),
@@ -82,8 +91,17 @@ def paper_sized(config: Config, seeds: pd.DataFrame, seed: int) -> pd.DataFrame:
                                                      & (theirs <= rule.ippo_max))),
                     "gap_median": float(np.median(gap)),
                     "gap_p05": float(np.quantile(gap, 0.05)),
-                    "gap_p95": float(np.quantile(gap, 0.95))})
+                    "gap_p95": float(np.quantile(gap, 0.95)),
+                    "fewest_per_expert": min(len(v) for v in by_expert.values())})
     return pd.DataFrame(out)
+
+
+def _undrawn(r) -> str | None:
+    """Why a row has no studies (too few seeds per expert for its seeds per method), or None."""
+    if r.studies:
+        return None
+    return (f"not drawn: {int(r.fewest_per_expert)} MAGAIL-optimal seed(s) per expert, fewer "
+            f"than {r.seeds_per_method}")
 
 
 def markdown(config: Config, table: pd.DataFrame, seeds: pd.DataFrame) -> str:
@@ -94,6 +112,9 @@ def markdown(config: Config, table: pd.DataFrame, seeds: pd.DataFrame) -> str:
              "| IPPO ≤ 43 % | meets the rule's points 1 and 2 | printed gap, median [5 %, 95 %] |",
              "|---:|---:|---:|---:|---:|---:|---:|"]
     for r in table.itertuples():
+        if _undrawn(r):
+            lines.append(f"| {r.seeds_per_method} | 0 | {_undrawn(r)} | | | | |")
+            continue
         lines.append(f"| {r.seeds_per_method} | {r.studies} | {pct(r.paper_cells)} | "
                      f"{pct(r.magail_at_least_paper)} | {pct(r.ippo_at_most_paper)} | "
                      f"{pct(r.rule_points_1_2)} | {100 * r.gap_median:+.1f} "
@@ -125,6 +146,9 @@ def greedy_markdown(table: pd.DataFrame, seeds: pd.DataFrame, config: Config) ->
              "| seeds per method | studies | prints MAGAIL ≥ 96 % and IPPO ≤ 43 % | MAGAIL ≥ 96 % "
              "| IPPO ≤ 43 % |", "|---:|---:|---:|---:|---:|"]
     for r in table.itertuples():
+        if _undrawn(r):
+            lines.append(f"| {r.seeds_per_method} | 0 | {_undrawn(r)} | | |")
+            continue
         lines.append(f"| {r.seeds_per_method} | {r.studies} | {pct(r.paper_cells)} | "
                      f"{pct(r.magail_at_least_paper)} | {pct(r.ippo_at_most_paper)} |")
     return "\n".join(lines) + "\n"
