@@ -751,7 +751,8 @@ def kernels_block(run: Path) -> str | None:
 
 # where the targets beyond the default run write (none of them counts in its size)
 BEYOND_DEFAULT = ("results/variants", "results/formations", "results/methods",
-                  "results/mechanism", "results/draws", "results/three_d", "results/bench")
+                  "results/mechanism", "results/draws", "results/three_d", "results/bench",
+                  "results/docs")
 
 
 @block("runtime")

@@ -74,7 +74,8 @@ def provenance(run: Path, target: str, inputs: list[Path]) -> str:
         results = [p for p in inputs if p.is_relative_to(run / "results")]
         folder = Path(os.path.commonpath(results)) if results else run / "results"
         commit = _ran_at(folder if folder.is_dir() else folder.parent)
-        cpu = cpu_of(run)
+        cpu = (json.loads(reference.read_text())["about"]["cpu"] if reference.exists()
+               else cpu_of(run))  # the machine of the folder's runs, named as its record does
         newest = max((p.stat().st_mtime for p in inputs if p.exists()), default=0.0)
         date = datetime.fromtimestamp(newest, UTC).date().isoformat()
     return f"*From the run of {_commit(commit)} on {cpu}, {date}.*"
