@@ -68,25 +68,26 @@ def plot_seeds(config: Config, seeds: pd.DataFrame, path: str | os.PathLike) -> 
     a, b = config.roles.imitation_optimal, config.roles.baseline
     ippo, magail = seeds[seeds.method == b], seeds[seeds.method == a]
     replicates = sorted(int(k) for k in magail.expert.unique())
-    fig, ax = plt.subplots(figsize=(1.6 * (len(replicates) + 1) + 4.5, 4.2))
+    fig, ax = plt.subplots(figsize=(0.75 * (len(replicates) + 1) + 4.0, 4.2))
     rng = np.random.default_rng(0)  # horizontal jitter only
     ax.scatter(rng.uniform(-0.15, 0.15, len(ippo)), 100 * ippo.success_rate, s=22,
-               color=method_colour(b), label=f"{method_label(b)} seeds ({len(ippo)})")
-    colours = plt.get_cmap("tab10")
+               color=method_colour(b), label=f"{method_label(b)}: its {len(ippo)} seeds")
     for i, k in enumerate(replicates, start=1):
         g = magail[magail.expert == k]
-        ax.scatter(i + rng.uniform(-0.15, 0.15, len(g)), 100 * g.success_rate, s=22,
-                   color=colours(i + 1), label=f"{method_label(a)}: seeds of e{k} ({len(g)})")
-        ax.scatter([i + 0.32], [100 * g.expert_success.iloc[0]], marker="*", s=150,
-                   color=colours(i + 1), edgecolor="k", linewidth=0.6)
-    ax.scatter([], [], marker="*", s=150, color="w", edgecolor="k", label="the expert itself")
+        ax.scatter(i + rng.uniform(-0.12, 0.12, len(g)), 100 * g.success_rate, s=22,
+                   color=method_colour(a), label=f"{method_label(a)}: the seeds of each expert"
+                   if i == 1 else None)
+        ax.scatter([i + 0.3], [100 * g.expert_success.iloc[0]], marker="*", s=130,
+                   color="w", edgecolor="k", linewidth=0.8,
+                   label="the expert replicate itself" if i == 1 else None)
     for key, colour in (("MAGAIL", method_colour(a)), ("IPPO", method_colour(b))):
         v = 100 * PAPER_TABLE3[(TASK, key)]
         ax.axhline(v, color=colour, ls=":", lw=1.2)
         ax.text(0.5, v, f"paper {key} {v:.0f} %", color=colour, fontsize=8, ha="center",
                 va="top" if key == "MAGAIL" else "bottom")  # between the columns, off the seeds
     ax.set_xticks(range(len(replicates) + 1),
-                  [method_label(b)] + [f"{method_label(a)}\nexpert e{k}" for k in replicates])
+                  [method_label(b)] + [f"e{k}" for k in replicates])
+    ax.set_xlabel(f"{method_label(b)}, then {method_label(a)} by the expert replicate it imitates")
     ax.set_ylim(-2, 102)
     ax.set_ylabel("dense-closure success per seed (%)")
     ax.set_title("Hypothesis 1: the spread of seeds a paper-sized study draws from", loc="left")
