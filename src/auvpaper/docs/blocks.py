@@ -152,11 +152,13 @@ def training_block(run: Path) -> str:
 def lengths_block(run: Path) -> str:
     """MAGAIL's episode lengths at the end of training beside the optimal demonstrations'
     (does an agent linger where the discriminator pays it for staying?)."""
+    from auvpaper.config import kind_of, load_config
     from auvpaper.eval.summary import FINAL_FRACTION, final_mean
 
+    adversarial = {m for m, spec in load_config().methods.items()  # MAGAIL's: PPO on demos
+                   if kind_of(spec.kind).ppo and kind_of(spec.kind).imitation}
     lines = []
-    for folder in sorted(p for p in (run / "results/runs").iterdir() if p.name.startswith(
-            "magail")):
+    for folder in sorted(p for p in (run / "results/runs").iterdir() if p.name in adversarial):
         per_run = [final_mean(pd.read_csv(c).length) for c in folder.glob("seed*/curve.csv")]
         lines.append(f"{folder.name} {min(per_run):.0f}-{max(per_run):.0f}")
     demos = [f"{d['steps'] / d['episodes']:.0f}" for d in map(
@@ -711,7 +713,8 @@ def stacking_block(run: Path) -> str | None:
     """``auvpaper bench train --seeds 1 2 5 10`` of the bench target, IPPO and MAGAIL."""
     from auvpaper.pipeline.schedule import stacking_table
 
-    results = [r for m in ("ippo", "magail_optimal") for r in (_bench(run, f"stacking_{m}") or [])]
+    results = [r for path in sorted((run / BENCH).glob("stacking_*.json"))
+               for r in _bench(run, path.stem) or []]  # the bench target's methods
     if not results:
         return None
     factors = stacking_table(results)
@@ -785,7 +788,9 @@ def schedule_block(run: Path, cores=(1, 2, 4, 8, 16)) -> str:
 
     log = run_log(run)
     stacking = sorted((run / BENCH).glob("stacking_*.json"))
-    kinds = {name: m.kind for name, m in load_config().methods.items()} | {"expert": "ippo"}
+    from auvpaper.kinds import EXPERT_KIND
+
+    kinds = {name: m.kind for name, m in load_config().methods.items()} | {"expert": EXPERT_KIND}
     rows = schedules(parse_jobs(log.read_text(errors="replace")),
                      {c: dry_run(c, run) for c in cores}, load_stacking(stacking), kinds)
     return schedule_markdown(rows, log, cpu_of(run))
