@@ -242,7 +242,10 @@ def test_the_more_seeds_are_trained_apart_and_drawn_from(mechanism_run, ci):
         assert sorted(seeds[seeds.method == method].seed) == [1, 2, 3], method
     table = pd.read_csv(more / "paper_sized.csv")
     sampled = table[table.actions == "sampled"]
-    assert list(sampled.seeds_per_method) == [1, 3] and (table.studies == 200).all()
+    assert list(sampled.seeds_per_method) == [1, 3]
+    drawable = table.fewest_per_expert >= table.seeds_per_method  # distinct seeds only
+    assert (table[drawable].studies == 200).all() and (table[~drawable].studies == 0).all()
+    assert drawable.iloc[0]
     text = (more / "paper_sized.md").read_text()
     assert "the expert's own dense-closure success" in text
     if "greedy" in ci.mechanism.levels:  # the same draw under greedy actions, the study's seeds

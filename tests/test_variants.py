@@ -174,7 +174,9 @@ def test_the_variants_write_the_matrix_table3_and_figure(variants_run):
     text = (out / "claims_matrix.md").read_text()
     assert "| robust |" in text and "minimum detectable effect" in text
     differences = pd.read_csv(out / "differences.csv")  # success, variant - nominal, paired
-    assert set(differences.study) == set(CI_VARIANTS) and differences.paired.all()
+    assert set(differences.study) == set(CI_VARIANTS)
+    runs = differences[differences.method != "expert"]  # a variant's own experts: other seeds
+    assert len(runs) and runs.paired.all()
     assert "| study | task | method | nominal | variant |" in text
     assert "ci_six_dof" in (out / "table3.md").read_text()
     assert (variants_run / "figures/variants/claims_matrix.png").stat().st_size > 10_000
