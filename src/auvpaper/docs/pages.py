@@ -65,8 +65,8 @@ def provenance(run: Path, target: str, inputs: list[Path]) -> str:
     if target == WORKFLOW:
         return f"*From the workflow of {_commit(checkout_commit(run))}.*"
     reference = run / "results/reference.json"
-    if target == "all" and reference.exists():  # the commit its episodes were played at
-        about = json.loads(reference.read_text())["about"]
+    about = json.loads(reference.read_text())["about"] if reference.exists() else None
+    if target == "all" and about is not None:  # the commit its episodes were played at
         commit = _ran_at(run / "results/eval")
         commit = about["commit"] if commit.startswith("unknown") else commit
         cpu, date = about["cpu"], about["date"]
@@ -74,8 +74,7 @@ def provenance(run: Path, target: str, inputs: list[Path]) -> str:
         results = [p for p in inputs if p.is_relative_to(run / "results")]
         folder = Path(os.path.commonpath(results)) if results else run / "results"
         commit = _ran_at(folder if folder.is_dir() else folder.parent)
-        cpu = (json.loads(reference.read_text())["about"]["cpu"] if reference.exists()
-               else cpu_of(run))  # the machine of the folder's runs, named as its record does
+        cpu = about["cpu"] if about else cpu_of(run)  # the machine, named as its record does
         newest = max((p.stat().st_mtime for p in inputs if p.exists()), default=0.0)
         date = datetime.fromtimestamp(newest, UTC).date().isoformat()
     return f"*From the run of {_commit(commit)} on {cpu}, {date}.*"
