@@ -99,13 +99,27 @@ def run_snakemake(*args, cwd=ROOT, timeout=900):
                           timeout=timeout)
 
 
+# Every background scenario ends within this many seconds of the session's start, or fails: one
+# bound for all of them, not one per process, since after the CI run seven scenarios share the two
+# cores and each one's time depends on the others' (a per-process 900 s failed on a slower machine
+# whose whole suite took 25 min). It keeps .ci/run inside its 90 minutes; the session's summary
+# prints each scenario's time.
+SCENARIO_BUDGET = 3600
+
+
 class Processes:
     """The subprocesses of the background scenarios, each in a process group of its own (so that
-    killing it kills the jobs it started), killed together if the session ends first."""
+    killing it kills the jobs it started), killed together if the session ends first; all of them
+    by one deadline, SCENARIO_BUDGET after the session's start."""
 
-    def __init__(self):
+    def __init__(self, budget: float = SCENARIO_BUDGET):
         self._procs: list[subprocess.Popen] = []
         self._lock = threading.Lock()
+        self.deadline = time.monotonic() + budget
+
+    def remaining(self) -> float:
+        """Seconds to the deadline (at least 1, so that a late wait still polls once)."""
+        return max(1.0, self.deadline - time.monotonic())
 
     def popen(self, args, cwd, log: Path) -> subprocess.Popen:
         with self._lock, open(log, "w") as out:
@@ -114,10 +128,11 @@ class Processes:
             self._procs.append(proc)
         return proc
 
-    def run(self, args, cwd, log: Path, timeout=900) -> tuple[int, str]:
-        """Run to the end; its exit code and its output (stdout and stderr, in ``log``)."""
+    def run(self, args, cwd, log: Path) -> tuple[int, str]:
+        """Run to the end (by the deadline); its exit code and its output (stdout and stderr, in
+        ``log``)."""
         proc = self.popen(args, cwd, log)
-        return proc.wait(timeout=timeout), log.read_text()
+        return proc.wait(timeout=self.remaining()), log.read_text()
 
     def kill_all(self):
         for proc in self._procs:
@@ -135,6 +150,7 @@ class Scenario(threading.Thread):
         super().__init__(name=name, daemon=True)
         self.fn, self.folder, self.procs, self.earlier = fn, folder, procs, earlier
         self.value, self.error = None, None
+        self.began, self.ended = time.monotonic(), None
         self.start()
 
     def run(self):
@@ -142,19 +158,21 @@ class Scenario(threading.Thread):
             self.value = self.fn(self.folder, self.procs, self.earlier)
         except BaseException as exc:  # handed to the test that asks for the result
             self.error = exc
+        finally:
+            self.ended = time.monotonic()
 
-    def result(self, timeout=900):
-        self.join(timeout)
-        assert not self.is_alive(), f"background scenario {self.name} still runs after {timeout} s"
+    def result(self):
+        self.join(self.procs.remaining())
+        assert not self.is_alive(), (f"background scenario {self.name} still runs at the "
+                                     f"deadline, {SCENARIO_BUDGET} s after the session's start")
         if self.error is not None:
             raise self.error
         return self.value
 
-    def wait_for(self, relative: str, timeout=900) -> None:
-        """Until ``folder/relative`` exists or the scenario has ended."""
-        deadline = time.monotonic() + timeout
+    def wait_for(self, relative: str) -> None:
+        """Until ``folder/relative`` exists or the scenario has ended (by the deadline)."""
         while self.is_alive() and not (self.folder / relative).exists():
-            assert time.monotonic() < deadline, f"{self.name}: no {relative} after {timeout} s"
+            assert time.monotonic() < self.procs.deadline, f"{self.name}: no {relative} in time"
             time.sleep(0.5)
 
 
@@ -208,12 +226,27 @@ def pytest_collection_modifyitems(items):
     items.sort(key=rank)
 
 
+STARTED: dict[str, Scenario] = {}  # the session's scenarios, for its summary
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Each background scenario's wall time and outcome: what to read when one misses the
+    deadline."""
+    if not STARTED:
+        return
+    terminalreporter.section("background scenarios")
+    for name, sc in STARTED.items():
+        took = f"{sc.ended - sc.began:.0f} s" if sc.ended else "still running"
+        state = "failed" if sc.error is not None else "ok" if sc.ended else "unfinished"
+        terminalreporter.write_line(f"{name}: {took}, {state}")
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _background(request, tmp_path_factory):
     """The background scenarios some test of the session asks for, started in order."""
     wanted = {name for item in request.session.items for name in item.fixturenames}
     procs = Processes()
-    started = {}
+    started = STARTED
     for name, fn in BACKGROUND.items():
         if name in wanted:
             started[name] = Scenario(name, fn, tmp_path_factory.mktemp(name), procs, dict(started))
