@@ -140,6 +140,10 @@ def test_coverage_defaults_to_the_config_design(capsys):
                  "--kind", "success", "--rate", "0.9", "--studies", "30"]) == 0
     text = capsys.readouterr().out
     assert "3 experts x 3 seeds" in text and "unpaired difference: coverage" in text
+    assert main(["coverage", "--kind", "improvement", "--shift", "2", "--studies", "20",
+                 "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["kind"] == "improvement" and 0.5 < r["truth"] < 1 and "unpaired_coverage" not in r
 
 
 @pytest.mark.parametrize(("argv", "message"), [

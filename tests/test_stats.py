@@ -239,6 +239,14 @@ def test_a_paired_difference_covers_and_is_narrower_than_the_unpaired():
     assert r["width"] < 0.8 * r["unpaired_width"] and r["unpaired_coverage"] > 0.97
 
 
+@pytest.mark.parametrize(("paired", "shift"), [(False, 3.0), (False, 0.0), (True, 3.0)])
+def test_the_probability_of_improvement_covers_at_the_default_design(paired, shift):
+    """Independent sides at a true 0.93 covered 0.84 while the interval counted the 100 pairs of
+    ten units as independent comparisons (Newcombe's count: 14-18)."""
+    r = simulate(Design(kind="improvement", paired=paired, shift=shift, studies=800))
+    assert r["coverage"] >= 0.93 and r["width"] > 0, r
+
+
 def test_a_design_that_cannot_be_simulated_names_its_option():
     with pytest.raises(ValueError, match="--experts = 0"):
         simulate(Design(experts=0))

@@ -266,8 +266,8 @@ def _cmd_coverage(args: argparse.Namespace) -> int:
     from auvpaper.eval.coverage import config_design, format_result, simulate
 
     options = {k: getattr(args, k) for k in ("experts", "seeds_per_expert", "between", "within",
-                                             "kind", "statistic", "rate", "episodes", "studies",
-                                             "seed")}
+                                             "kind", "statistic", "rate", "episodes", "shift",
+                                             "studies", "seed")}
     design = config_design(load_config(args.config), paired=args.paired, **options)
     result = simulate(design)
     print(json.dumps(result) if args.json else format_result(result))
@@ -438,14 +438,18 @@ def build_parser() -> argparse.ArgumentParser:
     cov.add_argument("--seeds-per-expert", type=int, help="imitation seeds per expert n")
     cov.add_argument("--between", type=float, default=1.0, help="sd of the expert effect")
     cov.add_argument("--within", type=float, default=1.0, help="sd of the seed effect")
-    cov.add_argument("--kind", choices=["mean", "success"], default="mean",
-                     help="a continuous score, or success rates over episodes")
+    cov.add_argument("--kind", choices=["mean", "success", "improvement"], default="mean",
+                     help="a continuous score, success rates over episodes, or the probability "
+                     "of improvement of one method over another")
     cov.add_argument("--statistic", choices=["mean", "iqm"], default="mean")
     cov.add_argument("--rate", type=float, default=0.97, help="success rate (--kind success)")
     cov.add_argument("--episodes", type=int, help="episodes per run (default: "
                      "evaluation.episodes)")
     cov.add_argument("--paired", action="store_true", help="the difference of two methods "
-                     "that share each run's expert and seed (paired and unpaired intervals)")
+                     "that share each run's expert and seed (paired and unpaired intervals; "
+                     "with --kind improvement: the paired probability of improvement)")
+    cov.add_argument("--shift", type=float, default=0.0, help="--kind improvement: the first "
+                     "method's runs minus the second's (in the spreads' unit)")
     cov.add_argument("--studies", type=int, default=800, help="simulated studies")
     cov.add_argument("--seed", type=int, default=0, help="the simulation's random seed")
     _config_and_json(cov)

@@ -7,7 +7,10 @@ around ``rate`` and ``episodes`` binomial episodes per run. Each study's interva
 studies whose interval holds the population value (the mean or IQM of the runs' distribution),
 with its Monte Carlo standard error. ``paired``: two methods share each run's expert and seed
 effects and add their own noise N(0, within); the paired and the unpaired interval of their
-difference (true value 0) are both reported.
+difference (true value 0) are both reported. ``improvement``: the probability of improvement of
+method A (its runs shifted by ``shift``) over method B, paired as above or with independent
+runs; its truth is the population's P(X_A > X_B) for runs of different experts (the study's
+design at one seed per expert compares exactly those).
 """
 
 from __future__ import annotations
@@ -17,9 +20,11 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from auvpaper.config import Bootstrap
-from auvpaper.eval.stats import difference, estimate, iqm
+import scipy.stats
 
-KINDS = ("mean", "success")
+from auvpaper.eval.stats import difference, estimate, iqm, probability_of_improvement
+
+KINDS = ("mean", "success", "improvement")
 
 
 @dataclass(frozen=True)
@@ -36,6 +41,7 @@ class Design:
     rate: float = 0.97
     episodes: int = 100
     paired: bool = False
+    shift: float = 0.0  # kind improvement: method A's runs minus method B's, in the spreads' unit
     studies: int = 800
     confidence: float = 0.95
     seed: int = 0
@@ -47,6 +53,7 @@ class Design:
                  ("between", self.between >= 0), ("within", self.within >= 0),
                  ("kind", self.kind in KINDS), ("statistic", self.statistic in ("mean", "iqm")),
                  ("rate", 0 < self.rate < 1), ("episodes", self.episodes >= 1),
+                 ("shift", np.isfinite(self.shift)),
                  ("studies", self.studies >= 1), ("confidence", 0 < self.confidence < 1)]
         for name, ok in rules:
             if not ok:
@@ -96,6 +103,11 @@ def _rates(d: Design, rng: np.random.Generator, effects: np.ndarray) -> np.ndarr
 def truth(d: Design) -> float:
     """The population value the intervals aim at: 0 for the spreads' mean and IQM (symmetric);
     for success rates the mean (or IQM) of the runs' observed rates, from 400,000 runs."""
+    if d.kind == "improvement":
+        # X_A - X_B for runs of two experts: both expert effects, both seed effects, and (paired)
+        # each side's own noise on top of the shared seed effect
+        sd = np.sqrt(2 * d.between**2 + (4 if d.paired else 2) * d.within**2)
+        return float(scipy.stats.norm.cdf(d.shift / sd)) if sd > 0 else float(d.shift > 0)
     if d.kind == "mean" or d.paired:
         return 0.0
     rng = np.random.default_rng(12345)
@@ -119,9 +131,15 @@ def simulate(d: Design) -> dict:
     if d.paired:
         other = values + rng.normal(0.0, d.within, values.shape)
         values = values + rng.normal(0.0, d.within, values.shape)
+    elif d.kind == "improvement":
+        other = _values(d, rng, d.studies)
     for i in range(d.studies):
-        v = values[i] if d.kind == "mean" else _rates(d, rng, values[i])
-        if d.paired:
+        v = _rates(d, rng, values[i]) if d.kind == "success" else values[i]
+        if d.kind == "improvement":
+            pairs = seeds if d.paired else None
+            found = {"interval": probability_of_improvement(v + d.shift, other[i], settings,
+                                                            groups, groups, pairs, pairs)}
+        elif d.paired:
             w = other[i] if d.kind == "mean" else _rates(d, rng, other[i])
             found = {"interval": difference(v, w, settings, d.statistic, groups, groups,
                                             seeds, seeds, episodes),
@@ -133,7 +151,8 @@ def simulate(d: Design) -> dict:
             hits[name] += bool(e.low <= target <= e.high)
             widths[name] += e.high - e.low
     out = {**asdict(d), "truth": target}
-    for name in (("interval", "unpaired") if d.paired else ("interval",)):
+    both = d.paired and d.kind != "improvement"
+    for name in (("interval", "unpaired") if both else ("interval",)):
         c = hits[name] / d.studies
         prefix = "" if name == "interval" else "unpaired_"
         out[f"{prefix}coverage"] = c
@@ -147,14 +166,18 @@ def format_result(r: dict) -> str:
     what = f"{r['kind']}, {r['statistic']}" + (f" (rate {r['rate']:g}, {r['episodes']} "
                                                "episodes per run)" if r["kind"] == "success"
                                                else "")
+    if r["kind"] == "improvement":
+        what = (f"probability of improvement at shift {r['shift']:g} (true "
+                f"{r['truth']:.3f}), {'paired' if r['paired'] else 'independent'} runs")
     runs = (f"{r['runs']} runs over {r['experts']} experts" if r["runs"] else
             f"{r['experts']} experts x {r['seeds_per_expert']} seeds")
     lines = [f"design: {runs}, between sd "
              f"{r['between']:g}, within sd {r['within']:g}; {what}; {r['studies']} studies",
-             f"{'paired difference' if r['paired'] else 'interval'}: coverage "
+             f"{'paired difference' if r['paired'] and r['kind'] != 'improvement' else 'interval'}"
+             ": coverage "
              f"{r['coverage']:.3f} (+- {r['mc_error']:.3f}) of {r['confidence']:.0%}, "
              f"mean width {r['width']:.4g}"]
-    if r["paired"]:
+    if "unpaired_coverage" in r:
         lines.append(f"unpaired difference: coverage {r['unpaired_coverage']:.3f} "
                      f"(+- {r['unpaired_mc_error']:.3f}), mean width {r['unpaired_width']:.4g}")
     return "\n".join(lines)

@@ -421,17 +421,31 @@ def probability_of_improvement(a, b, settings: Bootstrap, groups_a=None, groups_
     cb = resample_counts(b.size, gb, settings.resamples, rng)
     p = np.einsum("ri,ij,rj->r", ca, w, cb) / (ca.sum(axis=1) * cb.sum(axis=1))
     ka, kb = (int(_units(x.size, g).max()) + 1 for x, g in ((a, ga), (b, gb)))
-    return _proportion_interval(point, p, ka * kb, min(ka, kb) - 1, settings)
+    return _proportion_interval(point, p, _comparisons(point, ka, kb), min(ka, kb) - 1,
+                                settings)
+
+
+def _comparisons(point: float, m: int, n: int) -> float:
+    """The independent comparisons a probability of improvement between independent sides of m
+    and n units is worth: A(1 - A) over the variance of the Mann-Whitney statistic at A (Hanley
+    and McNeil's, in Newcombe's 2006 form with N = (m + n) / 2), about 14-18 at ten units a side
+    where the m n pairs would claim 100 (at a true 0.93 that claim covered 0.84). Paired sides
+    keep the distinct pairs of units: their bootstrap variance is the pairing's, smaller."""
+    big = (m + n) / 2 - 1
+    return m * n / (1 + big * ((1 - point) / (2 - point) + point / (1 + point)))
 
 
 def _proportion_interval(point: float, resampled: np.ndarray, comparisons: int, df: int,
                          settings: Bootstrap) -> Interval:
     """P(improvement)'s interval: the success rates' construction (``_success_interval``) with
     the bootstrap's variance of the statistic, at most ``comparisons`` independent comparisons
-    (the distinct pairs of units), t with ``df`` degrees of freedom. Simulated (paired, ten
-    units, 400 studies per true value 0.5-0.98): coverage 0.96-0.99, never zero width."""
-    low, high, _ = _success_interval(point, float(np.var(resampled, ddof=1)), comparisons,
-                                     max(df, 1), settings.confidence)
+    (``_comparisons``), t with ``df`` degrees of freedom. ``auvpaper coverage --kind
+    improvement`` measures it."""
+    # the bootstrap's variance of a statistic over k units is (k - 1) / k of the unbiased one
+    units = max(df, 1) + 1
+    variance = float(np.var(resampled, ddof=1)) * units / (units - 1)
+    low, high, _ = _success_interval(point, variance, comparisons, max(df, 1),
+                                     settings.confidence)
     return Interval(point, low, high)
 
 
