@@ -143,6 +143,26 @@ def test_a_targets_commit_is_the_one_its_files_record_not_the_checkouts(tmp_path
     assert blocks._ran_at(tmp_path) == "bbbbbbb"
 
 
+def test_a_benchmarks_commit_is_the_one_its_json_records(tmp_path):
+    """The bench target writes JSON, no HDF5: its block names the commit `auvpaper bench`
+    stamped on its rows (it printed "an unknown commit" before), an HDF5 file's wins."""
+    import json
+
+    (tmp_path / "env.json").write_text(json.dumps([{"num_envs": 1, "git_commit": "c" * 40}]))
+    (tmp_path / "kernels.json").write_text(json.dumps({"cpu": "x"}))
+    assert blocks._ran_at(tmp_path) == "ccccccc"
+
+
+def test_bench_prints_the_commit_it_measured_at(capsys):
+    import json
+
+    from auvpaper.cli import main
+    from auvpaper.data.demos import git_commit
+
+    assert main(["bench", "env", "--num-envs", "4", "--steps", "5", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["git_commit"] == git_commit()
+
+
 def test_snakemake_docs_rewrites_the_pages_from_the_run_and_twice_changes_nothing(ci_run,
                                                                                    tmp_path):
     """`snakemake docs` in a finished run's folder: README.md's and docs/' blocks from its

@@ -48,6 +48,15 @@ def _bench_model(cfg, model: str):
     return with_model(cfg, model, "--models")
 
 
+def _stamped(results: list[dict]) -> list[dict]:
+    """Benchmark results with the commit they were measured at (``git_commit``, as every HDF5
+    file records it), so a page built from them names its run."""
+    from auvpaper.data.demos import git_commit
+
+    commit = git_commit()
+    return [r | {"git_commit": commit} for r in results]
+
+
 def _cmd_bench_env(args: argparse.Namespace) -> int:
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
     from auvpaper.bench import bench_env
@@ -64,7 +73,7 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 2
         return _bench_torchrl(configs[0], sizes, steps, args)
-    results = [bench_env(c, n, steps, task=args.task) for c in configs for n in sizes]
+    results = _stamped([bench_env(c, n, steps, task=args.task) for c in configs for n in sizes])
     first = {(r["followers"], r["num_envs"]): r["agent_steps_per_s"] for r in results[::-1]}
     for r in results:  # the speed relative to the first model timed at the same size
         r["ratio_to_first_model"] = r["agent_steps_per_s"] / first[r["followers"], r["num_envs"]]
@@ -166,8 +175,8 @@ def _cmd_bench_train(args: argparse.Namespace) -> int:
     configs = ([load_config(args.config)] if not args.matmul else
                [load_config(args.config, overrides={"training": {"matmul": mm}})
                 for mm in args.matmul])  # one config per precision timed
-    results = [bench_train(cfg, seeds=k, method=args.method, episodes=args.episodes,
-                           threads=args.threads) for k in args.seeds for cfg in configs]
+    results = _stamped([bench_train(cfg, seeds=k, method=args.method, episodes=args.episodes,
+                                    threads=args.threads) for k in args.seeds for cfg in configs])
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results))
         return 0
@@ -216,8 +225,8 @@ def _cmd_bench_kernels(args: argparse.Namespace) -> int:
     if args.method not in imitating:
         raise SystemExit(f"auvpaper bench kernels: --method {args.method!r} is not a magail "
                          f"method of the config (methods: {', '.join(imitating)})")
-    out = bench_kernels(cfg, method=args.method, seeds=args.seeds, episodes=args.episodes,
-                        timings=args.timings)
+    out = _stamped([bench_kernels(cfg, method=args.method, seeds=args.seeds,
+                                  episodes=args.episodes, timings=args.timings)])[0]
     if args.json:
         print(json.dumps(out["kernels"] if not args.full else out))
         return 0

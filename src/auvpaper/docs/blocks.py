@@ -7,6 +7,7 @@ is typed by hand."""
 from __future__ import annotations
 
 import functools
+import json
 import re
 import subprocess
 import sys
@@ -534,16 +535,33 @@ def _success(r, suffix: str = "") -> str:
 
 def _ran_at(folder: Path) -> str:
     """The commit a target's jobs ran at: the ``git_commit`` attribute of the newest HDF5 file
-    under ``folder`` (every demonstration and trace file records it), whatever the folder's
-    checkout is now; "unknown commit" if none records one."""
+    under ``folder`` (every demonstration and trace file records it), or else the newest
+    benchmark JSON's (``auvpaper bench`` records it), whatever the folder's checkout is now;
+    "unknown commit" if none records one."""
     import h5py
 
-    for path in sorted(folder.rglob("*.h5"), key=lambda p: p.stat().st_mtime, reverse=True):
-        with h5py.File(path, "r") as f:
-            commit = str(f.attrs.get("git_commit", "unknown"))
+    newest_first = sorted((p for pattern in ("*.h5", "*.json") for p in folder.rglob(pattern)),
+                          key=lambda p: (p.suffix == ".h5", p.stat().st_mtime), reverse=True)
+    for path in newest_first:
+        if path.suffix == ".h5":
+            with h5py.File(path, "r") as f:
+                commit = str(f.attrs.get("git_commit", "unknown"))
+        else:
+            commit = _json_commit(path)
         if commit != "unknown":
             return commit[:7]
     return "unknown commit"
+
+
+def _json_commit(path: Path) -> str:
+    """The ``git_commit`` a benchmark's JSON records (an object or a list of them)."""
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return "unknown"
+    rows = data if isinstance(data, list) else [data]
+    return next((str(r["git_commit"]) for r in rows
+                 if isinstance(r, dict) and r.get("git_commit")), "unknown")
 
 
 @block("numerics", compare="before")
