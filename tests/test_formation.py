@@ -178,3 +178,32 @@ def test_the_trained_formation_is_grouped_by_its_own_experts():
     flat = estimate(trained[trained.position == 1].success_rate, nominal.claims.bootstrap, "mean")
     assert (ours.trained_low, ours.trained_high) == (flat.low, flat.high)
     assert wrong.trained_high - wrong.trained_low > ours.trained_high - ours.trained_low
+
+
+def test_the_formations_success_intervals_stay_inside_0_and_100_percent():
+    """A success rate near 100 % carries its episodes' binomial noise: the interval stays at
+    most 1 and keeps a width where every seed succeeds (a t-interval printed 99.4 % [98.6,
+    100.3] in a real run)."""
+    import pandas as pd
+
+    from auvpaper.config import load_config
+    from auvpaper.eval.columns import METRICS, compare_trained
+
+    nominal = load_config()
+    one_expert = load_config(overrides={"experts": {"seeds": [0]}})
+    rows = []
+    for side, rates in (("zero", [1.0, 0.98, 1.0, 0.96, 1.0]), ("trained", [1.0] * 5)):
+        for seed, rate in enumerate(rates, start=1):
+            for position in (1, 2):
+                rows.append({"side": side, "method": "magail_optimal", "seed": seed,
+                             "followers": 2, "position": position, "task": "original",
+                             "episodes": 50, **dict.fromkeys(METRICS, 0.5),
+                             "success_rate": rate})
+    frame = pd.DataFrame(rows)
+    zero = frame[frame.side == "zero"].drop(columns="side")
+    trained = frame[frame.side == "trained"].drop(columns="side")
+    row = compare_trained(nominal, zero, trained, one_expert).iloc[0]
+    assert row.quantity == "success_rate"
+    assert 0 <= row.zero_shot_low < row.zero_shot_high <= 1, row
+    assert 0 <= row.trained_low < row.trained_high <= 1, row  # 250/250: not certain
+    assert -1 <= row.low < row.high <= 1

@@ -33,6 +33,7 @@ from auvpaper.eval.worlds import (
     World,
     ci_table,
     evaluate,
+    is_rate,
     sort_by_task,
     stacked_model,
     with_all_tasks,
@@ -147,8 +148,12 @@ def compare_trained(config: Config, zero_shot: pd.DataFrame, trained: pd.DataFra
             a, b = za[metric], tb[metric]
             ga = run_replicates(config, method, za.seed)
             gb = run_replicates(trained_config or config, method, tb.seed)
-            ea, eb = estimate(a, settings, "mean", ga), estimate(b, settings, "mean", gb)
-            d = difference(b, a, settings, "mean", gb, ga, tb.seed, za.seed)  # paired by seed
+            # a rate carries its episodes' binomial noise (an interval inside 0-100 %)
+            rate = is_rate(metric) and "episodes" in za and "episodes" in tb
+            na, nb = (za["episodes"], tb["episodes"]) if rate else (None, None)
+            ea, eb = estimate(a, settings, "mean", ga, na), estimate(b, settings, "mean", gb, nb)
+            d = difference(b, a, settings, "mean", gb, ga, tb.seed, za.seed,  # paired by seed
+                           int(min(na.min(), nb.min())) if rate else None)
             out.append({"method": method, "followers": int(next(iter(lengths))),
                         "quantity": metric,
                         "position": "formation" if metric == "success_rate" else position,
