@@ -336,6 +336,33 @@ def test_a_run_evaluates_the_same_alone_and_in_a_group(ci_run, tmp_path):
             assert np.array_equal(alone[name], value), (task, name)
 
 
+def job_benchmarks(stdout: str) -> dict[str, set[str]]:
+    """rule name -> the benchmark files of its job(s), from a dry run's listing."""
+    out, rule = {}, None
+    for line in stdout.splitlines():
+        if line.startswith(("rule ", "localrule ")):
+            rule = line.split()[1].rstrip(":")
+        elif rule and line.strip().startswith("benchmark: "):
+            out.setdefault(rule, set()).add(line.strip()[11:])
+    return out
+
+
+def test_only_the_default_runs_jobs_write_into_its_benchmarks_folder():
+    """results/benchmarks.csv tables the top-level benchmarks/: a job of another target writes
+    its benchmark under its own results folder, so the default run's table holds its own jobs
+    whatever ran in the folder before (the mechanism's levels and the 6-DOF models' job did
+    not)."""
+    ci = ("--configfile", "tests/config-ci.yaml")
+    default = job_benchmarks(snakemake("-n", "--forceall", "--cores", "2", *ci).stdout)
+    proc = snakemake("-n", "--forceall", "--cores", "2", "all", "mechanism", "formations",
+                     "methods", "three_d", "draws", "variants", "vehicle_models", *ci)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    every = job_benchmarks(proc.stdout)
+    assert set(every) > set(default)
+    top = {rule for rule, paths in every.items() if any(p.startswith("benchmarks/") for p in paths)}
+    assert top == set(default), sorted(top - set(default))
+
+
 def test_the_benchmarks_table_waits_for_every_output_of_the_default_target():
     """benchmarks_table reads every job's benchmark file, so it must come after every other
     output the default target asks for (the unseen layouts' included)."""

@@ -50,7 +50,7 @@ rule mechanism_more_seeds:
     log:
         "logs/mechanism/more_seeds.log",
     benchmark:
-        "benchmarks/mechanism_level/more_seeds.tsv"
+        "results/mechanism/benchmarks/mechanism_level/more_seeds.tsv"
     threads: 1
     resources:
         mem_mb=1500,
@@ -100,7 +100,7 @@ rule mechanism_level:
     log:
         "logs/mechanism/{level}.log",
     benchmark:
-        "benchmarks/mechanism_level/{level}.tsv"
+        "results/mechanism/benchmarks/mechanism_level/{level}.tsv"
     threads: 1
     resources:
         mem_mb=1500,
@@ -124,7 +124,7 @@ rule mechanism_retrained:
     log:
         "logs/mechanism/{level}.log",
     benchmark:
-        "benchmarks/mechanism_level/{level}.tsv"
+        "results/mechanism/benchmarks/mechanism_level/{level}.tsv"
     threads: 1
     resources:
         mem_mb=1500,

@@ -65,7 +65,7 @@ rule vehicle_models:  # the 6-DOF model beside the planar one (docs/vehicle.md);
     log:
         "logs/vehicle_models.log",
     benchmark:
-        "benchmarks/vehicle_models.tsv"
+        "results/calibration/benchmarks/vehicle_models.tsv"
     threads: 1
     resources:
         mem_mb=600,
