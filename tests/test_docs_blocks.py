@@ -46,9 +46,6 @@ def test_every_block_is_built_from_the_run(ci_run, variants_run, tmp_path):
     left = nominal[(nominal.direction == "left") & (nominal.rotor == -300)].sort_values("rudder")
     assert len(left) and f"nominal {' / '.join(f'{r:.2f}' for r in left.radius_m)} m" in texts[
         "variants"]
-    matrix = pd.read_csv(run / "results/variants/claims_matrix.csv")
-    same = (matrix.nominal_verdict == matrix.ci_six_dof_verdict).sum()
-    assert f"**{same} of {len(matrix)} verdicts are the nominal study's**" in texts["six_dof"]
 
     shutil.copy(ROOT / "README.md", tmp_path / "README.md")
     shutil.copytree(ROOT / "docs", tmp_path / "docs")
@@ -125,6 +122,28 @@ def test_the_methods_block_is_the_methods_table_and_each_methods_area(tmp_path):
     text = blocks.methods_block(tmp_path)
     assert "| method | x |\n|---|---|\n| a | 1 |" in text
     assert "mappo 0.85 / 0.65; magail_bc_init 0.94 / 0.88." in text
+
+
+def test_the_six_dof_block_is_the_six_dof_studys_own_verdicts(ci_run, tmp_path):
+    """`snakemake six_dof` alone re-judges the 6-DOF study: its block compares that study's
+    claims with the nominal ones (no matrix of every variant needed)."""
+    from auvpaper.io import write_csv
+
+    assert blocks.six_dof_block(ci_run) is None  # the 6-DOF study did not run there
+    nominal = pd.read_csv(ci_run / "results/claims.csv")
+    variant = nominal.assign(verdict=["supported"] + list(nominal.verdict[1:]))
+    folder = tmp_path / "results/variants/six_dof/results"
+    folder.mkdir(parents=True)
+    write_csv(nominal, tmp_path / "results/claims.csv")
+    write_csv(variant, folder / "claims.csv")
+    for table in (tmp_path / "results/table3.csv", folder / "table3.csv"):
+        shutil.copy(ci_run / "results/table3.csv", table)
+    text = blocks.six_dof_block(tmp_path)
+    same = int((nominal.verdict == variant.verdict).sum())
+    assert f"**{same} of {len(nominal)} verdicts are the nominal study's**" in text
+    if same < len(nominal):
+        assert f"- C1 moved: {nominal.verdict[0]} (nominal) → supported (six_dof)." in text
+    assert "Dense closure, IPPO's success" in text
 
 
 def test_a_targets_commit_is_the_one_its_files_record_not_the_checkouts(tmp_path):

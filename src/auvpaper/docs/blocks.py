@@ -348,19 +348,23 @@ def _turning(run: Path, studies: list[str], rotor: float = -300.0) -> str:
             "`calibration/vehicle.csv`): " + "; ".join(cells) + ".")
 
 
-@block("six_dof", "variants")
+@block("six_dof", "six_dof")
 def six_dof_block(run: Path) -> str | None:
-    """The 6-DOF variant against the nominal study: which verdicts moved, and the dense
-    closure of both (None when the variants ran without one)."""
-    matrix, studies = _studies(run)
-    variant = next((s for s in studies if s.endswith("six_dof")), None)
-    if variant is None:
+    """The 6-DOF study against the nominal one: which verdicts moved, and the dense closure of
+    both, from each study's own claims and Table 3 (``snakemake six_dof``, no matrix of all
+    variants needed; None when the 6-DOF study did not run)."""
+    variant = "six_dof"
+    path = _results(run, variant) / "claims.csv"
+    if not path.exists():
         return None
-    moved = matrix[matrix.nominal_verdict != matrix[f"{variant}_verdict"]]
-    lines = [f"In the variants' run (`results/variants/claims_matrix.csv`, column `{variant}`): "
-             f"**{len(matrix) - len(moved)} of {len(matrix)} verdicts are the nominal study's**."]
-    lines += [f"- {r.claim} moved: {r.nominal_verdict} (nominal) → "
-              f"{getattr(r, f'{variant}_verdict')} ({variant})." for r in moved.itertuples()]
+    verdicts = pd.read_csv(_results(run, "nominal") / "claims.csv")[["claim", "verdict"]].merge(
+        pd.read_csv(path)[["claim", "verdict"]], on="claim", suffixes=("_nominal", "_variant"))
+    moved = verdicts[verdicts.verdict_nominal != verdicts.verdict_variant]
+    lines = [f"`results/variants/{variant}/results/claims.csv` against `results/claims.csv`: "
+             f"**{len(verdicts) - len(moved)} of {len(verdicts)} verdicts are the nominal "
+             "study's**."]
+    lines += [f"- {r.claim} moved: {r.verdict_nominal} (nominal) → {r.verdict_variant} "
+              f"({variant})." for r in moved.itertuples()]
     lines.append(f"- {_dense_closure(run, ['nominal', variant])}")
     return "\n".join(lines)
 

@@ -35,7 +35,7 @@ COPIES = [
     Copy("variants", "results/variants/claims_matrix.md", "variants/claims_matrix.md"),
     Copy("variants", "results/variants/table3.md", "variants/table3.md"),
     Copy("variants", "figures/variants/claims_matrix.png", "variants/claims_matrix.png"),
-    Copy("variants", "results/variants/*six_dof/figures/fig08.png", "variants/six_dof_fig08.png"),
+    Copy("six_dof", "results/variants/six_dof/figures/fig08.png", "variants/six_dof_fig08.png"),
     Copy("draws", "results/draws/table.md", "draws.md"),
     Copy("formations", "results/formations/comparison.md", "formations/comparison.md"),
     Copy("formations", "results/formations/*/results/table3.md", "formations/table3.md"),
