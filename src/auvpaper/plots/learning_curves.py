@@ -107,7 +107,8 @@ def plot_learning_curves(curves: dict[tuple[str, int], pd.DataFrame],
     seeds = sorted({s for (m, s) in curves if m in methods})
     what = "thin lines: each seed" if per_seed else (
         "band: 95 % CI, over expert replicates for MAGAIL, over seeds for "
-        "IPPO" if replicates is not None else "band: 95 % CI over seeds")
+        "IPPO" if replicates is not None and n_rep > 1 else
+        "band: 95 % CI over seeds" + (", given the one expert replicate" if n_rep == 1 else ""))
     fig.suptitle(title or "Evaluation-reward return during training", y=1.04)
     fig.text(0.5, 0.975, f"mean of {len(seeds)} seeds ({what})", ha="center", fontsize=9)
     fig.tight_layout()
