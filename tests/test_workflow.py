@@ -57,15 +57,21 @@ def test_dry_run(configfile):
     assert proc.stdout.count("rule select_experts:") == (10 if configfile is None else 2)
 
 
-def job_outputs(stdout: str) -> dict[str, set[str]]:
-    """rule name -> the outputs of its job(s), from a dry run's listing."""
-    out, rule = {}, None
+def job_files(stdout: str, field: str = "output") -> dict[str, set[str]]:
+    """rule name -> the files its job(s) list under ``field`` (output, benchmark), from a dry
+    run's listing."""
+    out, rule, key = {}, None, f"{field}: "
     for line in stdout.splitlines():
         if line.startswith(("rule ", "localrule ")):
             rule = line.split()[1].rstrip(":")
-        elif rule and line.strip().startswith("output: "):
-            out.setdefault(rule, set()).update(line.strip()[8:].split(", "))
+        elif rule and line.strip().startswith(key):
+            out.setdefault(rule, set()).update(line.strip()[len(key):].split(", "))
     return out
+
+
+def job_outputs(stdout: str) -> dict[str, set[str]]:
+    """rule name -> the outputs of its job(s), from a dry run's listing."""
+    return job_files(stdout, "output")
 
 
 def job_priorities(stdout: str) -> dict[str, int]:
@@ -336,28 +342,17 @@ def test_a_run_evaluates_the_same_alone_and_in_a_group(ci_run, tmp_path):
             assert np.array_equal(alone[name], value), (task, name)
 
 
-def job_benchmarks(stdout: str) -> dict[str, set[str]]:
-    """rule name -> the benchmark files of its job(s), from a dry run's listing."""
-    out, rule = {}, None
-    for line in stdout.splitlines():
-        if line.startswith(("rule ", "localrule ")):
-            rule = line.split()[1].rstrip(":")
-        elif rule and line.strip().startswith("benchmark: "):
-            out.setdefault(rule, set()).add(line.strip()[11:])
-    return out
-
-
 def test_only_the_default_runs_jobs_write_into_its_benchmarks_folder():
     """results/benchmarks.csv tables the top-level benchmarks/: a job of another target writes
     its benchmark under its own results folder, so the default run's table holds its own jobs
     whatever ran in the folder before (the mechanism's levels and the 6-DOF models' job did
     not)."""
     ci = ("--configfile", "tests/config-ci.yaml")
-    default = job_benchmarks(snakemake("-n", "--forceall", "--cores", "2", *ci).stdout)
+    default = job_files(snakemake("-n", "--forceall", "--cores", "2", *ci).stdout, "benchmark")
     proc = snakemake("-n", "--forceall", "--cores", "2", "all", "mechanism", "formations",
                      "methods", "three_d", "draws", "variants", "vehicle_models", *ci)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    every = job_benchmarks(proc.stdout)
+    every = job_files(proc.stdout, "benchmark")
     assert set(every) > set(default)
     top = {rule for rule, paths in every.items() if any(p.startswith("benchmarks/") for p in paths)}
     assert top == set(default), sorted(top - set(default))

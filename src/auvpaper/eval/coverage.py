@@ -18,10 +18,9 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-
-from auvpaper.config import Bootstrap
 import scipy.stats
 
+from auvpaper.config import Bootstrap
 from auvpaper.eval.stats import difference, estimate, iqm, probability_of_improvement
 
 KINDS = ("mean", "success", "improvement")
