@@ -2,7 +2,7 @@
 formation:
   followers: 2
 experts:
-  seeds: [0]                 # one expert replicate (the nominal study has three): time
+  seeds: [0]                 # one expert replicate (the nominal study has ten): time
 runs:
   seeds: [1, 2, 3, 4, 5]     # five seeds per method (the nominal study has ten): time
 columns:

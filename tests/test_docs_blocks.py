@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from auvpaper.data.commits import recorded_commit, recorded_date
 from auvpaper.docs import blocks
 from auvpaper.docs.blocks import BLOCKS, build
 from auvpaper.docs.pages import COPIES, pages_of, provenance, write_pages
@@ -34,7 +35,7 @@ def test_every_block_is_built_from_the_run(ci_run, variants_run, tmp_path):
     assert "| claim | verdict fp32 | verdict bf16 | moved |" in texts["matmul"]
     # the wall times are the runs' own, from their Snakemake logs
     assert f"**{run_wall(run)} (`snakemake` alone, from its log)**" in texts["bench"]
-    assert (f"commit {blocks._ran_at(run / 'results/variants')}: "
+    assert (f"commit {recorded_commit(run / 'results/variants')}: "
             f"**{run_wall(run, 'variants')}**") in texts["variants"]
     # the rule graph is the workflow's, every rule of the default target in it
     assert "[robustness_world]" in texts["rulegraph"] and "[layout_family]" in texts["rulegraph"]
@@ -65,7 +66,7 @@ def test_a_blocks_first_line_names_the_run_it_came_from(ci_run):
     import json
 
     about = json.loads((ci_run / "results/reference.json").read_text())["about"]
-    played = blocks._ran_at(ci_run / "results/eval")  # the commit its episodes were played at
+    played = recorded_commit(ci_run / "results/eval")  # the commit its episodes were played at
     commit = about["commit"] if played.startswith("unknown") else played
     assert provenance(ci_run, "all", []) == (
         f"*From the run of commit {commit} on {about['cpu']}, {about['date']}.*")
@@ -147,19 +148,21 @@ def test_the_six_dof_block_is_the_six_dof_studys_own_verdicts(ci_run, tmp_path):
 
 
 def test_a_targets_commit_is_the_one_its_files_record_not_the_checkouts(tmp_path):
-    """_ran_at: the git_commit of the newest HDF5 file under the folder (a target run at one
-    commit keeps its label after the checkout moves on); none recorded: unknown."""
+    """recorded_commit: the git_commit of the newest HDF5 file under the folder (a target run at
+    one commit keeps its label after the checkout moves on); none recorded: unknown. And
+    recorded_date: the newest HDF5 file's UTC date."""
     import os
 
     import h5py
 
-    assert blocks._ran_at(tmp_path) == "unknown commit"
+    assert recorded_commit(tmp_path) == "unknown commit" and recorded_date(tmp_path) is None
     for name, commit, age in (("old.h5", "a" * 40, 100), ("new.h5", "b" * 40, 10),
                               ("newest.h5", "unknown", 0)):
         with h5py.File(tmp_path / name, "w") as f:
             f.attrs["git_commit"] = commit
         os.utime(tmp_path / name, (1e9 - age, 1e9 - age))
-    assert blocks._ran_at(tmp_path) == "bbbbbbb"
+    assert recorded_commit(tmp_path) == "bbbbbbb"
+    assert recorded_date(tmp_path) == "2001-09-09"  # 1e9 s after the epoch, UTC
 
 
 def test_a_benchmarks_commit_is_the_one_its_json_records(tmp_path):
@@ -169,7 +172,7 @@ def test_a_benchmarks_commit_is_the_one_its_json_records(tmp_path):
 
     (tmp_path / "env.json").write_text(json.dumps([{"num_envs": 1, "git_commit": "c" * 40}]))
     (tmp_path / "kernels.json").write_text(json.dumps({"cpu": "x"}))
-    assert blocks._ran_at(tmp_path) == "ccccccc"
+    assert recorded_commit(tmp_path) == "ccccccc"
 
 
 def test_bench_prints_the_commit_it_measured_at(capsys):

@@ -90,3 +90,22 @@ def test_the_published_reference_is_shipped_and_readable():
     data = load_reference(PACKAGED)
     assert data["about"]["cpu"] and len(data["table3"]) == 6 and len(data["claims"]) == 11
     assert len(data["about"]["experts"]) == len(data["about"]["seeds"])  # one expert per seed
+
+
+def test_a_rejudged_reference_names_the_run_not_the_checkout(tmp_path):
+    """about: the commit and date the evaluation's traces record (a re-judge at a later checkout
+    wrote its own commit there), the checkout's only where no trace records one."""
+    import os
+
+    import h5py
+
+    from auvpaper.data.demos import git_commit
+    from auvpaper.eval.reference import run_about
+
+    assert run_about(tmp_path, "cpu", [0], [1])["commit"] == git_commit()[:7]
+    with h5py.File(tmp_path / "original_ippo.h5", "w") as f:
+        f.attrs["git_commit"] = "8bca406" + "0" * 33
+    os.utime(tmp_path / "original_ippo.h5", (1e9, 1e9))
+    about = run_about(tmp_path, "AMD EPYC", [0, 1], [1, 2])
+    assert about == {"cpu": "AMD EPYC", "commit": "8bca406", "date": "2001-09-09",
+                     "experts": [0, 1], "seeds": [1, 2]}

@@ -138,3 +138,28 @@ def test_run_log_is_the_complete_one_that_built_the_target(tmp_path):
     assert schedule.run_log(tmp_path).name.startswith("2026-12-24T05")
     with pytest.raises(FileNotFoundError, match="no complete Snakemake log"):
         schedule.run_log(tmp_path / "elsewhere")
+
+
+def test_the_schedule_does_not_depend_on_the_dry_runs_listing_order():
+    """Snakemake lists a dry run's jobs, and numbers them, in no fixed order: the same jobs
+    listed and numbered otherwise give the same makespan and the same start of each job (the
+    docs' 4- and 8-core makespans moved by 0.1 min between regenerations)."""
+    import random
+
+    jobs = [schedule.Job(jobid=k, rule=f"train_{k}", outputs=(f"results/{k}.csv",),
+                         inputs=(f"results/{k - 4}.csv",) if k >= 4 else ())
+            for k in range(12)]
+    seconds = {j.jobid: 10.0 * (1 + j.jobid % 3) for j in jobs}  # many equal ends and ties
+    reference = schedule.simulate(jobs, seconds, cores=2)
+    by_key = {j.key: reference["times"][j.jobid] for j in jobs}
+    rng = random.Random(0)
+    for _ in range(5):
+        ids = list(range(100, 112))
+        rng.shuffle(ids)
+        renumbered = {j.jobid: new for j, new in zip(jobs, ids, strict=True)}
+        listed = [schedule.Job(jobid=renumbered[j.jobid], rule=j.rule, outputs=j.outputs,
+                               inputs=j.inputs) for j in jobs]
+        rng.shuffle(listed)
+        again = schedule.simulate(listed, {renumbered[k]: v for k, v in seconds.items()}, 2)
+        assert again["makespan_s"] == reference["makespan_s"]
+        assert {j.key: again["times"][j.jobid] for j in listed} == by_key

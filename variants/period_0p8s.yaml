@@ -4,7 +4,7 @@ sim:
 world:
   time_limit_steps: 225      # 180 s, as nominal; world.delay_s and the delay sweep are in seconds already
 experts:
-  seeds: [0]                 # one expert replicate (the nominal study has three)
+  seeds: [0]                 # one expert replicate (the nominal study has ten)
   # returns are sums over control steps: half the steps in the same 180 s, so the selection
   # targets are the nominal ones x 0.4 / 0.8 (the rule, not a tuned number)
   targets:

@@ -12,5 +12,5 @@ tasks:
         cylinder_radius: 1.5
         open_slots: [31, 0, 1, 15, 16, 17]
 # Training never sees the dense closure (experts and runs train on the original task), so this
-# variant shares the nominal study's training: its 10 seeds and 3 expert replicates, no seeds or
-# replicates of its own (auvpaper.variants.shares_training; rule variant_tight_closure_training).
+# variant shares the nominal study's training: its 10 seeds and 10 expert replicates, no seeds or
+# replicates of its own (auvpaper.pipeline.derived.shared_training).

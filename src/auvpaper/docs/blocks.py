@@ -7,7 +7,6 @@ is typed by hand."""
 from __future__ import annotations
 
 import functools
-import json
 import re
 import subprocess
 import sys
@@ -16,6 +15,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
+
+from auvpaper.data.commits import recorded_commit
 
 WORKFLOW = "workflow"  # a block of the workflow itself (its rules), read from no run
 
@@ -319,7 +320,7 @@ def variants_block(run: Path) -> str:
     matrix, studies = _studies(run)
     wall = _wall(run, "variants")
     lines = [f"`snakemake --cores 2 variants` after the default run, on {cpu_of(run)}, commit "
-             f"{_ran_at(run / 'results/variants')}: **{wall}**, "
+             f"{recorded_commit(run / 'results/variants')}: **{wall}**, "
              f"{_size(run / 'results/variants')} under "
              f"`results/variants/`; {len(studies) - 1} variants beside the nominal study.", ""]
     robust = matrix[matrix.robust.astype(bool)]
@@ -537,37 +538,6 @@ def _success(r, suffix: str = "") -> str:
     return f"{rate:.1f} % [{low:.1f}, {high:.1f}]"
 
 
-def _ran_at(folder: Path) -> str:
-    """The commit a target's jobs ran at: the ``git_commit`` attribute of the newest HDF5 file
-    under ``folder`` (every demonstration and trace file records it), or else the newest
-    benchmark JSON's (``auvpaper bench`` records it), whatever the folder's checkout is now;
-    "unknown commit" if none records one."""
-    import h5py
-
-    newest_first = sorted((p for pattern in ("*.h5", "*.json") for p in folder.rglob(pattern)),
-                          key=lambda p: (p.suffix == ".h5", p.stat().st_mtime), reverse=True)
-    for path in newest_first:
-        if path.suffix == ".h5":
-            with h5py.File(path, "r") as f:
-                commit = str(f.attrs.get("git_commit", "unknown"))
-        else:
-            commit = _json_commit(path)
-        if commit != "unknown":
-            return commit[:7]
-    return "unknown commit"
-
-
-def _json_commit(path: Path) -> str:
-    """The ``git_commit`` a benchmark's JSON records (an object or a list of them)."""
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return "unknown"
-    rows = data if isinstance(data, list) else [data]
-    return next((str(r["git_commit"]) for r in rows
-                 if isinstance(r, dict) and r.get("git_commit")), "unknown")
-
-
 @block("numerics", compare="before")
 def numerics_block(run: Path, before: Path) -> str:
     """The run against an earlier commit's (``docs.before``), the same machine kind."""
@@ -586,8 +556,8 @@ def compare_runs(before: Path, run: Path, names: tuple[str, str] = ("before", "a
     job time."""
     b, a = names
     # the commits the default runs' evaluations recorded, whatever the checkouts are now
-    lines = [f"The run of commit {_ran_at(before / 'results/eval')} ({b}) and that of commit "
-             f"{_ran_at(run / 'results/eval')} "
+    lines = [f"The run of commit {recorded_commit(before / 'results/eval')} ({b}) and that of "
+             f"commit {recorded_commit(run / 'results/eval')} "
              f"({a}), both on {cpu_of(run)}:", "",
              f"| claim | verdict {b} | verdict {a} | moved |", "|---|---|---|---|"]
     claims = pd.read_csv(before / "results/claims.csv").merge(
@@ -695,7 +665,8 @@ def design_costs_block(run: Path) -> str:
     ratios = "; ".join(f"σ_between / σ_within = {r:g}: n* = "
                        f"{optimal_seeds_per_expert(c['c_expert'], c['c_seed'], r):.2f}"
                        for r in (2.0, 1.0, 0.5))
-    return (f"Measured in the default run ({_ran_at(run / 'results/eval')}, {cpu_kind()}; CPU "
+    played = recorded_commit(run / "results/eval")
+    return (f"Measured in the default run ({played}, {cpu_kind()}; CPU "
             "seconds per job from `benchmarks/`, which the machine's other load does not "
             f"inflate): the {k} experts took {c['experts_cpu']:.0f} s ({stages}), "
             f"c_expert = {c['c_expert']:.0f} s per replicate; one seed of every imitation "

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
-from auvpaper.docs.blocks import WORKFLOW, _ran_at, cpu_of
+from auvpaper.data.commits import recorded_commit
+from auvpaper.docs.blocks import WORKFLOW, cpu_of
 from auvpaper.io import atomic_path, write_text
 
 
@@ -51,7 +52,7 @@ COPIES = [
 
 def checkout_commit(folder: Path) -> str:
     """The folder's checked-out commit, short ("unknown commit" outside a git checkout, as
-    ``_ran_at`` says of files that record none)."""
+    ``recorded_commit`` says of files that record none)."""
     out = subprocess.run(["git", "rev-parse", "--short=7", "HEAD"], cwd=folder,
                          capture_output=True, text=True)
     return out.stdout.strip() if out.returncode == 0 else "unknown commit"
@@ -67,13 +68,13 @@ def provenance(run: Path, target: str, inputs: list[Path]) -> str:
     reference = run / "results/reference.json"
     about = json.loads(reference.read_text())["about"] if reference.exists() else None
     if target == "all" and about is not None:  # the commit its episodes were played at
-        commit = _ran_at(run / "results/eval")
+        commit = recorded_commit(run / "results/eval")
         commit = about["commit"] if commit.startswith("unknown") else commit
         cpu, date = about["cpu"], about["date"]
     else:
         results = [p for p in inputs if p.is_relative_to(run / "results")]
         folder = Path(os.path.commonpath(results)) if results else run / "results"
-        commit = _ran_at(folder if folder.is_dir() else folder.parent)
+        commit = recorded_commit(folder if folder.is_dir() else folder.parent)
         cpu = about["cpu"] if about else cpu_of(run)  # the machine, named as its record does
         newest = max((p.stat().st_mtime for p in inputs if p.exists()), default=0.0)
         date = datetime.fromtimestamp(newest, UTC).date().isoformat()

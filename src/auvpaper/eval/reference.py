@@ -18,6 +18,7 @@ CPU, commit and date of the run. The published one ships with the package
 
 from __future__ import annotations
 
+import datetime
 import json
 import os
 from pathlib import Path
@@ -26,12 +27,26 @@ import numpy as np
 import pandas as pd
 
 from auvpaper.config import Bootstrap
+from auvpaper.data.commits import UNKNOWN, recorded_commit, recorded_date
+from auvpaper.data.demos import git_commit
 from auvpaper.eval.draws import NOT_SUPPORTED, SUPPORTED, pair_checks
 from auvpaper.eval.stats import at_confidence, difference, estimate
 from auvpaper.io import write_text
 
 REFERENCE_VERSION = 1
 PACKAGED = Path(__file__).resolve().parents[1] / "resources" / "reference.json"
+
+
+def run_about(evaluation: str | os.PathLike, cpu: str, experts: list[int],
+              seeds: list[int]) -> dict:
+    """The reference's ``about``: the commit and date the run's evaluation episodes were played
+    at (its HDF5 traces' record, so a re-judge at a later checkout keeps the run's; the
+    checkout's commit and today only where no trace records them), the CPU and the design."""
+    played = recorded_commit(Path(evaluation))
+    commit = git_commit()[:7] if played == UNKNOWN else played
+    date = recorded_date(Path(evaluation)) or datetime.date.today().isoformat()
+    return {"cpu": cpu, "commit": commit, "date": date,
+            "experts": [int(s) for s in experts], "seeds": [int(s) for s in seeds]}
 
 
 def _values(text) -> list[float]:

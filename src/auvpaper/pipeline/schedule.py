@@ -159,9 +159,10 @@ def durations(jobs: list[Job], measured: list[Job], stacking: Mapping[str, Mappi
 
 def simulate(jobs: list[Job], seconds: Mapping[int, float], cores: int) -> dict:
     """Greedy list scheduling of ``jobs`` on ``cores``: whenever cores are free, start the
-    ready job of highest priority (ties: the order listed). Returns the makespan, each job's
-    (start, end) and the busy core-seconds."""
-    order = {j.jobid: k for k, j in enumerate(jobs)}
+    ready job of highest priority (ties, and jobs ending at once: by ``Job.key``, so the
+    schedule does not depend on the order or the ids a dry run happens to list them in).
+    Returns the makespan, each job's (start, end) and the busy core-seconds."""
+    order = {j.jobid: k for k, j in enumerate(sorted(jobs, key=lambda j: j.key))}
     deps = dependencies(jobs)
     waiting = {j.jobid: len(deps[j.jobid]) for j in jobs}
     users: dict[int, list[int]] = {j.jobid: [] for j in jobs}
@@ -179,10 +180,10 @@ def simulate(jobs: list[Job], seconds: Mapping[int, float], cores: int) -> dict:
             _, _, jid = heapq.heappop(ready)
             free -= threads[jid]
             times[jid] = (now, now + seconds[jid])
-            heapq.heappush(running, (now + seconds[jid], jid))
+            heapq.heappush(running, (now + seconds[jid], order[jid], jid))
         if not running:
             raise ValueError("a job needs more threads than the cores simulated")
-        now, jid = heapq.heappop(running)
+        now, _, jid = heapq.heappop(running)
         free += threads[jid]
         for user in users[jid]:
             waiting[user] -= 1
