@@ -506,6 +506,8 @@ three_d:                     # depth as a decision (SPEC §14, docs/three_d.md):
   depth_scale: 10.0          # m: policies see e_z / depth_scale
   elevations: [-90.0, -45.0, -15.0, 15.0, 45.0, 90.0]  # deg (up positive): the vertical fan, one
                              # ray each in the heading's vertical plane; reads obstacles, surface, seabed
+  delay_depth: false         # true: the predecessor's depth reaches the follower with its position
+                             # (delayed by world.delay_s, lost with it); false: at once (SPEC §14)
   obstacle_rise: null        # training only: {fraction, episode_steps} grows the task's obstacles
                              # from their base to full height over that part of the episode budget
                              # (SPEC §14; studies/three_d.yaml sets it); null: the task as it stands

@@ -283,6 +283,28 @@ def test_the_rewards_add_the_depth_term_to_eq_14_to_21(cfg):
                                                  - depths[1])
 
 
+def test_a_delayed_depth_is_what_the_follower_sees_and_the_true_one_what_is_judged(cfg):
+    """three_d.delay_depth: the predecessor's depth arrives with its position, world.delay_s
+    (2 s: five control steps) late; the follower observes e_z to that depth, while its rewards
+    and failures are those of the undelayed run (the true e_z), step for step."""
+    lead, foll = rate_index(cfg, "leader", 2, 0.3), rate_index(cfg, "follower", 4, 0.0)
+    q, late = cfg.sensors.sectors, round(2.0 / cfg.sim.control_period_s)
+    runs = {}
+    for delayed in (False, True):
+        config = overlay(cfg, {"world": {"delay_s": 2.0}, "three_d": {"delay_depth": delayed}})
+        runs[delayed] = run(config, "original", lead, foll, 20, envs=1)[1]
+    leader_depth = [o.attitude[0, 0, 0] for o in runs[True]]
+    for k, (now, late_run) in enumerate(zip(runs[False], runs[True], strict=True)):
+        follower_depth = now.attitude[0, 1, 0]
+        assert now.obs[0, 1, 2 + q] == pytest.approx(leader_depth[k] - follower_depth)
+        seen = leader_depth[k - late] if k >= late else cfg.vehicle.six_dof.depth
+        assert late_run.received[0, 0, 2] == pytest.approx(seen, abs=1e-9)
+        assert late_run.obs[0, 1, 2 + q] == pytest.approx(seen - follower_depth, abs=1e-9)
+        assert np.array_equal(late_run.reward, now.reward)
+        assert np.array_equal(late_run.agent_reason, now.agent_reason)
+    assert leader_depth[-1] - leader_depth[-1 - late] > 0.5  # the delay was visible
+
+
 # ------------------------------------------------------------------ the tasks
 
 

@@ -276,6 +276,7 @@ class ThreeDConfig:
     depth_divisor: float = 10.0  # m, the reward's depth term -|e_z| / depth_divisor
     depth_scale: float = 10.0  # m, observation scale of e_z
     elevations: tuple[float, ...] = (-90.0, -45.0, -15.0, 15.0, 45.0, 90.0)  # deg, up positive
+    delay_depth: bool = False  # the predecessor's depth arrives with its (delayed) position
     tasks: dict[str, Task3D] = field(default_factory=dict)
     obstacle_rise: ObstacleRise | None = None  # off: training plays the task as it stands
 

@@ -812,6 +812,8 @@ properties:
       depth_divisor: {$ref: "#/$defs/positive"}
       depth_scale: {$ref: "#/$defs/positive"}
       elevations: {type: array, minItems: 1, items: {type: number, minimum: -90, maximum: 90}}
+      delay_depth: {type: boolean, description: "the predecessor's depth reaches the follower
+                    with its position (world.delay_s, world.packet_loss); false: at once"}
       obstacle_rise:
         type: [object, "null"]
         additionalProperties: false

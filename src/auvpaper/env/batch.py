@@ -22,7 +22,9 @@ Communication delay (SPEC §6): each follower observes its predecessor's positio
 earlier, interpolated linearly in a history kept at physics-step resolution; before t = 0 every
 vehicle is taken to have cruised along its initial velocity. Rewards, terminations and the
 tracking error use the true positions (the world's judgement); only the followers' observations
-are delayed.
+are delayed. In the 3-D task the predecessor's depth reaches the follower at once, or with its
+position (delayed, lost with it) under ``three_d.delay_depth``; rewards and terminations judge
+the true depth error either way (SPEC §14).
 
 Perturbations (SPEC §12; each off at 0, the default): ``sensors.range_noise_sigma`` adds Gaussian
 noise to each observed sector distance, ``sensors.ray_dropout`` drops rays, and
@@ -106,7 +108,8 @@ class StepOutput:
     speed: np.ndarray  # (N, A) speed through the water in m/s
     clearance: np.ndarray  # (N, A) true distance to the nearest obstacle surface, m
     tracking_error: np.ndarray  # (N, n) Eq. 22 of each follower from the true positions
-    received: np.ndarray  # (N, n, 2) predecessor position each follower observed (delayed)
+    received: np.ndarray  # (N, n, 2) predecessor position each follower observed (delayed);
+    # (N, n, 3) in the 3-D task, the depth third (received with ``three_d.delay_depth``, else 0)
     steps: np.ndarray  # (N,) control steps taken in the current episode
     active: np.ndarray  # (N,) the row was advanced by this call
     episode_seed: np.ndarray  # (N,) uint64 seed of the row's current episode
@@ -143,6 +146,22 @@ def _received_position(hist, head, i, p, delay_steps):
 
 
 @kernel
+def _received_depth(hist, head, i, p, delay_steps):
+    """Vehicle p's depth ``delay_steps`` physics steps ago, interpolated as its position (the
+    3-D task's history channel 2). A kernel of its own, not ``_received_position`` made
+    per-channel: that one's compiled form, under fast math, is what keeps the 6-DOF episodes
+    bit for bit (a per-channel version moved the 6-DOF digest)."""
+    length = hist.shape[2]
+    k0 = int(math.floor(delay_steps))
+    frac = delay_steps - k0
+    a = (head[i] - k0) % length
+    if frac == 0.0:
+        return hist[i, p, a, 2]
+    b = (head[i] - k0 - 1) % length
+    return (1.0 - frac) * hist[i, p, a, 2] + frac * hist[i, p, b, 2]
+
+
+@kernel
 def _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, received,
                  clearance, sensed, truth, depth, prisms, scratch):
     """Fill row i's observations, ``sensed`` (each agent's clean d = min_k d_k, what rewards
@@ -165,6 +184,10 @@ def _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, 
             rx, ry = received[i, f - 1, 0], received[i, f - 1, 1]
         else:
             rx, ry = _received_position(history, head, i, f - 1, env.delay_steps)
+            if depth is not None:  # (nested: numba prunes a branch on ``is None`` alone)
+                if depth.delay_depth:  # the depth comes with the position
+                    received[i, f - 1, 2] = _received_depth(history, head, i, f - 1,
+                                                            env.delay_steps)
         received[i, f - 1, 0] = rx
         received[i, f - 1, 1] = ry
         g, a = eq.follower_observation(foll[dyn.IX], foll[dyn.IY], foll[dyn.IPSI], rx, ry)
@@ -196,7 +219,12 @@ def _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, 
                                   scratch, env.n_rays, env.span, q, env.max_range,
                                   obs[i, agent, 2:2 + q])
             above = vehicles[i, agent - 1, six.IDEPTH] if agent > 0 else 0.0
-            obs[i, agent, 2 + q] = eq.target_depth(agent == LEADER, above, depth) - z
+            e_z = eq.target_depth(agent == LEADER, above, depth) - z  # the world's judgement
+            if agent > LEADER:
+                truth[i, agent - 1, 2] = e_z
+                if depth.delay_depth:  # what the follower received of its predecessor's depth
+                    e_z = eq.target_depth(False, received[i, agent - 1, 2], depth) - z
+            obs[i, agent, 2 + q] = e_z
             clearance[i, agent] = pm.prism_clearance(state[dyn.IX], state[dyn.IY], z, prisms)
         d = obs[i, agent, 2]
         for k in range(3, 2 + q):
@@ -215,6 +243,13 @@ def _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, 
         if env.range_noise > 0.0:
             key = noise.draw_key(seeds[i], noise.RANGE_NOISE, steps[i], agent)
             add_range_noise(obs[i, agent, 2:2 + q], key, env.range_noise, env.max_range)
+
+
+@kernel
+def _true_depth_error(obs, truth, i, agent, q):
+    """The agent's true e_z (SPEC §14), which rewards and terminations judge: the leader's is
+    the one it observes, a follower's the one ``_observe_row`` kept in ``truth``."""
+    return obs[i, agent, 2 + q] if agent == LEADER else truth[i, agent - 1, 2]
 
 
 @kernel
@@ -253,6 +288,8 @@ def _reset_rows(
                 back = (length - 1 - k) * env.dt
                 history[i, p, k, 0] = starts[p, 0] - vx * back
                 history[i, p, k, 1] = starts[p, 1] - vy * back
+                if depth is not None:  # ... at its start depth
+                    history[i, p, k, 2] = depth.start_depths[p]
         steps[i] = 0
         done[i] = False
         _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, received,
@@ -318,6 +355,8 @@ def _step_rows(
             for p in range(history.shape[1]):
                 history[i, p, newest, 0] = vehicles[i, p, dyn.IX]
                 history[i, p, newest, 1] = vehicles[i, p, dyn.IY]
+                if depth is not None:
+                    history[i, p, newest, 2] = vehicles[i, p, six.IDEPTH]
         steps[i] += 1
         _observe_row(i, vehicles, history, head, obstacles, env, seeds, steps, obs, received,
                      clearance, sensed, truth, depth, prisms, scratch)
@@ -330,7 +369,7 @@ def _step_rows(
             for agent in range(agents):
                 agent_reason[i, agent] |= eq.depth_failure(
                     agent == LEADER, vehicles[i, agent, six.IDEPTH],
-                    obs[i, agent, 2 + env.n_sectors], depth)
+                    _true_depth_error(obs, truth, i, agent, env.n_sectors), depth)
         for a in range(agents):
             for b in range(a + 1, agents):
                 if eq.vehicles_collide(vehicles[i, a, dyn.IX], vehicles[i, a, dyn.IY],
@@ -351,7 +390,8 @@ def _step_rows(
                                                       truth[i, agent - 1, 1], sensed[i, agent],
                                                       own != 0, reward_params, obstacle_bands)
             if depth is not None:
-                reward[i, agent] += eq.depth_reward(obs[i, agent, 2 + env.n_sectors], depth)
+                reward[i, agent] += eq.depth_reward(
+                    _true_depth_error(obs, truth, i, agent, env.n_sectors), depth)
             own |= eq.left_area(agent == LEADER, vehicles[i, agent, dyn.IX],
                                 vehicles[i, agent, dyn.IY], leader_x, termination)
             agent_reason[i, agent] = own
@@ -507,15 +547,16 @@ class FormationBatch:
         self._veh = np.zeros((n, a_n, state_size))
         self._cur = np.zeros((n, 3))
         self._rng = np.zeros(n, dtype=np.uint64)
-        self._hist = np.zeros((n, a_n - 1, history, 2))  # every predecessor's recent positions
+        channels = 3 if three_d else 2  # x, y (and depth in the 3-D task)
+        self._hist = np.zeros((n, a_n - 1, history, channels))  # predecessors' recent states
         self._head = np.zeros(n, dtype=np.int64)
         self._tstep = np.zeros(n, dtype=np.int64)
         self._done = np.ones(n, dtype=bool)
         self._obs = np.zeros((n, a_n, self.obs_size))
-        self._recv = np.zeros((n, a_n - 1, 2))
+        self._recv = np.zeros((n, a_n - 1, channels))
         self._clear = np.zeros((n, a_n))
         self._sensed = np.zeros((n, a_n))  # clean d per agent, recomputed at every observation
-        self._truth = np.zeros((n, a_n - 1, 2))  # each follower's true (g_F, a_F)
+        self._truth = np.zeros((n, a_n - 1, channels))  # each follower's true (g_F, a_F, e_z)
         self._terr = np.zeros((n, a_n - 1))
         self._reason = np.zeros(n, dtype=np.int32)
         self._agent_reason = np.zeros((n, a_n), dtype=np.int32)

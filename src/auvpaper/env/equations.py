@@ -109,6 +109,7 @@ DepthParams = namedtuple(
         "start_depths",  # (A,) m, each vehicle's start depth and set-point (``start_depths``)
         "elevation_cos",  # (m,) cos and sin of the vertical fan's elevations (up positive)
         "elevation_sin",
+        "delay_depth",  # the predecessor's depth arrives with its position (three_d.delay_depth)
     ],
 )
 TrackingParams = namedtuple(
@@ -245,7 +246,8 @@ def depth_params(config: Config, route_depth: float) -> DepthParams:
     return DepthParams(float(route_depth), t.follower_offset, t.set_point[0], t.set_point[1],
                        config.sim.control_period_s, t.surface_min, t.bottom, t.bottom_min,
                        t.depth_error_max, t.depth_divisor, start_depths(config, route_depth),
-                       np.cos(np.radians(t.elevations)), np.sin(np.radians(t.elevations)))
+                       np.cos(np.radians(t.elevations)), np.sin(np.radians(t.elevations)),
+                       bool(t.delay_depth))
 
 
 def tracking_params(config: Config) -> TrackingParams:
