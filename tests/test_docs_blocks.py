@@ -217,3 +217,24 @@ def test_snakemake_docs_rewrites_the_pages_from_the_run_and_twice_changes_nothin
     assert all((work / f"results/docs/{n}.md").read_text().startswith("*From the ")
                for n in made)
     assert docs_run() == first
+
+
+def test_a_targets_first_line_names_its_own_runs_commit_not_a_neighbours(tmp_path):
+    """The six_dof target's files sit beside the other variants' under results/: its block
+    names the commit its own traces record, not the newest of any variant's."""
+    import os
+
+    import h5py
+
+    for name, commit, age in (("six_dof", "a" * 40, 100), ("period_0p2s", "b" * 40, 0)):
+        folder = tmp_path / f"results/variants/{name}/results/eval"
+        folder.mkdir(parents=True)
+        with h5py.File(folder / "original_ippo.h5", "w") as f:
+            f.attrs["git_commit"] = commit
+        os.utime(folder / "original_ippo.h5", (1e9 - age, 1e9 - age))
+        (folder.parent / "claims.csv").write_text("claim\n")
+    (tmp_path / "results/calibration").mkdir()
+    (tmp_path / "results/calibration/six_dof.csv").write_text("x\n")
+    inputs = [tmp_path / "results/calibration/six_dof.csv",
+              tmp_path / "results/variants/six_dof/results/claims.csv"]
+    assert provenance(tmp_path, "six_dof", inputs).startswith("*From the run of commit aaaaaaa")

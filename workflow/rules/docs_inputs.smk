@@ -42,10 +42,13 @@ def documented(block):
 
 
 def block_inputs(wildcards):
-    """What block ``wildcards.block`` reads: its target's files, those of the targets it reads too
-    where they ran, and a compared run's tables."""
+    """What block ``wildcards.block`` reads: its target's files, the default run's record
+    (results/reference.json), those of the targets it reads too where they ran, and a compared
+    run's tables."""
     b = BLOCKS[wildcards.block]
     files = list(target_files(b.target) or [])
+    if b.target != WORKFLOW:  # its first line reads the run's CPU there (docs.pages.provenance)
+        files.append("results/reference.json")
     files += [f for t in b.also if target_ran(t) for f in target_files(t)]
     other = compared_run(wildcards.block)
     if other:

@@ -10,20 +10,21 @@ from pathlib import Path
 UNKNOWN = "unknown commit"
 
 
-def _records(folder: Path) -> list[Path]:
+def _records(folders: tuple[Path, ...]) -> list[Path]:
     """The HDF5 files (newest first), then the benchmark JSON files (newest first)."""
-    return sorted((p for pattern in ("*.h5", "*.json") for p in Path(folder).rglob(pattern)),
-                  key=lambda p: (p.suffix == ".h5", p.stat().st_mtime), reverse=True)
+    found = {p for folder in folders for pattern in ("*.h5", "*.json")
+             for p in Path(folder).rglob(pattern)}
+    return sorted(found, key=lambda p: (p.suffix == ".h5", p.stat().st_mtime), reverse=True)
 
 
-def recorded_commit(folder: Path) -> str:
+def recorded_commit(*folders: Path) -> str:
     """The commit a target's jobs ran at: the ``git_commit`` attribute of the newest HDF5 file
-    under ``folder`` (every demonstration and trace file records it), or else the newest
+    under the folders (every demonstration and trace file records it), or else the newest
     benchmark JSON's (``auvpaper bench`` records it), whatever the folder's checkout is now;
     "unknown commit" if none records one."""
     import h5py
 
-    for path in _records(folder):
+    for path in _records(folders):
         if path.suffix == ".h5":
             with h5py.File(path, "r") as f:
                 commit = str(f.attrs.get("git_commit", "unknown"))

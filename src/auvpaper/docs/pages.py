@@ -5,7 +5,6 @@ and ``<!-- END name -->`` markers in README.md and docs/*.md."""
 from __future__ import annotations
 
 import json
-import os
 import re
 import subprocess
 from dataclasses import dataclass
@@ -72,9 +71,10 @@ def provenance(run: Path, target: str, inputs: list[Path]) -> str:
         commit = about["commit"] if commit.startswith("unknown") else commit
         cpu, date = about["cpu"], about["date"]
     else:
+        # the folders of the target's own files (not their common parent: a target's files
+        # beside the variants' would name the newest run of any of them)
         results = [p for p in inputs if p.is_relative_to(run / "results")]
-        folder = Path(os.path.commonpath(results)) if results else run / "results"
-        commit = recorded_commit(folder if folder.is_dir() else folder.parent)
+        commit = recorded_commit(*sorted({p.parent for p in results} or {run / "results"}))
         cpu = about["cpu"] if about else cpu_of(run)  # the machine, named as its record does
         newest = max((p.stat().st_mtime for p in inputs if p.exists()), default=0.0)
         date = datetime.fromtimestamp(newest, UTC).date().isoformat()
