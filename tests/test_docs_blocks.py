@@ -235,6 +235,6 @@ def test_a_targets_first_line_names_its_own_runs_commit_not_a_neighbours(tmp_pat
         (folder.parent / "claims.csv").write_text("claim\n")
     (tmp_path / "results/calibration").mkdir()
     (tmp_path / "results/calibration/six_dof.csv").write_text("x\n")
-    inputs = [tmp_path / "results/calibration/six_dof.csv",
+    inputs = [tmp_path / "results/calibration/six_dof.csv", tmp_path / "results/reference.json",
               tmp_path / "results/variants/six_dof/results/claims.csv"]
     assert provenance(tmp_path, "six_dof", inputs).startswith("*From the run of commit aaaaaaa")

@@ -71,10 +71,12 @@ def provenance(run: Path, target: str, inputs: list[Path]) -> str:
         commit = about["commit"] if commit.startswith("unknown") else commit
         cpu, date = about["cpu"], about["date"]
     else:
-        # the folders of the target's own files (not their common parent: a target's files
-        # beside the variants' would name the newest run of any of them)
-        results = [p for p in inputs if p.is_relative_to(run / "results")]
-        commit = recorded_commit(*sorted({p.parent for p in results} or {run / "results"}))
+        # the folders of the target's own files (not their common parent, nor results/ for
+        # the default run's record every block reads: a target's files beside the variants'
+        # would name the newest run of any of them)
+        top = run / "results"
+        folders = {p.parent for p in inputs if p.is_relative_to(top) and p.parent != top}
+        commit = recorded_commit(*sorted(folders or {top}))
         cpu = about["cpu"] if about else cpu_of(run)  # the machine, named as its record does
         newest = max((p.stat().st_mtime for p in inputs if p.exists()), default=0.0)
         date = datetime.fromtimestamp(newest, UTC).date().isoformat()
