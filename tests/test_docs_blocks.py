@@ -62,7 +62,7 @@ def test_every_block_is_built_from_the_run(ci_run, variants_run, tmp_path):
 
 def test_a_blocks_first_line_names_the_run_it_came_from(ci_run):
     """The default run's blocks: its own record (results/reference.json: commit, CPU, date);
-    the workflow's: the checkout's commit."""
+    the workflow's: the last commit that changed the workflow."""
     import json
 
     about = json.loads((ci_run / "results/reference.json").read_text())["about"]
@@ -71,6 +71,31 @@ def test_a_blocks_first_line_names_the_run_it_came_from(ci_run):
     assert provenance(ci_run, "all", []) == (
         f"*From the run of commit {commit} on {about['cpu']}, {about['date']}.*")
     assert provenance(ROOT, "workflow", []).startswith("*From the workflow of commit ")
+
+
+def test_the_workflows_blocks_name_the_commit_that_changed_the_workflow_not_head(tmp_path):
+    """Committing the docs a run wrote moves HEAD, not the workflow's commit: a second
+    `snakemake docs` after that commit leaves the workflow's blocks as they are."""
+    import subprocess
+
+    from auvpaper.docs.pages import workflow_commit
+
+    assert workflow_commit(tmp_path) == "unknown commit"  # no git checkout
+
+    def commit(path: str, message: str) -> str:
+        (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / path).write_text(message)
+        for args in (["add", path], ["commit", "-qm", message]):
+            subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args],
+                           cwd=tmp_path, check=True)
+        return subprocess.run(["git", "rev-parse", "--short=7", "HEAD"], cwd=tmp_path,
+                              capture_output=True, text=True, check=True).stdout.strip()
+
+    subprocess.run(["git", "init", "-q"], cwd=tmp_path, check=True)
+    rules = commit("workflow/rules/a.smk", "rules")
+    commit("docs/page.md", "docs")
+    assert workflow_commit(tmp_path) == rules
+    assert commit("Snakefile", "snakefile") == workflow_commit(tmp_path)
 
 
 def test_a_block_is_registered_once_and_every_page_marker_is_one():

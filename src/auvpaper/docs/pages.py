@@ -49,21 +49,26 @@ COPIES = [
 ]
 
 
-def checkout_commit(folder: Path) -> str:
-    """The folder's checked-out commit, short ("unknown commit" outside a git checkout, as
-    ``recorded_commit`` says of files that record none)."""
-    out = subprocess.run(["git", "rev-parse", "--short=7", "HEAD"], cwd=folder,
-                         capture_output=True, text=True)
-    return out.stdout.strip() if out.returncode == 0 else "unknown commit"
+WORKFLOW_FILES = ("Snakefile", "config.yaml", "workflow")  # what the workflow's blocks describe
+
+
+def workflow_commit(folder: Path) -> str:
+    """The last commit that changed the workflow's files (``WORKFLOW_FILES``), short; "unknown
+    commit" outside a git checkout. Not the checkout's HEAD: committing the docs it wrote moves
+    HEAD, and a second `snakemake docs` would then rewrite the workflow's blocks."""
+    out = subprocess.run(["git", "log", "-1", "--format=%h", "--abbrev=7", "--", *WORKFLOW_FILES],
+                         cwd=folder, capture_output=True, text=True)
+    commit = out.stdout.strip()
+    return commit if out.returncode == 0 and commit else "unknown commit"
 
 
 def provenance(run: Path, target: str, inputs: list[Path]) -> str:
     """A block's first line: the run it came from (commit, CPU, date). The default run's: the
     commit its evaluation's newest HDF5 file records, CPU and date from its own record
     (results/reference.json); a target's, the commit its newest HDF5 file records and its
-    newest input's date; the workflow's blocks, the checkout's commit."""
+    newest input's date; the workflow's blocks, the last commit that changed it."""
     if target == WORKFLOW:
-        return f"*From the workflow of {_commit(checkout_commit(run))}.*"
+        return f"*From the workflow of {_commit(workflow_commit(run))}.*"
     reference = run / "results/reference.json"
     about = json.loads(reference.read_text())["about"] if reference.exists() else None
     if target == "all" and about is not None:  # the commit its episodes were played at
