@@ -111,6 +111,29 @@ def test_bench_train_times_each_matmul_in_turn(capsys):
     assert [r["matmul"] for r in data] == ["fp32", "bf16" if bf16_features() else "fp32"]
 
 
+def test_bench_train_repeat_reports_the_fastest_timing(capsys, monkeypatch):
+    """`--repeat 3`: the same runs timed three times, the fastest reported; `--repeat 0` is an
+    error naming the option."""
+    import auvpaper.bench as bench
+
+    calls = []
+    real = bench.bench_train
+
+    def counted(*args, **kwargs):
+        out = real(*args, **kwargs)
+        calls.append(out["seconds"])
+        return out
+
+    monkeypatch.setattr(bench, "bench_train", counted)
+    data = run_json(capsys, "bench", "train", "--seeds", "1", "--episodes", "2", "--config",
+                    str(CI_CONFIG), "--repeat", "3", "--json")
+    timings = calls[:-1]  # the three timings, then the call that chose among them
+    assert len(timings) == 3 and data["repeats"] == 3 and data["seconds"] == min(timings)
+    proc = run("bench", "train", "--episodes", "2", "--repeat", "0")
+    assert proc.returncode != 0 and "--repeat" in proc.stderr and "0" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
 def test_bench_train_refuses_behaviour_cloning():
     proc = run("bench", "train", "--method", "bc", "--episodes", "2")
     assert proc.returncode == 2 and "bc" in proc.stderr and "Traceback" not in proc.stderr

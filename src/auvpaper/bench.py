@@ -169,7 +169,7 @@ def _bench_demos(config: Config, pairs: int = 4096, seed: int = 0):
 
 
 def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: int = 300,
-                threads: int = 1, warm: bool = True) -> dict:
+                threads: int = 1, warm: bool = True, repeat: int = 1) -> dict:
     """Aggregate training throughput of ``seeds`` runs of ``method`` trained as one group
     (``auvpaper.rl.train.train_group``), ``episodes`` episodes each, from scratch.
 
@@ -177,7 +177,8 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     sizes at the same budget, in one run. Kernel compilation is excluded, as in ``bench_env``:
     the environment's and the learner's kernels are compiled (or loaded) first, by one run of
     a few episodes that is not timed (``warm``; a caller that compiled them already passes
-    False).
+    False). ``repeat``: the fastest of that many timings of the same runs (timeit's rule: on a
+    shared machine a slower timing measured the other load, not the training).
 
     Long because it is a benchmark script's body: warm-up, timing and the report of one
     measurement, read top to bottom."""
@@ -188,6 +189,10 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
     from auvpaper.rl.policy import num_actions, obs_size
     from auvpaper.rl.train import RunSpec, train_group
 
+    if repeat > 1:
+        timings = [bench_train(config, seeds, method, episodes, threads, warm=warm and i == 0)
+                   for i in range(repeat)]
+        return {**min(timings, key=lambda r: r["seconds"]), "repeats": repeat}
     m = config.methods[method]
     if m.kind not in PPO_KINDS:
         raise ValueError(f"bench train times IPPO, MAPPO and MAGAIL methods; {method!r} is "
@@ -244,6 +249,7 @@ def bench_train(config: Config, seeds: int = 1, method: str = "ippo", episodes: 
         "kind": m.kind,
         "episodes_per_run": episodes,
         "seconds": seconds,
+        "repeats": 1,
         "episodes_per_s": total / seconds,
         "env_steps_per_s": steps / seconds,
         "mean_length": steps / total,

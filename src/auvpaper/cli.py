@@ -175,8 +175,11 @@ def _cmd_bench_train(args: argparse.Namespace) -> int:
     configs = ([load_config(args.config)] if not args.matmul else
                [load_config(args.config, overrides={"training": {"matmul": mm}})
                 for mm in args.matmul])  # one config per precision timed
+    if args.repeat < 1:
+        raise SystemExit(f"auvpaper bench train: --repeat must be at least 1, got {args.repeat}")
     results = _stamped([bench_train(cfg, seeds=k, method=args.method, episodes=args.episodes,
-                                    threads=args.threads) for k in args.seeds for cfg in configs])
+                                    threads=args.threads, repeat=args.repeat)
+                        for k in args.seeds for cfg in configs])
     if args.json:
         print(json.dumps(results[0] if len(results) == 1 else results))
         return 0
@@ -396,6 +399,8 @@ def build_parser() -> argparse.ArgumentParser:
                      "methods)")
     trn.add_argument("--episodes", type=int, default=300, help="training episodes per run")
     trn.add_argument("--threads", type=int, default=1, help="torch threads")
+    trn.add_argument("--repeat", type=int, default=1, help="time each group this many times "
+                     "and report the fastest (a shared machine's other load slows the rest)")
     trn.add_argument("--matmul", nargs="+", choices=MATMUL_CHOICES,
                      help="the discriminators' product precisions to time, each K in turn "
                      "(training.matmul; default: the config's); bf16 falls back to fp32 on a "

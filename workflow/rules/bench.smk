@@ -18,8 +18,9 @@ rule bench_environment:
 
 
 rule bench_stacking:
-    """Training episodes/s of a group of 1, 2, 5 and 10 runs of one method in one process (the
-    stacking factors `auvpaper schedule` rescales seed groups with)."""
+    """Training episodes/s of a group of 1, 2, 5 and 10 runs of one method in one process, the
+    fastest of three timings (the stacking factors `auvpaper schedule` rescales seed groups
+    with: one slow timing of one size on a shared VM moved the 16-core speed-up by 0.4x)."""
     output:
         f"{BENCH}/stacking_{{method}}.json",
     log:
@@ -28,7 +29,7 @@ rule bench_stacking:
         method="ippo|magail_optimal",
     threads: 256  # Snakemake caps it at --cores: the job has the machine to itself
     shell:
-        "auvpaper bench train --seeds 1 2 5 10 --method {wildcards.method} --episodes 300 "
+        "auvpaper bench train --seeds 1 2 5 10 --method {wildcards.method} --episodes 300 --repeat 3 "
         "--json > {output}.tmp 2> {log} && mv {output}.tmp {output}"
 
 

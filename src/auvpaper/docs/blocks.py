@@ -711,8 +711,11 @@ def stacking_block(run: Path) -> str | None:
     if not results:
         return None
     factors = stacking_table(results)
-    lines = [f"`auvpaper bench train --seeds 1 2 5 10 --episodes 300 --json` (the bench target) on "
-             f"{cpu_of(run)}: aggregate training episodes/s of a group of K runs in one process, "
+    repeats = max(int(r.get("repeats", 1)) for r in results)
+    how = (f" --repeat {repeats} --json` (the bench target; the fastest of {repeats} timings)"
+           if repeats > 1 else " --json` (the bench target)")
+    lines = [f"`auvpaper bench train --seeds 1 2 5 10 --episodes 300{how} on {cpu_of(run)}: "
+             "aggregate training episodes/s of a group of K runs in one process, "
              "and a run's cost in the group relative to alone (the schedule's stacking factors):",
              "", "| method | K | episodes/s | cost per run vs alone |", "|---|---:|---:|---:|"]
     for r in results:
