@@ -479,7 +479,8 @@ mechanism:                   # where the paper's 43 % could come from (docs/mech
       budget: 0.75
   more_seeds:                # hypothesis 1, the draw at the paper's size (results/mechanism/more_seeds/)
     baseline: 30             # IPPO seeds beyond runs.seeds (40 in all)
-    imitation_optimal: 10    # MAGAIL-optimal seeds beyond runs.seeds (20 in all, over the replicates)
+    imitation_optimal: 20    # MAGAIL-optimal seeds beyond runs.seeds (30 in all: three per expert
+                             # replicate, by seed mod 10, so that three-seed studies are drawn)
     studies: 10000           # paper-sized studies drawn: one expert, n seeds per method,
     episodes: 100            # 100 episodes per method (the paper's)
   retrained:                 # a study each (results/mechanism/studies/{name}/): it retrains what

@@ -248,7 +248,10 @@ def test_the_more_seeds_are_trained_apart_and_drawn_from(mechanism_run, ci):
     assert drawable.iloc[0]
     text = (more / "paper_sized.md").read_text()
     assert "the expert's own dense-closure success" in text
-    if "greedy" in ci.mechanism.levels:  # the same draw under greedy actions, the study's seeds
-        assert list(table[table.actions == "greedy"].seeds_per_method) == [1, 3]
+    if "greedy" in ci.mechanism.levels:  # the same draw under greedy actions, every seed
+        greedy = table[table.actions == "greedy"]
+        assert list(greedy.seeds_per_method) == [1, 3]
+        assert (greedy.magail_seeds == 3).all() and (greedy.ippo_seeds == 3).all()
+        assert (more / "levels/greedy.csv").exists()
         assert "Under greedy (arg-max) actions" in text
     assert (mechanism_run / "figures/mechanism_seeds.png").stat().st_size > 10_000

@@ -27,30 +27,35 @@ for _v in RETRAINED:
 # Hypothesis 1: more seeds of IPPO and MAGAIL-optimal (mechanism.more_seeds), trained by a study
 # of the more seeds under results/mechanism/more_seeds/ (the nominal experts and demonstrations
 # shared, in groups of ten seeds; of its rules only the two methods' training runs), played in
-# the nominal dense closure, and the paper-sized studies drawn from every seed.
+# the nominal dense closure (and under greedy actions, where the mechanism has that level), and
+# the paper-sized studies drawn from every seed.
 MORE_SEEDS = more_seeds(config)
 _MORE = more_seeds_variant(config)
 if _MORE is not None:
     load_study("mechanism_more_seeds",
                module_config(_MORE, shared_training(_MORE.config, config)), MORE_SEEDS_PREFIX)
+MORE_SEEDS_LEVELS = ["nominal", *(["greedy"] if "greedy" in MECHANISM_LEVELS else [])]
 MORE_SEEDS_OUTPUTS = ["results/mechanism/more_seeds/paper_sized.md",
                       "figures/mechanism_seeds.png"] if MORE_SEEDS else []
 
 
 rule mechanism_more_seeds:
-    """Hypothesis 1 of the dense-closure gap: the study's methods over more seeds."""
+    """Hypothesis 1 of the dense-closure gap: the study's methods over more seeds, in the
+    nominal dense closure and, where the mechanism has a greedy level, under greedy actions."""
     input:
         policies=[f"{MORE_SEEDS_PREFIX}/{run_dir(m, s)}/final.pt"
                   for m, seeds in MORE_SEEDS.items() for s in seeds],
     output:
-        csv="results/mechanism/more_seeds/rows.csv",
+        csv=f"{MORE_SEEDS_PREFIX}/levels/{{level}}.csv",
     params:
         code=script_code("mechanism_level.py"),
-        reads=job_reads("mechanism_level", level="nominal"),
+        reads=lambda w: job_reads("mechanism_level", level=w.level),
+    wildcard_constraints:
+        level="|".join(MORE_SEEDS_LEVELS),
     log:
-        "logs/mechanism/more_seeds.log",
+        "logs/mechanism/more_seeds_{level}.log",
     benchmark:
-        "results/mechanism/benchmarks/mechanism_level/more_seeds.tsv"
+        "results/mechanism/benchmarks/mechanism_level/more_seeds_{level}.tsv"
     threads: 1
     resources:
         mem_mb=1500,
@@ -60,11 +65,12 @@ rule mechanism_more_seeds:
 
 
 rule mechanism_paper_sized:
-    """Paper-sized studies (three seeds, one expert) drawn from the more seeds: how often the
-    paper's gap appears."""
+    """Paper-sized studies (one expert, one and three seeds) drawn from the study's seeds and the
+    more seeds: how often the paper's gap appears, with sampled and with greedy actions."""
     input:
-        rows=["results/mechanism/levels/nominal.csv", "results/mechanism/more_seeds/rows.csv"],
-        greedy=["results/mechanism/levels/greedy.csv"] if "greedy" in MECHANISM_LEVELS else [],
+        rows=["results/mechanism/levels/nominal.csv", f"{MORE_SEEDS_PREFIX}/levels/nominal.csv"],
+        greedy=(["results/mechanism/levels/greedy.csv", f"{MORE_SEEDS_PREFIX}/levels/greedy.csv"]
+                if "greedy" in MORE_SEEDS_LEVELS else []),
         evaluation="results/eval/summary.csv",
     output:
         seeds="results/mechanism/more_seeds/seeds.csv",

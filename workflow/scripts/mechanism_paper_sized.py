@@ -2,7 +2,8 @@
 and MAGAIL-optimal in the dense closure (input.rows: the nominal level's rows and the more
 seeds'), the experts' own success (input.evaluation), and the paper-sized studies drawn from
 them (``auvpaper.eval.paper_sized``), with the per-seed figure; with the ``greedy`` level
-(input.greedy) the same draw under greedy actions."""
+(input.greedy: its rows of the study's seeds and of the more seeds) the same draw under greedy
+actions."""
 
 import auvpaper.pipeline.start  # noqa: F401  (first: the collector off while imports load)
 
@@ -17,7 +18,7 @@ from auvpaper.plots.mechanism import plot_seeds
 with job_config(snakemake) as config:
     i, o = snakemake.input, snakemake.output
     rows = pd.concat([pd.read_csv(f) for f in i.rows], ignore_index=True)
-    greedy = pd.read_csv(i.greedy[0]) if i.greedy else None
+    greedy = pd.concat([pd.read_csv(f) for f in i.greedy], ignore_index=True) if i.greedy else None
     seeds, _ = write_tables(config, rows, pd.read_csv(i.evaluation), o.seeds, o.table, o.md,
                             greedy)
     plot_seeds(config, seeds, o.png)

@@ -139,8 +139,8 @@ def greedy_markdown(table: pd.DataFrame, seeds: pd.DataFrame, config: Config) ->
     """The paper-sized draw under greedy actions: the paper's headline as a probability."""
     pct = lambda v: f"{100 * v:.1f} %"  # noqa: E731
     a, b = config.roles.imitation_optimal, config.roles.baseline
-    lines = ["", "Under greedy (arg-max) actions (the mechanism's `greedy` level, the study's own "
-             f"seeds: {int((seeds.method == a).sum())} MAGAIL-optimal, "
+    lines = ["", "Under greedy (arg-max) actions (the mechanism's `greedy` level, the study's "
+             f"seeds and the more seeds: {int((seeds.method == a).sum())} MAGAIL-optimal, "
              f"{int((seeds.method == b).sum())} IPPO), the share of paper-sized studies that "
              "print the paper's cells:", "",
              "| seeds per method | studies | prints MAGAIL ≥ 96 % and IPPO ≤ 43 % | MAGAIL ≥ 96 % "
