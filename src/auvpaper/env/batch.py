@@ -129,16 +129,21 @@ class StepOutput:
 
 
 @kernel
+def _delayed_slots(head, i, length, delay_steps):
+    """Where ``delay_steps`` physics steps ago sits in row i's history ring of ``length``
+    slots: the slot at or after it, the one before, and the weight of the one before (0 when
+    the delay is a whole number of steps, and only the first slot is read)."""
+    k0 = int(math.floor(delay_steps))
+    return (head[i] - k0) % length, (head[i] - k0 - 1) % length, delay_steps - k0
+
+
+@kernel
 def _received_position(hist, head, i, p, delay_steps):
     """Vehicle p's position ``delay_steps`` physics steps ago (linear interpolation in its
     history)."""
-    length = hist.shape[2]
-    k0 = int(math.floor(delay_steps))
-    frac = delay_steps - k0
-    a = (head[i] - k0) % length
+    a, b, frac = _delayed_slots(head, i, hist.shape[2], delay_steps)
     if frac == 0.0:
         return hist[i, p, a, 0], hist[i, p, a, 1]
-    b = (head[i] - k0 - 1) % length
     return (
         (1.0 - frac) * hist[i, p, a, 0] + frac * hist[i, p, b, 0],
         (1.0 - frac) * hist[i, p, a, 1] + frac * hist[i, p, b, 1],
@@ -151,13 +156,9 @@ def _received_depth(hist, head, i, p, delay_steps):
     3-D task's history channel 2). A kernel of its own, not ``_received_position`` made
     per-channel: that one's compiled form, under fast math, is what keeps the 6-DOF episodes
     bit for bit (a per-channel version moved the 6-DOF digest)."""
-    length = hist.shape[2]
-    k0 = int(math.floor(delay_steps))
-    frac = delay_steps - k0
-    a = (head[i] - k0) % length
+    a, b, frac = _delayed_slots(head, i, hist.shape[2], delay_steps)
     if frac == 0.0:
         return hist[i, p, a, 2]
-    b = (head[i] - k0 - 1) % length
     return (1.0 - frac) * hist[i, p, a, 2] + frac * hist[i, p, b, 2]
 
 
