@@ -134,6 +134,19 @@ def test_bench_train_repeat_reports_the_fastest_timing(capsys, monkeypatch):
     assert "Traceback" not in proc.stderr
 
 
+def test_digest_is_the_same_twice_and_moves_with_the_world(capsys):
+    """`auvpaper digest`: one digest per model, the same on a second run, another under another
+    delay; a bad option is an error naming it."""
+    args = ["digest", "--models", "planar", "--envs", "2", "--steps", "8", "--config",
+            str(CI_CONFIG), "--json"]
+    first, again = run_json(capsys, *args), run_json(capsys, *args)
+    assert [r["model"] for r in first] == ["planar"] and first[0]["task"] == "dense_closure"
+    assert len(first[0]["digest"]) == 32 and first == again
+    assert run_json(capsys, *args, "--delay", "0")[0]["digest"] != first[0]["digest"]
+    proc = run("digest", "--models", "planar", "--steps", "0")
+    assert proc.returncode != 0 and "--steps" in proc.stderr and "Traceback" not in proc.stderr
+
+
 def test_bench_train_refuses_behaviour_cloning():
     proc = run("bench", "train", "--method", "bc", "--episodes", "2")
     assert proc.returncode == 2 and "bc" in proc.stderr and "Traceback" not in proc.stderr

@@ -57,6 +57,39 @@ def _stamped(results: list[dict]) -> list[dict]:
     return [r | {"git_commit": commit} for r in results]
 
 
+DIGEST_TASKS = {"planar": "dense_closure", "six_dof": "dense_closure", "three_d": "ridge"}
+
+
+def _cmd_digest(args: argparse.Namespace) -> int:
+    from auvpaper.config import from_dict
+    from auvpaper.config_schema import deep_merge
+    from auvpaper.env.digest import episode_digest
+
+    for option, value in (("--envs", args.envs), ("--steps", args.steps)):
+        if value < 1:
+            raise SystemExit(f"auvpaper digest: {option} must be at least 1, got {value}")
+    cfg = load_config(args.config)
+    world = {"world": {"delay_s": args.delay, "packet_loss": args.loss}}
+    results = []
+    for model in args.models:
+        base = _bench_model(cfg, model)
+        changes = deep_merge(world, {"three_d": {"delay_depth": True}} if args.delay_depth else {})
+        config = from_dict(deep_merge(base.merged, changes), "auvpaper digest options",
+                           study=False)
+        task = args.task or DIGEST_TASKS[model]
+        results.append({"model": model, "task": task, "digest": episode_digest(
+            config, task, args.envs, args.steps), "delay_s": args.delay,
+            "packet_loss": args.loss, "delay_depth": args.delay_depth, "num_envs": args.envs,
+            "steps": args.steps})
+    results = _stamped(results)
+    if args.json:
+        print(json.dumps(results))
+        return 0
+    for r in results:
+        print(f"{r['model']:>8} {r['task']:<14} {r['digest']}")
+    return 0
+
+
 def _cmd_bench_env(args: argparse.Namespace) -> int:
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
     from auvpaper.bench import bench_env
@@ -374,6 +407,20 @@ def build_parser() -> argparse.ArgumentParser:
     cal = sub.add_parser("calibrate", help="steady speeds and turning circles of the vehicle")
     _config_and_json(cal)
     cal.set_defaults(func=_cmd_calibrate)
+
+    dig = sub.add_parser("digest", help="a digest of the environment's episodes (random actions "
+                         "under a delay and packet loss): compare two checkouts on one machine")
+    dig.add_argument("--models", nargs="+", choices=list(DIGEST_TASKS), default=list(DIGEST_TASKS),
+                     help="vehicle models (three_d: six_dof in the 3-D task); default: all three")
+    dig.add_argument("--task", help="the task of every model (default: dense_closure, and ridge "
+                     "for three_d)")
+    dig.add_argument("--delay", type=float, default=0.6, help="world.delay_s (s)")
+    dig.add_argument("--loss", type=float, default=0.2, help="world.packet_loss")
+    dig.add_argument("--delay-depth", action="store_true", help="three_d.delay_depth: true")
+    dig.add_argument("--envs", type=int, default=8, help="parallel episodes")
+    dig.add_argument("--steps", type=int, default=60, help="control steps")
+    _config_and_json(dig, "print a JSON list, one object per model")
+    dig.set_defaults(func=_cmd_digest)
 
     bench = sub.add_parser("bench", help="throughput benchmarks")
     bench_sub = bench.add_subparsers(dest="target", required=True)

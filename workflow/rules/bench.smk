@@ -29,8 +29,8 @@ rule bench_stacking:
         method="ippo|magail_optimal",
     threads: 256  # Snakemake caps it at --cores: the job has the machine to itself
     shell:
-        "auvpaper bench train --seeds 1 2 5 10 --method {wildcards.method} --episodes 300 --repeat 3 "
-        "--json > {output}.tmp 2> {log} && mv {output}.tmp {output}"
+        "auvpaper bench train --seeds 1 2 5 10 --method {wildcards.method} --episodes 300 "
+        "--repeat 3 --json > {output}.tmp 2> {log} && mv {output}.tmp {output}"
 
 
 rule bench_kernels:
