@@ -83,11 +83,12 @@ def plot_seeds(config: Config, seeds: pd.DataFrame, path: str | os.PathLike) -> 
     for key, colour in (("MAGAIL", method_colour(a)), ("IPPO", method_colour(b))):
         v = 100 * PAPER_TABLE3[(TASK, key)]
         ax.axhline(v, color=colour, ls=":", lw=1.2)
-        ax.text(0.5, v, f"paper {key} {v:.0f} %", color=colour, fontsize=8, ha="center",
-                va="top" if key == "MAGAIL" else "bottom")  # between the columns, off the seeds
+        ax.text(len(replicates) + 0.45, v, f"paper {key} {v:.0f} %", color=colour, fontsize=8,
+                ha="right", va="top" if key == "MAGAIL" else "bottom")  # right, under the stars
     ax.set_xticks(range(len(replicates) + 1),
                   [method_label(b)] + [f"e{k}" for k in replicates])
     ax.set_xlabel(f"{method_label(b)}, then {method_label(a)} by the expert replicate it imitates")
+    ax.set_xlim(-0.5, len(replicates) + 0.5)
     ax.set_ylim(-2, 102)
     ax.set_ylabel("dense-closure success per seed (%)")
     ax.set_title("Hypothesis 1: the spread of seeds a paper-sized study draws from", loc="left")
