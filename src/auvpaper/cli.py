@@ -48,6 +48,17 @@ def _bench_model(cfg, model: str):
     return with_model(cfg, model, "--models")
 
 
+def _at_least_one(text: str) -> int:
+    """An argparse type: a whole number of at least 1 (argparse names the option it came from)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
 def _stamped(results: list[dict]) -> list[dict]:
     """Benchmark results with the commit they were measured at (``git_commit``, as every HDF5
     file records it), so a page built from them names its run."""
@@ -65,15 +76,12 @@ def _cmd_digest(args: argparse.Namespace) -> int:
     from auvpaper.config_schema import deep_merge
     from auvpaper.env.digest import episode_digest
 
-    for option, value in (("--envs", args.envs), ("--steps", args.steps)):
-        if value < 1:
-            raise SystemExit(f"auvpaper digest: {option} must be at least 1, got {value}")
     cfg = load_config(args.config)
-    world = {"world": {"delay_s": args.delay, "packet_loss": args.loss}}
+    changes = {"world": {"delay_s": args.delay, "packet_loss": args.loss},
+               **({"three_d": {"delay_depth": True}} if args.delay_depth else {})}
     results = []
     for model in args.models:
         base = _bench_model(cfg, model)
-        changes = deep_merge(world, {"three_d": {"delay_depth": True}} if args.delay_depth else {})
         config = from_dict(deep_merge(base.merged, changes), "auvpaper digest options",
                            study=False)
         task = args.task or DIGEST_TASKS[model]
@@ -208,8 +216,6 @@ def _cmd_bench_train(args: argparse.Namespace) -> int:
     configs = ([load_config(args.config)] if not args.matmul else
                [load_config(args.config, overrides={"training": {"matmul": mm}})
                 for mm in args.matmul])  # one config per precision timed
-    if args.repeat < 1:
-        raise SystemExit(f"auvpaper bench train: --repeat must be at least 1, got {args.repeat}")
     results = _stamped([bench_train(cfg, seeds=k, method=args.method, episodes=args.episodes,
                                     threads=args.threads, repeat=args.repeat)
                         for k in args.seeds for cfg in configs])
@@ -417,8 +423,8 @@ def build_parser() -> argparse.ArgumentParser:
     dig.add_argument("--delay", type=float, default=0.6, help="world.delay_s (s)")
     dig.add_argument("--loss", type=float, default=0.2, help="world.packet_loss")
     dig.add_argument("--delay-depth", action="store_true", help="three_d.delay_depth: true")
-    dig.add_argument("--envs", type=int, default=8, help="parallel episodes")
-    dig.add_argument("--steps", type=int, default=60, help="control steps")
+    dig.add_argument("--envs", type=_at_least_one, default=8, help="parallel episodes")
+    dig.add_argument("--steps", type=_at_least_one, default=60, help="control steps")
     _config_and_json(dig, "print a JSON list, one object per model")
     dig.set_defaults(func=_cmd_digest)
 
@@ -446,8 +452,9 @@ def build_parser() -> argparse.ArgumentParser:
                      "methods)")
     trn.add_argument("--episodes", type=int, default=300, help="training episodes per run")
     trn.add_argument("--threads", type=int, default=1, help="torch threads")
-    trn.add_argument("--repeat", type=int, default=1, help="time each group this many times "
-                     "and report the fastest (a shared machine's other load slows the rest)")
+    trn.add_argument("--repeat", type=_at_least_one, default=1, help="time each group this "
+                     "many times and report the fastest (a shared machine's other load slows the "
+                     "rest)")
     trn.add_argument("--matmul", nargs="+", choices=MATMUL_CHOICES,
                      help="the discriminators' product precisions to time, each K in turn "
                      "(training.matmul; default: the config's); bf16 falls back to fp32 on a "
