@@ -72,14 +72,16 @@ def study_files(folder: Path) -> dict[str, tuple[int, str]]:
     return files
 
 
-def target_on_ci_copy(target: str, folder: Path, procs: "Processes", ci: Path) -> Path:
-    """`snakemake --cores 2 <target>` with the CI config in ``folder``, a copy of the finished
-    CI run ``ci``: its nominal study is reused, not rerun, and running the target changes no
-    nominal file, neither its content nor its mtime, so the default target still has nothing
-    to do (asserted)."""
+def target_on_ci_copy(target: str | list[str], folder: Path, procs: "Processes",
+                      ci: Path) -> Path:
+    """`snakemake --cores 2 <target>` (one target or several) with the CI config in ``folder``,
+    a copy of the finished CI run ``ci``: its nominal study is reused, not rerun, and running
+    the target changes no nominal file, neither its content nor its mtime, so the default
+    target still has nothing to do (asserted)."""
     shutil.copytree(ci, folder, dirs_exist_ok=True, symlinks=True)
     nominal = study_files(folder)
-    code, log = procs.run([*SNAKEMAKE, "--cores", "2", target, "--configfile",
+    targets = [target] if isinstance(target, str) else list(target)
+    code, log = procs.run([*SNAKEMAKE, "--cores", "2", *targets, "--configfile",
                            "tests/config-ci.yaml"],
                           cwd=folder, log=folder.parent / f"{folder.name}.log")
     assert code == 0, log[-3000:]

@@ -1,5 +1,5 @@
-"""Draws of the study (config key draws): the config of a draw, the side-by-side table, and
-`snakemake draws` on the CI config."""
+"""Draws of the study (config key draws): the config of a draw, the side-by-side tables, and
+`snakemake draws draws_paper_sized` on the CI config."""
 
 import numpy as np
 import pandas as pd
@@ -7,8 +7,9 @@ import pytest
 
 from auvpaper.config import ConfigError, load_config
 from auvpaper.eval.draws import compare_draws, summary
+from auvpaper.eval.paper_sized import side_by_side, side_by_side_markdown
 from auvpaper.pipeline.derived import ROLLOUT_SEEDS, draw_config
-from conftest import Processes, background, target_on_ci_copy
+from conftest import CI_CONFIG, Processes, background, target_on_ci_copy
 
 
 def test_a_draw_moves_every_seed_and_shares_none():
@@ -74,10 +75,17 @@ def test_the_side_by_side_table_flags_what_a_second_draw_does_not_reproduce():
         compare_draws({"nominal": tables["nominal"]}, {"nominal": claims["nominal"]})
 
 
+@pytest.fixture(scope="module")
+def ci():
+    return load_config(CI_CONFIG)
+
+
 @background("draws_run")
 def run_draws(folder, procs: Processes, earlier: dict):
-    """`snakemake draws` on a copy of the finished CI run (its nominal study reused, unchanged)."""
-    return target_on_ci_copy("draws", folder, procs, earlier["ci_run"].result())
+    """`snakemake draws draws_paper_sized` on a copy of the finished CI run (its nominal study
+    reused, unchanged)."""
+    return target_on_ci_copy(["draws", "draws_paper_sized"], folder, procs,
+                             earlier["ci_run"].result())
 
 
 @pytest.fixture(scope="session")
@@ -100,3 +108,53 @@ def test_the_ci_draw_trains_its_own_study_and_is_set_beside_the_nominal(draws_ru
     np.testing.assert_allclose(nominal, table3.success_rate.to_numpy(), rtol=1e-5)
     md = (draws_run / "results/draws/table.md").read_text()
     assert "Draws of the study on " in md and "`draw1` (seeds 101 102)" in md
+
+
+def test_the_ci_draw_hosts_its_own_paper_sized_draw(draws_run, ci):
+    """The mechanism's more seeds of the draw (seed 103 after its 101 102) learn from the draw's
+    experts, play its own dense-closure episodes (mechanism.seed moved) and are set beside the
+    nominal study's."""
+    draw = draws_run / "results/draws/1/results/mechanism"
+    seeds = pd.read_csv(draw / "more_seeds/seeds.csv")
+    for method in (ci.roles.baseline, ci.roles.imitation_optimal):
+        assert sorted(seeds[seeds.method == method].seed) == [101, 102, 103], method
+    assert set(seeds.expert.dropna().astype(int)) == {100, 101}  # the draw's replicates
+    assert not (draw / "more_seeds/results/experts").exists()  # it trained no expert of its own
+    assert (draw / "more_seeds/levels/greedy.csv").exists()
+    frame = pd.read_csv(draws_run / "results/draws/paper_sized.csv")
+    assert {"nominal_paper_cells", "draw1_paper_cells"} <= set(frame.columns)
+    assert list(frame.actions.unique()) == ["sampled", "greedy"]
+    nominal = pd.read_csv(draws_run / "results/mechanism/more_seeds/paper_sized.csv")
+    assert frame.nominal_studies.sum() == nominal.studies.sum()
+    ours = pd.read_csv(draw / "levels/nominal.csv")
+    theirs = pd.read_csv(draws_run / "results/mechanism/levels/nominal.csv")
+    assert set(ours.seed) == {101, 102} and set(theirs.seed) == {1, 2}
+    md = (draws_run / "results/draws/paper_sized.md").read_text()
+    assert "| actions | seeds per method | nominal | draw1 |" in md
+
+
+def _paper_sized(cells: float, magail: float, ippo: float, three_drawn: bool) -> pd.DataFrame:
+    rows = []
+    for actions in ("greedy", "sampled"):  # out of order: the table puts sampled first
+        for n in (1, 3):
+            drawn = n == 1 or three_drawn
+            rows.append({"actions": actions, "seeds_per_method": n, "studies": 100 * drawn,
+                         "paper_cells": cells if drawn else np.nan,
+                         "magail_at_least_paper": magail if drawn else np.nan,
+                         "ippo_at_most_paper": ippo if drawn else np.nan,
+                         "magail_seeds": 30, "ippo_seeds": 40})
+    return pd.DataFrame(rows)
+
+
+def test_the_paper_sized_draws_are_set_side_by_side():
+    tables = {"nominal": _paper_sized(0.402, 0.559, 0.726, True),
+              "draw1": _paper_sized(0.25, 0.5, 0.5, False)}
+    frame = side_by_side(tables)
+    assert list(zip(frame.actions, frame.seeds_per_method, strict=True)) == [
+        ("sampled", 1), ("sampled", 3), ("greedy", 1), ("greedy", 3)]
+    assert frame.nominal_paper_cells.iloc[3] == 0.402 and frame.draw1_studies.iloc[3] == 0
+    md = side_by_side_markdown(frame, ["nominal", "draw1"])
+    assert "| greedy | 3 | **40.2 %** (55.9 %; 72.6 %) | not drawn |" in md
+    assert "nominal 30 and 40; draw1 30 and 40" in md
+    with pytest.raises(ValueError, match="at least two draws"):
+        side_by_side({"nominal": tables["nominal"]})

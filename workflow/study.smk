@@ -14,6 +14,11 @@ include: "rules/columns.smk"
 include: "rules/layouts.smk"
 
 
+if STANDALONE:  # the nominal study and each draw: the mechanism's levels of its own policies
+
+    include: "rules/mechanism_levels.smk"
+
+
 rule study:
     """Target: every artifact of one study (the nominal one, or a derived study's module)."""
     input:

@@ -9,7 +9,8 @@ from auvpaper.pipeline.reads import declared, entry_of
 from auvpaper.pipeline.provenance import plugin_source, workflow_code_digest
 from auvpaper.pipeline.study import demos_path, eval_dir, expert_dir, expert_of, run_dir
 from auvpaper.pipeline.sweeps import axis_label
-from auvpaper.pipeline.derived import READS_NOMINAL_TRAINING
+from auvpaper.pipeline.derived import (READS_NOMINAL_TRAINING, module_config, more_seeds_prefix,
+                                       more_seeds_variant, shared_training)
 
 # A study variant (variants.smk) reads the training files it shares with the nominal study
 # (auvpaper.pipeline.derived.shared_training: the experts' chain, the runs of some methods) in place,
@@ -21,8 +22,13 @@ from auvpaper.pipeline.derived import READS_NOMINAL_TRAINING
 # evaluation reads what the nominal one reads, it shares the shared runs' evaluation the same
 # way (`evaluated`, evaluate.smk). The key is set by variants.smk only and removed before
 # validation.
+# A draw's more seeds (mechanism.smk, draws.smk) read the draw's files so, the draw's folder
+# in the mark's ``home``. A study with no mark (the nominal one, a draw) derives from none: it
+# hosts the parts of the mechanism study that play its own policies (study.smk).
 drop_removed(config)  # the named entries an overlay set to null (auvpaper.config.drop_removed)
+STANDALONE = READS_NOMINAL_TRAINING not in config
 _SHARED = config.pop(READS_NOMINAL_TRAINING, None) or {"experts": False, "methods": []}
+_HOME = _SHARED.get("home", "")  # the folder of the study whose files it shares ("": nominal)
 SHARED_EXPERTS = bool(_SHARED["experts"])
 SHARED_METHODS = frozenset(_SHARED["methods"])
 SHARED_EVALUATION = bool(_SHARED.get("evaluation"))  # the shared runs' evaluation too
@@ -66,15 +72,21 @@ def job_reads(entry, **names):
     return declared(entry, config, **names)
 
 
+def shared_file(path):
+    """``path`` of the study this one shares files with (the nominal study, or the draw in
+    folder ``_HOME``), flagged local() so that this module's prefix leaves it as it is."""
+    return local(f"{_HOME}/{path}" if _HOME else path)
+
+
 def trained_expert(path):
     """``path``, a file of the experts' chain (expert, selection, demonstrations), as this
     study reads it: the nominal study's own file where it shares them, else this study's."""
-    return local(path) if SHARED_EXPERTS else path
+    return shared_file(path) if SHARED_EXPERTS else path
 
 
 def trained_run(method, path):
     """``path``, a file of a run of ``method``, as this study reads it (``trained_expert``)."""
-    return local(path) if method in SHARED_METHODS else path
+    return shared_file(path) if method in SHARED_METHODS else path
 
 
 def seed_groups(seeds, per_job, stage):
@@ -103,7 +115,7 @@ def shares_evaluation(method):
 def evaluated(method, path):
     """``path``, a file of the evaluation of ``method``'s runs, as this study reads it: the
     nominal study's own file where it shares that evaluation, else this study's."""
-    return local(path) if shares_evaluation(method) else path
+    return shared_file(path) if shares_evaluation(method) else path
 
 
 def eval_files(name, methods=METHODS, seeds=SEEDS):
@@ -143,6 +155,17 @@ def load_study(module, study_config, prefix):
     mechanism's retrained levels and more seeds."""
     workflow.module(module, snakefile="../study.smk", config=study_config, prefix=prefix)
     workflow.userule(rules=["*"], from_module=module, name_modifier=f"{module}_*")(None)
+
+
+def load_more_seeds(module, base, home=""):
+    """Hypothesis 1's more seeds (mechanism.more_seeds) of the study of config ``base`` in
+    folder ``home`` ("": the nominal study; a draw's folder): a study module of the more seeds
+    under ``more_seeds_prefix(home)`` that shares that study's experts and demonstrations, of
+    whose rules only the two methods' training runs are asked for. Nothing without the key."""
+    more = more_seeds_variant(base)
+    if more is not None:
+        load_study(module, module_config(more, shared_training(more.config, base), home),
+                   more_seeds_prefix(home))
 
 
 # The robustness sweeps (robustness.smk), checked with the config above.

@@ -9,10 +9,11 @@
 # and its runs play the nominal world beside the nominal ones; its claims join the nominal's
 # in a verdict matrix.
 
-from auvpaper.pipeline.derived import (MORE_SEEDS_PREFIX, mechanism_prefix, module_config, more_seeds,
-                               more_seeds_variant, retrained_variants, shared_training)
+from auvpaper.pipeline.derived import mechanism_prefix, module_config, retrained_variants, shared_training
 
-# MECHANISM_LEVELS and study_run_files live in common.smk.
+# MECHANISM_LEVELS, study_run_files and load_more_seeds live in common.smk; the rules that play
+# the nominal study's own policies (the evaluation-only levels, the more seeds, the paper-sized
+# draw) in mechanism_levels.smk, which every draw has too.
 RETRAINED = retrained_variants(config)
 RETRAINED_SHARED = {v.name: shared_training(v.config, config) for v in RETRAINED}
 RETRAINED_LEVELS = [v.name for v in RETRAINED]
@@ -24,95 +25,8 @@ for _v in RETRAINED:
                mechanism_prefix(_v.name))
 
 
-# Hypothesis 1: more seeds of IPPO and MAGAIL-optimal (mechanism.more_seeds), trained by a study
-# of the more seeds under results/mechanism/more_seeds/ (the nominal experts and demonstrations
-# shared, in groups of ten seeds; of its rules only the two methods' training runs), played in
-# the nominal dense closure (and under greedy actions, where the mechanism has that level), and
-# the paper-sized studies drawn from every seed.
-MORE_SEEDS = more_seeds(config)
-_MORE = more_seeds_variant(config)
-if _MORE is not None:
-    load_study("mechanism_more_seeds",
-               module_config(_MORE, shared_training(_MORE.config, config)), MORE_SEEDS_PREFIX)
-MORE_SEEDS_LEVELS = ["nominal", *(["greedy"] if "greedy" in MECHANISM_LEVELS else [])]
-MORE_SEEDS_OUTPUTS = ["results/mechanism/more_seeds/paper_sized.md",
-                      "figures/mechanism_seeds.png"] if MORE_SEEDS else []
-
-
-rule mechanism_more_seeds:
-    """Hypothesis 1 of the dense-closure gap: the study's methods over more seeds, in the
-    nominal dense closure and, where the mechanism has a greedy level, under greedy actions."""
-    input:
-        policies=[f"{MORE_SEEDS_PREFIX}/{run_dir(m, s)}/final.pt"
-                  for m, seeds in MORE_SEEDS.items() for s in seeds],
-    output:
-        csv=f"{MORE_SEEDS_PREFIX}/levels/{{level}}.csv",
-    params:
-        code=script_code("mechanism_level.py"),
-        reads=lambda w: job_reads("mechanism_level", level=w.level),
-    wildcard_constraints:
-        level="|".join(MORE_SEEDS_LEVELS),
-    log:
-        "logs/mechanism/more_seeds_{level}.log",
-    benchmark:
-        "results/mechanism/benchmarks/mechanism_level/more_seeds_{level}.tsv"
-    threads: 1
-    resources:
-        mem_mb=1500,
-        runtime=15,
-    script:
-        "../scripts/mechanism_level.py"
-
-
-rule mechanism_paper_sized:
-    """Paper-sized studies (one expert, one and three seeds) drawn from the study's seeds and the
-    more seeds: how often the paper's gap appears, with sampled and with greedy actions."""
-    input:
-        rows=["results/mechanism/levels/nominal.csv", f"{MORE_SEEDS_PREFIX}/levels/nominal.csv"],
-        greedy=(["results/mechanism/levels/greedy.csv", f"{MORE_SEEDS_PREFIX}/levels/greedy.csv"]
-                if "greedy" in MORE_SEEDS_LEVELS else []),
-        evaluation="results/eval/summary.csv",
-    output:
-        seeds="results/mechanism/more_seeds/seeds.csv",
-        table="results/mechanism/more_seeds/paper_sized.csv",
-        md="results/mechanism/more_seeds/paper_sized.md",
-        png=report("figures/mechanism_seeds.png", caption="../report/mechanism_seeds.rst",
-                   category="Figures"),
-    params:
-        code=script_code("mechanism_paper_sized.py"),
-        reads=job_reads("mechanism_paper_sized"),
-    log:
-        "logs/mechanism_paper_sized.log",
-    localrule: True
-    threads: 1
-    resources:
-        **SMALL_JOB,
-    script:
-        "../scripts/mechanism_paper_sized.py"
-
-
-rule mechanism_level:
-    """One evaluation-only hypothesis level of the dense-closure gap: every final policy under
-    it."""
-    input:
-        policies=lambda w: mechanism_policies(w.level),
-    output:
-        csv="results/mechanism/levels/{level}.csv",
-    params:
-        code=script_code("mechanism_level.py"),
-        reads=lambda w: job_reads("mechanism_level", level=w.level),
-    wildcard_constraints:
-        level="|".join(MECHANISM_LEVELS),
-    log:
-        "logs/mechanism/{level}.log",
-    benchmark:
-        "results/mechanism/benchmarks/mechanism_level/{level}.tsv"
-    threads: 1
-    resources:
-        mem_mb=1500,
-        runtime=10,
-    script:
-        "../scripts/mechanism_level.py"
+# Hypothesis 1's more seeds of the nominal study (mechanism_levels.smk plays and draws them).
+load_more_seeds("mechanism_more_seeds", config)
 
 
 rule mechanism_retrained:

@@ -172,3 +172,51 @@ def write_tables(config: Config, rows: pd.DataFrame, evaluation: pd.DataFrame, s
     write_csv(table, table_csv)
     write_text(table_md, text)
     return seeds, table
+
+
+def side_by_side(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """The paper-sized tables of several draws of the study (``write_tables``' CSV, by draw
+    name, nominal first) in one frame: a row per actions and seeds per method, each draw's
+    shares in columns ``{draw}_{share}``."""
+    if len(tables) < 2:
+        raise ValueError(f"side by side needs at least two draws, got {list(tables)}")
+    keys, shares = ["actions", "seeds_per_method"], ["paper_cells", "magail_at_least_paper",
+                                                     "ippo_at_most_paper"]
+    out = None
+    for name, table in tables.items():
+        t = table[keys + shares + ["studies", "magail_seeds", "ippo_seeds"]].rename(
+            columns={c: f"{name}_{c}" for c in shares + ["studies", "magail_seeds",
+                                                         "ippo_seeds"]})
+        out = t if out is None else out.merge(t, on=keys, how="outer")
+    order = {"sampled": 0, "greedy": 1}
+    return out.sort_values(keys, key=lambda c: c.map(order) if c.name == "actions" else c,
+                           ignore_index=True)
+
+
+def side_by_side_markdown(frame: pd.DataFrame, draws: list[str]) -> str:
+    """``side_by_side`` as Markdown: per draw, the share of paper-sized studies printing both
+    of the paper's cells, and in brackets each cell's share alone."""
+    pct = lambda v: f"{100 * v:.1f} %"  # noqa: E731
+    lines = ["The paper-sized draw (hypothesis 1) in each draw of the study: the share of "
+             "studies of the paper's size (one expert, n seeds per method, 100 episodes each) "
+             "that print MAGAIL ≥ 96 % and IPPO ≤ 43 % (in brackets: MAGAIL ≥ 96 %; "
+             "IPPO ≤ 43 %).", "",
+             "| actions | seeds per method | " + " | ".join(draws) + " |",
+             "|---|---:|" + "---:|" * len(draws)]
+    for r in frame.to_dict("records"):
+        cells = []
+        for d in draws:
+            if not r.get(f"{d}_studies"):
+                cells.append("not drawn")
+                continue
+            cells.append(f"**{pct(r[f'{d}_paper_cells'])}** "
+                         f"({pct(r[f'{d}_magail_at_least_paper'])}; "
+                         f"{pct(r[f'{d}_ippo_at_most_paper'])})")
+        lines.append(f"| {r['actions']} | {int(r['seeds_per_method'])} | " + " | ".join(cells)
+                     + " |")
+    first = frame.iloc[0]
+    seeds = "; ".join(f"{d} {int(first[f'{d}_magail_seeds'])} and {int(first[f'{d}_ippo_seeds'])}"
+                      for d in draws)
+    lines += ["", f"Drawn from the MAGAIL-optimal and IPPO seeds of each draw ({seeds}); the "
+              "draws share no seed and no expert."]
+    return "\n".join(lines) + "\n"

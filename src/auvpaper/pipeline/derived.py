@@ -74,9 +74,9 @@ class SharedTraining:
             [f"runs of {', '.join(self.methods)}"] if self.methods else [])
         return f" Shares the nominal {' and '.join(parts)}." if parts else ""
 
-    def as_mark(self) -> dict[str, Any]:
+    def as_mark(self, home: str = "") -> dict[str, Any]:
         return {"experts": self.experts, "methods": list(self.methods),
-                "evaluation": self.evaluation}
+                "evaluation": self.evaluation, "home": home}
 
 
 def _same_reads(entry: str, config: dict[str, Any], nominal: dict[str, Any],
@@ -107,10 +107,12 @@ def shared_training(config: dict[str, Any], nominal: dict[str, Any]) -> SharedTr
     return SharedTraining(experts, methods, tuple(config["methods"]), evaluation)
 
 
-def module_config(variant: Variant, shared: SharedTraining) -> dict[str, Any]:
+def module_config(variant: Variant, shared: SharedTraining, home: str = "") -> dict[str, Any]:
     """The config a variant's study module is loaded with: its merged config, marked with what
-    it reads of the nominal training (a fresh dict each time: the workflow removes the mark)."""
-    return {**variant.config, READS_NOMINAL_TRAINING: shared.as_mark()}
+    it reads of the training of the study it derives from, and that study's folder ``home``
+    ("": the nominal study; a draw's folder for the draw's more seeds). A fresh dict each time:
+    the workflow removes the mark."""
+    return {**variant.config, READS_NOMINAL_TRAINING: shared.as_mark(home)}
 
 
 def variant_prefix(name: str) -> str:
@@ -250,6 +252,12 @@ def more_seeds(base: dict[str, Any]) -> dict[str, list[int]]:
             for role in ("baseline", "imitation_optimal") if m[role]}
 
 
+def more_seeds_prefix(home: str = "") -> str:
+    """The folder hypothesis 1's more seeds of the study in folder ``home`` train into ("": the
+    nominal study's)."""
+    return f"{home}/{MORE_SEEDS_PREFIX}" if home else MORE_SEEDS_PREFIX
+
+
 def more_seeds_variant(base: dict[str, Any]) -> Variant | None:
     """The study that trains hypothesis 1's seeds: the study with ``runs.seeds`` the more
     seeds (of which only the two methods' runs are asked for), sharing the nominal experts and
@@ -267,7 +275,7 @@ DRAWS_PREFIX = "results/draws"
 # besides the training runs' own (those follow the run seeds and expert replicates).
 ROLLOUT_SEEDS = (("experts", "select_seed"), ("demos", "seed"), ("evaluation", "seed"),
                  ("delay_sweep", "seed"), ("robustness", "seed"), ("columns", "seed"),
-                 ("layouts", "seed"))
+                 ("layouts", "seed"), ("mechanism", "seed"))
 
 
 def draw_prefix(k: int) -> str:

@@ -91,6 +91,7 @@ entries:
   methods_table: [evaluation.tasks, claims.bootstrap, "@agents"]
   fig_methods: [claims.bootstrap, "@agents"]
   draws_table: []
+  draws_paper_sized: []
   # the docs (docs.smk): the pages show every part of the study, so a block reads all of it;
   # writing the blocks into the pages reads none
   docs: []
