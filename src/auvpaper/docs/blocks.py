@@ -647,6 +647,12 @@ def mechanism_paper_sized_block(run: Path) -> str:
     return copied_block(run, "results/mechanism/more_seeds/paper_sized.md")
 
 
+@block("draws_paper_sized", "draws_paper_sized")
+def draws_paper_sized_block(run: Path) -> str:
+    """The paper-sized draw of the nominal study and of each draw (results/draws/)."""
+    return copied_block(run, "results/draws/paper_sized.md")
+
+
 @block("design_costs")
 def design_costs_block(run: Path) -> str:
     """The design calculation's inputs: CPU seconds of one expert and of one imitation seed
