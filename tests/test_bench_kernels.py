@@ -92,6 +92,23 @@ def test_bench_kernels_json_lists_every_kernel_with_its_ratio(capsys):
             assert 0 < r["ratio"] and r["best_gflop_per_s"] > 0 and r["calls"] > 0
 
 
+def test_the_ppo_step_is_parted_at_the_shapes_of_its_last_call(capsys):
+    """--full: the PPO minibatch step's parts, each timed alone, and the rest, adding up to the
+    step, beside the step's products at the best rates."""
+    capsys.readouterr()
+    assert main(["bench", "kernels", "--seeds", "1", "--episodes", "3", "--timings", "1",
+                 "--config", str(CI_CONFIG), "--json", "--full"]) == 0
+    parts = json.loads(capsys.readouterr().out)["ppo_update_parts"]
+    by = {p["name"]: p for p in parts["parts"]}
+    assert list(by) == [*bench_kernels.PPO_PARTS, "rest"]
+    assert all(by[n]["us"] > 0 for n in bench_kernels.PPO_PARTS)
+    assert sum(p["us"] for p in parts["parts"]) == pytest.approx(parts["step_us"])
+    assert sum(p["share"] for p in parts["parts"]) == pytest.approx(1.0)
+    assert parts["products_at_best_us"] > 0  # (at CI's tiny shapes Python's call overhead
+    # slows the timed products alone more than the kernels', so no order is asserted)
+    assert "ppo_update per minibatch step" in bench_kernels.ppo_parts_line(parts)
+
+
 def test_bench_kernels_names_a_method_without_a_discriminator():
     with pytest.raises(SystemExit, match="'ippo' is not a magail method"):
         main(["bench", "kernels", "--method", "ippo", "--config", str(CI_CONFIG)])

@@ -19,7 +19,9 @@ from collections import Counter, defaultdict
 
 import numpy as np
 
+from auvpaper._jit import learner_kernel
 from auvpaper.config import Config
+from auvpaper.rl import kernels
 
 # the kernels a training run spends its product time in; name -> the products of one call
 KERNELS = ("ppo_update", "discriminator_update", "sample_actions", "critic_values",
@@ -75,7 +77,8 @@ def timed_kernels(names=KERNELS):
     from auvpaper.env.batch import FormationBatch
     from auvpaper.rl import kernels
 
-    record = defaultdict(lambda: {"seconds": 0.0, "calls": 0, "products": Counter()})
+    record = defaultdict(lambda: {"seconds": 0.0, "calls": 0, "products": Counter(),
+                                  "last": None, "steps": 0})
     patched = [(kernels, name, getattr(kernels, name), name) for name in names]
     patched += [(FormationBatch, method, getattr(FormationBatch, method), ENVIRONMENT)
                 for method in ("step", "reset_done")]
@@ -89,6 +92,9 @@ def timed_kernels(names=KERNELS):
             entry["calls"] += 1
             if name != ENVIRONMENT:
                 entry["products"].update(call_products(name, args))
+                entry["last"] = args  # the last call's arguments (``ppo_update_parts``)
+                if name == "ppo_update":  # its minibatch steps (each an actor and its critic)
+                    entry["steps"] += int(np.asarray(args[0].counts).sum())
             return out
         return timed
 
@@ -176,6 +182,102 @@ def kernel_report(record: dict, total_seconds: float, timings: int = 5) -> list[
     return sorted(rows, key=lambda r: -r["seconds"])
 
 
+# PPO's minibatch step, in the parts ``ppo_update_parts`` times alone (each actor and critic)
+PPO_PARTS = ("pick", "forward", "backward", "adam")
+
+
+@learner_kernel
+def _time_pick(draws, size, reps):
+    """``reps`` minibatch picks of one step (``kernels.smallest``)."""
+    total = 0
+    for _ in range(reps):
+        total += kernels.smallest(draws, size)[0]
+    return total
+
+
+@learner_kernel
+def _time_forward(ws, bs, critic, x, activation, reps):
+    """``reps`` forward passes of actor 0 and its critic (row ``critic``) on x."""
+    total = np.float32(0.0)
+    for _ in range(reps):
+        total += kernels._forward(ws, bs, 0, x, activation)[-1][0, 0]
+        total += kernels._forward(ws, bs, critic, x, activation)[-1][0, 0]
+    return total
+
+
+@learner_kernel
+def _time_backward(ws, bs, critic, x, g, activation, reps):
+    """``reps`` backward passes of actor 0 and its critic from gradient g (one forward each
+    first, untimed by the count: it is outside the loop)."""
+    ha = kernels._forward(ws, bs, 0, x, activation)
+    hc = kernels._forward(ws, bs, critic, x, activation)
+    total = 0.0
+    for _ in range(reps):
+        total += kernels._backward(ws, 0, ha, g.copy(), activation)[2]
+        total += kernels._backward(ws, critic, hc, g.copy(), activation)[2]
+    return total
+
+
+@learner_kernel
+def _time_adam(ws, bs, mw, vw, mb, vb, critic, x, g, activation, lr, b1, b2, eps, reps):
+    """``reps`` Adam steps of actor 0 and its critic on one step's gradients (computed once)."""
+    ha = kernels._forward(ws, bs, 0, x, activation)
+    hc = kernels._forward(ws, bs, critic, x, activation)
+    gwa, gba, _ = kernels._backward(ws, 0, ha, g.copy(), activation)
+    gwc, gbc, _ = kernels._backward(ws, critic, hc, g.copy(), activation)
+    for t in range(reps):
+        kernels._adam(ws, bs, mw, vw, mb, vb, 0, gwa, gba, 1.0, lr, t + 1.0, b1, b2, eps)
+        kernels._adam(ws, bs, mw, vw, mb, vb, critic, gwc, gbc, 1.0, lr, t + 1.0, b1, b2, eps)
+    return reps
+
+
+def ppo_update_parts(args: tuple, step: float, best: dict, reps: int = 2000,
+                     timings: int = 5) -> dict:
+    """Where a PPO minibatch step's time goes: each part timed alone at the shapes of a
+    recorded ``ppo_update`` call (``args``; ``step``: the kernel's seconds per minibatch step
+    in the run), actor and critic, median of ``timings``: the pick of the minibatch, the forward
+    and backward passes (products, bias, activation) and Adam; "rest" is the step less these
+    (the gather of the pairs, the advantages' normalisation, the loss's per-pair loop of
+    softmax, ratio and gradients). ``best``: the CPU's best rate per product shape, so the
+    step's products at those rates are set beside the passes that hold them. The parts run on
+    the benchmark's own networks after its training (Adam moves them)."""
+    adam, data, params, _ = args
+    ws, bs, mw, vw, mb, vb, steps, lrs, counts, b1, b2, eps = adam
+    size, activation, critic = int(params.size), int(params.activation), int(counts.size)
+    x = np.ascontiguousarray(data.obs[0, :size])
+    g = np.random.default_rng(0).standard_normal((size, ws[-1].shape[2])).astype(np.float32)
+    draws = np.ascontiguousarray(data.draws[0, 0])
+    calls = {"pick": lambda n: _time_pick(draws, size, n),
+             "forward": lambda n: _time_forward(ws, bs, critic, x, activation, n),
+             "backward": lambda n: _time_backward(ws, bs, critic, x, g, activation, n),
+             "adam": lambda n: _time_adam(ws, bs, mw, vw, mb, vb, critic, x, g, activation,
+                                          float(lrs[0]), b1, b2, eps, n)}
+    parts = {}
+    for name, call in calls.items():
+        call(2)  # compile (or load) first
+        runs = []
+        for _ in range(timings):
+            start = time.perf_counter()
+            call(reps)
+            runs.append((time.perf_counter() - start) / reps)
+        parts[name] = float(np.median(runs))
+    products = sum(2 * m * k * n / (best[(m, k, n)]["gflop_per_s"] * 1e9)
+                   for m, k, n in mlp_products(ws, size, backward=True)) * 2  # actor, critic
+    rest = step - sum(parts.values())
+    return {"step_us": 1e6 * step, "products_at_best_us": 1e6 * products,
+            "parts": [{"name": n, "us": 1e6 * t, "share": t / step} for n, t in
+                      [*parts.items(), ("rest", rest)]]}
+
+
+def ppo_parts_line(parts: dict) -> str:
+    """``ppo_update_parts`` in one line: the step, its products at the best rates, each part's
+    share."""
+    shares = ", ".join(f"{p['name']} {p['share']:.0%}" for p in parts["parts"])
+    return (f"ppo_update per minibatch step (actor and critic): {parts['step_us']:.0f} us, its "
+            f"products at the best rates {parts['products_at_best_us']:.0f} us; {shares} (rest: "
+            "the gather, the advantages' normalisation, the loss's per-pair loop)")
+
+
 def bench_kernels(config: Config, method: str = "magail_optimal", seeds: int = 10,
                   episodes: int = 100, timings: int = 5) -> dict:
     """Train ``seeds`` runs of ``method`` as one group for ``episodes`` episodes each (after an
@@ -192,6 +294,13 @@ def bench_kernels(config: Config, method: str = "magail_optimal", seeds: int = 1
         run = bench_train(config, seeds, method, episodes=episodes, warm=False)
         seconds = time.perf_counter() - start
     rows = kernel_report(record, seconds, timings=timings)
+    ppo = record.get("ppo_update")
+    parts = None
+    if ppo is not None and ppo["last"] is not None:
+        best = {(s["m"], s["k"], s["n"]): {"gflop_per_s": s["best_gflop_per_s"]}
+                for r in rows if r["name"] == "ppo_update" for s in r["shapes"]}
+        parts = ppo_update_parts(ppo["last"], ppo["seconds"] / ppo["steps"], best,
+                                 timings=timings)
     blas = [{"internal_api": i.get("internal_api"), "architecture": i.get("architecture"),
              "version": i.get("version")} for i in threadpool_info()
             if i.get("user_api") == "blas"]
@@ -199,4 +308,5 @@ def bench_kernels(config: Config, method: str = "magail_optimal", seeds: int = 1
             "episodes_per_run": episodes, "seconds": seconds,
             "env_steps_per_run": run["env_steps_per_run"], "kernels": rows,
             "kernels_share": sum(r["share"] for r in rows if r["ratio"] is not None),
-            "environment_share": sum(r["share"] for r in rows if r["ratio"] is None)}
+            "environment_share": sum(r["share"] for r in rows if r["ratio"] is None),
+            "ppo_update_parts": parts}

@@ -258,7 +258,7 @@ def _cmd_bench_products(args: argparse.Namespace) -> int:
 
 def _cmd_bench_kernels(args: argparse.Namespace) -> int:
     """``bench kernels``: each training kernel's rate against the CPU's best at its shapes."""
-    from auvpaper.bench_kernels import bench_kernels
+    from auvpaper.bench_kernels import bench_kernels, ppo_parts_line
     from auvpaper.config import kind_of
 
     cfg = load_config(args.config)
@@ -287,6 +287,8 @@ def _cmd_bench_kernels(args: argparse.Namespace) -> int:
         m, k, n = r["largest_product"]
         print(f"{r['name']:<22} {r['calls']:>7} {r['share']:>6.0%} {r['gflop_per_s']:>8.1f} "
               f"{r['best_gflop_per_s']:>15.1f} {r['ratio']:>6.2f}  {m} x {k} x {n}")
+    if out["ppo_update_parts"]:
+        print(ppo_parts_line(out["ppo_update_parts"]))
     return 0
 
 

@@ -751,6 +751,10 @@ def kernels_block(run: Path) -> str | None:
         m, k, n = r["largest_product"]
         lines.append(f"| {r['name']} | {r['share']:.0%} | {r['gflop_per_s']:.1f} | "
                      f"{r['best_gflop_per_s']:.1f} | {r['ratio']:.2f} | {m} x {k} x {n} |")
+    if out.get("ppo_update_parts"):  # where the PPO step's time goes (bench_kernels)
+        from auvpaper.bench_kernels import ppo_parts_line
+
+        lines += ["", ppo_parts_line(out["ppo_update_parts"]) + "."]
     return "\n".join(lines)
 
 
