@@ -145,3 +145,30 @@ def test_every_method_kind_has_its_training_reads_and_no_other_kind_does():
 
     per_kind = {e.split(":", 1)[1] for e in READS if e.startswith("train_run:")}
     assert per_kind == set(KINDS)
+
+
+def test_the_delayed_depth_is_read_only_where_the_world_delays():
+    """three_d.delay_depth reruns the jobs whose worlds delay or lose the position (the delay
+    sweep, the robustness worlds) and no 3-D training or evaluation at a world that does
+    neither; planar jobs read of three_d its switch alone, as before."""
+    from auvpaper.config import load_config
+
+    planar = load_config().merged
+    three = load_config(ROOT / "studies" / "three_d.yaml").merged
+    flipped = load_config(ROOT / "studies" / "three_d.yaml",
+                          overrides={"three_d": {"delay_depth": True}}).merged
+    assert [k for k in declared("train_expert", planar) if k.startswith("three_d")] == [
+        "three_d.enabled"]
+    for entry, names in [("train_expert", {}), ("train_run:magail", {"method": "magail_optimal"}),
+                         ("evaluate_runs", {})]:
+        assert declared(entry, three, **names) == declared(entry, flipped, **names), entry
+        assert not reads.covers(list(declared(entry, three, **names)), "three_d.delay_depth")
+        assert reads.covers(list(declared(entry, three, **names)), "three_d.bottom")
+    for entry, names in [("delay_sweep", {}), ("robustness_world", {"world": "packet_loss"})]:
+        assert declared(entry, three, **names) != declared(entry, flipped, **names), entry
+    lossy = load_config(ROOT / "studies" / "three_d.yaml",
+                        overrides={"world": {"packet_loss": 0.1}}).merged
+    assert reads.covers(list(declared("train_expert", lossy)), "three_d.delay_depth")
+    # a section without a key holds its other keys, not the section read whole
+    assert reads.covers(["a!b"], "a.c.d") and not reads.covers(["a!b"], "a.b")
+    assert not reads.covers(["a!b"], "a") and not reads.covers(["a!b"], "ab.c")

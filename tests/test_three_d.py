@@ -305,6 +305,21 @@ def test_a_delayed_depth_is_what_the_follower_sees_and_the_true_one_what_is_judg
     assert leader_depth[-1] - leader_depth[-1 - late] > 0.5  # the delay was visible
 
 
+def test_the_depth_is_delayed_only_in_a_world_that_delays(cfg):
+    """At neither a delay nor a packet loss nothing is delayed: delay_depth is not read, and
+    the follower's e_z is the same (to its predecessor's depth now) either way."""
+    assert not eq.depth_params(overlay(cfg, {"three_d": {"delay_depth": True}}), 12.0).delay_depth
+    for world in ({"delay_s": 0.4}, {"packet_loss": 0.1}):
+        on = overlay(cfg, {"world": world, "three_d": {"delay_depth": True}})
+        assert eq.depth_params(on, 12.0).delay_depth, world
+    lead, foll = rate_index(cfg, "leader", 2, 0.3), rate_index(cfg, "follower", 4, 0.0)
+    off = run(cfg, "original", lead, foll, 10, envs=1)[1]
+    on = run(overlay(cfg, {"three_d": {"delay_depth": True}}), "original", lead, foll, 10,
+             envs=1)[1]
+    for a, b in zip(off, on, strict=True):
+        assert np.array_equal(a.obs, b.obs) and np.array_equal(a.reward, b.reward)
+
+
 # ------------------------------------------------------------------ the tasks
 
 

@@ -241,13 +241,16 @@ def start_depths(config: Config, route_depth: float) -> np.ndarray:
 
 
 def depth_params(config: Config, route_depth: float) -> DepthParams:
-    """The 3-D task's coefficients (config ``three_d``) for a route at ``route_depth``."""
-    t = config.three_d
+    """The 3-D task's coefficients (config ``three_d``) for a route at ``route_depth``. The
+    predecessor's depth is delayed (``delay_depth``) only in a world that delays or loses its
+    position: in one that does neither, nothing is, and the key is not read (its edit reruns
+    only the jobs whose worlds delay, auvpaper.pipeline.reads)."""
+    t, w = config.three_d, config.world
     return DepthParams(float(route_depth), t.follower_offset, t.set_point[0], t.set_point[1],
                        config.sim.control_period_s, t.surface_min, t.bottom, t.bottom_min,
                        t.depth_error_max, t.depth_divisor, start_depths(config, route_depth),
                        np.cos(np.radians(t.elevations)), np.sin(np.radians(t.elevations)),
-                       bool(t.delay_depth))
+                       bool((w.delay_s > 0 or w.packet_loss > 0) and t.delay_depth))
 
 
 def tracking_params(config: Config) -> TrackingParams:

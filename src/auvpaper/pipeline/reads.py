@@ -41,9 +41,13 @@ CHECKED = "config reads checked"  # the line a checked job writes to its log
 
 TABLE_PATH = resource_path("reads.yaml")
 # every job that rolls the environment out reads them; the 3-D task's section only while it is
-# on (a planar job reads three_d.enabled alone: a 3-D study's edit reruns no planar job)
-ENVIRONMENT = tuple(s if s != "three_d" else "three_d.enabled=>three_d"
-                    for s in ENVIRONMENT_SECTIONS)
+# on (a planar job reads three_d.enabled alone: a 3-D study's edit reruns no planar job), and
+# of it the predecessor's delayed depth only where the world delays or loses the position (at
+# neither nothing is delayed: its edit reruns the jobs that delay, the delay sweep's)
+DELAYED_DEPTH = ("three_d.enabled=>world.delay_s=>three_d.delay_depth",
+                 "three_d.enabled=>world.packet_loss=>three_d.delay_depth")
+ENVIRONMENT = tuple(p for s in ENVIRONMENT_SECTIONS for p in (
+    (s,) if s != "three_d" else ("three_d.enabled=>three_d!delay_depth", *DELAYED_DEPTH)))
 # The environment the training chain sees: of the tasks only the one it trains on
 # (training.task; a 3-D task's layout is in the three_d section), so that a layout seen only in
 # evaluation (the dense closure) retrains nothing.
@@ -100,21 +104,38 @@ def declared(entry: str, config: Mapping[str, Any], **names: str) -> dict[str, A
                           "(auvpaper.pipeline.reads.READS)")
     out: dict[str, Any] = {}
     for template in READS[entry]:
-        when, _, template = template.rpartition("=>")
-        if when:  # ``when=>path``: ``when`` always, ``path`` only while ``when`` holds
-            out[when] = lookup(config, when)
-            if not out[when]:
-                continue
+        *conditions, template = template.split("=>")
+        if not _hold(conditions, config, out):
+            continue
         path = template
         try:
             path = resolve(template, config, entry, **names)
-            out[path] = lookup(config, path)
+            out[path] = _value(config, path)
         except KeyError as exc:
             if not template.endswith("?"):
                 raise ConfigError(f"reads of {entry}: path {template!r} names config key {exc},"
                                   " which the config does not have") from None
             out[path.rstrip("?").format(**names)] = None  # absent: by its resolved path
     return out
+
+
+def _hold(conditions: list[str], config: Mapping[str, Any], out: dict[str, Any]) -> bool:
+    """``a=>b=>path``: each condition is read (into ``out``) while those before it hold, and
+    ``path`` only while all of them do."""
+    for when in conditions:
+        out[when] = lookup(config, when)
+        if not out[when]:
+            return False
+    return True
+
+
+def _value(config: Mapping[str, Any], path: str) -> Any:
+    """The config's value at ``path``; ``section!key,...``: the section without those keys."""
+    section, _, excluded = path.partition("!")
+    value = lookup(config, section)
+    if not excluded:
+        return value
+    return {k: v for k, v in value.items() if k not in excluded.split(",")}
 
 
 def entry_of(script: str, config: Mapping[str, Any], method: str | None = None) -> str:
@@ -125,8 +146,18 @@ def entry_of(script: str, config: Mapping[str, Any], method: str | None = None) 
 
 
 def covers(declared_paths: set[str] | list[str], path: str) -> bool:
-    """Whether reading ``path`` is declared: it or a section holding it is listed."""
-    return any(path == d or path.startswith(d + ".") for d in declared_paths)
+    """Whether reading ``path`` is declared: it or a section holding it is listed (a section
+    ``s!k,...`` holds every key of ``s`` but ``k``, ...)."""
+    return any(_covered(d, path) for d in declared_paths)
+
+
+def _covered(declared_path: str, path: str) -> bool:
+    section, _, excluded = declared_path.partition("!")
+    if not path.startswith(section + ".") and path != section:
+        return False
+    if not excluded:
+        return True
+    return path != section and path[len(section) + 1:].split(".")[0] not in excluded.split(",")
 
 
 # --------------------------------------------------------------------------- recording

@@ -8,7 +8,9 @@
 # A path is dotted (`runs.episodes`; a section alone means all of it); `{name}` is filled from
 # the rule (`methods.{method}`); `[key.path]` is the name held at that config path
 # (`ppo[experts.ppo]` is `ppo.expert` when experts.ppo is `expert`); a trailing `?` lets the
-# path be absent; `when=>path` reads `when` always and `path` only while `when` is true.
+# path be absent; `when=>path` reads `when` always and `path` only while `when` is true
+# (`a=>b=>path`: `b` while `a` holds, `path` while both do); `section!key` is the section
+# without that key.
 # `@group` stands for the paths of a group below; `@environment` is the
 # sections that define the environment (auvpaper.config.ENVIRONMENT_SECTIONS) and
 # `@training_environment` the same with the one task the training chain sees.
@@ -48,8 +50,11 @@ entries:
   evaluate_expert: ["@environment", evaluation, networks]
   evaluation_summary: [methods, experts.seeds]
   expert_summary: [experts.seeds, "@agents"]
-  delay_sweep: ["@environment", training.task, delay_sweep, runs.seeds, evaluation.greedy,
-                networks]  # the sweep plays the task trained on (the paper's original)
+  # the sweep plays the task trained on (the paper's original) in worlds that delay, so it
+  # reads the 3-D task's delayed depth (auvpaper.pipeline.reads.DELAYED_DEPTH); the robustness
+  # worlds (packet loss) and a mechanism level may too
+  delay_sweep: ["@environment", "three_d.enabled=>three_d.delay_depth", training.task,
+                delay_sweep, runs.seeds, evaluation.greedy, networks]
   # figures and tables (figures.smk)
   fig08: ["@tables", "@replicates", runs.seeds, "@agents"]
   scores: ["@tables"]
@@ -62,8 +67,9 @@ entries:
   fig_three_d: ["@environment", roles, evaluation.tasks]
   benchmarks_table: []
   # robustness, columns, layouts, mechanism
-  robustness_world: ["@environment", "robustness.sweeps.{world}?", robustness.episodes,
-                     robustness.seed, evaluation.tasks, evaluation.greedy, networks]
+  robustness_world: ["@environment", "three_d.enabled=>three_d.delay_depth",
+                     "robustness.sweeps.{world}?", robustness.episodes, robustness.seed,
+                     evaluation.tasks, evaluation.greedy, networks]
   robustness_tables: ["@environment", robustness, claims.bootstrap, claims.statistic, roles,
                       calibration, evaluation.tasks, "@replicates"]
   fig_robustness: [robustness.sweeps]
@@ -79,9 +85,9 @@ entries:
                   "@replicates"]
   fig_layouts: [roles, world, "@agents"]  # the example layouts' scenes
   # an evaluation-only level or a retrained one (rules mechanism_level, mechanism_retrained)
-  mechanism_level: ["@environment", "mechanism.levels.{level}?",
-                    "mechanism.retrained.{level}?", mechanism.episodes, mechanism.seed,
-                    evaluation.greedy, networks]
+  mechanism_level: ["@environment", "three_d.enabled=>three_d.delay_depth",
+                    "mechanism.levels.{level}?", "mechanism.retrained.{level}?",
+                    mechanism.episodes, mechanism.seed, evaluation.greedy, networks]
   mechanism_table: [mechanism, claims.bootstrap, roles, runs.seeds, "@replicates"]
   mechanism_paper_sized: [mechanism.more_seeds, mechanism.episodes, mechanism.seed,
                           mechanism.reproduces, roles, "@replicates"]
