@@ -142,7 +142,7 @@ def _paper_sized(cells: float, magail: float, ippo: float, three_drawn: bool) ->
                          "paper_cells": cells if drawn else np.nan,
                          "magail_at_least_paper": magail if drawn else np.nan,
                          "ippo_at_most_paper": ippo if drawn else np.nan,
-                         "magail_seeds": 30, "ippo_seeds": 40})
+                         "episodes": 100, "magail_seeds": 30, "ippo_seeds": 40})
     return pd.DataFrame(rows)
 
 
@@ -155,6 +155,6 @@ def test_the_paper_sized_draws_are_set_side_by_side():
     assert frame.nominal_paper_cells.iloc[3] == 0.402 and frame.draw1_studies.iloc[3] == 0
     md = side_by_side_markdown(frame, ["nominal", "draw1"])
     assert "| greedy | 3 | **40.2 %** (55.9 %; 72.6 %) | not drawn |" in md
-    assert "nominal 30 and 40; draw1 30 and 40" in md
+    assert "nominal 30 and 40; draw1 30 and 40" in md and "100 episodes each" in md
     with pytest.raises(ValueError, match="at least two draws"):
         side_by_side({"nominal": tables["nominal"]})

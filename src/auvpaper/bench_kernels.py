@@ -75,7 +75,6 @@ def timed_kernels(names=KERNELS):
     its products to the yielded record: {name: {"seconds", "calls", "products"}}; the
     environment's ``step`` and ``reset_done`` add to the record's ``ENVIRONMENT`` entry."""
     from auvpaper.env.batch import FormationBatch
-    from auvpaper.rl import kernels
 
     record = defaultdict(lambda: {"seconds": 0.0, "calls": 0, "products": Counter(),
                                   "last": None, "steps": 0})

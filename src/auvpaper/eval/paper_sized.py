@@ -180,13 +180,12 @@ def side_by_side(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
     shares in columns ``{draw}_{share}``."""
     if len(tables) < 2:
         raise ValueError(f"side by side needs at least two draws, got {list(tables)}")
-    keys, shares = ["actions", "seeds_per_method"], ["paper_cells", "magail_at_least_paper",
-                                                     "ippo_at_most_paper"]
+    keys = ["actions", "seeds_per_method"]
+    columns = ["paper_cells", "magail_at_least_paper", "ippo_at_most_paper", "studies",
+               "episodes", "magail_seeds", "ippo_seeds"]
     out = None
     for name, table in tables.items():
-        t = table[keys + shares + ["studies", "magail_seeds", "ippo_seeds"]].rename(
-            columns={c: f"{name}_{c}" for c in shares + ["studies", "magail_seeds",
-                                                         "ippo_seeds"]})
+        t = table[keys + columns].rename(columns={c: f"{name}_{c}" for c in columns})
         out = t if out is None else out.merge(t, on=keys, how="outer")
     order = {"sampled": 0, "greedy": 1}
     return out.sort_values(keys, key=lambda c: c.map(order) if c.name == "actions" else c,
@@ -197,9 +196,10 @@ def side_by_side_markdown(frame: pd.DataFrame, draws: list[str]) -> str:
     """``side_by_side`` as Markdown: per draw, the share of paper-sized studies printing both
     of the paper's cells, and in brackets each cell's share alone."""
     pct = lambda v: f"{100 * v:.1f} %"  # noqa: E731
+    episodes = int(frame[f"{draws[0]}_episodes"].iloc[0])
     lines = ["The paper-sized draw (hypothesis 1) in each draw of the study: the share of "
-             "studies of the paper's size (one expert, n seeds per method, 100 episodes each) "
-             "that print MAGAIL ≥ 96 % and IPPO ≤ 43 % (in brackets: MAGAIL ≥ 96 %; "
+             f"studies of the paper's size (one expert, n seeds per method, {episodes} episodes "
+             "each) that print MAGAIL ≥ 96 % and IPPO ≤ 43 % (in brackets: MAGAIL ≥ 96 %; "
              "IPPO ≤ 43 %).", "",
              "| actions | seeds per method | " + " | ".join(draws) + " |",
              "|---|---:|" + "---:|" * len(draws)]
