@@ -5,6 +5,7 @@
 # Formations:       snakemake --cores 2 formations (README "Formations")
 # Second draws:     snakemake --cores 2 draws      (README "A second draw")
 # The 43 % gap:     snakemake --cores 2 mechanism  (docs/mechanism.md)
+#   ... in a draw:  snakemake --cores 2 draws_paper_sized (docs/mechanism.md "In a draw")
 # More methods:     snakemake --cores 2 methods    (docs/methods.md: MAPPO, MAGAIL from BC)
 # Benchmarks:       snakemake --cores 2 bench      (results/bench/, alone on the machine)
 # The docs:         snakemake --cores 2 docs       (README and docs/ from this folder's run)
