@@ -379,7 +379,9 @@ def test_a_planar_job_reads_three_d_enabled_alone(cfg):
 
     planar = declared("train_expert", load_config().merged)
     assert planar["three_d.enabled"] is False and "three_d" not in planar
-    assert declared("train_expert", cfg.merged)["three_d"] == cfg.merged["three_d"]
+    section = {k: v for k, v in cfg.merged["three_d"].items() if k != "delay_depth"}
+    assert declared("train_expert", cfg.merged)["three_d!delay_depth"] == section  # (its delayed
+    # depth only where the world delays: test_reads.py)
 
 
 def test_demonstrations_hold_and_inspect_shows_the_depth_channels(cfg, tmp_path, capsys):
