@@ -22,9 +22,9 @@ from auvpaper.pipeline.derived import (READS_NOMINAL_TRAINING, module_config, mo
 # evaluation reads what the nominal one reads, it shares the shared runs' evaluation the same
 # way (`evaluated`, evaluate.smk). The key is set by variants.smk only and removed before
 # validation.
-# A draw's more seeds (mechanism.smk, draws.smk) read the draw's files so, the draw's folder
-# in the mark's ``home``. A study with no mark (the nominal one, a draw) derives from none: it
-# hosts the parts of the mechanism study that play its own policies (study.smk).
+# A draw's more seeds (draws.smk) share the draw's files the same way: the mark's ``home`` names
+# the draw's folder. A study with no mark (the nominal one, a draw) derives from none: it hosts
+# the parts of the mechanism study that play its own policies (study.smk).
 drop_removed(config)  # the named entries an overlay set to null (auvpaper.config.drop_removed)
 STANDALONE = READS_NOMINAL_TRAINING not in config
 _SHARED = config.pop(READS_NOMINAL_TRAINING, None) or {"experts": False, "methods": []}
