@@ -10,7 +10,7 @@ import pandas as pd
 from auvpaper.data.commits import recorded_commit, recorded_date
 from auvpaper.docs import blocks
 from auvpaper.docs.blocks import BLOCKS, build
-from auvpaper.docs.pages import COPIES, pages_of, provenance, write_pages
+from auvpaper.docs.pages import RUN, pages_of, provenance, shown, write_pages
 from auvpaper.pipeline.schedule import run_wall
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -50,13 +50,14 @@ def test_every_block_is_built_from_the_run(ci_run, variants_run, tmp_path):
 
     shutil.copy(ROOT / "README.md", tmp_path / "README.md")
     shutil.copytree(ROOT / "docs", tmp_path / "docs")
-    shown = {c.copy: run / c.source for c in COPIES if c.target == "all"}
-    write_pages(tmp_path, {n: t for n, t in texts.items() if t is not None}, shown)
+    copies = {f"{RUN}/{p}": run / p for p in shown(ROOT) if (run / p).exists()}
+    assert "run/figures/fig08.png" in copies
+    write_pages(tmp_path, {n: t for n, t in texts.items() if t is not None}, copies)
     readme = (tmp_path / "README.md").read_text()
     assert f"<!-- BEGIN table3 -->\n{texts['table3'].rstrip()}\n<!-- END table3 -->" in readme
     graph = (tmp_path / "docs/rulegraph.mmd").read_text()
     assert graph in (tmp_path / "docs/pipeline.md").read_text()
-    for copy, source in shown.items():  # the default run's figures and tables, copied
+    for copy, source in copies.items():  # the default run's figures and tables, copied
         assert (tmp_path / "docs" / copy).read_bytes() == source.read_bytes()
 
 

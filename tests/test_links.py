@@ -84,33 +84,53 @@ def test_rule_docs_and_path_patterns():
 
 def test_every_generated_block_and_image_has_its_producer():
     """Each BEGIN marker of the README and docs/ is a block of the registry (rule doc_block
-    writes it, `snakemake docs` puts it in its page), in one page, and each image a page shows
-    is a copy of a run's output (rule doc_copy)."""
+    writes it, `snakemake docs` puts it in its page), in one page; each image a page shows is a
+    copy of a run's file under docs/run/ (rule doc_copy), and each file there is one a page
+    shows or links: docs/ keeps no copy that nothing reads."""
     from auvpaper.docs.blocks import BLOCKS
-    from auvpaper.docs.pages import COPIES
+    from auvpaper.docs.pages import RUN, shown
 
     markers = [m for page in PAGES for m in
                re.findall(r"<!-- BEGIN (\w+) -->", page.read_text())]
     assert sorted(markers) == sorted(set(markers)), "a block in two places"
     assert set(markers) == set(BLOCKS)
-    copies = {c.copy for c in COPIES}
+    run = ROOT / "docs" / RUN
     for page in PAGES:
         for image in re.findall(r"!\[[^]]*\]\(([^)]+\.png)\)", page.read_text()):
-            shown = (page.parent / image).resolve().relative_to(ROOT / "docs").as_posix()
-            assert shown in copies, f"{page.name} shows {image}, copied from no run's output"
+            assert (page.parent / image).resolve().is_relative_to(run), (
+                f"{page.name} shows {image}, not a copy of a run's file (docs/run/)")
+    kept = sorted(p.relative_to(run).as_posix() for p in run.rglob("*") if p.is_file())
+    assert kept == shown(ROOT), "docs/run/ holds a copy no page shows, or lacks one"
+
+
+def test_every_copy_is_an_output_of_a_rule():
+    """What docs/run/ shows is a file some rule writes (the dry run of its copies finds a job
+    for each), so a renamed output cannot leave a page showing a file no run makes."""
+    from auvpaper.docs.pages import shown
+    from conftest import run_snakemake
+
+    paths = shown(ROOT)
+    proc = run_snakemake("-n", "--forceall", "--quiet", "rules", "--cores", "1", "--",
+                         *(f"results/docs/copies/{p}" for p in paths))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "MissingInput" not in proc.stdout + proc.stderr
 
 
 def test_the_default_runs_copies_are_outputs_of_its_rules():
-    """What docs/ copies from the default run is a file its rules write (docs/outputs.md)."""
-    from auvpaper.docs.pages import COPIES
+    """What docs/ copies from the default run (the copies `snakemake docs` builds in an empty
+    folder) are files its rules write (docs/outputs.md)."""
+    from conftest import run_snakemake
 
     page = (ROOT / "docs" / "outputs.md").read_text()
-    for c in COPIES:
-        if c.target == "all":
-            folder, _, name = c.source.rpartition("/")
-            stem, _, ext = name.rpartition(".")
-            listed = rf"`{re.escape(folder)}/(\{{[^}}]*\b{stem}\b[^}}]*\}}|{stem})\."
-            assert re.search(listed, page), c.source
+    proc = run_snakemake("-n", "--forceall", "--cores", "1", "docs")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    built = set(re.findall(r"output: results/docs/copies/(\S+)", proc.stdout))
+    assert "figures/fig08.png" in built and "results/three_d/figures/fig08.png" not in built
+    for source in built:
+        folder, _, name = source.rpartition("/")
+        stem, _, ext = name.rpartition(".")
+        listed = rf"`{re.escape(folder)}/(\{{[^}}]*\b{stem}\b[^}}]*\}}|{stem})\."
+        assert re.search(listed, page), source
 
 
 def test_the_pages_are_reference_pages():
@@ -141,13 +161,10 @@ def _prose_lines(page) -> int:
 
 def test_the_docs_prose_stays_short():
     """docs/ holds at most 2,000 lines of our own prose: outside the generated blocks, the
-    tables copied from a run (auvpaper.docs.pages.COPIES) and the reference documents kept as
-    copies (a first line "<!-- A copy of": the specification, the sourced dynamics notes)."""
-    from auvpaper.docs.pages import COPIES
-
-    copied = {c.copy for c in COPIES}
-    pages = [p for p in sorted((ROOT / "docs").glob("*.md")) if p.name not in copied
-             and not p.read_text().startswith("<!-- A copy of")]
+    tables copied from a run (docs/run/, not among these pages) and the reference documents kept
+    as copies (a first line "<!-- A copy of": the specification, the sourced dynamics notes)."""
+    pages = [p for p in sorted((ROOT / "docs").glob("*.md"))
+             if not p.read_text().startswith("<!-- A copy of")]
     lines = {p.name: _prose_lines(p) for p in pages}
     assert sum(lines.values()) <= 2000, sorted(lines.items(), key=lambda kv: -kv[1])
 

@@ -2,11 +2,13 @@
 # edits the checkout's pages). Every generated block of README.md and docs/ is an output of rule
 # doc_block, `results/docs/{block}.md`, built by the function registered for it in
 # auvpaper.docs.blocks from the outputs of the target it documents; every file docs/ shows of a
-# run is copied by rule doc_copy to `results/docs/copies/{copy}` (auvpaper.docs.pages.COPIES);
-# rule docs writes them into the pages. The blocks and copies come from the registry, never from
-# a list kept here: those of the default run always (so `snakemake docs` runs it first), those of
-# a target beyond it once it ran in this folder (its outputs all present), the comparisons with
-# another run when `docs.before` / `docs.bf16` name one.
+# run is copied by rule doc_copy to `results/docs/copies/{path}` and then to docs/run/{path},
+# where {path} is the file's path in the run (auvpaper.docs.pages.shown: what the pages show);
+# rule docs writes them into the pages. The blocks come from the registry, the copies from the
+# pages, never from a list kept here: the default run's always (so `snakemake docs` runs it
+# first); a block of a target beyond it once the target ran in this folder (its outputs all
+# present), a copy once its file is here; the comparisons with another run when `docs.before` /
+# `docs.bf16` name one.
 
 include: "docs_inputs.smk"
 
@@ -33,15 +35,15 @@ rule doc_block:
 
 
 rule doc_copy:
-    """A figure or table of the run that docs/ shows (auvpaper.docs.pages.COPIES), copied."""
+    """A figure or table of the run that docs/ shows (docs/run/{path}), copied."""
     input:
-        copy_source,
+        "{path}",
     output:
-        f"{DOCS}/copies/{{shown}}",
+        f"{DOCS}/copies/{{path}}",
     wildcard_constraints:
-        shown="|".join(re.escape(c.copy) for c in COPIES),
+        path="|".join(re.escape(p) for p in SHOWN),
     log:
-        "logs/docs/copies/{shown}.log",
+        "logs/docs/copies/{path}.log",
     localrule: True
     shell:
         "(cp {input} {output}.tmp && mv {output}.tmp {output}) > {log} 2>&1"
@@ -52,7 +54,7 @@ rule docs:
     run's, and those of every target that ran in this folder)."""
     input:
         blocks=lambda w: [f"{DOCS}/{b}.md" for b in BLOCKS if documented(b)],
-        copies=lambda w: [f"{DOCS}/copies/{c.copy}" for c in COPIES if target_ran(c.target)],
+        copies=lambda w: [f"{DOCS}/copies/{path}" for path in copied()],
     params:
         code=script_code("docs.py"),
         reads=job_reads("docs"),

@@ -8,10 +8,11 @@ import re
 from pathlib import Path
 
 from auvpaper.docs.blocks import BLOCKS, WORKFLOW
-from auvpaper.docs.pages import COPIES
+from auvpaper.docs.pages import shown
 
 DOCS = "results/docs"
 DEFAULT = "all"  # the default target: its blocks and copies are always built
+SHOWN = shown(Path(workflow.basedir))  # the run's files the pages show (docs/run/<path>)
 
 
 def target_files(target):
@@ -57,12 +58,19 @@ def block_inputs(wildcards):
     return files
 
 
-def copy_source(wildcards):
-    """The file of this folder's run that docs/ shows as ``wildcards.shown`` (the first match of
-    a pattern: one formation's, the 6-DOF variant's)."""
-    c = next(c for c in COPIES if c.copy == wildcards.shown)
-    found = sorted(glob.glob(c.source))
-    return found[0] if "*" in c.source and found else c.source
+def default_files():
+    """What the default target's rules write: every output of a rule that makes one of its
+    files (a figure beside the table the target names)."""
+    wanted = [str(f) for f in rules.all.input]
+    makers = [r for r in workflow.rules if any(r.is_producer(f) for f in wanted)]
+    return {str(f) for r in makers for f in r.output}
+
+
+def copied():
+    """The run's files `snakemake docs` copies to docs/run/: each one the pages show, the
+    default run's always (so it runs first), any other once it is in this folder."""
+    made = default_files()
+    return [path for path in SHOWN if path in made or os.path.exists(path)]
 
 
 def workflow_digest():

@@ -181,7 +181,8 @@ def claims_block(run: Path) -> str:
     stable = c[c.stable.astype(bool)]
     agree = c.replicates_agree.dropna()
     differ = c.loc[agree.index[~agree.astype(bool)]]
-    return ("Claims (`results/claims.md`, copy [docs/claims.md](docs/claims.md)): "
+    return ("Claims (`results/claims.md`, copy "
+            "[docs/run/results/claims.md](docs/run/results/claims.md)): "
             + "; ".join(parts) + f". Stable when each expert replicate is left out in turn "
             f"(intervals over the units, docs/evaluation.md): {len(stable)} of "
             f"{len(c)} ({', '.join(stable.claim) or 'none'})"
@@ -226,7 +227,7 @@ def robustness_block(run: Path) -> str:
     s = pd.read_csv(run / "results/robustness/summary.csv")
     s = s[s.metric == "success_rate"]
     sweeps = list(dict.fromkeys(s.sweep))
-    lines = ["![robustness](robustness.png)", "",
+    lines = ["![robustness](run/figures/robustness.png)", "",
              "Success rate over all tasks (`results/robustness/summary.csv`): nominal / mean / "
              "worst over each sweep's values (the worst's value; * = extrapolation).", "",
              "| method | " + " | ".join(sweeps) + " |", "|---|" + "---|" * len(sweeps)]
@@ -460,7 +461,8 @@ def draws_block(run: Path) -> str:
     table = pd.read_csv(run / "results/draws/table.csv")
     return "\n".join(["The nominal study and `snakemake draws` (every seed "
                       "moved):", *draws_summary_lines(table), "",
-                      "Side by side: [docs/draws.md](docs/draws.md)."])
+                      "Side by side: "
+                      "[docs/run/results/draws/table.md](docs/run/results/draws/table.md)."])
 
 
 @block("rulegraph", WORKFLOW)

@@ -1,13 +1,13 @@
 """The pages' side of the generated docs: which run a block came from (its first line), what
-docs/ copies of a run (``COPIES``), and writing the blocks between their ``<!-- BEGIN name -->``
-and ``<!-- END name -->`` markers in README.md and docs/*.md."""
+docs/ copies of a run (``shown``: what the pages show under docs/run/), and writing the blocks
+between their ``<!-- BEGIN name -->`` and ``<!-- END name -->`` markers in README.md and
+docs/*.md."""
 
 from __future__ import annotations
 
 import json
 import re
 import subprocess
-from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -15,38 +15,18 @@ from auvpaper.data.commits import recorded_commit
 from auvpaper.docs.blocks import WORKFLOW, cpu_of
 from auvpaper.io import atomic_path, write_text
 
-
-@dataclass(frozen=True)
-class Copy:
-    """A file docs/ shows of a run: the target that writes it ("all": the default run), its
-    path in the run's folder (``*`` matches a variant's prefix) and its copy under docs/."""
-
-    target: str
-    source: str
-    copy: str
+RUN = "run"  # docs/run/ mirrors a run's folder: docs/run/<path> is a copy of the run's <path>
+_LINK = re.compile(r"\]\(([^)#\s]+)")
 
 
-COPIES = [
-    *(Copy("all", f"figures/{name}.png", f"{name}.png") for name in (
-        "vehicle_calibration", "scenarios", "fig08", "scores", "fig09", "fig10", "fig12", "fig14",
-        "robustness", "columns", "columns_trajectories", "layouts", "layouts_examples")),
-    Copy("all", "results/table3.md", "table3.md"), Copy("all", "results/claims.md", "claims.md"),
-    Copy("six_dof", "figures/vehicle_six_dof.png", "vehicle_six_dof.png"),
-    Copy("variants", "results/variants/claims_matrix.md", "variants/claims_matrix.md"),
-    Copy("variants", "results/variants/table3.md", "variants/table3.md"),
-    Copy("variants", "figures/variants/claims_matrix.png", "variants/claims_matrix.png"),
-    Copy("six_dof", "results/variants/six_dof/figures/fig08.png", "variants/six_dof_fig08.png"),
-    Copy("draws", "results/draws/table.md", "draws.md"),
-    Copy("formations", "results/formations/comparison.md", "formations/comparison.md"),
-    Copy("formations", "results/formations/*/results/table3.md", "formations/table3.md"),
-    Copy("formations", "results/formations/*/figures/fig08.png", "formations/fig08.png"),
-    Copy("methods", "results/methods/figures/scores.png", "methods_scores.png"),
-    Copy("methods", "results/methods/figures/curves.png", "methods_curves.png"),
-    Copy("mechanism", "figures/mechanism.png", "mechanism.png"),
-    Copy("mechanism", "figures/mechanism_seeds.png", "mechanism_seeds.png"),
-    Copy("three_d", "results/three_d/figures/three_d.png", "three_d.png"),
-    Copy("three_d", "results/three_d/figures/fig08.png", "three_d_fig08.png"),
-]
+def shown(root: Path) -> list[str]:
+    """The files of a run that root's pages show or link (images and links into docs/run/), as
+    paths in the run's folder: what `snakemake docs` copies, read from the pages themselves."""
+    run = (root / "docs" / RUN).resolve()
+    found = {target.relative_to(run).as_posix() for page in pages_of(root)
+             for link in _LINK.findall(page.read_text())
+             if (target := (page.parent / link).resolve()).is_relative_to(run)}
+    return sorted(found)
 
 
 WORKFLOW_FILES = ("Snakefile", "config.yaml", "workflow")  # what the workflow's blocks describe
@@ -107,8 +87,9 @@ def write_block(page: str, name: str, text: str) -> str:
 
 
 def pages_of(root: Path) -> list[Path]:
-    """The pages that hold generated blocks: README.md and docs/*.md."""
-    return [root / "README.md", *sorted((root / "docs").glob("*.md"))]
+    """The pages that hold generated blocks: README.md and docs/*.md (those there are: a copy
+    of the workflow alone has none)."""
+    return [p for p in (root / "README.md", *sorted((root / "docs").glob("*.md"))) if p.exists()]
 
 
 def write_pages(root: Path, blocks: dict[str, str], copies: dict[str, Path]) -> None:
