@@ -195,6 +195,7 @@ calibration:                 # `auvpaper calibrate` and rule calibration
 bench:
   num_envs: [1, 64, 1024, 4096]
   steps: 200
+  repeats: 3                 # passes of every case, interleaved; the median pass is reported
 
 # ----------------------------------------------------------------------------- learning
 # The paper fixes gamma, lambda, clip and the update schedule (§4.2); everything else (E9) is

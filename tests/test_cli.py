@@ -50,6 +50,33 @@ def test_bench_env_times_each_column_length_in_agent_steps(capsys):
         assert r["us_per_agent_step"] == pytest.approx(1e6 / r["agent_steps_per_s"])
 
 
+def test_bench_env_repeats_interleave_the_cases_and_keep_the_median(capsys, monkeypatch):
+    """`--repeats 3`: every case once, then again (so a slow spell of the machine falls on
+    every case alike), each case's median pass reported with all its passes; the ratio is of
+    the medians; `--repeats 0` is an error naming the option."""
+    import auvpaper.bench as bench
+
+    calls, seconds = [], iter([3.0, 8.0, 1.0, 6.0, 2.0, 4.0])  # planar, six_dof, planar, ...
+
+    def fake(config, num_envs, steps, task="original", seed=0):
+        calls.append(config.vehicle.model)
+        s = next(seconds)
+        return {"num_envs": num_envs, "steps": steps, "task": task, "model": config.vehicle.model,
+                "followers": 1, "agents": 2, "agent_steps": 100, "episodes_finished": 0,
+                "seconds": s, "agent_steps_per_s": 100 / s, "env_steps_per_s": 50 / s,
+                "us_per_agent_step": 1e4 * s, "threads": 1}
+
+    monkeypatch.setattr(bench, "bench_env", fake)
+    data = run_json(capsys, "bench", "env", "--models", "planar", "six_dof", "--num-envs", "2",
+                    "--steps", "3", "--repeats", "3", "--json")
+    assert calls == ["planar", "six_dof"] * 3
+    assert [r["pass_seconds"] for r in data] == [[3.0, 1.0, 2.0], [8.0, 6.0, 4.0]]
+    assert [r["seconds"] for r in data] == [2.0, 6.0] and data[0]["repeats"] == 3
+    assert data[1]["ratio_to_first_model"] == pytest.approx(2.0 / 6.0)
+    proc = run("bench", "env", "--repeats", "0")
+    assert proc.returncode != 0 and "--repeats" in proc.stderr and "Traceback" not in proc.stderr
+
+
 def test_bench_env_torchrl_json(capsys):
     """The raw batch, the TorchRL env and the PettingZooWrapper path side by side (optional)."""
     pytest.importorskip("torchrl", reason="optional: pip install -e '.[benchmarl]'")

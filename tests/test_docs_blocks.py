@@ -201,6 +201,25 @@ def test_a_benchmarks_commit_is_the_one_its_json_records(tmp_path):
     assert recorded_commit(tmp_path) == "ccccccc"
 
 
+def test_the_models_block_is_the_bench_targets_median_passes(tmp_path):
+    """Block ``models`` (docs/three_d.md): each model's median agent-steps/s, its speed over
+    the planar model's and its passes' spread, from rule bench_models' JSON; nothing to show
+    before the bench target ran."""
+    import json
+
+    from auvpaper.docs.blocks import build
+
+    assert build("models", tmp_path) is None
+    rows = [{"model": m, "num_envs": 1024, "steps": 200, "repeats": 5, "agent_steps_per_s": s,
+             "ratio_to_first_model": s / 800_000, "pass_seconds": [0.6, 0.5, 0.7]}
+            for m, s in (("planar", 800_000), ("three_d", 420_000))]
+    (tmp_path / "results/bench").mkdir(parents=True)
+    (tmp_path / "results/bench/models.json").write_text(json.dumps(rows))
+    text = build("models", tmp_path)
+    assert "--repeats 5" in text and "the median of 5 interleaved passes" in text
+    assert "| three_d | 420,000 | 0.53 | 0.50-0.70 |" in text
+
+
 def test_bench_prints_the_commit_it_measured_at(capsys):
     import json
 

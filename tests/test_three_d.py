@@ -256,6 +256,43 @@ def test_the_vertical_fan_matches_a_ray_marched_through_the_solids():
         checked += 1
 
 
+def test_the_vertical_fans_skips_change_no_ray():
+    """The prisms ``vertical_fan`` skips (beyond the range, clear of the rays' plane) are ones
+    every ray misses: each ray as ``ray_prism`` casts it against every prism, headings grazing
+    each prism's side by 1e-7 m included."""
+    rng = np.random.default_rng(4)
+    out, ce, se = np.empty(len(ELEVATIONS)), np.cos(ELEVATIONS), np.sin(ELEVATIONS)
+    poses = [(rng.uniform(0, 30), rng.uniform(-12, 12), rng.uniform(0.5, 24),
+              rng.uniform(-np.pi, np.pi)) for _ in range(200)]
+    for shape, cx, cy, a, b, _, _ in SOLIDS:  # grazing: the side's tangent
+        half = a if shape == pm.CYLINDER else b
+        for side in (-1e-7, 1e-7):
+            px, py = cx - 12.0, cy + half + side
+            poses.append((px, py, 5.0, 0.0))
+    skipped = 0
+    for px, py, pz, psi in poses:
+        pm.vertical_fan(px, py, pz, psi, SOLIDS, ce, se, 25.0, 25.0, out)
+        for e in range(len(ELEVATIONS)):
+            d = (ce[e] * math.cos(psi), ce[e] * math.sin(psi), -se[e])
+            hits = [pm.ray_prism(px, py, pz, *d, SOLIDS, j) for j in range(len(SOLIDS))]
+            skipped += sum(h == math.inf for h in hits)
+            reference = min([25.0, *hits, pz / se[e] if se[e] > 1e-12 else math.inf,
+                             (25.0 - pz) / -se[e] if se[e] < -1e-12 else math.inf])
+            assert out[e] == pytest.approx(max(reference, 0.0), abs=1e-12)
+    assert skipped > 0
+
+
+def test_the_clearances_skips_change_nothing():
+    """``prism_clearance`` skips a prism whose lower bound is above the nearest so far: the
+    same as the least over each prism alone."""
+    rng = np.random.default_rng(5)
+    for _ in range(300):
+        p = (rng.uniform(0, 30), rng.uniform(-12, 12), rng.uniform(0, 25))
+        alone = [pm.prism_clearance(*p, SOLIDS[j:j + 1]) for j in range(len(SOLIDS))]
+        assert pm.prism_clearance(*p, SOLIDS) == min(alone)
+        assert pm.prism_clearance(*p, SOLIDS[::-1].copy()) == min(alone)
+
+
 def test_the_clearance_is_the_distance_to_the_nearest_solid():
     points = np.array([[20.0, 3.0, 1.0], [24.0, 3.0, 10.0], [15.0, -6.0, 6.0], [10.0, 0.0, 12.0]])
     expected = [2.0, 2.0, 2.0, -2.0]  # above the box, beside it, below a cylinder, inside one

@@ -73,6 +73,21 @@ def bench_env(
     }
 
 
+def bench_env_cases(cases: list[tuple[Config, int]], steps: int, task: str = "original",
+                    repeats: int = 1) -> list[dict]:
+    """``bench_env`` of each (config, num_envs) case, ``repeats`` passes interleaved (every case
+    once, then every case again) and the median pass of each kept: on a shared VM one pass can
+    be 30 % off while the next is not, so a ratio of single passes measures the machine. Each
+    result lists its passes' seconds (``pass_seconds``)."""
+    passes = [[bench_env(c, n, steps, task=task) for c, n in cases] for _ in range(repeats)]
+    results = []
+    for runs in zip(*passes, strict=True):
+        median = sorted(runs, key=lambda r: r["seconds"])[(len(runs) - 1) // 2]
+        results.append(median | {"repeats": repeats,
+                                 "pass_seconds": [r["seconds"] for r in runs]})
+    return results
+
+
 def bench_torchrl(
     config: Config, num_envs: int, steps: int, task: str = "original", seed: int = 0
 ) -> dict:

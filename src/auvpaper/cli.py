@@ -100,11 +100,12 @@ def _cmd_digest(args: argparse.Namespace) -> int:
 
 def _cmd_bench_env(args: argparse.Namespace) -> int:
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
-    from auvpaper.bench import bench_env
+    from auvpaper.bench import bench_env_cases
 
     cfg = load_config(args.config)
     sizes = [args.num_envs] if args.num_envs else list(cfg.bench.num_envs)
     steps = args.steps or cfg.bench.steps
+    repeats = args.repeats or cfg.bench.repeats
     configs = [_bench_model(with_followers(cfg, n, "--followers"), m)
                for m in (args.models or [cfg.vehicle.model])
                for n in (args.followers or [cfg.formation.followers])]
@@ -114,7 +115,8 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 2
         return _bench_torchrl(configs[0], sizes, steps, args)
-    results = _stamped([bench_env(c, n, steps, task=args.task) for c in configs for n in sizes])
+    results = _stamped(bench_env_cases([(c, n) for c in configs for n in sizes], steps,
+                                       task=args.task, repeats=repeats))
     first = {(r["followers"], r["num_envs"]): r["agent_steps_per_s"] for r in results[::-1]}
     for r in results:  # the speed relative to the first model timed at the same size
         r["ratio_to_first_model"] = r["agent_steps_per_s"] / first[r["followers"], r["num_envs"]]
@@ -122,7 +124,8 @@ def _cmd_bench_env(args: argparse.Namespace) -> int:
         print(json.dumps(results[0] if len(results) == 1 else results))
         return 0
     print(f"task {args.task}, {steps} steps, one thread, random actions, finished rows reset; "
-          "an agent-step is one vehicle's control period")
+          "an agent-step is one vehicle's control period; the median of "
+          f"{repeats} interleaved passes")
     print(f"{'model':>8} {'followers':>9} {'num_envs':>9} {'steps/s':>11} {'agent-steps/s':>14} "
           f"{'us/agent-step':>14} {'ms/step':>9} {'episodes':>9} {'ratio':>6}")
     for r in results:
@@ -435,6 +438,9 @@ def build_parser() -> argparse.ArgumentParser:
     env = bench_sub.add_parser("env", help="agent-steps per second of the batched environment")
     env.add_argument("--num-envs", type=int, help="parallel episodes (default: bench.num_envs)")
     env.add_argument("--steps", type=int, help="control steps to time (default: bench.steps)")
+    env.add_argument("--repeats", type=_at_least_one,
+                     help="interleaved passes of every case, the median kept (default: "
+                     "bench.repeats)")
     env.add_argument("--task", default="original")
     env.add_argument("--followers", type=int, nargs="+", help="column lengths n to time, e.g. "
                      "1 2 3 4 (default: formation.followers)")

@@ -382,6 +382,7 @@ class CalibrationConfig:
 class BenchConfig:
     num_envs: tuple[int, ...]
     steps: int
+    repeats: int
 
 
 @dataclass(frozen=True)

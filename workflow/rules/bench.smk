@@ -17,6 +17,19 @@ rule bench_environment:
         "auvpaper bench env --json > {output}.tmp 2> {log} && mv {output}.tmp {output}"
 
 
+rule bench_models:
+    """Each vehicle model's agent-steps/s at 1,024 parallel episodes, one thread, and its speed
+    over the planar model's (docs/three_d.md), the median of five interleaved passes."""
+    output:
+        f"{BENCH}/models.json",
+    log:
+        "logs/bench/models.log",
+    threads: 256  # Snakemake caps it at --cores: the job has the machine to itself
+    shell:
+        "auvpaper bench env --models planar six_dof three_d --num-envs 1024 --repeats 5 --json "
+        "> {output}.tmp 2> {log} && mv {output}.tmp {output}"
+
+
 rule bench_stacking:
     """Training episodes/s of a group of 1, 2, 5 and 10 runs of one method in one process, the
     fastest of three timings (the stacking factors `auvpaper schedule` rescales seed groups
@@ -49,6 +62,7 @@ rule bench:
     """Target: every benchmark of results/bench/ (docs/speed.md)."""
     input:
         rules.bench_environment.output,
+        rules.bench_models.output,
         expand(f"{BENCH}/stacking_{{method}}.json", method=["ippo", "magail_optimal"]),
         rules.bench_kernels.output,
     localrule: True

@@ -395,10 +395,11 @@ properties:
   bench:
     type: object
     additionalProperties: false
-    required: [num_envs, steps]
+    required: [num_envs, steps, repeats]
     properties:
       num_envs: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
       steps: {type: integer, minimum: 1}
+      repeats: {type: integer, minimum: 1}
 
   ppo:
     type: object

@@ -701,11 +701,32 @@ def environment_block(run: Path) -> str | None:
     if rows is None:
         return None
     rows = rows if isinstance(rows, list) else [rows]
+    passes = (f", the median of {rows[0]['repeats']} interleaved passes"
+              if rows[0].get("repeats", 1) > 1 else "")
     lines = [f"`auvpaper bench env --json` (the bench target) on {cpu_of(run)}, "
-             f"{rows[0]['steps']} steps each:", "",
+             f"{rows[0]['steps']} steps each{passes}:", "",
              "| parallel episodes | agent-steps/s | ms per step |", "|---:|---:|---:|"]
     lines += [f"| {r['num_envs']:,} | {r['agent_steps_per_s']:,.0f} | "
               f"{1e3 * r['seconds'] / r['steps']:.3f} |" for r in rows]
+    return "\n".join(lines)
+
+
+@block("models", "bench")
+def models_block(run: Path) -> str | None:
+    """``auvpaper bench env --models planar six_dof three_d`` of the bench target: each vehicle
+    model's agent-steps/s and its speed over the planar model's, with the passes' spread."""
+    rows = _bench(run, "models")
+    if rows is None:
+        return None
+    r0 = rows[0]
+    lines = [f"`auvpaper bench env --models planar six_dof three_d --num-envs {r0['num_envs']:,}"
+             f" --repeats {r0['repeats']} --json` (the bench target) on {cpu_of(run)}, "
+             f"{r0['steps']} steps, the median of {r0['repeats']} interleaved passes:", "",
+             "| model | agent-steps/s | of planar | one pass, fastest to slowest (s) |",
+             "|---|---:|---:|---:|"]
+    lines += [f"| {r['model']} | {r['agent_steps_per_s']:,.0f} | "
+              f"{r['ratio_to_first_model']:.2f} | {min(r['pass_seconds']):.2f}-"
+              f"{max(r['pass_seconds']):.2f} |" for r in rows]
     return "\n".join(lines)
 
 

@@ -140,16 +140,20 @@ def prism_clearance(px, py, pz, prisms):
     """The distance from (px, py, depth pz) to the nearest prism's surface (m; <= 0 inside)."""
     best = math.inf
     for j in range(prisms.shape[0]):
+        ex = abs(px - prisms[j, 1]) - prisms[j, 3]
+        ey = abs(py - prisms[j, 2]) - (prisms[j, 4] if prisms[j, 0] == BOX else prisms[j, 3])
+        ez = max(prisms[j, 5] - pz, pz - prisms[j, 6])
+        # a lower bound on the distance below (a box's exact inside): one above the nearest so
+        # far, by a margin far above rounding, cannot lower it, so it is skipped
+        if max(ex, ey, ez) > best + 1e-9 * (1.0 + abs(best)):
+            continue
         if prisms[j, 0] == BOX:
-            ex = abs(px - prisms[j, 1]) - prisms[j, 3]
-            ey = abs(py - prisms[j, 2]) - prisms[j, 4]
             horizontal = math.hypot(max(ex, 0.0), max(ey, 0.0))
             inner = max(ex, ey)
         else:
             h = math.hypot(px - prisms[j, 1], py - prisms[j, 2]) - prisms[j, 3]
             horizontal = max(h, 0.0)
             inner = h
-        ez = max(prisms[j, 5] - pz, pz - prisms[j, 6])
         if inner <= 0.0 and ez <= 0.0:
             best = min(best, max(inner, ez))
         else:
@@ -241,18 +245,35 @@ def horizontal_sectors(px, py, pz, psi, prisms, scratch, n_rays, span, n_sectors
 
 
 @kernel
+def _off_plane(ox, oy, cp, sp, prisms, j):
+    """Whether prism j (its centre at (ox, oy) from the vehicle) lies clear of the heading's
+    vertical plane by a margin far above rounding, so that every ray of the vertical fan misses
+    it as ``ray_prism`` computes it: its footprint's half extent across the plane is below the
+    centre's distance from it (the same ``min`` as casting them, far fewer operations)."""
+    across = abs(oy * cp - ox * sp)  # the centre's distance from the plane (|(cp, sp)| = 1)
+    if prisms[j, 0] == BOX:
+        half = prisms[j, 3] * abs(sp) + prisms[j, 4] * abs(cp)
+    else:
+        half = prisms[j, 3]
+    return across - half > 1e-9 * (1.0 + abs(ox) + abs(oy) + half)
+
+
+@kernel
 def vertical_fan(px, py, pz, psi, prisms, elevation_cos, elevation_sin, bottom, max_range, out):
     """Each ray of the vertical fan (the cos and sin of its elevation, up positive) in the
     heading's vertical plane: writes its first hit on a prism, the surface or the seabed (capped
     at the range) into ``out``; returns the least hit on a prism alone (the range when none).
-    Prisms farther than the range are skipped before any ray is cast."""
+    Prisms farther than the range, or clear of the rays' plane, are skipped before any ray is
+    cast."""
     cp, sp = math.cos(psi), math.sin(psi)
     for e in range(elevation_cos.shape[0]):
         out[e] = max_range
     for j in range(prisms.shape[0]):
-        ex = abs(px - prisms[j, 1]) - prisms[j, 3]  # a bound on the horizontal distance
-        ey = abs(py - prisms[j, 2]) - (prisms[j, 4] if prisms[j, 0] == BOX else prisms[j, 3])
-        if max(ex, ey) > max_range:
+        ox, oy = prisms[j, 1] - px, prisms[j, 2] - py
+        hy = prisms[j, 4] if prisms[j, 0] == BOX else prisms[j, 3]
+        if max(abs(ox) - prisms[j, 3], abs(oy) - hy) > max_range:  # a bound on the distance
+            continue
+        if _off_plane(ox, oy, cp, sp, prisms, j):
             continue
         for e in range(elevation_cos.shape[0]):
             ce = elevation_cos[e]
