@@ -60,12 +60,13 @@ def _at_least_one(text: str) -> int:
 
 
 def _stamped(results: list[dict]) -> list[dict]:
-    """Benchmark results with the commit they were measured at (``git_commit``, as every HDF5
-    file records it), so a page built from them names its run."""
+    """Benchmark results with the commit and the CPU they were measured at (``git_commit``, as
+    every HDF5 file records it; ``cpu``), so a page built from them names its run."""
     from auvpaper.data.demos import git_commit
+    from auvpaper.pipeline.provenance import cpu_kind
 
-    commit = git_commit()
-    return [r | {"git_commit": commit} for r in results]
+    commit, cpu = git_commit(), cpu_kind()
+    return [r | {"git_commit": commit, "cpu": cpu} for r in results]
 
 
 DIGEST_TASKS = {"planar": "dense_closure", "six_dof": "dense_closure", "three_d": "ridge"}

@@ -447,10 +447,20 @@ def methods_block(run: Path) -> str:
 
 
 def cpu_of(run: Path) -> str:
-    """The CPU the run's jobs ran on (results/benchmarks_per_rule.csv)."""
+    """The CPU the run's jobs ran on (results/benchmarks_per_rule.csv), else the one the bench
+    target's newest JSON names (``auvpaper bench`` records it)."""
+    import json
+
     path = run / "results/benchmarks_per_rule.csv"
     rules = pd.read_csv(path) if path.exists() else pd.DataFrame()
-    return str(rules.cpu.iloc[0]) if "cpu" in rules else "CPU not recorded"
+    if "cpu" in rules:
+        return str(rules.cpu.iloc[0])
+    for bench in sorted((run / BENCH).glob("*.json"), key=lambda p: -p.stat().st_mtime):
+        rows = json.loads(bench.read_text())
+        cpu = (rows[0] if isinstance(rows, list) and rows else rows).get("cpu")
+        if isinstance(cpu, str):
+            return cpu
+    return "CPU not recorded"
 
 
 @block("draws", "draws")
@@ -719,7 +729,7 @@ def models_block(run: Path) -> str | None:
     if rows is None:
         return None
     r0 = rows[0]
-    lines = [f"`auvpaper bench env --models planar six_dof three_d --num-envs {r0['num_envs']:,}"
+    lines = [f"`auvpaper bench env --models planar six_dof three_d --num-envs {r0['num_envs']}"
              f" --repeats {r0['repeats']} --json` (the bench target) on {cpu_of(run)}, "
              f"{r0['steps']} steps, the median of {r0['repeats']} interleaved passes:", "",
              "| model | agent-steps/s | of planar | one pass, fastest to slowest (s) |",
