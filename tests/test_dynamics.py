@@ -83,7 +83,7 @@ def _zigzag_commands(params, rudder, rotor, periods, hold):
 def test_integrator_matches_fine_rk4_within_5cm_after_60s(config, manoeuvre):
     """The configured integrator at its step against RK4 at a 10x finer step, 60 s of the two
     standard manoeuvres at rudder 0.364, in a current. (With a random command every control
-    period the gap is larger: see the README, "Simulator".)"""
+    period the gap is larger: see docs/environment.md, "The simulator".)"""
     coarse = dyn.vehicle_params(config.vehicle, config.sim.dt)
     fine = dyn.vehicle_params(config.vehicle, config.sim.dt / 10)
     periods = int(round(60.0 / config.sim.control_period_s))

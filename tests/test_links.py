@@ -82,6 +82,42 @@ def test_rule_docs_and_path_patterns():
         "f/{a,b}.{pdf,png}", "g/c.csv"]
 
 
+CITING = [p for pattern in ("src/**/*.py", "workflow/**/*.smk", "workflow/**/*.py",
+                            "workflow/report/*.rst", "tests/*.py", "tests/**/*.yaml",
+                            "methods/*.yaml", "variants/*.yaml", "formations/*.yaml",
+                            "profiles/**/*.yaml", "Snakefile", "config.yaml", "README.md",
+                            "docs/*.md")
+          for p in sorted(ROOT.glob(pattern))
+          if p.is_file() and not p.read_text().startswith("<!-- A copy of")]  # a source's own
+CITED_PATH = re.compile(r"(?<![\w/.\-])((?:docs|workflow|src|tests|profiles|methods|variants|"
+                        r"formations|\.ci)/[\w./\-]+\w|README\.md|CHANGELOG\.md|config\.yaml)"
+                        r"(?![\w{*/])")
+CITED_SECTION = re.compile(r"(?<![\w/.\-])(?<!Holodeck's )(docs/[\w\-]+\.md|README(?:\.md)?)[,:]?"
+                           r"\s+(?:sections?\s+)?\"([^\"\n]{2,80})\"")
+IN_TESTS_ONLY = {"docs/page.md", "workflow/rules/a.smk"}  # files a test makes in a tmp folder
+
+
+def test_every_path_and_section_cited_in_code_config_and_docs_exists():
+    """A file path of the repository named in a comment, docstring or config comment exists,
+    and a section cited as `page "Heading"` is a heading of that page (its start), so a moved
+    section cannot leave a pointer behind."""
+    missing = [f"{f.relative_to(ROOT)}: {m.group(1)}" for f in CITING
+               for m in CITED_PATH.finditer(f.read_text())
+               if m.group(1) not in IN_TESTS_ONLY and not (ROOT / m.group(1)).exists()]
+    assert not missing, "\n".join(missing)
+    cited = 0
+    for f in CITING:
+        for m in CITED_SECTION.finditer(f.read_text()):
+            page = ROOT / (m.group(1) if m.group(1).endswith(".md") else m.group(1) + ".md")
+            heads = [h.replace("`", "").strip().lower() for h in re.findall(
+                r"^#+ (.+)$", re.sub(r"```.*?```", "", page.read_text(), flags=re.S), re.M)]
+            section = m.group(2).replace("`", "").strip().lower()
+            assert any(h.startswith(section) for h in heads), (
+                f"{f.relative_to(ROOT)} cites {m.group(1)} \"{m.group(2)}\": no such heading")
+            cited += 1
+    assert cited > 10
+
+
 def test_every_generated_block_and_image_has_its_producer():
     """Each BEGIN marker of the README and docs/ is a block of the registry (rule doc_block
     writes it, `snakemake docs` puts it in its page), in one page; each image a page shows is a
