@@ -730,8 +730,8 @@ def models_block(run: Path) -> str | None:
         return None
     r0 = rows[0]
     lines = [f"`auvpaper bench env --models planar six_dof three_d --num-envs {r0['num_envs']}"
-             f" --repeats {r0['repeats']} --json` (the bench target) on {cpu_of(run)}, "
-             f"{r0['steps']} steps, the median of {r0['repeats']} interleaved passes:", "",
+             f" --repeats {r0['repeats']} --json` (the bench target), {r0['steps']} steps, "
+             f"the median of {r0['repeats']} interleaved passes:", "",
              "| model | agent-steps/s | of planar | one pass, fastest to slowest (s) |",
              "|---|---:|---:|---:|"]
     lines += [f"| {r['model']} | {r['agent_steps_per_s']:,.0f} | "
