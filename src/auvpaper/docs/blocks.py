@@ -449,14 +449,12 @@ def methods_block(run: Path) -> str:
 def cpu_of(run: Path) -> str:
     """The CPU the run's jobs ran on (results/benchmarks_per_rule.csv), else the one the bench
     target's newest JSON names (``auvpaper bench`` records it)."""
-    import json
-
     path = run / "results/benchmarks_per_rule.csv"
     rules = pd.read_csv(path) if path.exists() else pd.DataFrame()
     if "cpu" in rules:
         return str(rules.cpu.iloc[0])
     for bench in sorted((run / BENCH).glob("*.json"), key=lambda p: -p.stat().st_mtime):
-        rows = json.loads(bench.read_text())
+        rows = _bench(run, bench.stem)
         cpu = (rows[0] if isinstance(rows, list) and rows else rows).get("cpu")
         if isinstance(cpu, str):
             return cpu
